@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(hx VERSION 0.1.0 LANGUAGES CXX)
+
+# hx — a distributed control system for haptics labs. See README.md.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(HX_BUILD_TESTS "Build the unit and integration tests" ON)
+option(HX_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(HxHelpers)
+
+# Every dependency is a Debian package installed by deploy/install-deps.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(Threads REQUIRED)
+if(HX_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+endif()
+if(HX_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+add_subdirectory(idl)
+add_subdirectory(components)
+add_subdirectory(gateway)
+add_subdirectory(deploy)
+add_subdirectory(bench)
+if(HX_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

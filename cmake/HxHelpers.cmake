@@ -1,0 +1,57 @@
+# Small helpers shared by every component's CMakeLists.txt.
+
+# Warnings for hx's own code (never for generated code).
+function(hx_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+endfunction()
+
+# hx_add_library(NAME SOURCES a.cc b.cc DEPS lib1 lib2)
+# Defines the library target NAME with include/ as its public include dir.
+function(hx_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  hx_warnings(${name})
+endfunction()
+
+# hx_add_test(NAME SOURCES a_test.cc DEPS lib [LABELS unit] [TIMEOUT s])
+# A GoogleTest executable registered with ctest (one ctest entry per binary,
+# so that each test target runs in one process).
+function(hx_add_test name)
+  if(NOT HX_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  hx_warnings(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
+    ENVIRONMENT "HX_SOURCE_DIR=${PROJECT_SOURCE_DIR};HX_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml")
+endfunction()
+
+# hx_add_benchmark(NAME SOURCES a_bench.cc DEPS lib)
+# A Google Benchmark executable. Each is also registered with ctest under the
+# label "bench" with a short minimum time, so that CI proves it runs.
+function(hx_add_benchmark name)
+  if(NOT HX_BUILD_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;ARGS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  hx_warnings(${name})
+  if(HX_BUILD_TESTS)
+    add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0.01 ${ARG_ARGS})
+    set_tests_properties(${name}_smoke PROPERTIES TIMEOUT 300 LABELS bench
+      ENVIRONMENT "HX_SOURCE_DIR=${PROJECT_SOURCE_DIR};HX_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml")
+  endif()
+endfunction()

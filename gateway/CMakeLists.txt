@@ -1,0 +1,5 @@
+foreach(gw cable dexmo)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${gw}/CMakeLists.txt)
+    add_subdirectory(${gw})
+  endif()
+endforeach()
