@@ -1,5 +1,5 @@
 foreach(gw cable dexmo)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${gw}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${gw}/CMakeLists.txt AND NOT gw IN_LIST HX_SKIP_COMPONENTS)
     add_subdirectory(${gw})
   endif()
 endforeach()

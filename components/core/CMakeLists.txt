@@ -1,7 +1,17 @@
-# hx_core_util: configuration, logging, loops and statistics. No DDS: the
-# pure algorithm libraries may link it.
+# hx_core_util: configuration, logging, clocks, loops, statistics and stop
+# signals. No DDS: the pure algorithm libraries may link it.
 hx_add_library(hx_core_util
-  SOURCES src/config.cc
+  SOURCES src/config.cc src/histogram.cc src/loop.cc src/stop.cc src/logging.cc
   DEPS yaml-cpp spdlog::spdlog Threads::Threads)
 
+# hx_core: the DDS runtime of every node (participant from config/dds, typed
+# and raw endpoints, ComponentStatus at 1 Hz, CLI options).
+hx_add_library(hx_core
+  SOURCES src/participant.cc src/raw.cc src/node.cc
+  DEPS hx_core_util hx_idl fastrtps fastcdr CLI11::CLI11)
+target_compile_definitions(hx_core PRIVATE
+  HX_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml")
+
 hx_add_test(config_test SOURCES test/config_test.cc DEPS hx_core_util)
+hx_add_test(loop_test SOURCES test/loop_test.cc DEPS hx_core_util)
+hx_add_test(participant_test SOURCES test/participant_test.cc DEPS hx_core)

@@ -1,0 +1,95 @@
+// The runtime every hx node shares: logging, the DDS participant, SIGINT /
+// SIGTERM handling, loop statistics and ComponentStatus on
+// hx/diagnostics/status at 1 Hz (diagnostics QoS).
+//
+//   hx::NodeOptions options{"tension_solver", 1000.0};
+//   CLI::App app{"..."}; hx::add_node_options(app, options); CLI11_PARSE(app, argc, argv);
+//   hx::NodeRuntime node(options);
+//   hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
+//   while (loop.wait_next(node.stop_flag())) { ... }
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "hx/core/histogram.h"
+#include "hx/core/loop.h"
+#include "hx/core/participant.h"
+
+namespace hx {
+
+inline constexpr const char* kStatusTopic = "hx/diagnostics/status";
+
+struct NodeOptions {
+  std::string name;             // component instance, e.g. "tension_solver"
+  double rate_hz = 0.0;         // target loop rate; 0 for event-driven nodes
+  int domain_id = 0;
+  std::string profiles_file;    // empty: default_profiles_file()
+  std::string participant_profile = "hx_loopback";
+  std::string log_level = "info";
+  double duration_s = 0.0;      // stop after this long; 0: until SIGINT/SIGTERM
+};
+
+/// --name, --domain, --dds-profiles, --dds-participant, --log-level, --duration
+/// (and --rate when the node has a fixed rate).
+void add_node_options(CLI::App& app, NodeOptions& options);
+
+/// ComponentStatus state values (idl/hx/diagnostics.idl).
+enum class NodeState : uint8_t { kStarting = 0, kRunning = 1, kDegraded = 2, kStopping = 3, kFailed = 4 };
+
+class NodeRuntime {
+ public:
+  /// Throws DdsError / std::invalid_argument with a clear message.
+  explicit NodeRuntime(const NodeOptions& options);
+  ~NodeRuntime();
+  NodeRuntime(const NodeRuntime&) = delete;
+  NodeRuntime& operator=(const NodeRuntime&) = delete;
+
+  Participant& participant() { return *participant_; }
+  LoopStatistics& loop_statistics() { return loop_statistics_; }
+  const std::atomic<bool>& stop_flag() const;
+  bool stop_requested() const { return stop_flag().load(std::memory_order_relaxed); }
+  int64_t period_ns() const;
+  const std::string& name() const { return options_.name; }
+  const NodeOptions& options() const { return options_; }
+
+  void set_state(NodeState state) { state_.store(static_cast<uint8_t>(state)); }
+  /// Logs the error and reports it as last_error (not for 1 kHz paths).
+  void report_error(const std::string& message);
+  /// DDS requested-deadline-missed events of the node's inputs; pass to Reader.
+  std::atomic<uint64_t>* input_deadline_sink() { return &input_deadline_misses_; }
+
+  /// A histogram published as <name>_p50_us / <name>_p99_us. Create at start-up.
+  DurationHistogram& histogram(const std::string& name);
+  /// A figure published under `name`. Create at start-up; set with store().
+  std::atomic<double>& metric(const std::string& name);
+
+ private:
+  void status_thread_main();
+  void publish_status(uint8_t state);
+
+  NodeOptions options_;
+  std::unique_ptr<Participant> participant_;
+  LoopStatistics loop_statistics_;
+  std::atomic<uint8_t> state_{static_cast<uint8_t>(NodeState::kStarting)};
+  std::atomic<uint64_t> input_deadline_misses_{0};
+
+  std::mutex status_mutex_;  // guards the fields below (never taken in loops)
+  std::string last_error_;
+  std::deque<std::pair<std::string, DurationHistogram>> histograms_;
+  std::deque<std::pair<std::string, std::atomic<double>>> metrics_;
+
+  struct StatusPublisher;
+  std::unique_ptr<StatusPublisher> status_;
+  std::thread status_thread_;
+  std::atomic<bool> status_thread_stop_{false};
+};
+
+}  // namespace hx

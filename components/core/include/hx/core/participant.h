@@ -1,0 +1,77 @@
+// The DDS participant of an hx process, created from the project's XML
+// profiles (config/dds/hx_profiles.xml), with one publisher and one
+// subscriber, and the named endpoint QoS profiles of the design:
+// control_fast, control_slow, latched, diagnostics.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <array>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+namespace hx {
+
+/// The endpoint QoS profiles every hx profiles file must define.
+inline constexpr std::array<const char*, 4> kQosProfiles = {"control_fast", "control_slow", "latched",
+                                                             "diagnostics"};
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ParticipantOptions {
+  int domain_id = 0;
+  /// Empty: $HX_DDS_PROFILES, else the profiles file of this source tree.
+  std::string profiles_file;
+  std::string participant_profile = "hx_loopback";
+  /// Participant name shown to other tools (defaults to the node name).
+  std::string name = "hx";
+};
+
+/// The profiles file used when none is given.
+std::string default_profiles_file();
+
+class Participant {
+ public:
+  /// Throws DdsError naming the profiles file / profile on failure.
+  explicit Participant(const ParticipantOptions& options,
+                       eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  eprosima::fastdds::dds::DomainParticipant& dds() { return *participant_; }
+  eprosima::fastdds::dds::Publisher& publisher() { return *publisher_; }
+  eprosima::fastdds::dds::Subscriber& subscriber() { return *subscriber_; }
+  const ParticipantOptions& options() const { return options_; }
+
+  /// The topic `name` of type `type` (registered on first use). Throws if
+  /// the name is already used with another type.
+  eprosima::fastdds::dds::Topic& topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+
+  /// Endpoint QoS of a named profile; throws DdsError
+  /// "unknown QoS profile 'x' in <file> (known: control_fast, ...)".
+  eprosima::fastdds::dds::DataWriterQos writer_qos(const std::string& profile) const;
+  eprosima::fastdds::dds::DataReaderQos reader_qos(const std::string& profile) const;
+
+ private:
+  ParticipantOptions options_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex topics_mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace hx

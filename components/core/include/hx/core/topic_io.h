@@ -1,0 +1,189 @@
+// Typed DDS writer and reader wrappers (RAII).
+//
+//   hx::Writer<hx::CableStatePubSubType> out(participant, "hx/cable/state", "control_fast", "cable_gw");
+//   out.write(sample);            // fills header.seq, header.stamp_ns, header.source
+//
+//   hx::Wakeup wakeup;            // optional: lets the node thread sleep until data
+//   hx::Reader<hx::CableCommandPubSubType> in(participant, "hx/cable/command", "control_fast", &wakeup);
+//   if (in.take_latest(command)) { ... }
+//
+// Middleware threads do no work: the reader's listener only counts events and
+// signals the Wakeup; samples are taken by the node's own thread.
+#pragma once
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+#include "hx/core/clock.h"
+#include "hx/core/participant.h"
+
+namespace hx {
+
+/// A counter-based wake-up: notify() from any thread, wait() on the node's.
+class Wakeup {
+ public:
+  void notify() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++pending_;
+    }
+    cv_.notify_one();
+  }
+  /// Waits until notified or `timeout` passes; returns true when notified.
+  template <class Rep, class Period>
+  bool wait_for(std::chrono::duration<Rep, Period> timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const bool notified = cv_.wait_for(lock, timeout, [&] { return pending_ > 0; });
+    pending_ = 0;
+    return notified;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  uint64_t pending_ = 0;
+};
+
+/// Reader events counted by the listener (middleware thread, no work done).
+class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit ReaderEvents(Wakeup* wakeup, std::atomic<uint64_t>* deadline_sink)
+      : wakeup_(wakeup), deadline_sink_(deadline_sink) {}
+
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+    if (wakeup_) wakeup_->notify();
+  }
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
+    deadline_missed.fetch_add(1, std::memory_order_relaxed);
+    last_deadline_missed_ns.store(monotonic_ns(), std::memory_order_relaxed);
+    if (deadline_sink_) deadline_sink_->fetch_add(1, std::memory_order_relaxed);
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    matched_writers.store(status.current_count, std::memory_order_relaxed);
+  }
+  void on_sample_lost(eprosima::fastdds::dds::DataReader*,
+                      const eprosima::fastdds::dds::SampleLostStatus& status) override {
+    samples_lost.store(static_cast<uint64_t>(status.total_count), std::memory_order_relaxed);
+  }
+
+  std::atomic<uint64_t> deadline_missed{0};
+  std::atomic<int64_t> last_deadline_missed_ns{0};
+  std::atomic<int32_t> matched_writers{0};
+  std::atomic<uint64_t> samples_lost{0};
+
+ private:
+  Wakeup* wakeup_;
+  std::atomic<uint64_t>* deadline_sink_;
+};
+
+template <class PubSubType>
+class Writer {
+ public:
+  using Data = typename PubSubType::type;
+
+  Writer(Participant& participant, const std::string& topic_name, const std::string& qos_profile,
+         const std::string& source)
+      : participant_(participant) {
+    eprosima::fastdds::dds::Topic& topic =
+        participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    writer_ = participant.publisher().create_datawriter(&topic, participant.writer_qos(qos_profile));
+    if (!writer_) throw DdsError("cannot create a writer on '" + topic_name + "' with QoS profile '" + qos_profile + "'");
+    source_ = source;
+  }
+  ~Writer() {
+    if (writer_) participant_.publisher().delete_datawriter(writer_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Stamps the header (seq + 1, stamp_ns = acquisition time, default now,
+  /// source) and writes. Returns false when DDS refused the sample.
+  bool write(Data& sample, int64_t stamp_ns = 0) {
+    sample.header().seq(++seq_);
+    sample.header().stamp_ns(stamp_ns != 0 ? stamp_ns : realtime_ns());
+    sample.header().source(source_);
+    return writer_->write(&sample);
+  }
+  uint64_t last_seq() const { return seq_; }
+  int matched_readers() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+  eprosima::fastdds::dds::DataWriter& dds() { return *writer_; }
+
+ private:
+  Participant& participant_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  eprosima::fastrtps::fixed_string<64> source_;
+  uint64_t seq_ = 0;
+};
+
+template <class PubSubType>
+class Reader {
+ public:
+  using Data = typename PubSubType::type;
+
+  Reader(Participant& participant, const std::string& topic_name, const std::string& qos_profile,
+         Wakeup* wakeup = nullptr, std::atomic<uint64_t>* deadline_sink = nullptr)
+      : participant_(participant), events_(wakeup, deadline_sink) {
+    eprosima::fastdds::dds::Topic& topic =
+        participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    reader_ = participant.subscriber().create_datareader(&topic, participant.reader_qos(qos_profile), &events_,
+                                                         eprosima::fastdds::dds::StatusMask::all());
+    if (!reader_) throw DdsError("cannot create a reader on '" + topic_name + "' with QoS profile '" + qos_profile + "'");
+  }
+  ~Reader() {
+    if (reader_) {
+      reader_->set_listener(nullptr);
+      participant_.subscriber().delete_datareader(reader_);
+    }
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  /// Takes every available sample into `out`, keeping the newest. Returns
+  /// true when at least one valid sample was taken.
+  bool take_latest(Data& out) {
+    bool any = false;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(&out_scratch_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      out = out_scratch_;
+      any = true;
+    }
+    return any;
+  }
+  /// Takes one sample; false when none is available.
+  bool take_next(Data& out) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) return true;
+    }
+    return false;
+  }
+
+  uint64_t deadline_missed() const { return events_.deadline_missed.load(std::memory_order_relaxed); }
+  int64_t last_deadline_missed_ns() const { return events_.last_deadline_missed_ns.load(std::memory_order_relaxed); }
+  int matched_writers() const { return events_.matched_writers.load(std::memory_order_relaxed); }
+  eprosima::fastdds::dds::DataReader& dds() { return *reader_; }
+
+ private:
+  Participant& participant_;
+  ReaderEvents events_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  Data out_scratch_;
+};
+
+}  // namespace hx

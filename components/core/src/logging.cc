@@ -1,0 +1,20 @@
+#include "hx/core/logging.h"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <stdexcept>
+
+namespace hx {
+
+void setup_logging(const std::string& name, const std::string& level) {
+  const spdlog::level::level_enum parsed = spdlog::level::from_str(level);
+  if (parsed == spdlog::level::off && level != "off")
+    throw std::invalid_argument("unknown log level '" + level + "' (use trace, debug, info, warn, error, off)");
+  auto logger = spdlog::stderr_color_mt(name);
+  logger->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+  logger->set_level(parsed);
+  spdlog::set_default_logger(logger);
+}
+
+}  // namespace hx

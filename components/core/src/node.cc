@@ -1,0 +1,159 @@
+#include "hx/core/node.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+
+#include "hx/core/clock.h"
+#include "hx/core/logging.h"
+#include "hx/core/stop.h"
+#include "hx/core/topic_io.h"
+#include "hx/diagnosticsPubSubTypes.h"
+
+namespace hx {
+
+struct NodeRuntime::StatusPublisher {
+  explicit StatusPublisher(Participant& participant, const std::string& source)
+      : writer(participant, kStatusTopic, "diagnostics", source) {}
+  Writer<hx::ComponentStatusPubSubType> writer;
+  hx::ComponentStatus sample;
+  DurationHistogram::Snapshot jitter_before, jitter_now;
+  std::deque<DurationHistogram::Snapshot> histogram_before;
+  uint64_t cycles_before = 0;
+  int64_t window_start_ns = 0;
+};
+
+void add_node_options(CLI::App& app, NodeOptions& options) {
+  app.add_option("--name", options.name, "Component instance name (in ComponentStatus and sample headers)")
+      ->capture_default_str();
+  if (options.rate_hz > 0.0)
+    app.add_option("--rate", options.rate_hz, "Loop rate in Hz")->capture_default_str()->check(CLI::Range(0.1, 20000.0));
+  app.add_option("--domain", options.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
+  app.add_option("--dds-profiles", options.profiles_file,
+                 "Fast DDS XML profiles file (default: $HX_DDS_PROFILES or " + default_profiles_file() + ")");
+  app.add_option("--dds-participant", options.participant_profile, "Participant profile in that file")
+      ->capture_default_str();
+  app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error or off")->capture_default_str();
+  app.add_option("--duration", options.duration_s, "Stop after this many seconds (0: run until SIGINT/SIGTERM)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+}
+
+NodeRuntime::NodeRuntime(const NodeOptions& options) : options_(options) {
+  setup_logging(options_.name, options_.log_level);
+  install_stop_handler();
+  ParticipantOptions dds;
+  dds.domain_id = options_.domain_id;
+  dds.profiles_file = options_.profiles_file;
+  dds.participant_profile = options_.participant_profile;
+  dds.name = options_.name;
+  participant_ = std::make_unique<Participant>(dds);
+  status_ = std::make_unique<StatusPublisher>(*participant_, options_.name);
+  status_->window_start_ns = monotonic_ns();
+  publish_status(static_cast<uint8_t>(NodeState::kStarting));
+  status_thread_ = std::thread([this] { status_thread_main(); });
+  spdlog::info("{} started on domain {} ({}), pid {}", options_.name, options_.domain_id,
+               participant_->options().participant_profile, getpid());
+}
+
+NodeRuntime::~NodeRuntime() {
+  status_thread_stop_.store(true);
+  if (status_thread_.joinable()) status_thread_.join();
+  publish_status(static_cast<uint8_t>(NodeState::kStopping));
+  status_.reset();
+  participant_.reset();
+  spdlog::info("{} stopped", options_.name);
+}
+
+const std::atomic<bool>& NodeRuntime::stop_flag() const { return hx::stop_flag(); }
+
+int64_t NodeRuntime::period_ns() const {
+  return options_.rate_hz > 0.0 ? static_cast<int64_t>(1e9 / options_.rate_hz) : 0;
+}
+
+void NodeRuntime::report_error(const std::string& message) {
+  spdlog::error("{}", message);
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  last_error_ = message;
+}
+
+DurationHistogram& NodeRuntime::histogram(const std::string& name) {
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  histograms_.emplace_back(std::piecewise_construct, std::forward_as_tuple(name), std::forward_as_tuple());
+  status_->histogram_before.emplace_back();
+  return histograms_.back().second;
+}
+
+std::atomic<double>& NodeRuntime::metric(const std::string& name) {
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  metrics_.emplace_back(std::piecewise_construct, std::forward_as_tuple(name), std::forward_as_tuple(0.0));
+  return metrics_.back().second;
+}
+
+void NodeRuntime::status_thread_main() {
+  const int64_t start_ns = monotonic_ns();
+  int64_t next_ns = start_ns + 1'000'000'000;
+  while (!status_thread_stop_.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const int64_t now = monotonic_ns();
+    if (options_.duration_s > 0.0 && now - start_ns >= static_cast<int64_t>(options_.duration_s * 1e9)) request_stop();
+    if (now < next_ns) continue;
+    next_ns += 1'000'000'000;
+    if (next_ns < now) next_ns = now + 1'000'000'000;
+    publish_status(stop_requested() ? static_cast<uint8_t>(NodeState::kStopping) : state_.load());
+  }
+}
+
+void NodeRuntime::publish_status(uint8_t state) {
+  StatusPublisher& s = *status_;
+  hx::ComponentStatus& out = s.sample;
+  char host[256] = {0};
+  gethostname(host, sizeof(host) - 1);
+  out.name(options_.name);
+  out.host(host);
+  out.pid(static_cast<uint32_t>(getpid()));
+  out.state(state);
+  out.target_rate_hz(options_.rate_hz);
+
+  const int64_t now = monotonic_ns();
+  const double window_s = std::max(1e-9, (now - s.window_start_ns) * 1e-9);
+  const uint64_t cycles = loop_statistics_.cycles.load();
+  loop_statistics_.jitter.snapshot(s.jitter_now);
+  out.loop_rate_hz(static_cast<double>(cycles - s.cycles_before) / window_s);
+  out.jitter_p50_us(DurationHistogram::percentile_us(s.jitter_now, s.jitter_before, 0.50));
+  out.jitter_p99_us(DurationHistogram::percentile_us(s.jitter_now, s.jitter_before, 0.99));
+  out.jitter_max_us(s.jitter_now.max_ns * 1e-3);
+  out.cycles(cycles);
+  out.deadline_misses(loop_statistics_.deadline_misses.load());
+  out.input_deadline_misses(input_deadline_misses_.load());
+  s.jitter_before = s.jitter_now;
+  s.cycles_before = cycles;
+  s.window_start_ns = now;
+
+  {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    out.last_error(last_error_.substr(0, 255));
+    out.values().clear();
+    auto add = [&](const std::string& name, double value) {
+      if (out.values().size() >= 16) return;
+      hx::NamedValue v;
+      v.name(name.substr(0, 32));
+      v.value(value);
+      out.values().push_back(v);
+    };
+    std::size_t i = 0;
+    for (auto& [name, histogram] : histograms_) {
+      DurationHistogram::Snapshot snap;
+      histogram.snapshot(snap);
+      add(name + "_p50_us", DurationHistogram::percentile_us(snap, s.histogram_before[i], 0.50));
+      add(name + "_p99_us", DurationHistogram::percentile_us(snap, s.histogram_before[i], 0.99));
+      s.histogram_before[i] = snap;
+      ++i;
+    }
+    for (auto& [name, value] : metrics_) add(name, value.load());
+  }
+  s.writer.write(out);
+}
+
+}  // namespace hx

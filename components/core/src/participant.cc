@@ -1,0 +1,106 @@
+#include "hx/core/participant.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#ifndef HX_DEFAULT_PROFILES_FILE
+#define HX_DEFAULT_PROFILES_FILE "config/dds/hx_profiles.xml"
+#endif
+
+namespace hx {
+
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+std::string known_profiles() {
+  std::string out;
+  for (const char* p : kQosProfiles) out += std::string(out.empty() ? "" : ", ") + p;
+  return out;
+}
+
+// Loads each profiles file once per process (the factory keeps them).
+void load_profiles_once(const std::string& file) {
+  static std::mutex mutex;
+  static std::map<std::string, bool> loaded;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (loaded.count(file)) return;
+  if (!std::ifstream(file)) throw DdsError("DDS profiles file '" + file + "' not found (set --dds-profiles or HX_DDS_PROFILES)");
+  if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("DDS profiles file '" + file + "' could not be parsed (see the Fast DDS error above)");
+  loaded[file] = true;
+}
+
+}  // namespace
+
+std::string default_profiles_file() {
+  if (const char* env = std::getenv("HX_DDS_PROFILES"); env && *env) return env;
+  return HX_DEFAULT_PROFILES_FILE;
+}
+
+Participant::Participant(const ParticipantOptions& options, dds::DomainParticipantListener* listener)
+    : options_(options) {
+  if (options_.profiles_file.empty()) options_.profiles_file = default_profiles_file();
+  load_profiles_once(options_.profiles_file);
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options_.participant_profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("unknown participant profile '" + options_.participant_profile + "' in " + options_.profiles_file);
+  qos.name(options_.name);
+  // Discovery callbacks reach `listener` whatever the mask; none keeps the
+  // participant listener out of every endpoint status.
+  participant_ = factory->create_participant(options_.domain_id, qos, listener, dds::StatusMask::none());
+  if (!participant_)
+    throw DdsError("cannot create a DDS participant on domain " + std::to_string(options_.domain_id) +
+                   " with profile '" + options_.participant_profile + "'");
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw DdsError("cannot create the DDS publisher/subscriber");
+}
+
+Participant::~Participant() {
+  // Endpoints are owned by Writer/Reader objects, which must be gone by now;
+  // anything left (e.g. after an exception) goes with the participant.
+  if (participant_) {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+}
+
+dds::Topic& Participant::topic(const std::string& name, dds::TypeSupport type) {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  if (auto it = topics_.find(name); it != topics_.end()) {
+    if (it->second->get_type_name() != type.get_type_name())
+      throw DdsError("topic '" + name + "' is already used with type " + it->second->get_type_name() +
+                     ", not " + type.get_type_name());
+    return *it->second;
+  }
+  if (participant_->find_type(type.get_type_name()).empty() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("cannot register type " + type.get_type_name());
+  dds::Topic* topic = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  if (!topic) throw DdsError("cannot create topic '" + name + "' of type " + type.get_type_name());
+  topics_[name] = topic;
+  return *topic;
+}
+
+dds::DataWriterQos Participant::writer_qos(const std::string& profile) const {
+  dds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("unknown QoS profile '" + profile + "' in " + options_.profiles_file + " (known: " +
+                   known_profiles() + ")");
+  return qos;
+}
+
+dds::DataReaderQos Participant::reader_qos(const std::string& profile) const {
+  dds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("unknown QoS profile '" + profile + "' in " + options_.profiles_file + " (known: " +
+                   known_profiles() + ")");
+  return qos;
+}
+
+}  // namespace hx

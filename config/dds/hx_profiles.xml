@@ -1,0 +1,172 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  hx DDS profiles (Fast DDS 2.9). Loaded by every hx node and tool
+  (components/core: hx::Participant), and usable by third-party Fast DDS
+  clients through FASTRTPS_DEFAULT_PROFILES_FILE=config/dds/hx_profiles.xml.
+
+  Participant profiles:
+    hx_loopback      (default) single host: shared memory + UDP on 127.0.0.1,
+                     unicast discovery through the initial peer 127.0.0.1,
+                     no multicast. Every test uses it.
+    hx_udp_loopback  UDP on 127.0.0.1 only (no shared memory); for the latency
+                     benchmark's UDP case.
+    (multi-host: see multihost.xml, the discovery-server profile.)
+
+  Endpoint QoS profiles (same names for data_writer and data_reader):
+    control_fast  1 kHz control topics: best effort, keep last 1, volatile,
+                  deadline 2 ms (2 periods), automatic liveliness 50 ms,
+                  data-sharing when both ends are on this host.
+    control_slow  30 Hz topics: reliable, keep last 1, volatile, deadline
+                  100 ms (3 periods).
+    latched       on-change state (tables, scene info): reliable, transient
+                  local, keep last 1; late joiners get the last sample.
+    diagnostics   1 Hz ComponentStatus: reliable, transient local, keep last 4
+                  per writer, so `hx status` sees every node at once.
+  The names are also listed in components/core (kQosProfiles); a test checks
+  that the two agree.
+-->
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <transport_descriptor>
+      <transport_id>hx_udp_loopback</transport_id>
+      <type>UDPv4</type>
+      <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      <maxInitialPeersRange>32</maxInitialPeersRange>
+    </transport_descriptor>
+    <transport_descriptor>
+      <transport_id>hx_shm</transport_id>
+      <type>SHM</type>
+      <segment_size>4194304</segment_size>
+      <maxInitialPeersRange>32</maxInitialPeersRange>
+    </transport_descriptor>
+  </transport_descriptors>
+
+  <participant profile_name="hx_loopback" is_default_profile="true">
+    <rtps>
+      <userTransports>
+        <transport_id>hx_shm</transport_id>
+        <transport_id>hx_udp_loopback</transport_id>
+      </userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      <builtin>
+        <metatrafficUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </metatrafficUnicastLocatorList>
+        <initialPeersList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </initialPeersList>
+      </builtin>
+    </rtps>
+  </participant>
+
+  <participant profile_name="hx_udp_loopback">
+    <rtps>
+      <userTransports>
+        <transport_id>hx_udp_loopback</transport_id>
+      </userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      <builtin>
+        <metatrafficUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </metatrafficUnicastLocatorList>
+        <initialPeersList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </initialPeersList>
+      </builtin>
+    </rtps>
+  </participant>
+
+  <!-- ===================== endpoint QoS: writers ===================== -->
+  <data_writer profile_name="control_fast">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <deadline><period><sec>0</sec><nanosec>2000000</nanosec></period></deadline>
+      <liveliness>
+        <kind>AUTOMATIC</kind>
+        <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+        <announcement_period><sec>0</sec><nanosec>20000000</nanosec></announcement_period>
+      </liveliness>
+      <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+  </data_writer>
+
+  <data_writer profile_name="control_slow">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+      <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+  </data_writer>
+
+  <data_writer profile_name="latched">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+  </data_writer>
+
+  <data_writer profile_name="diagnostics">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_writer>
+
+  <!-- ===================== endpoint QoS: readers ===================== -->
+  <data_reader profile_name="control_fast">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <deadline><period><sec>0</sec><nanosec>2000000</nanosec></period></deadline>
+      <liveliness>
+        <kind>AUTOMATIC</kind>
+        <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+      </liveliness>
+      <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+  </data_reader>
+
+  <data_reader profile_name="control_slow">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+      <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+  </data_reader>
+
+  <data_reader profile_name="latched">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+  </data_reader>
+
+  <data_reader profile_name="diagnostics">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_reader>
+</profiles>

@@ -1,0 +1,63 @@
+#include "hx/idl_text.h"
+
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace hx {
+
+namespace {
+
+const IdlFile* find_file(const std::string& name) {
+  for (const IdlFile& f : idl_files())
+    if (name == f.name) return &f;
+  return nullptr;
+}
+
+// Appends `file` after its includes, each file once, without #include lines.
+void inline_file(const IdlFile& file, std::set<std::string>& done, std::string& out) {
+  if (!done.insert(file.name).second) return;
+  std::istringstream in(file.text);
+  std::string line;
+  std::string own;
+  static const std::regex include_line(R"re(^\s*#include\s+"([^"]+)")re");
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (std::regex_search(line, m, include_line)) {
+      if (const IdlFile* dep = find_file(m[1].str())) inline_file(*dep, done, out);
+      continue;
+    }
+    own += line + "\n";
+  }
+  out += "// ---- " + std::string(file.name) + "\n" + own;
+}
+
+bool defines_type(const IdlFile& file, const std::string& short_name) {
+  const std::regex def("(struct|typedef\\s+\\w+)\\s+" + short_name + "\\b");
+  return std::regex_search(std::string(file.text), def);
+}
+
+}  // namespace
+
+std::string self_contained_idl(const std::string& type_name) {
+  const std::string prefix = "hx::";
+  if (type_name.rfind(prefix, 0) != 0) return {};
+  const std::string short_name = type_name.substr(prefix.size());
+  for (const IdlFile& f : idl_files()) {
+    if (!defines_type(f, short_name)) continue;
+    std::set<std::string> done;
+    std::string out;
+    inline_file(f, done, out);
+    return out;
+  }
+  return {};
+}
+
+std::string all_idl() {
+  std::set<std::string> done;
+  std::string out;
+  for (const IdlFile& f : idl_files()) inline_file(f, done, out);
+  return out;
+}
+
+}  // namespace hx
