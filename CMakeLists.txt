@@ -11,6 +11,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# Every executable lands in build/bin, where `hx launch` finds its nodes.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 option(HX_BUILD_TESTS "Build the unit and integration tests" ON)
 option(HX_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 

@@ -1,1 +1,9 @@
-# filled in by the foundation
+# The hx command (deploy/cli) and the deployment files (config/deploy).
+add_executable(hx cli/main.cc cli/scan.cc cli/topics.cc cli/echo.cc cli/status.cc cli/launch.cc)
+target_link_libraries(hx PRIVATE hx_core hx_idl_text)
+hx_warnings(hx)
+
+# Demo, test and benchmark nodes.
+add_executable(hx_probe probe/hx_probe.cc)
+target_link_libraries(hx_probe PRIVATE hx_core)
+hx_warnings(hx_probe)

@@ -55,6 +55,16 @@
         <initialPeersList>
           <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
         </initialPeersList>
+        <discovery_config>
+          <!-- Tools join for a few seconds: announce often at first so that
+               they are discovered in well under a second. -->
+          <initialAnnouncements>
+            <count>20</count>
+            <period><sec>0</sec><nanosec>100000000</nanosec></period>
+          </initialAnnouncements>
+          <leaseDuration><sec>10</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+        </discovery_config>
       </builtin>
     </rtps>
   </participant>
@@ -72,6 +82,16 @@
         <initialPeersList>
           <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
         </initialPeersList>
+        <discovery_config>
+          <!-- Tools join for a few seconds: announce often at first so that
+               they are discovered in well under a second. -->
+          <initialAnnouncements>
+            <count>20</count>
+            <period><sec>0</sec><nanosec>100000000</nanosec></period>
+          </initialAnnouncements>
+          <leaseDuration><sec>10</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+        </discovery_config>
       </builtin>
     </rtps>
   </participant>

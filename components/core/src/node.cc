@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 
 #include "hx/core/clock.h"
 #include "hx/core/logging.h"
@@ -25,6 +26,8 @@ struct NodeRuntime::StatusPublisher {
 };
 
 void add_node_options(CLI::App& app, NodeOptions& options) {
+  // A deployment (hx launch) passes its domain and profiles through the environment.
+  if (const char* domain = std::getenv("HX_DOMAIN"); domain && *domain) options.domain_id = std::atoi(domain);
   app.add_option("--name", options.name, "Component instance name (in ComponentStatus and sample headers)")
       ->capture_default_str();
   if (options.rate_hz > 0.0)

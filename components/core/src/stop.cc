@@ -26,3 +26,21 @@ const std::atomic<bool>& install_stop_handler() {
 }
 
 }  // namespace hx
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+namespace hx {
+
+void exit_process(int code) {
+  spdlog::default_logger()->flush();
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  _exit(code);
+}
+
+}  // namespace hx

@@ -14,3 +14,12 @@ std::atomic<bool>& stop_flag();
 void request_stop();
 
 }  // namespace hx
+
+namespace hx {
+
+/// Ends the process once every DDS entity is deleted: flushes the logs and
+/// standard streams, then _exit(code). Skips the static destructors of the
+/// middleware, which take ~100 ms and would break the 100 ms stop budget.
+[[noreturn]] void exit_process(int code);
+
+}  // namespace hx

@@ -16,6 +16,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -60,12 +61,17 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
       : wakeup_(wakeup), deadline_sink_(deadline_sink) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+    last_data_ns.store(monotonic_ns(), std::memory_order_relaxed);
+    awaiting_first_miss_.store(true, std::memory_order_relaxed);
     if (wakeup_) wakeup_->notify();
   }
   void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
+    const int64_t now = monotonic_ns();
     deadline_missed.fetch_add(1, std::memory_order_relaxed);
-    last_deadline_missed_ns.store(monotonic_ns(), std::memory_order_relaxed);
+    last_deadline_missed_ns.store(now, std::memory_order_relaxed);
+    if (awaiting_first_miss_.exchange(false, std::memory_order_relaxed))
+      first_miss_after_data_ns.store(now, std::memory_order_relaxed);
     if (deadline_sink_) deadline_sink_->fetch_add(1, std::memory_order_relaxed);
   }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
@@ -79,12 +85,17 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
 
   std::atomic<uint64_t> deadline_missed{0};
   std::atomic<int64_t> last_deadline_missed_ns{0};
+  /// CLOCK_MONOTONIC of the last data notification, and of the first
+  /// deadline miss after it (how soon the reader noticed a silent writer).
+  std::atomic<int64_t> last_data_ns{0};
+  std::atomic<int64_t> first_miss_after_data_ns{0};
   std::atomic<int32_t> matched_writers{0};
   std::atomic<uint64_t> samples_lost{0};
 
  private:
   Wakeup* wakeup_;
   std::atomic<uint64_t>* deadline_sink_;
+  std::atomic<bool> awaiting_first_miss_{false};
 };
 
 template <class PubSubType>
@@ -94,11 +105,15 @@ class Writer {
 
   Writer(Participant& participant, const std::string& topic_name, const std::string& qos_profile,
          const std::string& source)
+      : Writer(participant, topic_name, participant.writer_qos(qos_profile), source) {}
+  /// With explicit QoS (e.g. a profile's QoS with data-sharing turned off).
+  Writer(Participant& participant, const std::string& topic_name, const eprosima::fastdds::dds::DataWriterQos& qos,
+         const std::string& source)
       : participant_(participant) {
     eprosima::fastdds::dds::Topic& topic =
         participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
-    writer_ = participant.publisher().create_datawriter(&topic, participant.writer_qos(qos_profile));
-    if (!writer_) throw DdsError("cannot create a writer on '" + topic_name + "' with QoS profile '" + qos_profile + "'");
+    writer_ = participant.publisher().create_datawriter(&topic, qos);
+    if (!writer_) throw DdsError("cannot create a writer on '" + topic_name + "'");
     source_ = source;
   }
   ~Writer() {
@@ -137,12 +152,16 @@ class Reader {
 
   Reader(Participant& participant, const std::string& topic_name, const std::string& qos_profile,
          Wakeup* wakeup = nullptr, std::atomic<uint64_t>* deadline_sink = nullptr)
+      : Reader(participant, topic_name, participant.reader_qos(qos_profile), wakeup, deadline_sink) {}
+  /// With explicit QoS (e.g. a profile's QoS with data-sharing turned off).
+  Reader(Participant& participant, const std::string& topic_name, const eprosima::fastdds::dds::DataReaderQos& qos,
+         Wakeup* wakeup = nullptr, std::atomic<uint64_t>* deadline_sink = nullptr)
       : participant_(participant), events_(wakeup, deadline_sink) {
     eprosima::fastdds::dds::Topic& topic =
         participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
-    reader_ = participant.subscriber().create_datareader(&topic, participant.reader_qos(qos_profile), &events_,
+    reader_ = participant.subscriber().create_datareader(&topic, qos, &events_,
                                                          eprosima::fastdds::dds::StatusMask::all());
-    if (!reader_) throw DdsError("cannot create a reader on '" + topic_name + "' with QoS profile '" + qos_profile + "'");
+    if (!reader_) throw DdsError("cannot create a reader on '" + topic_name + "'");
   }
   ~Reader() {
     if (reader_) {
@@ -177,6 +196,7 @@ class Reader {
   uint64_t deadline_missed() const { return events_.deadline_missed.load(std::memory_order_relaxed); }
   int64_t last_deadline_missed_ns() const { return events_.last_deadline_missed_ns.load(std::memory_order_relaxed); }
   int matched_writers() const { return events_.matched_writers.load(std::memory_order_relaxed); }
+  const ReaderEvents& events() const { return events_; }
   eprosima::fastdds::dds::DataReader& dds() { return *reader_; }
 
  private:

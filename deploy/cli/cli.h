@@ -1,0 +1,33 @@
+// The hx command: subcommands in the manner of the ros2 CLI.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+#include "hx/core/participant.h"
+
+namespace hx::cli {
+
+/// Options every subcommand that joins the domain shares.
+struct DomainOptions {
+  int domain_id = 0;
+  std::string profiles_file;
+  std::string participant_profile = "hx_loopback";
+  ParticipantOptions participant(const std::string& name) const;
+};
+void add_domain_options(CLI::App& app, DomainOptions& options);
+
+void add_topics_command(CLI::App& app);
+void add_echo_command(CLI::App& app);
+void add_status_command(CLI::App& app);
+void add_launch_command(CLI::App& app);
+
+/// Prints the ComponentStatus table seen within `timeout_s`; returns the
+/// number of components (used by `hx status` and `hx launch --status-every`).
+int print_status_table(const DomainOptions& domain, double timeout_s, bool json, bool quiet_if_none);
+
+/// Exit code of a subcommand (CLI11 callbacks cannot return one).
+int& exit_code();
+
+}  // namespace hx::cli

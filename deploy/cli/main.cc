@@ -1,0 +1,59 @@
+// hx — the command-line front end of an hx deployment.
+//   hx topics | echo TOPIC | status | launch FILE
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <iostream>
+
+#include "cli.h"
+#include "hx/core/stop.h"
+
+namespace hx::cli {
+
+int& exit_code() {
+  static int code = 0;
+  return code;
+}
+
+ParticipantOptions DomainOptions::participant(const std::string& name) const {
+  ParticipantOptions o;
+  o.domain_id = domain_id;
+  o.profiles_file = profiles_file;
+  o.participant_profile = participant_profile;
+  o.name = name;
+  return o;
+}
+
+void add_domain_options(CLI::App& app, DomainOptions& options) {
+  if (const char* domain = std::getenv("HX_DOMAIN"); domain && *domain) options.domain_id = std::atoi(domain);
+  app.add_option("--domain", options.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
+  app.add_option("--dds-profiles", options.profiles_file,
+                 "Fast DDS XML profiles file (default: $HX_DDS_PROFILES or " + default_profiles_file() + ")");
+  app.add_option("--dds-participant", options.participant_profile, "Participant profile in that file")
+      ->capture_default_str();
+}
+
+}  // namespace hx::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "hx — control plane of a haptics lab (Dexmo glove, 8-string platform) on Fast DDS.\n"
+      "Every node publishes ComponentStatus on hx/diagnostics/status; these tools join\n"
+      "the same domain (default 0, profile hx_loopback: this host only)."};
+  app.require_subcommand(1);
+  spdlog::set_level(spdlog::level::warn);
+  hx::install_stop_handler();
+  hx::cli::add_topics_command(app);
+  hx::cli::add_echo_command(app);
+  hx::cli::add_status_command(app);
+  hx::cli::add_launch_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "hx: " << e.what() << "\n";
+    return 2;
+  }
+  return hx::cli::exit_code();
+}

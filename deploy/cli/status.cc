@@ -1,0 +1,111 @@
+// hx status: a table of the ComponentStatus of every node on the domain.
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <thread>
+#include <tuple>
+
+#include "cli.h"
+#include "hx/core/clock.h"
+#include "hx/core/node.h"
+#include "hx/core/stop.h"
+#include "hx/core/topic_io.h"
+#include "hx/diagnosticsPubSubTypes.h"
+
+namespace hx::cli {
+
+namespace {
+
+const char* state_name(uint8_t s) {
+  static const char* names[] = {"starting", "running", "degraded", "stopping", "failed"};
+  return s < 5 ? names[s] : "unknown";
+}
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) out += c;
+  }
+  return out;
+}
+
+struct StatusOptions {
+  DomainOptions domain;
+  double timeout_s = 2.5;
+  bool json = false;
+};
+
+}  // namespace
+
+int print_status_table(const DomainOptions& domain, double timeout_s, bool json, bool quiet_if_none) {
+  Participant participant(domain.participant("hx_status"));
+  Wakeup wakeup;
+  Reader<hx::ComponentStatusPubSubType> reader(participant, kStatusTopic, "diagnostics", &wakeup);
+  // Latest status per component instance (name, host, pid).
+  std::map<std::tuple<std::string, std::string, uint32_t>, hx::ComponentStatus> latest;
+  hx::ComponentStatus s;
+  const int64_t end = monotonic_ns() + static_cast<int64_t>(timeout_s * 1e9);
+  while (monotonic_ns() < end && !stop_flag().load()) {
+    wakeup.wait_for(std::chrono::milliseconds(50));
+    while (reader.take_next(s)) latest[{s.name().to_string(), s.host().to_string(), s.pid()}] = s;
+  }
+  if (latest.empty()) {
+    if (!quiet_if_none)
+      std::cerr << "hx status: no ComponentStatus on domain " << domain.domain_id << " within " << timeout_s
+                << " s (is a node running with the same --domain and DDS profile?)\n";
+    return 0;
+  }
+  if (json) {
+    std::cout << "[";
+    bool first = true;
+    for (const auto& [key, c] : latest) {
+      std::printf("%s{\"component\":\"%s\",\"host\":\"%s\",\"pid\":%u,\"state\":\"%s\",\"target_rate_hz\":%.3f,"
+                  "\"rate_hz\":%.3f,\"jitter_p50_us\":%.1f,\"jitter_p99_us\":%.1f,\"jitter_max_us\":%.1f,"
+                  "\"cycles\":%llu,\"deadline_misses\":%llu,\"input_deadline_misses\":%llu,\"last_error\":\"%s\",\"values\":{",
+                  first ? "" : ",", c.name().c_str(), c.host().c_str(), c.pid(), state_name(c.state()),
+                  c.target_rate_hz(), c.loop_rate_hz(), c.jitter_p50_us(), c.jitter_p99_us(), c.jitter_max_us(),
+                  static_cast<unsigned long long>(c.cycles()), static_cast<unsigned long long>(c.deadline_misses()),
+                  static_cast<unsigned long long>(c.input_deadline_misses()), json_escape(c.last_error().to_string()).c_str());
+      for (std::size_t i = 0; i < c.values().size(); ++i)
+        std::printf("%s\"%s\":%.6g", i ? "," : "", c.values()[i].name().c_str(), c.values()[i].value());
+      std::printf("}}");
+      first = false;
+    }
+    std::printf("]\n");
+    std::fflush(stdout);
+    return static_cast<int>(latest.size());
+  }
+  std::printf("%-18s %-12s %7s %-9s %9s %12s %9s  %s\n", "COMPONENT", "HOST", "PID", "STATE", "RATE (Hz)",
+              "JITTER p99", "MISSES", "LAST ERROR / VALUES");
+  for (const auto& [key, c] : latest) {
+    std::string extra = c.last_error().to_string();
+    for (const auto& v : c.values()) {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%s%s=%.4g", extra.empty() ? "" : " ", v.name().c_str(), v.value());
+      extra += buf;
+    }
+    char jitter[32];
+    if (c.target_rate_hz() > 0) std::snprintf(jitter, sizeof(jitter), "%.0f us", c.jitter_p99_us());
+    else std::snprintf(jitter, sizeof(jitter), "-");
+    std::printf("%-18s %-12.12s %7u %-9s %9.1f %12s %9llu  %s\n", c.name().c_str(), c.host().c_str(), c.pid(),
+                state_name(c.state()), c.loop_rate_hz(), jitter, static_cast<unsigned long long>(c.deadline_misses()),
+                extra.c_str());
+  }
+  std::fflush(stdout);
+  return static_cast<int>(latest.size());
+}
+
+void add_status_command(CLI::App& app) {
+  auto options = std::make_shared<StatusOptions>();
+  CLI::App* cmd = app.add_subcommand("status", "Show the ComponentStatus of every node: rate, jitter, deadline misses");
+  add_domain_options(*cmd, options->domain);
+  cmd->add_option("--timeout", options->timeout_s, "Seconds to listen (statuses come at 1 Hz)")->capture_default_str();
+  cmd->add_flag("--json", options->json, "One JSON array instead of a table");
+  cmd->callback([options] {
+    exit_code() = print_status_table(options->domain, options->timeout_s, options->json, false) > 0 ? 0 : 1;
+  });
+}
+
+}  // namespace hx::cli

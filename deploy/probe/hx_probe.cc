@@ -1,0 +1,264 @@
+// hx_probe — small nodes for the demo graph, the integration tests and the
+// DDS latency benchmark.
+//
+//   hx_probe publish   --topic T --rate R [--profile P] [--count N]
+//       writes hx::Signal (a 0.5 Hz sine) on T at R Hz.
+//   hx_probe filter    --in T1 --out T2 --rate R
+//       reads hx::Signal on T1 (control_fast), low-pass filters it, writes it
+//       on T2 at R Hz (control_slow).
+//   hx_probe subscribe --topic T [--profile P] --report FILE
+//       counts samples and seq gaps, measures the rate and the first
+//       deadline miss after the last sample; writes a JSON report at exit.
+//   hx_probe pong      (echoes hx/bench/ping to hx/bench/pong)
+//   hx_probe ping      --rate R --report FILE   (round-trip times)
+//
+// Every mode is an hx node: it publishes ComponentStatus and stops cleanly
+// on SIGINT/SIGTERM or --duration.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+#include <vector>
+
+#include "hx/core/clock.h"
+#include "hx/core/loop.h"
+#include "hx/core/node.h"
+#include "hx/core/stop.h"
+#include "hx/core/topic_io.h"
+#include "hx/demoPubSubTypes.h"
+
+namespace {
+
+struct ProbeOptions {
+  std::string topic = "hx/demo/signal";
+  std::string in_topic = "hx/demo/signal";
+  std::string out_topic = "hx/demo/filtered";
+  std::string profile = "control_fast";
+  std::string report;
+  uint64_t count = 0;
+  double hold_s = 0.0;
+  int wait_readers = 0;
+  bool no_data_sharing = false;
+};
+
+template <class Qos>
+Qos maybe_without_data_sharing(Qos qos, bool off) {
+  if (off) qos.data_sharing().off();
+  return qos;
+}
+
+int run_publish(hx::NodeRuntime& node, const ProbeOptions& o) {
+  hx::Participant& p = node.participant();
+  hx::Writer<hx::SignalPubSubType> writer(p, o.topic, maybe_without_data_sharing(p.writer_qos(o.profile), o.no_data_sharing),
+                                          node.name());
+  hx::Signal sample;
+  const int64_t wait_until = hx::monotonic_ns() + 10'000'000'000;
+  while (writer.matched_readers() < o.wait_readers && hx::monotonic_ns() < wait_until && !node.stop_requested())
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  if (writer.matched_readers() < o.wait_readers) spdlog::warn("only {} readers matched", writer.matched_readers());
+  hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
+  node.set_state(hx::NodeState::kRunning);
+  const int64_t start = hx::monotonic_ns();
+  while (loop.wait_next(node.stop_flag())) {
+    const double t = (hx::monotonic_ns() - start) * 1e-9;
+    sample.value(std::sin(2.0 * M_PI * 0.5 * t));
+    for (int i = 0; i < 8; ++i) sample.values()[i] = sample.value() * (i + 1);
+    writer.write(sample);
+    if (o.count > 0 && writer.last_seq() >= o.count) break;
+  }
+  spdlog::info("published {} samples on {}", writer.last_seq(), o.topic);
+  // Stay matched without writing (the readers' deadline then fires).
+  const int64_t hold_until = hx::monotonic_ns() + static_cast<int64_t>(o.hold_s * 1e9);
+  while (hx::monotonic_ns() < hold_until && !node.stop_requested())
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  return 0;
+}
+
+int run_filter(hx::NodeRuntime& node, const ProbeOptions& o) {
+  hx::Participant& p = node.participant();
+  hx::Reader<hx::SignalPubSubType> reader(p, o.in_topic, "control_fast", nullptr, node.input_deadline_sink());
+  hx::Writer<hx::SignalPubSubType> writer(p, o.out_topic, "control_slow", node.name());
+  hx::Signal in, out;
+  double filtered = 0.0;
+  uint64_t received = 0;
+  std::atomic<double>& received_metric = node.metric("received");
+  hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
+  node.set_state(hx::NodeState::kRunning);
+  while (loop.wait_next(node.stop_flag())) {
+    while (reader.take_next(in)) {
+      filtered += 0.05 * (in.value() - filtered);
+      ++received;
+    }
+    received_metric.store(static_cast<double>(received));
+    out.value(filtered);
+    writer.write(out);
+  }
+  return 0;
+}
+
+int run_subscribe(hx::NodeRuntime& node, const ProbeOptions& o) {
+  hx::Participant& p = node.participant();
+  hx::Wakeup wakeup;
+  hx::Reader<hx::SignalPubSubType> reader(p, o.topic, maybe_without_data_sharing(p.reader_qos(o.profile), o.no_data_sharing),
+                                          &wakeup, node.input_deadline_sink());
+  node.set_state(hx::NodeState::kRunning);
+  hx::Signal s;
+  uint64_t received = 0, gaps = 0, missing = 0, last_seq = 0;
+  int64_t first_ns = 0, last_ns = 0;
+  while (!node.stop_requested()) {
+    wakeup.wait_for(std::chrono::milliseconds(20));
+    while (reader.take_next(s)) {
+      const int64_t now = hx::monotonic_ns();
+      if (received == 0) first_ns = now;
+      last_ns = now;
+      if (last_seq != 0 && s.header().seq() != last_seq + 1) {
+        ++gaps;
+        missing += s.header().seq() > last_seq ? s.header().seq() - last_seq - 1 : 0;
+      }
+      last_seq = s.header().seq();
+      ++received;
+    }
+  }
+  // The first deadline miss after the last sample (the writer stopped).
+  const int64_t last_data_ns = reader.events().last_data_ns.load();
+  const int64_t first_miss_ns = reader.events().first_miss_after_data_ns.load();
+  const double deadline_after_us = first_miss_ns > last_data_ns ? (first_miss_ns - last_data_ns) * 1e-3 : -1.0;
+  const double rate = received > 1 ? (received - 1) / ((last_ns - first_ns) * 1e-9) : 0.0;
+  char json[768];
+  std::snprintf(json, sizeof(json),
+                "{\"topic\":\"%s\",\"received\":%llu,\"first_seq\":%llu,\"last_seq\":%llu,\"gaps\":%llu,\"missing\":%llu,"
+                "\"rate_hz\":%.3f,\"deadline_missed\":%llu,\"deadline_after_last_sample_us\":%.1f}\n",
+                o.topic.c_str(), static_cast<unsigned long long>(received),
+                static_cast<unsigned long long>(received ? last_seq - received - missing + 1 : 0),
+                static_cast<unsigned long long>(last_seq), static_cast<unsigned long long>(gaps),
+                static_cast<unsigned long long>(missing), rate, static_cast<unsigned long long>(reader.deadline_missed()),
+                deadline_after_us);
+  if (!o.report.empty()) std::ofstream(o.report) << json;
+  std::fputs(json, stdout);
+  return 0;
+}
+
+int run_pong(hx::NodeRuntime& node, const ProbeOptions& o) {
+  hx::Participant& p = node.participant();
+  hx::Wakeup wakeup;
+  hx::Reader<hx::PingPubSubType> in(p, "hx/bench/ping", maybe_without_data_sharing(p.reader_qos(o.profile), o.no_data_sharing),
+                                    &wakeup);
+  hx::Writer<hx::PingPubSubType> out(p, "hx/bench/pong", maybe_without_data_sharing(p.writer_qos(o.profile), o.no_data_sharing),
+                                     node.name());
+  node.set_state(hx::NodeState::kRunning);
+  hx::Ping ping;
+  while (!node.stop_requested()) {
+    wakeup.wait_for(std::chrono::milliseconds(20));
+    while (in.take_next(ping)) out.write(ping);
+  }
+  return 0;
+}
+
+int run_ping(hx::NodeRuntime& node, const ProbeOptions& o) {
+  hx::Participant& p = node.participant();
+  hx::Wakeup wakeup;
+  hx::Reader<hx::PingPubSubType> in(p, "hx/bench/pong", maybe_without_data_sharing(p.reader_qos(o.profile), o.no_data_sharing),
+                                    &wakeup);
+  hx::Writer<hx::PingPubSubType> out(p, "hx/bench/ping", maybe_without_data_sharing(p.writer_qos(o.profile), o.no_data_sharing),
+                                     node.name());
+  // Wait for the pong node, both ways.
+  const int64_t match_deadline = hx::monotonic_ns() + 10'000'000'000;
+  while ((out.matched_readers() == 0 || in.matched_writers() == 0) && hx::monotonic_ns() < match_deadline &&
+         !node.stop_requested())
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  node.set_state(hx::NodeState::kRunning);
+  std::vector<double> rtt_us;
+  rtt_us.reserve(1 << 20);
+  uint64_t sent = 0, lost = 0;
+  hx::Ping ping, pong;
+  hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
+  while (loop.wait_next(node.stop_flag())) {
+    ping.ping_seq(++sent);
+    ping.origin_ns(hx::monotonic_ns());
+    out.write(ping);
+    bool answered = false;
+    const int64_t give_up = ping.origin_ns() + node.period_ns() * 9 / 10;
+    while (!answered && hx::monotonic_ns() < give_up) {
+      wakeup.wait_for(std::chrono::microseconds(200));
+      while (in.take_next(pong)) {
+        if (pong.ping_seq() == sent) {
+          rtt_us.push_back((hx::monotonic_ns() - pong.origin_ns()) * 1e-3);
+          answered = true;
+        }
+      }
+    }
+    if (!answered) ++lost;
+    if (o.count > 0 && sent >= o.count) break;
+  }
+  std::sort(rtt_us.begin(), rtt_us.end());
+  auto pct = [&](double q) {
+    if (rtt_us.empty()) return -1.0;
+    return rtt_us[std::min(rtt_us.size() - 1, static_cast<std::size_t>(std::ceil(q * rtt_us.size())) - 1)];
+  };
+  char json[512];
+  std::snprintf(json, sizeof(json),
+                "{\"transport\":\"%s%s\",\"sent\":%llu,\"answered\":%zu,\"lost\":%llu,\"rtt_p50_us\":%.1f,"
+                "\"rtt_p99_us\":%.1f,\"rtt_p999_us\":%.1f,\"rtt_max_us\":%.1f}\n",
+                node.options().participant_profile.c_str(), o.no_data_sharing ? "" : "+data_sharing",
+                static_cast<unsigned long long>(sent), rtt_us.size(), static_cast<unsigned long long>(lost), pct(0.50),
+                pct(0.99), pct(0.999), rtt_us.empty() ? -1.0 : rtt_us.back());
+  if (!o.report.empty()) std::ofstream(o.report) << json;
+  std::fputs(json, stdout);
+  return rtt_us.empty() ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hx_probe: demo, test and benchmark nodes (publish, filter, subscribe, ping, pong)"};
+  app.require_subcommand(1);
+  ProbeOptions o;
+  hx::NodeOptions node_options;
+  node_options.name = "hx_probe";
+  node_options.rate_hz = 1000.0;
+  auto add_common = [&](CLI::App* cmd) {
+    hx::add_node_options(*cmd, node_options);
+    cmd->add_option("--profile", o.profile, "Endpoint QoS profile")->capture_default_str();
+    cmd->add_flag("--no-data-sharing", o.no_data_sharing, "Turn data-sharing off (transport only)");
+  };
+  CLI::App* publish = app.add_subcommand("publish", "Write hx::Signal at --rate");
+  add_common(publish);
+  publish->add_option("--topic", o.topic, "Topic")->capture_default_str();
+  publish->add_option("--count", o.count, "Stop writing after this many samples (0: never)");
+  publish->add_option("--wait-readers", o.wait_readers, "Start writing once this many readers matched (10 s at most)");
+  publish->add_option("--hold", o.hold_s, "After --count, stay matched this many seconds without writing");
+  CLI::App* filter = app.add_subcommand("filter", "Low-pass hx::Signal from --in to --out at --rate");
+  add_common(filter);
+  filter->add_option("--in", o.in_topic, "Input topic")->capture_default_str();
+  filter->add_option("--out", o.out_topic, "Output topic")->capture_default_str();
+  CLI::App* subscribe = app.add_subcommand("subscribe", "Count hx::Signal samples, gaps, rate and deadline misses");
+  add_common(subscribe);
+  subscribe->add_option("--topic", o.topic, "Topic")->capture_default_str();
+  subscribe->add_option("--report", o.report, "Write the JSON report to this file at exit");
+  CLI::App* pong = app.add_subcommand("pong", "Echo hx/bench/ping to hx/bench/pong");
+  add_common(pong);
+  CLI::App* ping = app.add_subcommand("ping", "Ping at --rate, report round-trip percentiles");
+  add_common(ping);
+  ping->add_option("--count", o.count, "Stop after this many pings (0: use --duration)");
+  ping->add_option("--report", o.report, "Write the JSON report to this file at exit");
+  CLI11_PARSE(app, argc, argv);
+  int code = 0;
+  try {
+    CLI::App* chosen = app.get_subcommands().front();
+    if (node_options.name == "hx_probe") node_options.name = "probe_" + chosen->get_name();
+    hx::NodeRuntime node(node_options);
+    if (chosen == publish) code = run_publish(node, o);
+    else if (chosen == filter) code = run_filter(node, o);
+    else if (chosen == subscribe) code = run_subscribe(node, o);
+    else if (chosen == pong) code = run_pong(node, o);
+    else code = run_ping(node, o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hx_probe: %s\n", e.what());
+    code = 2;
+  }
+  hx::exit_process(code);
+}

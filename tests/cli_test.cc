@@ -1,0 +1,149 @@
+// The hx command against a real demo graph (hx_probe publish → filter):
+// topics lists the demo's topics with their measured rates, status lists the
+// nodes, echo decodes samples, and every tool fails clearly when nothing
+// answers or the input is bad.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <map>
+
+#include "support/child_process.h"
+
+namespace hx::test {
+namespace {
+
+std::string hx_command(int domain, const std::string& args) {
+  return "HX_DOMAIN=" + std::to_string(domain) + " " + binary_dir() + "/hx " + args;
+}
+
+class CliWithDemo : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(scratch_dir("cli_demo"));
+    source_ = new ChildProcess("hx_probe", {"publish", "--topic", "hx/demo/signal", "--rate", "1000", "--log-level", "warn"},
+                               kDomain, *dir_ + "/source.log");
+    filter_ = new ChildProcess("hx_probe", {"filter", "--in", "hx/demo/signal", "--out", "hx/demo/filtered", "--rate", "30",
+                                            "--log-level", "warn"},
+                               kDomain, *dir_ + "/filter.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  }
+  static void TearDownTestSuite() {
+    delete filter_;
+    delete source_;
+    delete dir_;
+  }
+  static constexpr int kDomain = 54;
+  static std::string* dir_;
+  static ChildProcess* source_;
+  static ChildProcess* filter_;
+};
+std::string* CliWithDemo::dir_ = nullptr;
+ChildProcess* CliWithDemo::source_ = nullptr;
+ChildProcess* CliWithDemo::filter_ = nullptr;
+
+TEST_F(CliWithDemo, TopicsListsTheDemoTopicsWithTypesCountsAndRates) {
+  int code = -1;
+  const std::string out = run_capture(hx_command(kDomain, "topics --json --duration 3"), &code);
+  ASSERT_EQ(code, 0) << out;
+  const YAML::Node topics = YAML::Load(out);
+  std::map<std::string, YAML::Node> by_name;
+  for (std::size_t i = 0; i < topics.size(); ++i) by_name[topics[i]["topic"].as<std::string>()] = topics[i];
+  ASSERT_TRUE(by_name.count("hx/demo/signal")) << out;
+  ASSERT_TRUE(by_name.count("hx/demo/filtered")) << out;
+  ASSERT_TRUE(by_name.count("hx/diagnostics/status")) << out;
+  EXPECT_EQ(by_name["hx/demo/signal"]["type"].as<std::string>(), "hx::Signal");
+  EXPECT_EQ(by_name["hx/demo/signal"]["writers"].as<int>(), 1);
+  EXPECT_EQ(by_name["hx/demo/signal"]["readers"].as<int>(), 1);  // the filter
+  EXPECT_NEAR(by_name["hx/demo/signal"]["rate_hz"].as<double>(), 1000.0, 100.0);
+  EXPECT_NEAR(by_name["hx/demo/filtered"]["rate_hz"].as<double>(), 30.0, 3.0);
+  EXPECT_EQ(by_name["hx/diagnostics/status"]["writers"].as<int>(), 2);
+  // The table form names the same topics.
+  const std::string table = run_capture(hx_command(kDomain, "topics --duration 2"), &code);
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(table.find("hx/demo/filtered"), std::string::npos) << table;
+  EXPECT_NE(table.find("RATE (Hz)"), std::string::npos) << table;
+}
+
+TEST_F(CliWithDemo, StatusListsTheDemoNodesWithRateAndJitter) {
+  int code = -1;
+  const std::string out = run_capture(hx_command(kDomain, "status --json --timeout 2.5"), &code);
+  ASSERT_EQ(code, 0) << out;
+  std::map<std::string, YAML::Node> by_name;
+  const YAML::Node all = YAML::Load(out);
+  for (std::size_t i = 0; i < all.size(); ++i) by_name[all[i]["component"].as<std::string>()] = all[i];
+  ASSERT_TRUE(by_name.count("probe_publish")) << out;
+  ASSERT_TRUE(by_name.count("probe_filter")) << out;
+  EXPECT_EQ(by_name["probe_publish"]["state"].as<std::string>(), "running");
+  EXPECT_NEAR(by_name["probe_publish"]["rate_hz"].as<double>(), 1000.0, 100.0);
+  EXPECT_NEAR(by_name["probe_filter"]["rate_hz"].as<double>(), 30.0, 3.0);
+  EXPECT_GT(by_name["probe_publish"]["jitter_p99_us"].as<double>(), 0.0);
+  const std::string table = run_capture(hx_command(kDomain, "status --timeout 2"), &code);
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(table.find("JITTER p99"), std::string::npos) << table;
+  EXPECT_NE(table.find("probe_filter"), std::string::npos) << table;
+}
+
+TEST_F(CliWithDemo, EchoPrintsDecodedSamplesAsJsonLinesAndYaml) {
+  int code = -1;
+  const std::string out = run_capture(hx_command(kDomain, "echo hx/demo/filtered -n 3 --json"), &code);
+  ASSERT_EQ(code, 0) << out;
+  std::istringstream lines(out);
+  std::string line;
+  int n = 0;
+  uint64_t last_seq = 0;
+  while (std::getline(lines, line)) {
+    const YAML::Node s = YAML::Load(line);
+    EXPECT_EQ(s["header"]["source"].as<std::string>(), "probe_filter");
+    EXPECT_GT(s["header"]["seq"].as<uint64_t>(), last_seq);
+    last_seq = s["header"]["seq"].as<uint64_t>();
+    EXPECT_LE(std::abs(s["value"].as<double>()), 1.0);
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+  const std::string yaml = run_capture(hx_command(kDomain, "echo hx/diagnostics/status -n 1"), &code);
+  ASSERT_EQ(code, 0);
+  EXPECT_EQ(yaml.rfind("---\n", 0), 0u) << yaml;
+  EXPECT_NE(yaml.find("jitter_p99_us:"), std::string::npos) << yaml;
+}
+
+TEST(Cli, NothingAnsweringGivesAClearMessageAndNonZeroExit) {
+  int code = 0;
+  std::string out = run_capture(hx_command(55, "topics --duration 1 2>&1"), &code);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(out.find("no topics found on domain 55"), std::string::npos) << out;
+  out = run_capture(hx_command(55, "status --timeout 1 2>&1"), &code);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(out.find("no ComponentStatus on domain 55"), std::string::npos) << out;
+  out = run_capture(hx_command(55, "echo hx/nothing --timeout 1 2>&1"), &code);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(out.find("no writer on 'hx/nothing'"), std::string::npos) << out;
+}
+
+TEST(Cli, HelpListsTheSubcommands) {
+  int code = -1;
+  const std::string out = run_capture(binary_dir() + "/hx --help", &code);
+  EXPECT_EQ(code, 0);
+  for (const char* sub : {"topics", "echo", "status", "launch"}) EXPECT_NE(out.find(sub), std::string::npos) << sub;
+}
+
+TEST(Cli, LaunchNamesTheFileAndLineOfABadDeployment) {
+  const std::string dir = scratch_dir("cli_launch_bad");
+  std::ofstream(dir + "/bad.yaml") << "name: bad\nnodes:\n  - name: a\n    command: hx_probe\n    start_delay_s: soon\n";
+  int code = 0;
+  const std::string out = run_capture(hx_command(56, "launch " + dir + "/bad.yaml 2>&1"), &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(out.find("bad.yaml:5: nodes[0].start_delay_s: expected a number, got 'soon'"), std::string::npos) << out;
+}
+
+TEST(Cli, LaunchRunsADeploymentAndStopsItAfterDuration) {
+  const std::string dir = scratch_dir("cli_launch_demo");
+  int code = -1;
+  const std::string out = run_capture(
+      hx_command(57, "launch " + source_dir() + "/config/deploy/demo.yaml --duration 4 --status-every 2.5 2>&1"), &code);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("probe_filter"), std::string::npos) << out;  // from the status table
+  EXPECT_NE(out.find("stopped"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace hx::test
