@@ -1,0 +1,20 @@
+# hx_lookup: lookup tables (sampled forward model), placement, F⁻¹
+# (intersection / god-object), materials and force maps, an analytic
+# in-process WorldQuery. No DDS (the lead adds the node).
+hx_add_library(hx_lookup
+  SOURCES src/lookup_table.cc src/inverse_mapping.cc src/analytic_world.cc src/force_rendering.cc
+  DEPS hx_hand hx_core_util Eigen3::Eigen)
+
+foreach(unit lookup_table inverse_mapping analytic_world force_rendering)
+  hx_add_test(${unit}_test SOURCES test/${unit}_test.cc DEPS hx_lookup)
+  if(TARGET ${unit}_test)
+    target_include_directories(${unit}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hand/test)
+    target_compile_definitions(${unit}_test PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+  endif()
+endforeach()
+
+hx_add_benchmark(lookup_bench SOURCES bench/lookup_bench.cc DEPS hx_lookup)
+if(TARGET lookup_bench)
+  target_compile_definitions(lookup_bench PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+  target_include_directories(lookup_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hand/test)
+endif()

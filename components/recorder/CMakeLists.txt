@@ -1,0 +1,27 @@
+# hx_mcap: MCAP writer and reader (the recorder's storage format), written
+# against the MCAP specification (https://mcap.dev/spec). No DDS headers.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HX_ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(HX_LZ4 REQUIRED IMPORTED_TARGET liblz4)
+
+hx_add_library(hx_mcap
+  SOURCES src/mcap_codec.cc src/mcap_writer.cc src/mcap_reader.cc
+  PRIVATE_DEPS PkgConfig::HX_ZSTD PkgConfig::HX_LZ4)
+
+hx_add_test(mcap_test SOURCES test/mcap_test.cc DEPS hx_mcap TIMEOUT 300)
+
+hx_add_benchmark(mcap_bench SOURCES bench/mcap_bench.cc DEPS hx_mcap)
+
+# Compatibility with the official TypeScript libraries (@mcap/core,
+# @foxglove/omgidl-*): the C++ writer produces a file, tests/mcap_compat/check.mjs
+# reads and decodes it. Needs `deploy/install-deps` (npm install in tests/mcap_compat).
+if(HX_BUILD_TESTS)
+  find_program(NODE node)
+  get_filename_component(HX_MCAP_COMPAT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../tests/mcap_compat ABSOLUTE)
+  add_executable(mcap_compat_test test/mcap_compat_test.cc)
+  target_link_libraries(mcap_compat_test PRIVATE hx_mcap GTest::gtest GTest::gtest_main)
+  hx_warnings(mcap_compat_test)
+  add_test(NAME mcap_compat_test COMMAND mcap_compat_test)
+  set_tests_properties(mcap_compat_test PROPERTIES TIMEOUT 120 LABELS compat
+    ENVIRONMENT "HX_NODE=${NODE};HX_MCAP_COMPAT_DIR=${HX_MCAP_COMPAT_DIR};HX_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endif()

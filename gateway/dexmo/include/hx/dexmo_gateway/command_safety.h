@@ -1,0 +1,52 @@
+// Safety filter between the lookup service's commands and the driver:
+// γ clamped to [0, 1], stiffness to [0, a_max], non-finite commands rejected
+// (the previous command stays) and counted; when no command was accepted for
+// longer than the timeout, every finger's stiffness goes to 0 (flagged and
+// counted). Before the first command the output is stiffness 0.
+#pragma once
+
+#include "hx/dexmo_gateway/glove_types.h"
+
+#include <cstdint>
+
+namespace hx {
+class ConfigNode;
+}
+
+namespace hx::dexmo_gateway {
+
+struct SafetyConfig {
+  std::int64_t command_timeout_ns = 100'000'000;
+  double max_stiffness = 1.5;
+};
+/// Parses the `safety:` section (command_timeout_ms, max_stiffness).
+SafetyConfig load_safety_config(const ConfigNode& node);
+
+struct SafetyCounters {
+  std::uint64_t accepted = 0;
+  std::uint64_t rejected_non_finite = 0;
+  std::uint64_t clamped_fields = 0;
+  std::uint64_t timeouts = 0;  ///< transitions into the timed-out state
+};
+
+class CommandSafety {
+ public:
+  explicit CommandSafety(const SafetyConfig& config);
+  /// Validates and stores a command; false when rejected (non-finite field).
+  bool submit(std::int64_t now_ns, const GloveCommand& command);
+  /// The command to send now (stiffness 0 everywhere after a timeout).
+  const GloveCommand& output(std::int64_t now_ns);
+  bool timed_out() const { return timed_out_; }
+  const SafetyCounters& counters() const { return counters_; }
+
+ private:
+  SafetyConfig config_;
+  GloveCommand accepted_{};
+  GloveCommand output_{};
+  bool has_command_ = false;
+  bool timed_out_ = true;
+  std::int64_t last_accept_ns_ = 0;
+  SafetyCounters counters_;
+};
+
+}  // namespace hx::dexmo_gateway

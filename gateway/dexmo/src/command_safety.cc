@@ -1,0 +1,53 @@
+#include "hx/dexmo_gateway/command_safety.h"
+
+#include "hx/core/config.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hx::dexmo_gateway {
+
+SafetyConfig load_safety_config(const ConfigNode& node) {
+  node.expect_only_keys({"command_timeout_ms", "max_stiffness"});
+  SafetyConfig c;
+  c.command_timeout_ns =
+      static_cast<std::int64_t>(node.get_in_range_or<double>("command_timeout_ms", 1.0, 10000.0, 100.0) * 1e6);
+  c.max_stiffness = node.get_in_range_or<double>("max_stiffness", 0.0, 1.5, 1.5);
+  return c;
+}
+
+CommandSafety::CommandSafety(const SafetyConfig& config) : config_(config) {}
+
+bool CommandSafety::submit(std::int64_t now_ns, const GloveCommand& command) {
+  for (const FingerCommand& f : command.fingers) {
+    if (!std::isfinite(f.target_bend) || !std::isfinite(f.stiffness)) {
+      ++counters_.rejected_non_finite;
+      return false;
+    }
+  }
+  accepted_ = command;
+  for (FingerCommand& f : accepted_.fingers) {
+    const double bend = std::clamp(f.target_bend, 0.0, 1.0);
+    const double stiffness = std::clamp(f.stiffness, 0.0, config_.max_stiffness);
+    counters_.clamped_fields += (bend != f.target_bend) + (stiffness != f.stiffness);
+    f.target_bend = bend;
+    f.stiffness = stiffness;
+  }
+  has_command_ = true;
+  last_accept_ns_ = now_ns;
+  ++counters_.accepted;
+  return true;
+}
+
+const GloveCommand& CommandSafety::output(std::int64_t now_ns) {
+  const bool expired = !has_command_ || now_ns - last_accept_ns_ > config_.command_timeout_ns;
+  if (expired && !timed_out_ && has_command_) ++counters_.timeouts;
+  timed_out_ = expired;
+  output_ = accepted_;
+  if (timed_out_) {
+    for (FingerCommand& f : output_.fingers) f.stiffness = 0.0;
+  }
+  return output_;
+}
+
+}  // namespace hx::dexmo_gateway
