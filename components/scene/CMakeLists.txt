@@ -1,0 +1,23 @@
+# hx_scene: the scene collision service's pure library (no DDS).
+#   scene_model  — scene YAML + assimp import (one collider per mesh instance)
+#   curve_query  — Embree BVH, first hit of each finger's lookup curve
+#   contact      — FCL: god-object proxy, effector contact, haptic wrench
+find_package(embree 3 REQUIRED)
+find_package(fcl REQUIRED)
+find_package(assimp REQUIRED)
+
+hx_add_library(hx_scene
+  SOURCES src/scene_model.cc src/curve_query.cc src/contact.cc
+  DEPS hx_core_util Eigen3::Eigen embree fcl spdlog::spdlog
+  PRIVATE_DEPS assimp::assimp)
+
+hx_add_test(scene_model_test SOURCES test/scene_model_test.cc DEPS hx_scene)
+hx_add_test(curve_query_test SOURCES test/curve_query_test.cc DEPS hx_scene)
+hx_add_test(contact_test SOURCES test/contact_test.cc DEPS hx_scene)
+
+if(HX_BUILD_BENCHMARKS)
+  # Bullet is only the comparison baseline of the benchmark.
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+  hx_add_benchmark(scene_bench SOURCES bench/scene_bench.cc DEPS hx_scene PkgConfig::BULLET)
+endif()

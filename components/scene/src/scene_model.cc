@@ -1,0 +1,304 @@
+#include "hx/scene/scene_model.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+
+#include "hx/core/config.h"
+
+namespace hx::scene {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void append_node_meshes(const aiScene& ai, const aiNode& node, const aiMatrix4x4& parent_from_file,
+                        ImportedFile& out) {
+  const aiMatrix4x4 file_from_node = parent_from_file * node.mTransformation;
+  for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+    const aiMesh& mesh = *ai.mMeshes[node.mMeshes[k]];
+    ImportedMesh imported;
+    imported.name = mesh.mName.length > 0 ? mesh.mName.C_Str()
+                                          : (std::string(node.mName.C_Str()) + "#" + std::to_string(k));
+    imported.vertices.reserve(mesh.mNumVertices);
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D p = file_from_node * mesh.mVertices[v];
+      imported.vertices.emplace_back(p.x, p.y, p.z);
+    }
+    imported.triangles.reserve(mesh.mNumFaces);
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines are not colliders
+      imported.triangles.emplace_back(static_cast<int>(face.mIndices[0]), static_cast<int>(face.mIndices[1]),
+                                      static_cast<int>(face.mIndices[2]));
+    }
+    if (imported.triangles.empty()) continue;
+    for (const auto& p : imported.vertices) out.bounds.extend(p.cast<double>());
+    out.meshes.push_back(std::move(imported));
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c) append_node_meshes(ai, *node.mChildren[c], file_from_node, out);
+}
+
+Eigen::Matrix3d rotation_to_z_up(const ConfigNode& node, const std::string& up_axis) {
+  using Eigen::AngleAxisd;
+  using Eigen::Vector3d;
+  if (up_axis == "z") return Eigen::Matrix3d::Identity();
+  if (up_axis == "-z") return AngleAxisd(kPi, Vector3d::UnitX()).toRotationMatrix();
+  if (up_axis == "y") return AngleAxisd(kPi / 2, Vector3d::UnitX()).toRotationMatrix();
+  if (up_axis == "-y") return AngleAxisd(-kPi / 2, Vector3d::UnitX()).toRotationMatrix();
+  if (up_axis == "x") return AngleAxisd(-kPi / 2, Vector3d::UnitY()).toRotationMatrix();
+  if (up_axis == "-x") return AngleAxisd(kPi / 2, Vector3d::UnitY()).toRotationMatrix();
+  node.fail("expected one of x, y, z, -x, -y, -z, got '" + up_axis + "'");
+}
+
+/// A mesh entry of the YAML: the imported file brought to metres, z up,
+/// anchored as requested ("model frame").
+struct MeshDefinition {
+  std::shared_ptr<const ImportedFile> file;
+  Eigen::Affine3d model_from_file = Eigen::Affine3d::Identity();
+};
+
+Eigen::Vector3d read_vector3(const ConfigNode& node, const std::string& key) {
+  const std::vector<double> v = node.get_vector(key, 3);
+  return {v[0], v[1], v[2]};
+}
+
+Eigen::Matrix3d read_rotation(const ConfigNode& object) {
+  const int given = int(object.has("rpy")) + int(object.has("rpy_deg")) + int(object.has("axis_angle"));
+  if (given > 1) object.fail("give only one of rpy, rpy_deg, axis_angle");
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+  if (object.has("rpy")) rpy = read_vector3(object, "rpy");
+  if (object.has("rpy_deg")) rpy = read_vector3(object, "rpy_deg") * (kPi / 180.0);
+  if (object.has("axis_angle")) {
+    const std::vector<double> v = object.get_vector("axis_angle", 4);
+    const Eigen::Vector3d axis(v[0], v[1], v[2]);
+    if (!(axis.norm() > 1e-12)) object.child("axis_angle").fail("axis must be non-zero");
+    return Eigen::AngleAxisd(v[3], axis.normalized()).toRotationMatrix();
+  }
+  // Roll about x, then pitch about y, then yaw about z (fixed axes): R = Rz Ry Rx.
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d read_scale(const ConfigNode& object) {
+  if (!object.has("scale")) return Eigen::Vector3d::Ones();
+  const ConfigNode s = object.child("scale");
+  Eigen::Vector3d scale;
+  if (s.is_sequence()) {
+    scale = read_vector3(object, "scale");
+  } else {
+    scale.setConstant(s.as<double>());
+  }
+  if (!(scale.minCoeff() > 0.0) || !scale.allFinite()) s.fail("scale must be positive and finite");
+  return scale;
+}
+
+void update_bounds(Collider& collider) {
+  collider.world_bounds.setEmpty();
+  for (const auto& p : collider.world_vertices) collider.world_bounds.extend(p.cast<double>());
+}
+
+}  // namespace
+
+std::size_t SceneModel::triangle_count() const {
+  std::size_t n = 0;
+  for (const auto& c : colliders) n += c.triangles.size();
+  return n;
+}
+
+Eigen::AlignedBox3d SceneModel::world_bounds() const {
+  Eigen::AlignedBox3d b;
+  for (const auto& c : colliders) b.extend(c.world_bounds);
+  return b;
+}
+
+int SceneModel::material_id(const std::string& material_name) const {
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    if (materials[i].name == material_name) return static_cast<int>(i);
+  return -1;
+}
+
+int SceneModel::collider_id(const std::string& collider_name) const {
+  for (std::size_t i = 0; i < colliders.size(); ++i)
+    if (colliders[i].name == collider_name) return static_cast<int>(i);
+  return -1;
+}
+
+ImportedFile import_mesh_file(const std::string& path) {
+  const auto start = std::chrono::steady_clock::now();
+  Assimp::Importer importer;
+  const aiScene* ai = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                  aiProcess_SortByPType);
+  if (ai == nullptr || ai->mRootNode == nullptr) {
+    throw std::runtime_error(std::string("assimp could not import '") + path + "': " + importer.GetErrorString());
+  }
+  ImportedFile out;
+  out.path = path;
+  append_node_meshes(*ai, *ai->mRootNode, aiMatrix4x4(), out);
+  if (out.meshes.empty()) throw std::runtime_error("'" + path + "' contains no triangles");
+  out.import_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+std::shared_ptr<const ImportedFile> MeshCache::get(const std::string& path) {
+  for (const auto& f : files_)
+    if (f->path == path) return f;
+  auto file = std::make_shared<const ImportedFile>(import_mesh_file(path));
+  spdlog::debug("scene: imported {} ({} meshes) in {:.3f} s", path, file->meshes.size(), file->import_seconds);
+  files_.push_back(file);
+  return file;
+}
+
+Collider make_box_collider(const std::string& name, const Eigen::Vector3d& size,
+                           const Eigen::Isometry3d& world_from_box, int material_id) {
+  Collider c;
+  c.name = name;
+  c.material_id = material_id;
+  const Eigen::Vector3d h = 0.5 * size;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d corner((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(), (i & 4) ? h.z() : -h.z());
+    c.world_vertices.push_back((world_from_box * corner).cast<float>());
+  }
+  // Two triangles per face, wound counter-clockwise seen from outside.
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    c.triangles.emplace_back(f[0], f[1], f[2]);
+    c.triangles.emplace_back(f[0], f[2], f[3]);
+  }
+  update_bounds(c);
+  return c;
+}
+
+SceneModel load_scene(const std::string& yaml_path, const LoadProgressCallback& progress, MeshCache* cache) {
+  MeshCache private_cache;
+  if (cache == nullptr) cache = &private_cache;
+  const ConfigNode root = load_config(yaml_path);
+  root.expect_only_keys({"name", "mesh_root", "materials", "meshes", "objects"});
+  const std::filesystem::path yaml_dir = std::filesystem::absolute(yaml_path).parent_path();
+
+  SceneModel model;
+  model.source_file = yaml_path;
+  model.name = root.get_or<std::string>("name", std::filesystem::path(yaml_path).stem().string());
+  std::filesystem::path mesh_root = yaml_dir;
+  if (root.has("mesh_root")) {
+    const std::filesystem::path r = root.get<std::string>("mesh_root");
+    mesh_root = r.is_absolute() ? r : yaml_dir / r;
+  }
+
+  // Materials.
+  const ConfigNode materials = root.child("materials");
+  if (!materials.is_sequence() || materials.size() == 0) materials.fail("expected a non-empty list of materials");
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    const ConfigNode m = materials[i];
+    m.expect_only_keys({"name", "glove_stiffness", "friction"});
+    Material material;
+    material.name = m.get<std::string>("name");
+    if (model.material_id(material.name) >= 0) m.child("name").fail("duplicate material '" + material.name + "'");
+    material.glove_stiffness = m.get_in_range<double>("glove_stiffness", 0.0, 1.5);
+    material.friction = m.get_in_range_or<double>("friction", 0.0, 10.0, 0.5);
+    model.materials.push_back(material);
+  }
+
+  // Mesh files.
+  std::map<std::string, MeshDefinition> meshes;
+  if (auto mesh_list = root.optional_child("meshes")) {
+    if (!mesh_list->is_sequence()) mesh_list->fail("expected a list of meshes");
+    for (std::size_t i = 0; i < mesh_list->size(); ++i) {
+      const ConfigNode m = (*mesh_list)[i];
+      m.expect_only_keys({"name", "file", "unit_scale", "up_axis", "anchor"});
+      const std::string name = m.get<std::string>("name");
+      if (meshes.count(name) != 0) m.child("name").fail("duplicate mesh '" + name + "'");
+      const ConfigNode file_node = m.child("file");
+      std::filesystem::path file = file_node.as<std::string>();
+      if (!file.is_absolute()) file = mesh_root / file;
+      if (progress) progress({"import", file.string(), i, mesh_list->size()});
+      if (!std::filesystem::is_regular_file(file)) file_node.fail("mesh file not found: '" + file.string() + "'");
+      MeshDefinition def;
+      try {
+        def.file = cache->get(std::filesystem::weakly_canonical(file).string());
+      } catch (const std::runtime_error& e) {
+        file_node.fail(e.what());
+      }
+      const double unit_scale = m.get_in_range_or<double>("unit_scale", 1e-9, 1e9, 1.0);
+      const Eigen::Matrix3d z_up_from_file = rotation_to_z_up(m, m.get_or<std::string>("up_axis", "z"));
+      Eigen::Affine3d fixed = Eigen::Affine3d::Identity();
+      fixed.linear() = unit_scale * z_up_from_file;
+      // Anchor: which point of the model's (z up, metres) bounding box becomes the model origin.
+      Eigen::AlignedBox3d b;
+      for (int c = 0; c < 8; ++c) b.extend(fixed * def.file->bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+      const std::string anchor = m.get_or<std::string>("anchor", "file");
+      Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+      if (anchor == "bottom_center") {
+        origin = b.center();
+        origin.z() = b.min().z();
+      } else if (anchor == "center") {
+        origin = b.center();
+      } else if (anchor != "file") {
+        m.child("anchor").fail("expected file, center or bottom_center, got '" + anchor + "'");
+      }
+      def.model_from_file = Eigen::Translation3d(-origin) * fixed;
+      meshes[name] = def;
+    }
+    if (progress) progress({"import", "", mesh_list->size(), mesh_list->size()});
+  }
+
+  // Object instances.
+  const ConfigNode objects = root.child("objects");
+  if (!objects.is_sequence() || objects.size() == 0) objects.fail("expected a non-empty list of objects");
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const ConfigNode o = objects[i];
+    o.expect_only_keys({"name", "mesh", "box", "material", "translation", "rpy", "rpy_deg", "axis_angle", "scale"});
+    const std::string name = o.get<std::string>("name");
+    if (progress) progress({"instance", name, i, objects.size()});
+    const std::string material_name = o.get<std::string>("material");
+    const int material_id = model.material_id(material_name);
+    if (material_id < 0) o.child("material").fail("unknown material '" + material_name + "'");
+    const Eigen::Vector3d translation = o.has("translation") ? read_vector3(o, "translation") : Eigen::Vector3d::Zero();
+    const Eigen::Matrix3d rotation = read_rotation(o);
+    if (o.has("mesh") == o.has("box")) o.fail("give exactly one of mesh or box");
+    if (o.has("box")) {
+      if (o.has("scale")) o.child("scale").fail("a box takes its size from box: [x, y, z]");
+      const Eigen::Vector3d size = read_vector3(o, "box");
+      if (!(size.minCoeff() > 0.0)) o.child("box").fail("box sizes must be positive");
+      Eigen::Isometry3d world_from_box = Eigen::Isometry3d::Identity();
+      world_from_box.translation() = translation;
+      world_from_box.linear() = rotation;
+      model.colliders.push_back(make_box_collider(name, size, world_from_box, material_id));
+      continue;
+    }
+    const std::string mesh_name = o.get<std::string>("mesh");
+    const auto it = meshes.find(mesh_name);
+    if (it == meshes.end()) o.child("mesh").fail("unknown mesh '" + mesh_name + "'");
+    Eigen::Affine3d world_from_object = Eigen::Affine3d::Identity();
+    world_from_object.translation() = translation;
+    world_from_object.linear() = rotation * read_scale(o).asDiagonal();
+    const Eigen::Affine3d world_from_file = world_from_object * it->second.model_from_file;
+    const Eigen::Matrix3f linear = world_from_file.linear().cast<float>();
+    const Eigen::Vector3f offset = world_from_file.translation().cast<float>();
+    for (std::size_t k = 0; k < it->second.file->meshes.size(); ++k) {
+      const ImportedMesh& mesh = it->second.file->meshes[k];
+      Collider c;
+      c.name = name + "/" + std::to_string(k) + ":" + mesh.name;
+      c.material_id = material_id;
+      c.world_vertices.reserve(mesh.vertices.size());
+      for (const auto& p : mesh.vertices) c.world_vertices.push_back(linear * p + offset);
+      c.triangles = mesh.triangles;  // positive scales and proper rotations keep the winding
+      update_bounds(c);
+      model.colliders.push_back(std::move(c));
+    }
+  }
+  if (progress) progress({"done", model.name, objects.size(), objects.size()});
+  spdlog::info("scene '{}': {} colliders, {} triangles from {} mesh files", model.name, model.colliders.size(),
+               model.triangle_count(), cache->file_count());
+  return model;
+}
+
+}  // namespace hx::scene
