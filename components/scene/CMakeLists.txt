@@ -21,3 +21,9 @@ if(HX_BUILD_BENCHMARKS)
   pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
   hx_add_benchmark(scene_bench SOURCES bench/scene_bench.cc DEPS hx_scene PkgConfig::BULLET)
 endif()
+
+# The service node (DDS).
+add_executable(hx_scene_service node/scene_service_main.cc)
+target_link_libraries(hx_scene_service PRIVATE hx_scene hx_core)
+target_compile_definitions(hx_scene_service PRIVATE HX_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+hx_warnings(hx_scene_service)
