@@ -1,0 +1,13 @@
+# hx_demo_env: the paper's section-6 demonstration scene (cubic frame of
+# walls with a god-object proxy, graspable cylinder). Pure, no DDS.
+hx_add_library(hx_demo_env
+  SOURCES src/demo_environment.cc
+  DEPS hx_core_util Eigen3::Eigen)
+
+hx_add_test(demo_environment_test SOURCES test/demo_environment_test.cc DEPS hx_demo_env)
+
+# The demo environment node (DDS).
+add_executable(hx_demo_environment node/demo_environment_main.cc)
+target_link_libraries(hx_demo_environment PRIVATE hx_demo_env hx_core)
+target_compile_definitions(hx_demo_environment PRIVATE HX_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+hx_warnings(hx_demo_environment)

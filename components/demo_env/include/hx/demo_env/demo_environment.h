@@ -1,0 +1,97 @@
+// The paper's section-6 demonstration scene (Fesharakifard et al. 2008,
+// Fig. 11): the hand is a sphere whose radius is the effector's grasp
+// radius, inside a cubic frame it cannot leave, with a graspable cylinder.
+// Pure: given the effector state, computes the requested wrench (force,
+// moment, grasp force: the 7 values of hx/cable/wrench_request).
+//
+// Walls. The frame is the box |x - c_x| <= h_x (and y, z), walls 300 mm
+// apart (paper: "the distance between these sides is 300 mm"; the frame is
+// cubic, so all three axes by default). The sphere touches a wall when its
+// surface reaches it, so its centre is confined to the box shrunk by r.
+// God object: the proxy is the point the centre would be at if the walls
+// were rigid; each call it moves from its previous position towards the
+// effector centre as far as the constraints allow (for the convex box that
+// is the projection of the centre onto the shrunk box). The contact force
+// is a spring-damper between proxy and centre,
+//   F = k (proxy - p) - d (v . n) n   (damping only along penetrating normals)
+// limited to force_limit_n, perpendicular to the touched surface(s); it
+// acts through the centre, so the moment is zero.
+//
+// Cylinder. Vertical (world z) axis, radius 60 mm (paper). It is latched
+// ("grasped") when the effector circle encloses it -- horizontal distance
+// from the effector centre to the axis + cylinder radius <= r + enclose
+// tolerance, with the centre within the cylinder's height -- and the radius
+// has closed to the cylinder's (r <= R + latch_tolerance_m). While latched
+// the fingers cannot close further: grasp force g = k_g (R - r) - d_g r'
+// when r < R (g > 0 opens the hand, as in hx_tension), and the object
+// follows the hand rigidly (its pose relative to the effector is frozen at
+// the latch) and its weight pulls the hand down. It is released when the
+// radius opens beyond R + release_hysteresis_m; it then stays where it is.
+// When not latched the sphere may pass over the cylinder (paper: "the user
+// can pass above this object").
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "hx/core/config.h"
+
+namespace hx::demo_env {
+
+struct DemoEnvironmentModel {
+  Eigen::Vector3d frame_centre_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d frame_half_width_m = Eigen::Vector3d::Constant(0.150);
+  double wall_stiffness_n_per_m = 3000.0;
+  double wall_damping_n_s_per_m = 20.0;
+  double force_limit_n = 30.0;  // the platform's motors give 30 N (paper sec. 5)
+
+  Eigen::Vector3d cylinder_centre_m = Eigen::Vector3d(0.0, 0.0, -0.05);  // initial
+  double cylinder_radius_m = 0.060;       // paper sec. 6
+  double cylinder_half_height_m = 0.050;
+  double cylinder_mass_kg = 0.2;
+  double enclose_tolerance_m = 0.002;
+  double latch_tolerance_m = 0.001;
+  double release_hysteresis_m = 0.005;
+  double grasp_stiffness_n_per_m = 2000.0;
+  double grasp_damping_n_s_per_m = 10.0;
+  double grasp_force_limit_n = 30.0;
+  double gravity_mps2 = 9.81;
+};
+
+/// Reads a demo_env section (all keys optional); throws hx::ConfigError
+/// naming file:line.
+DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node);
+
+/// Mutable state: the god object and the grasped object.
+struct DemoEnvironmentData {
+  bool proxy_valid = false;
+  Eigen::Vector3d proxy_m = Eigen::Vector3d::Zero();
+  bool grasped = false;
+  Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d effector_from_object = Eigen::Isometry3d::Identity();  // frozen at the latch
+};
+/// The scene at rest: cylinder at its initial place, no proxy yet.
+DemoEnvironmentData make_demo_environment_data(const DemoEnvironmentModel& model);
+
+/// hx/cable/effector: world_from_effector, grasp radius and their rates.
+struct EffectorState {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  double grasp_radius_m = 0.085;
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+  double grasp_rate_mps = 0.0;
+};
+
+/// hx/cable/wrench_request: what the platform should apply to the hand.
+struct WrenchRequest {
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d moment_nm = Eigen::Vector3d::Zero();
+  double grasp_force_n = 0.0;  // > 0 opens the hand
+  bool wall_contact = false;
+  bool grasped = false;
+};
+
+/// One haptic cycle. Never allocates, never throws.
+WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector);
+
+}  // namespace hx::demo_env

@@ -1,0 +1,111 @@
+#include "hx/demo_env/demo_environment.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hx::demo_env {
+
+namespace {
+
+Eigen::Vector3d vector3_or(const hx::ConfigNode& node, const std::string& key, const Eigen::Vector3d& fallback) {
+  if (!node.has(key)) return fallback;
+  const std::vector<double> v = node.get_vector(key, 3);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+Eigen::Vector3d limit_norm(const Eigen::Vector3d& v, double limit) {
+  const double n = v.norm();
+  return n > limit ? Eigen::Vector3d(v * (limit / n)) : v;
+}
+
+}  // namespace
+
+DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
+  node.expect_only_keys({"frame_centre_m", "frame_half_width_m", "wall_stiffness_n_per_m", "wall_damping_n_s_per_m",
+                         "force_limit_n", "cylinder_centre_m", "cylinder_radius_m", "cylinder_half_height_m",
+                         "cylinder_mass_kg", "enclose_tolerance_m", "latch_tolerance_m", "release_hysteresis_m",
+                         "grasp_stiffness_n_per_m", "grasp_damping_n_s_per_m", "grasp_force_limit_n", "gravity_mps2"});
+  DemoEnvironmentModel m;
+  m.frame_centre_m = vector3_or(node, "frame_centre_m", m.frame_centre_m);
+  m.frame_half_width_m = vector3_or(node, "frame_half_width_m", m.frame_half_width_m);
+  if ((m.frame_half_width_m.array() <= 0.0).any()) node.child("frame_half_width_m").fail("must be positive");
+  m.wall_stiffness_n_per_m = node.get_in_range_or<double>("wall_stiffness_n_per_m", 0.0, 1e6, m.wall_stiffness_n_per_m);
+  m.wall_damping_n_s_per_m = node.get_in_range_or<double>("wall_damping_n_s_per_m", 0.0, 1e4, m.wall_damping_n_s_per_m);
+  m.force_limit_n = node.get_in_range_or<double>("force_limit_n", 0.0, 1e4, m.force_limit_n);
+  m.cylinder_centre_m = vector3_or(node, "cylinder_centre_m", m.cylinder_centre_m);
+  m.cylinder_radius_m = node.get_in_range_or<double>("cylinder_radius_m", 1e-3, 1.0, m.cylinder_radius_m);
+  m.cylinder_half_height_m = node.get_in_range_or<double>("cylinder_half_height_m", 1e-3, 1.0, m.cylinder_half_height_m);
+  m.cylinder_mass_kg = node.get_in_range_or<double>("cylinder_mass_kg", 0.0, 100.0, m.cylinder_mass_kg);
+  m.enclose_tolerance_m = node.get_in_range_or<double>("enclose_tolerance_m", 0.0, 0.1, m.enclose_tolerance_m);
+  m.latch_tolerance_m = node.get_in_range_or<double>("latch_tolerance_m", 0.0, 0.1, m.latch_tolerance_m);
+  m.release_hysteresis_m = node.get_in_range_or<double>("release_hysteresis_m", 0.0, 0.1, m.release_hysteresis_m);
+  if (m.release_hysteresis_m < m.latch_tolerance_m) {
+    node.fail("release_hysteresis_m (" + std::to_string(m.release_hysteresis_m) + ") must be >= latch_tolerance_m (" +
+              std::to_string(m.latch_tolerance_m) + ")");
+  }
+  m.grasp_stiffness_n_per_m = node.get_in_range_or<double>("grasp_stiffness_n_per_m", 0.0, 1e6, m.grasp_stiffness_n_per_m);
+  m.grasp_damping_n_s_per_m = node.get_in_range_or<double>("grasp_damping_n_s_per_m", 0.0, 1e4, m.grasp_damping_n_s_per_m);
+  m.grasp_force_limit_n = node.get_in_range_or<double>("grasp_force_limit_n", 0.0, 1e4, m.grasp_force_limit_n);
+  m.gravity_mps2 = node.get_in_range_or<double>("gravity_mps2", 0.0, 100.0, m.gravity_mps2);
+  return m;
+}
+
+DemoEnvironmentData make_demo_environment_data(const DemoEnvironmentModel& model) {
+  DemoEnvironmentData data;
+  data.world_from_object.translation() = model.cylinder_centre_m;
+  return data;
+}
+
+WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector) {
+  WrenchRequest request;
+  const Eigen::Vector3d& p = effector.position_m;
+  const double r = effector.grasp_radius_m;
+
+  // God object: move from the previous proxy towards p, inside the box shrunk
+  // by the sphere radius (convex: the result is the projection of p).
+  const Eigen::Vector3d half = (model.frame_half_width_m.array() - r).max(0.0).matrix();
+  const Eigen::Vector3d lo = model.frame_centre_m - half, hi = model.frame_centre_m + half;
+  data.proxy_m = p.cwiseMax(lo).cwiseMin(hi);
+  data.proxy_valid = true;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const double penetration = data.proxy_m[k] - p[k];  // > 0: pushed back along +k
+    if (penetration == 0.0) continue;
+    request.wall_contact = true;
+    const double normal = penetration > 0.0 ? 1.0 : -1.0;
+    const double approach_speed = -effector.velocity_mps[k] * normal;  // > 0 going further in
+    force[k] = model.wall_stiffness_n_per_m * penetration + normal * model.wall_damping_n_s_per_m * approach_speed;
+    if (force[k] * normal < 0.0) force[k] = 0.0;  // a wall only pushes
+  }
+  force = limit_norm(force, model.force_limit_n);
+
+  // Grasp latch with hysteresis.
+  const double R = model.cylinder_radius_m;
+  const Eigen::Vector3d axis_point = data.world_from_object.translation();
+  const Eigen::Vector2d offset(p.x() - axis_point.x(), p.y() - axis_point.y());
+  const bool encloses = offset.norm() + R <= r + model.enclose_tolerance_m &&
+                        std::abs(p.z() - axis_point.z()) <= model.cylinder_half_height_m;
+  const Eigen::Isometry3d world_from_effector = Eigen::Translation3d(p) * effector.orientation;
+  if (!data.grasped && encloses && r <= R + model.latch_tolerance_m) {
+    data.grasped = true;
+    data.effector_from_object = world_from_effector.inverse() * data.world_from_object;
+  } else if (data.grasped && r > R + model.release_hysteresis_m) {
+    data.grasped = false;
+  }
+  if (data.grasped) {
+    data.world_from_object = world_from_effector * data.effector_from_object;
+    if (r < R) {
+      const double g = model.grasp_stiffness_n_per_m * (R - r) - model.grasp_damping_n_s_per_m * effector.grasp_rate_mps;
+      request.grasp_force_n = std::clamp(g, 0.0, model.grasp_force_limit_n);
+    }
+    force.z() -= model.cylinder_mass_kg * model.gravity_mps2;
+    // The weight acts at the object's centre: a moment about the effector centre.
+    const Eigen::Vector3d lever = data.world_from_object.translation() - p;
+    request.moment_nm = lever.cross(Eigen::Vector3d(0.0, 0.0, -model.cylinder_mass_kg * model.gravity_mps2));
+  }
+  request.force_n = force;
+  request.grasped = data.grasped;
+  return request;
+}
+
+}  // namespace hx::demo_env

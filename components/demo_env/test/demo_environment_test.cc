@@ -1,0 +1,170 @@
+// Demo scene: wall force direction and magnitude vs penetration, the god
+// object staying on the surface, grasp latch/release with hysteresis, and
+// the grasped object following the hand.
+#include "hx/demo_env/demo_environment.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <random>
+#include <string>
+
+namespace hx::demo_env {
+namespace {
+
+DemoEnvironmentModel model_without_damping() {
+  DemoEnvironmentModel m;
+  m.wall_damping_n_s_per_m = 0.0;
+  return m;
+}
+
+EffectorState at(const Eigen::Vector3d& p, double radius = 0.085) {
+  EffectorState e;
+  e.position_m = p;
+  e.grasp_radius_m = radius;
+  return e;
+}
+
+TEST(DemoEnvironmentTest, FreeInsideTheFrame) {  // no force away from walls and object
+  const auto m = model_without_damping();
+  auto data = make_demo_environment_data(m);
+  const WrenchRequest w = compute_wrench(m, data, at(Eigen::Vector3d(0.03, -0.02, 0.04)));
+  EXPECT_EQ(w.force_n.norm(), 0.0);
+  EXPECT_FALSE(w.wall_contact);
+  EXPECT_FALSE(w.grasped);
+}
+
+TEST(DemoEnvironmentTest, WallForceNormalAndProportionalToPenetration) {  // k * depth, perpendicular
+  const auto m = model_without_damping();
+  auto data = make_demo_environment_data(m);
+  // The sphere (r = 85 mm) touches the +x wall (x = 150 mm) when its centre is at 65 mm.
+  const double touch = 0.150 - 0.085;
+  for (double depth : {0.001, 0.004, 0.008}) {
+    const WrenchRequest w = compute_wrench(m, data, at(Eigen::Vector3d(touch + depth, 0.01, -0.02)));
+    EXPECT_TRUE(w.wall_contact);
+    EXPECT_NEAR(w.force_n.x(), -m.wall_stiffness_n_per_m * depth, 1e-9);  // pushes back along -x
+    EXPECT_NEAR(w.force_n.y(), 0.0, 1e-12);
+    EXPECT_NEAR(w.force_n.z(), 0.0, 1e-12);
+    EXPECT_EQ(w.moment_nm.norm(), 0.0);
+  }
+  // -y wall, and the force limit.
+  const WrenchRequest deep = compute_wrench(m, data, at(Eigen::Vector3d(0.0, -touch - 0.05, 0.0)));
+  EXPECT_NEAR(deep.force_n.y(), m.force_limit_n, 1e-9);
+  // A smaller sphere touches later.
+  const WrenchRequest small = compute_wrench(m, data, at(Eigen::Vector3d(touch + 0.004, 0.0, 0.0), 0.060));
+  EXPECT_FALSE(small.wall_contact);
+}
+
+TEST(DemoEnvironmentTest, DampingOnlyWhilePenetratingAndNeverPulls) {  // spring-damper, unilateral
+  DemoEnvironmentModel m;
+  auto data = make_demo_environment_data(m);
+  EffectorState e = at(Eigen::Vector3d(0.065 + 0.002, 0.0, 0.0));
+  e.velocity_mps.x() = 0.1;  // going in
+  EXPECT_NEAR(compute_wrench(m, data, e).force_n.x(), -(m.wall_stiffness_n_per_m * 0.002 + m.wall_damping_n_s_per_m * 0.1), 1e-9);
+  e.velocity_mps.x() = -1.0;  // leaving fast: damping would pull, clipped to zero
+  EXPECT_EQ(compute_wrench(m, data, e).force_n.x(), 0.0);
+}
+
+TEST(DemoEnvironmentTest, GodObjectStaysOnTheSurface) {  // randomized, fixed seed
+  const auto m = model_without_damping();
+  auto data = make_demo_environment_data(m);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  int contacts = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    const WrenchRequest w = compute_wrench(m, data, at(p));
+    const Eigen::Vector3d half = m.frame_half_width_m.array() - 0.085;
+    // The proxy is inside the shrunk box ...
+    ASSERT_TRUE(((data.proxy_m - m.frame_centre_m).cwiseAbs().array() <= half.array() + 1e-12).all());
+    if (!w.wall_contact) {
+      ASSERT_TRUE(data.proxy_m.isApprox(p));
+      continue;
+    }
+    ++contacts;
+    // ... on its surface (some coordinate at the bound) ...
+    ASSERT_NEAR(((data.proxy_m - m.frame_centre_m).cwiseAbs() - half).cwiseAbs().minCoeff(), 0.0, 1e-12);
+    // ... and the closest such point: no random point of the box is nearer to p.
+    for (int trial = 0; trial < 20; ++trial) {
+      const Eigen::Vector3d q = m.frame_centre_m + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseMax(-half).cwiseMin(half);
+      ASSERT_LE((data.proxy_m - p).norm(), (q - p).norm() + 1e-12);
+    }
+    // The force points from the effector to the proxy (unless limited, still parallel).
+    ASSERT_GT(w.force_n.dot(data.proxy_m - p), 0.0);
+  }
+  EXPECT_GT(contacts, 1000);
+}
+
+TEST(DemoEnvironmentTest, GraspLatchAndReleaseWithHysteresis) {  // latch at R, release beyond R + h
+  const auto m = model_without_damping();
+  auto data = make_demo_environment_data(m);
+  const Eigen::Vector3d c = m.cylinder_centre_m;
+  // Open hand around the cylinder: enclosed but not closed: not grasped.
+  EXPECT_FALSE(compute_wrench(m, data, at(c, 0.085)).grasped);
+  // Closing: latches when r reaches R (+ tolerance).
+  EXPECT_FALSE(compute_wrench(m, data, at(c, 0.0615)).grasped);
+  EXPECT_TRUE(compute_wrench(m, data, at(c, 0.0605)).grasped);
+  // Squeezing: the fingers cannot close further: opening grasp force k (R - r).
+  const WrenchRequest squeezed = compute_wrench(m, data, at(c, 0.058));
+  EXPECT_TRUE(squeezed.grasped);
+  EXPECT_NEAR(squeezed.grasp_force_n, m.grasp_stiffness_n_per_m * 0.002, 1e-9);
+  EXPECT_NEAR(squeezed.force_n.z(), -m.cylinder_mass_kg * m.gravity_mps2, 1e-9);  // its weight
+  // Opening a little (inside the hysteresis band): still held.
+  EXPECT_TRUE(compute_wrench(m, data, at(c, 0.064)).grasped);
+  // Opening past R + hysteresis: released.
+  const WrenchRequest released = compute_wrench(m, data, at(c, 0.0651));
+  EXPECT_FALSE(released.grasped);
+  EXPECT_EQ(released.grasp_force_n, 0.0);
+  EXPECT_EQ(released.force_n.z(), 0.0);
+  // Off-centre hand: does not enclose, does not latch even when closed.
+  auto data2 = make_demo_environment_data(m);
+  EXPECT_FALSE(compute_wrench(m, data2, at(c + Eigen::Vector3d(0.03, 0.0, 0.0), 0.060)).grasped);
+  // Above the cylinder (outside its height): the hand passes over it.
+  EXPECT_FALSE(compute_wrench(m, data2, at(c + Eigen::Vector3d(0.0, 0.0, 0.08), 0.055)).grasped);
+}
+
+TEST(DemoEnvironmentTest, GraspedObjectFollowsTheHand) {  // rigid attachment, released where left
+  const auto m = model_without_damping();
+  auto data = make_demo_environment_data(m);
+  const Eigen::Vector3d grip = m.cylinder_centre_m + Eigen::Vector3d(0.001, -0.001, 0.01);  // slightly off-axis, still enclosing
+  ASSERT_TRUE(compute_wrench(m, data, at(grip, 0.060)).grasped);
+  const Eigen::Vector3d object_from_hand = m.cylinder_centre_m - grip;
+  EffectorState moved = at(grip + Eigen::Vector3d(0.05, 0.02, 0.06), 0.059);
+  moved.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
+  const WrenchRequest w = compute_wrench(m, data, moved);
+  ASSERT_TRUE(w.grasped);
+  const Eigen::Vector3d expected = moved.position_m + moved.orientation * object_from_hand;
+  EXPECT_TRUE(data.world_from_object.translation().isApprox(expected, 1e-12));
+  EXPECT_TRUE(Eigen::Quaterniond(data.world_from_object.linear()).isApprox(moved.orientation, 1e-12));
+  // The weight's moment about the effector centre: lever x (0, 0, -m g).
+  const Eigen::Vector3d lever = expected - moved.position_m;
+  EXPECT_TRUE(w.moment_nm.isApprox(lever.cross(Eigen::Vector3d(0, 0, -m.cylinder_mass_kg * m.gravity_mps2)), 1e-12));
+  // Release: the object stays; the hand moves on.
+  compute_wrench(m, data, at(moved.position_m, 0.070));
+  EXPECT_FALSE(data.grasped);
+  compute_wrench(m, data, at(Eigen::Vector3d::Zero(), 0.070));
+  EXPECT_TRUE(data.world_from_object.translation().isApprox(expected, 1e-12));
+}
+
+TEST(DemoEnvironmentTest, ConfigOverridesAndValidates) {  // file:line errors
+  const auto m = load_demo_environment(hx::parse_config("wall_stiffness_n_per_m: 500\ncylinder_radius_m: 0.05\n", "demo.yaml"));
+  EXPECT_DOUBLE_EQ(m.wall_stiffness_n_per_m, 500.0);
+  EXPECT_DOUBLE_EQ(m.cylinder_radius_m, 0.05);
+  EXPECT_THROW(load_demo_environment(hx::parse_config("wall_stifness: 1\n", "demo.yaml")), hx::ConfigError);
+  try {
+    load_demo_environment(hx::parse_config("a: 1\nrelease_hysteresis_m: 0.0\nlatch_tolerance_m: 0.002\n", "demo.yaml"));
+  } catch (const hx::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("demo.yaml"), std::string::npos);
+  }
+}
+
+TEST(DemoEnvironmentTest, RepoConfigLoads) {  // config/cable/demo_env.yaml
+  const char* dir = std::getenv("HX_SOURCE_DIR");
+  if (!dir) GTEST_SKIP() << "HX_SOURCE_DIR not set";
+  const auto m = load_demo_environment(hx::load_config(std::string(dir) + "/config/cable/demo_env.yaml"));
+  EXPECT_DOUBLE_EQ(m.cylinder_radius_m, 0.060);
+  EXPECT_DOUBLE_EQ(2.0 * m.frame_half_width_m.x(), 0.300);
+}
+
+}  // namespace
+}  // namespace hx::demo_env

@@ -1,0 +1,18 @@
+# Demo scene of the paper's sec. 6 (components/demo_env): cubic frame with
+# walls 300 mm apart, graspable cylinder of radius 60 mm. See
+# components/demo_env/include/hx/demo_env/demo_environment.h.
+frame_centre_m: [0.0, 0.0, 0.0]
+frame_half_width_m: [0.150, 0.150, 0.150]
+wall_stiffness_n_per_m: 3000
+wall_damping_n_s_per_m: 20
+force_limit_n: 30              # the motors' 30 N (paper sec. 5)
+cylinder_centre_m: [0.0, 0.0, -0.05]
+cylinder_radius_m: 0.060       # paper sec. 6
+cylinder_half_height_m: 0.050
+cylinder_mass_kg: 0.2
+enclose_tolerance_m: 0.002
+latch_tolerance_m: 0.001
+release_hysteresis_m: 0.005
+grasp_stiffness_n_per_m: 2000
+grasp_damping_n_s_per_m: 10
+grasp_force_limit_n: 30

@@ -1,0 +1,86 @@
+// Driver interface of the 8 actuating units (ros2_control SystemInterface
+// style, conventions.md section 3): configure() validates the configuration
+// and opens the link, then read() / write() run every gateway cycle and
+// return a status, never throwing. A driver owns hardware: no copies.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "hx/core/config.h"
+#include "hx/tension/geometry.h"
+
+namespace hx::cable_gateway {
+
+using tension::kStringCount;
+using tension::StringArray;
+
+enum class ControlMode : std::uint8_t {
+  hybrid = 0,         // inner loop: PID on measured tension + encoder feed-forward
+  position_only = 1,  // inner loop: stiff position servo on the encoder length
+};
+
+/// Per actuating unit, one code per cycle (the most severe condition).
+enum class UnitStatus : std::uint8_t {
+  ok = 0,
+  string_slack = 1,            // measured tension below half of Tmin
+  motor_force_saturated = 2,   // inner loop asked more than the motor gives
+  force_sensor_saturated = 3,  // sensor at its range: tension unknown above it
+  fault = 4,
+};
+
+enum class DriverStatus : std::uint8_t {
+  ok = 0,
+  not_configured = 1,
+  invalid_setpoint = 2,  // non-finite value: setpoint ignored, last one kept
+  hardware_error = 3,
+};
+
+struct CableReading {
+  std::int64_t stamp_ns = 0;  // acquisition time (sim: simulated time since configure)
+  StringArray lengths_m{};    // from the encoders, string stretch compensated
+  StringArray tensions_n{};   // force sensor reading / 2
+  std::array<UnitStatus, kStringCount> unit_status{};
+};
+
+struct CableSetpoint {
+  StringArray tensions_n{};
+  /// Reference lengths for position_only mode (the tension solver's forward
+  /// kinematics); ignored in hybrid mode.
+  StringArray lengths_m{};
+  ControlMode mode = ControlMode::hybrid;
+};
+
+/// What every driver needs to know about the platform (config/cable/platform.yaml).
+struct Platform {
+  tension::Geometry geometry;
+  tension::LengthEncoder encoder;
+};
+/// Reads the frame, tension, grasp_radius and encoder sections. Throws
+/// hx::ConfigError naming file:line.
+Platform load_platform(const hx::ConfigNode& node);
+
+struct ConfigureResult {
+  bool ok = false;
+  std::string message;  // "file:line: key: ..." when !ok
+};
+
+class CableDriver {
+ public:
+  CableDriver() = default;
+  CableDriver(const CableDriver&) = delete;
+  CableDriver& operator=(const CableDriver&) = delete;
+  virtual ~CableDriver() = default;
+
+  /// Validates `driver_config` (the driver's own section) against the
+  /// `platform`, opens the link and starts with command = state (every unit
+  /// holds its current tension). Never throws.
+  virtual ConfigureResult configure(const hx::ConfigNode& driver_config, const Platform& platform) = 0;
+  /// Latest sensor values. Never throws, never allocates.
+  virtual DriverStatus read(CableReading& reading) = 0;
+  /// Applies a setpoint for the next cycle. Never throws, never allocates.
+  virtual DriverStatus write(const CableSetpoint& setpoint) = 0;
+};
+
+}  // namespace hx::cable_gateway

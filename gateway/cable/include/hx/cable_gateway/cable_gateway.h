@@ -1,0 +1,65 @@
+// The cable gateway's library core: one driver behind the safety guard.
+// The node (main.cc, DDS) calls submit_command() when an hx/cable/command
+// sample arrives (on its own thread, see conventions.md 9) and cycle() at
+// cycle_rate_hz, publishing the reading as hx/cable/state.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "hx/cable_gateway/cable_driver.h"
+#include "hx/cable_gateway/command_guard.h"
+
+namespace hx::cable_gateway {
+
+struct GatewayConfig {
+  Platform platform;
+  SafetyParams safety;
+  double cycle_rate_hz = 1000.0;
+  std::string driver_name;          // "sim"
+  hx::ConfigNode driver_section;    // the section named driver_name
+};
+
+/// Reads config/cable/gateway.yaml: `gateway: {platform, driver,
+/// cycle_rate_hz, safety}` and the driver's section. The platform path is
+/// relative to the gateway file. Throws hx::ConfigError naming file:line.
+GatewayConfig load_gateway_config(const std::string& path);
+
+/// "sim" -> SimCableDriver; nullptr for an unknown name.
+std::unique_ptr<CableDriver> make_driver(const std::string& name);
+
+struct CycleResult {
+  DriverStatus read_status = DriverStatus::not_configured;
+  DriverStatus write_status = DriverStatus::not_configured;
+  bool ok() const { return read_status == DriverStatus::ok && write_status == DriverStatus::ok; }
+};
+
+class CableGateway {
+ public:
+  /// Takes ownership of a driver (configured by configure()).
+  CableGateway(std::unique_ptr<CableDriver> driver, const SafetyParams& safety);
+  CableGateway(const CableGateway&) = delete;
+  CableGateway& operator=(const CableGateway&) = delete;
+
+  /// Configures the driver, reads the state once and starts with command =
+  /// state at now_ns.
+  ConfigureResult configure(const hx::ConfigNode& driver_section, const Platform& platform, std::int64_t now_ns);
+  /// A command from the tension solver; false when rejected (non-finite).
+  bool submit_command(const CableSetpoint& command, std::int64_t now_ns) { return guard_.submit(command, now_ns); }
+  /// One cycle: read the units into `reading`, then write the guarded
+  /// setpoint. Never throws, never allocates.
+  CycleResult cycle(std::int64_t now_ns, CableReading& reading);
+
+  const SafetyCounters& safety_counters() const { return guard_.counters(); }
+  /// The setpoint written in the last cycle (after the guard).
+  const CableSetpoint& last_setpoint() const { return last_setpoint_; }
+  CableDriver& driver() { return *driver_; }
+
+ private:
+  std::unique_ptr<CableDriver> driver_;
+  CommandGuard guard_;
+  CableSetpoint last_setpoint_;
+};
+
+}  // namespace hx::cable_gateway

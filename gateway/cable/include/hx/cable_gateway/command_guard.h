@@ -1,0 +1,61 @@
+// Safety of the cable gateway: every tension command that reaches the
+// actuating units passes through here.
+//  - non-finite commands are rejected and counted; the last good one is kept
+//  - every tension is clamped to [Tmin, Tmax] (counted per value)
+//  - the output moves towards the target at most slew_rate_n_per_s
+//  - when no good command arrived for longer than command_timeout_ns, the
+//    target becomes Tmin on every string (minimum taut tension, hybrid
+//    mode), reached at the slew rate; flagged and counted
+#pragma once
+
+#include <cstdint>
+
+#include "hx/cable_gateway/cable_driver.h"
+
+namespace hx::cable_gateway {
+
+struct SafetyParams {
+  double tension_min_n = 1.0;
+  double tension_max_n = 30.0;
+  double slew_rate_n_per_s = 3000.0;  // (30 - 1) N in < 10 ms
+  std::int64_t command_timeout_ns = 5'000'000;
+};
+
+/// Reads a `safety` section; Tmin/Tmax come from the platform geometry.
+SafetyParams load_safety_params(const hx::ConfigNode& node, const tension::Geometry& geometry);
+
+struct SafetyCounters {
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t commands_rejected_non_finite = 0;
+  std::uint64_t values_clamped = 0;         // tensions outside [Tmin, Tmax]
+  std::uint64_t cycles_slew_limited = 0;    // cycles where any string was slew limited
+  std::uint64_t timeouts = 0;               // entries into the timed-out state
+  std::uint64_t cycles_timed_out = 0;
+  bool timed_out = false;                   // now
+};
+
+class CommandGuard {
+ public:
+  explicit CommandGuard(const SafetyParams& params) : params_(params) {}
+
+  /// Command = state: the output starts at the measured tensions (clamped)
+  /// and the timeout clock starts at now_ns.
+  void reset(const StringArray& measured_tensions_n, std::int64_t now_ns);
+  /// A new command; false (and counted) when any used value is not finite.
+  bool submit(const CableSetpoint& command, std::int64_t now_ns);
+  /// The setpoint for the cycle at now_ns.
+  const CableSetpoint& update(std::int64_t now_ns);
+
+  const SafetyCounters& counters() const { return counters_; }
+  const SafetyParams& params() const { return params_; }
+
+ private:
+  SafetyParams params_;
+  CableSetpoint target_;
+  CableSetpoint output_;
+  std::int64_t last_command_ns_ = 0;
+  std::int64_t last_update_ns_ = 0;
+  SafetyCounters counters_;
+};
+
+}  // namespace hx::cable_gateway

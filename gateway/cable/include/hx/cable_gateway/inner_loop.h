@@ -1,0 +1,95 @@
+// Inner hybrid position/force loop of the 8 actuating units (paper sec. 4,
+// Fig. 8), run at the inner rate (>= 1 kHz) on the force sensor and
+// encoder readings. Output: the force each motor pulls its string with
+// (N at the string; the motor torque is that times the pulley radius).
+//
+// Hybrid mode, per string, discrete at the loop period (the paper tunes P,
+// I, D as plain numbers; we give them units so that they are dimensionless
+// per sample):
+//   e_n   = T_set - T_meas                     (N; T_meas = sensor / 2)
+//   S_n   = clamp(S_{n-1} + e_n, +-integral_limit_n / I)
+//   u_n   = T_set + P e_n + I S_n + D (e_n - e_{n-1})          (N, N/N)
+//         - m_ff a_hat - b_ff v_hat - c_ff sat(v_hat / v_eps)   (encoder)
+// where v_hat, a_hat are the string velocity and acceleration (payout
+// positive) from the encoder, low-pass filtered. The tension reference goes
+// straight to the motor (feed-forward, the "reference of force" of Fig. 8),
+// the PID removes what friction, inertia and the string dynamics make of
+// it, and the encoder terms are the position branch of Fig. 8: they cancel
+// the motor's reflected inertia and friction that the user would otherwise
+// drag along (they are feed-forward of the string's motion, not a position
+// servo, so they add no stiffness). P = 0.8, I = 0.3, D = 0 are the paper's
+// optimum (sec. 4).
+//
+// Position-only mode (the paper's first controller, Fig. 7): a stiff servo
+// on the encoder length towards the reference length minus the stretch the
+// set tension would cause, plus the tension set point as feed-forward:
+//   u = T_set + k_pos (l_enc - l_free_ref) + d_pos (v_hat - v_ref)
+// The tension is then whatever the string's elasticity makes of the length
+// error; no force feedback.
+#pragma once
+
+#include <array>
+
+#include "hx/cable_gateway/cable_driver.h"
+#include "hx/core/config.h"
+
+namespace hx::cable_gateway {
+
+struct HybridGains {
+  double p = 0.8;  // N per N of tension error
+  double i = 0.3;  // N per N of accumulated (summed per sample) error
+  double d = 0.0;  // N per N of error change per sample
+  double integral_limit_n = 1.0;          // |I S| bound (anti wind-up; larger winds up while slack)
+  double inertia_feedforward_kg = 0.044;  // m_ff: the motor's reflected mass
+  double viscous_feedforward_n_s_per_m = 0.2;
+  double coulomb_feedforward_n = 0.10;
+  double coulomb_velocity_epsilon_mps = 0.05;  // > encoder velocity noise
+};
+
+struct PositionGains {
+  double stiffness_n_per_m = 5000.0;  // k_pos
+  double damping_n_s_per_m = 20.0;    // d_pos
+};
+
+struct InnerLoopParams {
+  double rate_hz = 1000.0;
+  HybridGains hybrid;
+  PositionGains position;
+  double velocity_filter_hz = 50.0;
+  double acceleration_filter_hz = 10.0;
+  double max_force_n = 30.0;             // motor limit (saturation is reported)
+  double axial_stiffness_n = 20000.0;    // EA, for the position-mode stretch offset
+};
+
+/// Reads a `controller` section (all keys optional).
+InnerLoopParams load_inner_loop_params(const hx::ConfigNode& node);
+
+/// Per-string state of the inner loop. Allocation free.
+class InnerLoop {
+ public:
+  explicit InnerLoop(const InnerLoopParams& params);
+
+  /// Starts with command = state: no accumulated error, filters at rest at
+  /// the given encoder lengths.
+  void reset(const StringArray& encoder_lengths_m);
+  /// One loop period: returns the motor force for each string (N, clamped to
+  /// +-max_force_n); `saturated[i]` tells whether string i was clamped.
+  const StringArray& update(const StringArray& measured_tensions_n, const StringArray& encoder_lengths_m,
+                            const CableSetpoint& setpoint);
+  const std::array<bool, kStringCount>& saturated() const { return saturated_; }
+  const StringArray& velocity_estimate_mps() const { return velocity_mps_; }
+  const InnerLoopParams& params() const { return params_; }
+
+ private:
+  InnerLoopParams params_;
+  double dt_s_;
+  double velocity_alpha_, acceleration_alpha_;
+  StringArray error_sum_{}, previous_error_{}, previous_length_m_{}, velocity_mps_{}, acceleration_mps2_{};
+  StringArray previous_reference_m_{};
+  bool have_reference_ = false;
+  ControlMode previous_mode_ = ControlMode::hybrid;
+  StringArray force_n_{};
+  std::array<bool, kStringCount> saturated_{};
+};
+
+}  // namespace hx::cable_gateway

@@ -1,0 +1,63 @@
+#include "hx/cable_gateway/cable_gateway.h"
+
+#include <filesystem>
+
+#include "hx/cable_gateway/sim_driver.h"
+
+namespace hx::cable_gateway {
+
+Platform load_platform(const hx::ConfigNode& node) {
+  Platform platform;
+  platform.geometry = tension::load_geometry(node);
+  platform.encoder = tension::load_length_encoder(node);
+  return platform;
+}
+
+GatewayConfig load_gateway_config(const std::string& path) {
+  const hx::ConfigNode root = hx::load_config(path);
+  const hx::ConfigNode gateway = root.child("gateway");
+  gateway.expect_only_keys({"platform", "driver", "cycle_rate_hz", "safety"});
+  std::string platform_path = gateway.get<std::string>("platform");
+  if (!platform_path.empty() && platform_path[0] != '/') {
+    platform_path = (std::filesystem::path(path).parent_path() / platform_path).string();
+  }
+  const hx::ConfigNode platform_node = hx::load_config(platform_path);
+  Platform platform = load_platform(platform_node);
+  const std::string driver_name = gateway.get<std::string>("driver");
+  if (driver_name != "sim") gateway.child("driver").fail("unknown driver '" + driver_name + "' (known: sim)");
+  GatewayConfig config{platform,
+                       gateway.has("safety") ? load_safety_params(gateway.child("safety"), platform.geometry)
+                                             : load_safety_params(hx::parse_config("{}", path), platform.geometry),
+                       gateway.get_in_range_or<double>("cycle_rate_hz", 10.0, 10000.0, 1000.0), driver_name,
+                       root.child(driver_name)};
+  return config;
+}
+
+std::unique_ptr<CableDriver> make_driver(const std::string& name) {
+  if (name == "sim") return std::make_unique<SimCableDriver>();
+  return nullptr;
+}
+
+CableGateway::CableGateway(std::unique_ptr<CableDriver> driver, const SafetyParams& safety)
+    : driver_(std::move(driver)), guard_(safety) {}
+
+ConfigureResult CableGateway::configure(const hx::ConfigNode& driver_section, const Platform& platform,
+                                        std::int64_t now_ns) {
+  ConfigureResult result = driver_->configure(driver_section, platform);
+  if (!result.ok) return result;
+  CableReading reading;
+  if (driver_->read(reading) != DriverStatus::ok) return {false, "driver: first read failed"};
+  guard_.reset(reading.tensions_n, now_ns);
+  last_setpoint_ = guard_.update(now_ns);
+  return result;
+}
+
+CycleResult CableGateway::cycle(std::int64_t now_ns, CableReading& reading) {
+  CycleResult result;
+  result.read_status = driver_->read(reading);
+  last_setpoint_ = guard_.update(now_ns);
+  result.write_status = driver_->write(last_setpoint_);
+  return result;
+}
+
+}  // namespace hx::cable_gateway

@@ -1,0 +1,79 @@
+#include "hx/cable_gateway/command_guard.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hx::cable_gateway {
+
+SafetyParams load_safety_params(const hx::ConfigNode& node, const tension::Geometry& geometry) {
+  node.expect_only_keys({"slew_rate_n_per_s", "command_timeout_ms"});
+  SafetyParams p;
+  p.tension_min_n = geometry.tension_min_n;
+  p.tension_max_n = geometry.tension_max_n;
+  p.slew_rate_n_per_s = node.get_in_range_or<double>("slew_rate_n_per_s", 1.0, 1e6, p.slew_rate_n_per_s);
+  const double timeout_ms = node.get_in_range_or<double>("command_timeout_ms", 0.1, 10000.0, 5.0);
+  p.command_timeout_ns = static_cast<std::int64_t>(std::llround(timeout_ms * 1e6));
+  return p;
+}
+
+void CommandGuard::reset(const StringArray& measured_tensions_n, std::int64_t now_ns) {
+  output_ = CableSetpoint{};
+  for (int s = 0; s < kStringCount; ++s) {
+    const double t = std::isfinite(measured_tensions_n[s]) ? measured_tensions_n[s] : params_.tension_min_n;
+    output_.tensions_n[s] = std::clamp(t, params_.tension_min_n, params_.tension_max_n);
+  }
+  target_ = output_;
+  last_command_ns_ = now_ns;
+  last_update_ns_ = now_ns;
+  counters_ = SafetyCounters{};
+}
+
+bool CommandGuard::submit(const CableSetpoint& command, std::int64_t now_ns) {
+  const bool uses_lengths = command.mode == ControlMode::position_only;
+  for (int s = 0; s < kStringCount; ++s) {
+    if (!std::isfinite(command.tensions_n[s]) || (uses_lengths && !std::isfinite(command.lengths_m[s]))) {
+      ++counters_.commands_rejected_non_finite;
+      return false;
+    }
+  }
+  target_.mode = command.mode;
+  target_.lengths_m = command.lengths_m;
+  for (int s = 0; s < kStringCount; ++s) {
+    const double t = command.tensions_n[s];
+    if (t < params_.tension_min_n || t > params_.tension_max_n) ++counters_.values_clamped;
+    target_.tensions_n[s] = std::clamp(t, params_.tension_min_n, params_.tension_max_n);
+  }
+  last_command_ns_ = now_ns;
+  ++counters_.commands_accepted;
+  return true;
+}
+
+const CableSetpoint& CommandGuard::update(std::int64_t now_ns) {
+  const bool timed_out = now_ns - last_command_ns_ > params_.command_timeout_ns;
+  if (timed_out && !counters_.timed_out) ++counters_.timeouts;
+  counters_.timed_out = timed_out;
+  if (timed_out) {
+    ++counters_.cycles_timed_out;
+    target_.tensions_n.fill(params_.tension_min_n);
+    target_.mode = ControlMode::hybrid;  // the safe state: minimum taut tension
+  }
+  const double dt_s = std::max<std::int64_t>(0, now_ns - last_update_ns_) * 1e-9;
+  last_update_ns_ = now_ns;
+  const double max_step = params_.slew_rate_n_per_s * dt_s;
+  bool limited = false;
+  for (int s = 0; s < kStringCount; ++s) {
+    const double step = target_.tensions_n[s] - output_.tensions_n[s];
+    if (std::abs(step) > max_step) {
+      limited = true;
+      output_.tensions_n[s] += std::copysign(max_step, step);
+    } else {
+      output_.tensions_n[s] = target_.tensions_n[s];
+    }
+  }
+  if (limited) ++counters_.cycles_slew_limited;
+  output_.mode = target_.mode;
+  output_.lengths_m = target_.lengths_m;
+  return output_;
+}
+
+}  // namespace hx::cable_gateway

@@ -1,0 +1,113 @@
+#include "hx/cable_gateway/inner_loop.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hx::cable_gateway {
+
+namespace {
+
+/// First-order low-pass coefficient for a cutoff at `rate_hz` sampling.
+double low_pass_alpha(double cutoff_hz, double rate_hz) {
+  const double dt = 1.0 / rate_hz;
+  const double tau = 1.0 / (2.0 * M_PI * cutoff_hz);
+  return dt / (tau + dt);
+}
+
+}  // namespace
+
+InnerLoopParams load_inner_loop_params(const hx::ConfigNode& node) {
+  node.expect_only_keys({"rate_hz", "hybrid", "position_only", "velocity_filter_hz", "acceleration_filter_hz"});
+  InnerLoopParams p;
+  p.rate_hz = node.get_in_range_or<double>("rate_hz", 500.0, 100000.0, p.rate_hz);
+  p.velocity_filter_hz = node.get_in_range_or<double>("velocity_filter_hz", 1.0, p.rate_hz / 2.0, p.velocity_filter_hz);
+  p.acceleration_filter_hz =
+      node.get_in_range_or<double>("acceleration_filter_hz", 1.0, p.rate_hz / 2.0, p.acceleration_filter_hz);
+  if (auto h = node.optional_child("hybrid")) {
+    h->expect_only_keys({"p", "i", "d", "integral_limit_n", "inertia_feedforward_kg", "viscous_feedforward_n_s_per_m",
+                         "coulomb_feedforward_n", "coulomb_velocity_epsilon_mps"});
+    HybridGains& g = p.hybrid;
+    g.p = h->get_in_range_or<double>("p", 0.0, 100.0, g.p);
+    g.i = h->get_in_range_or<double>("i", 0.0, 100.0, g.i);
+    g.d = h->get_in_range_or<double>("d", 0.0, 100.0, g.d);
+    g.integral_limit_n = h->get_in_range_or<double>("integral_limit_n", 0.0, 1000.0, g.integral_limit_n);
+    g.inertia_feedforward_kg = h->get_in_range_or<double>("inertia_feedforward_kg", 0.0, 10.0, g.inertia_feedforward_kg);
+    g.viscous_feedforward_n_s_per_m =
+        h->get_in_range_or<double>("viscous_feedforward_n_s_per_m", 0.0, 100.0, g.viscous_feedforward_n_s_per_m);
+    g.coulomb_feedforward_n = h->get_in_range_or<double>("coulomb_feedforward_n", 0.0, 10.0, g.coulomb_feedforward_n);
+    g.coulomb_velocity_epsilon_mps =
+        h->get_in_range_or<double>("coulomb_velocity_epsilon_mps", 1e-5, 1.0, g.coulomb_velocity_epsilon_mps);
+  }
+  if (auto q = node.optional_child("position_only")) {
+    q->expect_only_keys({"stiffness_n_per_m", "damping_n_s_per_m"});
+    p.position.stiffness_n_per_m = q->get_in_range_or<double>("stiffness_n_per_m", 0.0, 1e7, p.position.stiffness_n_per_m);
+    p.position.damping_n_s_per_m = q->get_in_range_or<double>("damping_n_s_per_m", 0.0, 1e5, p.position.damping_n_s_per_m);
+  }
+  return p;
+}
+
+InnerLoop::InnerLoop(const InnerLoopParams& params)
+    : params_(params),
+      dt_s_(1.0 / params.rate_hz),
+      velocity_alpha_(low_pass_alpha(params.velocity_filter_hz, params.rate_hz)),
+      acceleration_alpha_(low_pass_alpha(params.acceleration_filter_hz, params.rate_hz)) {}
+
+void InnerLoop::reset(const StringArray& encoder_lengths_m) {
+  error_sum_.fill(0.0);
+  previous_error_.fill(0.0);
+  velocity_mps_.fill(0.0);
+  acceleration_mps2_.fill(0.0);
+  force_n_.fill(0.0);
+  saturated_.fill(false);
+  previous_length_m_ = encoder_lengths_m;
+  have_reference_ = false;
+}
+
+const StringArray& InnerLoop::update(const StringArray& measured_tensions_n, const StringArray& encoder_lengths_m,
+                                     const CableSetpoint& setpoint) {
+  const HybridGains& g = params_.hybrid;
+  const bool position_mode = setpoint.mode == ControlMode::position_only;
+  if (setpoint.mode != previous_mode_) {
+    error_sum_.fill(0.0);
+    have_reference_ = false;
+    previous_mode_ = setpoint.mode;
+  }
+  for (int s = 0; s < kStringCount; ++s) {
+    // String motion from the encoder (payout positive), filtered.
+    const double raw_velocity = (encoder_lengths_m[s] - previous_length_m_[s]) / dt_s_;
+    previous_length_m_[s] = encoder_lengths_m[s];
+    const double previous_velocity = velocity_mps_[s];
+    velocity_mps_[s] += velocity_alpha_ * (raw_velocity - velocity_mps_[s]);
+    const double raw_acceleration = (velocity_mps_[s] - previous_velocity) / dt_s_;
+    acceleration_mps2_[s] += acceleration_alpha_ * (raw_acceleration - acceleration_mps2_[s]);
+
+    const double set = setpoint.tensions_n[s];
+    double force = 0.0;
+    if (!position_mode) {
+      const double error = set - measured_tensions_n[s];
+      if (g.i > 0.0) {
+        const double sum_limit = g.integral_limit_n / g.i;
+        error_sum_[s] = std::clamp(error_sum_[s] + error, -sum_limit, sum_limit);
+      }
+      force = set + g.p * error + g.i * error_sum_[s] + g.d * (error - previous_error_[s]);
+      previous_error_[s] = error;
+      const double v = velocity_mps_[s];
+      force -= g.inertia_feedforward_kg * acceleration_mps2_[s] + g.viscous_feedforward_n_s_per_m * v +
+               g.coulomb_feedforward_n * std::clamp(v / g.coulomb_velocity_epsilon_mps, -1.0, 1.0);
+    } else {
+      const double reference = setpoint.lengths_m[s];
+      const double reference_velocity = have_reference_ ? (reference - previous_reference_m_[s]) / dt_s_ : 0.0;
+      previous_reference_m_[s] = reference;
+      // The free length that, stretched to `reference`, carries `set`.
+      const double free_reference = reference / (1.0 + set / params_.axial_stiffness_n);
+      force = set + params_.position.stiffness_n_per_m * (encoder_lengths_m[s] - free_reference) +
+              params_.position.damping_n_s_per_m * (velocity_mps_[s] - reference_velocity);
+    }
+    saturated_[s] = std::abs(force) > params_.max_force_n;
+    force_n_[s] = std::clamp(force, -params_.max_force_n, params_.max_force_n);
+  }
+  have_reference_ = position_mode;
+  return force_n_;
+}
+
+}  // namespace hx::cable_gateway
