@@ -1,6 +1,9 @@
 # The hx command (deploy/cli) and the deployment files (config/deploy).
-add_executable(hx cli/main.cc cli/scan.cc cli/topics.cc cli/echo.cc cli/status.cc cli/launch.cc)
-target_link_libraries(hx PRIVATE hx_core hx_idl_text)
+add_executable(hx cli/main.cc cli/scan.cc cli/topics.cc cli/echo.cc cli/status.cc cli/launch.cc
+                  cli/record.cc cli/info.cc cli/replay.cc)
+target_link_libraries(hx PRIVATE hx_core hx_idl_text hx_recorder_core)
+# `hx record` runs the recorder node (components/recorder) found next to hx.
+add_dependencies(hx hx_recorder)
 hx_warnings(hx)
 
 # Demo, test and benchmark nodes.

@@ -13,3 +13,20 @@ hx_add_integration_test(dds_exchange_test SOURCES dds_exchange_test.cc DEPS yaml
 add_dependencies(dds_exchange_test hx_probe)
 hx_add_integration_test(cli_test SOURCES cli_test.cc DEPS yaml-cpp)
 add_dependencies(cli_test hx hx_probe)
+if(TARGET hx_lookup AND TARGET hx_dexmo_gateway_node)
+  # The glove loop (gateway/dexmo + components/lookup nodes), domains 91-95.
+  hx_add_integration_test(glove_scenario_test SOURCES glove_scenario_test.cc DEPS hx_core hx_lookup)
+  add_dependencies(glove_scenario_test hx_dexmo_gateway_node hx_lookup_service hx_analytic_scene)
+endif()
+hx_add_integration_test(recorder_test SOURCES recorder_test.cc DEPS hx_recorder_core yaml-cpp)
+if(TARGET recorder_test)
+  add_dependencies(recorder_test hx hx_recorder hx_probe)
+  # The compatibility case runs tests/mcap_compat/check.mjs (deploy/install-deps installs node and the packages).
+  find_program(HX_NODE_EXECUTABLE node)
+  set_property(TEST recorder_test APPEND PROPERTY ENVIRONMENT "HX_NODE=${HX_NODE_EXECUTABLE}")
+endif()
+if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment)
+  # The 8-string platform loop (gateway/cable + components/tension + components/demo_env nodes), domains 100-105.
+  hx_add_integration_test(cable_scenario_test SOURCES cable_scenario_test.cc DEPS hx_core yaml-cpp Eigen3::Eigen)
+  add_dependencies(cable_scenario_test hx_cable_gateway_node hx_tension_solver hx_demo_environment)
+endif()

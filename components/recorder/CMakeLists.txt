@@ -25,3 +25,19 @@ if(HX_BUILD_TESTS)
   set_tests_properties(mcap_compat_test PROPERTIES TIMEOUT 120 LABELS compat
     ENVIRONMENT "HX_NODE=${NODE};HX_MCAP_COMPAT_DIR=${HX_MCAP_COMPAT_DIR};HX_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endif()
+
+# hx_recorder_core: the DDS-free recorder logic (samples -> MCAP schemas, channels
+# and messages; QoS in channel metadata; per-writer seq gaps) and the replay
+# schedule. The node below and `hx replay` wire it to DDS.
+hx_add_library(hx_recorder_core
+  SOURCES src/recording.cc src/replay.cc
+  DEPS hx_mcap hx_idl_text)
+
+hx_add_test(recording_test SOURCES test/recording_test.cc DEPS hx_recorder_core hx_idl)
+hx_add_test(replay_schedule_test SOURCES test/replay_schedule_test.cc DEPS hx_recorder_core)
+hx_add_benchmark(recorder_bench SOURCES bench/recorder_bench.cc DEPS hx_recorder_core)
+
+# hx_recorder: the node (DDS discovery, raw readers, ComponentStatus).
+add_executable(hx_recorder node/recorder_main.cc)
+target_link_libraries(hx_recorder PRIVATE hx_recorder_core hx_core)
+hx_warnings(hx_recorder)

@@ -1,6 +1,7 @@
 # Dexmo gateway with the built-in simulated glove (gateway/dexmo).
 driver: sim
 side: right
+loop_rate_hz: 100             # gateway loop = sim sensor rate (reads, state, writes)
 safety:
   command_timeout_ms: 100     # no command for longer -> every stiffness 0
   max_stiffness: 1.5          # a_max (seed 000: fits valid over 0..1.5)

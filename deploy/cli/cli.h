@@ -22,6 +22,12 @@ void add_topics_command(CLI::App& app);
 void add_echo_command(CLI::App& app);
 void add_status_command(CLI::App& app);
 void add_launch_command(CLI::App& app);
+void add_record_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+void add_replay_command(CLI::App& app);
+
+/// The directory of the running hx executable (where its sibling nodes are).
+std::string executable_directory();
 
 /// Prints the ComponentStatus table seen within `timeout_s`; returns the
 /// number of components (used by `hx status` and `hx launch --status-every`).

@@ -1,6 +1,9 @@
 // hx — the command-line front end of an hx deployment.
-//   hx topics | echo TOPIC | status | launch FILE
+//   hx topics | echo TOPIC | status | launch FILE | record | info FILE | replay FILE
 #include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <climits>
 
 #include <cstdlib>
 #include <iostream>
@@ -33,6 +36,14 @@ void add_domain_options(CLI::App& app, DomainOptions& options) {
       ->capture_default_str();
 }
 
+std::string executable_directory() {
+  char path[PATH_MAX] = {0};
+  const ssize_t n = readlink("/proc/self/exe", path, sizeof(path) - 1);
+  if (n <= 0) return ".";
+  const std::string s(path, static_cast<std::size_t>(n));
+  return s.substr(0, s.rfind('/'));
+}
+
 }  // namespace hx::cli
 
 int main(int argc, char** argv) {
@@ -47,6 +58,9 @@ int main(int argc, char** argv) {
   hx::cli::add_echo_command(app);
   hx::cli::add_status_command(app);
   hx::cli::add_launch_command(app);
+  hx::cli::add_record_command(app);
+  hx::cli::add_info_command(app);
+  hx::cli::add_replay_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

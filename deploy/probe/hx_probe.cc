@@ -3,9 +3,11 @@
 //
 //   hx_probe publish   --topic T --rate R [--profile P] [--count N]
 //       writes hx::Signal (a 0.5 Hz sine) on T at R Hz.
-//   hx_probe filter    --in T1 --out T2 --rate R
+//   hx_probe filter    --in T1 --out T2 --rate R [--per-sample]
 //       reads hx::Signal on T1 (control_fast), low-pass filters it, writes it
-//       on T2 at R Hz (control_slow).
+//       on T2 at R Hz (control_slow). With --per-sample it writes one output
+//       per input instead (inputs kept in a deep reader history), so that its
+//       outputs are a pure function of the input sequence (replay tests).
 //   hx_probe subscribe --topic T [--profile P] --report FILE
 //       counts samples and seq gaps, measures the rate and the first
 //       deadline miss after the last sample; writes a JSON report at exit.
@@ -17,6 +19,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -42,6 +45,7 @@ struct ProbeOptions {
   double hold_s = 0.0;
   int wait_readers = 0;
   bool no_data_sharing = false;
+  bool per_sample = false;
 };
 
 template <class Qos>
@@ -59,6 +63,9 @@ int run_publish(hx::NodeRuntime& node, const ProbeOptions& o) {
   while (writer.matched_readers() < o.wait_readers && hx::monotonic_ns() < wait_until && !node.stop_requested())
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   if (writer.matched_readers() < o.wait_readers) spdlog::warn("only {} readers matched", writer.matched_readers());
+  // The readers' side of the match may lag ours (a best-effort reader drops
+  // samples of a writer it has not matched yet).
+  if (o.wait_readers > 0) std::this_thread::sleep_for(std::chrono::milliseconds(300));
   hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
   node.set_state(hx::NodeState::kRunning);
   const int64_t start = hx::monotonic_ns();
@@ -77,7 +84,49 @@ int run_publish(hx::NodeRuntime& node, const ProbeOptions& o) {
   return 0;
 }
 
+// One output per input: value and values[i] low-pass filtered in input order.
+int run_filter_per_sample(hx::NodeRuntime& node, const ProbeOptions& o) {
+  hx::Participant& p = node.participant();
+  constexpr int kDepth = 4096;
+  auto reader_qos = p.reader_qos("control_fast");
+  reader_qos.history().depth = kDepth;
+  reader_qos.resource_limits().max_samples = kDepth;
+  reader_qos.resource_limits().max_samples_per_instance = kDepth;
+  // Over the shared-memory transport a late reader thread finds its samples
+  // queued; with data-sharing, a keep-last-1 writer would overwrite them.
+  reader_qos.data_sharing().off();
+  auto writer_qos = p.writer_qos("control_slow");
+  writer_qos.history().depth = kDepth;
+  writer_qos.resource_limits().max_samples = kDepth;
+  writer_qos.resource_limits().max_samples_per_instance = kDepth;
+  hx::Wakeup wakeup;
+  hx::Reader<hx::SignalPubSubType> reader(p, o.in_topic, reader_qos, &wakeup, node.input_deadline_sink());
+  hx::Writer<hx::SignalPubSubType> writer(p, o.out_topic, writer_qos, node.name());
+  hx::Signal in, out;
+  double filtered = 0.0;
+  std::array<double, 8> filtered_values{};
+  uint64_t received = 0;
+  std::atomic<double>& received_metric = node.metric("received");
+  node.set_state(hx::NodeState::kRunning);
+  while (!node.stop_requested()) {
+    wakeup.wait_for(std::chrono::milliseconds(20));
+    while (reader.take_next(in)) {
+      filtered += 0.05 * (in.value() - filtered);
+      out.value(filtered);
+      for (int i = 0; i < 8; ++i) {
+        filtered_values[i] += 0.05 * (in.values()[i] - filtered_values[i]);
+        out.values()[i] = filtered_values[i];
+      }
+      writer.write(out);
+      ++received;
+    }
+    received_metric.store(static_cast<double>(received));
+  }
+  return 0;
+}
+
 int run_filter(hx::NodeRuntime& node, const ProbeOptions& o) {
+  if (o.per_sample) return run_filter_per_sample(node, o);
   hx::Participant& p = node.participant();
   hx::Reader<hx::SignalPubSubType> reader(p, o.in_topic, "control_fast", nullptr, node.input_deadline_sink());
   hx::Writer<hx::SignalPubSubType> writer(p, o.out_topic, "control_slow", node.name());
@@ -235,6 +284,7 @@ int main(int argc, char** argv) {
   add_common(filter);
   filter->add_option("--in", o.in_topic, "Input topic")->capture_default_str();
   filter->add_option("--out", o.out_topic, "Output topic")->capture_default_str();
+  filter->add_flag("--per-sample", o.per_sample, "One output per input (deterministic given the inputs)");
   CLI::App* subscribe = app.add_subcommand("subscribe", "Count hx::Signal samples, gaps, rate and deadline misses");
   add_common(subscribe);
   subscribe->add_option("--topic", o.topic, "Topic")->capture_default_str();

@@ -1,5 +1,5 @@
 # hx_dexmo_gateway: glove driver interface, `sim` driver, command safety.
-# No DDS (the lead adds the node main.cc).
+# The library has no DDS; node/main.cc (hx_dexmo_gateway) wires it to topics.
 hx_add_library(hx_dexmo_gateway
   SOURCES src/sim_glove.cc src/command_safety.cc
   DEPS hx_hand hx_core_util)
@@ -14,3 +14,10 @@ foreach(t sim_glove_test command_safety_test glove_grasp_test)
     target_compile_definitions(${t} PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()
+
+# The gateway node (DDS side): hx_dexmo_gateway.
+add_executable(hx_dexmo_gateway_node node/main.cc)
+set_target_properties(hx_dexmo_gateway_node PROPERTIES OUTPUT_NAME hx_dexmo_gateway)
+target_link_libraries(hx_dexmo_gateway_node PRIVATE hx_dexmo_gateway hx_core)
+target_compile_definitions(hx_dexmo_gateway_node PRIVATE HX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hx_warnings(hx_dexmo_gateway_node)

@@ -65,36 +65,50 @@ int64_t duration_ns(const eprosima::fastrtps::Duration_t& d) {
   return int64_t{d.seconds} * 1'000'000'000 + d.nanosec;
 }
 
+eprosima::fastrtps::Duration_t to_duration(int64_t ns) {
+  if (ns < 0) return eprosima::fastrtps::c_TimeInfinite;
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1'000'000'000),
+                                        static_cast<uint32_t>(ns % 1'000'000'000));
+}
+
+}  // namespace
+
+namespace {
+
+// WriterDiscoveryInfo and ReaderDiscoveryInfo carry the same fields.
+template <class ProxyData>
+EndpointInfo endpoint_info(bool is_writer, bool alive, const ProxyData& data) {
+  EndpointInfo e;
+  e.is_writer = is_writer;
+  e.alive = alive;
+  e.topic = data.topicName().to_string();
+  e.type = data.typeName().to_string();
+  e.guid = guid_to_string(data.guid());
+  e.participant_guid_prefix = prefix_to_string(data.guid().guidPrefix);
+  e.reliable = data.m_qos.m_reliability.kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  e.transient_local = data.m_qos.m_durability.kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+  e.deadline_ns = duration_ns(data.m_qos.m_deadline.period);
+  e.liveliness = data.m_qos.m_liveliness.kind;
+  e.liveliness_lease_ns = duration_ns(data.m_qos.m_liveliness.lease_duration);
+  e.exclusive_ownership = data.m_qos.m_ownership.kind == eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
+  return e;
+}
+
 }  // namespace
 
 void DiscoveryMonitor::on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) {
-  EndpointInfo e;
-  e.is_writer = true;
-  e.alive = info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ||
-            info.status == rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER;
-  e.topic = info.info.topicName().to_string();
-  e.type = info.info.typeName().to_string();
-  e.guid = guid_to_string(info.info.guid());
-  e.participant_guid_prefix = prefix_to_string(info.info.guid().guidPrefix);
-  e.reliable = info.info.m_qos.m_reliability.kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
-  e.transient_local = info.info.m_qos.m_durability.kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
-  e.deadline_ns = duration_ns(info.info.m_qos.m_deadline.period);
+  const bool alive = info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ||
+                     info.status == rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER;
+  EndpointInfo e = endpoint_info(true, alive, info.info);
+  e.ownership_strength = static_cast<int32_t>(info.info.m_qos.m_ownershipStrength.value);
   std::lock_guard<std::mutex> lock(mutex_);
   pending_.push_back(std::move(e));
 }
 
 void DiscoveryMonitor::on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) {
-  EndpointInfo e;
-  e.is_writer = false;
-  e.alive = info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER ||
-            info.status == rtps::ReaderDiscoveryInfo::CHANGED_QOS_READER;
-  e.topic = info.info.topicName().to_string();
-  e.type = info.info.typeName().to_string();
-  e.guid = guid_to_string(info.info.guid());
-  e.participant_guid_prefix = prefix_to_string(info.info.guid().guidPrefix);
-  e.reliable = info.info.m_qos.m_reliability.kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
-  e.transient_local = info.info.m_qos.m_durability.kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
-  e.deadline_ns = duration_ns(info.info.m_qos.m_deadline.period);
+  const bool alive = info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER ||
+                     info.status == rtps::ReaderDiscoveryInfo::CHANGED_QOS_READER;
+  EndpointInfo e = endpoint_info(false, alive, info.info);
   std::lock_guard<std::mutex> lock(mutex_);
   pending_.push_back(std::move(e));
 }
@@ -138,15 +152,37 @@ bool RawReader::take_next(RawSample& out, dds::SampleInfo& info) {
   return false;
 }
 
+namespace {
+RawWriterQos simple_writer_qos(bool reliable, bool transient_local, int history_depth) {
+  RawWriterQos q;
+  q.reliable = reliable;
+  q.transient_local = transient_local;
+  q.history_depth = history_depth;
+  return q;
+}
+}  // namespace
+
 RawWriter::RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
                      bool reliable, bool transient_local, int history_depth)
+    : RawWriter(participant, topic, type_name, simple_writer_qos(reliable, transient_local, history_depth)) {}
+
+RawWriter::RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
+                     const RawWriterQos& offered)
     : participant_(participant) {
   dds::Topic& t = participant.topic(topic, dds::TypeSupport(new RawPubSubType(type_name)));
   dds::DataWriterQos qos = participant.publisher().get_default_datawriter_qos();
-  qos.reliability().kind = reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
-  qos.durability().kind = transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  qos.reliability().kind = offered.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind =
+      offered.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = history_depth;
+  qos.history().depth = offered.history_depth;
+  qos.deadline().period = to_duration(offered.deadline_ns);
+  qos.liveliness().kind = offered.liveliness;
+  qos.liveliness().lease_duration = to_duration(offered.liveliness_lease_ns);
+  // Announce well within the lease (the hx profiles use 20 ms for a 50 ms lease).
+  if (offered.liveliness_lease_ns > 0) qos.liveliness().announcement_period = to_duration(offered.liveliness_lease_ns * 2 / 5);
+  qos.ownership().kind = offered.exclusive_ownership ? dds::EXCLUSIVE_OWNERSHIP_QOS : dds::SHARED_OWNERSHIP_QOS;
+  qos.ownership_strength().value = static_cast<uint32_t>(offered.ownership_strength);
   qos.endpoint().history_memory_policy = rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   qos.data_sharing().off();
   writer_ = participant.publisher().create_datawriter(&t, qos);

@@ -14,6 +14,7 @@
 #include "hx/cablePubSubTypes.h"
 #include "hx/core/config.h"
 #include "hx/core/loop.h"
+#include "hx/core/msg_eigen.h"
 #include "hx/core/node.h"
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
@@ -43,6 +44,10 @@ int main(int argc, char** argv) {
     hx::Writer<hx::WrenchRequestPubSubType> wrench_out(p, "hx/cable/wrench_request", "control_fast", node.name());
     std::atomic<double>& grasped_metric = node.metric("grasped");
     std::atomic<double>& contact_metric = node.metric("wall_contact");
+    // Where the cylinder is (it follows the hand while grasped).
+    std::atomic<double>& object_x_metric = node.metric("object_x_m");
+    std::atomic<double>& object_y_metric = node.metric("object_y_m");
+    std::atomic<double>& object_z_metric = node.metric("object_z_m");
     hx::EffectorState in;
     hx::WrenchRequest out;
     hx::demo_env::EffectorState effector;
@@ -50,26 +55,24 @@ int main(int argc, char** argv) {
     hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
     while (loop.wait_next(node.stop_flag())) {
       if (!effector_in.take_latest(in) || in.status() != hx::KINEMATICS_OK) continue;
-      const hx::Pose& pose = in.world_from_effector();
-      effector.position_m = Eigen::Vector3d(pose.position().x(), pose.position().y(), pose.position().z());
-      effector.orientation = Eigen::Quaterniond(pose.orientation().w(), pose.orientation().x(), pose.orientation().y(),
-                                                pose.orientation().z());
+      effector.position_m = hx::to_eigen(in.world_from_effector().position());
+      effector.orientation = hx::to_eigen(in.world_from_effector().orientation());
       effector.grasp_radius_m = in.grasp_radius_m();
-      effector.velocity_mps = Eigen::Vector3d(in.linear_velocity().x(), in.linear_velocity().y(), in.linear_velocity().z());
+      effector.velocity_mps = hx::to_eigen(in.linear_velocity());
       effector.grasp_rate_mps = in.grasp_radius_rate();
       const hx::demo_env::WrenchRequest w = hx::demo_env::compute_wrench(model, data, effector);
       out.effector_seq(in.header().seq());
-      out.force_n().x(w.force_n.x());
-      out.force_n().y(w.force_n.y());
-      out.force_n().z(w.force_n.z());
-      out.moment_nm().x(w.moment_nm.x());
-      out.moment_nm().y(w.moment_nm.y());
-      out.moment_nm().z(w.moment_nm.z());
+      hx::to_msg(w.force_n, out.force_n());
+      hx::to_msg(w.moment_nm, out.moment_nm());
       out.grasp_force_n(w.grasp_force_n);
       out.grasp_enabled(true);
       wrench_out.write(out);
       grasped_metric.store(w.grasped ? 1.0 : 0.0);
       contact_metric.store(w.wall_contact ? 1.0 : 0.0);
+      const Eigen::Vector3d object = data.world_from_object.translation();
+      object_x_metric.store(object.x());
+      object_y_metric.store(object.y());
+      object_z_metric.store(object.z());
     }
   } catch (const hx::ConfigError& e) {
     std::fprintf(stderr, "hx_demo_environment: %s\n", e.what());

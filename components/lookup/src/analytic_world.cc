@@ -1,5 +1,7 @@
 #include "hx/lookup/analytic_world.h"
 
+#include "hx/core/config.h"
+
 #include <cmath>
 #include <limits>
 
@@ -135,5 +137,82 @@ SurfaceQuery AnalyticWorld::closest_surface(const Eigen::Vector3d& point_world) 
   if (!std::isfinite(best.distance_m)) best = SurfaceQuery{};
   return best;
 }
+
+Eigen::Isometry3d load_pose(const ConfigNode& node) {
+  node.expect_only_keys({"position", "rpy_deg"});
+  const std::vector<double> p = node.get_vector("position", 3);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() << p[0], p[1], p[2];
+  if (node.has("rpy_deg")) {
+    const std::vector<double> r = node.get_vector("rpy_deg", 3);
+    constexpr double kDeg = M_PI / 180.0;
+    pose.linear() = (Eigen::AngleAxisd(r[2] * kDeg, Eigen::Vector3d::UnitZ()) *
+                     Eigen::AngleAxisd(r[1] * kDeg, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(r[0] * kDeg, Eigen::Vector3d::UnitX()))
+                        .toRotationMatrix();
+  }
+  return pose;
+}
+
+AnalyticScene load_analytic_scene(const ConfigNode& root) {
+  root.expect_only_keys({"name", "materials", "boxes", "half_spaces"});
+  AnalyticScene scene;
+  scene.name = root.get_or<std::string>("name", "analytic");
+  const ConfigNode materials = root.child("materials");
+  if (!materials.is_sequence() || materials.size() == 0) materials.fail("expected a non-empty list of materials");
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    const ConfigNode m = materials[i];
+    m.expect_only_keys({"name", "stiffness", "friction"});
+    AnalyticMaterial material;
+    material.name = m.get<std::string>("name");
+    material.stiffness = m.get_in_range<double>("stiffness", 0.0, 1.5);
+    material.friction = m.get_in_range_or<double>("friction", 0.0, 10.0, 0.5);
+    for (const AnalyticMaterial& other : scene.materials)
+      if (other.name == material.name) m.child("name").fail("duplicate material '" + material.name + "'");
+    scene.materials.push_back(material);
+  }
+  auto material_id = [&](const ConfigNode& node) {
+    const std::string name = node.as<std::string>();
+    for (std::size_t i = 0; i < scene.materials.size(); ++i)
+      if (scene.materials[i].name == name) return static_cast<int>(i);
+    node.fail("unknown material '" + name + "'");
+  };
+  if (auto boxes = root.optional_child("boxes")) {
+    if (!boxes->is_sequence()) boxes->fail("expected a list of boxes");
+    for (std::size_t i = 0; i < boxes->size(); ++i) {
+      const ConfigNode b = (*boxes)[i];
+      b.expect_only_keys({"name", "pose", "size_m", "material"});
+      BoxSolid box;
+      box.world_from_box = load_pose(b.child("pose"));
+      const std::vector<double> size = b.get_vector("size_m", 3);
+      for (int k = 0; k < 3; ++k) {
+        if (!(size[static_cast<std::size_t>(k)] > 0.0)) b.child("size_m").fail("every size must be > 0");
+        box.half_extents_m[k] = 0.5 * size[static_cast<std::size_t>(k)];
+      }
+      box.material_id = material_id(b.child("material"));
+      scene.box_names.push_back(b.get_or<std::string>("name", "box" + std::to_string(i)));
+      scene.world.boxes.push_back(box);
+    }
+  }
+  if (auto half_spaces = root.optional_child("half_spaces")) {
+    if (!half_spaces->is_sequence()) half_spaces->fail("expected a list of half-spaces");
+    for (std::size_t i = 0; i < half_spaces->size(); ++i) {
+      const ConfigNode h = (*half_spaces)[i];
+      h.expect_only_keys({"normal", "offset_m", "material"});
+      HalfSpaceSolid half_space;
+      const std::vector<double> n = h.get_vector("normal", 3);
+      half_space.normal << n[0], n[1], n[2];
+      if (!(half_space.normal.norm() > 1e-9)) h.child("normal").fail("the normal must not be zero");
+      half_space.normal.normalize();
+      half_space.offset_m = h.get<double>("offset_m");
+      half_space.material_id = material_id(h.child("material"));
+      scene.world.half_spaces.push_back(half_space);
+    }
+  }
+  if (scene.world.boxes.empty() && scene.world.half_spaces.empty()) root.fail("the scene has no solids");
+  return scene;
+}
+
+AnalyticScene load_analytic_scene_file(const std::string& path) { return load_analytic_scene(load_config(path)); }
 
 }  // namespace hx::lookup

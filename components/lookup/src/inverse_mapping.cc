@@ -126,8 +126,11 @@ double MaterialTable::stiffness(int material_id) const {
 }
 
 LookupServiceConfig load_lookup_service_config(const ConfigNode& root) {
+  // hand_model, side, fixed_hand_pose, command_rate_hz, pose_timeout_ms and
+  // max_answer_age_frames are the service node's (components/lookup/node).
   root.expect_only_keys({"samples", "joint_angle_attributes", "mode", "refinement", "refine_iterations",
-                         "god_object_contact_margin_m", "materials"});
+                         "god_object_contact_margin_m", "materials", "hand_model", "side", "fixed_hand_pose",
+                         "command_rate_hz", "pose_timeout_ms", "max_answer_age_frames"});
   LookupServiceConfig config;
   config.lookup.samples = root.get_in_range_or<int>("samples", 2, 1 << 16, 128);
   config.lookup.joint_angle_attributes = root.get_or<bool>("joint_angle_attributes", false);
@@ -176,19 +179,16 @@ void commands_from_hits(const hand::HandModel& model, const LookupTables& tables
   }
 }
 
-void commands_from_proxies(const hand::HandModel& model, const LookupTables& tables, const MaterialTable& materials,
-                           const InverseOptions& options, const CurveFrames& world_from_curve,
-                           const std::array<Eigen::Vector3d, hand::kFingerCount>& fingertip_world,
-                           const WorldQuery& world, FingerTargets& targets) {
+void commands_from_god_objects(const hand::HandModel& model, const LookupTables& tables, const MaterialTable& materials,
+                               const InverseOptions& options, const CurveFrames& world_from_curve,
+                               const GodObjects& god_objects, FingerTargets& targets) {
   for (int f = 0; f < hand::kFingerCount; ++f) {
     const auto fs = static_cast<std::size_t>(f);
     FingerTarget& target = targets[fs];
     target = FingerTarget{};
-    const SurfaceQuery surface = world.closest_surface(fingertip_world[fs]);
-    const bool contact = surface.material_id >= 0 &&
-                         (surface.inside || surface.distance_m <= options.god_object_contact_margin_m);
-    if (!contact) continue;
-    const Eigen::Vector3d god_object_curve = world_from_curve[fs].inverse() * surface.surface_point_world;
+    const GodObject& god_object = god_objects[fs];
+    if (!god_object.contact) continue;
+    const Eigen::Vector3d god_object_curve = world_from_curve[fs].inverse() * god_object.point_world;
     const FingerCurve& curve = tables.fingers[fs];
     const CurvePoint closest = closest_point_on_curve(curve, god_object_curve);
     double bend = bend_from_hit(curve, closest.segment, closest.fraction);
@@ -198,9 +198,25 @@ void commands_from_proxies(const hand::HandModel& model, const LookupTables& tab
     }
     target.engaged = true;
     target.target_bend = std::clamp(bend, 0.0, 1.0);
-    target.material_id = surface.material_id;
-    target.stiffness = materials.stiffness(surface.material_id);
+    target.material_id = god_object.material_id;
+    target.stiffness = materials.stiffness(god_object.material_id);
   }
+}
+
+void commands_from_proxies(const hand::HandModel& model, const LookupTables& tables, const MaterialTable& materials,
+                           const InverseOptions& options, const CurveFrames& world_from_curve,
+                           const std::array<Eigen::Vector3d, hand::kFingerCount>& fingertip_world,
+                           const WorldQuery& world, FingerTargets& targets) {
+  GodObjects god_objects;
+  for (int f = 0; f < hand::kFingerCount; ++f) {
+    const auto fs = static_cast<std::size_t>(f);
+    const SurfaceQuery surface = world.closest_surface(fingertip_world[fs]);
+    god_objects[fs].contact = surface.material_id >= 0 &&
+                              (surface.inside || surface.distance_m <= options.god_object_contact_margin_m);
+    god_objects[fs].point_world = surface.surface_point_world;
+    god_objects[fs].material_id = surface.material_id;
+  }
+  commands_from_god_objects(model, tables, materials, options, world_from_curve, god_objects, targets);
 }
 
 }  // namespace hx::lookup

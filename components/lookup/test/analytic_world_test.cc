@@ -2,6 +2,9 @@
 // dense marching reference, closest-surface queries, first hit along a curve.
 #include "hx/lookup/analytic_world.h"
 
+#include "hx/core/config.h"
+#include "test_paths.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -126,6 +129,40 @@ TEST(AnalyticWorld, CastCurvesReportsTheFirstHitAlongTheCurve) {
   EXPECT_NEAR(hits[0].point_world.x(), 0.015, 1e-12);
   EXPECT_TRUE(hits[0].normal_world.isApprox(Eigen::Vector3d(-1, 0, 0)));
   EXPECT_FALSE(hits[1].hit);
+}
+
+// The scene file of hx_analytic_scene: sizes, materials and a pose by hand.
+TEST(AnalyticWorld, SceneFileLoadsTheBookOnTheTable) {
+  const AnalyticScene scene = load_analytic_scene_file(hx_source_path("config/scenes/analytic_book.yaml"));
+  ASSERT_EQ(scene.world.boxes.size(), 2u);
+  ASSERT_EQ(scene.box_names[1], "book");
+  const BoxSolid& book = scene.world.boxes[1];
+  EXPECT_NEAR(2 * book.half_extents_m.x(), 0.17, 1e-12);
+  EXPECT_NEAR(2 * book.half_extents_m.y(), 0.24, 1e-12);
+  EXPECT_NEAR(2 * book.half_extents_m.z(), 0.03, 1e-12);
+  EXPECT_EQ(scene.materials[static_cast<std::size_t>(book.material_id)].name, "book");
+  // The book lies on the table: its bottom face is the table's top face.
+  const BoxSolid& table = scene.world.boxes[0];
+  EXPECT_NEAR(book.world_from_box.translation().z() - book.half_extents_m.z(),
+              table.world_from_box.translation().z() + table.half_extents_m.z(), 1e-12);
+  // rpy_deg: yaw 90 deg turns x into y.
+  const Eigen::Isometry3d pose =
+      load_pose(parse_config("position: [1, 2, 3]\nrpy_deg: [0, 0, 90]\n", "pose.yaml"));
+  EXPECT_TRUE((pose.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_TRUE(pose.translation().isApprox(Eigen::Vector3d(1, 2, 3)));
+}
+
+TEST(AnalyticWorld, SceneFileErrorsNameFileAndLine) {
+  const std::string text =
+      "materials:\n  - {name: wood, stiffness: 1.0}\nboxes:\n  - name: b\n    pose: {position: [0, 0, 0]}\n"
+      "    size_m: [0.1, 0.1, 0.1]\n    material: steel\n";
+  try {
+    load_analytic_scene(parse_config(text, "scene.yaml"));
+    FAIL() << "an unknown material must be rejected";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.yaml:7"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("steel"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

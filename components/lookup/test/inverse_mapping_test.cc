@@ -216,6 +216,42 @@ TEST(InverseMapping, CommandsFromHitsUseMaterialsAndZeroWithoutHit) {
   EXPECT_EQ(targets[2].stiffness, 0.0);
 }
 
+// A god object on the curve gives back its β; no contact gives stiffness 0.
+TEST(InverseMapping, GodObjectsOnTheCurveGiveTheirBend) {
+  const hand::HandModel model = load_right();
+  const LookupTables tables = build_lookup_tables(model);
+  MaterialTable materials;
+  materials.set(1, 0.7);
+  CurveFrames frames;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (Eigen::Isometry3d& t : frames) {
+    t = Eigen::Isometry3d::Identity();
+    t.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    t.translation() << u(rng), u(rng), u(rng);
+  }
+  GodObjects god_objects;
+  const std::array<double, hand::kFingerCount> bends{0.1, 0.25, 0.5, 0.8, 0.0};
+  for (int f = 0; f < hand::kFingerCount - 1; ++f) {
+    const auto fs = static_cast<std::size_t>(f);
+    god_objects[fs].contact = true;
+    god_objects[fs].material_id = 1;
+    god_objects[fs].point_world = frames[fs] * hand::fingertip_in_curve_frame(model, f, bends[fs]);
+  }
+  FingerTargets targets;
+  InverseOptions options;
+  options.mode = GoalMode::god_object;
+  options.refinement = Refinement::exact;
+  commands_from_god_objects(model, tables, materials, options, frames, god_objects, targets);
+  for (int f = 0; f < hand::kFingerCount - 1; ++f) {
+    EXPECT_TRUE(targets[static_cast<std::size_t>(f)].engaged);
+    EXPECT_NEAR(targets[static_cast<std::size_t>(f)].target_bend, bends[static_cast<std::size_t>(f)], 1e-6) << f;
+    EXPECT_EQ(targets[static_cast<std::size_t>(f)].stiffness, 0.7);
+  }
+  EXPECT_FALSE(targets[4].engaged);
+  EXPECT_EQ(targets[4].stiffness, 0.0);
+}
+
 TEST(InverseMapping, MaterialTableRejectsOutOfRange) {
   MaterialTable m;
   EXPECT_THROW(m.set(0, 1.6), std::invalid_argument);

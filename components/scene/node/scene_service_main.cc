@@ -22,6 +22,7 @@
 #include "hx/core/clock.h"
 #include "hx/core/config.h"
 #include "hx/core/loop.h"
+#include "hx/core/msg_eigen.h"
 #include "hx/core/node.h"
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
@@ -77,20 +78,9 @@ ServiceConfig load_service_config(const std::string& file, const std::string& sc
   return c;
 }
 
-Eigen::Vector3d to_eigen(const hx::Vector3& v) { return {v.x(), v.y(), v.z()}; }
-void from_eigen(const Eigen::Vector3d& e, hx::Vector3& v) {
-  v.x(e.x());
-  v.y(e.y());
-  v.z(e.z());
-}
-Eigen::Isometry3d to_isometry(const hx::Pose& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = Eigen::Quaterniond(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z())
-                   .normalized()
-                   .toRotationMatrix();
-  t.translation() = to_eigen(p.position());
-  return t;
-}
+using hx::to_eigen;
+using hx::to_isometry;
+using hx::to_msg;
 
 // The lookup curves (latched), copied once per model version.
 struct CurveSet {
@@ -147,8 +137,8 @@ void curve_thread_main(hx::NodeRuntime& node, const hx::scene::CurveScene& curve
         out.hit(r.hit);
         out.segment(r.hit ? static_cast<uint32_t>(r.segment_index) : 0);
         out.fraction(r.hit ? r.fraction : 0.0);
-        from_eigen(r.world_point, out.point());
-        from_eigen(r.world_normal, out.normal());
+        to_msg(r.world_point, out.point());
+        to_msg(r.world_normal, out.normal());
         out.material_id(r.hit && r.material_id >= 0 ? static_cast<uint32_t>(r.material_id) : 0);
         out.stiffness(r.hit && r.material_id >= 0 ? materials[r.material_id].glove_stiffness : 0.0);
         out.collider(r.hit && r.collider_id >= 0 ? static_cast<uint32_t>(r.collider_id) : 0);
@@ -157,7 +147,7 @@ void curve_thread_main(hx::NodeRuntime& node, const hx::scene::CurveScene& curve
         const Eigen::Vector3d proxy =
             hx::scene::update_god_object(contact_scene, config.fingertip_proxy, goal, contact_workspace, proxies[f]);
         out.proxy_valid(proxies[f].initialized);
-        from_eigen(proxy, out.proxy_point());
+        to_msg(proxy, out.proxy_point());
       }
       const int64_t query_ns = hx::monotonic_ns() - start;
       latency.record(query_ns);
@@ -178,8 +168,8 @@ void publish_scene_info(hx::NodeRuntime& node, hx::Writer<hx::SceneInfoPubSubTyp
   info.collider_count(static_cast<uint32_t>(model.colliders.size()));
   info.triangle_count(model.triangle_count());
   const Eigen::AlignedBox3d bounds = model.world_bounds();
-  from_eigen(bounds.min(), info.bounds_min());
-  from_eigen(bounds.max(), info.bounds_max());
+  to_msg(bounds.min(), info.bounds_min());
+  to_msg(bounds.max(), info.bounds_max());
   for (const auto& m : model.materials) {
     if (info.materials().size() >= 64) break;
     hx::Material out;
@@ -276,19 +266,15 @@ int main(int argc, char** argv) {
       // The platform frame is the world translated: forces and moments about
       // the effector origin are the same in both.
       wrench.effector_seq(effector.header().seq());
-      wrench.force_n().x(w[0]);
-      wrench.force_n().y(w[1]);
-      wrench.force_n().z(w[2]);
-      wrench.moment_nm().x(w[3]);
-      wrench.moment_nm().y(w[4]);
-      wrench.moment_nm().z(w[5]);
+      to_msg(w.head<3>(), wrench.force_n());
+      to_msg(w.segment<3>(3), wrench.moment_nm());
       wrench.grasp_force_n(w[6]);
       wrench.grasp_enabled(true);
       wrench_out.write(wrench);
       contact_sample.effector_seq(effector.header().seq());
       contact_sample.in_contact(contact.in_contact);
-      from_eigen(contact.world_point, contact_sample.point());
-      from_eigen(contact.world_normal, contact_sample.normal());
+      to_msg(contact.world_point, contact_sample.point());
+      to_msg(contact.world_normal, contact_sample.normal());
       contact_sample.penetration_m(contact.penetration_depth_m);
       contact_sample.distance_m(contact.closest_distance_m);
       contact_sample.material_id(contact.material_id >= 0 ? static_cast<uint32_t>(contact.material_id) : 0);

@@ -19,6 +19,7 @@
 #include "hx/core/clock.h"
 #include "hx/core/config.h"
 #include "hx/core/loop.h"
+#include "hx/core/msg_eigen.h"
 #include "hx/core/node.h"
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
@@ -46,15 +47,7 @@ uint8_t to_idl(ht::ForwardKinematicsStatus s) {
   return hx::KINEMATICS_BAD_INPUT;
 }
 
-void to_pose(const ht::EffectorPose& in, hx::Pose& out) {
-  out.position().x(in.position_m.x());
-  out.position().y(in.position_m.y());
-  out.position().z(in.position_m.z());
-  out.orientation().w(in.orientation.w());
-  out.orientation().x(in.orientation.x());
-  out.orientation().y(in.orientation.y());
-  out.orientation().z(in.orientation.z());
-}
+void to_pose(const ht::EffectorPose& in, hx::Pose& out) { hx::to_msg(in.position_m, in.orientation, out); }
 
 }  // namespace
 
@@ -149,12 +142,8 @@ int main(int argc, char** argv) {
         effector.cable_state_seq(state.header().seq());
         to_pose(ok ? fk.pose : previous_pose, effector.world_from_effector());
         effector.grasp_radius_m(ok ? fk.pose.grasp_radius_m : previous_pose.grasp_radius_m);
-        effector.linear_velocity().x(velocity.x());
-        effector.linear_velocity().y(velocity.y());
-        effector.linear_velocity().z(velocity.z());
-        effector.angular_velocity().x(angular_velocity.x());
-        effector.angular_velocity().y(angular_velocity.y());
-        effector.angular_velocity().z(angular_velocity.z());
+        hx::to_msg(velocity, effector.linear_velocity());
+        hx::to_msg(angular_velocity, effector.angular_velocity());
         effector.grasp_radius_rate(radius_rate);
         effector.status(to_idl(fk.status));
         effector.residual_m(fk.rms_residual_m);
@@ -165,8 +154,7 @@ int main(int argc, char** argv) {
         pose_out.write(hand_pose, state.header().stamp_ns());
       }
       if (wrench_in.take_latest(wrench_request)) {
-        wrench7 << wrench_request.force_n().x(), wrench_request.force_n().y(), wrench_request.force_n().z(),
-            wrench_request.moment_nm().x(), wrench_request.moment_nm().y(), wrench_request.moment_nm().z(),
+        wrench7 << hx::to_eigen(wrench_request.force_n()), hx::to_eigen(wrench_request.moment_nm()),
             wrench_request.grasp_force_n();
         grasp_enabled = wrench_request.grasp_enabled();
         command.wrench_seq(wrench_request.header().seq());

@@ -20,6 +20,7 @@
 #include "hx/core/clock.h"
 #include "hx/core/config.h"
 #include "hx/core/loop.h"
+#include "hx/core/msg_eigen.h"
 #include "hx/core/node.h"
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
@@ -32,21 +33,7 @@ namespace {
 
 namespace gw = hx::cable_gateway;
 
-void to_pose(const hx::tension::EffectorPose& in, hx::Pose& out) {
-  out.position().x(in.position_m.x());
-  out.position().y(in.position_m.y());
-  out.position().z(in.position_m.z());
-  out.orientation().w(in.orientation.w());
-  out.orientation().x(in.orientation.x());
-  out.orientation().y(in.orientation.y());
-  out.orientation().z(in.orientation.z());
-}
-
-void to_vector(const Eigen::Vector3d& in, hx::Vector3& out) {
-  out.x(in.x());
-  out.y(in.y());
-  out.z(in.z());
-}
+void to_pose(const hx::tension::EffectorPose& in, hx::Pose& out) { hx::to_msg(in.position_m, in.orientation, out); }
 
 }  // namespace
 
@@ -130,11 +117,11 @@ int main(int argc, char** argv) {
         truth.sim_time_s(d.sim_time_s);
         to_pose(d.hand_pose, truth.world_from_hand());
         truth.hand_grasp_radius_m(d.hand_pose.grasp_radius_m);
-        to_vector(d.hand_velocity_mps, truth.hand_velocity());
+        hx::to_msg(d.hand_velocity_mps, truth.hand_velocity());
         to_pose(d.reference.pose, truth.reference_pose());
         truth.reference_grasp_radius_m(d.reference.pose.grasp_radius_m);
-        to_vector(d.felt.force_n, truth.felt_force_n());
-        to_vector(d.felt.moment_nm, truth.felt_moment_nm());
+        hx::to_msg(d.felt.force_n, truth.felt_force_n());
+        hx::to_msg(d.felt.moment_nm, truth.felt_moment_nm());
         truth.felt_grasp_force_n(d.felt.grasp_force_n);
         for (int i = 0; i < gw::kStringCount; ++i) truth.true_tension_n()[i] = d.true_tensions_n[i];
         truth_out->write(truth);

@@ -99,6 +99,8 @@ DriverStatus SimGlove::read(std::int64_t now_ns, GloveReading& reading) {
     const auto fs = static_cast<std::size_t>(f);
     reading.bend[fs] = quantize(state_[fs].bend);
     reading.abduction[fs] = quantize(config_.abduction[fs]);
+    reading.applied_target[fs] = active_.fingers[fs].target_bend;
+    reading.applied_stiffness[fs] = active_.fingers[fs].enabled ? active_.fingers[fs].stiffness : 0.0;
   }
   reading.thumb_cmc_flex = quantize(config_.thumb_cmc_flex);
   return DriverStatus::ok;

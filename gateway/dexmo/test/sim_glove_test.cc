@@ -124,6 +124,27 @@ TEST(SimGlove, ACommandTakesEffectAtTheNextTickOnly) {
   EXPECT_EQ(glove.counters().commands_latched, 2u);
 }
 
+// The reading reports what the device applies: the latched command, not the last written.
+TEST(SimGlove, ReadingReportsTheLatchedCommand) {
+  SimGlove glove(file_config());
+  glove.start(0);
+  GloveReading r;
+  glove.read(0, r);
+  EXPECT_EQ(r.applied_stiffness[1], 0.0);  // starts without force
+  glove.write(1 * kMs, constant_command(0.3, 1.2, ConstraintDirection::palmar));
+  glove.read(2 * kMs, r);
+  EXPECT_EQ(r.applied_stiffness[1], 0.0);  // written after tick 0: not applied yet
+  glove.read(35 * kMs, r);                 // tick at 33.33 ms (taken at the 34 ms step)
+  EXPECT_EQ(r.applied_target[1], 0.3);
+  EXPECT_EQ(r.applied_stiffness[1], 1.2);
+  GloveCommand disabled = constant_command(0.3, 1.2, ConstraintDirection::palmar);
+  disabled.fingers[2].enabled = false;
+  glove.write(36 * kMs, disabled);
+  glove.read(69 * kMs, r);  // tick at 66.67 ms
+  EXPECT_EQ(r.applied_stiffness[2], 0.0);  // a disabled finger applies no force
+  EXPECT_EQ(r.applied_stiffness[1], 1.2);
+}
+
 TEST(SimGlove, StatusBeforeStartAndNonFiniteCommands) {
   SimGlove glove(file_config());
   GloveReading r;

@@ -52,6 +52,10 @@ struct EndpointInfo {
   bool reliable = false;
   bool transient_local = false;
   int64_t deadline_ns = -1;    // -1: infinite
+  eprosima::fastdds::dds::LivelinessQosPolicyKind liveliness = eprosima::fastdds::dds::AUTOMATIC_LIVELINESS_QOS;
+  int64_t liveliness_lease_ns = -1;  // -1: infinite
+  bool exclusive_ownership = false;
+  int32_t ownership_strength = 0;
   std::string participant_guid_prefix;
 };
 
@@ -92,16 +96,31 @@ class RawReader {
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
 };
 
+/// The offered QoS of a RawWriter (replay: what the recorded writer offered).
+struct RawWriterQos {
+  bool reliable = false;
+  bool transient_local = false;
+  int history_depth = 1;             // keep last
+  int64_t deadline_ns = -1;          // -1: infinite
+  eprosima::fastdds::dds::LivelinessQosPolicyKind liveliness = eprosima::fastdds::dds::AUTOMATIC_LIVELINESS_QOS;
+  int64_t liveliness_lease_ns = -1;  // -1: infinite
+  bool exclusive_ownership = false;
+  int32_t ownership_strength = 0;
+};
+
 /// A writer of raw payloads under the original type name and QoS.
 class RawWriter {
  public:
   RawWriter(Participant& participant, const std::string& topic, const std::string& type_name, bool reliable,
             bool transient_local, int history_depth = 1);
+  RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
+            const RawWriterQos& qos);
   ~RawWriter();
   RawWriter(const RawWriter&) = delete;
   RawWriter& operator=(const RawWriter&) = delete;
   bool write(RawSample& sample);
   int matched_readers() const;
+  eprosima::fastdds::dds::DataWriter& dds() { return *writer_; }
 
  private:
   Participant& participant_;

@@ -4,7 +4,12 @@
 
 #include "hx/lookup/world_query.h"
 
+#include <string>
 #include <vector>
+
+namespace hx {
+class ConfigNode;
+}
 
 namespace hx::lookup {
 
@@ -39,5 +44,27 @@ class AnalyticWorld final : public WorldQuery {
   void cast_curves(const LookupTables& tables, const CurveFrames& world_from_curve, CurveHits& hits) const override;
   SurfaceQuery closest_surface(const Eigen::Vector3d& point_world) const override;
 };
+
+/// A pose in YAML: {position: [x, y, z], rpy_deg: [roll, pitch, yaw]}
+/// (R = Rz(yaw) Ry(pitch) Rx(roll); rpy_deg optional). Errors name file:line.
+Eigen::Isometry3d load_pose(const ConfigNode& node);
+
+struct AnalyticMaterial {
+  std::string name;
+  double stiffness = 1.0;  ///< haptic stiffness a, 0..1.5
+  double friction = 0.5;
+};
+
+/// An analytic scene file (config/scenes/analytic_book.yaml): materials and
+/// boxes {name, pose, size_m: [x, y, z], material: name}, optional
+/// half_spaces {normal, offset_m, material}.
+struct AnalyticScene {
+  std::string name;
+  std::vector<AnalyticMaterial> materials;  ///< material_id = index
+  std::vector<std::string> box_names;
+  AnalyticWorld world;
+};
+AnalyticScene load_analytic_scene(const ConfigNode& root);
+AnalyticScene load_analytic_scene_file(const std::string& path);
 
 }  // namespace hx::lookup

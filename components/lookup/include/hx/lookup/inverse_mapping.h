@@ -96,6 +96,21 @@ void commands_from_hits(const hand::HandModel& model, const LookupTables& tables
                         const InverseOptions& options, const CurveFrames& world_from_curve, const CurveHits& hits,
                         FingerTargets& targets);
 
+/// A god object per finger as a scene reports it: in contact, its world point
+/// (on the surface) and the surface's material.
+struct GodObject {
+  bool contact = false;
+  Eigen::Vector3d point_world = Eigen::Vector3d::Zero();
+  int material_id = -1;
+};
+using GodObjects = std::array<GodObject, hand::kFingerCount>;
+
+/// God-object mode from given god objects: γ from the closest curve point to
+/// each god object in contact (no contact → stiffness 0).
+void commands_from_god_objects(const hand::HandModel& model, const LookupTables& tables, const MaterialTable& materials,
+                               const InverseOptions& options, const CurveFrames& world_from_curve,
+                               const GodObjects& god_objects, FingerTargets& targets);
+
 /// God-object mode: each fingertip from F is the proxy; when it is inside a
 /// solid (or within the margin) its god object is the closest surface point,
 /// and γ comes from the closest curve point to the god object.

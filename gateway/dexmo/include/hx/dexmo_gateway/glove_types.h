@@ -28,6 +28,9 @@ struct GloveReading {
   std::array<double, kFingerCount> bend{};       ///< β, 0..1 (quantized)
   std::array<double, kFingerCount> abduction{};  ///< 0..1 (thumb: CMC abduction)
   double thumb_cmc_flex = 0.0;                   ///< 0..1
+  /// The command the device applies now (after its own latch), as it reports it.
+  std::array<double, kFingerCount> applied_target{};     ///< γ
+  std::array<double, kFingerCount> applied_stiffness{};  ///< a
 };
 
 }  // namespace hx::dexmo_gateway

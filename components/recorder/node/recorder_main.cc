@@ -1,0 +1,394 @@
+// hx_recorder — records every topic of the domain into an MCAP file.
+//
+// Reads:  every topic that has a writer (discovered at run time through the
+//         participant listener, including topics that appear later), any type,
+//         as raw CDR. One reader per (topic, reliability, durability) of the
+//         writers, so that best-effort 1 kHz topics and transient-local topics
+//         are matched as offered.
+// Writes: FILE (MCAP: see hx/recorder/recording.h), and ComponentStatus on
+//         hx/diagnostics/status (values: messages, mbytes, topics, channels,
+//         dropped, seq_missing, in_file).
+//
+//   hx_recorder [-o FILE | --output-dir DIR] [--topics T ...] [--exclude T ...]
+//               [--compression zstd|lz4|none] [--chunk-size BYTES]
+//               [--flush-interval S] [--duration S] [--progress]
+//
+// The node thread sleeps on a Wakeup that the readers' listeners signal, takes
+// every sample, and hands it to RecordingSession. Chunks are written as they
+// fill and at least every --flush-interval, so a kill -9 loses at most that.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+#include <tuple>
+#include <vector>
+
+#include "hx/core/clock.h"
+#include "hx/core/node.h"
+#include "hx/core/raw.h"
+#include "hx/core/stop.h"
+#include "hx/recorder/mcap_writer.h"
+#include "hx/recorder/recording.h"
+#include "hx/recorder/replay.h"
+
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using hx::recorder::RecordingSession;
+using hx::recorder::WriterDescription;
+
+struct RecorderOptions {
+  std::string output;
+  std::string output_dir;
+  std::vector<std::string> topics;   // empty: all
+  std::vector<std::string> exclude;
+  std::string compression = "zstd";
+  std::size_t chunk_size_bytes = 1024 * 1024;
+  double flush_interval_s = 1.0;
+  bool progress = false;
+};
+
+std::string default_file_name() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char name[64];
+  std::strftime(name, sizeof(name), "hx-%Y%m%d-%H%M%S.mcap", &local);
+  return name;
+}
+
+std::string prefix_of(const rtps::GUID_t& guid) {
+  return hx::guid_to_string(guid).substr(0, 24);
+}
+
+const char* liveliness_name(dds::LivelinessQosPolicyKind kind) {
+  switch (kind) {
+    case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS: return "manual_by_participant";
+    case dds::MANUAL_BY_TOPIC_LIVELINESS_QOS: return "manual_by_topic";
+    default: return "automatic";
+  }
+}
+
+WriterDescription describe(const hx::EndpointInfo& e) {
+  WriterDescription w;
+  w.topic = e.topic;
+  w.type = e.type;
+  w.guid = e.guid;
+  w.reliable = e.reliable;
+  w.transient_local = e.transient_local;
+  w.deadline_ns = e.deadline_ns;
+  w.liveliness = liveliness_name(e.liveliness);
+  w.liveliness_lease_ns = e.liveliness_lease_ns;
+  w.exclusive_ownership = e.exclusive_ownership;
+  w.ownership_strength = e.ownership_strength;
+  return w;
+}
+
+int64_t to_ns(const rtps::Time_t& t) {
+  return int64_t{t.seconds()} * 1'000'000'000 + t.nanosec();
+}
+
+// One DDS reader: every writer of `topic` with this reliability and durability.
+struct TopicReader {
+  std::string topic;
+  std::string type;
+  bool reliable = false;
+  bool transient_local = false;
+  std::unique_ptr<hx::RawReader> reader;
+  // Writers this reader records (a best-effort reader also matches reliable
+  // writers; those belong to the reliable reader).
+  std::vector<std::pair<rtps::GUID_t, RecordingSession::WriterId>> writers;
+};
+
+class Recorder {
+ public:
+  Recorder(hx::NodeRuntime& node, const RecorderOptions& options, RecordingSession& session)
+      : node_(node), options_(options), session_(session) {
+    hx::ParticipantOptions p;
+    p.domain_id = node.options().domain_id;
+    p.profiles_file = node.options().profiles_file;
+    p.participant_profile = node.options().participant_profile;
+    p.name = node.name() + "_rx";
+    // A participant of its own, so that the listener is there from the first
+    // discovery event (the node runtime's participant has none).
+    participant_ = std::make_unique<hx::Participant>(p, &monitor_);
+    own_prefix_ = prefix_of(participant_->dds().guid());
+    messages_ = &node.metric("messages");
+    mbytes_ = &node.metric("mbytes");
+    topics_ = &node.metric("topics");
+    channels_ = &node.metric("channels");
+    dropped_ = &node.metric("dropped");
+    seq_missing_ = &node.metric("seq_missing");
+    in_file_ = &node.metric("in_file");
+  }
+
+  ~Recorder() {
+    readers_.clear();  // readers before the participant
+    participant_.reset();
+  }
+
+  void run() {
+    node_.set_state(hx::NodeState::kRunning);
+    int64_t next_progress_ns = hx::monotonic_ns() + 1'000'000'000;
+    uint32_t chunks_logged = 0;
+    while (!node_.stop_requested()) {
+      wakeup_.wait_for(std::chrono::milliseconds(20));
+      apply_discovery();
+      drain();
+      if (session_.flush_if_due(hx::realtime_ns()) || session_.statistics().chunks != chunks_logged) {
+        chunks_logged = session_.statistics().chunks;
+        spdlog::debug("flushed: {} messages in the file, {} bytes", session_.statistics().messages_in_file,
+                      session_.statistics().file_bytes);
+      }
+      const int64_t now = hx::monotonic_ns();
+      if (now >= next_progress_ns) {
+        next_progress_ns += 1'000'000'000;
+        publish_metrics();
+        if (options_.progress) print_progress(false);
+      }
+    }
+    apply_discovery();
+    drain();
+    publish_metrics();
+    if (options_.progress) print_progress(true);
+  }
+
+  uint64_t dropped() const {
+    uint64_t lost = 0;
+    for (const auto& r : readers_) lost += r->reader->samples_lost();
+    return lost;
+  }
+
+ private:
+  bool selected(const std::string& topic) const {
+    return hx::recorder::topic_selected(topic, options_.topics) &&
+           (options_.exclude.empty() || !hx::recorder::topic_selected(topic, options_.exclude));
+  }
+
+  void apply_discovery() {
+    for (const hx::EndpointInfo& e : monitor_.drain()) {
+      if (!e.is_writer || e.participant_guid_prefix == own_prefix_ || !selected(e.topic)) continue;
+      if (!e.alive) continue;  // its channel stays; a restarted writer has a new GUID
+      known_writers_[e.guid] = describe(e);
+      TopicReader* reader = reader_for(e.topic, e.type, e.reliable, e.transient_local);
+      if (!reader) continue;
+      const WriterDescription& w = known_writers_[e.guid];
+      // The channel is created now, before any sample (also when no sample comes).
+      attach(*reader, w);
+    }
+  }
+
+  TopicReader* reader_for(const std::string& topic, const std::string& type, bool reliable, bool transient_local) {
+    for (auto& r : readers_)
+      if (r->topic == topic && r->reliable == reliable && r->transient_local == transient_local) return r.get();
+    auto r = std::make_unique<TopicReader>();
+    r->topic = topic;
+    r->type = type;
+    r->reliable = reliable;
+    r->transient_local = transient_local;
+    try {
+      r->reader = std::make_unique<hx::RawReader>(*participant_, topic, type, reliable, transient_local, &wakeup_);
+    } catch (const std::exception& e) {
+      // E.g. a second type on the same topic name.
+      if (failed_topics_.insert(topic + "|" + type).second)
+        node_.report_error("cannot record '" + topic + "' (" + type + "): " + e.what());
+      return nullptr;
+    }
+    spdlog::info("recording {} ({}, {}, {})", topic, type, reliable ? "reliable" : "best effort",
+                 transient_local ? "transient local" : "volatile");
+    readers_.push_back(std::move(r));
+    return readers_.back().get();
+  }
+
+  RecordingSession::WriterId attach(TopicReader& reader, const WriterDescription& w) {
+    const RecordingSession::WriterId id = session_.add_writer(w);
+    rtps::GUID_t guid = guid_from_string(w.guid);
+    for (auto& [g, existing] : reader.writers)
+      if (g == guid) return existing;
+    reader.writers.emplace_back(guid, id);
+    return id;
+  }
+
+  static rtps::GUID_t guid_from_string(const std::string& text) {
+    rtps::GUID_t guid;
+    // "prefix(24 hex)|entity(8 hex)"
+    auto hex = [](char c) -> uint8_t {
+      if (c >= '0' && c <= '9') return static_cast<uint8_t>(c - '0');
+      return static_cast<uint8_t>(10 + (c | 0x20) - 'a');
+    };
+    if (text.size() != 33) return guid;
+    for (int i = 0; i < 12; ++i) guid.guidPrefix.value[i] = static_cast<rtps::octet>(hex(text[2 * i]) << 4 | hex(text[2 * i + 1]));
+    for (int i = 0; i < 4; ++i)
+      guid.entityId.value[i] = static_cast<rtps::octet>(hex(text[25 + 2 * i]) << 4 | hex(text[26 + 2 * i]));
+    return guid;
+  }
+
+  // The channel of the sample's writer; -1 when another reader records it.
+  int64_t writer_of(TopicReader& reader, const rtps::GUID_t& guid) {
+    for (const auto& [g, id] : reader.writers)
+      if (g == guid) return id == kOtherReader ? -1 : int64_t{id};
+    const std::string text = hx::guid_to_string(guid);
+    auto it = known_writers_.find(text);
+    if (it == known_writers_.end()) {
+      apply_discovery();  // the discovery event may still be queued
+      it = known_writers_.find(text);
+    }
+    if (it != known_writers_.end() && it->second.topic == reader.topic) {
+      if (it->second.reliable != reader.reliable || it->second.transient_local != reader.transient_local) {
+        reader.writers.emplace_back(guid, kOtherReader);
+        return -1;
+      }
+      return attach(reader, it->second);
+    }
+    // Not announced (yet): record it with what this reader knows.
+    WriterDescription w;
+    w.topic = reader.topic;
+    w.type = reader.type;
+    w.guid = text;
+    w.reliable = reader.reliable;
+    w.transient_local = reader.transient_local;
+    known_writers_[text] = w;
+    return attach(reader, w);
+  }
+
+  void drain() {
+    for (std::size_t i = 0; i < readers_.size(); ++i) {
+      TopicReader& r = *readers_[i];
+      while (r.reader->take_next(sample_, info_)) {
+        const int64_t id = writer_of(r, info_.sample_identity.writer_guid());
+        if (id < 0) continue;
+        int64_t reception_ns = to_ns(info_.reception_timestamp);
+        if (reception_ns <= 0) reception_ns = hx::realtime_ns();
+        try {
+          session_.record(static_cast<RecordingSession::WriterId>(id), sample_.bytes.data(), sample_.bytes.size(),
+                          reception_ns, to_ns(info_.source_timestamp));
+        } catch (const std::exception& e) {
+          node_.report_error(std::string("cannot write the recording: ") + e.what());
+          node_.set_state(hx::NodeState::kFailed);
+          hx::request_stop();
+          return;
+        }
+      }
+    }
+  }
+
+  void publish_metrics() {
+    const auto& s = session_.statistics();
+    messages_->store(static_cast<double>(s.messages));
+    mbytes_->store(static_cast<double>(s.file_bytes) * 1e-6);
+    topics_->store(s.topics);
+    channels_->store(s.channels);
+    dropped_->store(static_cast<double>(dropped()));
+    uint64_t missing = 0;
+    for (const auto& w : session_.writers()) missing += w.seq.missing;
+    seq_missing_->store(static_cast<double>(missing));
+    in_file_->store(static_cast<double>(s.messages_in_file));
+  }
+
+  void print_progress(bool final_line) {
+    const auto& s = session_.statistics();
+    const bool tty = isatty(2);
+    std::fprintf(stderr, "%srecording: %llu messages, %.2f MB, %u topics (%u writers), %llu dropped%s",
+                 tty ? "\r" : "", static_cast<unsigned long long>(s.messages), s.file_bytes * 1e-6, s.topics,
+                 s.channels, static_cast<unsigned long long>(dropped()), tty && !final_line ? "   " : "\n");
+    std::fflush(stderr);
+  }
+
+  // Marks a writer that another reader (its own QoS) records.
+  static constexpr RecordingSession::WriterId kOtherReader = 0xffffffffu;
+
+  hx::NodeRuntime& node_;
+  const RecorderOptions& options_;
+  RecordingSession& session_;
+  hx::DiscoveryMonitor monitor_;
+  std::unique_ptr<hx::Participant> participant_;
+  std::string own_prefix_;
+  hx::Wakeup wakeup_;
+  std::vector<std::unique_ptr<TopicReader>> readers_;
+  std::map<std::string, WriterDescription> known_writers_;
+  std::set<std::string> failed_topics_;
+  hx::RawSample sample_;
+  dds::SampleInfo info_;
+  std::atomic<double>* messages_;
+  std::atomic<double>* mbytes_;
+  std::atomic<double>* topics_;
+  std::atomic<double>* channels_;
+  std::atomic<double>* dropped_;
+  std::atomic<double>* seq_missing_;
+  std::atomic<double>* in_file_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hx_recorder: records every topic of the domain (any type, raw CDR) into an MCAP file"};
+  hx::NodeOptions node_options;
+  node_options.name = "recorder";
+  RecorderOptions o;
+  hx::add_node_options(app, node_options);
+  app.add_option("-o,--output", o.output, "MCAP file (default: hx-YYYYmmdd-HHMMSS.mcap in --output-dir)");
+  app.add_option("--output-dir", o.output_dir, "Directory of the default file name, created if missing (default: current directory)");
+  app.add_option("--topics", o.topics, "Topics to record (names or shell globs; default: all)");
+  bool all = false;
+  app.add_flag("--all", all, "Record every topic (the default; overrides --topics)");
+  app.add_option("--exclude", o.exclude, "Topics not to record (names or shell globs)");
+  app.add_option("--compression", o.compression, "Chunk compression: zstd, lz4 or none")->capture_default_str();
+  app.add_option("--chunk-size", o.chunk_size_bytes, "Uncompressed bytes that close a chunk")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1024}, std::size_t{256} << 20));
+  app.add_option("--flush-interval", o.flush_interval_s, "Seconds between chunk flushes (at most this much is lost on a crash)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 60.0));
+  app.add_flag("--progress", o.progress, "A progress line on stderr every second");
+  CLI11_PARSE(app, argc, argv);
+  if (all) o.topics.clear();
+
+  int code = 0;
+  try {
+    hx::recorder::RecordingOptions recording;
+    const auto compression = hx::recorder::parseCompression(o.compression);
+    if (!compression) throw std::invalid_argument("--compression: expected zstd, lz4 or none, got '" + o.compression + "'");
+    recording.mcap.compression = *compression;
+    recording.mcap.chunk_size_bytes = o.chunk_size_bytes;
+    recording.flush_interval_ns = static_cast<int64_t>(o.flush_interval_s * 1e9);
+    if (!o.output_dir.empty()) std::filesystem::create_directories(o.output_dir);
+    if (o.output.empty()) o.output = (o.output_dir.empty() ? "" : o.output_dir + "/") + default_file_name();
+
+    hx::NodeRuntime node(node_options);
+    RecordingSession session(hx::recorder::McapWriter::openFile(o.output, recording.mcap), recording);
+    char host[256] = {0};
+    gethostname(host, sizeof(host) - 1);
+    std::string patterns;
+    for (const auto& t : o.topics) patterns += (patterns.empty() ? "" : " ") + t;
+    session.mcap().addMetadata("hx.recording", {{"recorder", node.name()},
+                                                {"host", host},
+                                                {"pid", std::to_string(getpid())},
+                                                {"domain_id", std::to_string(node_options.domain_id)},
+                                                {"start_time_ns", std::to_string(hx::realtime_ns())},
+                                                {"topics", patterns.empty() ? "*" : patterns}});
+    spdlog::info("recording to {} ({}, chunks of {} bytes, flushed every {} s)", o.output, o.compression,
+                 o.chunk_size_bytes, o.flush_interval_s);
+    {
+      Recorder recorder(node, o, session);
+      recorder.run();
+      session.close();
+      const auto& s = session.statistics();
+      spdlog::info("wrote {}: {} messages on {} topics ({} writers), {:.2f} MB, {} dropped by DDS", o.output,
+                   s.messages, s.topics, s.channels, s.file_bytes * 1e-6, recorder.dropped());
+      std::fprintf(stderr, "hx_recorder: wrote %s: %llu messages on %u topics, %.2f MB\n", o.output.c_str(),
+                   static_cast<unsigned long long>(s.messages), s.topics, s.file_bytes * 1e-6);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hx_recorder: %s\n", e.what());
+    code = 2;
+  }
+  hx::exit_process(code);
+}

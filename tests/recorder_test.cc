@@ -1,0 +1,414 @@
+// The recorder and replay against real processes (hx_probe demo nodes,
+// hx_recorder, the hx command), each case on its own DDS domain (80-86):
+// - 10 s of the live demo graph recorded with no seq gap on any writer, the
+//   1 kHz best-effort topic included; hx info lists every topic; the file
+//   passes the Foxglove TypeScript libraries (tests/mcap_compat/check.mjs);
+// - a recorded input replayed into a fresh filter gives the same outputs as
+//   the original run, and the replayed payloads equal the recorded ones;
+// - kill -9 mid-run: the file opens and holds every message flushed before;
+// - truncated / corrupt / foreign files: hx info names the offset and the
+//   problem and exits non-zero without crashing;
+// - replay send-time error against the recorded spacing (figures printed).
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <random>
+#include <regex>
+
+#include "hx/cdr_decoder.h"
+#include "hx/idl_text.h"
+#include "hx/recorder/mcap_reader.h"
+#include "hx/recorder/recording.h"
+#include "support/child_process.h"
+
+namespace hx::test {
+namespace {
+
+using recorder::McapReader;
+using recorder::MessageView;
+using recorder::ReadOrder;
+
+std::string hx_command(int domain, const std::string& args) {
+  return "HX_DOMAIN=" + std::to_string(domain) + " " + binary_dir() + "/hx " + args;
+}
+
+struct WriterInFile {
+  std::string topic;
+  std::string type;
+  std::string guid;
+  std::string reliability;
+  recorder::SeqStatistics seq;
+  bool has_seq = false;
+};
+
+// Per channel (= writer): counts and header.seq gaps, read back from the file.
+std::map<uint16_t, WriterInFile> writers_in(const std::string& file, uint64_t* total = nullptr) {
+  McapReader reader = McapReader::openFile(file);
+  std::map<uint16_t, WriterInFile> out;
+  for (const recorder::Channel& c : reader.channels()) {
+    WriterInFile& w = out[c.id];
+    w.topic = c.topic;
+    w.type = c.metadata.count("dds_type") ? c.metadata.at("dds_type") : "";
+    w.guid = c.metadata.count("writer_guid") ? c.metadata.at("writer_guid") : "";
+    w.reliability = c.metadata.count("reliability") ? c.metadata.at("reliability") : "";
+  }
+  const uint64_t n = reader.readMessages(ReadOrder::kFile, [&](const MessageView& m) {
+    WriterInFile& w = out[m.channel->id];
+    uint64_t seq = 0;
+    if (w.type.rfind("hx::", 0) == 0 && recorder::read_header_seq(m.data, m.size, seq)) {
+      w.seq.add(seq);
+      w.has_seq = true;
+    } else {
+      ++w.seq.received;
+    }
+    return true;
+  });
+  if (total) *total = n;
+  return out;
+}
+
+struct SignalValues {
+  uint64_t seq;
+  std::vector<double> values;  // value, values[0..7]
+  std::vector<uint8_t> bytes;
+};
+
+std::vector<SignalValues> signals_on(const std::string& file, const std::string& topic) {
+  static const IdlTypes types = IdlTypes::parse(all_idl());
+  McapReader reader = McapReader::openFile(file);
+  std::vector<SignalValues> out;
+  reader.readMessages(ReadOrder::kLogTime, [&](const MessageView& m) {
+    if (m.channel->topic != topic) return true;
+    const Value v = types.decode("hx::Signal", m.data, m.size);
+    SignalValues s;
+    s.seq = v.find("header.seq")->unsigned_integer;
+    s.values.push_back(v.find("value")->real);
+    for (const Value& x : v.find("values")->items) s.values.push_back(x.real);
+    s.bytes.assign(m.data, m.data + m.size);
+    out.push_back(std::move(s));
+    return true;
+  });
+  std::stable_sort(out.begin(), out.end(), [](const SignalValues& a, const SignalValues& b) { return a.seq < b.seq; });
+  return out;
+}
+
+std::string node_executable() {
+  const char* node = std::getenv("HX_NODE");
+  return node && *node ? node : "node";
+}
+
+// ---------------------------------------------------------------------------
+class RecordLiveDemo : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(scratch_dir("recorder_live"));
+    file_ = new std::string(*dir_ + "/live.mcap");
+    const std::vector<std::string> quiet = {"--log-level", "warn"};
+    ChildProcess source("hx_probe", {"publish", "--topic", "hx/demo/signal", "--rate", "1000", "--log-level", "warn"},
+                        kDomain, *dir_ + "/source.log");
+    ChildProcess filter("hx_probe", {"filter", "--in", "hx/demo/signal", "--out", "hx/demo/filtered", "--rate", "30",
+                                     "--log-level", "warn"},
+                        kDomain, *dir_ + "/filter.log");
+    ChildProcess subscriber("hx_probe", {"subscribe", "--topic", "hx/demo/signal", "--log-level", "warn"}, kDomain,
+                            *dir_ + "/subscriber.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    record_code_ = -1;
+    record_output_ = new std::string(
+        run_capture(hx_command(kDomain, "record --all --duration 10 -o " + *file_ + " 2>&1"), &record_code_));
+  }
+  static void TearDownTestSuite() {
+    delete record_output_;
+    delete file_;
+    delete dir_;
+  }
+  static constexpr int kDomain = 80;
+  static std::string* dir_;
+  static std::string* file_;
+  static std::string* record_output_;
+  static int record_code_;
+};
+std::string* RecordLiveDemo::dir_ = nullptr;
+std::string* RecordLiveDemo::file_ = nullptr;
+std::string* RecordLiveDemo::record_output_ = nullptr;
+int RecordLiveDemo::record_code_ = -1;
+
+TEST_F(RecordLiveDemo, TenSecondsWithNoSeqGapOnAnyWriterIncludingTheOneKilohertzTopic) {
+  ASSERT_EQ(record_code_, 0) << *record_output_;
+  EXPECT_NE(record_output_->find("recording:"), std::string::npos) << "no progress line: " << *record_output_;
+  uint64_t total = 0;
+  const auto writers = writers_in(*file_, &total);
+  std::map<std::string, int> writers_per_topic;
+  uint64_t signal_count = 0;
+  for (const auto& [id, w] : writers) {
+    ++writers_per_topic[w.topic];
+    std::printf("channel %u %-24s %-20s %-12s received %6lu seq %lu..%lu gaps %lu missing %lu out of order %lu\n", id,
+                w.topic.c_str(), w.type.c_str(), w.reliability.c_str(), w.seq.received, w.seq.first_seq,
+                w.seq.last_seq, w.seq.gaps, w.seq.missing, w.seq.out_of_order);
+    EXPECT_TRUE(w.has_seq) << w.topic;
+    EXPECT_EQ(w.seq.gaps, 0u) << w.topic << " " << w.guid;
+    EXPECT_EQ(w.seq.out_of_order, 0u) << w.topic;
+    if (w.topic == "hx/demo/signal") {
+      signal_count += w.seq.received;
+      EXPECT_EQ(w.reliability, "best_effort");
+    }
+  }
+  std::printf("%lu messages; hx/demo/signal: %lu in 10 s\n", total, signal_count);
+  EXPECT_EQ(writers_per_topic["hx/demo/signal"], 1);
+  EXPECT_EQ(writers_per_topic["hx/demo/filtered"], 1);
+  EXPECT_GE(writers_per_topic["hx/diagnostics/status"], 4);  // 3 probes + the recorder
+  EXPECT_GE(signal_count, 9000u);  // 10 s less the discovery at start
+  EXPECT_LE(signal_count, 10100u);
+}
+
+TEST_F(RecordLiveDemo, HxInfoListsEveryTopicWithTypesCountsAndRates) {
+  int code = -1;
+  const std::string out = run_capture(hx_command(kDomain, "info --json " + *file_), &code);
+  ASSERT_EQ(code, 0) << out;
+  const YAML::Node info = YAML::Load(out);
+  EXPECT_TRUE(info["ok"].as<bool>());
+  EXPECT_TRUE(info["indexed"].as<bool>());
+  EXPECT_EQ(info["compression"].as<std::string>(), "zstd");
+  EXPECT_NEAR(info["duration_s"].as<double>(), 10.0, 1.0);
+  std::map<std::string, YAML::Node> topics;
+  for (std::size_t i = 0; i < info["topics"].size(); ++i) topics[info["topics"][i]["topic"].as<std::string>()] = info["topics"][i];
+  ASSERT_EQ(topics.size(), 3u) << out;
+  EXPECT_EQ(topics["hx/demo/signal"]["type"].as<std::string>(), "hx::Signal");
+  EXPECT_NEAR(topics["hx/demo/signal"]["rate_hz"].as<double>(), 1000.0, 50.0);
+  EXPECT_NEAR(topics["hx/demo/filtered"]["rate_hz"].as<double>(), 30.0, 3.0);
+  EXPECT_EQ(topics["hx/diagnostics/status"]["type"].as<std::string>(), "hx::ComponentStatus");
+  EXPECT_EQ(topics["hx/demo/signal"]["seq_gaps"].as<uint64_t>(), 0u);
+  const std::string table = run_capture(hx_command(kDomain, "info " + *file_), &code);
+  EXPECT_EQ(code, 0);
+  for (const char* text : {"status:       ok", "hx/demo/signal", "hx/demo/filtered", "hx/diagnostics/status", "zstd"})
+    EXPECT_NE(table.find(text), std::string::npos) << text << "\n" << table;
+}
+
+TEST_F(RecordLiveDemo, FoxgloveLibrariesReadAndDecodeEveryMessage) {
+  int code = -1;
+  const std::string out = run_capture(node_executable() + " " + source_dir() + "/tests/mcap_compat/check.mjs " + *file_,
+                                      &code);
+  ASSERT_EQ(code, 0) << out;
+  const YAML::Node report = YAML::Load(out);
+  EXPECT_EQ(report["errors"].size(), 0u) << out;
+  ASSERT_EQ(report["topics"].size(), 3u) << out;
+  for (const auto& topic : report["topics"]) {
+    const auto count = topic.second["count"].as<uint64_t>();
+    EXPECT_GT(count, 0u) << topic.first.as<std::string>();
+    EXPECT_EQ(topic.second["decoded"].as<uint64_t>(), count) << topic.first.as<std::string>();
+  }
+}
+
+// ---------------------------------------------------------------------------
+TEST(Replay, ARecordedInputReplayedIntoAFreshFilterGivesTheSameOutputs) {
+  const std::string dir = scratch_dir("recorder_replay_deterministic");
+  const std::string original = dir + "/original.mcap", replayed = dir + "/replayed.mcap";
+  const std::vector<std::string> topics = {"--topics", "hx/demo/signal", "hx/demo/filtered"};
+  constexpr int kCount = 2000;
+  {  // The original run.
+    const int domain = 81;
+    std::vector<std::string> args = {"-o", original, "--log-level", "warn"};
+    args.insert(args.end(), topics.begin(), topics.end());
+    ChildProcess recorder("hx_recorder", args, domain, dir + "/recorder1.log");
+    ChildProcess filter("hx_probe", {"filter", "--per-sample", "--in", "hx/demo/signal", "--out", "hx/demo/filtered",
+                                     "--log-level", "warn"},
+                        domain, dir + "/filter1.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ChildProcess source("hx_probe", {"publish", "--topic", "hx/demo/signal", "--rate", "1000", "--count",
+                                     std::to_string(kCount), "--wait-readers", "2", "--hold", "0.5", "--log-level", "warn"},
+                        domain, dir + "/source1.log");
+    ASSERT_EQ(source.wait(std::chrono::seconds(30)), 0) << read_file(dir + "/source1.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    filter.signal(SIGINT);
+    recorder.signal(SIGINT);
+    ASSERT_EQ(filter.wait(std::chrono::seconds(5)), 0);
+    ASSERT_EQ(recorder.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/recorder1.log");
+  }
+  {  // The replay into a fresh filter, recorded too.
+    const int domain = 82;
+    std::vector<std::string> args = {"-o", replayed, "--log-level", "warn"};
+    args.insert(args.end(), topics.begin(), topics.end());
+    ChildProcess recorder("hx_recorder", args, domain, dir + "/recorder2.log");
+    ChildProcess filter("hx_probe", {"filter", "--per-sample", "--in", "hx/demo/signal", "--out", "hx/demo/filtered",
+                                     "--log-level", "warn"},
+                        domain, dir + "/filter2.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    int code = -1;
+    const std::string out = run_capture(
+        hx_command(domain, "replay " + original + " --topics hx/demo/signal --wait-readers 2 --wait-timeout 10 2>&1"),
+        &code);
+    ASSERT_EQ(code, 0) << out;
+    EXPECT_NE(out.find("hx replay: " + std::to_string(kCount) + " messages on 1 topics"), std::string::npos) << out;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    filter.signal(SIGINT);
+    recorder.signal(SIGINT);
+    ASSERT_EQ(filter.wait(std::chrono::seconds(5)), 0);
+    ASSERT_EQ(recorder.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/recorder2.log");
+  }
+  const auto inputs1 = signals_on(original, "hx/demo/signal");
+  const auto inputs2 = signals_on(replayed, "hx/demo/signal");
+  const auto outputs1 = signals_on(original, "hx/demo/filtered");
+  const auto outputs2 = signals_on(replayed, "hx/demo/filtered");
+  std::printf("original: %zu inputs, %zu outputs; replay: %zu inputs, %zu outputs\n", inputs1.size(), outputs1.size(),
+              inputs2.size(), outputs2.size());
+  ASSERT_EQ(inputs1.size(), static_cast<std::size_t>(kCount));
+  ASSERT_EQ(inputs2.size(), inputs1.size());
+  for (std::size_t i = 0; i < inputs1.size(); ++i)
+    ASSERT_EQ(inputs2[i].bytes, inputs1[i].bytes) << "replayed payload " << i << " differs";
+  ASSERT_EQ(outputs1.size(), static_cast<std::size_t>(kCount));
+  ASSERT_EQ(outputs2.size(), outputs1.size());
+  std::size_t equal = 0;
+  for (std::size_t i = 0; i < outputs1.size(); ++i) {
+    EXPECT_EQ(outputs2[i].seq, outputs1[i].seq);
+    equal += outputs2[i].values == outputs1[i].values;  // bit-exact doubles
+  }
+  EXPECT_EQ(equal, outputs1.size());
+  EXPECT_NE(outputs1.back().values[0], 0.0);
+}
+
+// ---------------------------------------------------------------------------
+TEST(Recorder, KilledWithSigkillTheFileOpensAndHoldsEverythingFlushedBefore) {
+  const std::string dir = scratch_dir("recorder_kill");
+  const std::string file = dir + "/killed.mcap";
+  const int domain = 83;
+  ChildProcess source("hx_probe", {"publish", "--topic", "hx/demo/signal", "--rate", "1000", "--log-level", "warn"},
+                      domain, dir + "/source.log");
+  ChildProcess recorder("hx_recorder", {"-o", file, "--flush-interval", "1", "--log-level", "debug"}, domain,
+                        dir + "/recorder.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(3700));
+  const std::string log = read_file(dir + "/recorder.log");
+  recorder.signal(SIGKILL);
+  ASSERT_EQ(recorder.wait(std::chrono::seconds(5)), 128 + SIGKILL);
+  const std::regex flushed("flushed: ([0-9]+) messages in the file");
+  uint64_t flushed_before = 0;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), flushed); it != std::sregex_iterator(); ++it)
+    flushed_before = std::stoull((*it)[1]);
+  ASSERT_GT(flushed_before, 1000u) << log;
+
+  int code = -1;
+  const std::string out = run_capture(hx_command(domain, "info --json " + file), &code);
+  EXPECT_EQ(code, 1) << out;  // recovered, not closed
+  const YAML::Node info = YAML::Load(out);
+  EXPECT_FALSE(info["indexed"].as<bool>());
+  const auto recovered = info["messages"].as<uint64_t>();
+  std::printf("flushed before the kill: %lu messages; recovered: %lu\n", flushed_before, recovered);
+  EXPECT_GE(recovered, flushed_before);
+  EXPECT_LE(recovered, flushed_before + 2500);  // at most the open chunk (~1 s) and one more flush
+  bool topic_listed = false;
+  for (std::size_t i = 0; i < info["topics"].size(); ++i)
+    topic_listed = topic_listed || info["topics"][i]["topic"].as<std::string>() == "hx/demo/signal";
+  EXPECT_TRUE(topic_listed) << out;
+  uint64_t total = 0;
+  for (const auto& [id, w] : writers_in(file, &total)) EXPECT_EQ(w.seq.gaps, 0u) << w.topic;
+  EXPECT_EQ(total, recovered);
+  const std::string table = run_capture(hx_command(domain, "info " + file), &code);
+  EXPECT_NE(table.find("recovered"), std::string::npos) << table;
+}
+
+// ---------------------------------------------------------------------------
+TEST(Recorder, HxInfoReportsTheOffsetAndProblemOfDamagedFilesWithoutCrashing) {
+  const std::string dir = scratch_dir("recorder_damaged");
+  const std::string good = dir + "/good.mcap";
+  const int domain = 84;
+  {
+    ChildProcess source("hx_probe", {"publish", "--topic", "hx/demo/signal", "--rate", "1000", "--log-level", "warn"},
+                        domain, dir + "/source.log");
+    ChildProcess recorder("hx_recorder", {"-o", good, "--duration", "2.5", "--chunk-size", "16384", "--log-level", "warn"},
+                          domain, dir + "/recorder.log");
+    ASSERT_EQ(recorder.wait(std::chrono::seconds(20)), 0) << read_file(dir + "/recorder.log");
+  }
+  const std::string bytes = read_file(good);
+  ASSERT_GT(bytes.size(), 40000u);
+  int code = -1;
+  run_capture(hx_command(domain, "info " + good), &code);
+  ASSERT_EQ(code, 0);
+
+  auto write = [&](const std::string& name, const std::string& content) {
+    std::ofstream(dir + "/" + name, std::ios::binary) << content;
+    return dir + "/" + name;
+  };
+  const std::regex at_byte("(error|warning) at byte [0-9]+: ");
+  // Truncated in the middle of a chunk.
+  {
+    const std::string file = write("truncated.mcap", bytes.substr(0, bytes.size() / 2 + 7));
+    const std::string out = run_capture(hx_command(domain, "info " + file + " 2>&1"), &code);
+    EXPECT_EQ(code, 1) << out;
+    EXPECT_TRUE(std::regex_search(out, at_byte)) << out;
+    EXPECT_NE(out.find("runs past end of file"), std::string::npos) << out;
+    EXPECT_NE(out.find("hx/demo/signal"), std::string::npos) << out;  // what it recovered
+  }
+  // Bytes flipped inside a chunk (the third): reported at that chunk's offset.
+  {
+    uint64_t chunk_offset = 0, chunk_length = 0;
+    int chunks_seen = 0;
+    for (uint64_t at = 8; at + 9 <= bytes.size();) {  // an independent record walk
+      uint64_t length = 0;
+      std::memcpy(&length, bytes.data() + at + 1, 8);
+      if (bytes[at] == 0x06 && ++chunks_seen == 3) {
+        chunk_offset = at;
+        chunk_length = length;
+        break;
+      }
+      at += 9 + length;
+    }
+    ASSERT_GT(chunk_length, 200u);
+    std::string damaged = bytes;
+    std::mt19937 rng(17);
+    for (int i = 0; i < 8; ++i)
+      damaged[chunk_offset + chunk_length - 1 - rng() % (chunk_length / 2)] ^= static_cast<char>(0x5a);
+    const std::string file = write("flipped.mcap", damaged);
+    const std::string out = run_capture(hx_command(domain, "info --json " + file + " 2>&1"), &code);
+    EXPECT_EQ(code, 1) << out;
+    const YAML::Node info = YAML::Load(out);
+    ASSERT_GT(info["diagnostics"].size(), 0u) << out;
+    EXPECT_EQ(info["diagnostics"][0]["offset"].as<uint64_t>(), chunk_offset) << out;
+    EXPECT_GT(info["messages"].as<uint64_t>(), 0u);
+  }
+  // Not an MCAP file at all, an empty file, and a missing one.
+  for (const auto& [name, content] : std::vector<std::pair<std::string, std::string>>{
+           {"garbage.mcap", std::string(5000, '\x42')}, {"empty.mcap", ""}}) {
+    const std::string out = run_capture(hx_command(domain, "info " + write(name, content) + " 2>&1"), &code);
+    EXPECT_EQ(code, 1) << name << ": " << out;
+    EXPECT_NE(out.find("at byte 0"), std::string::npos) << name << ": " << out;
+  }
+  const std::string out = run_capture(hx_command(domain, "info " + dir + "/missing.mcap 2>&1"), &code);
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("cannot open"), std::string::npos) << out;
+}
+
+// ---------------------------------------------------------------------------
+TEST(Replay, SendTimesFollowTheRecordedSpacing) {
+  const std::string dir = scratch_dir("recorder_replay_timing");
+  const std::string file = dir + "/stream.mcap";
+  {
+    const int domain = 85;
+    ChildProcess recorder("hx_recorder", {"-o", file, "--topics", "hx/demo/signal", "--log-level", "warn"}, domain,
+                          dir + "/recorder.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    ChildProcess source("hx_probe", {"publish", "--topic", "hx/demo/signal", "--rate", "1000", "--count", "4000",
+                                     "--wait-readers", "1", "--log-level", "warn"},
+                        domain, dir + "/source.log");
+    ASSERT_EQ(source.wait(std::chrono::seconds(30)), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    recorder.signal(SIGINT);
+    ASSERT_EQ(recorder.wait(std::chrono::seconds(5)), 0);
+  }
+  int code = -1;
+  const std::string out = run_capture(
+      hx_command(86, "replay " + file + " --wait-readers 0 -q --timing-report " + dir + "/timing.json 2>&1"), &code);
+  ASSERT_EQ(code, 0) << out;
+  const YAML::Node t = YAML::LoadFile(dir + "/timing.json");
+  std::printf("replay of a 1 kHz stream (%lu messages): send-time error p50 %.1f us, p99 %.1f us, max %.1f us\n",
+              t["count"].as<uint64_t>(), t["p50_us"].as<double>(), t["p99_us"].as<double>(), t["max_us"].as<double>());
+  EXPECT_EQ(t["sent"].as<uint64_t>(), 4000u);
+  EXPECT_NEAR(t["elapsed_s"].as<double>(), 4.0, 0.5);
+  // The median send is on time; p99 depends on how loaded the machine is (see
+  // docs/recording.md, "Performance", for the figures on a quiet machine).
+  EXPECT_LE(t["p50_us"].as<double>(), 50.0);
+  EXPECT_LE(t["p99_us"].as<double>(), 20000.0);
+}
+
+}  // namespace
+}  // namespace hx::test
