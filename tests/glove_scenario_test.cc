@@ -7,7 +7,7 @@
 //  - grasp, god-object mode beside it: measured and printed (seed 000 VII-A found
 //    intersection mode more stable);
 //  - latency: frame → command from the command's frame_seq / frame_stamp_ns echo;
-//  - safety: SIGKILL of the lookup service → stiffness 0 within the timeout plus a period;
+//  - safety: SIGKILL of the lookup service → stiffness 0 within the timeout plus a gateway period;
 //  - hand pose: hx/hand/pose places the curves, fixed_hand_pose is the fallback.
 #include <gtest/gtest.h>
 
@@ -361,16 +361,15 @@ TEST(GloveScenario, KillingTheLookupServiceZeroesTheStiffnessWithinTheTimeoutPlu
               "(timeouts %llu)\n",
               safe_ms, zero_ms, kill_ms, safe_ms - kill_ms, zero_ms - kill_ms, static_cast<unsigned long long>(timeouts));
   // The chain: the gateway accepts a command at its next 10 ms cycle, times out
-  // 100 ms later, notices it at a cycle (safe_state, commanded stiffness 0); the
-  // sim device latches commands at 30 Hz (≤ 33.3 ms), read at the next cycle.
+  // 100 ms later and notices it at a cycle (safe_state, commanded stiffness 0);
+  // the sim device applies a release at once (only force feedback waits for
+  // its 30 Hz command slot), so the same state reports applied stiffness 0.
   // 10 ms allowance for DDS delivery and scheduling on a shared machine.
-  constexpr double kGatewayPeriodMs = 10.0, kCommandPeriodMs = 1000.0 / 30.0, kSlackMs = 10.0;
+  constexpr double kGatewayPeriodMs = 10.0, kSlackMs = 10.0;
   EXPECT_GE(safe_ms, 100.0);
   EXPECT_LE(safe_ms, 100.0 + 2 * kGatewayPeriodMs + kSlackMs);
-  // From the stop: the timeout plus one command period (the last command came at
-  // most one period before the kill) plus the device latch and the gateway cycles.
-  EXPECT_LE(zero_ms - kill_ms, 100.0 + kCommandPeriodMs + 2 * kGatewayPeriodMs + kSlackMs);
-  EXPECT_LE(zero_ms, 100.0 + kCommandPeriodMs + 2 * kGatewayPeriodMs + kSlackMs);
+  EXPECT_LE(zero_ns, safe_ns) << "the device still applied stiffness in the safe state";
+  EXPECT_LE(zero_ms, 100.0 + 2 * kGatewayPeriodMs + kSlackMs);
   EXPECT_EQ(timeouts, 1u);
   EXPECT_TRUE(loop.gateway->running());
 }

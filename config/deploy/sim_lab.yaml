@@ -1,25 +1,30 @@
-# The simulated lab: what deploy/run-lab starts. The foundation demo graph
-# (1 kHz source, 30 Hz filter) and the glove loop (seed 000): the sim Dexmo
-# glove, the lookup service and the analytic scene stand-in, the simulated hand
-# closing on a book. The device loops join it as they land.
-#   build/bin/hx launch config/deploy/sim_lab.yaml --status-every 5
+# The simulated lab: what deploy/run-lab starts (build/bin/hx launch
+# config/deploy/sim_lab.yaml --status-every 5; add --record recordings to
+# record every topic to recordings/hx-*.mcap).
+#
+# Glove loop (seed 000, 30 Hz): sim Dexmo glove → lookup service → scene
+# service (Embree curve queries on the paper-scale scene: 904k triangles,
+# 1013 colliders) → glove commands; the simulated hand closes on the book.
+# Platform loop (seed 001, 1 kHz): sim cable units with the mocap-driven hand
+# → tension solver → scene service (FCL god object + spring-damper, the
+# platform 0.25 m above the book) → wrench request → tensions.
 name: sim_lab
-description: demo signal/filter + glove loop (sim Dexmo 100 Hz, lookup 30 Hz, analytic book scene)
+working_directory: ../..        # the repository: relative paths below start there
+description: glove + platform loops on the paper-scale scene, simulated devices
 nodes:
-  - name: signal_source
-    command: hx_probe
-    args: [publish, --name, probe_publish, --topic, hx/demo/signal, --rate, "1000"]
-  - name: filter
-    command: hx_probe
-    args: [filter, --name, probe_filter, --in, hx/demo/signal, --out, hx/demo/filtered, --rate, "30"]
-  # Glove loop: hx/glove/state -> hx/lookup/frames -> hx/scene/curve_hits -> hx/glove/command.
-  - name: analytic_scene        # TEST/DEMO STAND-IN for the scene service (same topics)
-    command: hx_analytic_scene
-    args: [--name, analytic_scene]   # default --scene <source>/config/scenes/analytic_book.yaml
+  - name: scene_service          # loads the scene first (about 2 s)
+    command: hx_scene_service
+    args: [--name, scene_service]            # config/scenes/service.yaml
+  - name: tension_solver
+    command: hx_tension_solver
+    args: [--name, tension_solver]           # config/cable/platform.yaml
+  - name: cable_gateway
+    command: hx_cable_gateway
+    args: [--name, cable_gateway]            # config/cable/gateway.yaml (sim, CMU 01_01 right hand)
   - name: lookup_service
     command: hx_lookup_service
-    args: [--name, lookup_service]   # default --config <source>/config/glove/lookup.yaml
-  - name: dexmo_gateway         # starts last: the simulated wearer closes the hand at once
+    args: [--name, lookup_service, --config, config/glove/lookup_paper_scale.yaml]
+  - name: dexmo_gateway          # starts last: the simulated wearer closes the hand at once
     command: hx_dexmo_gateway
-    args: [--name, dexmo_gateway]    # default --config <source>/config/glove/sim.yaml
-    start_delay_s: 1.5
+    args: [--name, dexmo_gateway]            # config/glove/sim.yaml
+    start_delay_s: 3.0

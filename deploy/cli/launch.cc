@@ -27,6 +27,7 @@ struct LaunchOptions {
   std::string file;
   double duration_s = 0.0;
   double status_every_s = 0.0;
+  std::string record_dir;
   std::vector<std::string> extra_args;
 };
 
@@ -55,10 +56,18 @@ std::string resolve_command(const std::string& command) {
   return command;  // execvp searches PATH
 }
 
-std::vector<NodeSpec> load_deployment(const std::string& file, std::string& name) {
+std::vector<NodeSpec> load_deployment(const std::string& file, std::string& name, std::string& working_directory) {
   const ConfigNode root = load_config(file);
-  root.expect_only_keys({"name", "description", "nodes"});
+  root.expect_only_keys({"name", "description", "working_directory", "nodes"});
   name = root.get_or<std::string>("name", file);
+  // Relative to the deployment file; the nodes' relative paths start there.
+  working_directory = root.get_or<std::string>("working_directory", ".");
+  if (working_directory[0] != '/') {
+    const std::size_t slash = file.rfind('/');
+    working_directory = (slash == std::string::npos ? std::string(".") : file.substr(0, slash)) + "/" + working_directory;
+  }
+  if (access(working_directory.c_str(), X_OK) != 0)
+    root.child("working_directory").fail("no directory '" + working_directory + "'");
   const ConfigNode nodes = root.child("nodes");
   if (!nodes.is_sequence() || nodes.size() == 0) nodes.fail("expected a non-empty list of nodes");
   std::vector<NodeSpec> out;
@@ -84,7 +93,7 @@ std::vector<NodeSpec> load_deployment(const std::string& file, std::string& name
   return out;
 }
 
-pid_t start_node(NodeSpec& spec, const LaunchOptions& options) {
+pid_t start_node(NodeSpec& spec, const LaunchOptions& options, const std::string& working_directory) {
   const std::string path = resolve_command(spec.command);
   std::vector<std::string> argv_text = {path};
   argv_text.insert(argv_text.end(), spec.args.begin(), spec.args.end());
@@ -94,6 +103,10 @@ pid_t start_node(NodeSpec& spec, const LaunchOptions& options) {
   argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
+    if (chdir(working_directory.c_str()) != 0) {
+      std::fprintf(stderr, "hx launch: cannot enter %s: %s\n", working_directory.c_str(), std::strerror(errno));
+      _exit(126);
+    }
     setenv("HX_DOMAIN", std::to_string(options.domain.domain_id).c_str(), 1);
     if (!options.domain.profiles_file.empty()) setenv("HX_DDS_PROFILES", options.domain.profiles_file.c_str(), 1);
     execvp(argv[0], argv.data());
@@ -104,8 +117,17 @@ pid_t start_node(NodeSpec& spec, const LaunchOptions& options) {
 }
 
 int run_launch(const LaunchOptions& options) {
-  std::string deployment;
-  std::vector<NodeSpec> nodes = load_deployment(options.file, deployment);
+  std::string deployment, working_directory;
+  std::vector<NodeSpec> nodes = load_deployment(options.file, deployment, working_directory);
+  if (!options.record_dir.empty()) {
+    // First to start and last to stop, so that it sees every sample.
+    NodeSpec recorder;
+    recorder.name = "recorder";
+    recorder.command = "hx_recorder";
+    recorder.args = {"--name", "recorder", "--output-dir", options.record_dir};
+    recorder.required = false;
+    nodes.insert(nodes.begin(), recorder);
+  }
   spdlog::set_level(spdlog::level::info);
   spdlog::info("hx launch: deployment '{}' with {} nodes on domain {}", deployment, nodes.size(),
                options.domain.domain_id);
@@ -114,7 +136,7 @@ int run_launch(const LaunchOptions& options) {
   for (NodeSpec& n : nodes) {
     if (n.start_delay_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(n.start_delay_s));
     if (stop_flag().load()) break;
-    n.pid = start_node(n, options);
+    n.pid = start_node(n, options, working_directory);
     spdlog::info("hx launch: started {} (pid {})", n.name, n.pid);
   }
   int64_t next_status = start + static_cast<int64_t>(options.status_every_s * 1e9);
@@ -177,6 +199,8 @@ void add_launch_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--status-every", options->status_every_s, "Print the `hx status` table every S seconds (0: never)")
       ->capture_default_str();
+  cmd->add_option("--record", options->record_dir,
+                  "Also record every topic into DIR/hx-YYYYmmdd-HHMMSS.mcap (hx_recorder; see hx info)");
   cmd->add_option("--node-arg", options->extra_args, "Extra argument appended to every node's command line");
   cmd->callback([options] { exit_code() = run_launch(*options); });
 }

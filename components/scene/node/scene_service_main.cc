@@ -91,7 +91,7 @@ struct CurveSet {
 
 void curve_thread_main(hx::NodeRuntime& node, const hx::scene::CurveScene& curve_scene,
                        const hx::scene::ContactScene& contact_scene, const ServiceConfig& config,
-                       hx::DurationHistogram& latency) {
+                       hx::DurationHistogram& latency, hx::DurationHistogram& proxy_latency) {
   hx::Participant& p = node.participant();
   hx::Wakeup wakeup;
   hx::Reader<hx::LookupTablesPubSubType> tables_in(p, "hx/lookup/tables", "latched", &wakeup);
@@ -131,6 +131,8 @@ void curve_thread_main(hx::NodeRuntime& node, const hx::scene::CurveScene& curve
         views[f].world_from_curve = to_isometry(frames.world_from_curve()[f]);
       }
       hx::scene::query_curves(curve_scene, views, workspace, results);
+      const int64_t query_ns = hx::monotonic_ns() - start;
+      latency.record(query_ns);
       for (int f = 0; f < kFingerCount; ++f) {
         hx::CurveHit& out = hits.fingers()[f];
         const hx::scene::CurveHit& r = results[f];
@@ -149,8 +151,7 @@ void curve_thread_main(hx::NodeRuntime& node, const hx::scene::CurveScene& curve
         out.proxy_valid(proxies[f].initialized);
         to_msg(proxy, out.proxy_point());
       }
-      const int64_t query_ns = hx::monotonic_ns() - start;
-      latency.record(query_ns);
+      proxy_latency.record(hx::monotonic_ns() - start - query_ns);
       hits.frame_seq(frames.header().seq());
       hits.frame_stamp_ns(frames.header().stamp_ns());
       hits.query_ns(query_ns);
@@ -201,6 +202,7 @@ int main(int argc, char** argv) {
     const ServiceConfig config = load_service_config(config_file, scene_override);
     hx::NodeRuntime node(node_options);
     hx::DurationHistogram& curve_latency = node.histogram("curve_query");
+    hx::DurationHistogram& proxy_latency = node.histogram("finger_proxies");
     hx::DurationHistogram& haptic_latency = node.histogram("haptics");
     std::atomic<double>& load_metric = node.metric("load_s");
     std::atomic<double>& triangles_metric = node.metric("triangles");
@@ -233,7 +235,7 @@ int main(int argc, char** argv) {
     publish_scene_info(node, info_out, model, load_seconds);
 
     std::thread curve_thread(curve_thread_main, std::ref(node), std::cref(curve_scene), std::cref(contact_scene),
-                             std::cref(config), std::ref(curve_latency));
+                             std::cref(config), std::ref(curve_latency), std::ref(proxy_latency));
 
     // The 1 kHz platform haptics loop.
     hx::Participant& p = node.participant();

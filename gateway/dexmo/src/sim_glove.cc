@@ -111,6 +111,16 @@ DriverStatus SimGlove::write(std::int64_t now_ns, const GloveCommand& command) {
   if (!finite_command(command)) return DriverStatus::error;
   advance_to(now_ns);
   ++counters_.commands_written;
+  // A command that releases every finger (the gateway's safe state) takes
+  // effect at once, like the device's torque-off: only force feedback waits
+  // for the 30 Hz command slot.
+  bool releases_all = true;
+  for (const FingerCommand& f : command.fingers) releases_all = releases_all && (!f.enabled || f.stiffness <= 0.0);
+  if (releases_all) {
+    active_ = command;
+    has_pending_ = false;
+    return DriverStatus::ok;
+  }
   if (has_pending_) ++counters_.commands_superseded;
   pending_ = command;
   has_pending_ = true;

@@ -101,7 +101,7 @@ TEST(SimGlove, CommandsAreLatchedAt30Hz) {
   GloveReading r;
   for (int k = 0; k < 1000; ++k) {  // 1 kHz writes for 1 s
     glove.read(k * kMs, r);
-    glove.write(k * kMs, constant_command(0.001 * k, 0.0, ConstraintDirection::palmar));
+    glove.write(k * kMs, constant_command(0.001 * k, 0.5, ConstraintDirection::palmar));
   }
   glove.read(1000 * kMs, r);
   EXPECT_EQ(glove.counters().commands_written, 1000u);
@@ -113,15 +113,30 @@ TEST(SimGlove, ACommandTakesEffectAtTheNextTickOnly) {
   SimGlove glove(file_config());
   glove.start(0);
   GloveReading r;
-  glove.write(0, constant_command(0.2, 0.0, ConstraintDirection::palmar));
+  glove.write(0, constant_command(0.2, 0.5, ConstraintDirection::palmar));
   glove.read(1 * kMs, r);  // tick 0 latched it
   EXPECT_EQ(glove.active_command().fingers[0].target_bend, 0.2);
-  glove.write(2 * kMs, constant_command(0.7, 0.0, ConstraintDirection::palmar));
+  glove.write(2 * kMs, constant_command(0.7, 0.5, ConstraintDirection::palmar));
   glove.read(33 * kMs, r);  // next tick at 33.33 ms
   EXPECT_EQ(glove.active_command().fingers[0].target_bend, 0.2);
   glove.read(35 * kMs, r);
   EXPECT_EQ(glove.active_command().fingers[0].target_bend, 0.7);
   EXPECT_EQ(glove.counters().commands_latched, 2u);
+}
+
+// A release of every finger (stiffness 0: the gateway's safe state) does not
+// wait for the 30 Hz command slot.
+TEST(SimGlove, AReleaseTakesEffectAtOnce) {
+  SimGlove glove(file_config());
+  glove.start(0);
+  GloveReading r;
+  glove.write(0, constant_command(0.2, 0.5, ConstraintDirection::palmar));
+  glove.read(1 * kMs, r);
+  EXPECT_EQ(glove.active_command().fingers[0].stiffness, 0.5);
+  glove.write(5 * kMs, constant_command(0.2, 0.0, ConstraintDirection::palmar));
+  glove.read(6 * kMs, r);  // long before the next tick at 33.33 ms
+  EXPECT_EQ(glove.active_command().fingers[0].stiffness, 0.0);
+  EXPECT_EQ(r.applied_stiffness[0], 0.0);
 }
 
 // The reading reports what the device applies: the latched command, not the last written.
