@@ -123,7 +123,7 @@ TEST(Cli, HelpListsTheSubcommands) {
   int code = -1;
   const std::string out = run_capture(binary_dir() + "/hx --help", &code);
   EXPECT_EQ(code, 0);
-  for (const char* sub : {"topics", "echo", "status", "launch"}) EXPECT_NE(out.find(sub), std::string::npos) << sub;
+  for (const char* sub : {"topics", "echo", "status", "launch", "record", "info", "replay"}) EXPECT_NE(out.find(sub), std::string::npos) << sub;
 }
 
 TEST(Cli, LaunchNamesTheFileAndLineOfABadDeployment) {
