@@ -3,7 +3,15 @@
 # components/demo_env/include/hx/demo_env/demo_environment.h.
 frame_centre_m: [0.0, 0.0, 0.0]
 frame_half_width_m: [0.150, 0.150, 0.150]
-wall_stiffness_n_per_m: 3000
+# Wall stiffness: the issue asks for <= 1 mm penetration. With the hand pushing
+# 10 N (sim arm 2 kN/m, reference at the wall) the rest depth is
+# 10 N / (k + 2 kN/m): 3000 N/m (the former value) gives 2.0 mm, so k >= 8 kN/m
+# is needed. Measured over the DDS loop (tests/cable_scenario_test, the sim
+# gateway + solver + this node, 1 kHz each, ~3-5 ms round trip): 10 and
+# 20 kN/m rest still (x peak-to-peak < 0.06 mm), 40 kN/m oscillates (felt-force
+# std 12 N). 15 kN/m: 0.59 mm at 10 N, a factor >= 1.3 (< 2.7) below the
+# stability edge.
+wall_stiffness_n_per_m: 15000
 wall_damping_n_s_per_m: 20
 force_limit_n: 30              # the motors' 30 N (paper sec. 5)
 cylinder_centre_m: [0.0, 0.0, -0.05]

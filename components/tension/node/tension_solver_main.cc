@@ -179,7 +179,11 @@ int main(int argc, char** argv) {
         const ht::StructureMatrix6 k = ht::structure_matrix(geometry, previous_pose);
         result = ht::distribute_tension(td_model, td_data, k, wrench7.head<6>());
       }
-      for (int i = 0; i < ht::kStringCount; ++i) command.tension_n()[i] = result.tension_n[i];
+      const ht::StringArray reference_lengths = ht::string_lengths(geometry, previous_pose);
+      for (int i = 0; i < ht::kStringCount; ++i) {
+        command.tension_n()[i] = result.tension_n[i];
+        command.length_m()[i] = reference_lengths[i];
+      }
       command.mode(hx::CABLE_HYBRID);
       command.feasible(result.status == ht::TensionStatus::kOptimal);
       command.wrench_scale(result.wrench_scale);

@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
       if (command_in.take_latest(command)) {
         for (int i = 0; i < gw::kStringCount; ++i) {
           setpoint.tensions_n[i] = command.tension_n()[i];
-          setpoint.lengths_m[i] = reading.lengths_m[i];  // position_only: hold the measured lengths
+          setpoint.lengths_m[i] = command.length_m()[i];  // position_only: the solver's pose
         }
         gateway.submit_command(setpoint, now);
       }

@@ -47,6 +47,11 @@ HandTarget GraspClosingHandTrajectory::sample(double t_s) const {
   const double open = pose_.grasp_radius_m;
   target.pose.grasp_radius_m =
       closed_radius_m_ < open ? std::max(closed_radius_m_, open - travel) : std::min(closed_radius_m_, open + travel);
+  const double distance = move_m_.norm();
+  if (distance > 0.0 && move_speed_mps_ > 0.0) {
+    const double moved = std::clamp((t_s - move_start_s_) * move_speed_mps_, 0.0, distance);
+    target.pose.position_m += move_m_ * (moved / distance);
+  }
   return target;
 }
 
@@ -164,10 +169,13 @@ std::unique_ptr<HandTrajectory> load_hand_trajectory(const hx::ConfigNode& node,
         node.get_in_range_or<double>("overshoot_m", 0.0, 1.0, 0.02));
   }
   if (type == "grasp_closing") {
-    node.expect_only_keys({"type", "position_m", "grasp_radius_m", "closed_radius_m", "rate_mps", "start_s"});
+    node.expect_only_keys({"type", "position_m", "grasp_radius_m", "closed_radius_m", "rate_mps", "start_s", "move_m",
+                           "move_speed_mps", "move_start_s"});
     return std::make_unique<GraspClosingHandTrajectory>(
         pose_from(node), node.get_in_range<double>("closed_radius_m", 0.001, 1.0),
-        node.get_in_range<double>("rate_mps", 0.0, 10.0), node.get_in_range_or<double>("start_s", 0.0, 1e6, 0.0));
+        node.get_in_range<double>("rate_mps", 0.0, 10.0), node.get_in_range_or<double>("start_s", 0.0, 1e6, 0.0),
+        vector3(node, "move_m", Eigen::Vector3d::Zero()), node.get_in_range_or<double>("move_speed_mps", 0.0, 10.0, 0.0),
+        node.get_in_range_or<double>("move_start_s", 0.0, 1e6, 0.0));
   }
   if (type == "bvh") {
     node.expect_only_keys({"type", "file", "joint", "first_frame", "metres_per_unit", "centre_m", "fit_half_extent_m",

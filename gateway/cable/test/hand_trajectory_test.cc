@@ -52,12 +52,33 @@ TEST(HandTrajectoryTest, GraspClosesAtRateToTheEnd) {  // r(t) = r0 - rate (t - 
   EXPECT_DOUBLE_EQ(t.sample(2.0).pose.grasp_radius_m, 0.055);
 }
 
+TEST(HandTrajectoryTest, GraspThenMoveTranslatesAfterClosing) {  // p0 + move * clamp(v (t - t1) / |move|, 0, 1)
+  const Eigen::Vector3d p0(0.0, 0.0, -0.05), move(0.03, 0.0, 0.04);  // |move| = 50 mm
+  const GraspClosingHandTrajectory t(pose_at(p0, 0.085), 0.040, 0.05, 0.5, move, 0.1, 2.0);
+  EXPECT_TRUE(t.sample(1.9).pose.position_m.isApprox(p0));
+  EXPECT_DOUBLE_EQ(t.sample(1.9).pose.grasp_radius_m, 0.040);
+  // 0.25 s at 0.1 m/s: 25 mm of the 50 mm, along the move direction.
+  EXPECT_LT((t.sample(2.25).pose.position_m - (p0 + 0.5 * move)).norm(), 1e-12);
+  EXPECT_LT((t.sample(9.0).pose.position_m - (p0 + move)).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(t.sample(9.0).pose.grasp_radius_m, 0.040);
+  // Without a move it is the plain closing trajectory.
+  const GraspClosingHandTrajectory still(pose_at(p0, 0.085), 0.040, 0.05, 0.5);
+  EXPECT_TRUE(still.sample(9.0).pose.position_m.isApprox(p0));
+}
+
 TEST(HandTrajectoryTest, LoaderBuildsEachTypeAndNamesBadKeys) {  // config/cable/gateway.yaml trajectory section
   auto constant = load_hand_trajectory(hx::parse_config("type: constant\nposition_m: [0.1, 0, 0]\n", "t.yaml"), ".");
   EXPECT_NEAR(constant->sample(1.0).pose.position_m.x(), 0.1, 1e-12);
   auto sinusoid = load_hand_trajectory(
       hx::parse_config("type: sinusoid\namplitude_m: [0, 0.05, 0]\nfrequency_hz: 1\n", "t.yaml"), ".");
   EXPECT_NEAR(sinusoid->sample(0.25).pose.position_m.y(), 0.05, 1e-12);
+  auto grasp_move = load_hand_trajectory(
+      hx::parse_config("type: grasp_closing\nposition_m: [0, 0, -0.05]\nclosed_radius_m: 0.04\nrate_mps: 0.05\n"
+                       "move_m: [0.05, 0, 0]\nmove_speed_mps: 0.1\nmove_start_s: 1.0\n",
+                       "t.yaml"),
+      ".");
+  EXPECT_NEAR(grasp_move->sample(1.2).pose.position_m.x(), 0.02, 1e-12);
+  EXPECT_NEAR(grasp_move->sample(1.2).pose.grasp_radius_m, 0.040, 1e-12);
   try {
     load_hand_trajectory(hx::parse_config("type: spiral\n", "t.yaml"), ".");
     FAIL();

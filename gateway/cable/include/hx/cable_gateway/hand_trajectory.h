@@ -88,17 +88,23 @@ class WallPushHandTrajectory final : public HandTrajectory {
 };
 
 /// Holds the pose and closes the grasp radius from `pose.grasp_radius_m` to
-/// `closed_radius_m` at `rate_mps`, starting at `start_s`.
+/// `closed_radius_m` at `rate_mps`, starting at `start_s`. Optionally (grasp
+/// and move) the position then travels by `move_m` in a straight line at
+/// `move_speed_mps`, starting at `move_start_s`, and holds the end point.
 class GraspClosingHandTrajectory final : public HandTrajectory {
  public:
   GraspClosingHandTrajectory(const tension::EffectorPose& pose, double closed_radius_m, double rate_mps,
-                             double start_s = 0.0)
-      : pose_(pose), closed_radius_m_(closed_radius_m), rate_mps_(rate_mps), start_s_(start_s) {}
+                             double start_s = 0.0, const Eigen::Vector3d& move_m = Eigen::Vector3d::Zero(),
+                             double move_speed_mps = 0.0, double move_start_s = 0.0)
+      : pose_(pose), closed_radius_m_(closed_radius_m), rate_mps_(rate_mps), start_s_(start_s), move_m_(move_m),
+        move_speed_mps_(move_speed_mps), move_start_s_(move_start_s) {}
   HandTarget sample(double t_s) const override;
 
  private:
   tension::EffectorPose pose_;
   double closed_radius_m_, rate_mps_, start_s_;
+  Eigen::Vector3d move_m_;
+  double move_speed_mps_, move_start_s_;
 };
 
 /// How a BVH joint's motion is mapped into the platform workspace.
