@@ -4,9 +4,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 
 #include "hx/core/clock.h"
+#include "hx/core/config.h"
 #include "hx/core/logging.h"
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
@@ -41,6 +43,20 @@ void add_node_options(CLI::App& app, NodeOptions& options) {
   app.add_option("--duration", options.duration_s, "Stop after this many seconds (0: run until SIGINT/SIGTERM)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+}
+
+void run_node_main(const char* program, const std::function<int()>& body) {
+  int code = 0;
+  try {
+    code = body();
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    code = 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    code = 1;
+  }
+  exit_process(code);
 }
 
 NodeRuntime::NodeRuntime(const NodeOptions& options) : options_(options) {

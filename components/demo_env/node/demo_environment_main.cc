@@ -33,8 +33,7 @@ int main(int argc, char** argv) {
   std::string config_file = std::string(HX_CONFIG_DIR) + "/cable/demo_env.yaml";
   app.add_option("--config", config_file, "Scene configuration (YAML)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  int code = 0;
-  try {
+  hx::run_node_main("hx_demo_environment", [&]() -> int {
     const hx::demo_env::DemoEnvironmentModel model = hx::demo_env::load_demo_environment(hx::load_config(config_file));
     hx::demo_env::DemoEnvironmentData data = hx::demo_env::make_demo_environment_data(model);
     hx::NodeRuntime node(node_options);
@@ -74,12 +73,6 @@ int main(int argc, char** argv) {
       object_y_metric.store(object.y());
       object_z_metric.store(object.z());
     }
-  } catch (const hx::ConfigError& e) {
-    std::fprintf(stderr, "hx_demo_environment: %s\n", e.what());
-    code = 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hx_demo_environment: %s\n", e.what());
-    code = 1;
-  }
-  hx::exit_process(code);
+    return 0;
+  });
 }

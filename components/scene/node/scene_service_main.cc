@@ -197,8 +197,7 @@ int main(int argc, char** argv) {
   app.add_option("--scene", scene_override, "Scene file (YAML), overriding the one the configuration names");
   CLI11_PARSE(app, argc, argv);
 
-  int code = 0;
-  try {
+  hx::run_node_main("hx_scene_service", [&]() -> int {
     const ServiceConfig config = load_service_config(config_file, scene_override);
     hx::NodeRuntime node(node_options);
     hx::DurationHistogram& curve_latency = node.histogram("curve_query");
@@ -219,7 +218,7 @@ int main(int argc, char** argv) {
                    pr.item.c_str());
     };
     hx::scene::SceneModel model = hx::scene::load_scene(config.scene_file, progress);
-    if (node.stop_requested()) hx::exit_process(0);
+    if (node.stop_requested()) return 0;
     hx::scene::CurveScene curve_scene(model);
     const Eigen::Vector3d half = Eigen::Vector3d::Constant(config.reachable_half_extent_m);
     Eigen::AlignedBox3d reachable(-half, half);
@@ -283,12 +282,6 @@ int main(int argc, char** argv) {
       contact_out.write(contact_sample);
     }
     curve_thread.join();
-  } catch (const hx::ConfigError& e) {
-    std::fprintf(stderr, "hx_scene_service: %s\n", e.what());
-    code = 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hx_scene_service: %s\n", e.what());
-    code = 1;
-  }
-  hx::exit_process(code);
+    return 0;
+  });
 }

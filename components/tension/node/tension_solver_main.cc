@@ -71,8 +71,7 @@ int main(int argc, char** argv) {
   app.add_flag("--continuity", continuity, "Keep tensions continuous where the optimal vertex changes (docs/tension.md)");
   CLI11_PARSE(app, argc, argv);
 
-  int code = 0;
-  try {
+  hx::run_node_main("hx_tension_solver", [&]() -> int {
     const ht::Geometry geometry = ht::load_geometry_file(platform_file);
     const ht::ForwardKinematicsModel fk_model = ht::make_forward_kinematics_model(geometry);
     ht::TensionDistributionOptions td_options;
@@ -191,12 +190,6 @@ int main(int argc, char** argv) {
       command_out.write(command);
       compute_time.record(hx::monotonic_ns() - start);
     }
-  } catch (const hx::ConfigError& e) {
-    std::fprintf(stderr, "hx_tension_solver: %s\n", e.what());
-    code = 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hx_tension_solver: %s\n", e.what());
-    code = 1;
-  }
-  hx::exit_process(code);
+    return 0;
+  });
 }

@@ -51,8 +51,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"hybrid", "position_only"}));
   CLI11_PARSE(app, argc, argv);
 
-  int code = 0;
-  try {
+  hx::run_node_main("hx_cable_gateway", [&]() -> int {
     const gw::GatewayConfig config = gw::load_gateway_config(config_file);
     node_options.rate_hz = config.cycle_rate_hz;
     std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.driver_name);
@@ -127,12 +126,6 @@ int main(int argc, char** argv) {
         truth_out->write(truth);
       }
     }
-  } catch (const hx::ConfigError& e) {
-    std::fprintf(stderr, "hx_cable_gateway: %s\n", e.what());
-    code = 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hx_cable_gateway: %s\n", e.what());
-    code = 1;
-  }
-  hx::exit_process(code);
+    return 0;
+  });
 }

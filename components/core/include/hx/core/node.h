@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -40,6 +41,11 @@ struct NodeOptions {
 /// --name, --domain, --dds-profiles, --dds-participant, --log-level, --duration
 /// (and --rate when the node has a fixed rate).
 void add_node_options(CLI::App& app, NodeOptions& options);
+
+/// Runs a node's body and ends the process (hx::exit_process) with its exit
+/// code: a configuration error prints "program: file:line: ..." and exits 2,
+/// any other error prints "program: message" and exits 1.
+[[noreturn]] void run_node_main(const char* program, const std::function<int()>& body);
 
 /// ComponentStatus state values (idl/hx/diagnostics.idl).
 enum class NodeState : uint8_t { kStarting = 0, kRunning = 1, kDegraded = 2, kStopping = 3, kFailed = 4 };
