@@ -2,6 +2,9 @@
 //   tension_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // BM_TensionDistribution/{optimal,glpk,pseudoinverse}: the 6x8 problem (2-D
 // null space) on the same 1024 random (pose, feasible wrench) inputs, cycled.
+// BM_TensionDistribution/optimal_warm: the optimal solver on a smooth closed
+// trajectory of poses and wrenches (1024 steps), where the previous cycle's
+// active LP rows are a good warm start; not comparable input to /optimal.
 // BM_TensionDistributionGrasp/...: the same for the 7x8 matrix with the grasp row.
 // BM_CableForwardKinematics: warm-started solve along a closed 1 kHz
 // trajectory (about 1 mm and 0.2 deg per step).
@@ -67,6 +70,44 @@ void BM_Optimal(benchmark::State& state) {
   }
 }
 
+// A smooth closed 1 kHz trajectory (about 1 mm and 0.2 deg per step) with a
+// wrench K t whose generating tensions vary smoothly in [Tmin, Tmax]: the
+// case the warm start (previous active LP rows first) is meant for.
+const Cases<6>& smooth_cases() {
+  static const Cases<6> built = [] {
+    Cases<6> c;
+    c.geometry = testing::platform_geometry();
+    const double mid = 0.5 * (c.geometry.tension_min_n + c.geometry.tension_max_n);
+    const double half = 0.45 * (c.geometry.tension_max_n - c.geometry.tension_min_n);
+    for (int n = 0; n < kCases; ++n) {
+      const double phase = 2.0 * M_PI * n / kCases;
+      EffectorPose pose;
+      pose.position_m = Eigen::Vector3d(0.15 * std::sin(phase), 0.1 * std::sin(2 * phase), 0.1 * std::cos(phase));
+      pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * std::sin(phase), Eigen::Vector3d(1, 1, 0).normalized()));
+      pose.grasp_radius_m = 0.0625;
+      const StructureMatrix6 k = structure_matrix(c.geometry, pose);
+      Tensions t;
+      for (int i = 0; i < kStringCount; ++i) t(i) = mid + half * std::sin((i + 1) * phase + 0.7 * i);
+      c.structure.push_back(k);
+      c.wrench.push_back(k * t);
+    }
+    return c;
+  }();
+  return built;
+}
+
+void BM_OptimalWarm(benchmark::State& state) {
+  const Cases<6>& c = smooth_cases();
+  const TensionDistributionModel model = make_tension_distribution_model(c.geometry);
+  TensionDistributionData data;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const TensionResult result = distribute_tension(model, data, c.structure[n], c.wrench[n]);
+    benchmark::DoNotOptimize(result);
+    n = (n + 1) % kCases;
+  }
+}
+
 template <int R>
 void BM_Glpk(benchmark::State& state) {
   const Cases<R>& c = cases<R>();
@@ -122,6 +163,7 @@ void BM_CableForwardKinematics(benchmark::State& state) {
 const bool registered = [] {
   benchmark::RegisterBenchmark("BM_CableForwardKinematics", BM_CableForwardKinematics);
   benchmark::RegisterBenchmark("BM_TensionDistribution/optimal", BM_Optimal<6>);
+  benchmark::RegisterBenchmark("BM_TensionDistribution/optimal_warm", BM_OptimalWarm);
   benchmark::RegisterBenchmark("BM_TensionDistribution/glpk", BM_Glpk<6>);
   benchmark::RegisterBenchmark("BM_TensionDistribution/pseudoinverse", BM_Pseudoinverse<6>);
   benchmark::RegisterBenchmark("BM_TensionDistributionGrasp/optimal", BM_Optimal<7>);

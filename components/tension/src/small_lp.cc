@@ -58,7 +58,7 @@ bool solve_recursive<1>(const Vec<1>* a, const double* b, int n, const Vec<1>& c
 
 // Writes row . x <= rhs with x_k eliminated through plane . x = plane_rhs.
 template <int D>
-void reduce_row(const Vec<D>& row, double rhs, const Vec<D>& plane, double plane_rhs, int k,
+inline __attribute__((always_inline)) void reduce_row(const Vec<D>& row, double rhs, const Vec<D>& plane, double plane_rhs, int k,
                 Vec<D - 1>& reduced, double& reduced_rhs) {
   const double factor = row(k) / plane(k);
   int out = 0;

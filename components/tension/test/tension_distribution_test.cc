@@ -139,6 +139,41 @@ void compare_with_glpk(int feasible_target, std::uint64_t seed) {
 TEST(TensionDistributionTest, MatchesGlpk6x8) { compare_with_glpk<6>(100000, 21); }
 TEST(TensionDistributionTest, MatchesGlpk7x8) { compare_with_glpk<7>(30000, 22); }
 
+// Warm start (previous active LP rows, KKT-verified) along a smooth
+// trajectory, where it is taken on most cycles: same optimum as GLPK and as
+// a cold solve (fresh Data) within 1e-9 N, constraints within 1e-9.
+TEST(TensionDistributionTest, WarmStartAlongTrajectoryMatchesGlpk) {
+  const Geometry g = testing::platform_geometry();
+  const TensionDistributionModel model = make_tension_distribution_model(g);
+  testing::GlpkTensionLp glpk(6, g.tension_min_n, g.tension_max_n);
+  TensionDistributionData warm;
+  const double mid = 0.5 * (g.tension_min_n + g.tension_max_n);
+  const double half = 0.45 * (g.tension_max_n - g.tension_min_n);
+  constexpr int kSteps = 4000;
+  for (int n = 0; n < kSteps; ++n) {
+    const double phase = 2.0 * M_PI * n / kSteps;
+    EffectorPose pose;
+    pose.position_m = Eigen::Vector3d(0.15 * std::sin(phase), 0.1 * std::sin(2 * phase), 0.1 * std::cos(phase));
+    pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * std::sin(phase), Eigen::Vector3d(1, 1, 0).normalized()));
+    pose.grasp_radius_m = 0.0625;
+    const StructureMatrix6 k = structure_matrix(g, pose);
+    Tensions t;
+    for (int i = 0; i < kStringCount; ++i) t(i) = mid + half * std::sin((i + 1) * phase + 0.7 * i);
+    const Wrench6 w = k * t;
+    const testing::GlpkSolution reference = glpk.solve_min_max(k, w);
+    ASSERT_TRUE(reference.feasible) << "step " << n;
+    TensionDistributionData fresh;
+    const TensionResult cold = distribute_tension(model, fresh, k, w);
+    const TensionResult result = distribute_tension(model, warm, k, w);
+    ASSERT_EQ(result.status, Status::kOptimal) << "step " << n;
+    ASSERT_NEAR(result.max_tension_n, reference.objective, kTolerance) << "step " << n;
+    ASSERT_NEAR(result.max_tension_n, cold.max_tension_n, kTolerance) << "step " << n;
+    ASSERT_LE((k * result.tension_n - w).cwiseAbs().maxCoeff(), kTolerance) << "step " << n;
+    ASSERT_GE(result.tension_n.minCoeff(), g.tension_min_n - kTolerance) << "step " << n;
+    ASSERT_LE(result.tension_n.maxCoeff(), g.tension_max_n + kTolerance) << "step " << n;
+  }
+}
+
 // Continuity option along a smooth trajectory through symmetric poses:
 // with slack 0 the optimum is kept exactly; with slack 0.5 N the largest
 // tension stays within the slack and the tensions move without jumps.

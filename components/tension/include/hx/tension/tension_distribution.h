@@ -16,7 +16,10 @@
 //     It is solved exactly by Seidel's incremental algorithm (small_lp.h):
 //     the optimum is a vertex where 2 (1-D kernel) or 3 (2-D kernel) rows are
 //     active -- the paper's observation that at the optimum some strings sit
-//     on the bounds.
+//     on the bounds. Warm start: the previous cycle's active rows (kept in
+//     the Data) are tried first; their vertex is accepted only if it passes
+//     the exact KKT test (primal feasible, multipliers >= 0), otherwise the
+//     LP is solved cold. The optimum value does not depend on the hint.
 //  3. Infeasible wrench. When no t exists, a second LP in (lambda, s) finds
 //     the largest s in [0, 1] such that s w is feasible; the result is the
 //     optimal distribution for s w with status kScaledWrench and
@@ -44,6 +47,8 @@
 // t_m = (Tmin + Tmax) / 2 and K^+ computed by SVD each call. It is not
 // optimal and does not enforce the limits (status kFeasible/kOutOfLimits).
 #pragma once
+
+#include <array>
 
 #include <Eigen/Core>
 
@@ -76,10 +81,21 @@ struct TensionDistributionModel {
 TensionDistributionModel make_tension_distribution_model(
     const Geometry& geometry, const TensionDistributionOptions& options = {});
 
-/// Per-solver workspace: the previous solution for the continuity option.
+/// Rows of the min-max LP active at the previous optimum (codes i < 8: upper
+/// row t_i <= z, 8 + i: lower row t_i >= Tmin). Speed only: the LP tries
+/// them first; the optimum value does not depend on them.
+inline constexpr int kActiveRowHintSize = 3;
+struct ActiveRowHint {
+  std::array<int, kActiveRowHintSize> rows{};
+  int count = 0;
+};
+
+/// Per-solver workspace: the previous solution for the continuity option and
+/// the previous active LP rows (warm start of the row order).
 struct TensionDistributionData {
   bool has_previous = false;
   Tensions previous_n = Tensions::Zero();
+  ActiveRowHint active_rows;
 };
 
 struct TensionResult {
