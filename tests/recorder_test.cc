@@ -212,12 +212,16 @@ TEST(Replay, ARecordedInputReplayedIntoAFreshFilterGivesTheSameOutputs) {
     std::vector<std::string> args = {"-o", original, "--log-level", "warn"};
     args.insert(args.end(), topics.begin(), topics.end());
     ChildProcess recorder("hx_recorder", args, domain, dir + "/recorder1.log");
-    ChildProcess filter("hx_probe", {"filter", "--per-sample", "--in", "hx/demo/signal", "--out", "hx/demo/filtered",
-                                     "--log-level", "warn"},
+    ChildProcess filter("hx_probe", {"filter", "--per-sample", "--profile", "control_slow", "--in", "hx/demo/signal",
+                                     "--out", "hx/demo/filtered", "--log-level", "warn"},
                         domain, dir + "/filter1.log");
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    ChildProcess source("hx_probe", {"publish", "--topic", "hx/demo/signal", "--rate", "1000", "--count",
-                                     std::to_string(kCount), "--wait-readers", "2", "--hold", "0.5", "--log-level", "warn"},
+    // Reliable input (like the glove state the lookup service reads): a
+    // best-effort stream may lose a sample on replay, and then the outputs
+    // cannot be compared.
+    ChildProcess source("hx_probe", {"publish", "--topic", "hx/demo/signal", "--profile", "control_slow", "--rate", "1000",
+                                     "--count", std::to_string(kCount), "--wait-readers", "2", "--hold", "0.5",
+                                     "--log-level", "warn"},
                         domain, dir + "/source1.log");
     ASSERT_EQ(source.wait(std::chrono::seconds(30)), 0) << read_file(dir + "/source1.log");
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -231,8 +235,8 @@ TEST(Replay, ARecordedInputReplayedIntoAFreshFilterGivesTheSameOutputs) {
     std::vector<std::string> args = {"-o", replayed, "--log-level", "warn"};
     args.insert(args.end(), topics.begin(), topics.end());
     ChildProcess recorder("hx_recorder", args, domain, dir + "/recorder2.log");
-    ChildProcess filter("hx_probe", {"filter", "--per-sample", "--in", "hx/demo/signal", "--out", "hx/demo/filtered",
-                                     "--log-level", "warn"},
+    ChildProcess filter("hx_probe", {"filter", "--per-sample", "--profile", "control_slow", "--in", "hx/demo/signal",
+                                     "--out", "hx/demo/filtered", "--log-level", "warn"},
                         domain, dir + "/filter2.log");
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     int code = -1;

@@ -56,8 +56,15 @@ Qos maybe_without_data_sharing(Qos qos, bool off) {
 
 int run_publish(hx::NodeRuntime& node, const ProbeOptions& o) {
   hx::Participant& p = node.participant();
-  hx::Writer<hx::SignalPubSubType> writer(p, o.topic, maybe_without_data_sharing(p.writer_qos(o.profile), o.no_data_sharing),
-                                          node.name());
+  auto writer_qos = maybe_without_data_sharing(p.writer_qos(o.profile), o.no_data_sharing);
+  if (writer_qos.reliability().kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS) {
+    // Reliable keep-last-1 would replace a sample not yet acknowledged by a
+    // late reader: keep 4 s at 1 kHz so that a reliable stream loses nothing.
+    writer_qos.history().depth = 4096;
+    writer_qos.resource_limits().max_samples = 4096;
+    writer_qos.resource_limits().max_samples_per_instance = 4096;
+  }
+  hx::Writer<hx::SignalPubSubType> writer(p, o.topic, writer_qos, node.name());
   hx::Signal sample;
   const int64_t wait_until = hx::monotonic_ns() + 10'000'000'000;
   while (writer.matched_readers() < o.wait_readers && hx::monotonic_ns() < wait_until && !node.stop_requested())
@@ -88,7 +95,8 @@ int run_publish(hx::NodeRuntime& node, const ProbeOptions& o) {
 int run_filter_per_sample(hx::NodeRuntime& node, const ProbeOptions& o) {
   hx::Participant& p = node.participant();
   constexpr int kDepth = 4096;
-  auto reader_qos = p.reader_qos("control_fast");
+  auto reader_qos = p.reader_qos(o.profile);  // reliable with --profile control_slow
+  reader_qos.history().kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
   reader_qos.history().depth = kDepth;
   reader_qos.resource_limits().max_samples = kDepth;
   reader_qos.resource_limits().max_samples_per_instance = kDepth;
