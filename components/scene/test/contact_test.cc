@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -37,26 +39,31 @@ const ContactScene& small_contact_scene() {
   return scene;
 }
 
-// Ericson, Real-Time Collision Detection 5.1.5: closest point on a triangle.
+// Closest point on a triangle, derived independently of the library's
+// Voronoi-region routine (Ericson 5.1.5): the projection onto the plane when
+// it falls inside the triangle (barycentric test), else the nearest of the
+// closest points on the three edges.
+Eigen::Vector3d closest_point_on_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return a + t * ab;
+}
+
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                           const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double denom = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double n2 = n.squaredNorm();
+  if (n2 > 0) {
+    const Eigen::Vector3d q = p - n * ((p - a).dot(n) / n2);
+    const double u = (b - q).cross(c - q).dot(n) / n2;  // weight of a
+    const double v = (c - q).cross(a - q).dot(n) / n2;  // weight of b
+    if (u >= 0 && v >= 0 && u + v <= 1) return q;
+  }
+  Eigen::Vector3d best = closest_point_on_segment(p, a, b);
+  for (const Eigen::Vector3d& e : {closest_point_on_segment(p, b, c), closest_point_on_segment(p, c, a)})
+    if ((p - e).squaredNorm() < (p - best).squaredNorm()) best = e;
+  return best;
 }
 
 double brute_force_distance_to_scene(const SceneModel& model, const Eigen::Vector3d& p) {
