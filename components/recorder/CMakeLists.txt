@@ -41,3 +41,8 @@ hx_add_benchmark(recorder_bench SOURCES bench/recorder_bench.cc DEPS hx_recorder
 add_executable(hx_recorder node/recorder_main.cc)
 target_link_libraries(hx_recorder PRIVATE hx_recorder_core hx_core)
 hx_warnings(hx_recorder)
+
+# The machine's timing floor for `hx replay` (bench/replay_timing.sh).
+add_executable(replay_timing_floor bench/replay_timing_floor.cc)
+target_link_libraries(replay_timing_floor PRIVATE hx_recorder_core hx_core_util)
+hx_warnings(replay_timing_floor)

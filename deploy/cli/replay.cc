@@ -21,6 +21,7 @@
 
 #include "cli.h"
 #include "hx/core/clock.h"
+#include "hx/core/loop.h"
 #include "hx/core/raw.h"
 #include "hx/core/stop.h"
 #include "hx/recorder/mcap_reader.h"
@@ -45,7 +46,7 @@ struct ReplayOptions {
   double start_s = 0.0;
   int wait_readers = 1;
   double wait_timeout_s = 2.0;
-  double spin_us = 100.0;
+  double spin_us = 300.0;
   int priority = 0;
   std::string timing_report;
   bool quiet = false;
@@ -177,8 +178,14 @@ int run_replay(const ReplayOptions& o) {
       std::cerr << "hx replay: cannot use SCHED_FIFO priority " << o.priority << " (" << std::strerror(errno)
                 << "); timing may suffer on a loaded machine\n";
   }
+  // Without this a normal-priority sleep may end up to 50 us late, and the
+  // late wake-ups beyond the spin window made the p99 of the timing error.
+  if (!hx::use_precise_timers() && !o.quiet)
+    std::cerr << "hx replay: cannot lower the timer slack (" << std::strerror(errno) << ")\n";
   recorder::TimingErrors errors;
   errors.reserve(static_cast<std::size_t>(total_messages));
+  recorder::TimingErrors write_times;  // how long each write() took
+  write_times.reserve(static_cast<std::size_t>(total_messages));
   RawSample sample;
   sample.bytes.reserve(64 * 1024);
   uint64_t sent = 0, failed = 0, pass = 0;
@@ -197,7 +204,9 @@ int run_replay(const ReplayOptions& o) {
       if (now < due) break;  // interrupted (Ctrl-C)
       errors.add(now - due);
       sample.bytes.assign(m->bytes.begin(), m->bytes.end());
-      if (writers[m->channel_id].writer->write(sample)) {
+      const bool written = writers[m->channel_id].writer->write(sample);
+      write_times.add(monotonic_ns() - now);
+      if (written) {
         ++writers[m->channel_id].sent;
         ++sent;
       } else {
@@ -234,7 +243,10 @@ int run_replay(const ReplayOptions& o) {
     std::ofstream report(o.timing_report);
     std::string json = errors.to_json();
     json.insert(json.size() - 1, ",\"sent\":" + std::to_string(sent) + ",\"failed\":" + std::to_string(failed) +
-                                     ",\"elapsed_s\":" + std::to_string(elapsed_s));
+                                     ",\"elapsed_s\":" + std::to_string(elapsed_s) +
+                                     ",\"write_p50_us\":" + std::to_string(write_times.percentile_abs_ns(0.5) * 1e-3) +
+                                     ",\"write_p99_us\":" + std::to_string(write_times.percentile_abs_ns(0.99) * 1e-3) +
+                                     ",\"write_max_us\":" + std::to_string(write_times.max_abs_ns() * 1e-3));
     report << json << "\n";
   }
   return failed ? 1 : 0;

@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <cerrno>
 
+#include <sys/prctl.h>
+
 #include "hx/core/clock.h"
 
 namespace hx {
+
+bool use_precise_timers() { return prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL) == 0; }
 
 FixedRateLoop::FixedRateLoop(int64_t period_ns, LoopStatistics& statistics)
     : schedule_(period_ns, monotonic_ns()), statistics_(statistics) {}
@@ -14,6 +18,7 @@ bool FixedRateLoop::wait_next(const std::atomic<bool>& stop) {
   if (first_) {
     // The first cycle runs at once; its deadline is the start time.
     first_ = false;
+    use_precise_timers();
     cycle_deadline_ns_ = schedule_.next_deadline_ns();
     statistics_.cycles.fetch_add(1, std::memory_order_relaxed);
     return !stop.load(std::memory_order_relaxed);

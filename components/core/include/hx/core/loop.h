@@ -10,6 +10,10 @@
 //   deadline miss = a cycle whose work ran past the next deadline; the loop
 //                   then skips the deadlines already passed (no burst of
 //                   catch-up cycles) and counts each skipped period as a miss.
+//
+// The loop thread's timer slack is set to 1 ns on its first cycle
+// (use_precise_timers): Linux otherwise lets a normal-priority sleep end up
+// to 50 us late, which was most of the jitter measured here.
 #pragma once
 
 #include <atomic>
@@ -18,6 +22,12 @@
 #include "hx/core/histogram.h"
 
 namespace hx {
+
+/// Sets the calling thread's timer slack to 1 ns (prctl PR_SET_TIMERSLACK), so
+/// that clock_nanosleep wakes as close to its deadline as the scheduler can.
+/// The default slack of a normal-priority thread is 50 us. Returns false if
+/// the kernel refuses (the slack is then unchanged).
+bool use_precise_timers();
 
 struct LoopStatistics {
   std::atomic<uint64_t> cycles{0};
