@@ -486,12 +486,13 @@ TEST(CableScenario, WallPenetrationAtMost1mmWithoutOscillationRadiusLockedAt85mm
 
 // ---------------------------------------------------------------- grasp
 
-// KNOWN FAILURE, disabled (issue 3 stays open): the radius settles at the
-// spring balance of the grasp rendering (2 kN/m) and the simulated fingers
-// (1 kN/m toward 40 mm), 53.3 mm, oscillating ±2.5 mm at ~40 Hz; ±1 mm needs
-// ≥ 20 kN/m, which the ~5 ms DDS loop cannot render stably. The object does
-// follow the hand (0.02 mm). Run it with --gtest_also_run_disabled_tests.
-TEST(CableScenario, DISABLED_GraspStopsAt60mmOnTheCylinderAndTheCylinderFollowsTheHand) {
+// The cylinder is latched by hx_demo_environment, which then requests a grasp
+// stop at its radius; hx_tension_solver sends the local model of the grasp
+// DOF with each command and the gateway's inner loop renders the stop
+// (hx/tension/grasp_stop.h). The simulated fingers squeeze with ~20 N
+// (1 kN/m towards 40 mm). Rendered over the DDS loop instead (remote, 2 kN/m,
+// the most that loop held stably) the radius settled at 53.3 mm.
+TEST(CableScenario, GraspStopsAt60mmOnTheCylinderAndTheCylinderFollowsTheHand) {
   const std::string dir = scratch_dir("cable_grasp");
   const int domain = 104;
   const Scene scene;
@@ -568,16 +569,6 @@ TEST(CableScenario, DISABLED_GraspStopsAt60mmOnTheCylinderAndTheCylinderFollowsT
   std::printf("[cable grasp] first command %.3f s; radius reached %.1f mm at %.3f s (closing from %.2f s); lowest "
               "after %.2f mm\n",
               first_command_s, (cylinder_r + 1e-3) * 1e3, reach_s, kCloseStartS, overall_min * 1e3);
-  {
-    // Static prediction of the springs in series: the fingers' impedance (sim
-    // hand) pulling to 40 mm against the scene's grasp spring at 60 mm.
-    const double k_g = scene.yaml["grasp_stiffness_n_per_m"].as<double>();
-    const double k_f = YAML::LoadFile(source_dir() + "/config/cable/gateway.yaml")["sim"]["hand"]["grasp_stiffness_n_per_m"]
-                           .as<double>();
-    std::printf("[cable grasp] static prediction (k_grasp %.0f N/m * %.0f mm + k_fingers %.0f N/m * 40 mm) / sum = %.2f "
-                "mm\n",
-                k_g, cylinder_r * 1e3, k_f, (k_g * cylinder_r + k_f * 0.040) / (k_g + k_f) * 1e3);
-  }
   std::printf("[cable grasp] held still (last 1 s before the move): radius %.3f-%.3f mm, mean %.3f mm, felt grasp "
               "force %.2f N; while moving: %.3f-%.3f mm; after: %.3f-%.3f mm\n",
               hold_min * 1e3, hold_max * 1e3, hold_n ? hold_sum / hold_n * 1e3 : -1.0, felt_grasp_hold,

@@ -7,6 +7,7 @@ hx_add_library(hx_tension
     src/forward_kinematics.cc
     src/small_lp.cc
     src/tension_distribution.cc
+    src/grasp_stop.cc
   DEPS hx_core_util Eigen3::Eigen)
 
 # GLPK is the independent LP reference of the tests and benchmarks only.
@@ -25,6 +26,7 @@ endif()
 hx_add_test(tension_geometry_test SOURCES test/geometry_test.cc DEPS hx_tension)
 hx_add_test(tension_structure_matrix_test SOURCES test/structure_matrix_test.cc DEPS hx_tension)
 hx_add_test(tension_forward_kinematics_test SOURCES test/forward_kinematics_test.cc DEPS hx_tension)
+hx_add_test(tension_grasp_stop_test SOURCES test/grasp_stop_test.cc DEPS hx_tension)
 if(TARGET hx_tension_glpk_reference)
   hx_add_test(tension_distribution_test SOURCES test/tension_distribution_test.cc
     DEPS hx_tension_glpk_reference TIMEOUT 300)
@@ -32,7 +34,7 @@ if(TARGET hx_tension_glpk_reference)
 endif()
 
 # Fallback for test_support.h when a test runs outside ctest.
-foreach(target tension_geometry_test tension_structure_matrix_test tension_forward_kinematics_test tension_distribution_test
+foreach(target tension_geometry_test tension_structure_matrix_test tension_forward_kinematics_test tension_grasp_stop_test tension_distribution_test
                tension_bench)
   if(TARGET ${target})
     target_compile_definitions(${target} PRIVATE HX_TENSION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

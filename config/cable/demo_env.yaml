@@ -21,6 +21,15 @@ cylinder_mass_kg: 0.2
 enclose_tolerance_m: 0.002
 latch_tolerance_m: 0.001
 release_hysteresis_m: 0.005
-grasp_stiffness_n_per_m: 2000
-grasp_damping_n_s_per_m: 10
+# Grasp: while the cylinder is held the fingers meet a stop at its radius.
+# local (default): the cable gateway's inner loop renders the stop from its own
+# encoders (hx/tension/grasp_stop.h), no DDS round trip: 10 kN/m + integral
+# holds 59.93-59.95 mm against a ~20 N squeeze (gateway/cable/test/
+# grasp_stop_loop_test; 30 kN/m without integral oscillates +-1 mm at the 1 kHz
+# inner rate). remote: the grasp force k (R - r) - d r' is computed here and
+# crosses the DDS loop; stable only up to ~2 kN/m (then 53 mm at that squeeze).
+grasp_rendering: local
+grasp_stiffness_n_per_m: 10000
+grasp_damping_n_s_per_m: 30
+grasp_integral_n_per_m_s: 200000   # local only
 grasp_force_limit_n: 30

@@ -19,9 +19,12 @@ hx_add_test(hand_trajectory_test SOURCES test/hand_trajectory_test.cc DEPS hx_ca
 hx_add_test(actuating_unit_test SOURCES test/actuating_unit_test.cc DEPS hx_cable_gateway)
 hx_add_test(command_guard_test SOURCES test/command_guard_test.cc DEPS hx_cable_gateway)
 hx_add_test(sim_driver_test SOURCES test/sim_driver_test.cc DEPS hx_cable_gateway TIMEOUT 300)
-if(TARGET sim_driver_test)
-  target_compile_definitions(sim_driver_test PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
-endif()
+hx_add_test(grasp_stop_loop_test SOURCES test/grasp_stop_loop_test.cc DEPS hx_cable_gateway)
+foreach(target sim_driver_test grasp_stop_loop_test)
+  if(TARGET ${target})
+    target_compile_definitions(${target} PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+  endif()
+endforeach()
 
 hx_add_benchmark(cable_gateway_bench SOURCES bench/cable_gateway_bench.cc DEPS hx_cable_gateway)
 

@@ -65,6 +65,13 @@ int main(int argc, char** argv) {
       hx::to_msg(w.moment_nm, out.moment_nm());
       out.grasp_force_n(w.grasp_force_n);
       out.grasp_enabled(true);
+      hx::CableGraspStop& stop = out.grasp_stop();
+      stop.active(w.grasp_stop.active);
+      stop.radius_m(w.grasp_stop.radius_m);
+      stop.stiffness_n_per_m(w.grasp_stop.stiffness_n_per_m);
+      stop.damping_n_s_per_m(w.grasp_stop.damping_n_s_per_m);
+      stop.integral_n_per_m_s(w.grasp_stop.integral_n_per_m_s);
+      stop.force_limit_n(w.grasp_stop.force_limit_n);
       wrench_out.write(out);
       grasped_metric.store(w.grasped ? 1.0 : 0.0);
       contact_metric.store(w.wall_contact ? 1.0 : 0.0);

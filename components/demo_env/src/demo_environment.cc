@@ -24,7 +24,8 @@ DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
   node.expect_only_keys({"frame_centre_m", "frame_half_width_m", "wall_stiffness_n_per_m", "wall_damping_n_s_per_m",
                          "force_limit_n", "cylinder_centre_m", "cylinder_radius_m", "cylinder_half_height_m",
                          "cylinder_mass_kg", "enclose_tolerance_m", "latch_tolerance_m", "release_hysteresis_m",
-                         "grasp_stiffness_n_per_m", "grasp_damping_n_s_per_m", "grasp_force_limit_n", "gravity_mps2"});
+                         "grasp_rendering", "grasp_stiffness_n_per_m", "grasp_damping_n_s_per_m",
+                         "grasp_integral_n_per_m_s", "grasp_force_limit_n", "gravity_mps2"});
   DemoEnvironmentModel m;
   m.frame_centre_m = vector3_or(node, "frame_centre_m", m.frame_centre_m);
   m.frame_half_width_m = vector3_or(node, "frame_half_width_m", m.frame_half_width_m);
@@ -43,6 +44,13 @@ DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
     node.fail("release_hysteresis_m (" + std::to_string(m.release_hysteresis_m) + ") must be >= latch_tolerance_m (" +
               std::to_string(m.latch_tolerance_m) + ")");
   }
+  const std::string rendering = node.get_or<std::string>("grasp_rendering", "local");
+  if (rendering != "local" && rendering != "remote") {
+    node.child("grasp_rendering").fail("expected local or remote, got '" + rendering + "'");
+  }
+  m.grasp_local = rendering == "local";
+  m.grasp_integral_n_per_m_s =
+      node.get_in_range_or<double>("grasp_integral_n_per_m_s", 0.0, 1e8, m.grasp_integral_n_per_m_s);
   m.grasp_stiffness_n_per_m = node.get_in_range_or<double>("grasp_stiffness_n_per_m", 0.0, 1e6, m.grasp_stiffness_n_per_m);
   m.grasp_damping_n_s_per_m = node.get_in_range_or<double>("grasp_damping_n_s_per_m", 0.0, 1e4, m.grasp_damping_n_s_per_m);
   m.grasp_force_limit_n = node.get_in_range_or<double>("grasp_force_limit_n", 0.0, 1e4, m.grasp_force_limit_n);
@@ -94,7 +102,10 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
   }
   if (data.grasped) {
     data.world_from_object = world_from_effector * data.effector_from_object;
-    if (r < R) {
+    if (model.grasp_local) {
+      request.grasp_stop = {true, R, model.grasp_stiffness_n_per_m, model.grasp_damping_n_s_per_m,
+                            model.grasp_integral_n_per_m_s, model.grasp_force_limit_n};
+    } else if (r < R) {
       const double g = model.grasp_stiffness_n_per_m * (R - r) - model.grasp_damping_n_s_per_m * effector.grasp_rate_mps;
       request.grasp_force_n = std::clamp(g, 0.0, model.grasp_force_limit_n);
     }

@@ -104,10 +104,22 @@ TEST(DemoEnvironmentTest, GraspLatchAndReleaseWithHysteresis) {  // latch at R, 
   // Closing: latches when r reaches R (+ tolerance).
   EXPECT_FALSE(compute_wrench(m, data, at(c, 0.0615)).grasped);
   EXPECT_TRUE(compute_wrench(m, data, at(c, 0.0605)).grasped);
-  // Squeezing: the fingers cannot close further: opening grasp force k (R - r).
+  // Squeezing: the fingers cannot close further: a stop at R for the gateway (local rendering) ...
   const WrenchRequest squeezed = compute_wrench(m, data, at(c, 0.058));
   EXPECT_TRUE(squeezed.grasped);
-  EXPECT_NEAR(squeezed.grasp_force_n, m.grasp_stiffness_n_per_m * 0.002, 1e-9);
+  EXPECT_TRUE(squeezed.grasp_stop.active);
+  EXPECT_EQ(squeezed.grasp_stop.radius_m, m.cylinder_radius_m);
+  EXPECT_EQ(squeezed.grasp_stop.stiffness_n_per_m, m.grasp_stiffness_n_per_m);
+  EXPECT_EQ(squeezed.grasp_force_n, 0.0);
+  {  // ... or the opening grasp force k (R - r) computed here (remote rendering).
+    auto remote = m;
+    remote.grasp_local = false;
+    auto remote_data = make_demo_environment_data(remote);
+    EXPECT_TRUE(compute_wrench(remote, remote_data, at(c, 0.0605)).grasped);
+    const WrenchRequest pushed = compute_wrench(remote, remote_data, at(c, 0.058));
+    EXPECT_FALSE(pushed.grasp_stop.active);
+    EXPECT_NEAR(pushed.grasp_force_n, remote.grasp_stiffness_n_per_m * 0.002, 1e-9);
+  }
   EXPECT_NEAR(squeezed.force_n.z(), -m.cylinder_mass_kg * m.gravity_mps2, 1e-9);  // its weight
   // Opening a little (inside the hysteresis band): still held.
   EXPECT_TRUE(compute_wrench(m, data, at(c, 0.064)).grasped);
@@ -115,6 +127,7 @@ TEST(DemoEnvironmentTest, GraspLatchAndReleaseWithHysteresis) {  // latch at R, 
   const WrenchRequest released = compute_wrench(m, data, at(c, 0.0651));
   EXPECT_FALSE(released.grasped);
   EXPECT_EQ(released.grasp_force_n, 0.0);
+  EXPECT_FALSE(released.grasp_stop.active);
   EXPECT_EQ(released.force_n.z(), 0.0);
   // Off-centre hand: does not enclose, does not latch even when closed.
   auto data2 = make_demo_environment_data(m);

@@ -25,6 +25,7 @@
 #include "hx/core/topic_io.h"
 #include "hx/handPubSubTypes.h"
 #include "hx/tension/forward_kinematics.h"
+#include "hx/tension/grasp_stop.h"
 #include "hx/tension/structure_matrix.h"
 #include "hx/tension/tension_distribution.h"
 
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
     std::atomic<double>& fk_failures_metric = node.metric("fk_failures");
     std::atomic<double>& infeasible_metric = node.metric("infeasible");
     std::atomic<double>& residual_metric = node.metric("fk_residual_um");
+    std::atomic<double>& stop_fallbacks_metric = node.metric("grasp_stop_remote_cycles");
 
     hx::CableState state;
     hx::WrenchRequest wrench_request;
@@ -107,7 +109,8 @@ int main(int argc, char** argv) {
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), angular_velocity = Eigen::Vector3d::Zero();
     double radius_rate = 0.0;
     int64_t last_wrench_ns = 0;
-    uint64_t fk_failures = 0, infeasible = 0;
+    uint64_t fk_failures = 0, infeasible = 0, stop_fallbacks = 0;
+    ht::GraspStopData stop_data;
     const int64_t wrench_timeout_ns = static_cast<int64_t>(wrench_timeout_ms * 1e6);
 
     node.set_state(hx::NodeState::kRunning);
@@ -162,8 +165,27 @@ int main(int argc, char** argv) {
       if (now - last_wrench_ns > wrench_timeout_ns) {
         wrench7.setZero();  // no haptic request: free space
         grasp_enabled = false;
+        wrench_request.grasp_stop().active(false);
       }
       if (!have_pose) continue;
+      // Grasp stop: the gateway renders it from the local model of the grasp
+      // DOF at this pose. Where no tension pattern opens the hand without a
+      // net wrench (near the frame), it is rendered here instead, as a grasp
+      // force over the DDS loop, with the stiffness that loop holds stably.
+      const hx::CableGraspStop& stop = wrench_request.grasp_stop();
+      ht::GraspStopTerms stop_terms;
+      if (stop.active()) {
+        stop_terms = ht::grasp_stop_terms(geometry, previous_pose, stop_data);
+        if (!stop_terms.valid) {
+          constexpr double kRemoteStopStiffnessMax = 2000.0;  // N/m, stable over the ~5 ms loop
+          const double penetration = stop.radius_m() - previous_pose.grasp_radius_m;
+          const double g = std::min(stop.stiffness_n_per_m(), kRemoteStopStiffnessMax) * penetration -
+                           stop.damping_n_s_per_m() * radius_rate;
+          wrench7[6] = penetration > 0.0 ? std::clamp(g, 0.0, stop.force_limit_n()) : 0.0;
+          grasp_enabled = true;
+          stop_fallbacks_metric.store(static_cast<double>(++stop_fallbacks));
+        }
+      }
       // Taut strings always pull the attachment points outward (the grasp
       // row of K is positive, docs/tension.md): a grasp force is requested
       // with the 7x8 matrix only when the environment asks for one; else the
@@ -184,6 +206,13 @@ int main(int argc, char** argv) {
         command.length_m()[i] = reference_lengths[i];
       }
       command.mode(hx::CABLE_HYBRID);
+      command.grasp_stop() = stop;
+      command.grasp_stop().active(stop.active() && stop_terms.valid);
+      command.grasp_reference_radius_m(previous_pose.grasp_radius_m);
+      for (int i = 0; i < ht::kStringCount; ++i) {
+        command.grasp_radius_per_length()[i] = stop_terms.radius_per_length[i];
+        command.grasp_tension_per_n()[i] = stop_terms.tension_per_grasp_n[i];
+      }
       command.feasible(result.status == ht::TensionStatus::kOptimal);
       command.wrench_scale(result.wrench_scale);
       if (result.status != ht::TensionStatus::kOptimal) infeasible_metric.store(static_cast<double>(++infeasible));

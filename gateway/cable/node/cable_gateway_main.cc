@@ -91,6 +91,20 @@ int main(int argc, char** argv) {
           setpoint.tensions_n[i] = command.tension_n()[i];
           setpoint.lengths_m[i] = command.length_m()[i];  // position_only: the solver's pose
         }
+        const hx::CableGraspStop& stop = command.grasp_stop();
+        gw::GraspStop& local = setpoint.grasp_stop;
+        local.active = stop.active();
+        local.radius_m = stop.radius_m();
+        local.stiffness_n_per_m = stop.stiffness_n_per_m();
+        local.damping_n_s_per_m = stop.damping_n_s_per_m();
+        local.integral_n_per_m_s = stop.integral_n_per_m_s();
+        local.force_limit_n = stop.force_limit_n();
+        local.reference_radius_m = command.grasp_reference_radius_m();
+        for (int i = 0; i < gw::kStringCount; ++i) {
+          local.reference_lengths_m[i] = command.length_m()[i];
+          local.radius_per_length[i] = command.grasp_radius_per_length()[i];
+          local.tension_per_grasp_n[i] = command.grasp_tension_per_n()[i];
+        }
         gateway.submit_command(setpoint, now);
       }
       const gw::CycleResult result = gateway.cycle(now, reading);
@@ -99,9 +113,12 @@ int main(int argc, char** argv) {
       for (int i = 0; i < gw::kStringCount; ++i) {
         state.length_m()[i] = reading.lengths_m[i];
         state.tension_n()[i] = reading.tensions_n[i];
-        state.commanded_n()[i] = gateway.last_setpoint().tensions_n[i];
+        // What the inner loop applies: the set point plus the local grasp stop.
+        state.commanded_n()[i] = gateway.last_setpoint().tensions_n[i] +
+                                 reading.grasp_stop_force_n * gateway.last_setpoint().grasp_stop.tension_per_grasp_n[i];
         state.unit_status()[i] = static_cast<uint8_t>(reading.unit_status[i]);
       }
+      state.grasp_stop_force_n(reading.grasp_stop_force_n);
       state.mode(counters.timed_out ? hx::CABLE_SAFE
                                     : (mode == gw::ControlMode::hybrid ? hx::CABLE_HYBRID : hx::CABLE_POSITION_ONLY));
       state.commands_accepted(counters.commands_accepted);

@@ -36,8 +36,30 @@ bool CommandGuard::submit(const CableSetpoint& command, std::int64_t now_ns) {
       return false;
     }
   }
+  const GraspStop& stop = command.grasp_stop;
+  if (stop.active) {
+    bool finite = std::isfinite(stop.radius_m) && std::isfinite(stop.stiffness_n_per_m) &&
+                  std::isfinite(stop.damping_n_s_per_m) && std::isfinite(stop.force_limit_n) &&
+                  std::isfinite(stop.reference_radius_m);
+    for (int s = 0; s < kStringCount; ++s) {
+      finite = finite && std::isfinite(stop.reference_lengths_m[s]) && std::isfinite(stop.radius_per_length[s]) &&
+               std::isfinite(stop.tension_per_grasp_n[s]);
+    }
+    if (!finite) {
+      ++counters_.commands_rejected_non_finite;
+      return false;
+    }
+  }
   target_.mode = command.mode;
   target_.lengths_m = command.lengths_m;
+  target_.grasp_stop = stop;
+  if (stop.active) {  // a stop only adds tension: bounded like the tensions themselves
+    GraspStop& bounded = target_.grasp_stop;
+    bounded.stiffness_n_per_m = std::max(0.0, bounded.stiffness_n_per_m);
+    bounded.damping_n_s_per_m = std::max(0.0, bounded.damping_n_s_per_m);
+    bounded.force_limit_n = std::clamp(bounded.force_limit_n, 0.0, params_.tension_max_n);
+    for (double& d : bounded.tension_per_grasp_n) d = std::max(0.0, d);
+  }
   for (int s = 0; s < kStringCount; ++s) {
     const double t = command.tensions_n[s];
     if (t < params_.tension_min_n || t > params_.tension_max_n) ++counters_.values_clamped;
@@ -56,6 +78,7 @@ const CableSetpoint& CommandGuard::update(std::int64_t now_ns) {
     ++counters_.cycles_timed_out;
     target_.tensions_n.fill(params_.tension_min_n);
     target_.mode = ControlMode::hybrid;  // the safe state: minimum taut tension
+    target_.grasp_stop.active = false;
   }
   const double dt_s = std::max<std::int64_t>(0, now_ns - last_update_ns_) * 1e-9;
   last_update_ns_ = now_ns;
@@ -73,6 +96,7 @@ const CableSetpoint& CommandGuard::update(std::int64_t now_ns) {
   if (limited) ++counters_.cycles_slew_limited;
   output_.mode = target_.mode;
   output_.lengths_m = target_.lengths_m;
+  output_.grasp_stop = target_.grasp_stop;
   return output_;
 }
 

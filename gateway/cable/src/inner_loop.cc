@@ -52,8 +52,47 @@ InnerLoop::InnerLoop(const InnerLoopParams& params)
       velocity_alpha_(low_pass_alpha(params.velocity_filter_hz, params.rate_hz)),
       acceleration_alpha_(low_pass_alpha(params.acceleration_filter_hz, params.rate_hz)) {}
 
+double InnerLoop::grasp_stop_force(const StringArray& measured_tensions_n, const StringArray& encoder_lengths_m,
+                                   const CableSetpoint& setpoint) {
+  const GraspStop& stop = setpoint.grasp_stop;
+  grasp_stop_force_n_ = 0.0;
+  grasp_stop_radius_estimate_m_ = 0.0;
+  if (!stop.active || setpoint.mode != ControlMode::hybrid) {
+    grasp_stop_integral_m_s_ = 0.0;
+    return 0.0;
+  }
+  double radius = stop.reference_radius_m, radius_rate = 0.0;
+  for (int s = 0; s < kStringCount; ++s) {
+    const double stretch =
+        params_.stretch_compensation ? 1.0 + std::max(0.0, measured_tensions_n[s]) / params_.axial_stiffness_n : 1.0;
+    radius += stop.radius_per_length[s] * (encoder_lengths_m[s] * stretch - stop.reference_lengths_m[s]);
+    radius_rate += stop.radius_per_length[s] * velocity_mps_[s];
+  }
+  grasp_stop_radius_estimate_m_ = radius;
+  const double penetration = stop.radius_m - radius;
+  // Integral of the penetration, never negative and bounded by the force
+  // limit: it drains when the fingers leave the object (a stop never pulls).
+  if (stop.integral_n_per_m_s > 0.0) {
+    const double bound = stop.force_limit_n / stop.integral_n_per_m_s;
+    grasp_stop_integral_m_s_ = std::clamp(grasp_stop_integral_m_s_ + penetration * dt_s_, 0.0, bound);
+  } else {
+    grasp_stop_integral_m_s_ = 0.0;
+  }
+  const double integral_n = stop.integral_n_per_m_s * grasp_stop_integral_m_s_;
+  if (!(penetration > 0.0) && !(integral_n > 0.0)) return 0.0;
+  const double spring_n = penetration > 0.0 ? stop.stiffness_n_per_m * penetration : 0.0;
+  double force = std::clamp(spring_n + integral_n - stop.damping_n_s_per_m * radius_rate, 0.0, stop.force_limit_n);
+  for (int s = 0; s < kStringCount; ++s) {  // no set point above what the motor gives
+    const double d = stop.tension_per_grasp_n[s];
+    if (d > 0.0) force = std::min(force, std::max(0.0, params_.max_force_n - setpoint.tensions_n[s]) / d);
+  }
+  grasp_stop_force_n_ = force;
+  return force;
+}
+
 void InnerLoop::reset(const StringArray& encoder_lengths_m) {
   error_sum_.fill(0.0);
+  grasp_stop_integral_m_s_ = 0.0;
   previous_error_.fill(0.0);
   velocity_mps_.fill(0.0);
   acceleration_mps2_.fill(0.0);
@@ -80,8 +119,10 @@ const StringArray& InnerLoop::update(const StringArray& measured_tensions_n, con
     velocity_mps_[s] += velocity_alpha_ * (raw_velocity - velocity_mps_[s]);
     const double raw_acceleration = (velocity_mps_[s] - previous_velocity) / dt_s_;
     acceleration_mps2_[s] += acceleration_alpha_ * (raw_acceleration - acceleration_mps2_[s]);
-
-    const double set = setpoint.tensions_n[s];
+  }
+  const double stop_force = grasp_stop_force(measured_tensions_n, encoder_lengths_m, setpoint);
+  for (int s = 0; s < kStringCount; ++s) {
+    const double set = setpoint.tensions_n[s] + stop_force * setpoint.grasp_stop.tension_per_grasp_n[s];
     double force = 0.0;
     if (!position_mode) {
       const double error = set - measured_tensions_n[s];

@@ -84,12 +84,16 @@ ConfigureResult SimCableDriver::configure(const SimParams& params, const Platfor
     return {false, "sim driver: physics_rate_hz / controller.rate_hz / cycle_rate_hz must be integer multiples"};
   }
   params_ = params;
+  // The inner loop runs on this unit's sensors: same motor limit, string and length convention.
+  params_.controller.max_force_n = params.unit.motor.max_force_n;
+  params_.controller.axial_stiffness_n = params.unit.string.axial_stiffness_n;
+  params_.controller.stretch_compensation = params.stretch_compensation;
   platform_ = platform;
   inner_steps_per_cycle_ = static_cast<int>(std::round(params.controller.rate_hz / params.cycle_rate_hz));
   substeps_per_inner_ = static_cast<int>(std::round(params.physics_rate_hz / params.controller.rate_hz));
   rng_.seed(params.seed);
   unit_normal_.reset();
-  loop_ = std::make_unique<InnerLoop>(params.controller);
+  loop_ = std::make_unique<InnerLoop>(params_.controller);
   step_count_ = 0;
 
   // Start at rest at the reference's first pose, strings taut at Tmin.
@@ -216,6 +220,7 @@ void SimCableDriver::physics_step(double dt_s) {
 DriverStatus SimCableDriver::read(CableReading& reading) {
   if (!configured_) return DriverStatus::not_configured;
   reading.stamp_ns = static_cast<std::int64_t>(std::llround(diagnostics_.sim_time_s * 1e9));
+  reading.grasp_stop_force_n = diagnostics_.grasp_stop_force_n;
   const double ea = params_.unit.string.axial_stiffness_n;
   const double slack_n = 0.5 * platform_.geometry.tension_min_n;
   for (int s = 0; s < kStringCount; ++s) {
@@ -246,6 +251,8 @@ DriverStatus SimCableDriver::write(const CableSetpoint& setpoint) {
   const double dt_s = 1.0 / params_.physics_rate_hz;
   for (int inner = 0; inner < inner_steps_per_cycle_; ++inner) {
     diagnostics_.motor_forces_n = loop_->update(measured_tensions_n_, encoder_lengths_m_, setpoint_);
+    diagnostics_.grasp_stop_force_n = loop_->grasp_stop_force_n();
+    diagnostics_.grasp_stop_radius_estimate_m = loop_->grasp_stop_radius_estimate_m();
     for (int sub = 0; sub < substeps_per_inner_; ++sub) physics_step(dt_s);
     sample_sensors();
   }

@@ -22,8 +22,12 @@
 // from the effector centre to the axis + cylinder radius <= r + enclose
 // tolerance, with the centre within the cylinder's height -- and the radius
 // has closed to the cylinder's (r <= R + latch_tolerance_m). While latched
-// the fingers cannot close further: grasp force g = k_g (R - r) - d_g r'
-// when r < R (g > 0 opens the hand, as in hx_tension), and the object
+// the fingers cannot close further: a grasp stop at R (spring k_g, damper
+// d_g, integral k_i on the penetration), sent in the request for the cable
+// gateway to render locally (grasp_rendering "local", the default: stiff,
+// see hx/tension/grasp_stop.h), or computed here as the grasp force
+// g = k_g (R - r) - d_g r' when r < R (grasp_rendering "remote", over the
+// DDS loop: stable only up to ~2 kN/m; g > 0 opens the hand), and the object
 // follows the hand rigidly (its pose relative to the effector is frozen at
 // the latch) and its weight pulls the hand down. It is released when the
 // radius opens beyond R + release_hysteresis_m; it then stays where it is.
@@ -52,8 +56,10 @@ struct DemoEnvironmentModel {
   double enclose_tolerance_m = 0.002;
   double latch_tolerance_m = 0.001;
   double release_hysteresis_m = 0.005;
-  double grasp_stiffness_n_per_m = 2000.0;
-  double grasp_damping_n_s_per_m = 10.0;
+  bool grasp_local = true;                   // grasp_rendering: local (true) | remote
+  double grasp_stiffness_n_per_m = 10000.0;
+  double grasp_damping_n_s_per_m = 30.0;
+  double grasp_integral_n_per_m_s = 2.0e5;   // local only
   double grasp_force_limit_n = 30.0;
   double gravity_mps2 = 9.81;
 };
@@ -86,7 +92,13 @@ struct EffectorState {
 struct WrenchRequest {
   Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
   Eigen::Vector3d moment_nm = Eigen::Vector3d::Zero();
-  double grasp_force_n = 0.0;  // > 0 opens the hand
+  double grasp_force_n = 0.0;  // > 0 opens the hand (remote rendering)
+  /// Local rendering: the stop the gateway closes (active while grasped).
+  struct GraspStop {
+    bool active = false;
+    double radius_m = 0.0, stiffness_n_per_m = 0.0, damping_n_s_per_m = 0.0, integral_n_per_m_s = 0.0,
+           force_limit_n = 0.0;
+  } grasp_stop;
   bool wall_contact = false;
   bool grasped = false;
 };

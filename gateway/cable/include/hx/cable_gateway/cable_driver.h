@@ -42,6 +42,25 @@ struct CableReading {
   StringArray lengths_m{};    // from the encoders, string stretch compensated
   StringArray tensions_n{};   // force sensor reading / 2
   std::array<UnitStatus, kStringCount> unit_status{};
+  /// The grasp stop force the inner loop applied in the last period (N, >= 0).
+  double grasp_stop_force_n = 0.0;
+};
+
+/// A grasp stop closed by the inner loop itself (hx/tension/grasp_stop.h):
+/// the fingers cannot close below radius_m. The radius is estimated from
+/// the reported string lengths with the solver's linear model, and the stop
+/// force g adds g * tension_per_grasp_n to the tensions (no net wrench).
+struct GraspStop {
+  bool active = false;
+  double radius_m = 0.0;                 // R: where the object's surface is
+  double stiffness_n_per_m = 0.0;
+  double damping_n_s_per_m = 0.0;
+  double integral_n_per_m_s = 0.0;       // removes the steady penetration of a constant squeeze
+  double force_limit_n = 0.0;
+  double reference_radius_m = 0.0;       // r_0, solved from reference_lengths_m
+  StringArray reference_lengths_m{};     // l_0 (reported lengths, stretch compensated)
+  StringArray radius_per_length{};       // dr/dl_i
+  StringArray tension_per_grasp_n{};     // d_i >= 0
 };
 
 struct CableSetpoint {
@@ -50,6 +69,7 @@ struct CableSetpoint {
   /// kinematics); ignored in hybrid mode.
   StringArray lengths_m{};
   ControlMode mode = ControlMode::hybrid;
+  GraspStop grasp_stop;
 };
 
 /// What every driver needs to know about the platform (config/cable/platform.yaml).

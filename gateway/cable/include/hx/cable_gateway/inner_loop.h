@@ -26,6 +26,17 @@
 //   u = T_set + k_pos (l_enc - l_free_ref) + d_pos (v_hat - v_ref)
 // The tension is then whatever the string's elasticity makes of the length
 // error; no force feedback.
+//
+// Grasp stop (hybrid mode, setpoint.grasp_stop.active; see
+// hx/tension/grasp_stop.h): each period the loop estimates the grasp radius
+// from its own encoders, r_hat = r_0 + sum dr/dl_i (l_i - l_0,i) with l_i the
+// encoder length stretch-compensated as the driver reports it, and its rate
+// from the filtered string velocities; below the stop radius R it adds
+//   g = clamp(k max(R - r_hat, 0) + k_i I - c r_hat', 0, limit),
+//   I = clamp(I + (R - r_hat) dt, 0, limit / k_i)
+// times the no-net-wrench pattern d to the tension set points (g limited so
+// that no set point exceeds max_force_n). The stop is stiff because it is
+// closed here, at the loop rate and without the DDS round trip.
 #pragma once
 
 #include <array>
@@ -59,6 +70,8 @@ struct InnerLoopParams {
   double acceleration_filter_hz = 10.0;
   double max_force_n = 30.0;             // motor limit (saturation is reported)
   double axial_stiffness_n = 20000.0;    // EA, for the position-mode stretch offset
+  /// The driver reports encoder * (1 + T / EA): the grasp stop's lengths do too.
+  bool stretch_compensation = true;
 };
 
 /// Reads a `controller` section (all keys optional).
@@ -78,9 +91,15 @@ class InnerLoop {
                             const CableSetpoint& setpoint);
   const std::array<bool, kStringCount>& saturated() const { return saturated_; }
   const StringArray& velocity_estimate_mps() const { return velocity_mps_; }
+  /// Grasp stop of the last period: force (N, >= 0) and estimated radius (m; 0 when inactive).
+  double grasp_stop_force_n() const { return grasp_stop_force_n_; }
+  double grasp_stop_radius_estimate_m() const { return grasp_stop_radius_estimate_m_; }
   const InnerLoopParams& params() const { return params_; }
 
  private:
+  double grasp_stop_force(const StringArray& measured_tensions_n, const StringArray& encoder_lengths_m,
+                          const CableSetpoint& setpoint);
+
   InnerLoopParams params_;
   double dt_s_;
   double velocity_alpha_, acceleration_alpha_;
@@ -90,6 +109,9 @@ class InnerLoop {
   ControlMode previous_mode_ = ControlMode::hybrid;
   StringArray force_n_{};
   std::array<bool, kStringCount> saturated_{};
+  double grasp_stop_force_n_ = 0.0;
+  double grasp_stop_integral_m_s_ = 0.0;
+  double grasp_stop_radius_estimate_m_ = 0.0;
 };
 
 }  // namespace hx::cable_gateway

@@ -71,6 +71,8 @@ struct SimDiagnostics {
   StringArray free_lengths_m{};        // paid-out, unstretched
   StringArray geometric_lengths_m{};
   StringArray motor_forces_n{};        // inner loop output
+  double grasp_stop_force_n = 0.0;     // inner loop's local grasp stop (0: none / not touching)
+  double grasp_stop_radius_estimate_m = 0.0;
 };
 
 class SimCableDriver final : public CableDriver {

@@ -1,0 +1,34 @@
+#include "hx/tension/grasp_stop.h"
+
+#include <Eigen/Cholesky>
+
+namespace hx::tension {
+
+GraspStopTerms grasp_stop_terms(const Geometry& geometry, const EffectorPose& pose, GraspStopData& data) {
+  GraspStopTerms terms;
+  const StructureMatrix7 k = structure_matrix_with_grasp(geometry, pose);
+  if (!k.allFinite()) return terms;
+  // dq = J^+ dl with J = -K^T: J^+ = -(K K^T)^-1 K; the radius is q(6).
+  const Eigen::LDLT<Eigen::Matrix<double, 7, 7>> normal(k * k.transpose());
+  if (normal.info() != Eigen::Success || !(normal.vectorD().minCoeff() > 1e-12 * normal.vectorD().maxCoeff())) {
+    return terms;
+  }
+  const Eigen::Matrix<double, 7, 1> unit_radius = Eigen::Matrix<double, 7, 1>::Unit(6);
+  const Eigen::Matrix<double, kStringCount, 1> row = -(k.transpose() * normal.solve(unit_radius));
+  // The pattern: min max d subject to K d = (0, ..., 0, 1), d >= 0.
+  TensionDistributionModel model;
+  model.tension_min_n = 0.0;
+  model.tension_max_n = 1e3;  // per newton of grasp force: never binding
+  Wrench7 unit_grasp = Wrench7::Zero();
+  unit_grasp(6) = 1.0;
+  const TensionResult pattern = distribute_tension(model, data.distribution, k, unit_grasp);
+  if (pattern.status != TensionStatus::kOptimal || !row.allFinite()) return terms;
+  for (int i = 0; i < kStringCount; ++i) {
+    terms.radius_per_length[i] = row(i);
+    terms.tension_per_grasp_n[i] = std::max(0.0, pattern.tension_n(i));
+  }
+  terms.valid = true;
+  return terms;
+}
+
+}  // namespace hx::tension
