@@ -8,6 +8,7 @@ gateway:
   safety:                        # Tmin / Tmax come from platform.yaml
     slew_rate_n_per_s: 3000      # full range (1 -> 30 N) in < 10 ms
     command_timeout_ms: 5        # then ramp to Tmin (minimum taut tension)
+    safe_ramp_ms: 7              # raised cosine, ~one string/pulley period: no snap (command_guard.h)
 
 sim:
   seed: 1

@@ -31,6 +31,8 @@ hx_add_benchmark(cable_gateway_bench SOURCES bench/cable_gateway_bench.cc DEPS h
 # Closed loop on the paper's demo scene (needs components/demo_env).
 if(TARGET hx_demo_env)
   hx_add_test(wall_contact_test SOURCES test/wall_contact_test.cc DEPS hx_cable_gateway hx_demo_env)
+  hx_add_test(safe_state_test SOURCES test/safe_state_test.cc DEPS hx_cable_gateway hx_demo_env)
+  target_compile_definitions(safe_state_test PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 endif()
 
 # The gateway node (DDS): executable hx_cable_gateway.

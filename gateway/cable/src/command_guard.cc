@@ -6,13 +6,15 @@
 namespace hx::cable_gateway {
 
 SafetyParams load_safety_params(const hx::ConfigNode& node, const tension::Geometry& geometry) {
-  node.expect_only_keys({"slew_rate_n_per_s", "command_timeout_ms"});
+  node.expect_only_keys({"slew_rate_n_per_s", "command_timeout_ms", "safe_ramp_ms"});
   SafetyParams p;
   p.tension_min_n = geometry.tension_min_n;
   p.tension_max_n = geometry.tension_max_n;
   p.slew_rate_n_per_s = node.get_in_range_or<double>("slew_rate_n_per_s", 1.0, 1e6, p.slew_rate_n_per_s);
   const double timeout_ms = node.get_in_range_or<double>("command_timeout_ms", 0.1, 10000.0, 5.0);
   p.command_timeout_ns = static_cast<std::int64_t>(std::llround(timeout_ms * 1e6));
+  const double ramp_ms = node.get_in_range_or<double>("safe_ramp_ms", 0.0, 1000.0, p.safe_ramp_ns * 1e-6);
+  p.safe_ramp_ns = static_cast<std::int64_t>(std::llround(ramp_ms * 1e6));
   return p;
 }
 
@@ -72,16 +74,43 @@ bool CommandGuard::submit(const CableSetpoint& command, std::int64_t now_ns) {
 
 const CableSetpoint& CommandGuard::update(std::int64_t now_ns) {
   const bool timed_out = now_ns - last_command_ns_ > params_.command_timeout_ns;
-  if (timed_out && !counters_.timed_out) ++counters_.timeouts;
+  const double dt_s = std::max<std::int64_t>(0, now_ns - last_update_ns_) * 1e-9;
+  last_update_ns_ = now_ns;
+  if (timed_out && !counters_.timed_out) {
+    ++counters_.timeouts;
+    // The ramp runs on the clock from the moment the timeout expired, so a
+    // late cycle does not delay the arrival at Tmin.
+    safe_start_ns_ = last_command_ns_ + params_.command_timeout_ns;
+    safe_from_n_ = output_.tensions_n;
+    safe_grasp_stop_ = output_.grasp_stop;
+  }
   counters_.timed_out = timed_out;
   if (timed_out) {
     ++counters_.cycles_timed_out;
     target_.tensions_n.fill(params_.tension_min_n);
     target_.mode = ControlMode::hybrid;  // the safe state: minimum taut tension
     target_.grasp_stop.active = false;
+    const double phase = params_.safe_ramp_ns > 0
+                             ? std::clamp(static_cast<double>(now_ns - safe_start_ns_) / params_.safe_ramp_ns, 0.0, 1.0)
+                             : 1.0;
+    const double remaining = 0.5 * (1.0 + std::cos(M_PI * phase));  // 1 -> 0, zero slope at both ends
+    for (int s = 0; s < kStringCount; ++s) {
+      // Never upward: a string below Tmin goes to Tmin at the slew rate.
+      const double ramp = params_.tension_min_n + remaining * (safe_from_n_[s] - params_.tension_min_n);
+      output_.tensions_n[s] = safe_from_n_[s] > params_.tension_min_n
+                                  ? ramp
+                                  : std::min(params_.tension_min_n,
+                                             output_.tensions_n[s] + params_.slew_rate_n_per_s * dt_s);
+    }
+    output_.mode = target_.mode;
+    output_.lengths_m = target_.lengths_m;
+    // A held object's stop fades out with the same ramp (a pause of a few
+    // milliseconds under load must not let the fingers sink into it).
+    output_.grasp_stop = safe_grasp_stop_;
+    output_.grasp_stop.force_limit_n *= remaining;
+    output_.grasp_stop.active = safe_grasp_stop_.active && remaining > 0.0;
+    return output_;
   }
-  const double dt_s = std::max<std::int64_t>(0, now_ns - last_update_ns_) * 1e-9;
-  last_update_ns_ = now_ns;
   const double max_step = params_.slew_rate_n_per_s * dt_s;
   bool limited = false;
   for (int s = 0; s < kStringCount; ++s) {

@@ -17,12 +17,14 @@ double low_pass_alpha(double cutoff_hz, double rate_hz) {
 }  // namespace
 
 InnerLoopParams load_inner_loop_params(const hx::ConfigNode& node) {
-  node.expect_only_keys({"rate_hz", "hybrid", "position_only", "velocity_filter_hz", "acceleration_filter_hz"});
+  node.expect_only_keys({"rate_hz", "hybrid", "position_only", "velocity_filter_hz", "acceleration_filter_hz",
+                         "min_force_n"});
   InnerLoopParams p;
   p.rate_hz = node.get_in_range_or<double>("rate_hz", 500.0, 100000.0, p.rate_hz);
   p.velocity_filter_hz = node.get_in_range_or<double>("velocity_filter_hz", 1.0, p.rate_hz / 2.0, p.velocity_filter_hz);
   p.acceleration_filter_hz =
       node.get_in_range_or<double>("acceleration_filter_hz", 1.0, p.rate_hz / 2.0, p.acceleration_filter_hz);
+  p.min_force_n = node.get_in_range_or<double>("min_force_n", -1000.0, 1000.0, p.min_force_n);
   if (auto h = node.optional_child("hybrid")) {
     h->expect_only_keys({"p", "i", "d", "integral_limit_n", "inertia_feedforward_kg", "viscous_feedforward_n_s_per_m",
                          "coulomb_feedforward_n", "coulomb_velocity_epsilon_mps"});
@@ -145,7 +147,7 @@ const StringArray& InnerLoop::update(const StringArray& measured_tensions_n, con
               params_.position.damping_n_s_per_m * (velocity_mps_[s] - reference_velocity);
     }
     saturated_[s] = std::abs(force) > params_.max_force_n;
-    force_n_[s] = std::clamp(force, -params_.max_force_n, params_.max_force_n);
+    force_n_[s] = std::clamp(force, params_.min_force_n, params_.max_force_n);
   }
   have_reference_ = position_mode;
   return force_n_;

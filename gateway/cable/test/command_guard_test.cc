@@ -105,8 +105,11 @@ TEST(CommandGuardTest, NonFiniteRejectedCountedLastGoodKept) {  // NaN / inf nev
 TEST(CommandGuardTest, TimeoutRampsToTminAndRecovers) {  // safe state within timeout + 10 ms
   CommandGuard guard(params());
   guard.reset(command(1.0).tensions_n, 0);
+  CableSetpoint holding = command(25.0);
+  holding.grasp_stop.active = true;
+  holding.grasp_stop.force_limit_n = 20.0;
   for (int k = 0; k <= 20; ++k) {
-    guard.submit(command(25.0), k * kMs);
+    guard.submit(holding, k * kMs);
     guard.update(k * kMs);
   }
   // Commands stop after 20 ms.
@@ -118,6 +121,16 @@ TEST(CommandGuardTest, TimeoutRampsToTminAndRecovers) {  // safe state within ti
     }
     if (reached_ns < 0 && out.tensions_n[0] == 1.0) reached_ns = k * kMs;
     EXPECT_EQ(out.mode, ControlMode::hybrid);
+    if (k >= 26) {  // the raised-cosine ramp from 25 N, on the clock from the timeout's expiry (20 + 5 ms)
+      const double phase = std::min(1.0, (k - 25) * kMs / static_cast<double>(params().safe_ramp_ns));
+      const double remaining = 0.5 * (1.0 + std::cos(M_PI * phase));
+      EXPECT_NEAR(out.tensions_n[0], 1.0 + 24.0 * remaining, 1e-12) << k;
+      EXPECT_NEAR(out.grasp_stop.force_limit_n, 20.0 * remaining, 1e-12) << k;  // the stop fades with it
+      EXPECT_EQ(out.grasp_stop.active, remaining > 0.0) << k;
+    } else {
+      EXPECT_TRUE(out.grasp_stop.active) << k;
+      EXPECT_EQ(out.grasp_stop.force_limit_n, 20.0) << k;
+    }
   }
   ASSERT_GT(reached_ns, 0);
   EXPECT_LE(reached_ns - 20 * kMs, 5 * kMs + 10 * kMs);

@@ -3,9 +3,18 @@
 //  - non-finite commands are rejected and counted; the last good one is kept
 //  - every tension is clamped to [Tmin, Tmax] (counted per value)
 //  - the output moves towards the target at most slew_rate_n_per_s
-//  - when no good command arrived for longer than command_timeout_ns, the
-//    target becomes Tmin on every string (minimum taut tension, hybrid
-//    mode), reached at the slew rate; flagged and counted
+//  - when no good command arrived for longer than command_timeout_ns, every
+//    string ramps to Tmin (minimum taut tension, hybrid mode, no grasp stop)
+//    along a raised-cosine ramp of safe_ramp_ns from where it was (timed
+//    from the expiry of the timeout, not from the cycle that noticed it; a
+//    grasp stop's force limit follows the same ramp to 0); flagged
+//    and counted. Why a smooth ramp of fixed length and not the slew limit:
+//    a string and its motor pulley are a spring-mass (EA / l against the
+//    reflected inertia: ~150 Hz, period ~6.6 ms at 0.5 m). A release much
+//    shorter than that period throws the pulley outward, the string goes
+//    slack and snaps taut again (measured: 0 N, then 5-7 N spikes for ~30 ms
+//    after a 3 ms release of 10 N). A raised cosine lasting about one period
+//    leaves almost no residual swing over the platform's range of lengths.
 #pragma once
 
 #include <cstdint>
@@ -19,6 +28,7 @@ struct SafetyParams {
   double tension_max_n = 30.0;
   double slew_rate_n_per_s = 3000.0;  // (30 - 1) N in < 10 ms
   std::int64_t command_timeout_ns = 5'000'000;
+  std::int64_t safe_ramp_ns = 7'000'000;  // timeout + ramp = 12 ms to Tmin
 };
 
 /// Reads a `safety` section; Tmin/Tmax come from the platform geometry.
@@ -55,6 +65,9 @@ class CommandGuard {
   CableSetpoint output_;
   std::int64_t last_command_ns_ = 0;
   std::int64_t last_update_ns_ = 0;
+  std::int64_t safe_start_ns_ = 0;  // when the ramp to Tmin began
+  StringArray safe_from_n_{};       // the output tensions then
+  GraspStop safe_grasp_stop_;       // and the grasp stop (its force limit ramps down too)
   SafetyCounters counters_;
 };
 

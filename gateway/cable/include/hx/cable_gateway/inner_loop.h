@@ -69,6 +69,10 @@ struct InnerLoopParams {
   double velocity_filter_hz = 50.0;
   double acceleration_filter_hz = 10.0;
   double max_force_n = 30.0;             // motor limit (saturation is reported)
+  /// Lowest motor force (N). A string cannot be pushed: a motor force below
+  /// zero only throws the pulley outward, and on a fast step-down of the set
+  /// tension that overshoot slackened the strings (then snapped them taut).
+  double min_force_n = 0.0;
   double axial_stiffness_n = 20000.0;    // EA, for the position-mode stretch offset
   /// The driver reports encoder * (1 + T / EA): the grasp stop's lengths do too.
   bool stretch_compensation = true;
