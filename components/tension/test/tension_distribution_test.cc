@@ -174,6 +174,39 @@ TEST(TensionDistributionTest, WarmStartAlongTrajectoryMatchesGlpk) {
   }
 }
 
+// The Data's hint (previous optimal LP basis) only changes the speed: one
+// Data shared by 6x8 and 7x8 solves on unrelated random inputs gives the same
+// optimum as a fresh Data every time.
+TEST(TensionDistributionTest, StaleHintDoesNotChangeTheOptimum) {
+  const Geometry g = testing::platform_geometry();
+  const TensionDistributionModel model = make_tension_distribution_model(g);
+  std::mt19937_64 rng(24);
+  std::uniform_real_distribution<double> tension(g.tension_min_n, g.tension_max_n);
+  const testing::PoseSampler sampler;
+  TensionDistributionData shared;
+  for (int n = 0; n < 4000; ++n) {
+    const EffectorPose pose = sampler(g, rng);
+    Tensions t;
+    for (int i = 0; i < kStringCount; ++i) t(i) = tension(rng);
+    TensionDistributionData fresh;
+    TensionResult with_hint, without_hint;
+    if (n % 2 == 0) {
+      const StructureMatrix6 k = structure_matrix(g, pose);
+      with_hint = distribute_tension(model, shared, k, Wrench6(k * t));
+      without_hint = distribute_tension(model, fresh, k, Wrench6(k * t));
+      ASSERT_LE((k * with_hint.tension_n - k * t).cwiseAbs().maxCoeff(), kTolerance) << "case " << n;
+    } else {
+      const StructureMatrix7 k = structure_matrix_with_grasp(g, pose);
+      with_hint = distribute_tension(model, shared, k, Wrench7(k * t));
+      without_hint = distribute_tension(model, fresh, k, Wrench7(k * t));
+      ASSERT_LE((k * with_hint.tension_n - k * t).cwiseAbs().maxCoeff(), kTolerance) << "case " << n;
+    }
+    ASSERT_EQ(with_hint.status, without_hint.status) << "case " << n;
+    ASSERT_NEAR(with_hint.max_tension_n, without_hint.max_tension_n, kTolerance) << "case " << n;
+    ASSERT_GE(with_hint.tension_n.minCoeff(), g.tension_min_n - kTolerance) << "case " << n;
+  }
+}
+
 // Continuity option along a smooth trajectory through symmetric poses:
 // with slack 0 the optimum is kept exactly; with slack 0.5 N the largest
 // tension stays within the slack and the tensions move without jumps.

@@ -3,23 +3,35 @@
 //   K t = w,   Tmin <= t_i <= Tmax,   minimising max_i t_i.
 //
 // Method (exact, bounded time, no allocation).
-//  1. Null space. Gauss-Jordan elimination with column pivoting on [K | w]
-//     gives a particular solution and a basis of ker K (dimension 2 for the
-//     6x8 matrix, 1 for the 7x8 matrix with the grasp row), as the paper
-//     does (Le Mesre de Pas). The basis N is then orthonormalised and the
-//     particular solution made minimum-norm (t_p = K^+ w), so every
-//     solution is t = t_p + N lambda and |lambda| is a distance in tension
-//     space.
+//  1. Null space. Fraction-free (Bareiss) Gaussian elimination with column
+//     pivoting on [K | w] (row p's pivot: its largest entry among the columns
+//     not yet pivoted) and back substitution give a particular solution t_p
+//     and a basis N of ker K (dimension 2 for the 6x8 matrix, 1 for the 7x8
+//     matrix with the grasp row), as the paper does (Le Mesre de Pas); every
+//     solution is t = t_p + N lambda. N is the elimination's own basis: its
+//     rows at the free columns are the unit vectors (lambda = the free
+//     tensions). It is orthonormalised (t_p made minimum-norm, = K^+ w) only
+//     on the paths that need distances: the continuity projection and the
+//     Seidel fallback below.
 //  2. Min-max. With z the largest tension, the problem is the LP in
-//     (lambda, z), 2 or 3 variables and 17 rows:
-//        min z  s.t.  t_p + N lambda <= z,  t_p + N lambda >= Tmin,  z <= Tmax.
-//     It is solved exactly by Seidel's incremental algorithm (small_lp.h):
-//     the optimum is a vertex where 2 (1-D kernel) or 3 (2-D kernel) rows are
-//     active -- the paper's observation that at the optimum some strings sit
-//     on the bounds. Warm start: the previous cycle's active rows (kept in
-//     the Data) are tried first; their vertex is accepted only if it passes
-//     the exact KKT test (primal feasible, multipliers >= 0), otherwise the
-//     LP is solved cold. The optimum value does not depend on the hint.
+//     (lambda, z), 2 or 3 variables and 16 rows:
+//        min z  s.t.  t_p + N lambda <= z,  t_p + N lambda >= Tmin,
+//     and z <= Tmax is checked on the optimum. The optimum is a vertex where
+//     2 (1-D kernel) or 3 (2-D kernel) rows are active -- the paper's
+//     observation that at the optimum some strings sit on the bounds. It is
+//     solved by a dual simplex on that small basis (3x3 inverse, product-form
+//     updates): the start is the previous cycle's optimal basis (in the
+//     Data) when it is dual feasible for the new K, else a dual feasible basis
+//     built from the kernel geometry (the two strings whose null-space
+//     directions bound all others at Tmin); each pivot brings in the most
+//     violated row. The result is accepted only with the KKT certificate
+//     (every row satisfied within 1e-12 x the tension scale, multipliers
+//     >= 0), so the optimum value never depends on the start. On random
+//     unrelated inputs ~2.9 pivots, along a smooth trajectory usually 0.
+//     Bounded: at most 24 pivots, then (as for anything uncertified: LP
+//     possibly infeasible, not finite) the exact Seidel LP of small_lp.h on
+//     the orthonormal basis decides (O(16^3) row tests, no iteration driven
+//     by a tolerance).
 //  3. Infeasible wrench. When no t exists, a second LP in (lambda, s) finds
 //     the largest s in [0, 1] such that s w is feasible; the result is the
 //     optimal distribution for s w with status kScaledWrench and
@@ -30,7 +42,8 @@
 // Continuity option. The min-max optimum is often not unique (a segment or
 // polygon of optimal lambdas, e.g. when the largest tension is set by one
 // string whose null-space component vanishes, or in symmetric poses), and
-// Seidel's algorithm then returns an arbitrary optimal vertex that can jump
+// the LP then returns an arbitrary optimal vertex (which one depends on the
+// start, i.e. on the previous cycle) that can jump
 // from one cycle to the next even when w and K change smoothly. With
 // options.continuity the solver returns instead the point of
 //   {lambda : Tmin <= t_p + N lambda <= min(Tmax, z* + continuity_slack_n)}
@@ -39,8 +52,8 @@
 // removes the arbitrariness on optimal faces; a positive slack (e.g. 0.5 N)
 // accepts a largest tension up to `slack` above the optimum and in exchange
 // makes t a Lipschitz-continuous function of (K, w) along a trajectory, which
-// the motors' force loop follows without steps. The cost is one 2-D
-// projection (~the price of the LP).
+// the motors' force loop follows without steps. The cost is one
+// orthonormalisation of N and one 2-D projection (Seidel's scheme).
 //
 // The pseudoinverse method (Kim et al., SPIDAR-G; the paper found it too slow)
 // is provided as a baseline for benchmarks: t = t_m + K^+ (w - K t_m) with
@@ -81,17 +94,18 @@ struct TensionDistributionModel {
 TensionDistributionModel make_tension_distribution_model(
     const Geometry& geometry, const TensionDistributionOptions& options = {});
 
-/// Rows of the min-max LP active at the previous optimum (codes i < 8: upper
-/// row t_i <= z, 8 + i: lower row t_i >= Tmin). Speed only: the LP tries
-/// them first; the optimum value does not depend on them.
+/// Basis of the min-max LP at the previous optimum (codes i < 8: upper row
+/// t_i <= z, 8 + i: lower row t_i >= Tmin). Speed only: the dual simplex
+/// starts from it when it is dual feasible; the optimum value does not
+/// depend on it.
 inline constexpr int kActiveRowHintSize = 3;
 struct ActiveRowHint {
   std::array<int, kActiveRowHintSize> rows{};
   int count = 0;
 };
 
-/// Per-solver workspace: the previous solution for the continuity option and
-/// the previous active LP rows (warm start of the row order).
+/// Per-solver workspace: the previous solution for the continuity option,
+/// and the previous optimal LP basis (start of the dual simplex).
 struct TensionDistributionData {
   bool has_previous = false;
   Tensions previous_n = Tensions::Zero();
