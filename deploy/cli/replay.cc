@@ -5,9 +5,11 @@
 // a busy-wait of the last --spin-us). Payloads are sent byte for byte as
 // recorded. A progress line goes to stderr; --timing-report writes the
 // send-time error figures (actual send time - deadline) as JSON.
+#include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -47,7 +49,8 @@ struct ReplayOptions {
   int wait_readers = 1;
   double wait_timeout_s = 2.0;
   double spin_us = 300.0;
-  int priority = 0;
+  int priority = 10;
+  bool priority_explicit = false;  // --priority given: a refusal is a warning
   std::string timing_report;
   bool quiet = false;
 };
@@ -171,12 +174,17 @@ int run_replay(const ReplayOptions& o) {
   const double span_s = (last_ns - start_log_ns) * 1e-9 / o.rate;
   const int64_t spin_ns = static_cast<int64_t>(o.spin_us * 1e3);
   const bool tty = isatty(2);
+  // The sending thread only (the middleware's and the reader's threads stay
+  // normal): under normal scheduling a middleware thread waking on the same
+  // core preempted the busy-wait for ~0.8 ms every 512 ms.
   if (o.priority > 0) {
     sched_param param{};
     param.sched_priority = o.priority;
-    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0)
-      std::cerr << "hx replay: cannot use SCHED_FIFO priority " << o.priority << " (" << std::strerror(errno)
-                << "); timing may suffer on a loaded machine\n";
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) != 0) {
+      if (o.priority_explicit || !o.quiet)
+        std::cerr << "hx replay: " << (o.priority_explicit ? "cannot use" : "no") << " SCHED_FIFO priority "
+                  << o.priority << " (needs CAP_SYS_NICE or an rtprio limit); normal scheduling, timing may suffer\n";
+    }
   }
   // Without this a normal-priority sleep may end up to 50 us late, and the
   // late wake-ups beyond the spin window made the p99 of the timing error.
@@ -192,9 +200,15 @@ int run_replay(const ReplayOptions& o) {
   const int64_t replay_start = monotonic_ns();
   do {
     ++pass;
-    recorder::MessagePrefetcher prefetcher(reader, [&](const MessageView& m) {
-      return replay_channel[m.channel->id] && m.log_time_ns >= start_log_ns;
-    });
+    // Read ahead as much as fits (up to 1 M messages, 256 MiB): a recording
+    // that fits is in memory before the first send, and a larger one is
+    // refilled in batches, so reading rarely runs next to the sends.
+    const std::size_t capacity =
+        static_cast<std::size_t>(std::clamp<uint64_t>(total_messages + 1, 4096, uint64_t{1} << 20));
+    recorder::MessagePrefetcher prefetcher(
+        reader, [&](const MessageView& m) { return replay_channel[m.channel->id] && m.log_time_ns >= start_log_ns; },
+        capacity);
+    prefetcher.wait_until_filled();
     recorder::ReplaySchedule schedule(start_log_ns, monotonic_ns() + 1'000'000, o.rate);
     int64_t next_progress = monotonic_ns() + 1'000'000'000;
     while (const recorder::PrefetchedMessage* m = prefetcher.next()) {
@@ -277,9 +291,11 @@ void add_replay_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10000.0));
   cmd->add_option("--priority", options->priority,
-                  "SCHED_FIFO priority of the sending thread (0: normal scheduling; needs CAP_SYS_NICE)")
+                  "SCHED_FIFO priority of the sending thread, used when permitted (CAP_SYS_NICE or an rtprio "
+                  "limit); 0: normal scheduling")
       ->capture_default_str()
-      ->check(CLI::Range(0, 99));
+      ->check(CLI::Range(0, 99))
+      ->each([options](const std::string&) { options->priority_explicit = true; });
   cmd->add_option("--timing-report", options->timing_report, "Write send-time error percentiles (JSON) to this file");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress line or summary");
   cmd->callback([options] { exit_code() = run_replay(*options); });

@@ -1,6 +1,8 @@
 #include "hx/recorder/replay.h"
 
 #include <fnmatch.h>
+#include <pthread.h>
+#include <sched.h>
 #include <time.h>
 
 #include <algorithm>
@@ -78,8 +80,8 @@ std::string TimingErrors::to_json() const {
   return text;
 }
 
-MessagePrefetcher::MessagePrefetcher(McapReader& reader, Filter keep, std::size_t capacity)
-    : slots_(std::max<std::size_t>(2, capacity)) {
+MessagePrefetcher::MessagePrefetcher(McapReader& reader, Filter keep, std::size_t capacity, std::size_t byte_budget)
+    : slots_(std::max<std::size_t>(2, capacity)), byte_budget_(std::max<std::size_t>(1, byte_budget)) {
   thread_ = std::thread([this, &reader, keep = std::move(keep)] { produce(reader, keep); });
 }
 
@@ -93,12 +95,20 @@ MessagePrefetcher::~MessagePrefetcher() {
 }
 
 void MessagePrefetcher::produce(McapReader& reader, const Filter& keep) {
+  // Reading ahead is not time-critical: never at the sender's real-time
+  // priority (a thread inherits its creator's policy).
+  const sched_param normal{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
   std::size_t tail = 0;
   reader.readMessages(ReadOrder::kLogTime, [&](const MessageView& m) {
     if (keep && !keep(m)) return true;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      not_full_.wait(lock, [&] { return stop_ || count_ < slots_.size(); });
+      if (count_ >= slots_.size() || bytes_ >= byte_budget_) {
+        producer_waiting_ = true;
+        not_empty_.notify_all();  // wait_until_filled() returns
+        not_full_.wait(lock, [&] { return stop_ || !producer_waiting_; });
+      }
       if (stop_) return false;
     }
     // The slot at `tail` is free: only this thread touches it until count_ grows.
@@ -111,6 +121,7 @@ void MessagePrefetcher::produce(McapReader& reader, const Filter& keep) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       ++count_;
+      bytes_ += m.size;
     }
     not_empty_.notify_one();
     return true;
@@ -119,16 +130,26 @@ void MessagePrefetcher::produce(McapReader& reader, const Filter& keep) {
     std::lock_guard<std::mutex> lock(mutex_);
     done_ = true;
   }
-  not_empty_.notify_one();
+  not_empty_.notify_all();
+}
+
+void MessagePrefetcher::wait_until_filled() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  not_empty_.wait(lock, [&] { return done_ || producer_waiting_; });
 }
 
 const PrefetchedMessage* MessagePrefetcher::next() {
   std::unique_lock<std::mutex> lock(mutex_);
   if (holding_) {  // release the slot handed out last
+    bytes_ -= slots_[head_].bytes.size();
     head_ = (head_ + 1) % slots_.size();
     --count_;
     holding_ = false;
-    not_full_.notify_one();
+    // Wake the reader only at the low watermark: a batch, not a wake-up per message.
+    if (producer_waiting_ && count_ <= slots_.size() / 2 && bytes_ <= byte_budget_ / 2) {
+      producer_waiting_ = false;
+      not_full_.notify_one();
+    }
   }
   not_empty_.wait(lock, [&] { return count_ > 0 || done_; });
   if (count_ == 0) return nullptr;

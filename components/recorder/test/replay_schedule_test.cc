@@ -124,13 +124,21 @@ TEST(MessagePrefetcher, YieldsWhatTheReaderYieldsInLogTimeOrder) {
       expected.push_back({m.channel->id, m.log_time_ns, std::vector<uint8_t>(m.data, m.data + m.size)});
     return true;
   });
-  for (std::size_t capacity : {2u, 7u, 4096u}) {
+  // Capacities below, around and above the selection; byte budgets below one
+  // message (every refill is one message), small, and the default.
+  struct Ring {
+    std::size_t capacity, byte_budget;
+  };
+  for (const Ring ring : {Ring{2, 1}, Ring{7, 100}, Ring{4096, 1}, Ring{4096, std::size_t{256} << 20}}) {
+    const std::size_t capacity = ring.capacity;
     MessagePrefetcher prefetcher(
-        reader, [&](const MessageView& m) { return m.channel->id == b || m.log_time_ns % 2 == 0; }, capacity);
+        reader, [&](const MessageView& m) { return m.channel->id == b || m.log_time_ns % 2 == 0; }, capacity,
+        ring.byte_budget);
+    prefetcher.wait_until_filled();
     std::vector<Seen> got;
     while (const PrefetchedMessage* m = prefetcher.next()) got.push_back({m->channel_id, m->log_time_ns, m->bytes});
-    ASSERT_EQ(got.size(), expected.size()) << capacity;
-    EXPECT_TRUE(got == expected) << capacity;
+    ASSERT_EQ(got.size(), expected.size()) << capacity << " " << ring.byte_budget;
+    EXPECT_TRUE(got == expected) << capacity << " " << ring.byte_budget;
   }
   // Destroyed early (Ctrl-C): the reading thread stops.
   { MessagePrefetcher early(reader, nullptr, 4); EXPECT_NE(early.next(), nullptr); }

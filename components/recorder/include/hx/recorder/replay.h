@@ -69,13 +69,21 @@ struct PrefetchedMessage {
 };
 
 /// Reads messages in log-time order on a thread of its own, up to `capacity`
-/// messages ahead, so that chunk decompression never delays a send deadline.
-/// Slots are reused: no allocation once they have grown.
+/// messages or `byte_budget` payload bytes ahead, so that chunk
+/// decompression never delays a send deadline. Refills in batches: once
+/// full, the reader thread sleeps until half of the ring has been consumed
+/// (not once per message: each wake-up next to the sender cost timing), and
+/// wait_until_filled() lets the caller start only when the ring is full or
+/// the file read, so a recording that fits is replayed with no reading at
+/// all during the sends. Slots are reused: no allocation once they have grown.
 class MessagePrefetcher {
  public:
   using Filter = std::function<bool(const MessageView&)>;
   /// `reader` must outlive the prefetcher; `keep` selects messages (all when empty).
-  MessagePrefetcher(McapReader& reader, Filter keep, std::size_t capacity = 4096);
+  MessagePrefetcher(McapReader& reader, Filter keep, std::size_t capacity = 4096,
+                    std::size_t byte_budget = std::size_t{256} << 20);
+  /// Blocks until the ring is full (or over the byte budget) or the file is read.
+  void wait_until_filled();
   /// Stops the reading thread and joins it.
   ~MessagePrefetcher();
   MessagePrefetcher(const MessagePrefetcher&) = delete;
@@ -92,6 +100,9 @@ class MessagePrefetcher {
   std::condition_variable not_empty_, not_full_;
   std::size_t head_ = 0;   // next slot to hand out
   std::size_t count_ = 0;  // filled slots (the one handed out last included while held)
+  std::size_t bytes_ = 0;  // payload bytes in the filled slots
+  std::size_t byte_budget_;
+  bool producer_waiting_ = false;  // full: sleeps until the low watermark
   bool holding_ = false;
   bool done_ = false;
   bool stop_ = false;
