@@ -11,6 +11,7 @@
 #include "hx/cable_gateway/sim_driver.h"
 #include "hx/demo_env/demo_environment.h"
 #include "hx/tension/tension_distribution.h"
+#include "demo_scene_step.h"
 
 namespace hx::cable_gateway {
 namespace {
@@ -52,20 +53,9 @@ SafeRun run_safe(const std::string& section, double slew, double band_n, double 
   const double tmin = p.geometry.tension_min_n;
   for (int k = 1; k <= kLastCommand + 100; ++k) {
     if (k <= kLastCommand) {
-      const SimDiagnostics& d = sim->diagnostics();
-      demo_env::EffectorState effector;
-      effector.position_m = d.hand_pose.position_m;
-      effector.orientation = d.hand_pose.orientation;
-      effector.grasp_radius_m = d.hand_pose.grasp_radius_m;
-      effector.velocity_mps = d.hand_velocity_mps;
-      const demo_env::WrenchRequest request = demo_env::compute_wrench(scene, scene_data, effector);
-      tension::Wrench6 wrench;
-      wrench << request.force_n, request.moment_nm;
-      const tension::TensionResult solved =
-          tension::distribute_tension(solver, solver_data, tension::structure_matrix(p.geometry, d.hand_pose), wrench);
-      CableSetpoint command;
-      for (int s = 0; s < kStringCount; ++s) command.tensions_n[s] = solved.tension_n[s];
-      gateway.submit_command(command, k * kMs);
+      const testing::DemoSceneStep step =
+          testing::demo_scene_step(scene, scene_data, solver, solver_data, p.geometry, sim->diagnostics());
+      gateway.submit_command(step.command, k * kMs);
     }
     EXPECT_TRUE(gateway.cycle(k * kMs, reading).ok());
     if (k <= kLastCommand) continue;

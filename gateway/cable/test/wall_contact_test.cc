@@ -12,6 +12,7 @@
 #include "hx/cable_gateway/sim_driver.h"
 #include "hx/demo_env/demo_environment.h"
 #include "hx/tension/tension_distribution.h"
+#include "demo_scene_step.h"
 
 namespace hx::cable_gateway {
 namespace {
@@ -48,21 +49,11 @@ TEST(WallContactTest, HandRestsAgainstTheWallAtTheRequestedForce) {  // equilibr
   int contact_cycles = 0;
   for (int k = 1; k <= 1500; ++k) {
     // Stand-in for forward kinematics: the hand pose of the previous cycle.
-    const SimDiagnostics& d = sim->diagnostics();
-    demo_env::EffectorState effector;
-    effector.position_m = d.hand_pose.position_m;
-    effector.orientation = d.hand_pose.orientation;
-    effector.grasp_radius_m = d.hand_pose.grasp_radius_m;
-    effector.velocity_mps = d.hand_velocity_mps;
-    const demo_env::WrenchRequest request = demo_env::compute_wrench(scene, scene_data, effector);
-    tension::Wrench6 wrench;
-    wrench << request.force_n, request.moment_nm;
-    const tension::TensionResult solved =
-        tension::distribute_tension(solver, solver_data, tension::structure_matrix(p.geometry, d.hand_pose), wrench);
-    ASSERT_EQ(solved.status, tension::TensionStatus::kOptimal) << "cycle " << k;
-    CableSetpoint command;
-    for (int s = 0; s < kStringCount; ++s) command.tensions_n[s] = solved.tension_n[s];
-    gateway.submit_command(command, k * kMs);
+    const testing::DemoSceneStep step =
+        testing::demo_scene_step(scene, scene_data, solver, solver_data, p.geometry, sim->diagnostics());
+    const demo_env::WrenchRequest& request = step.request;
+    ASSERT_EQ(step.solved.status, tension::TensionStatus::kOptimal) << "cycle " << k;
+    gateway.submit_command(step.command, k * kMs);
     ASSERT_TRUE(gateway.cycle(k * kMs, reading).ok());
     const SimDiagnostics& after = sim->diagnostics();
     max_penetration = std::max(max_penetration, after.hand_pose.position_m.x() - touch_x);
