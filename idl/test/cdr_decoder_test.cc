@@ -52,6 +52,38 @@ TEST(CdrDecoder, CableStateMatchesFastCdr) {
   EXPECT_EQ(v.find("commands_rejected")->unsigned_integer, 9u);
 }
 
+TEST(CdrDecoder, CableCommandWithGraspStopMatchesFastCdr) {  // a nested struct after octet and boolean fields
+  const IdlTypes types = IdlTypes::parse(all_idl());
+  hx::CableCommand c;
+  c.header().seq(5);
+  c.mode(hx::CABLE_HYBRID);
+  c.feasible(true);
+  c.wrench_scale(0.75);
+  c.grasp_stop().active(true);
+  c.grasp_stop().radius_m(0.06);
+  c.grasp_stop().integral_n_per_m_s(2e5);
+  c.grasp_stop().force_limit_n(30.0);
+  c.grasp_reference_radius_m(0.0612);
+  for (int i = 0; i < 8; ++i) {
+    c.tension_n()[i] = 1.0 + i;
+    c.grasp_radius_per_length()[i] = -0.1 * i;
+    c.grasp_tension_per_n()[i] = 0.01 * i;
+  }
+  const Value v = types.decode("hx::CableCommand", serialize<hx::CableCommandPubSubType>(c));
+  EXPECT_EQ(v.find("header.seq")->unsigned_integer, 5u);
+  EXPECT_EQ(v.find("wrench_scale")->real, 0.75);
+  EXPECT_TRUE(v.find("grasp_stop.active")->boolean);
+  EXPECT_EQ(v.find("grasp_stop.radius_m")->real, 0.06);
+  EXPECT_EQ(v.find("grasp_stop.integral_n_per_m_s")->real, 2e5);
+  EXPECT_EQ(v.find("grasp_stop.force_limit_n")->real, 30.0);
+  EXPECT_EQ(v.find("grasp_reference_radius_m")->real, 0.0612);
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_EQ(v.find("tension_n")->items[i].real, c.tension_n()[i]);
+    EXPECT_EQ(v.find("grasp_radius_per_length")->items[i].real, c.grasp_radius_per_length()[i]);
+    EXPECT_EQ(v.find("grasp_tension_per_n")->items[i].real, c.grasp_tension_per_n()[i]);
+  }
+}
+
 TEST(CdrDecoder, SequencesStringsAndNestedStructsMatchFastCdr) {
   const IdlTypes types = IdlTypes::parse(all_idl());
   hx::LookupTables t;
