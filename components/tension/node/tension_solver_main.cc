@@ -173,16 +173,20 @@ int main(int argc, char** argv) {
       // net wrench (near the frame), it is rendered here instead, as a grasp
       // force over the DDS loop, with the stiffness that loop holds stably.
       const hx::CableGraspStop& stop = wrench_request.grasp_stop();
+      const ht::StructureMatrix7 k7 = ht::structure_matrix_with_grasp(geometry, previous_pose);
+      // This cycle's request: the fallback below changes it for this cycle only.
+      ht::Wrench7 wanted = wrench7;
+      bool wanted_grasp = grasp_enabled;
       ht::GraspStopTerms stop_terms;
       if (stop.active()) {
-        stop_terms = ht::grasp_stop_terms(geometry, previous_pose, stop_data);
+        stop_terms = ht::grasp_stop_terms(k7, stop_data);
         if (!stop_terms.valid) {
           constexpr double kRemoteStopStiffnessMax = 2000.0;  // N/m, stable over the ~5 ms loop
           const double penetration = stop.radius_m() - previous_pose.grasp_radius_m;
           const double g = std::min(stop.stiffness_n_per_m(), kRemoteStopStiffnessMax) * penetration -
                            stop.damping_n_s_per_m() * radius_rate;
-          wrench7[6] = penetration > 0.0 ? std::clamp(g, 0.0, stop.force_limit_n()) : 0.0;
-          grasp_enabled = true;
+          wanted[6] = penetration > 0.0 ? std::clamp(g, 0.0, stop.force_limit_n()) : 0.0;
+          wanted_grasp = true;
           stop_fallbacks_metric.store(static_cast<double>(++stop_fallbacks));
         }
       }
@@ -191,14 +195,11 @@ int main(int argc, char** argv) {
       // with the 7x8 matrix only when the environment asks for one; else the
       // grasp DOF is left to the min-max optimum of the 6x8 problem.
       ht::TensionResult result;
-      const bool use_grasp_row = grasp_enabled && wrench7[6] > 0.0;
-      if (use_grasp_row) {
-        const ht::StructureMatrix7 k = ht::structure_matrix_with_grasp(geometry, previous_pose);
-        result = ht::distribute_tension(td_model, td_data, k, wrench7);
-      }
+      const bool use_grasp_row = wanted_grasp && wanted[6] > 0.0;
+      if (use_grasp_row) result = ht::distribute_tension(td_model, td_data, k7, wanted);
       if (!use_grasp_row || result.status == ht::TensionStatus::kNoTautSolution) {
-        const ht::StructureMatrix6 k = ht::structure_matrix(geometry, previous_pose);
-        result = ht::distribute_tension(td_model, td_data, k, wrench7.head<6>());
+        const ht::StructureMatrix6 k6 = k7.topRows<6>();
+        result = ht::distribute_tension(td_model, td_data, k6, wanted.head<6>());
       }
       const ht::StringArray reference_lengths = ht::string_lengths(geometry, previous_pose);
       for (int i = 0; i < ht::kStringCount; ++i) {

@@ -4,9 +4,8 @@
 
 namespace hx::tension {
 
-GraspStopTerms grasp_stop_terms(const Geometry& geometry, const EffectorPose& pose, GraspStopData& data) {
+GraspStopTerms grasp_stop_terms(const StructureMatrix7& k, GraspStopData& data) {
   GraspStopTerms terms;
-  const StructureMatrix7 k = structure_matrix_with_grasp(geometry, pose);
   if (!k.allFinite()) return terms;
   // dq = J^+ dl with J = -K^T: J^+ = -(K K^T)^-1 K; the radius is q(6).
   const Eigen::LDLT<Eigen::Matrix<double, 7, 7>> normal(k * k.transpose());

@@ -28,7 +28,7 @@ int check_terms(const testing::PoseSampler& sampler, int count, std::uint64_t se
   int valid = 0;
   for (int n = 0; n < count; ++n) {
     const EffectorPose pose = sampler(geometry, rng);
-    const GraspStopTerms terms = grasp_stop_terms(geometry, pose, data);
+    const GraspStopTerms terms = grasp_stop_terms(structure_matrix_with_grasp(geometry, pose), data);
     if (!terms.valid) continue;
     ++valid;
     Tensions d;

@@ -29,8 +29,6 @@ SimParams load_sim_params(const hx::ConfigNode& node, const Platform& platform) 
   p.stretch_compensation = node.get_or<bool>("stretch_compensation", p.stretch_compensation);
   p.unit = load_actuating_unit(node, platform.encoder);
   if (auto c = node.optional_child("controller")) p.controller = load_inner_loop_params(*c);
-  p.controller.max_force_n = p.unit.motor.max_force_n;
-  p.controller.axial_stiffness_n = p.unit.string.axial_stiffness_n;
   if (!is_integer_ratio(p.controller.rate_hz, p.cycle_rate_hz)) {
     node.fail("controller.rate_hz (" + std::to_string(p.controller.rate_hz) + ") must be a multiple of cycle_rate_hz (" +
               std::to_string(p.cycle_rate_hz) + ")");

@@ -61,7 +61,7 @@ GraspRun run_grasp(bool with_stop, double stiffness, double damping, double inte
         td_model, td_data, tension::structure_matrix(p.geometry, fk.pose), tension::Wrench6::Zero());
     CableSetpoint command;
     for (int s = 0; s < kStringCount; ++s) command.tensions_n[s] = t.tension_n[s];
-    const tension::GraspStopTerms terms = tension::grasp_stop_terms(p.geometry, fk.pose, stop_data);
+    const tension::GraspStopTerms terms = tension::grasp_stop_terms(tension::structure_matrix_with_grasp(p.geometry, fk.pose), stop_data);
     EXPECT_TRUE(terms.valid);
     GraspStop& stop = command.grasp_stop;
     stop.active = with_stop && terms.valid;

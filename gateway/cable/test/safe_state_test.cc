@@ -60,13 +60,6 @@ SafeRun run_safe(const std::string& section, double slew, double band_n, double 
     EXPECT_TRUE(gateway.cycle(k * kMs, reading).ok());
     if (k <= kLastCommand) continue;
     const double after_ms = k - kLastCommand;
-    if (std::getenv("HX_SAFE_TRACE") && after_ms <= 40) {
-      const SimDiagnostics& d = sim->diagnostics();
-      std::printf("%3.0f ms v %.3f |", after_ms, d.hand_velocity_mps.x());
-      for (int s = 0; s < kStringCount; ++s)
-        std::printf(" %5.2f/%5.2f/%5.2f", gateway.last_setpoint().tensions_n[s], d.true_tensions_n[s], d.motor_forces_n[s]);
-      std::printf("\n");
-    }
     double deviation = 0;
     for (int s = 0; s < kStringCount; ++s) {
       const double t = sim->diagnostics().true_tensions_n[s];

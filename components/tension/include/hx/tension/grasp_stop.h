@@ -22,7 +22,6 @@
 //          smallest largest-tension pattern that opens the hand.
 #pragma once
 
-#include "hx/tension/geometry.h"
 #include "hx/tension/structure_matrix.h"
 #include "hx/tension/tension_distribution.h"
 
@@ -39,7 +38,8 @@ struct GraspStopData {
   TensionDistributionData distribution;
 };
 
-/// The terms at `pose`. Never allocates, never throws.
-GraspStopTerms grasp_stop_terms(const Geometry& geometry, const EffectorPose& pose, GraspStopData& data);
+/// The terms at the pose whose 7x8 structure matrix is `k`
+/// (structure_matrix_with_grasp). Never allocates, never throws.
+GraspStopTerms grasp_stop_terms(const StructureMatrix7& k, GraspStopData& data);
 
 }  // namespace hx::tension
