@@ -85,31 +85,23 @@ const CableSetpoint& CommandGuard::update(std::int64_t now_ns) {
     safe_grasp_stop_ = output_.grasp_stop;
   }
   counters_.timed_out = timed_out;
-  if (timed_out) {
+  if (timed_out) {  // the safe state: minimum taut tension, hybrid mode
     ++counters_.cycles_timed_out;
-    target_.tensions_n.fill(params_.tension_min_n);
-    target_.mode = ControlMode::hybrid;  // the safe state: minimum taut tension
-    target_.grasp_stop.active = false;
     const double phase = params_.safe_ramp_ns > 0
                              ? std::clamp(static_cast<double>(now_ns - safe_start_ns_) / params_.safe_ramp_ns, 0.0, 1.0)
                              : 1.0;
     const double remaining = 0.5 * (1.0 + std::cos(M_PI * phase));  // 1 -> 0, zero slope at both ends
+    // The outputs are in [Tmin, Tmax] (reset and submit clamp): the ramp only goes down.
     for (int s = 0; s < kStringCount; ++s) {
-      // Never upward: a string below Tmin goes to Tmin at the slew rate.
-      const double ramp = params_.tension_min_n + remaining * (safe_from_n_[s] - params_.tension_min_n);
-      output_.tensions_n[s] = safe_from_n_[s] > params_.tension_min_n
-                                  ? ramp
-                                  : std::min(params_.tension_min_n,
-                                             output_.tensions_n[s] + params_.slew_rate_n_per_s * dt_s);
+      output_.tensions_n[s] = params_.tension_min_n + remaining * (safe_from_n_[s] - params_.tension_min_n);
     }
-    output_.mode = target_.mode;
-    output_.lengths_m = target_.lengths_m;
+    output_.mode = ControlMode::hybrid;
     // A held object's stop fades out with the same ramp (a pause of a few
     // milliseconds under load must not let the fingers sink into it).
     output_.grasp_stop = safe_grasp_stop_;
     output_.grasp_stop.force_limit_n *= remaining;
     output_.grasp_stop.active = safe_grasp_stop_.active && remaining > 0.0;
-    return output_;
+    return output_;  // submit() sets the whole target again when commands return
   }
   const double max_step = params_.slew_rate_n_per_s * dt_s;
   bool limited = false;
