@@ -14,11 +14,13 @@ constexpr double kDegenerateRow = 1e-12;
 template <int D>
 using Vec = Eigen::Matrix<double, D, 1>;
 
-// Base case: min c x over {a_j x <= b_j} within [-box, box].
-bool solve_1d(const Vec<1>* a, const double* b, int n, double c, double box, double tolerance,
-              double& x) {
-  double low = -box;
-  double high = box;
+// The feasible interval {x : a_j x <= b_j, j < n} within [-box, box] in 1-D.
+// False when it is empty; an interval empty only up to rounding becomes its
+// midpoint if that violates no row by more than the tolerance.
+bool interval_1d(const Vec<1>* a, const double* b, int n, double box, double tolerance, double& low,
+                 double& high) {
+  low = -box;
+  high = box;
   for (int j = 0; j < n; ++j) {
     const double aj = a[j](0);
     if (std::abs(aj) <= kDegenerateRow) {
@@ -33,15 +35,20 @@ bool solve_1d(const Vec<1>* a, const double* b, int n, double c, double box, dou
     }
   }
   if (low > high) {
-    // Empty up to rounding? Accept the midpoint only if it violates nothing
-    // by more than the tolerance.
     const double mid = 0.5 * (low + high);
     for (int j = 0; j < n; ++j) {
       if (a[j](0) * mid > b[j] + tolerance) return false;
     }
-    x = mid;
-    return true;
+    low = high = mid;
   }
+  return true;
+}
+
+// Base case: min c x over {a_j x <= b_j} within [-box, box].
+bool solve_1d(const Vec<1>* a, const double* b, int n, double c, double box, double tolerance,
+              double& x) {
+  double low = 0.0, high = 0.0;
+  if (!interval_1d(a, b, n, box, tolerance, low, high)) return false;
   x = c > 0.0 ? low : (c < 0.0 ? high : 0.5 * (low + high));
   return true;
 }
@@ -115,29 +122,8 @@ bool solve_recursive(const Vec<D>* a, const double* b, int n, const Vec<D>& c, d
 // Closest point to `target` on {x : a_j x <= b_j, j < n} within the box, 1-D.
 bool project_1d(const Vec<1>* a, const double* b, int n, double target, double box,
                 double tolerance, double& x) {
-  double low = -box;
-  double high = box;
-  for (int j = 0; j < n; ++j) {
-    const double aj = a[j](0);
-    if (std::abs(aj) <= kDegenerateRow) {
-      if (b[j] < -tolerance) return false;
-      continue;
-    }
-    const double bound = b[j] / aj;
-    if (aj > 0.0) {
-      high = std::min(high, bound);
-    } else {
-      low = std::max(low, bound);
-    }
-  }
-  if (low > high) {
-    const double mid = 0.5 * (low + high);
-    for (int j = 0; j < n; ++j) {
-      if (a[j](0) * mid > b[j] + tolerance) return false;
-    }
-    x = mid;
-    return true;
-  }
+  double low = 0.0, high = 0.0;
+  if (!interval_1d(a, b, n, box, tolerance, low, high)) return false;
   x = std::clamp(target, low, high);
   return true;
 }
