@@ -8,6 +8,7 @@ hx_add_library(hx_tension
     src/small_lp.cc
     src/tension_distribution.cc
     src/grasp_stop.cc
+    src/wrench_request.cc
   DEPS hx_core_util Eigen3::Eigen)
 
 # GLPK is the independent LP reference of the tests and benchmarks only.

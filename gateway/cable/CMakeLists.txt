@@ -10,6 +10,7 @@ hx_add_library(hx_cable_gateway
     src/string_wrench.cc
     src/inner_loop.cc
     src/sim_driver.cc
+    src/command_validation.cc
     src/command_guard.cc
     src/cable_gateway.cc
   DEPS hx_tension hx_core_util Eigen3::Eigen)
@@ -18,6 +19,7 @@ hx_add_test(bvh_test SOURCES test/bvh_test.cc DEPS hx_cable_gateway assimp)
 hx_add_test(hand_trajectory_test SOURCES test/hand_trajectory_test.cc DEPS hx_cable_gateway)
 hx_add_test(actuating_unit_test SOURCES test/actuating_unit_test.cc DEPS hx_cable_gateway)
 hx_add_test(command_guard_test SOURCES test/command_guard_test.cc DEPS hx_cable_gateway)
+hx_add_test(cable_command_property_test SOURCES test/command_property_test.cc DEPS hx_cable_gateway)
 hx_add_test(sim_driver_test SOURCES test/sim_driver_test.cc DEPS hx_cable_gateway TIMEOUT 300)
 hx_add_test(grasp_stop_loop_test SOURCES test/grasp_stop_loop_test.cc DEPS hx_cable_gateway)
 foreach(target sim_driver_test grasp_stop_loop_test)
@@ -35,9 +37,15 @@ if(TARGET hx_demo_env)
   target_compile_definitions(safe_state_test PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 endif()
 
+# hx/cable/command <-> library types (node side: links the IDL types).
+add_library(hx_cable_messages STATIC node/cable_messages.cc)
+target_link_libraries(hx_cable_messages PUBLIC hx_cable_gateway hx_idl)
+target_include_directories(hx_cable_messages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+hx_warnings(hx_cable_messages)
+
 # The gateway node (DDS): executable hx_cable_gateway.
 add_executable(hx_cable_gateway_node node/cable_gateway_main.cc)
 set_target_properties(hx_cable_gateway_node PROPERTIES OUTPUT_NAME hx_cable_gateway)
-target_link_libraries(hx_cable_gateway_node PRIVATE hx_cable_gateway hx_core)
+target_link_libraries(hx_cable_gateway_node PRIVATE hx_cable_messages hx_core)
 target_compile_definitions(hx_cable_gateway_node PRIVATE HX_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 hx_warnings(hx_cable_gateway_node)

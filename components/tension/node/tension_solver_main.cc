@@ -28,6 +28,7 @@
 #include "hx/tension/grasp_stop.h"
 #include "hx/tension/structure_matrix.h"
 #include "hx/tension/tension_distribution.h"
+#include "hx/tension/wrench_request.h"
 
 #ifndef HX_CONFIG_DIR
 #define HX_CONFIG_DIR "config"
@@ -100,8 +101,11 @@ int main(int argc, char** argv) {
     hx::HandPose hand_pose;
     hx::CableCommand command;
     ht::StringArray lengths{};
-    ht::Wrench7 wrench7 = ht::Wrench7::Zero();
-    bool grasp_enabled = true;
+    ht::WrenchRequest request;  // the newest accepted request (zero: free space)
+    ht::WrenchRequest received;
+    const ht::WrenchRequestLimits request_limits = ht::wrench_request_limits(geometry);
+    std::atomic<double>& rejected_metric = node.metric("wrench_requests_rejected");
+    uint64_t requests_rejected = 0;
     bool have_state = false;
     bool have_pose = false;
     ht::EffectorPose previous_pose;
@@ -156,36 +160,39 @@ int main(int argc, char** argv) {
         pose_out.write(hand_pose, state.header().stamp_ns());
       }
       if (wrench_in.take_latest(wrench_request)) {
-        wrench7 << hx::to_eigen(wrench_request.force_n()), hx::to_eigen(wrench_request.moment_nm()),
+        received.wrench << hx::to_eigen(wrench_request.force_n()), hx::to_eigen(wrench_request.moment_nm()),
             wrench_request.grasp_force_n();
-        grasp_enabled = wrench_request.grasp_enabled();
-        command.wrench_seq(wrench_request.header().seq());
-        last_wrench_ns = now;
+        received.grasp_enabled = wrench_request.grasp_enabled();
+        const hx::CableGraspStop& in = wrench_request.grasp_stop();
+        received.grasp_stop = {in.active(),         in.radius_m(),           in.stiffness_n_per_m(),
+                               in.damping_n_s_per_m(), in.integral_n_per_m_s(), in.force_limit_n()};
+        if (ht::check_wrench_request(received, request_limits, request).accepted) {
+          command.wrench_seq(wrench_request.header().seq());
+          last_wrench_ns = now;
+        } else {
+          rejected_metric.store(static_cast<double>(++requests_rejected));
+        }
       }
-      if (now - last_wrench_ns > wrench_timeout_ns) {
-        wrench7.setZero();  // no haptic request: free space
-        grasp_enabled = false;
-        wrench_request.grasp_stop().active(false);
-      }
+      if (now - last_wrench_ns > wrench_timeout_ns) request = ht::WrenchRequest{};  // no haptic request: free space
       if (!have_pose) continue;
       // Grasp stop: the gateway renders it from the local model of the grasp
       // DOF at this pose. Where no tension pattern opens the hand without a
       // net wrench (near the frame), it is rendered here instead, as a grasp
       // force over the DDS loop, with the stiffness that loop holds stably.
-      const hx::CableGraspStop& stop = wrench_request.grasp_stop();
+      const ht::GraspStopParams& stop = request.grasp_stop;
       const ht::StructureMatrix7 k7 = ht::structure_matrix_with_grasp(geometry, previous_pose);
       // This cycle's request: the fallback below changes it for this cycle only.
-      ht::Wrench7 wanted = wrench7;
-      bool wanted_grasp = grasp_enabled;
+      ht::Wrench7 wanted = request.wrench;
+      bool wanted_grasp = request.grasp_enabled;
       ht::GraspStopTerms stop_terms;
-      if (stop.active()) {
+      if (stop.active) {
         stop_terms = ht::grasp_stop_terms(k7, stop_data);
         if (!stop_terms.valid) {
           constexpr double kRemoteStopStiffnessMax = 2000.0;  // N/m, stable over the ~5 ms loop
-          const double penetration = stop.radius_m() - previous_pose.grasp_radius_m;
-          const double g = std::min(stop.stiffness_n_per_m(), kRemoteStopStiffnessMax) * penetration -
-                           stop.damping_n_s_per_m() * radius_rate;
-          wanted[6] = penetration > 0.0 ? std::clamp(g, 0.0, stop.force_limit_n()) : 0.0;
+          const double penetration = stop.radius_m - previous_pose.grasp_radius_m;
+          const double g = std::min(stop.stiffness_n_per_m, kRemoteStopStiffnessMax) * penetration -
+                           stop.damping_n_s_per_m * radius_rate;
+          wanted[6] = penetration > 0.0 ? std::clamp(g, 0.0, stop.force_limit_n) : 0.0;
           wanted_grasp = true;
           stop_fallbacks_metric.store(static_cast<double>(++stop_fallbacks));
         }
@@ -207,8 +214,13 @@ int main(int argc, char** argv) {
         command.length_m()[i] = reference_lengths[i];
       }
       command.mode(hx::CABLE_HYBRID);
-      command.grasp_stop() = stop;
-      command.grasp_stop().active(stop.active() && stop_terms.valid);
+      hx::CableGraspStop& stop_out = command.grasp_stop();
+      stop_out.active(stop.active && stop_terms.valid);
+      stop_out.radius_m(stop.radius_m);
+      stop_out.stiffness_n_per_m(stop.stiffness_n_per_m);
+      stop_out.damping_n_s_per_m(stop.damping_n_s_per_m);
+      stop_out.integral_n_per_m_s(stop.integral_n_per_m_s);
+      stop_out.force_limit_n(stop.force_limit_n);
       command.grasp_reference_radius_m(previous_pose.grasp_radius_m);
       for (int i = 0; i < ht::kStringCount; ++i) {
         command.grasp_radius_per_length()[i] = stop_terms.radius_per_length[i];

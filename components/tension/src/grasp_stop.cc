@@ -4,6 +4,36 @@
 
 namespace hx::tension {
 
+GraspStopLimits grasp_stop_limits(const Geometry& geometry) {
+  GraspStopLimits limits;
+  limits.radius_min_m = geometry.grasp_radius_min_m;
+  limits.radius_max_m = geometry.grasp_radius_max_m;
+  limits.force_limit_max_n = geometry.tension_max_n;
+  return limits;
+}
+
+void check_grasp_stop(const GraspStopParams& in, const GraspStopLimits& limits, FieldCheck& check,
+                      GraspStopParams& out) {
+  if (!in.active) {  // unused: only finiteness matters, and the copy is all zero
+    check.finite(in.radius_m, "grasp_stop.radius_m");
+    check.finite(in.stiffness_n_per_m, "grasp_stop.stiffness_n_per_m");
+    check.finite(in.damping_n_s_per_m, "grasp_stop.damping_n_s_per_m");
+    check.finite(in.integral_n_per_m_s, "grasp_stop.integral_n_per_m_s");
+    check.finite(in.force_limit_n, "grasp_stop.force_limit_n");
+    out = GraspStopParams{};
+    return;
+  }
+  out.active = true;
+  out.radius_m = check.clamp(in.radius_m, limits.radius_min_m, limits.radius_max_m, "grasp_stop.radius_m");
+  out.stiffness_n_per_m =
+      check.clamp(in.stiffness_n_per_m, 0.0, limits.stiffness_max_n_per_m, "grasp_stop.stiffness_n_per_m");
+  out.damping_n_s_per_m =
+      check.clamp(in.damping_n_s_per_m, 0.0, limits.damping_max_n_s_per_m, "grasp_stop.damping_n_s_per_m");
+  out.integral_n_per_m_s =
+      check.clamp(in.integral_n_per_m_s, 0.0, limits.integral_max_n_per_m_s, "grasp_stop.integral_n_per_m_s");
+  out.force_limit_n = check.clamp(in.force_limit_n, 0.0, limits.force_limit_max_n, "grasp_stop.force_limit_n");
+}
+
 GraspStopTerms grasp_stop_terms(const StructureMatrix7& k, GraspStopData& data) {
   GraspStopTerms terms;
   if (!k.allFinite()) return terms;

@@ -14,6 +14,7 @@
 
 #include <cstdio>
 
+#include "cable_messages.h"
 #include "hx/cable_gateway/cable_gateway.h"
 #include "hx/cable_gateway/sim_driver.h"
 #include "hx/cablePubSubTypes.h"
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
     hx::CableSimTruth truth;
     gw::CableReading reading;
     gw::CableSetpoint setpoint;
-    setpoint.mode = mode;
+    gateway.set_mode(mode);
     std::atomic<double>& timeouts_metric = node.metric("timeouts");
     std::atomic<double>& rejected_metric = node.metric("rejected");
     std::atomic<double>& driver_errors_metric = node.metric("driver_errors");
@@ -87,24 +88,7 @@ int main(int argc, char** argv) {
     while (loop.wait_next(node.stop_flag())) {
       const int64_t now = hx::monotonic_ns();
       if (command_in.take_latest(command)) {
-        for (int i = 0; i < gw::kStringCount; ++i) {
-          setpoint.tensions_n[i] = command.tension_n()[i];
-          setpoint.lengths_m[i] = command.length_m()[i];  // position_only: the solver's pose
-        }
-        const hx::CableGraspStop& stop = command.grasp_stop();
-        gw::GraspStop& local = setpoint.grasp_stop;
-        local.active = stop.active();
-        local.radius_m = stop.radius_m();
-        local.stiffness_n_per_m = stop.stiffness_n_per_m();
-        local.damping_n_s_per_m = stop.damping_n_s_per_m();
-        local.integral_n_per_m_s = stop.integral_n_per_m_s();
-        local.force_limit_n = stop.force_limit_n();
-        local.reference_radius_m = command.grasp_reference_radius_m();
-        for (int i = 0; i < gw::kStringCount; ++i) {
-          local.reference_lengths_m[i] = command.length_m()[i];
-          local.radius_per_length[i] = command.grasp_radius_per_length()[i];
-          local.tension_per_grasp_n[i] = command.grasp_tension_per_n()[i];
-        }
+        gw::from_message(command, setpoint);
         gateway.submit_command(setpoint, now);
       }
       const gw::CycleResult result = gateway.cycle(now, reading);

@@ -58,7 +58,7 @@ CycleResult CableGateway::cycle(std::int64_t now_ns, CableReading& reading) {
   last_setpoint_ = guard_.update(now_ns);
   // The safe state is tension control at Tmin: a position reference from a
   // command that no longer comes would be stale.
-  if (guard_.counters().timed_out) last_setpoint_.mode = ControlMode::hybrid;
+  last_setpoint_.mode = guard_.counters().timed_out ? ControlMode::hybrid : mode_;
   result.write_status = driver_->write(last_setpoint_);
   return result;
 }

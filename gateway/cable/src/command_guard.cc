@@ -6,10 +6,17 @@
 namespace hx::cable_gateway {
 
 SafetyParams load_safety_params(const hx::ConfigNode& node, const tension::Geometry& geometry) {
-  node.expect_only_keys({"slew_rate_n_per_s", "command_timeout_ms", "safe_ramp_ms"});
+  node.expect_only_keys({"slew_rate_n_per_s", "command_timeout_ms", "safe_ramp_ms", "grasp_stop_limits"});
   SafetyParams p;
-  p.tension_min_n = geometry.tension_min_n;
-  p.tension_max_n = geometry.tension_max_n;
+  p.command = cable_command_limits(geometry);
+  if (auto limits = node.optional_child("grasp_stop_limits")) {
+    limits->expect_only_keys({"stiffness_max_n_per_m", "damping_max_n_s_per_m", "integral_max_n_per_m_s"});
+    tension::GraspStopLimits& g = p.command.grasp_stop;
+    g.stiffness_max_n_per_m = limits->get_in_range_or<double>("stiffness_max_n_per_m", 0.0, 1e6, g.stiffness_max_n_per_m);
+    g.damping_max_n_s_per_m = limits->get_in_range_or<double>("damping_max_n_s_per_m", 0.0, 1e4, g.damping_max_n_s_per_m);
+    g.integral_max_n_per_m_s =
+        limits->get_in_range_or<double>("integral_max_n_per_m_s", 0.0, 1e8, g.integral_max_n_per_m_s);
+  }
   p.slew_rate_n_per_s = node.get_in_range_or<double>("slew_rate_n_per_s", 1.0, 1e6, p.slew_rate_n_per_s);
   const double timeout_ms = node.get_in_range_or<double>("command_timeout_ms", 0.1, 10000.0, 5.0);
   p.command_timeout_ns = static_cast<std::int64_t>(std::llround(timeout_ms * 1e6));
@@ -21,8 +28,8 @@ SafetyParams load_safety_params(const hx::ConfigNode& node, const tension::Geome
 void CommandGuard::reset(const StringArray& measured_tensions_n, std::int64_t now_ns) {
   output_ = CableSetpoint{};
   for (int s = 0; s < kStringCount; ++s) {
-    const double t = std::isfinite(measured_tensions_n[s]) ? measured_tensions_n[s] : params_.tension_min_n;
-    output_.tensions_n[s] = std::clamp(t, params_.tension_min_n, params_.tension_max_n);
+    const double t = std::isfinite(measured_tensions_n[s]) ? measured_tensions_n[s] : params_.command.tension_min_n;
+    output_.tensions_n[s] = std::clamp(t, params_.command.tension_min_n, params_.command.tension_max_n);
   }
   target_ = output_;
   last_command_ns_ = now_ns;
@@ -31,42 +38,12 @@ void CommandGuard::reset(const StringArray& measured_tensions_n, std::int64_t no
 }
 
 bool CommandGuard::submit(const CableSetpoint& command, std::int64_t now_ns) {
-  const bool uses_lengths = command.mode == ControlMode::position_only;
-  for (int s = 0; s < kStringCount; ++s) {
-    if (!std::isfinite(command.tensions_n[s]) || (uses_lengths && !std::isfinite(command.lengths_m[s]))) {
-      ++counters_.commands_rejected_non_finite;
-      return false;
-    }
+  last_check_ = check_cable_command(command, params_.command, target_);
+  if (!last_check_.accepted) {
+    ++counters_.commands_rejected_non_finite;
+    return false;
   }
-  const GraspStop& stop = command.grasp_stop;
-  if (stop.active) {
-    bool finite = std::isfinite(stop.radius_m) && std::isfinite(stop.stiffness_n_per_m) &&
-                  std::isfinite(stop.damping_n_s_per_m) && std::isfinite(stop.force_limit_n) &&
-                  std::isfinite(stop.reference_radius_m);
-    for (int s = 0; s < kStringCount; ++s) {
-      finite = finite && std::isfinite(stop.reference_lengths_m[s]) && std::isfinite(stop.radius_per_length[s]) &&
-               std::isfinite(stop.tension_per_grasp_n[s]);
-    }
-    if (!finite) {
-      ++counters_.commands_rejected_non_finite;
-      return false;
-    }
-  }
-  target_.mode = command.mode;
-  target_.lengths_m = command.lengths_m;
-  target_.grasp_stop = stop;
-  if (stop.active) {  // a stop only adds tension: bounded like the tensions themselves
-    GraspStop& bounded = target_.grasp_stop;
-    bounded.stiffness_n_per_m = std::max(0.0, bounded.stiffness_n_per_m);
-    bounded.damping_n_s_per_m = std::max(0.0, bounded.damping_n_s_per_m);
-    bounded.force_limit_n = std::clamp(bounded.force_limit_n, 0.0, params_.tension_max_n);
-    for (double& d : bounded.tension_per_grasp_n) d = std::max(0.0, d);
-  }
-  for (int s = 0; s < kStringCount; ++s) {
-    const double t = command.tensions_n[s];
-    if (t < params_.tension_min_n || t > params_.tension_max_n) ++counters_.values_clamped;
-    target_.tensions_n[s] = std::clamp(t, params_.tension_min_n, params_.tension_max_n);
-  }
+  counters_.values_clamped += last_check_.clamped_values;
   last_command_ns_ = now_ns;
   ++counters_.commands_accepted;
   return true;
@@ -93,7 +70,7 @@ const CableSetpoint& CommandGuard::update(std::int64_t now_ns) {
     const double remaining = 0.5 * (1.0 + std::cos(M_PI * phase));  // 1 -> 0, zero slope at both ends
     // The outputs are in [Tmin, Tmax] (reset and submit clamp): the ramp only goes down.
     for (int s = 0; s < kStringCount; ++s) {
-      output_.tensions_n[s] = params_.tension_min_n + remaining * (safe_from_n_[s] - params_.tension_min_n);
+      output_.tensions_n[s] = params_.command.tension_min_n + remaining * (safe_from_n_[s] - params_.command.tension_min_n);
     }
     output_.mode = ControlMode::hybrid;
     // A held object's stop fades out with the same ramp (a pause of a few

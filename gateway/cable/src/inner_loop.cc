@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hx/core/field_check.h"
+
 namespace hx::cable_gateway {
 
 namespace {
@@ -67,8 +69,15 @@ double InnerLoop::grasp_stop_force(const StringArray& measured_tensions_n, const
   for (int s = 0; s < kStringCount; ++s) {
     const double stretch =
         params_.stretch_compensation ? 1.0 + std::max(0.0, measured_tensions_n[s]) / params_.axial_stiffness_n : 1.0;
-    radius += stop.radius_per_length[s] * (encoder_lengths_m[s] * stretch - stop.reference_lengths_m[s]);
+    radius += stop.radius_per_length[s] * (encoder_lengths_m[s] * stretch - setpoint.lengths_m[s]);
     radius_rate += stop.radius_per_length[s] * velocity_mps_[s];
+  }
+  // A reading that is not finite (a sensor fault; inf - inf) gives no
+  // estimate: no stop force this period, and the integrator keeps its value
+  // rather than taking a NaN it could never lose.
+  if (!std::isfinite(radius) || !std::isfinite(radius_rate)) {
+    grasp_estimate_failed_ = true;
+    return 0.0;
   }
   grasp_stop_radius_estimate_m_ = radius;
   const double penetration = stop.radius_m - radius;
@@ -76,14 +85,15 @@ double InnerLoop::grasp_stop_force(const StringArray& measured_tensions_n, const
   // limit: it drains when the fingers leave the object (a stop never pulls).
   if (stop.integral_n_per_m_s > 0.0) {
     const double bound = stop.force_limit_n / stop.integral_n_per_m_s;
-    grasp_stop_integral_m_s_ = std::clamp(grasp_stop_integral_m_s_ + penetration * dt_s_, 0.0, bound);
+    grasp_stop_integral_m_s_ = clamp_finite(grasp_stop_integral_m_s_ + penetration * dt_s_, 0.0, bound, 0.0);
   } else {
     grasp_stop_integral_m_s_ = 0.0;
   }
   const double integral_n = stop.integral_n_per_m_s * grasp_stop_integral_m_s_;
   if (!(penetration > 0.0) && !(integral_n > 0.0)) return 0.0;
   const double spring_n = penetration > 0.0 ? stop.stiffness_n_per_m * penetration : 0.0;
-  double force = std::clamp(spring_n + integral_n - stop.damping_n_s_per_m * radius_rate, 0.0, stop.force_limit_n);
+  double force =
+      clamp_finite(spring_n + integral_n - stop.damping_n_s_per_m * radius_rate, 0.0, stop.force_limit_n, 0.0);
   for (int s = 0; s < kStringCount; ++s) {  // no set point above what the motor gives
     const double d = stop.tension_per_grasp_n[s];
     if (d > 0.0) force = std::min(force, std::max(0.0, params_.max_force_n - setpoint.tensions_n[s]) / d);
@@ -113,20 +123,35 @@ const StringArray& InnerLoop::update(const StringArray& measured_tensions_n, con
     have_reference_ = false;
     previous_mode_ = setpoint.mode;
   }
+  // Every value carried from one period to the next (filters, sums) is
+  // updated only from finite readings: a string whose sensor reports a
+  // non-finite value keeps its state and gets its set point as feed-forward
+  // for that period (counted in non_finite_periods()).
   for (int s = 0; s < kStringCount; ++s) {
+    reading_ok_[s] = std::isfinite(measured_tensions_n[s]) && std::isfinite(encoder_lengths_m[s]);
+    if (!reading_ok_[s]) continue;
     // String motion from the encoder (payout positive), filtered.
     const double raw_velocity = (encoder_lengths_m[s] - previous_length_m_[s]) / dt_s_;
+    const double velocity = velocity_mps_[s] + velocity_alpha_ * (raw_velocity - velocity_mps_[s]);
+    const double raw_acceleration = (velocity - velocity_mps_[s]) / dt_s_;
+    const double acceleration = acceleration_mps2_[s] + acceleration_alpha_ * (raw_acceleration - acceleration_mps2_[s]);
+    if (!std::isfinite(velocity) || !std::isfinite(acceleration)) {  // a finite but absurd jump
+      reading_ok_[s] = false;
+      continue;
+    }
     previous_length_m_[s] = encoder_lengths_m[s];
-    const double previous_velocity = velocity_mps_[s];
-    velocity_mps_[s] += velocity_alpha_ * (raw_velocity - velocity_mps_[s]);
-    const double raw_acceleration = (velocity_mps_[s] - previous_velocity) / dt_s_;
-    acceleration_mps2_[s] += acceleration_alpha_ * (raw_acceleration - acceleration_mps2_[s]);
+    velocity_mps_[s] = velocity;
+    acceleration_mps2_[s] = acceleration;
   }
+  grasp_estimate_failed_ = false;
   const double stop_force = grasp_stop_force(measured_tensions_n, encoder_lengths_m, setpoint);
+  bool any_bad_reading = false;
   for (int s = 0; s < kStringCount; ++s) {
     const double set = setpoint.tensions_n[s] + stop_force * setpoint.grasp_stop.tension_per_grasp_n[s];
-    double force = 0.0;
-    if (!position_mode) {
+    double force = set;
+    if (!reading_ok_[s]) {
+      any_bad_reading = true;
+    } else if (!position_mode) {
       const double error = set - measured_tensions_n[s];
       if (g.i > 0.0) {
         const double sum_limit = g.integral_limit_n / g.i;
@@ -146,9 +171,11 @@ const StringArray& InnerLoop::update(const StringArray& measured_tensions_n, con
       force = set + params_.position.stiffness_n_per_m * (encoder_lengths_m[s] - free_reference) +
               params_.position.damping_n_s_per_m * (velocity_mps_[s] - reference_velocity);
     }
-    saturated_[s] = std::abs(force) > params_.max_force_n;
-    force_n_[s] = std::clamp(force, params_.min_force_n, params_.max_force_n);
+    saturated_[s] = !(std::abs(force) <= params_.max_force_n);
+    force_n_[s] = clamp_finite(force, params_.min_force_n, params_.max_force_n,
+                               std::clamp(setpoint.tensions_n[s], params_.min_force_n, params_.max_force_n));
   }
+  if (any_bad_reading || grasp_estimate_failed_) ++non_finite_periods_;
   have_reference_ = position_mode;
   return force_n_;
 }

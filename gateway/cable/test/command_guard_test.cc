@@ -14,8 +14,8 @@ constexpr std::int64_t kMs = 1'000'000;
 
 SafetyParams params() {
   SafetyParams p;
-  p.tension_min_n = 1.0;
-  p.tension_max_n = 30.0;
+  p.command.tension_min_n = 1.0;
+  p.command.tension_max_n = 30.0;
   p.slew_rate_n_per_s = 3000.0;
   p.command_timeout_ns = 5 * kMs;
   return p;
@@ -96,10 +96,14 @@ TEST(CommandGuardTest, NonFiniteRejectedCountedLastGoodKept) {  // NaN / inf nev
   for (double t : out.tensions_n) EXPECT_DOUBLE_EQ(t, 4.0);
   EXPECT_EQ(guard.counters().commands_rejected_non_finite, 3u);
   EXPECT_EQ(guard.counters().commands_accepted, 1u);
-  // NaN in lengths is fine in hybrid mode (lengths unused).
+  // Every field is checked, whether the mode uses it or not: in hybrid mode
+  // the lengths are the grasp stop's linearisation point, and a NaN anywhere
+  // is a broken sender.
   CableSetpoint hybrid = command(6.0);
   hybrid.lengths_m[0] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(guard.submit(hybrid, 4 * kMs));
+  EXPECT_FALSE(guard.submit(hybrid, 4 * kMs));
+  EXPECT_STREQ(guard.last_check().rejected_field, "length_m[0]");
+  EXPECT_EQ(guard.counters().commands_rejected_non_finite, 4u);
 }
 
 TEST(CommandGuardTest, TimeoutRampsToTminAndRecovers) {  // safe state within timeout + 10 ms

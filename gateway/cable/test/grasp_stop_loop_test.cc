@@ -38,8 +38,7 @@ GraspRun run_grasp(bool with_stop, double stiffness, double damping, double inte
       std::make_unique<GraspClosingHandTrajectory>(start, 0.040, 0.05, /*start_s=*/0.3));
   SimCableDriver* sim = driver.get();
   SafetyParams safety;
-  safety.tension_min_n = p.geometry.tension_min_n;
-  safety.tension_max_n = p.geometry.tension_max_n;
+  safety.command = cable_command_limits(p.geometry);
   CableGateway gateway(std::move(driver), safety);
   const std::string section = "{hand: {}, controller: {rate_hz: " + std::to_string(controller_rate_hz) + "}}";
   EXPECT_TRUE(gateway.configure(hx::parse_config(section, "inline"), p, 0).ok);
@@ -71,7 +70,7 @@ GraspRun run_grasp(bool with_stop, double stiffness, double damping, double inte
     stop.integral_n_per_m_s = integral;
     stop.force_limit_n = 30.0;
     stop.reference_radius_m = fk.pose.grasp_radius_m;
-    stop.reference_lengths_m = reading.lengths_m;
+    command.lengths_m = reading.lengths_m;  // the linearisation point: the lengths the pose was solved from
     stop.radius_per_length = terms.radius_per_length;
     stop.tension_per_grasp_n = terms.tension_per_grasp_n;
     gateway.submit_command(command, k * kMs);

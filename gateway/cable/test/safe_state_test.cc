@@ -39,8 +39,7 @@ SafeRun run_safe(const std::string& section, double slew, double band_n, double 
       std::make_unique<WallPushHandTrajectory>(start, touch_x, 0.3, 5.0, 0.005));
   SimCableDriver* sim = driver.get();
   SafetyParams safety;
-  safety.tension_min_n = p.geometry.tension_min_n;
-  safety.tension_max_n = p.geometry.tension_max_n;
+  safety.command = cable_command_limits(p.geometry);
   safety.slew_rate_n_per_s = slew;
   safety.safe_ramp_ns = static_cast<std::int64_t>(ramp_ms * 1e6);
   CableGateway gateway(std::move(driver), safety);

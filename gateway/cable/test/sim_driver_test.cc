@@ -262,8 +262,7 @@ TEST(SimDriverTest, RepoConfigRunsThroughGateway) {  // config/cable/gateway.yam
 TEST(SimDriverTest, GatewayTimeoutRampsUnitsToTmin) {  // safe state on the simulated units
   const Platform p = platform();
   SafetyParams safety;
-  safety.tension_min_n = p.geometry.tension_min_n;
-  safety.tension_max_n = p.geometry.tension_max_n;
+  safety.command = cable_command_limits(p.geometry);
   auto driver = std::make_unique<SimCableDriver>(std::make_unique<ConstantHandTrajectory>(centre_pose()));
   SimCableDriver* sim = driver.get();
   CableGateway gateway(std::move(driver), safety);

@@ -34,8 +34,7 @@ TEST(WallContactTest, HandRestsAgainstTheWallAtTheRequestedForce) {  // equilibr
       std::make_unique<WallPushHandTrajectory>(start, touch_x, 0.3, push, overshoot));
   SimCableDriver* sim = driver.get();
   SafetyParams safety;
-  safety.tension_min_n = p.geometry.tension_min_n;
-  safety.tension_max_n = p.geometry.tension_max_n;
+  safety.command = cable_command_limits(p.geometry);
   CableGateway gateway(std::move(driver), safety);
   ASSERT_TRUE(gateway.configure(hx::parse_config("{hand: {}}", "inline"), p, 0).ok);
   tension::TensionDistributionOptions options;

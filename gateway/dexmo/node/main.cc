@@ -61,10 +61,10 @@ gw::GloveCommand from_message(const hx::GloveCommand& message) {
   for (int f = 0; f < gw::kFingerCount; ++f) {
     const auto fs = static_cast<std::size_t>(f);
     const hx::FingerCommand& in = message.fingers()[fs];
+    // The direction octet is copied raw: the check rejects an unknown value
+    // rather than this copy mapping it to a known one.
     command.fingers[fs] = gw::FingerCommand{in.target(), in.stiffness(),
-                                            in.direction() == hx::FEEDBACK_DORSAL ? gw::ConstraintDirection::dorsal
-                                                                                  : gw::ConstraintDirection::palmar,
-                                            in.enabled()};
+                                            static_cast<gw::ConstraintDirection>(in.direction()), in.enabled()};
   }
   return command;
 }

@@ -2,8 +2,6 @@
 
 #include "hx/core/config.h"
 
-#include <algorithm>
-#include <cmath>
 
 namespace hx::dexmo_gateway {
 
@@ -19,20 +17,12 @@ SafetyConfig load_safety_config(const ConfigNode& node) {
 CommandSafety::CommandSafety(const SafetyConfig& config) : config_(config) {}
 
 bool CommandSafety::submit(std::int64_t now_ns, const GloveCommand& command) {
-  for (const FingerCommand& f : command.fingers) {
-    if (!std::isfinite(f.target_bend) || !std::isfinite(f.stiffness)) {
-      ++counters_.rejected_non_finite;
-      return false;
-    }
+  last_check_ = check_glove_command(command, GloveCommandLimits{config_.max_stiffness}, accepted_);
+  if (!last_check_.accepted) {
+    ++counters_.rejected_non_finite;
+    return false;
   }
-  accepted_ = command;
-  for (FingerCommand& f : accepted_.fingers) {
-    const double bend = std::clamp(f.target_bend, 0.0, 1.0);
-    const double stiffness = std::clamp(f.stiffness, 0.0, config_.max_stiffness);
-    counters_.clamped_fields += (bend != f.target_bend) + (stiffness != f.stiffness);
-    f.target_bend = bend;
-    f.stiffness = stiffness;
-  }
+  counters_.clamped_fields += last_check_.clamped_values;
   has_command_ = true;
   last_accept_ns_ = now_ns;
   ++counters_.accepted;

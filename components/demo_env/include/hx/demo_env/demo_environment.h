@@ -38,6 +38,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "hx/tension/grasp_stop.h"
+
 #include "hx/core/config.h"
 
 namespace hx::demo_env {
@@ -94,11 +96,7 @@ struct WrenchRequest {
   Eigen::Vector3d moment_nm = Eigen::Vector3d::Zero();
   double grasp_force_n = 0.0;  // > 0 opens the hand (remote rendering)
   /// Local rendering: the stop the gateway closes (active while grasped).
-  struct GraspStop {
-    bool active = false;
-    double radius_m = 0.0, stiffness_n_per_m = 0.0, damping_n_s_per_m = 0.0, integral_n_per_m_s = 0.0,
-           force_limit_n = 0.0;
-  } grasp_stop;
+  tension::GraspStopParams grasp_stop;
   bool wall_contact = false;
   bool grasped = false;
 };

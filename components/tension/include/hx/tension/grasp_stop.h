@@ -22,10 +22,49 @@
 //          smallest largest-tension pattern that opens the hand.
 #pragma once
 
+#include "hx/core/field_check.h"
+#include "hx/tension/geometry.h"
 #include "hx/tension/structure_matrix.h"
 #include "hx/tension/tension_distribution.h"
 
 namespace hx::tension {
+
+/// Where a held object stops the fingers, and how hard: what the
+/// environment asks for (hx/cable/wrench_request) and the solver passes on
+/// to the gateway (hx/cable/command). One type for every layer.
+struct GraspStopParams {
+  bool active = false;
+  double radius_m = 0.0;                 // R: the object's surface
+  double stiffness_n_per_m = 0.0;        // k
+  double damping_n_s_per_m = 0.0;        // c
+  double integral_n_per_m_s = 0.0;       // k_i: removes the steady penetration of a constant squeeze
+  double force_limit_n = 0.0;            // g <= limit
+};
+
+/// The documented range of every grasp stop field (docs/tension.md,
+/// "Validation"). Values outside are clamped and counted; non-finite values
+/// reject the whole input.
+/// Defaults: the paper's platform (config/cable/platform.yaml).
+struct GraspStopLimits {
+  double radius_min_m = 0.040;           // the platform's grasp range
+  double radius_max_m = 0.085;
+  /// The inner loop at 1 kHz holds 20 kN/m (grasp_stop_loop_test); 30 kN/m
+  /// oscillates.
+  double stiffness_max_n_per_m = 20'000.0;
+  double damping_max_n_s_per_m = 100.0;
+  /// k_i = 1e6 oscillates at 1 kHz (grasp_stop_loop_test); the demo uses 2e5.
+  double integral_max_n_per_m_s = 500'000.0;
+  double force_limit_max_n = 30.0;       // Tmax
+};
+
+/// The limits for a platform: its grasp range and Tmax.
+GraspStopLimits grasp_stop_limits(const Geometry& geometry);
+
+/// Checks every field of a stop: a non-finite value anywhere rejects (a
+/// broken sender), an active stop's values are clamped into `limits`, an
+/// inactive stop comes out all zero. Never allocates.
+void check_grasp_stop(const GraspStopParams& in, const GraspStopLimits& limits, FieldCheck& check,
+                      GraspStopParams& out);
 
 struct GraspStopTerms {
   bool valid = false;                    // false: singular pose, no positive pattern

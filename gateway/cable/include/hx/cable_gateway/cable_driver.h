@@ -10,6 +10,7 @@
 
 #include "hx/core/config.h"
 #include "hx/tension/geometry.h"
+#include "hx/tension/grasp_stop.h"
 
 namespace hx::cable_gateway {
 
@@ -48,25 +49,20 @@ struct CableReading {
 
 /// A grasp stop closed by the inner loop itself (hx/tension/grasp_stop.h):
 /// the fingers cannot close below radius_m. The radius is estimated from
-/// the reported string lengths with the solver's linear model, and the stop
-/// force g adds g * tension_per_grasp_n to the tensions (no net wrench).
-struct GraspStop {
-  bool active = false;
-  double radius_m = 0.0;                 // R: where the object's surface is
-  double stiffness_n_per_m = 0.0;
-  double damping_n_s_per_m = 0.0;
-  double integral_n_per_m_s = 0.0;       // removes the steady penetration of a constant squeeze
-  double force_limit_n = 0.0;
-  double reference_radius_m = 0.0;       // r_0, solved from reference_lengths_m
-  StringArray reference_lengths_m{};     // l_0 (reported lengths, stretch compensated)
+/// the reported string lengths with the solver's linear model about the
+/// setpoint's lengths_m (the lengths of the pose the solver solved), and the
+/// stop force g adds g * tension_per_grasp_n to the tensions (no net wrench).
+struct GraspStop : tension::GraspStopParams {
+  double reference_radius_m = 0.0;       // r_0: the radius at the setpoint's lengths_m
   StringArray radius_per_length{};       // dr/dl_i
   StringArray tension_per_grasp_n{};     // d_i >= 0
 };
 
 struct CableSetpoint {
   StringArray tensions_n{};
-  /// Reference lengths for position_only mode (the tension solver's forward
-  /// kinematics); ignored in hybrid mode.
+  /// The string lengths of the pose the tension solver solved: the reference
+  /// of position_only mode and the point about which the grasp stop's model
+  /// is linearised (reported lengths, stretch compensated).
   StringArray lengths_m{};
   ControlMode mode = ControlMode::hybrid;
   GraspStop grasp_stop;

@@ -45,8 +45,15 @@ class CableGateway {
   /// Configures the driver, reads the state once and starts with command =
   /// state at now_ns.
   ConfigureResult configure(const hx::ConfigNode& driver_section, const Platform& platform, std::int64_t now_ns);
-  /// A command from the tension solver; false when rejected (non-finite).
+  /// The inner loop's mode (the gateway's --mode; default hybrid). A
+  /// command's own mode is checked (a known value) but not obeyed: which
+  /// loop runs the units is the gateway's choice, and the safe state is
+  /// always hybrid.
+  void set_mode(ControlMode mode) { mode_ = mode; }
+  /// A command from the tension solver, checked field by field; false when
+  /// rejected (guard().last_check() names the field).
   bool submit_command(const CableSetpoint& command, std::int64_t now_ns) { return guard_.submit(command, now_ns); }
+  const CommandGuard& guard() const { return guard_; }
   /// One cycle: read the units into `reading`, then write the guarded
   /// setpoint. Never throws, never allocates.
   CycleResult cycle(std::int64_t now_ns, CableReading& reading);
@@ -60,6 +67,7 @@ class CableGateway {
   std::unique_ptr<CableDriver> driver_;
   CommandGuard guard_;
   CableSetpoint last_setpoint_;
+  ControlMode mode_ = ControlMode::hybrid;
 };
 
 }  // namespace hx::cable_gateway

@@ -1,7 +1,9 @@
 // Safety of the cable gateway: every tension command that reaches the
 // actuating units passes through here.
-//  - non-finite commands are rejected and counted; the last good one is kept
-//  - every tension is clamped to [Tmin, Tmax] (counted per value)
+//  - every field is checked by the command family's validation unit
+//    (command_validation.h): a command with a non-finite value or an unknown
+//    mode is rejected and counted, and the last good one is kept; every
+//    value outside its documented range is clamped (counted per value)
 //  - the output moves towards the target at most slew_rate_n_per_s
 //  - when no good command arrived for longer than command_timeout_ns, every
 //    string ramps to Tmin (minimum taut tension, hybrid mode, no grasp stop)
@@ -20,23 +22,24 @@
 #include <cstdint>
 
 #include "hx/cable_gateway/cable_driver.h"
+#include "hx/cable_gateway/command_validation.h"
 
 namespace hx::cable_gateway {
 
 struct SafetyParams {
-  double tension_min_n = 1.0;
-  double tension_max_n = 30.0;
+  CableCommandLimits command;  // Tmin, Tmax and every other field's range
   double slew_rate_n_per_s = 3000.0;  // (30 - 1) N in < 10 ms
   std::int64_t command_timeout_ns = 5'000'000;
   std::int64_t safe_ramp_ns = 7'000'000;  // timeout + ramp = 12 ms to Tmin
 };
 
-/// Reads a `safety` section; Tmin/Tmax come from the platform geometry.
+/// Reads a `safety` section; the command limits come from the platform
+/// geometry, the grasp stop's gain limits optionally from `grasp_stop_limits`.
 SafetyParams load_safety_params(const hx::ConfigNode& node, const tension::Geometry& geometry);
 
 struct SafetyCounters {
   std::uint64_t commands_accepted = 0;
-  std::uint64_t commands_rejected_non_finite = 0;
+  std::uint64_t commands_rejected_non_finite = 0;  // a non-finite value or an unknown mode
   std::uint64_t values_clamped = 0;         // tensions outside [Tmin, Tmax]
   std::uint64_t cycles_slew_limited = 0;    // cycles where any string was slew limited
   std::uint64_t timeouts = 0;               // entries into the timed-out state
@@ -51,8 +54,11 @@ class CommandGuard {
   /// Command = state: the output starts at the measured tensions (clamped)
   /// and the timeout clock starts at now_ns.
   void reset(const StringArray& measured_tensions_n, std::int64_t now_ns);
-  /// A new command; false (and counted) when any used value is not finite.
+  /// A new command, checked field by field (check_cable_command); false
+  /// (and counted) when rejected. The result of the last check stays
+  /// readable (last_check(): which field rejected it).
   bool submit(const CableSetpoint& command, std::int64_t now_ns);
+  const CheckResult& last_check() const { return last_check_; }
   /// The setpoint for the cycle at now_ns.
   const CableSetpoint& update(std::int64_t now_ns);
 
@@ -69,6 +75,7 @@ class CommandGuard {
   StringArray safe_from_n_{};       // the output tensions then
   GraspStop safe_grasp_stop_;       // and the grasp stop (its force limit ramps down too)
   SafetyCounters counters_;
+  CheckResult last_check_;
 };
 
 }  // namespace hx::cable_gateway

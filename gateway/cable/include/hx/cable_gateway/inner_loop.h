@@ -30,7 +30,8 @@
 // Grasp stop (hybrid mode, setpoint.grasp_stop.active; see
 // hx/tension/grasp_stop.h): each period the loop estimates the grasp radius
 // from its own encoders, r_hat = r_0 + sum dr/dl_i (l_i - l_0,i) with l_i the
-// encoder length stretch-compensated as the driver reports it, and its rate
+// encoder length stretch-compensated as the driver reports it and l_0 the
+// setpoint's lengths (the solved pose's), and its rate
 // from the filtered string velocities; below the stop radius R it adds
 //   g = clamp(k max(R - r_hat, 0) + k_i I - c r_hat', 0, limit),
 //   I = clamp(I + (R - r_hat) dt, 0, limit / k_i)
@@ -40,6 +41,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 #include "hx/cable_gateway/cable_driver.h"
 #include "hx/core/config.h"
@@ -99,6 +101,9 @@ class InnerLoop {
   double grasp_stop_force_n() const { return grasp_stop_force_n_; }
   double grasp_stop_radius_estimate_m() const { return grasp_stop_radius_estimate_m_; }
   const InnerLoopParams& params() const { return params_; }
+  /// Periods in which a reading was not finite (a sensor fault): the loop's
+  /// state was kept and the string got its set point as feed-forward.
+  std::uint64_t non_finite_periods() const { return non_finite_periods_; }
 
  private:
   double grasp_stop_force(const StringArray& measured_tensions_n, const StringArray& encoder_lengths_m,
@@ -113,6 +118,9 @@ class InnerLoop {
   ControlMode previous_mode_ = ControlMode::hybrid;
   StringArray force_n_{};
   std::array<bool, kStringCount> saturated_{};
+  std::array<bool, kStringCount> reading_ok_{};
+  std::uint64_t non_finite_periods_ = 0;
+  bool grasp_estimate_failed_ = false;
   double grasp_stop_force_n_ = 0.0;
   double grasp_stop_integral_m_s_ = 0.0;
   double grasp_stop_radius_estimate_m_ = 0.0;

@@ -1,10 +1,13 @@
 // Safety filter between the lookup service's commands and the driver:
-// γ clamped to [0, 1], stiffness to [0, a_max], non-finite commands rejected
-// (the previous command stays) and counted; when no command was accepted for
+// every field checked by the glove command's validation unit
+// (command_validation.h: γ clamped to [0, 1], stiffness to [0, a_max], a
+// command with a non-finite value or an unknown direction rejected, the
+// previous command kept, and counted); when no command was accepted for
 // longer than the timeout, every finger's stiffness goes to 0 (flagged and
 // counted). Before the first command the output is stiffness 0.
 #pragma once
 
+#include "hx/dexmo_gateway/command_validation.h"
 #include "hx/dexmo_gateway/glove_types.h"
 
 #include <cstdint>
@@ -24,7 +27,7 @@ SafetyConfig load_safety_config(const ConfigNode& node);
 
 struct SafetyCounters {
   std::uint64_t accepted = 0;
-  std::uint64_t rejected_non_finite = 0;
+  std::uint64_t rejected_non_finite = 0;  ///< a non-finite value or an unknown direction
   std::uint64_t clamped_fields = 0;
   std::uint64_t timeouts = 0;  ///< transitions into the timed-out state
 };
@@ -32,8 +35,10 @@ struct SafetyCounters {
 class CommandSafety {
  public:
   explicit CommandSafety(const SafetyConfig& config);
-  /// Validates and stores a command; false when rejected (non-finite field).
+  /// Checks (check_glove_command) and stores a command; false when rejected
+  /// (last_check() names the field).
   bool submit(std::int64_t now_ns, const GloveCommand& command);
+  const CheckResult& last_check() const { return last_check_; }
   /// The command to send now (stiffness 0 everywhere after a timeout).
   const GloveCommand& output(std::int64_t now_ns);
   bool timed_out() const { return timed_out_; }
@@ -47,6 +52,7 @@ class CommandSafety {
   bool timed_out_ = true;
   std::int64_t last_accept_ns_ = 0;
   SafetyCounters counters_;
+  CheckResult last_check_;
 };
 
 }  // namespace hx::dexmo_gateway

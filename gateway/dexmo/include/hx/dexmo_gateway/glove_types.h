@@ -10,7 +10,8 @@ namespace hx::dexmo_gateway {
 constexpr int kFingerCount = 5;  ///< thumb, index, middle, ring, little
 
 /// Palmar: the driver resists flexion past γ (β > γ); dorsal: resists extension (β < γ).
-enum class ConstraintDirection { palmar, dorsal };
+/// The values are the wire's (FEEDBACK_PALMAR, FEEDBACK_DORSAL in idl/hx/glove.idl).
+enum class ConstraintDirection : std::uint8_t { palmar = 0, dorsal = 1 };
 
 struct FingerCommand {
   double target_bend = 0.0;  ///< γ, normalised 0..1 like the sensor

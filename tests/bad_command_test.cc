@@ -1,0 +1,250 @@
+// Bad commands over real DDS into the real gateways (issue 11): a
+// third-party writer on the control contract sends commands with
+// non-finite fields mixed with good ones. The gateways must reject and
+// count every bad one, keep the last good one, and never let a non-finite
+// or out-of-range value reach the (simulated) device: every value they
+// publish stays finite and within the device limits.
+//  - cable: issue 11's exact command (grasp_stop.integral_n_per_m_s = NaN,
+//    the stop active and penetrating), then other non-finite fields and an
+//    unknown mode, alternating with good commands for 4 s;
+//  - glove: NaN / inf stiffness and target, an unknown direction.
+// DDS domains 106-107.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "hx/cablePubSubTypes.h"
+#include "hx/core/clock.h"
+#include "hx/core/participant.h"
+#include "hx/core/topic_io.h"
+#include "hx/glovePubSubTypes.h"
+#include "support/child_process.h"
+
+namespace hx::test {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTmin = 1.0, kTmax = 30.0;  // config/cable/platform.yaml
+
+/// A deep, non-data-sharing reader history, so that every state is seen.
+template <class Qos>
+Qos deep(Qos qos) {
+  constexpr int kDepth = 8192;
+  qos.history().depth = kDepth;
+  qos.resource_limits().max_samples = kDepth;
+  qos.resource_limits().max_samples_per_instance = kDepth;
+  qos.data_sharing().off();
+  return qos;
+}
+
+bool wait_until(const std::function<bool()>& condition, double seconds) {
+  const int64_t end = hx::monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
+  while (hx::monotonic_ns() < end) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return condition();
+}
+
+hx::CableCommand good_cable_command() {
+  hx::CableCommand c;
+  for (int i = 0; i < 8; ++i) {
+    c.tension_n()[i] = 5.0;
+    c.length_m()[i] = 0.8;
+    c.grasp_radius_per_length()[i] = 0.0;  // r_hat = the reference radius: 25 mm inside the stop
+    c.grasp_tension_per_n()[i] = 0.2;
+  }
+  c.mode(hx::CABLE_HYBRID);
+  c.feasible(true);
+  c.wrench_scale(1.0);
+  hx::CableGraspStop& stop = c.grasp_stop();
+  stop.active(true);
+  stop.radius_m(0.085);
+  stop.stiffness_n_per_m(10000.0);
+  stop.damping_n_s_per_m(30.0);
+  stop.integral_n_per_m_s(2e5);
+  stop.force_limit_n(10.0);
+  c.grasp_reference_radius_m(0.060);
+  return c;
+}
+
+/// The issue's command, and other bad ones, by index.
+hx::CableCommand bad_cable_command(int variant) {
+  hx::CableCommand c = good_cable_command();
+  switch (variant % 5) {
+    case 0: c.grasp_stop().integral_n_per_m_s(kNaN); break;  // issue 11
+    case 1: c.tension_n()[3] = kInf; break;
+    case 2: c.grasp_radius_per_length()[5] = -kInf; break;
+    case 3: c.grasp_reference_radius_m(kNaN); break;
+    case 4: c.mode(7); break;
+  }
+  return c;
+}
+
+TEST(BadCommandTest, CableGatewayRejectsNonFiniteCommandsAndKeepsEveryTensionWithinLimits) {
+  const std::string dir = scratch_dir("bad_command_cable");
+  const int domain = 106;
+  ChildProcess gateway("hx_cable_gateway", {"--log-level", "warn"}, domain, dir + "/gateway.log");
+  hx::Participant participant(ParticipantOptions{domain, "", "hx_loopback", "bad_command_test"});
+  hx::Writer<hx::CableCommandPubSubType> command_out(participant, "hx/cable/command", "control_fast", "third_party");
+  hx::Reader<hx::CableStatePubSubType> state_in(participant, "hx/cable/state",
+                                                deep(participant.reader_qos("control_fast")));
+  ASSERT_TRUE(wait_until([&] { return command_out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0))
+      << read_file(dir + "/gateway.log");
+
+  // 4 s at 1 kHz: every third sample is bad (a different kind each 100 ms),
+  // so a good command still arrives well within the 5 ms command timeout.
+  hx::CableState state;
+  uint64_t states = 0, bad_values = 0, slack_values = 0, bad_sent = 0, good_sent = 0, safe_states = 0;
+  uint64_t first_accepted = 0, first_rejected = 0, last_accepted = 0, last_rejected = 0;
+  double lowest_commanded = 1e9, highest_commanded = 0, lowest_measured = 1e9;
+  int64_t last_safe_stamp_ns = 0;
+  const int64_t start = hx::monotonic_ns();
+  int64_t next = start;
+  for (int k = 0; k < 4000; ++k) {
+    next += 1'000'000;
+    const bool bad = k >= 300 && k % 3 == 0;
+    hx::CableCommand c = bad ? bad_cable_command(k / 100) : good_cable_command();
+    (bad ? bad_sent : good_sent) += 1;
+    command_out.write(c);
+    while (state_in.take_next(state)) {
+      if (states++ == 0) {
+        first_accepted = state.commands_accepted();
+        first_rejected = state.commands_rejected();
+      }
+      last_accepted = state.commands_accepted();
+      last_rejected = state.commands_rejected();
+      if (hx::monotonic_ns() - start < 300'000'000) continue;  // start-up: the strings settle to the commands
+      // A gap of more than 5 ms in this test's own writing (machine load)
+      // puts the gateway in its safe state: a ramp to Tmin, after which a
+      // moving hand may slacken a string for a moment. Slack is counted
+      // outside those 50 ms windows: what a bad command could cause.
+      if (state.mode() == hx::CABLE_SAFE) {
+        ++safe_states;
+        last_safe_stamp_ns = state.header().stamp_ns();
+      }
+      const bool after_safe = state.header().stamp_ns() - last_safe_stamp_ns < 50'000'000;
+      for (int i = 0; i < 8; ++i) {
+        const double commanded = state.commanded_n()[i], measured = state.tension_n()[i];
+        if (!std::isfinite(commanded) || commanded < kTmin || commanded > kTmax || !std::isfinite(measured)) ++bad_values;
+        if (measured < 0.5 * kTmin && !after_safe) ++slack_values;
+        lowest_commanded = std::min(lowest_commanded, commanded);
+        highest_commanded = std::max(highest_commanded, commanded);
+        lowest_measured = std::min(lowest_measured, measured);
+      }
+    }
+    const int64_t wait = next - hx::monotonic_ns();
+    if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
+  }
+  std::printf("[bad command] cable: %llu good and %llu bad commands sent; %llu states: accepted +%llu, rejected +%llu; "
+              "commanded %.3f..%.3f N, lowest measured %.3f N; %llu values non-finite or outside [Tmin, Tmax], %llu "
+              "slack, %llu states in the safe state\n",
+              static_cast<unsigned long long>(good_sent), static_cast<unsigned long long>(bad_sent),
+              static_cast<unsigned long long>(states), static_cast<unsigned long long>(last_accepted - first_accepted),
+              static_cast<unsigned long long>(last_rejected - first_rejected), lowest_commanded, highest_commanded,
+              lowest_measured, static_cast<unsigned long long>(bad_values),
+              static_cast<unsigned long long>(slack_values), static_cast<unsigned long long>(safe_states));
+  ASSERT_GT(states, 1000u) << read_file(dir + "/gateway.log");
+  EXPECT_EQ(bad_values, 0u);
+  EXPECT_EQ(slack_values, 0u);
+  // The gateway takes the newest command each cycle: a share of the samples
+  // is superseded unseen, but every kind of bad command must have been taken and refused.
+  EXPECT_GT(last_rejected - first_rejected, bad_sent / 4);
+  EXPECT_GT(last_accepted - first_accepted, good_sent / 4);
+  // The stop of the good commands pushes every string above its 5 N: it is
+  // rendered, not dropped, and the bad ones never take a string below them.
+  EXPECT_GT(highest_commanded, 5.5);
+  if (safe_states == 0) EXPECT_GE(lowest_commanded, 5.0);
+  gateway.signal(SIGTERM);
+  EXPECT_EQ(gateway.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/gateway.log");
+}
+
+TEST(BadCommandTest, GloveGatewayRejectsNonFiniteCommandsAndUnknownDirections) {
+  const std::string dir = scratch_dir("bad_command_glove");
+  const int domain = 107;
+  ChildProcess gateway("hx_dexmo_gateway", {"--log-level", "warn"}, domain, dir + "/gateway.log");
+  hx::Participant participant(ParticipantOptions{domain, "", "hx_loopback", "bad_command_test"});
+  hx::Writer<hx::GloveCommandPubSubType> command_out(participant, "hx/glove/command", "control_slow", "third_party");
+  hx::Reader<hx::GloveStatePubSubType> state_in(participant, "hx/glove/state",
+                                                deep(participant.reader_qos("control_slow")));
+  ASSERT_TRUE(wait_until([&] { return command_out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0))
+      << read_file(dir + "/gateway.log");
+  hx::GloveState state;
+  uint64_t states = 0, bad_values = 0, bad_sent = 0;
+  uint64_t rejected = 0, accepted = 0;
+  double highest_stiffness = 0;
+  auto drain = [&] {
+    while (state_in.take_next(state)) {
+      ++states;
+      rejected = state.commands_rejected();
+      accepted = state.commands_accepted();
+      for (const hx::FingerSensors& f : state.fingers()) {
+        if (!std::isfinite(f.applied_target()) || f.applied_target() < 0 || f.applied_target() > 1 ||
+            !std::isfinite(f.applied_stiffness()) || f.applied_stiffness() < 0 || f.applied_stiffness() > 1.5) {
+          ++bad_values;
+        }
+        highest_stiffness = std::max(highest_stiffness, f.applied_stiffness());
+      }
+    }
+  };
+  // Both ends matched: good commands until the gateway has taken one, then
+  // the counters from there on.
+  hx::GloveCommand warm_up;
+  for (hx::FingerCommand& f : warm_up.fingers()) f.stiffness(0.5);
+  ASSERT_TRUE(wait_until(
+      [&] {
+        command_out.write(warm_up);
+        drain();
+        return accepted > 0;
+      },
+      10.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  drain();
+  const uint64_t accepted_before = accepted, rejected_before = rejected;
+  for (int k = 0; k < 90; ++k) {  // 3 s at 30 Hz
+    hx::GloveCommand c;
+    for (hx::FingerCommand& f : c.fingers()) {
+      f.target(0.3);
+      f.stiffness(1.2);
+      f.direction(hx::FEEDBACK_PALMAR);
+      f.enabled(true);
+    }
+    if (k % 2 == 1) {
+      ++bad_sent;
+      switch ((k / 2) % 4) {
+        case 0: c.fingers()[1].stiffness(kNaN); break;
+        case 1: c.fingers()[2].target(kInf); break;
+        case 2: c.fingers()[4].direction(9); break;
+        case 3: c.fingers()[0].stiffness(-kInf); break;
+      }
+    }
+    command_out.write(c);
+    // The last command's state: wait until the gateway has counted it (at most 2 s).
+    const bool last = k == 89;
+    const int64_t until = hx::monotonic_ns() + (last ? 2'000'000'000 : 33'333'333);
+    while (hx::monotonic_ns() < until && !(last && accepted + rejected >= accepted_before + rejected_before + 90u)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(last ? 10 : 33));
+      drain();
+    }
+  }
+
+  std::printf("[bad command] glove: %llu bad of 90 commands; %llu states: accepted %llu, rejected %llu, %llu values "
+              "outside the limits, highest applied stiffness %.2f\n",
+              static_cast<unsigned long long>(bad_sent), static_cast<unsigned long long>(states),
+              static_cast<unsigned long long>(accepted - accepted_before),
+              static_cast<unsigned long long>(rejected - rejected_before), static_cast<unsigned long long>(bad_values),
+              highest_stiffness);
+  ASSERT_GT(states, 100u) << read_file(dir + "/gateway.log");
+  EXPECT_EQ(bad_values, 0u);
+  EXPECT_EQ(rejected - rejected_before, bad_sent);  // reliable: every command arrives, every bad one is refused
+  EXPECT_EQ(accepted - accepted_before, 90u - bad_sent);
+  EXPECT_DOUBLE_EQ(highest_stiffness, 1.2);  // the good commands are applied
+  gateway.signal(SIGTERM);
+  EXPECT_EQ(gateway.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/gateway.log");
+}
+
+}  // namespace
+}  // namespace hx::test
