@@ -29,32 +29,13 @@
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
 #include "hx/dexmo_gateway/command_safety.h"
+#include "hx/dexmo_gateway/gateway_config.h"
 #include "hx/dexmo_gateway/glove_driver.h"
 #include "hx/glovePubSubTypes.h"
 
 namespace {
 
 namespace gw = hx::dexmo_gateway;
-
-struct GatewayConfig {
-  std::unique_ptr<gw::GloveDriver> driver;
-  gw::SafetyConfig safety;
-  uint8_t side = hx::HAND_RIGHT;
-  double loop_rate_hz = 100.0;
-};
-
-GatewayConfig load_gateway_config(const std::string& path) {
-  const hx::ConfigNode root = hx::load_config(path);
-  root.expect_only_keys({"driver", "side", "loop_rate_hz", "safety", "sim"});
-  GatewayConfig c;
-  const std::string side = root.get_or<std::string>("side", "right");
-  if (side == "left") c.side = hx::HAND_LEFT;
-  else if (side != "right") root.child("side").fail("expected 'right' or 'left', got '" + side + "'");
-  c.loop_rate_hz = root.get_in_range_or<double>("loop_rate_hz", 1.0, 10000.0, 100.0);
-  if (auto safety = root.optional_child("safety")) c.safety = gw::load_safety_config(*safety);
-  c.driver = gw::make_glove_driver(root);
-  return c;
-}
 
 gw::GloveCommand from_message(const hx::GloveCommand& message) {
   gw::GloveCommand command;
@@ -69,7 +50,7 @@ gw::GloveCommand from_message(const hx::GloveCommand& message) {
   return command;
 }
 
-int run(hx::NodeRuntime& node, GatewayConfig& config) {
+int run(hx::NodeRuntime& node, gw::GatewayConfig& config) {
   hx::Participant& p = node.participant();
   hx::Reader<hx::GloveCommandPubSubType> command_in(p, "hx/glove/command", "control_slow", nullptr,
                                                     node.input_deadline_sink());
@@ -90,7 +71,7 @@ int run(hx::NodeRuntime& node, GatewayConfig& config) {
   }
   hx::GloveCommand command_message;
   hx::GloveState state;
-  state.side(config.side);
+  state.side(config.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
   gw::GloveReading reading;
   hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
   node.set_state(hx::NodeState::kRunning);
@@ -160,7 +141,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   int code = 0;
   try {
-    GatewayConfig config = load_gateway_config(config_path);
+    gw::GatewayConfig config = gw::load_gateway_config(config_path);
     node_options.rate_hz = rate_override > 0.0 ? rate_override : config.loop_rate_hz;
     hx::NodeRuntime node(node_options);
     spdlog::info("dexmo gateway: {} at {} Hz, command timeout {} ms, a_max {}", config_path, node_options.rate_hz,

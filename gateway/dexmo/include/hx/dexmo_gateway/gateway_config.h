@@ -1,0 +1,27 @@
+// The glove gateway's configuration file (config/glove/sim.yaml): the
+// driver and its section, the hand side, the loop rate and the command safety.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "hx/dexmo_gateway/command_safety.h"
+#include "hx/dexmo_gateway/glove_driver.h"
+#include "hx/hand/hand_model.h"
+
+namespace hx::dexmo_gateway {
+
+struct GatewayConfig {
+  std::unique_ptr<GloveDriver> driver;  // built and configured from the file
+  SafetyConfig safety;
+  hand::Side side = hand::Side::right;
+  double loop_rate_hz = 100.0;
+};
+
+/// Reads a gateway file: `driver`, `side`, `loop_rate_hz`, `safety` and the
+/// driver's own section. Throws hx::ConfigError naming file:line:key.
+GatewayConfig load_gateway_config(const std::string& path);
+/// The same from YAML text (`name` is used in the messages).
+GatewayConfig parse_gateway_config(const std::string& text, const std::string& name);
+
+}  // namespace hx::dexmo_gateway

@@ -1,0 +1,29 @@
+#include "hx/dexmo_gateway/gateway_config.h"
+
+#include "hx/core/config.h"
+
+namespace hx::dexmo_gateway {
+
+namespace {
+
+GatewayConfig from_root(const ConfigNode& root) {
+  root.expect_only_keys({"driver", "side", "loop_rate_hz", "safety", "sim"});
+  GatewayConfig c;
+  const std::string side = root.get_or<std::string>("side", "right");
+  if (side == "left") c.side = hand::Side::left;
+  else if (side != "right") root.child("side").fail("expected 'right' or 'left', got '" + side + "'");
+  c.loop_rate_hz = root.get_in_range_or<double>("loop_rate_hz", 1.0, 10000.0, 100.0);
+  if (auto safety = root.optional_child("safety")) c.safety = load_safety_config(*safety);
+  c.driver = make_glove_driver(root);
+  return c;
+}
+
+}  // namespace
+
+GatewayConfig load_gateway_config(const std::string& path) { return from_root(load_config(path)); }
+
+GatewayConfig parse_gateway_config(const std::string& text, const std::string& name) {
+  return from_root(parse_config(text, name));
+}
+
+}  // namespace hx::dexmo_gateway
