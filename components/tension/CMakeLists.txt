@@ -43,7 +43,11 @@ foreach(target tension_geometry_test tension_structure_matrix_test tension_forwa
 endforeach()
 
 # The solver node (DDS).
+add_library(hx_tension_messages STATIC node/tension_messages.cc)
+target_link_libraries(hx_tension_messages PUBLIC hx_tension hx_idl)
+target_include_directories(hx_tension_messages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+hx_warnings(hx_tension_messages)
 add_executable(hx_tension_solver node/tension_solver_main.cc)
-target_link_libraries(hx_tension_solver PRIVATE hx_tension hx_core)
+target_link_libraries(hx_tension_solver PRIVATE hx_tension_messages hx_core)
 target_compile_definitions(hx_tension_solver PRIVATE HX_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 hx_warnings(hx_tension_solver)

@@ -17,8 +17,12 @@ foreach(t sim_glove_test command_safety_test glove_grasp_test)
 endforeach()
 
 # The gateway node (DDS side): hx_dexmo_gateway.
+add_library(hx_glove_messages STATIC node/glove_messages.cc)
+target_link_libraries(hx_glove_messages PUBLIC hx_dexmo_gateway hx_idl)
+target_include_directories(hx_glove_messages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+hx_warnings(hx_glove_messages)
 add_executable(hx_dexmo_gateway_node node/main.cc)
 set_target_properties(hx_dexmo_gateway_node PROPERTIES OUTPUT_NAME hx_dexmo_gateway)
-target_link_libraries(hx_dexmo_gateway_node PRIVATE hx_dexmo_gateway hx_core)
+target_link_libraries(hx_dexmo_gateway_node PRIVATE hx_glove_messages hx_core)
 target_compile_definitions(hx_dexmo_gateway_node PRIVATE HX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hx_warnings(hx_dexmo_gateway_node)

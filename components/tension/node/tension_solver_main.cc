@@ -15,6 +15,7 @@
 
 #include <cstdio>
 
+#include "tension_messages.h"
 #include "hx/cablePubSubTypes.h"
 #include "hx/core/clock.h"
 #include "hx/core/config.h"
@@ -160,12 +161,7 @@ int main(int argc, char** argv) {
         pose_out.write(hand_pose, state.header().stamp_ns());
       }
       if (wrench_in.take_latest(wrench_request)) {
-        received.wrench << hx::to_eigen(wrench_request.force_n()), hx::to_eigen(wrench_request.moment_nm()),
-            wrench_request.grasp_force_n();
-        received.grasp_enabled = wrench_request.grasp_enabled();
-        const hx::CableGraspStop& in = wrench_request.grasp_stop();
-        received.grasp_stop = {in.active(),         in.radius_m(),           in.stiffness_n_per_m(),
-                               in.damping_n_s_per_m(), in.integral_n_per_m_s(), in.force_limit_n()};
+        ht::from_message(wrench_request, received);
         if (ht::check_wrench_request(received, request_limits, request).accepted) {
           command.wrench_seq(wrench_request.header().seq());
           last_wrench_ns = now;

@@ -28,6 +28,7 @@
 #include "hx/core/node.h"
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
+#include "glove_messages.h"
 #include "hx/dexmo_gateway/command_safety.h"
 #include "hx/dexmo_gateway/gateway_config.h"
 #include "hx/dexmo_gateway/glove_driver.h"
@@ -36,19 +37,6 @@
 namespace {
 
 namespace gw = hx::dexmo_gateway;
-
-gw::GloveCommand from_message(const hx::GloveCommand& message) {
-  gw::GloveCommand command;
-  for (int f = 0; f < gw::kFingerCount; ++f) {
-    const auto fs = static_cast<std::size_t>(f);
-    const hx::FingerCommand& in = message.fingers()[fs];
-    // The direction octet is copied raw: the check rejects an unknown value
-    // rather than this copy mapping it to a known one.
-    command.fingers[fs] = gw::FingerCommand{in.target(), in.stiffness(),
-                                            static_cast<gw::ConstraintDirection>(in.direction()), in.enabled()};
-  }
-  return command;
-}
 
 int run(hx::NodeRuntime& node, gw::GatewayConfig& config) {
   hx::Participant& p = node.participant();
@@ -70,6 +58,7 @@ int run(hx::NodeRuntime& node, gw::GatewayConfig& config) {
     return 3;
   }
   hx::GloveCommand command_message;
+  gw::GloveCommand command;
   hx::GloveState state;
   state.side(config.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
   gw::GloveReading reading;
@@ -78,7 +67,10 @@ int run(hx::NodeRuntime& node, gw::GatewayConfig& config) {
   bool degraded = false;
   while (loop.wait_next(node.stop_flag())) {
     const int64_t now = hx::monotonic_ns();
-    while (command_in.take_next(command_message)) safety.submit(now, from_message(command_message));
+    while (command_in.take_next(command_message)) {
+      gw::from_message(command_message, command);
+      safety.submit(now, command);
+    }
     const gw::DriverStatus wrote = driver.write(now, safety.output(now));
     const gw::DriverStatus read = driver.read(now, reading);
     const bool ok = wrote == gw::DriverStatus::ok && read == gw::DriverStatus::ok;
