@@ -7,7 +7,7 @@ hx_add_library(hx_core_util
 # hx_core: the DDS runtime of every node (participant from config/dds, typed
 # and raw endpoints, ComponentStatus at 1 Hz, CLI options).
 hx_add_library(hx_core
-  SOURCES src/participant.cc src/raw.cc src/node.cc
+  SOURCES src/participant.cc src/raw.cc src/node.cc src/topics.cc src/component.cc
   DEPS hx_core_util hx_idl fastrtps fastcdr CLI11::CLI11 Eigen3::Eigen)
 target_compile_definitions(hx_core PRIVATE
   HX_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml")
@@ -15,3 +15,4 @@ target_compile_definitions(hx_core PRIVATE
 hx_add_test(config_test SOURCES test/config_test.cc DEPS hx_core_util)
 hx_add_test(loop_test SOURCES test/loop_test.cc DEPS hx_core_util)
 hx_add_test(participant_test SOURCES test/participant_test.cc DEPS hx_core)
+hx_add_test(component_test SOURCES test/component_test.cc DEPS hx_core)

@@ -9,6 +9,7 @@ hx_add_library(hx_tension
     src/tension_distribution.cc
     src/grasp_stop.cc
     src/wrench_request.cc
+    src/platform_solver.cc
   DEPS hx_core_util Eigen3::Eigen)
 
 # GLPK is the independent LP reference of the tests and benchmarks only.
@@ -28,6 +29,7 @@ hx_add_test(tension_geometry_test SOURCES test/geometry_test.cc DEPS hx_tension)
 hx_add_test(tension_structure_matrix_test SOURCES test/structure_matrix_test.cc DEPS hx_tension)
 hx_add_test(tension_forward_kinematics_test SOURCES test/forward_kinematics_test.cc DEPS hx_tension)
 hx_add_test(tension_grasp_stop_test SOURCES test/grasp_stop_test.cc DEPS hx_tension)
+hx_add_test(platform_solver_test SOURCES test/platform_solver_test.cc DEPS hx_tension)
 if(TARGET hx_tension_glpk_reference)
   hx_add_test(tension_distribution_test SOURCES test/tension_distribution_test.cc
     DEPS hx_tension_glpk_reference TIMEOUT 300)
@@ -35,7 +37,7 @@ if(TARGET hx_tension_glpk_reference)
 endif()
 
 # Fallback for test_support.h when a test runs outside ctest.
-foreach(target tension_geometry_test tension_structure_matrix_test tension_forward_kinematics_test tension_grasp_stop_test tension_distribution_test
+foreach(target tension_geometry_test tension_structure_matrix_test tension_forward_kinematics_test tension_grasp_stop_test tension_distribution_test platform_solver_test
                tension_bench)
   if(TARGET ${target})
     target_compile_definitions(${target} PRIVATE HX_TENSION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -33,6 +33,11 @@
 #include "hx/core/topic_io.h"
 #include "hx/demoPubSubTypes.h"
 
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/subscriber/ReadCondition.hpp>
+
+#include <atomic>
+
 namespace {
 
 struct ProbeOptions {
@@ -46,6 +51,7 @@ struct ProbeOptions {
   int wait_readers = 0;
   bool no_data_sharing = false;
   bool per_sample = false;
+  std::string wake = "listener";
 };
 
 template <class Qos>
@@ -198,59 +204,121 @@ int run_subscribe(hx::NodeRuntime& node, const ProbeOptions& o) {
   return 0;
 }
 
+/// How a node wakes for an input (the three choices of conventions.md 9).
+enum class Wake { thread, listener, waitset };
+
+Wake parse_wake(const std::string& name) {
+  if (name == "listener") return Wake::listener;
+  if (name == "waitset") return Wake::waitset;
+  return Wake::thread;
+}
+
+/// Calls `on_sample` for each sample: inside on_data_available (listener),
+/// or on this thread after a WaitSet wake-up (waitset), or after a Wakeup
+/// condition variable signalled by the listener (thread). Runs until stop.
+template <class PubSubType, class OnSample>
+void serve(hx::NodeRuntime& node, hx::Participant& p, const std::string& topic, const ProbeOptions& o, Wake wake,
+           OnSample on_sample) {
+  using Data = typename PubSubType::type;
+  namespace dds = eprosima::fastdds::dds;
+  auto qos = maybe_without_data_sharing(p.reader_qos(o.profile), o.no_data_sharing);
+  if (wake == Wake::listener) {
+    struct Inline : dds::DataReaderListener {
+      explicit Inline(OnSample& f) : f_(f) {}
+      void on_data_available(dds::DataReader* reader) override {
+        dds::SampleInfo info;
+        while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) f_(sample_);
+      }
+      OnSample& f_;
+      Data sample_;
+    } listener(on_sample);
+    dds::Topic& t = p.topic(topic, dds::TypeSupport(new PubSubType()));
+    dds::DataReader* reader = p.subscriber().create_datareader(&t, qos, &listener, dds::StatusMask::data_available());
+    while (!node.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    reader->set_listener(nullptr);
+    p.subscriber().delete_datareader(reader);
+    return;
+  }
+  if (wake == Wake::waitset) {
+    dds::Topic& t = p.topic(topic, dds::TypeSupport(new PubSubType()));
+    dds::DataReader* reader = p.subscriber().create_datareader(&t, qos, nullptr, dds::StatusMask::none());
+    dds::ReadCondition* ready =
+        reader->create_readcondition(dds::ANY_SAMPLE_STATE, dds::ANY_VIEW_STATE, dds::ANY_INSTANCE_STATE);
+    dds::WaitSet waitset;
+    waitset.attach_condition(*ready);
+    dds::ConditionSeq active;
+    Data sample;
+    dds::SampleInfo info;
+    while (!node.stop_requested()) {
+      waitset.wait(active, eprosima::fastrtps::Duration_t(0, 20'000'000));
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK)
+        if (info.valid_data) on_sample(sample);
+    }
+    waitset.detach_condition(*ready);
+    reader->delete_readcondition(ready);
+    p.subscriber().delete_datareader(reader);
+    return;
+  }
+  hx::Wakeup wakeup;
+  hx::Reader<PubSubType> in(p, topic, qos, &wakeup);
+  Data sample;
+  while (!node.stop_requested()) {
+    wakeup.wait_for(std::chrono::milliseconds(20));
+    while (in.take_next(sample)) on_sample(sample);
+  }
+}
+
 int run_pong(hx::NodeRuntime& node, const ProbeOptions& o) {
   hx::Participant& p = node.participant();
-  hx::Wakeup wakeup;
-  hx::Reader<hx::PingPubSubType> in(p, "hx/bench/ping", maybe_without_data_sharing(p.reader_qos(o.profile), o.no_data_sharing),
-                                    &wakeup);
   hx::Writer<hx::PingPubSubType> out(p, "hx/bench/pong", maybe_without_data_sharing(p.writer_qos(o.profile), o.no_data_sharing),
                                      node.name());
   node.set_state(hx::NodeState::kRunning);
-  hx::Ping ping;
-  while (!node.stop_requested()) {
-    wakeup.wait_for(std::chrono::milliseconds(20));
-    while (in.take_next(ping)) out.write(ping);
-  }
+  serve<hx::PingPubSubType>(node, p, "hx/bench/ping", o, parse_wake(o.wake), [&](hx::Ping& ping) { out.write(ping); });
   return 0;
 }
 
 int run_ping(hx::NodeRuntime& node, const ProbeOptions& o) {
   hx::Participant& p = node.participant();
-  hx::Wakeup wakeup;
-  hx::Reader<hx::PingPubSubType> in(p, "hx/bench/pong", maybe_without_data_sharing(p.reader_qos(o.profile), o.no_data_sharing),
-                                    &wakeup);
   hx::Writer<hx::PingPubSubType> out(p, "hx/bench/ping", maybe_without_data_sharing(p.writer_qos(o.profile), o.no_data_sharing),
                                      node.name());
-  // Wait for the pong node, both ways.
+  // Answers are timed where they arrive (by the same wake-up as the pong's).
+  const std::size_t capacity = o.count > 0 ? o.count + 1 : (1u << 22);
+  std::vector<double> rtt_by_seq(capacity, -1.0);
+  std::atomic<uint64_t> answered_count{0};
+  std::thread receiver([&] {
+    serve<hx::PingPubSubType>(node, p, "hx/bench/pong", o, parse_wake(o.wake), [&](hx::Ping& pong) {
+      const uint64_t seq = pong.ping_seq();
+      if (seq < capacity && rtt_by_seq[seq] < 0) {
+        rtt_by_seq[seq] = (hx::monotonic_ns() - pong.origin_ns()) * 1e-3;
+        answered_count.fetch_add(1, std::memory_order_relaxed);
+      }
+    });
+  });
+  // Wait for the pong node, both ways (its answers come back).
   const int64_t match_deadline = hx::monotonic_ns() + 10'000'000'000;
-  while ((out.matched_readers() == 0 || in.matched_writers() == 0) && hx::monotonic_ns() < match_deadline &&
-         !node.stop_requested())
+  while (out.matched_readers() == 0 && hx::monotonic_ns() < match_deadline && !node.stop_requested())
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   node.set_state(hx::NodeState::kRunning);
-  std::vector<double> rtt_us;
-  rtt_us.reserve(1 << 20);
-  uint64_t sent = 0, lost = 0;
-  hx::Ping ping, pong;
+  uint64_t sent = 0;
+  hx::Ping ping;
+  const uint64_t first = 1;
   hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
   while (loop.wait_next(node.stop_flag())) {
+    if (sent + 1 >= capacity) break;
     ping.ping_seq(++sent);
     ping.origin_ns(hx::monotonic_ns());
     out.write(ping);
-    bool answered = false;
-    const int64_t give_up = ping.origin_ns() + node.period_ns() * 9 / 10;
-    while (!answered && hx::monotonic_ns() < give_up) {
-      wakeup.wait_for(std::chrono::microseconds(200));
-      while (in.take_next(pong)) {
-        if (pong.ping_seq() == sent) {
-          rtt_us.push_back((hx::monotonic_ns() - pong.origin_ns()) * 1e-3);
-          answered = true;
-        }
-      }
-    }
-    if (!answered) ++lost;
     if (o.count > 0 && sent >= o.count) break;
   }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the last answers
+  hx::request_stop();
+  receiver.join();
+  std::vector<double> rtt_us;
+  for (uint64_t s = first; s <= sent; ++s)
+    if (rtt_by_seq[s] >= 0) rtt_us.push_back(rtt_by_seq[s]);
+  const uint64_t lost = sent - rtt_us.size();
   std::sort(rtt_us.begin(), rtt_us.end());
   auto pct = [&](double q) {
     if (rtt_us.empty()) return -1.0;
@@ -258,9 +326,9 @@ int run_ping(hx::NodeRuntime& node, const ProbeOptions& o) {
   };
   char json[512];
   std::snprintf(json, sizeof(json),
-                "{\"transport\":\"%s%s\",\"sent\":%llu,\"answered\":%zu,\"lost\":%llu,\"rtt_p50_us\":%.1f,"
-                "\"rtt_p99_us\":%.1f,\"rtt_p999_us\":%.1f,\"rtt_max_us\":%.1f}\n",
-                node.options().participant_profile.c_str(), o.no_data_sharing ? "" : "+data_sharing",
+                "{\"transport\":\"%s%s\",\"wake\":\"%s\",\"sent\":%llu,\"answered\":%zu,\"lost\":%llu,"
+                "\"rtt_p50_us\":%.1f,\"rtt_p99_us\":%.1f,\"rtt_p999_us\":%.1f,\"rtt_max_us\":%.1f}\n",
+                node.options().participant_profile.c_str(), o.no_data_sharing ? "" : "+data_sharing", o.wake.c_str(),
                 static_cast<unsigned long long>(sent), rtt_us.size(), static_cast<unsigned long long>(lost), pct(0.50),
                 pct(0.99), pct(0.999), rtt_us.empty() ? -1.0 : rtt_us.back());
   if (!o.report.empty()) std::ofstream(o.report) << json;
@@ -281,6 +349,11 @@ int main(int argc, char** argv) {
     hx::add_node_options(*cmd, node_options);
     cmd->add_option("--profile", o.profile, "Endpoint QoS profile")->capture_default_str();
     cmd->add_flag("--no-data-sharing", o.no_data_sharing, "Turn data-sharing off (transport only)");
+    cmd->add_option("--wake", o.wake,
+                    "ping/pong: answer inside on_data_available (listener), after a WaitSet wake-up (waitset), or "
+                    "after a condition variable the listener signals (thread)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"listener", "waitset", "thread"}));
   };
   CLI::App* publish = app.add_subcommand("publish", "Write hx::Signal at --rate");
   add_common(publish);

@@ -1,35 +1,29 @@
-// hx_tension_solver — pose from string lengths and optimal tensions, 1 kHz.
+// hx_tension_solver — pose from string lengths and optimal tensions, driven
+// by the cable states (it owns no clock).
 //
-// Reads                                         Writes
-//   hx/cable/state           control_fast 1 kHz   hx/cable/effector  control_fast 1 kHz
-//   hx/cable/wrench_request  control_fast 1 kHz   hx/hand/pose       control_fast 1 kHz
-//                                                 hx/cable/command   control_fast 1 kHz
-//                                                 hx/diagnostics/status 1 Hz
+// Reads                                        Writes
+//   hx/cable/state           control_fast 1 kHz  hx/cable/effector  per state (echoes cable_state_seq)
+//   hx/cable/wrench_request  control_fast 1 kHz  hx/hand/pose       per state
+//                                                hx/cable/command   per state (echoes cable_state_seq)
+//                                                hx/diagnostics/status 1 Hz
 //
-// Each cycle: forward kinematics (warm started) of the newest lengths →
-// effector state; the newest wrench request (zero when none arrived within
-// wrench_timeout_ms) → structure matrix (7×8 with the grasp row unless the
-// request disables it) → min-max optimal tensions → cable command. Nothing
-// is allocated in the loop.
+// State k arrives → forward kinematics → hx/cable/effector for k. The
+// environment (the scene service or the demo environment) answers that
+// effector with a wrench request echoing its seq; the command for state k
+// is solved for that wrench as soon as it arrives ("fresh"). If it has not
+// arrived within --wrench-budget-us of state k, the command is solved for
+// the newest wrench there is and the answer is counted stale (wrench_stale).
+// Without a live environment (no request for --wrench-timeout-ms) the
+// command is solved at once for zero wrench: free space. The budget (500 us
+// by default) leaves the rest of the gateway's 1 ms cycle for the command's
+// own hop, so that state k is answered before cycle k + 1.
+// Logic: hx/tension/platform_solver.h; request validation: wrench_request.h.
 #include <spdlog/spdlog.h>
 
-#include <cstdio>
-
-#include "tension_messages.h"
-#include "hx/cablePubSubTypes.h"
-#include "hx/core/clock.h"
-#include "hx/core/config.h"
-#include "hx/core/loop.h"
+#include "hx/core/component.h"
 #include "hx/core/msg_eigen.h"
-#include "hx/core/node.h"
-#include "hx/core/stop.h"
-#include "hx/core/topic_io.h"
-#include "hx/handPubSubTypes.h"
-#include "hx/tension/forward_kinematics.h"
-#include "hx/tension/grasp_stop.h"
-#include "hx/tension/structure_matrix.h"
-#include "hx/tension/tension_distribution.h"
-#include "hx/tension/wrench_request.h"
+#include "hx/tension/platform_solver.h"
+#include "tension_messages.h"
 
 #ifndef HX_CONFIG_DIR
 #define HX_CONFIG_DIR "config"
@@ -50,184 +44,202 @@ uint8_t to_idl(ht::ForwardKinematicsStatus s) {
   return hx::KINEMATICS_BAD_INPUT;
 }
 
-void to_pose(const ht::EffectorPose& in, hx::Pose& out) { hx::to_msg(in.position_m, in.orientation, out); }
+class TensionSolver final : public hx::Component {
+ public:
+  struct Options {
+    std::string platform_file = std::string(HX_CONFIG_DIR) + "/cable/platform.yaml";
+    double wrench_timeout_ms = 20.0;
+    double wrench_budget_us = 500.0;
+    double velocity_filter_hz = 50.0;
+    bool continuity = false;
+  };
+  struct Config {
+    ht::PlatformSolverModel model;
+    int64_t wrench_timeout_ns;
+    int64_t wrench_budget_ns;
+  };
+  static void add_options(CLI::App& app, Options& o) {
+    app.add_option("--platform", o.platform_file, "Platform geometry and limits (YAML)")->capture_default_str();
+    app.add_option("--wrench-timeout-ms", o.wrench_timeout_ms,
+                   "Free space (zero wrench) when no request arrived for this long")
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 10000.0));
+    app.add_option("--wrench-budget-us", o.wrench_budget_us,
+                   "How long a state waits for the wrench answering it before the newest one is used (stale)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 100000.0));
+    app.add_option("--velocity-filter-hz", o.velocity_filter_hz, "Low-pass cut-off of the effector velocity estimate")
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 500.0));
+    app.add_flag("--continuity", o.continuity,
+                 "Keep tensions continuous where the optimal vertex changes (docs/tension.md)");
+  }
+  static Config configure(const Options& o, hx::NodeOptions&) {
+    ht::PlatformSolverOptions options;
+    options.velocity_filter_hz = o.velocity_filter_hz;
+    options.continuity = o.continuity;
+    return Config{ht::make_platform_solver_model(ht::load_geometry_file(o.platform_file), options),
+                  static_cast<int64_t>(o.wrench_timeout_ms * 1e6), static_cast<int64_t>(o.wrench_budget_us * 1e3)};
+  }
+
+  TensionSolver(hx::NodeRuntime& node, const Config& config)
+      : Component(node),
+        model_(config.model),
+        budget_ns_(config.wrench_budget_ns),
+        effector_out_(output(hx::topics::kCableEffector)),
+        pose_out_(output(hx::topics::kHandPose)),
+        command_out_(output(hx::topics::kCableCommand)),
+        budget_(timer([this](int64_t) { answer(false); })),
+        state_watchdog_(watchdog("state", 20'000'000, [this](int64_t) { this->node().set_state(hx::NodeState::kDegraded); })),
+        wrench_watchdog_(watchdog("wrench", config.wrench_timeout_ns, [this](int64_t) {
+          request_ = ht::WrenchRequest{};  // no haptic request: free space
+          environment_live_ = false;
+        })),
+        work_(node.histogram("cycle_work")),
+        wrench_wait_(node.histogram("wrench_wait")),
+        fk_failures_(node.metric("fk_failures")),
+        infeasible_(node.metric("infeasible")),
+        residual_(node.metric("fk_residual_um")),
+        remote_stops_(node.metric("grasp_stop_remote_cycles")),
+        rejected_(node.metric("wrench_requests_rejected")),
+        stale_(node.metric("wrench_stale")) {
+    hx::InputOptions trigger;
+    trigger.counts_as_cycle = true;
+    input(hx::topics::kCableState, [this](const hx::CableState& s, const hx::Received& r) { on_state(s, r); }, trigger);
+    input(hx::topics::kWrenchRequest, [this](const hx::WrenchRequest& w, const hx::Received& r) { on_wrench(w, r); });
+    spdlog::info("{}: answers each cable state; waits up to {} us for the wrench answering it", name(),
+                 budget_ns_ / 1000);
+  }
+
+ private:
+  void on_state(const hx::CableState& state, const hx::Received& received) {
+    const bool was_silent = state_watchdog_.expired();
+    state_watchdog_.feed(received.receive_ns);
+    if (was_silent) node().set_state(hx::NodeState::kRunning);
+    if (pending_.waiting) {  // a budget longer than the gateway's period: the older state is not answered
+      pending_.waiting = false;
+      budget_.cancel();
+      stale_.store(static_cast<double>(++stale_answers_), std::memory_order_relaxed);
+    }
+    ht::StringArray lengths;
+    for (int i = 0; i < ht::kStringCount; ++i) lengths[i] = state.length_m()[i];
+    const ht::EffectorEstimate& e = ht::estimate_effector(model_, data_, lengths, state.header().stamp_ns());
+    fk_failures_.store(static_cast<double>(data_.kinematics_failures), std::memory_order_relaxed);
+    residual_.store(e.rms_residual_m * 1e6, std::memory_order_relaxed);
+    if (!e.valid) return;  // no pose yet: nothing to command (the gateway holds Tmin)
+    effector_.cable_state_seq(state.header().seq());
+    hx::to_msg(e.pose.position_m, e.pose.orientation, effector_.world_from_effector());
+    effector_.grasp_radius_m(e.pose.grasp_radius_m);
+    hx::to_msg(e.linear_velocity_mps, effector_.linear_velocity());
+    hx::to_msg(e.angular_velocity_rad_s, effector_.angular_velocity());
+    effector_.grasp_radius_rate(e.grasp_radius_rate_mps);
+    effector_.status(to_idl(e.status));
+    effector_.residual_m(e.rms_residual_m);
+    effector_out_.write(effector_, state.header().stamp_ns());
+    pose_.world_from_palm() = effector_.world_from_effector();
+    pose_.valid(e.status == ht::ForwardKinematicsStatus::kConverged);
+    pose_out_.write(pose_, state.header().stamp_ns());
+
+    pending_ = Pending{true, state.header().seq(), state.header().stamp_ns(), effector_out_.last_seq(),
+                       received.receive_ns};
+    if (environment_live_ && budget_ns_ > 0) {
+      budget_.arm(received.receive_ns + budget_ns_);
+    } else {
+      answer(false);  // free space: nothing to wait for
+    }
+  }
+
+  void on_wrench(const hx::WrenchRequest& message, const hx::Received& received) {
+    ht::from_message(message, received_request_);
+    if (!ht::check_wrench_request(received_request_, model_.request_limits, request_).accepted) {
+      rejected_.store(static_cast<double>(++requests_rejected_), std::memory_order_relaxed);
+      return;
+    }
+    wrench_watchdog_.feed(received.receive_ns);
+    environment_live_ = true;
+    request_seq_ = message.header().seq();
+    if (pending_.waiting && message.effector_seq() == pending_.effector_seq) {
+      wrench_wait_.record(received.receive_ns - pending_.receive_ns);
+      answer(true);
+    }
+  }
+
+  void answer(bool fresh) {
+    if (!pending_.waiting) return;
+    pending_.waiting = false;
+    budget_.cancel();
+    const int64_t start = hx::monotonic_ns();
+    if (!fresh && environment_live_) stale_.store(static_cast<double>(++stale_answers_), std::memory_order_relaxed);
+    const ht::TensionAnswer a = ht::solve_tensions(model_, data_, request_);
+    for (int i = 0; i < ht::kStringCount; ++i) {
+      command_.tension_n()[i] = a.tension_n[i];
+      command_.length_m()[i] = a.reference_length_m[i];
+      command_.grasp_radius_per_length()[i] = a.grasp_terms.radius_per_length[i];
+      command_.grasp_tension_per_n()[i] = a.grasp_terms.tension_per_grasp_n[i];
+    }
+    command_.cable_state_seq(pending_.state_seq);
+    command_.cable_state_stamp_ns(pending_.state_stamp_ns);
+    command_.wrench_seq(environment_live_ ? request_seq_ : 0);
+    command_.wrench_fresh(fresh);
+    command_.mode(hx::CABLE_HYBRID);
+    hx::CableGraspStop& stop = command_.grasp_stop();
+    stop.active(a.grasp_stop.active);
+    stop.radius_m(a.grasp_stop.radius_m);
+    stop.stiffness_n_per_m(a.grasp_stop.stiffness_n_per_m);
+    stop.damping_n_s_per_m(a.grasp_stop.damping_n_s_per_m);
+    stop.integral_n_per_m_s(a.grasp_stop.integral_n_per_m_s);
+    stop.force_limit_n(a.grasp_stop.force_limit_n);
+    command_.grasp_reference_radius_m(a.grasp_reference_radius_m);
+    command_.feasible(a.distribution.status == ht::TensionStatus::kOptimal);
+    command_.wrench_scale(a.distribution.wrench_scale);
+    command_out_.write(command_);
+    work_.record(hx::monotonic_ns() - start);
+    infeasible_.store(static_cast<double>(data_.infeasible), std::memory_order_relaxed);
+    remote_stops_.store(static_cast<double>(data_.remote_grasp_stops), std::memory_order_relaxed);
+  }
+
+  /// The state waiting for its wrench.
+  struct Pending {
+    bool waiting = false;
+    uint64_t state_seq = 0;
+    int64_t state_stamp_ns = 0;
+    uint64_t effector_seq = 0;
+    int64_t receive_ns = 0;
+  };
+
+  const ht::PlatformSolverModel model_;
+  ht::PlatformSolverData data_;
+  const int64_t budget_ns_;
+  hx::Output<hx::EffectorStatePubSubType>& effector_out_;
+  hx::Output<hx::HandPosePubSubType>& pose_out_;
+  hx::Output<hx::CableCommandPubSubType>& command_out_;
+  hx::Timer& budget_;
+  hx::Watchdog& state_watchdog_;
+  hx::Watchdog& wrench_watchdog_;
+  hx::DurationHistogram& work_;
+  hx::DurationHistogram& wrench_wait_;
+  std::atomic<double>& fk_failures_;
+  std::atomic<double>& infeasible_;
+  std::atomic<double>& residual_;
+  std::atomic<double>& remote_stops_;
+  std::atomic<double>& rejected_;
+  std::atomic<double>& stale_;
+  bool environment_live_ = false;
+  Pending pending_;
+  ht::WrenchRequest received_request_, request_;
+  uint64_t request_seq_ = 0, requests_rejected_ = 0, stale_answers_ = 0;
+  hx::EffectorState effector_;
+  hx::HandPose pose_;
+  hx::CableCommand command_;
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"hx_tension_solver: forward kinematics and optimal tension distribution of the 8-string platform"};
-  hx::NodeOptions node_options;
-  node_options.name = "tension_solver";
-  node_options.rate_hz = 1000.0;
-  hx::add_node_options(app, node_options);
-  std::string platform_file = std::string(HX_CONFIG_DIR) + "/cable/platform.yaml";
-  double wrench_timeout_ms = 20.0;
-  double velocity_filter_hz = 50.0;
-  bool continuity = false;
-  app.add_option("--platform", platform_file, "Platform geometry and limits (YAML)")->capture_default_str();
-  app.add_option("--wrench-timeout-ms", wrench_timeout_ms, "Zero wrench when no request arrived for this long")
-      ->capture_default_str()
-      ->check(CLI::Range(1.0, 10000.0));
-  app.add_option("--velocity-filter-hz", velocity_filter_hz, "Low-pass cut-off of the effector velocity estimate")
-      ->capture_default_str()
-      ->check(CLI::Range(1.0, 500.0));
-  app.add_flag("--continuity", continuity, "Keep tensions continuous where the optimal vertex changes (docs/tension.md)");
-  CLI11_PARSE(app, argc, argv);
-
-  hx::run_node_main("hx_tension_solver", [&]() -> int {
-    const ht::Geometry geometry = ht::load_geometry_file(platform_file);
-    const ht::ForwardKinematicsModel fk_model = ht::make_forward_kinematics_model(geometry);
-    ht::TensionDistributionOptions td_options;
-    td_options.continuity = continuity;
-    const ht::TensionDistributionModel td_model = ht::make_tension_distribution_model(geometry, td_options);
-    ht::ForwardKinematicsData fk_data;
-    ht::TensionDistributionData td_data;
-
-    hx::NodeRuntime node(node_options);
-    hx::Participant& p = node.participant();
-    hx::Reader<hx::CableStatePubSubType> state_in(p, "hx/cable/state", "control_fast", nullptr, node.input_deadline_sink());
-    hx::Reader<hx::WrenchRequestPubSubType> wrench_in(p, "hx/cable/wrench_request", "control_fast");
-    hx::Writer<hx::EffectorStatePubSubType> effector_out(p, "hx/cable/effector", "control_fast", node.name());
-    hx::Writer<hx::HandPosePubSubType> pose_out(p, "hx/hand/pose", "control_fast", node.name());
-    hx::Writer<hx::CableCommandPubSubType> command_out(p, "hx/cable/command", "control_fast", node.name());
-    hx::DurationHistogram& compute_time = node.histogram("cycle_work");
-    std::atomic<double>& fk_failures_metric = node.metric("fk_failures");
-    std::atomic<double>& infeasible_metric = node.metric("infeasible");
-    std::atomic<double>& residual_metric = node.metric("fk_residual_um");
-    std::atomic<double>& stop_fallbacks_metric = node.metric("grasp_stop_remote_cycles");
-
-    hx::CableState state;
-    hx::WrenchRequest wrench_request;
-    hx::EffectorState effector;
-    hx::HandPose hand_pose;
-    hx::CableCommand command;
-    ht::StringArray lengths{};
-    ht::WrenchRequest request;  // the newest accepted request (zero: free space)
-    ht::WrenchRequest received;
-    const ht::WrenchRequestLimits request_limits = ht::wrench_request_limits(geometry);
-    std::atomic<double>& rejected_metric = node.metric("wrench_requests_rejected");
-    uint64_t requests_rejected = 0;
-    bool have_state = false;
-    bool have_pose = false;
-    ht::EffectorPose previous_pose;
-    int64_t previous_pose_ns = 0;
-    Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), angular_velocity = Eigen::Vector3d::Zero();
-    double radius_rate = 0.0;
-    int64_t last_wrench_ns = 0;
-    uint64_t fk_failures = 0, infeasible = 0, stop_fallbacks = 0;
-    ht::GraspStopData stop_data;
-    const int64_t wrench_timeout_ns = static_cast<int64_t>(wrench_timeout_ms * 1e6);
-
-    node.set_state(hx::NodeState::kRunning);
-    hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
-    while (loop.wait_next(node.stop_flag())) {
-      const int64_t now = hx::monotonic_ns();
-      const bool new_state = state_in.take_latest(state);
-      have_state = have_state || new_state;
-      if (!have_state) continue;
-      const int64_t start = hx::monotonic_ns();
-      if (new_state) {
-        for (int i = 0; i < ht::kStringCount; ++i) lengths[i] = state.length_m()[i];
-        const ht::ForwardKinematicsResult fk = ht::solve_forward_kinematics(fk_model, fk_data, lengths);
-        const bool ok = fk.status == ht::ForwardKinematicsStatus::kConverged;
-        if (ok) {
-          if (have_pose && now > previous_pose_ns) {
-            // First-order low-pass of the finite differences.
-            const double dt = (now - previous_pose_ns) * 1e-9;
-            const double alpha = 1.0 - std::exp(-2.0 * M_PI * velocity_filter_hz * dt);
-            velocity += alpha * ((fk.pose.position_m - previous_pose.position_m) / dt - velocity);
-            const Eigen::AngleAxisd delta(fk.pose.orientation * previous_pose.orientation.conjugate());
-            angular_velocity += alpha * (delta.axis() * delta.angle() / dt - angular_velocity);
-            radius_rate += alpha * ((fk.pose.grasp_radius_m - previous_pose.grasp_radius_m) / dt - radius_rate);
-          }
-          previous_pose = fk.pose;
-          previous_pose_ns = now;
-          have_pose = true;
-        } else {
-          fk_failures_metric.store(static_cast<double>(++fk_failures));
-        }
-        effector.cable_state_seq(state.header().seq());
-        to_pose(ok ? fk.pose : previous_pose, effector.world_from_effector());
-        effector.grasp_radius_m(ok ? fk.pose.grasp_radius_m : previous_pose.grasp_radius_m);
-        hx::to_msg(velocity, effector.linear_velocity());
-        hx::to_msg(angular_velocity, effector.angular_velocity());
-        effector.grasp_radius_rate(radius_rate);
-        effector.status(to_idl(fk.status));
-        effector.residual_m(fk.rms_residual_m);
-        residual_metric.store(fk.rms_residual_m * 1e6);
-        effector_out.write(effector, state.header().stamp_ns());
-        hand_pose.world_from_palm() = effector.world_from_effector();
-        hand_pose.valid(ok);
-        pose_out.write(hand_pose, state.header().stamp_ns());
-      }
-      if (wrench_in.take_latest(wrench_request)) {
-        ht::from_message(wrench_request, received);
-        if (ht::check_wrench_request(received, request_limits, request).accepted) {
-          command.wrench_seq(wrench_request.header().seq());
-          last_wrench_ns = now;
-        } else {
-          rejected_metric.store(static_cast<double>(++requests_rejected));
-        }
-      }
-      if (now - last_wrench_ns > wrench_timeout_ns) request = ht::WrenchRequest{};  // no haptic request: free space
-      if (!have_pose) continue;
-      // Grasp stop: the gateway renders it from the local model of the grasp
-      // DOF at this pose. Where no tension pattern opens the hand without a
-      // net wrench (near the frame), it is rendered here instead, as a grasp
-      // force over the DDS loop, with the stiffness that loop holds stably.
-      const ht::GraspStopParams& stop = request.grasp_stop;
-      const ht::StructureMatrix7 k7 = ht::structure_matrix_with_grasp(geometry, previous_pose);
-      // This cycle's request: the fallback below changes it for this cycle only.
-      ht::Wrench7 wanted = request.wrench;
-      bool wanted_grasp = request.grasp_enabled;
-      ht::GraspStopTerms stop_terms;
-      if (stop.active) {
-        stop_terms = ht::grasp_stop_terms(k7, stop_data);
-        if (!stop_terms.valid) {
-          constexpr double kRemoteStopStiffnessMax = 2000.0;  // N/m, stable over the ~5 ms loop
-          const double penetration = stop.radius_m - previous_pose.grasp_radius_m;
-          const double g = std::min(stop.stiffness_n_per_m, kRemoteStopStiffnessMax) * penetration -
-                           stop.damping_n_s_per_m * radius_rate;
-          wanted[6] = penetration > 0.0 ? std::clamp(g, 0.0, stop.force_limit_n) : 0.0;
-          wanted_grasp = true;
-          stop_fallbacks_metric.store(static_cast<double>(++stop_fallbacks));
-        }
-      }
-      // Taut strings always pull the attachment points outward (the grasp
-      // row of K is positive, docs/tension.md): a grasp force is requested
-      // with the 7x8 matrix only when the environment asks for one; else the
-      // grasp DOF is left to the min-max optimum of the 6x8 problem.
-      ht::TensionResult result;
-      const bool use_grasp_row = wanted_grasp && wanted[6] > 0.0;
-      if (use_grasp_row) result = ht::distribute_tension(td_model, td_data, k7, wanted);
-      if (!use_grasp_row || result.status == ht::TensionStatus::kNoTautSolution) {
-        const ht::StructureMatrix6 k6 = k7.topRows<6>();
-        result = ht::distribute_tension(td_model, td_data, k6, wanted.head<6>());
-      }
-      const ht::StringArray reference_lengths = ht::string_lengths(geometry, previous_pose);
-      for (int i = 0; i < ht::kStringCount; ++i) {
-        command.tension_n()[i] = result.tension_n[i];
-        command.length_m()[i] = reference_lengths[i];
-      }
-      command.mode(hx::CABLE_HYBRID);
-      hx::CableGraspStop& stop_out = command.grasp_stop();
-      stop_out.active(stop.active && stop_terms.valid);
-      stop_out.radius_m(stop.radius_m);
-      stop_out.stiffness_n_per_m(stop.stiffness_n_per_m);
-      stop_out.damping_n_s_per_m(stop.damping_n_s_per_m);
-      stop_out.integral_n_per_m_s(stop.integral_n_per_m_s);
-      stop_out.force_limit_n(stop.force_limit_n);
-      command.grasp_reference_radius_m(previous_pose.grasp_radius_m);
-      for (int i = 0; i < ht::kStringCount; ++i) {
-        command.grasp_radius_per_length()[i] = stop_terms.radius_per_length[i];
-        command.grasp_tension_per_n()[i] = stop_terms.tension_per_grasp_n[i];
-      }
-      command.feasible(result.status == ht::TensionStatus::kOptimal);
-      command.wrench_scale(result.wrench_scale);
-      if (result.status != ht::TensionStatus::kOptimal) infeasible_metric.store(static_cast<double>(++infeasible));
-      command_out.write(command);
-      compute_time.record(hx::monotonic_ns() - start);
-    }
-    return 0;
-  });
+  return hx::run_component<TensionSolver>(
+      argc, argv,
+      {"tension_solver",
+       "hx_tension_solver: forward kinematics and optimal tension distribution of the 8-string platform.\n"
+       "Answers every hx/cable/state with hx/cable/effector and, once the environment's wrench for that\n"
+       "state arrives (or --wrench-budget-us passes), hx/cable/command."});
 }

@@ -1,0 +1,357 @@
+// One shape for every hx component: ports declared in the constructor from
+// the topic registry, a handler per input, timers and watchdogs, and a main
+// of a few lines (conventions.md 4, 9 and 11).
+//
+//   class Echo : public hx::Component {
+//    public:
+//     struct Options {};
+//     using Config = Options;
+//     static void add_options(CLI::App&, Options&) {}
+//     static Config configure(const Options& o, hx::NodeOptions&) { return o; }
+//     Echo(hx::NodeRuntime& node, const Config&) : Component(node) {
+//       input(hx::topics::kCableState, [this](const hx::CableState& s, const hx::Received&) { out_.write(...); });
+//     }
+//    private:
+//     hx::Output<hx::CableCommandPubSubType>& out_ = output(hx::topics::kCableCommand);
+//   };
+//   int main(int argc, char** argv) { return hx::run_component<Echo>(argc, argv, {"echo", "hx_echo: ..."}); }
+//
+// Who runs a handler, and when. Only the device gateways own clocks: they
+// are periodic (periodic() true), and run_component calls their cycle() at
+// the node's rate. Every other component reacts to its inputs: an input's
+// handler runs inside the middleware's on_data_available, on the thread that
+// delivered the sample, with no hand-off to another thread (measured here:
+// one hand-off less per hop; docs/performance.md, "Waking for an input").
+// Handlers must therefore be bounded and non-blocking: no allocation, no
+// logging on the fast path, no lock but their strand.
+//
+// Strands. Samples of different inputs arrive on different middleware
+// threads. A strand serialises the handlers, timers and device cycle that
+// share state: one of them runs at a time, holding the strand's mutex (held
+// by nothing else, and only for a handler's bounded work). A component has
+// one strand by default; one with independent loops (the scene service's
+// glove and platform halves) gives each its own, so that a slow curve query
+// never delays a 1 kHz haptic answer.
+//
+// Timers and watchdogs run on the component's timer thread (1 ns timer
+// slack, absolute CLOCK_MONOTONIC deadlines) under their strand. A watchdog
+// is fed by the input it guards (an atomic store, no wake-up) and fires once
+// per silence longer than its timeout: the component then publishes its
+// safe output. Its timeouts are counted and published as <name>_timeouts.
+//
+// Shutdown. run_component calls shutdown() before the component is
+// destroyed: from then on no handler, timer or cycle runs, so a handler
+// never sees a half-destroyed component. A component must not read a topic
+// it writes (a local delivery would re-enter its strand).
+#pragma once
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hx/core/clock.h"
+#include "hx/core/config.h"
+#include "hx/core/loop.h"
+#include "hx/core/node.h"
+#include "hx/core/topic_io.h"
+#include "hx/core/topics.h"
+
+namespace hx {
+
+/// When a sample reached the component (CLOCK_MONOTONIC, taken first thing
+/// in on_data_available).
+struct Received {
+  int64_t receive_ns = 0;
+};
+
+/// Serialises the handlers, timers and cycle that share a component's state.
+class Strand {
+ public:
+  std::mutex& mutex() { return mutex_; }
+
+ private:
+  std::mutex mutex_;
+};
+
+class Component;
+
+/// A one-shot deadline on the component's timer thread.
+class Timer {
+ public:
+  /// Fires at `deadline_ns` (CLOCK_MONOTONIC) unless re-armed or cancelled
+  /// before. Call from a handler or cycle of the timer's strand.
+  void arm(int64_t deadline_ns);
+  void cancel();
+  bool armed() const { return deadline_ns_.load(std::memory_order_relaxed) != kNever; }
+
+ private:
+  friend class Component;
+  friend class ComponentTimers;
+  static constexpr int64_t kNever = INT64_MAX;
+  Timer(Component& owner, Strand& strand, std::function<void(int64_t)> on_expiry)
+      : owner_(owner), strand_(strand), on_expiry_(std::move(on_expiry)) {}
+  Component& owner_;
+  Strand& strand_;
+  std::function<void(int64_t)> on_expiry_;
+  std::atomic<int64_t> deadline_ns_{kNever};
+};
+
+/// Covers an input that stops: fed by each sample, fires once per silence
+/// longer than the timeout, counted.
+class Watchdog {
+ public:
+  /// An input arrived at `now_ns` (an atomic store; re-arms after an expiry).
+  void feed(int64_t now_ns);
+  bool expired() const { return expired_.load(std::memory_order_relaxed); }
+  uint64_t timeouts() const { return timeouts_.load(std::memory_order_relaxed); }
+  int64_t timeout_ns() const { return timeout_ns_; }
+
+ private:
+  friend class Component;
+  friend class ComponentTimers;
+  Watchdog(Component& owner, Strand& strand, int64_t timeout_ns, std::function<void(int64_t)> on_timeout,
+           std::atomic<double>& metric)
+      : owner_(owner), strand_(strand), timeout_ns_(timeout_ns), on_timeout_(std::move(on_timeout)), metric_(metric) {}
+  Component& owner_;
+  Strand& strand_;
+  int64_t timeout_ns_;
+  std::function<void(int64_t)> on_timeout_;
+  std::atomic<double>& metric_;
+  std::atomic<int64_t> last_feed_ns_{0};  // 0: never fed (not armed)
+  std::atomic<bool> expired_{false};
+  std::atomic<uint64_t> timeouts_{0};
+  bool armed_ = false;  // fed at least once (touched by feeders only: one strand)
+};
+
+/// How an input delivers its samples.
+struct InputOptions {
+  std::optional<eprosima::fastdds::dds::DataReaderQos> qos;  // default: the topic's profile
+  Strand* strand = nullptr;      // default: the component's strand
+  bool newest_only = false;      // one call with the newest of the samples waiting (a pose, a table)
+  bool counts_as_cycle = false;  // each call is a cycle of the component (hx status: loop rate)
+};
+
+class InputBase {
+ public:
+  virtual ~InputBase() = default;
+  virtual void close() = 0;
+  virtual int matched_writers() const = 0;
+};
+
+/// A reader whose samples call a handler inside on_data_available.
+template <class PubSubType>
+class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Data = typename PubSubType::type;
+  using Handler = std::function<void(const Data&, const Received&)>;
+
+  Input(Participant& participant, const TopicSpec<PubSubType>& topic, Handler handler, const InputOptions& options,
+        Strand& strand, const std::atomic<bool>& open, LoopStatistics& statistics, std::atomic<uint64_t>* deadline_sink)
+      : participant_(participant),
+        handler_(std::move(handler)),
+        strand_(strand),
+        open_(open),
+        newest_only_(options.newest_only),
+        cycles_(options.counts_as_cycle ? &statistics.cycles : nullptr),
+        deadline_sink_(deadline_sink) {
+    namespace dds = eprosima::fastdds::dds;
+    const std::string name(topic.name);
+    dds::Topic& t = participant.topic(name, dds::TypeSupport(new PubSubType()));
+    const dds::DataReaderQos qos = options.qos ? *options.qos : participant.reader_qos(std::string(topic.qos_profile));
+    reader_ = participant.subscriber().create_datareader(&t, qos, this, dds::StatusMask::all());
+    if (!reader_) throw DdsError("cannot create a reader on '" + name + "'");
+  }
+  ~Input() override { close(); }
+  Input(const Input&) = delete;
+  Input& operator=(const Input&) = delete;
+
+  void close() override {
+    if (!reader_) return;
+    reader_->set_listener(nullptr);
+    {
+      std::lock_guard<std::mutex> wait_for_a_running_handler(strand_.mutex());
+    }
+    participant_.subscriber().delete_datareader(reader_);
+    reader_ = nullptr;
+  }
+  int matched_writers() const override { return matched_.load(std::memory_order_relaxed); }
+  uint64_t received() const { return received_.load(std::memory_order_relaxed); }
+  uint64_t deadline_missed() const { return deadline_missed_.load(std::memory_order_relaxed); }
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    const Received received{monotonic_ns()};
+    std::lock_guard<std::mutex> lock(strand_.mutex());
+    if (!open_.load(std::memory_order_acquire)) return;
+    eprosima::fastdds::dds::SampleInfo info;
+    bool have = false;
+    while (reader->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      received_.fetch_add(1, std::memory_order_relaxed);
+      if (newest_only_) {
+        have = true;
+        continue;
+      }
+      call(received);
+    }
+    if (have) call(received);
+  }
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
+    deadline_missed_.fetch_add(1, std::memory_order_relaxed);
+    if (deadline_sink_) deadline_sink_->fetch_add(1, std::memory_order_relaxed);
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    matched_.store(status.current_count, std::memory_order_relaxed);
+  }
+
+ private:
+  void call(const Received& received) {
+    if (cycles_) cycles_->fetch_add(1, std::memory_order_relaxed);
+    handler_(scratch_, received);
+  }
+
+  Participant& participant_;
+  Handler handler_;
+  Strand& strand_;
+  const std::atomic<bool>& open_;
+  const bool newest_only_;
+  std::atomic<uint64_t>* cycles_;
+  std::atomic<uint64_t>* deadline_sink_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  Data scratch_;
+  std::atomic<uint64_t> received_{0};
+  std::atomic<uint64_t> deadline_missed_{0};
+  std::atomic<int32_t> matched_{0};
+};
+
+/// An output: the typed writer of hx/core/topic_io.h (stamps seq, time, source).
+template <class PubSubType>
+using Output = Writer<PubSubType>;
+
+class ComponentTimers;
+
+class Component {
+ public:
+  explicit Component(NodeRuntime& node);
+  virtual ~Component();
+  Component(const Component&) = delete;
+  Component& operator=(const Component&) = delete;
+
+  /// From here on no handler, timer or cycle runs (idempotent).
+  void shutdown();
+
+  /// Device gateways: true, and cycle() runs at the node's rate.
+  virtual bool periodic() const { return false; }
+  /// One device cycle (periodic components), on the main thread.
+  virtual void cycle(int64_t /*now_ns*/) {}
+  /// After shutdown(), before destruction: a device goes to its safe output.
+  virtual void deactivate() {}
+
+  NodeRuntime& node() { return node_; }
+  const std::string& name() const { return node_.name(); }
+  Strand& default_strand() { return strand_; }
+
+ protected:
+  template <class PubSubType>
+  Input<PubSubType>& input(const TopicSpec<PubSubType>& topic, typename Input<PubSubType>::Handler handler,
+                           const InputOptions& options = {}) {
+    auto port = std::make_unique<Input<PubSubType>>(node_.participant(), topic, std::move(handler), options,
+                                                    options.strand ? *options.strand : strand_, open_,
+                                                    node_.loop_statistics(), node_.input_deadline_sink());
+    Input<PubSubType>& ref = *port;
+    inputs_.push_back(std::move(port));
+    return ref;
+  }
+  template <class PubSubType>
+  Output<PubSubType>& output(const TopicSpec<PubSubType>& topic) {
+    outputs_.push_back(std::make_shared<Output<PubSubType>>(node_.participant(), std::string(topic.name),
+                                                            std::string(topic.qos_profile), node_.name()));
+    return *std::static_pointer_cast<Output<PubSubType>>(outputs_.back());
+  }
+  /// A timer whose expiry runs `on_expiry(now_ns)` under `strand` (default: the component's).
+  Timer& timer(std::function<void(int64_t)> on_expiry, Strand* strand = nullptr);
+  /// A watchdog published as <name>_timeouts; `on_timeout(now_ns)` runs under `strand`.
+  Watchdog& watchdog(const std::string& name, int64_t timeout_ns, std::function<void(int64_t)> on_timeout,
+                     Strand* strand = nullptr);
+  /// Another strand, for a loop independent of the others.
+  Strand& add_strand();
+  /// Runs `f` holding `strand` (a device cycle taking what its inputs left).
+  template <class F>
+  void with(Strand& strand, F&& f) {
+    std::lock_guard<std::mutex> lock(strand.mutex());
+    f();
+  }
+
+ private:
+  friend class Timer;
+  friend class Watchdog;
+  friend class ComponentTimers;
+
+  NodeRuntime& node_;
+  Strand strand_;
+  std::deque<Strand> strands_;
+  std::atomic<bool> open_{true};
+  std::vector<std::unique_ptr<InputBase>> inputs_;
+  std::vector<std::shared_ptr<void>> outputs_;
+  std::unique_ptr<ComponentTimers> timers_;
+};
+
+/// What run_component needs to know of a component's program.
+struct ComponentProgram {
+  std::string name;          // default instance name, e.g. "tension_solver"
+  std::string description;   // the --help text
+  double rate_hz = 0.0;      // periodic components: the default cycle rate
+};
+
+/// The main of a component process. C provides:
+///   struct Options;                                    its command-line options
+///   static void add_options(CLI::App&, Options&);
+///   using Config = ...;                                what it runs with
+///   static Config configure(const Options&, NodeOptions&);   files read, validated (may set the rate)
+///   C(NodeRuntime&, Config&);
+/// configure() runs before DDS starts, so that a bad file exits at once with
+/// a message naming file:line. Then: the node runtime, the component, its
+/// cycle at the node's rate (periodic components) or a wait for SIGINT /
+/// SIGTERM / --duration, shutdown(), deactivate().
+template <class C>
+int run_component(int argc, char** argv, const ComponentProgram& program) {
+  CLI::App app{program.description};
+  NodeOptions node_options;
+  node_options.name = program.name;
+  node_options.rate_hz = program.rate_hz;
+  add_node_options(app, node_options);
+  typename C::Options options;
+  C::add_options(app, options);
+  CLI11_PARSE(app, argc, argv);
+  const std::string program_name = "hx_" + program.name;
+  run_node_main(program_name.c_str(), [&]() -> int {
+    typename C::Config config = C::configure(options, node_options);
+    NodeRuntime node(node_options);
+    C component(node, config);
+    node.set_state(NodeState::kRunning);
+    if (component.periodic()) {
+      FixedRateLoop loop(node.period_ns(), node.loop_statistics());
+      while (loop.wait_next(node.stop_flag())) component.cycle(monotonic_ns());
+    } else {
+      while (!node.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    component.shutdown();
+    component.deactivate();
+    return 0;
+  });
+}
+
+}  // namespace hx

@@ -1,0 +1,64 @@
+// The topic registry: the name, type and QoS profile of every topic of the
+// hx contract, in one place. Components declare their ports from it
+// (hx/core/component.h), the CLI and the recorder look topics up in it, and
+// a test checks README.md's topic table against it.
+//
+//   hx::Output<hx::topics::CableCommand> out = output(hx::topics::kCableCommand);
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+#include "hx/cablePubSubTypes.h"
+#include "hx/diagnosticsPubSubTypes.h"
+#include "hx/glovePubSubTypes.h"
+#include "hx/handPubSubTypes.h"
+#include "hx/lookupPubSubTypes.h"
+#include "hx/scenePubSubTypes.h"
+
+namespace hx {
+
+/// A topic of the contract: its name and QoS profile, typed by its PubSubType.
+template <class PubSubTypeT>
+struct TopicSpec {
+  using PubSubType = PubSubTypeT;
+  using Data = typename PubSubTypeT::type;
+  std::string_view name;
+  std::string_view qos_profile;  // config/dds/hx_profiles.xml
+};
+
+namespace topics {
+// Glove loop (seed 000).
+inline constexpr TopicSpec<GloveStatePubSubType> kGloveState{"hx/glove/state", "control_slow"};
+inline constexpr TopicSpec<GloveCommandPubSubType> kGloveCommand{"hx/glove/command", "control_slow"};
+inline constexpr TopicSpec<LookupTablesPubSubType> kLookupTables{"hx/lookup/tables", "latched"};
+inline constexpr TopicSpec<CurveFramesPubSubType> kCurveFrames{"hx/lookup/frames", "control_slow"};
+inline constexpr TopicSpec<CurveHitsPubSubType> kCurveHits{"hx/scene/curve_hits", "control_slow"};
+inline constexpr TopicSpec<SceneInfoPubSubType> kSceneInfo{"hx/scene/info", "latched"};
+// Platform loop (seed 001).
+inline constexpr TopicSpec<CableStatePubSubType> kCableState{"hx/cable/state", "control_fast"};
+inline constexpr TopicSpec<EffectorStatePubSubType> kCableEffector{"hx/cable/effector", "control_fast"};
+inline constexpr TopicSpec<HandPosePubSubType> kHandPose{"hx/hand/pose", "control_fast"};
+inline constexpr TopicSpec<WrenchRequestPubSubType> kWrenchRequest{"hx/cable/wrench_request", "control_fast"};
+inline constexpr TopicSpec<CableCommandPubSubType> kCableCommand{"hx/cable/command", "control_fast"};
+inline constexpr TopicSpec<EffectorContactPubSubType> kEffectorContact{"hx/scene/effector_contact", "control_fast"};
+inline constexpr TopicSpec<CableSimTruthPubSubType> kCableSimTruth{"hx/cable/sim_truth", "control_fast"};
+// Every component.
+inline constexpr TopicSpec<ComponentStatusPubSubType> kStatus{"hx/diagnostics/status", "diagnostics"};
+}  // namespace topics
+
+/// A registry entry without its C++ type (for the CLI, the recorder and docs).
+struct TopicInfo {
+  std::string_view name;
+  std::string_view type_name;    // as on the wire: "hx::CableState"
+  std::string_view qos_profile;
+  std::string_view writers;      // which component writes it
+  std::string_view summary;      // one line
+};
+
+/// Every topic of the contract, in the order of README.md's table.
+const std::vector<TopicInfo>& topic_registry();
+/// The entry of `name`, or nullptr for a topic outside the contract.
+const TopicInfo* find_topic(std::string_view name);
+
+}  // namespace hx

@@ -1,0 +1,236 @@
+// The component base (hx/core/component.h), in one process over real DDS:
+// inputs call their handlers in order and one at a time per strand, timers
+// fire once at (never before) their deadline and can be re-armed or
+// cancelled, watchdogs fire once per silence and re-arm when fed, nothing
+// runs after shutdown(), and the topic registry agrees with the types.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "hx/core/component.h"
+#include "hx/core/topics.h"
+
+namespace hx {
+namespace {
+
+constexpr int64_t kMs = 1'000'000;
+
+NodeOptions options(int domain) {
+  NodeOptions o;
+  o.name = "component_test";
+  o.domain_id = domain;
+  o.log_level = "warn";
+  return o;
+}
+
+bool wait_until(const std::function<bool()>& condition, double seconds = 5.0) {
+  const int64_t end = monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
+  while (monotonic_ns() < end) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return condition();
+}
+
+/// Two inputs on one strand, a timer and a watchdog.
+class Probe : public Component {
+ public:
+  explicit Probe(NodeRuntime& node)
+      : Component(node),
+        deadline_timer(timer([this](int64_t now) { timer_fired_ns.push_back(now); })),
+        state_watchdog(watchdog("state", 20 * kMs, [this](int64_t now) { watchdog_fired_ns.push_back(now); })) {
+    reliable.emplace(node.participant().reader_qos("control_slow"));
+    reliable->history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
+    InputOptions in_order;
+    in_order.qos = reliable;
+    state_in = &input(topics::kCableState, [this](const CableState& s, const Received& r) { on_sample(s.header().seq(), r); },
+                      in_order);
+    command_in = &input(topics::kCableCommand,
+                        [this](const CableCommand& c, const Received& r) { on_sample(1'000'000 + c.header().seq(), r); },
+                        in_order);
+  }
+  void on_sample(uint64_t id, const Received& r) {
+    if (inside.exchange(true)) overlapped = true;  // another handler of this strand is running
+    seen.push_back(id);
+    last_receive_ns = r.receive_ns;
+    state_watchdog.feed(r.receive_ns);
+    std::this_thread::sleep_for(std::chrono::microseconds(50));  // widen the window for an overlap
+    inside = false;
+  }
+
+  std::optional<eprosima::fastdds::dds::DataReaderQos> reliable;
+  Input<CableStatePubSubType>* state_in = nullptr;
+  Input<CableCommandPubSubType>* command_in = nullptr;
+  Timer& deadline_timer;
+  Watchdog& state_watchdog;
+  std::vector<uint64_t> seen;           // guarded by the strand
+  std::vector<int64_t> timer_fired_ns;  // guarded by the strand
+  std::vector<int64_t> watchdog_fired_ns;
+  std::atomic<bool> inside{false}, overlapped{false};
+  int64_t last_receive_ns = 0;
+};
+
+/// A writer of the same topics in another participant (another "process").
+struct Sender {
+  explicit Sender(int domain)
+      : participant(ParticipantOptions{domain, "", "hx_loopback", "sender"}),
+        state_out(participant, "hx/cable/state", reliable_keep_all(participant), "sender"),
+        command_out(participant, "hx/cable/command", reliable_keep_all(participant), "sender") {}
+  static eprosima::fastdds::dds::DataWriterQos reliable_keep_all(Participant& p) {
+    auto qos = p.writer_qos("control_slow");
+    qos.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
+    return qos;
+  }
+  Participant participant;
+  Writer<CableStatePubSubType> state_out;
+  Writer<CableCommandPubSubType> command_out;
+};
+
+TEST(Component, InputsCallTheirHandlersInOrderOneAtATimePerStrand) {
+  NodeRuntime node(options(42));
+  Probe probe(node);
+  Sender sender(42);
+  ASSERT_TRUE(wait_until([&] {
+    return sender.state_out.matched_readers() > 0 && sender.command_out.matched_readers() > 0 &&
+           probe.state_in->matched_writers() > 0 && probe.command_in->matched_writers() > 0;
+  }));
+  CableState state;
+  CableCommand command;
+  for (int k = 0; k < 200; ++k) {  // both topics at once: two middleware threads deliver
+    sender.state_out.write(state);
+    sender.command_out.write(command);
+  }
+  ASSERT_TRUE(wait_until([&] { return probe.state_in->received() == 200 && probe.command_in->received() == 200; }));
+  probe.shutdown();
+  EXPECT_FALSE(probe.overlapped.load());
+  ASSERT_EQ(probe.seen.size(), 400u);
+  uint64_t last_state = 0, last_command = 1'000'000;
+  for (uint64_t id : probe.seen) {
+    if (id < 1'000'000) {
+      EXPECT_EQ(id, last_state + 1);
+      last_state = id;
+    } else {
+      EXPECT_EQ(id, last_command + 1);
+      last_command = id;
+    }
+  }
+}
+
+TEST(Component, NothingRunsAfterShutdown) {
+  NodeRuntime node(options(43));
+  Probe probe(node);
+  Sender sender(43);
+  ASSERT_TRUE(wait_until([&] { return sender.state_out.matched_readers() > 0 && probe.state_in->matched_writers() > 0; }));
+  CableState state;
+  sender.state_out.write(state);
+  ASSERT_TRUE(wait_until([&] { return probe.state_in->received() == 1; }));
+  probe.deadline_timer.arm(monotonic_ns() + 30 * kMs);
+  probe.shutdown();
+  for (int k = 0; k < 20; ++k) sender.state_out.write(state);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(probe.seen.size(), 1u);
+  EXPECT_TRUE(probe.timer_fired_ns.empty());
+}
+
+TEST(Component, TimerFiresOnceNeverBeforeItsDeadlineAndCanBeRearmedOrCancelled) {
+  NodeRuntime node(options(44));
+  Probe probe(node);
+  Strand& strand = probe.default_strand();
+  int64_t first_deadline = 0;
+  {
+    std::lock_guard<std::mutex> lock(strand.mutex());
+    first_deadline = monotonic_ns() + 5 * kMs;
+    probe.deadline_timer.arm(first_deadline);
+  }
+  ASSERT_TRUE(wait_until([&] {
+    std::lock_guard<std::mutex> lock(strand.mutex());
+    return !probe.timer_fired_ns.empty();
+  }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  {
+    std::lock_guard<std::mutex> lock(strand.mutex());
+    ASSERT_EQ(probe.timer_fired_ns.size(), 1u);
+    EXPECT_GE(probe.timer_fired_ns[0], first_deadline);
+    EXPECT_FALSE(probe.deadline_timer.armed());
+    // Re-armed later before it fires: it fires once, at the later deadline.
+    probe.deadline_timer.arm(monotonic_ns() + 5 * kMs);
+    first_deadline = monotonic_ns() + 15 * kMs;
+    probe.deadline_timer.arm(first_deadline);
+  }
+  ASSERT_TRUE(wait_until([&] {
+    std::lock_guard<std::mutex> lock(strand.mutex());
+    return probe.timer_fired_ns.size() >= 2;
+  }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  {
+    std::lock_guard<std::mutex> lock(strand.mutex());
+    ASSERT_EQ(probe.timer_fired_ns.size(), 2u);
+    EXPECT_GE(probe.timer_fired_ns[1], first_deadline);
+    probe.deadline_timer.arm(monotonic_ns() + 5 * kMs);
+    probe.deadline_timer.cancel();
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  std::lock_guard<std::mutex> lock(strand.mutex());
+  EXPECT_EQ(probe.timer_fired_ns.size(), 2u);
+}
+
+TEST(Component, WatchdogFiresOncePerSilenceAndRearmsWhenFed) {
+  NodeRuntime node(options(45));
+  Probe probe(node);
+  Strand& strand = probe.default_strand();
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));  // never fed: never fires
+  EXPECT_EQ(probe.state_watchdog.timeouts(), 0u);
+  int64_t fed_ns = 0;
+  {
+    std::lock_guard<std::mutex> lock(strand.mutex());
+    fed_ns = monotonic_ns();
+    probe.state_watchdog.feed(fed_ns);
+  }
+  ASSERT_TRUE(wait_until([&] { return probe.state_watchdog.timeouts() == 1; }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));  // still silent: no second expiry
+  EXPECT_EQ(probe.state_watchdog.timeouts(), 1u);
+  EXPECT_TRUE(probe.state_watchdog.expired());
+  {
+    std::lock_guard<std::mutex> lock(strand.mutex());
+    ASSERT_EQ(probe.watchdog_fired_ns.size(), 1u);
+    EXPECT_GE(probe.watchdog_fired_ns[0] - fed_ns, 20 * kMs);
+    probe.state_watchdog.feed(monotonic_ns());
+    EXPECT_FALSE(probe.state_watchdog.expired());
+  }
+  ASSERT_TRUE(wait_until([&] { return probe.state_watchdog.timeouts() == 2; }));
+}
+
+TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
+  EXPECT_EQ(topic_registry().size(), 14u);
+  auto check = [](const auto& spec) {
+    using P = typename std::decay_t<decltype(spec)>::PubSubType;
+    const TopicInfo* info = find_topic(spec.name);
+    ASSERT_NE(info, nullptr) << spec.name;
+    EXPECT_EQ(info->type_name, P().getName()) << spec.name;
+    EXPECT_EQ(info->qos_profile, spec.qos_profile) << spec.name;
+    bool known = false;
+    for (const char* p : kQosProfiles) known = known || spec.qos_profile == p;
+    EXPECT_TRUE(known) << spec.name;
+  };
+  check(topics::kGloveState);
+  check(topics::kGloveCommand);
+  check(topics::kLookupTables);
+  check(topics::kCurveFrames);
+  check(topics::kCurveHits);
+  check(topics::kSceneInfo);
+  check(topics::kCableState);
+  check(topics::kCableEffector);
+  check(topics::kHandPose);
+  check(topics::kWrenchRequest);
+  check(topics::kCableCommand);
+  check(topics::kEffectorContact);
+  check(topics::kCableSimTruth);
+  check(topics::kStatus);
+  EXPECT_EQ(find_topic("hx/no/such"), nullptr);
+}
+
+}  // namespace
+}  // namespace hx

@@ -1,0 +1,3 @@
+driver: sim
+side: left
+sim: {}

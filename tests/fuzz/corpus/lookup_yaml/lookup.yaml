@@ -1,0 +1,20 @@
+# Lookup service (components/lookup): sampled forward model and F⁻¹.
+samples: 128                    # vertices per finger curve, β uniform in [0, 1]
+joint_angle_attributes: false   # also store every driven joint angle per vertex
+mode: intersection              # intersection | god_object (seed 000 VII-A: intersection is more stable)
+refinement: none                # none | exact (re-evaluate F inside the hit segment)
+refine_iterations: 6
+god_object_contact_margin_m: 0.0
+materials:                      # id -> stiffness a in [0, 1.5]
+  - {id: 0, name: default, stiffness: 1.0}
+  - {id: 1, name: soft, stiffness: 0.3}
+  - {id: 2, name: rigid, stiffness: 1.5}
+# Service node (hx_lookup_service, components/lookup/node):
+hand_model: ../hand/right.yaml  # relative to this file
+side: right                     # right | left (left = right mirrored in x)
+command_rate_hz: 30             # frames and commands (seed 000 VII-C: 30 Hz)
+max_answer_age_frames: 3        # curve hits older than this many frames: stiffness 0
+pose_timeout_ms: 200            # no valid hx/hand/pose for longer -> fixed_hand_pose
+fixed_hand_pose:                # world_from_palm (wrist frame) when no platform runs
+  position: [0.0, 0.0, 0.15]    # above config/scenes/analytic_book.yaml's book
+  rpy_deg: [0, 0, 0]            # palm down: wrist x = world x, y = world y, z (dorsal) = world z

@@ -1,0 +1,184 @@
+// Fuzz target: hx/cable/command from the wire to the actuating units, as the
+// cable gateway node runs it. Input: byte 0 is the scenario (below), the
+// rest is the serialized sample as Fast DDS hands it to the type on
+// reception (encapsulation first): hx::CableCommandPubSubType::deserialize
+// on a SerializedPayload_t, then from_message (gateway/cable/node/
+// cable_messages.h), CommandGuard::submit (the validation unit) and
+// CommandGuard::update, then InnerLoop::update for a few cycles; the
+// project's own limits and gains (config/cable/gateway.yaml and
+// platform.yaml, the sim driver's controller).
+//
+// Scenario byte: bit 0 the inner loop's mode (hybrid / position_only, as
+// the gateway's --mode; a command's own mode is only checked), bit 1 a good
+// command before the fuzzed one (else the guard starts from the measured
+// tensions only), bit 2 a run past the command timeout into the safe ramp,
+// bits 3-4 non-finite readings on some periods.
+//
+// Invariants after every cycle (as gateway/cable/test/command_property_test.cc):
+// the setpoint's tensions finite in [Tmin, Tmax], lengths in [0, diagonal],
+// a known mode, every grasp stop value finite and within its limits; the
+// motor forces finite in [min_force, max_force], the stop force finite in
+// [0, limit], the velocity estimates finite; a rejected command changes
+// nothing that a good one set.
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include "cable_messages.h"
+#include "fuzz_support.h"
+#include "hx/cable_gateway/cable_gateway.h"
+#include "hx/cable_gateway/command_guard.h"
+#include "hx/cable_gateway/inner_loop.h"
+#include "hx/cable_gateway/sim_driver.h"
+#include "hx/cablePubSubTypes.h"
+
+namespace gw = hx::cable_gateway;
+using hx::fuzz::within;
+
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+struct Setup {
+  gw::SafetyParams safety;
+  gw::InnerLoopParams loop;
+};
+
+const Setup& setup() {
+  static const Setup s = [] {
+    Setup out;
+    const gw::GatewayConfig config = gw::load_gateway_config(hx::fuzz::source_dir() + "/config/cable/gateway.yaml");
+    out.safety = config.safety;
+    // The loop the sim driver runs on its units (SimCableDriver::configure).
+    const gw::SimParams sim = gw::load_sim_params(config.driver_section, config.platform);
+    out.loop = sim.controller;
+    out.loop.max_force_n = sim.unit.motor.max_force_n;
+    out.loop.axial_stiffness_n = sim.unit.string.axial_stiffness_n;
+    out.loop.stretch_compensation = sim.stretch_compensation;
+    return out;
+  }();
+  return s;
+}
+
+bool setpoint_within(const gw::CableSetpoint& out, const gw::CableCommandLimits& l) {
+  bool ok = static_cast<std::uint8_t>(out.mode) <= 1;
+  const gw::GraspStop& g = out.grasp_stop;
+  for (int s = 0; s < gw::kStringCount; ++s) {
+    ok = ok && within(out.tensions_n[s], l.tension_min_n, l.tension_max_n) && within(out.lengths_m[s], 0.0, l.length_max_m) &&
+         within(g.radius_per_length[s], -l.radius_per_length_max, l.radius_per_length_max) &&
+         within(g.tension_per_grasp_n[s], 0.0, l.tension_per_grasp_max);
+  }
+  const hx::tension::GraspStopLimits& gl = l.grasp_stop;
+  const bool radius_ok = within(g.radius_m, gl.radius_min_m, gl.radius_max_m) || (!g.active && g.radius_m == 0.0);
+  return ok && radius_ok && within(g.stiffness_n_per_m, 0.0, gl.stiffness_max_n_per_m) &&
+         within(g.damping_n_s_per_m, 0.0, gl.damping_max_n_s_per_m) &&
+         within(g.integral_n_per_m_s, 0.0, gl.integral_max_n_per_m_s) && within(g.force_limit_n, 0.0, gl.force_limit_max_n) &&
+         within(g.reference_radius_m, 0.0, l.length_max_m);
+}
+
+// Field by field (the structs have padding).
+bool same(const gw::CableSetpoint& a, const gw::CableSetpoint& b) {
+  const gw::GraspStop& x = a.grasp_stop;
+  const gw::GraspStop& y = b.grasp_stop;
+  return a.tensions_n == b.tensions_n && a.lengths_m == b.lengths_m && a.mode == b.mode && x.active == y.active &&
+         x.radius_m == y.radius_m && x.stiffness_n_per_m == y.stiffness_n_per_m &&
+         x.damping_n_s_per_m == y.damping_n_s_per_m && x.integral_n_per_m_s == y.integral_n_per_m_s &&
+         x.force_limit_n == y.force_limit_n && x.reference_radius_m == y.reference_radius_m &&
+         x.radius_per_length == y.radius_per_length && x.tension_per_grasp_n == y.tension_per_grasp_n;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  setup();
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 1) return 0;
+  const std::uint8_t scenario = data[0];
+  const Setup& s = setup();
+  const gw::CableCommandLimits& limits = s.safety.command;
+
+  // Reception: the payload as the RTPS layer fills it, the type's deserialize.
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size - 1));
+  if (size > 1) std::memcpy(payload.data, data + 1, size - 1);
+  payload.length = static_cast<std::uint32_t>(size - 1);
+  hx::CableCommandPubSubType type;
+  hx::CableCommand message;
+  if (!type.deserialize(&payload, &message)) return 0;  // Fast DDS drops the sample
+
+  gw::CableSetpoint command;
+  gw::from_message(message, command);
+
+  gw::CommandGuard guard(s.safety);
+  gw::InnerLoop loop(s.loop);
+  gw::StringArray tensions{}, lengths{};
+  tensions.fill(2.0);
+  lengths.fill(0.8);
+  guard.reset(tensions, 0);
+  loop.reset(lengths);
+  const gw::ControlMode loop_mode = (scenario & 1) ? gw::ControlMode::position_only : gw::ControlMode::hybrid;
+  int period = 0;
+  auto cycle = [&](std::int64_t now) {
+    gw::CableSetpoint out = guard.update(now);
+    HX_FUZZ_CHECK(setpoint_within(out, limits));
+    out.mode = loop_mode;  // CableGateway::cycle: the gateway's mode runs the units
+    ++period;
+    const bool faulty = ((scenario >> 3) & 3) != 0 && period % (1 + ((scenario >> 3) & 3)) == 0;
+    for (int i = 0; i < gw::kStringCount; ++i) {
+      tensions[i] = faulty && i == period % gw::kStringCount ? std::numeric_limits<double>::quiet_NaN()
+                                                              : out.tensions_n[i];
+      lengths[i] = 0.8 + 1e-4 * period;
+    }
+    const gw::StringArray& force = loop.update(tensions, lengths, out);
+    for (int i = 0; i < gw::kStringCount; ++i) {
+      HX_FUZZ_CHECK(within(force[i], s.loop.min_force_n, s.loop.max_force_n));
+      HX_FUZZ_CHECK(std::isfinite(loop.velocity_estimate_mps()[i]));
+    }
+    HX_FUZZ_CHECK(within(loop.grasp_stop_force_n(), 0.0, std::max(0.0, out.grasp_stop.force_limit_n)));
+    HX_FUZZ_CHECK(std::isfinite(loop.grasp_stop_radius_estimate_m()));
+  };
+
+  std::int64_t now = 0;
+  if (scenario & 2) {
+    gw::CableSetpoint good;
+    good.tensions_n.fill(5.0);
+    good.lengths_m.fill(0.8);
+    now += kMs;
+    HX_FUZZ_CHECK(guard.submit(good, now));
+    for (int k = 0; k < 3; ++k) cycle(now += kMs);
+  }
+  // The command arrives every cycle, as the solver sends it (a single one
+  // would time out after command_timeout_ms).
+  gw::CommandGuard without = guard;  // the same guard, never given the fuzzed command
+  bool accepted = false;
+  for (int k = 0; k < 12; ++k) {  // the slew limit reaches any target in 10
+    now += kMs;
+    accepted = guard.submit(command, now);
+    if (!accepted) {
+      // A rejected command changes nothing: the output is what it would have been.
+      HX_FUZZ_CHECK(guard.last_check().rejected_field != nullptr);
+      HX_FUZZ_CHECK(same(gw::CommandGuard(guard).update(now), without.update(now)));
+    }
+    cycle(now);
+  }
+  if (accepted) {
+    // The output is the clamped command exactly.
+    gw::CableSetpoint expected;
+    HX_FUZZ_CHECK(gw::check_cable_command(command, limits, expected).accepted);
+    HX_FUZZ_CHECK(same(guard.update(now), expected));
+  }
+  if (scenario & 4) {
+    // Silence past the timeout: the ramp to Tmin, then held.
+    const std::int64_t end = now + s.safety.command_timeout_ns + s.safety.safe_ramp_ns + 3 * kMs;
+    while (now < end) cycle(now += kMs);
+    const gw::CableSetpoint& safe = guard.update(now);
+    HX_FUZZ_CHECK(guard.counters().timed_out);
+    for (double t : safe.tensions_n) HX_FUZZ_CHECK(t == limits.tension_min_n);
+    HX_FUZZ_CHECK(!safe.grasp_stop.active);
+  }
+  return 0;
+}

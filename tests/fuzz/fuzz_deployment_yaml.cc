@@ -1,0 +1,55 @@
+// Fuzz target: the deployment file loader behind `hx launch`
+// (config/deploy/*.yaml), hx::launch::load_deployment(file, binary_dir).
+// Input: the YAML text, written to a scratch directory as
+// deploy/deployment.yaml; the binary directory next to it holds empty
+// executables named as the project's nodes, so that commands resolve as
+// they would next to hx (the loader checks they are executable there).
+//
+// A bad file ends in an exception (hx::ConfigError, std::exception from
+// yaml-cpp's conversions); an accepted one must be launchable: a non-empty
+// list of nodes with unique names, commands that resolve, delays within
+// [0, 60] s, an existing working directory.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <exception>
+#include <set>
+#include <string>
+
+#include "fuzz_support.h"
+#include "hx/launch/deployment.h"
+
+namespace {
+
+std::string binary_dir() { return hx::fuzz::scratch_dir() + "/bin"; }
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  for (const char* node : {"hx_probe", "hx_recorder", "hx_cable_gateway", "hx_tension_solver", "hx_demo_environment",
+                           "hx_scene_service", "hx_lookup_service", "hx_dexmo_gateway", "hx_analytic_scene"}) {
+    const std::string path = binary_dir() + "/" + node;
+    hx::fuzz::write_file(path, std::string("#!/bin/sh\nexit 0\n"));
+    ::chmod(path.c_str(), 0755);
+  }
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string file = hx::fuzz::scratch_dir() + "/deploy/deployment.yaml";
+  hx::fuzz::write_file(file, data, size);
+  try {
+    const hx::launch::Deployment d = hx::launch::load_deployment(file, binary_dir());
+    HX_FUZZ_CHECK(!d.nodes.empty());
+    HX_FUZZ_CHECK(!d.working_directory.empty() && ::access(d.working_directory.c_str(), X_OK) == 0);
+    std::set<std::string> names;
+    for (const hx::launch::NodeSpec& n : d.nodes) {
+      HX_FUZZ_CHECK(names.insert(n.name).second);
+      HX_FUZZ_CHECK(hx::fuzz::within(n.start_delay_s, 0.0, 60.0));
+      const std::string resolved = hx::launch::resolve_command(n.command, binary_dir());
+      HX_FUZZ_CHECK(resolved.find('/') == std::string::npos || ::access(resolved.c_str(), X_OK) == 0);
+    }
+  } catch (const std::exception&) {
+  }
+  return 0;
+}

@@ -1,0 +1,125 @@
+// Fuzz target: hx/glove/command from the wire to the glove, as the glove
+// gateway node runs it. Input: byte 0 is the scenario (bit 0: a good command
+// first; bit 1: a run past the command timeout afterwards), the rest is the
+// serialized sample as Fast DDS hands it to the type on reception:
+// hx::GloveCommandPubSubType::deserialize on a SerializedPayload_t, then
+// from_message (gateway/dexmo/node/glove_messages.h), CommandSafety::submit
+// (the validation unit) and output(), written to the project's simulated
+// glove (config/glove/sim.yaml) and read back.
+//
+// Invariants (as gateway/dexmo/test/command_property_test.cc): every
+// output target in [0, 1], stiffness in [0, a_max], a known direction; a
+// rejected command leaves the output as it was, an accepted one is the
+// clamped command exactly; after the timeout every stiffness is 0; what the
+// glove reports applying is within the same limits.
+#include <cstring>
+#include <memory>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include "fuzz_support.h"
+#include "glove_messages.h"
+#include "hx/dexmo_gateway/command_safety.h"
+#include "hx/dexmo_gateway/gateway_config.h"
+#include "hx/glovePubSubTypes.h"
+
+namespace gw = hx::dexmo_gateway;
+using hx::fuzz::within;
+
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+std::string& config_text() {
+  static std::string text;
+  return text;
+}
+
+bool same(const gw::GloveCommand& a, const gw::GloveCommand& b) {
+  for (int f = 0; f < gw::kFingerCount; ++f) {
+    const gw::FingerCommand& x = a.fingers[f];
+    const gw::FingerCommand& y = b.fingers[f];
+    if (x.target_bend != y.target_bend || x.stiffness != y.stiffness || x.direction != y.direction ||
+        x.enabled != y.enabled)
+      return false;
+  }
+  return true;
+}
+
+void check_output(const gw::GloveCommand& out, double max_stiffness) {
+  for (const gw::FingerCommand& f : out.fingers) {
+    HX_FUZZ_CHECK(within(f.target_bend, 0.0, 1.0));
+    HX_FUZZ_CHECK(within(f.stiffness, 0.0, max_stiffness));
+    HX_FUZZ_CHECK(static_cast<std::uint8_t>(f.direction) <= 1);
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  config_text() = hx::fuzz::read_file(hx::fuzz::source_dir() + "/config/glove/sim.yaml");
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 1) return 0;
+  const std::uint8_t scenario = data[0];
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size - 1));
+  if (size > 1) std::memcpy(payload.data, data + 1, size - 1);
+  payload.length = static_cast<std::uint32_t>(size - 1);
+  hx::GloveCommandPubSubType type;
+  hx::GloveCommand message;
+  if (!type.deserialize(&payload, &message)) return 0;  // Fast DDS drops the sample
+  gw::GloveCommand command;
+  gw::from_message(message, command);
+
+  gw::GatewayConfig config = gw::parse_gateway_config(config_text(), "config/glove/sim.yaml");
+  const double a_max = config.safety.max_stiffness;
+  gw::CommandSafety safety(config.safety);
+  HX_FUZZ_CHECK(config.driver->start(0) == gw::DriverStatus::ok);
+  std::int64_t now = 0;
+  auto send = [&](const gw::GloveCommand& out) {
+    check_output(out, a_max);
+    config.driver->write(now, out);
+    gw::GloveReading reading;
+    if (config.driver->read(now, reading) == gw::DriverStatus::ok) {
+      for (int f = 0; f < gw::kFingerCount; ++f) {
+        HX_FUZZ_CHECK(within(reading.applied_target[f], 0.0, 1.0));
+        HX_FUZZ_CHECK(within(reading.applied_stiffness[f], 0.0, a_max));
+        HX_FUZZ_CHECK(within(reading.bend[f], 0.0, 1.0));
+      }
+    }
+  };
+  if (scenario & 1) {
+    gw::GloveCommand good;
+    for (gw::FingerCommand& f : good.fingers) f = gw::FingerCommand{0.5, 1.0, gw::ConstraintDirection::dorsal, true};
+    now += 10 * kMs;
+    HX_FUZZ_CHECK(safety.submit(now, good));
+    send(safety.output(now));
+  }
+  const gw::GloveCommand before = safety.output(now);
+  now += 10 * kMs;
+  if (safety.submit(now, command)) {
+    gw::GloveCommand expected;
+    HX_FUZZ_CHECK(gw::check_glove_command(command, gw::GloveCommandLimits{a_max}, expected).accepted);
+    HX_FUZZ_CHECK(same(safety.output(now), expected));
+  } else {
+    HX_FUZZ_CHECK(safety.last_check().rejected_field != nullptr);
+    gw::GloveCommand kept = before;
+    if (!(scenario & 1))
+      for (gw::FingerCommand& f : kept.fingers) f.stiffness = 0.0;  // no command yet: stiffness 0
+    HX_FUZZ_CHECK(same(safety.output(now), kept));
+  }
+  for (int k = 0; k < 3; ++k) {
+    now += 10 * kMs;
+    send(safety.output(now));
+  }
+  if (scenario & 2) {
+    now += config.safety.command_timeout_ns + 10 * kMs;
+    const gw::GloveCommand& out = safety.output(now);
+    HX_FUZZ_CHECK(safety.timed_out());
+    for (const gw::FingerCommand& f : out.fingers) HX_FUZZ_CHECK(f.stiffness == 0.0);
+    send(out);
+  }
+  return 0;
+}
