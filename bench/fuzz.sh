@@ -102,8 +102,8 @@ for t in "${targets[@]}"; do
   done
   status=0
   wait "$pid" || status=$?
-  execs=$(sed -nE 's/^stat::number_of_executed_units: ([0-9]+)/\1/p' "$run/fuzz.log" | tail -1)
-  rate=$(sed -nE 's/^stat::average_exec_per_sec: ([0-9]+)/\1/p' "$run/fuzz.log" | tail -1)
+  execs=$(sed -nE 's/^stat::number_of_executed_units:[[:space:]]+([0-9]+)/\1/p' "$run/fuzz.log" | tail -1)
+  rate=$(sed -nE 's/^stat::average_exec_per_sec:[[:space:]]+([0-9]+)/\1/p' "$run/fuzz.log" | tail -1)
   crashes=$(find "$run/crashes" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
   if [[ $status -ne 0 && $crashes -eq 0 ]]; then
     crashes=1  # died without an artifact (e.g. a fatal signal in the runtime): see the log

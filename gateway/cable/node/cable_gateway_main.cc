@@ -1,30 +1,31 @@
-// hx_cable_gateway — the 8 actuating units of the string platform.
+// hx_cable_gateway — the 8 actuating units of the string platform. A device
+// gateway: it owns the platform's clock (cycle_rate_hz, 1 kHz).
 //
 // Reads                                  Writes
-//   hx/cable/command  control_fast, 1 kHz  hx/cable/state      control_fast, 1 kHz
-//                                          hx/cable/sim_truth  control_fast, 1 kHz (sim driver only)
+//   hx/cable/command  control_fast, 1 kHz  hx/cable/state      control_fast, every cycle
+//                                          hx/cable/sim_truth  control_fast, every cycle (sim driver only)
 //                                          hx/diagnostics/status 1 Hz
 //
-// Each 1 ms cycle: take the newest command (through the safety guard:
-// clamped to [Tmin, Tmax], slew limited, non-finite rejected and counted;
-// no command for command_timeout_ms → ramp to Tmin), read the units, write
-// the guarded setpoint, publish the state. The driver runs its own inner
-// hybrid position/force loop (sim: PID on tension + encoder feed-forward).
+// Each cycle: take the newest command (through the safety guard: every
+// field checked, clamped to its range, slew limited, non-finite rejected and
+// counted; no command for command_timeout_ms → ramp to Tmin), read the
+// units, write the guarded setpoint, publish the state. The driver runs the
+// inner hybrid position/force loop (sim: PID on tension + encoder feed-forward).
+//
+// Loop latency: each command names the state it answers (cable_state_seq).
+// The gateway times, for every command, its publication of that state to the
+// command's arrival (answer_latency_p50_us / _p99_us in ComponentStatus and
+// `hx status`), and counts the cycles that start without the answer to the
+// previous cycle's state (stale_cycles; stale_permille over the last second).
 #include <spdlog/spdlog.h>
 
-#include <cstdio>
+#include <array>
 
 #include "cable_messages.h"
 #include "hx/cable_gateway/cable_gateway.h"
 #include "hx/cable_gateway/sim_driver.h"
-#include "hx/cablePubSubTypes.h"
-#include "hx/core/clock.h"
-#include "hx/core/config.h"
-#include "hx/core/loop.h"
+#include "hx/core/component.h"
 #include "hx/core/msg_eigen.h"
-#include "hx/core/node.h"
-#include "hx/core/stop.h"
-#include "hx/core/topic_io.h"
 
 #ifndef HX_CONFIG_DIR
 #define HX_CONFIG_DIR "config"
@@ -36,97 +37,187 @@ namespace gw = hx::cable_gateway;
 
 void to_pose(const hx::tension::EffectorPose& in, hx::Pose& out) { hx::to_msg(in.position_m, in.orientation, out); }
 
+class CableGatewayNode final : public hx::Component {
+ public:
+  struct Options {
+    std::string config_file = std::string(HX_CONFIG_DIR) + "/cable/gateway.yaml";
+    std::string mode = "hybrid";
+  };
+  struct Config {
+    gw::GatewayConfig gateway;
+    gw::ControlMode mode;
+    std::string config_file;
+  };
+  static void add_options(CLI::App& app, Options& o) {
+    app.add_option("--config", o.config_file, "Gateway configuration (YAML)")->capture_default_str();
+    app.add_option("--mode", o.mode, "Inner loop: hybrid (the paper's position/force) or position_only")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"hybrid", "position_only"}));
+  }
+  static Config configure(const Options& o, hx::NodeOptions& node) {
+    Config c{gw::load_gateway_config(o.config_file),
+             o.mode == "position_only" ? gw::ControlMode::position_only : gw::ControlMode::hybrid, o.config_file};
+    node.rate_hz = c.gateway.cycle_rate_hz;
+    return c;
+  }
+
+  CableGatewayNode(hx::NodeRuntime& node, const Config& config)
+      : Component(node),
+        gateway_(make_driver(config), config.gateway.safety),
+        state_out_(output(hx::topics::kCableState)),
+        latency_(node.histogram("answer_latency")),
+        timeouts_(node.metric("timeouts")),
+        rejected_(node.metric("rejected")),
+        driver_errors_(node.metric("driver_errors")),
+        stale_cycles_(node.metric("stale_cycles")),
+        stale_permille_(node.metric("stale_permille")) {
+    const gw::ConfigureResult configured =
+        gateway_.configure(config.gateway.driver_section, config.gateway.platform, hx::monotonic_ns());
+    if (!configured.ok) throw hx::ConfigError(configured.message);
+    gateway_.set_mode(config.mode);
+    mode_ = config.mode;
+    sim_ = dynamic_cast<gw::SimCableDriver*>(&gateway_.driver());
+    if (sim_) truth_out_ = &output(hx::topics::kCableSimTruth);
+    input(hx::topics::kCableCommand, [this](const hx::CableCommand& c, const hx::Received& r) { on_command(c, r); });
+    spdlog::info("{} running: driver {}, {} mode, {} Hz, timeout {} ms", name(), config.gateway.driver_name,
+                 config.mode == gw::ControlMode::hybrid ? "hybrid" : "position_only", config.gateway.cycle_rate_hz,
+                 config.gateway.safety.command_timeout_ns / 1e6);
+  }
+
+  bool periodic() const override { return true; }
+
+  void cycle(int64_t now) override {
+    // What the command input left since the last cycle (held only for the copy).
+    bool have_command = false, commands_seen = false;
+    uint64_t answered_seq = 0;
+    with(default_strand(), [&] {
+      have_command = mailbox_full_;
+      if (have_command) command_ = mailbox_;
+      mailbox_full_ = false;
+      answered_seq = answered_seq_;
+      commands_seen = commands_seen_;
+    });
+    if (have_command) {
+      gw::from_message(command_, setpoint_);
+      gateway_.submit_command(setpoint_, now);
+    }
+    const gw::SafetyCounters& counters = gateway_.safety_counters();
+    // Did the previous cycle's state get its answer before this cycle?
+    if (state_out_.last_seq() > 0 && commands_seen && !counters.timed_out) {
+      ++window_cycles_;
+      if (answered_seq < state_out_.last_seq()) {
+        ++window_stale_;
+        stale_cycles_.store(static_cast<double>(++stale_cycles_total_), std::memory_order_relaxed);
+      }
+    }
+    if (now - window_start_ns_ >= 1'000'000'000) {
+      stale_permille_.store(window_cycles_ ? 1000.0 * window_stale_ / window_cycles_ : 0.0, std::memory_order_relaxed);
+      window_cycles_ = window_stale_ = 0;
+      window_start_ns_ = now;
+    }
+
+    const gw::CycleResult result = gateway_.cycle(now, reading_);
+    if (!result.ok()) driver_errors_.store(static_cast<double>(++driver_errors_total_), std::memory_order_relaxed);
+    const gw::CableSetpoint& applied = gateway_.last_setpoint();
+    for (int i = 0; i < gw::kStringCount; ++i) {
+      state_.length_m()[i] = reading_.lengths_m[i];
+      state_.tension_n()[i] = reading_.tensions_n[i];
+      // What the inner loop applies: the set point plus the local grasp stop.
+      state_.commanded_n()[i] = applied.tensions_n[i] + reading_.grasp_stop_force_n * applied.grasp_stop.tension_per_grasp_n[i];
+      state_.unit_status()[i] = static_cast<uint8_t>(reading_.unit_status[i]);
+    }
+    state_.grasp_stop_force_n(reading_.grasp_stop_force_n);
+    state_.mode(counters.timed_out ? hx::CABLE_SAFE
+                                   : (mode_ == gw::ControlMode::hybrid ? hx::CABLE_HYBRID : hx::CABLE_POSITION_ONLY));
+    state_.commands_accepted(counters.commands_accepted);
+    state_.commands_rejected(counters.commands_rejected_non_finite);
+    state_.commands_clamped(counters.values_clamped);
+    state_.command_timeouts(counters.timeouts);
+    // Its publication time, before the write: the answer may arrive before write() returns.
+    const uint64_t seq = state_out_.last_seq() + 1;
+    const int64_t published_ns = hx::monotonic_ns();
+    with(default_strand(), [&] { published_[seq % published_.size()] = {seq, published_ns}; });
+    state_out_.write(state_);
+    timeouts_.store(static_cast<double>(counters.timeouts), std::memory_order_relaxed);
+    rejected_.store(static_cast<double>(counters.commands_rejected_non_finite), std::memory_order_relaxed);
+    if (truth_out_) publish_truth();
+  }
+
+ private:
+  static std::unique_ptr<gw::CableDriver> make_driver(const Config& config) {
+    std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.gateway.driver_name);
+    if (!driver)
+      throw hx::ConfigError(config.config_file + ": unknown driver '" + config.gateway.driver_name + "' (known: sim)");
+    return driver;
+  }
+
+  /// In the middleware's thread: keep the newest command for the next cycle, time its answer.
+  void on_command(const hx::CableCommand& command, const hx::Received& received) {
+    mailbox_ = command;
+    mailbox_full_ = true;
+    commands_seen_ = true;
+    const uint64_t seq = command.cable_state_seq();
+    const Published& p = published_[seq % published_.size()];
+    if (seq != 0 && p.seq == seq) {
+      latency_.record(received.receive_ns - p.ns);
+      if (seq > answered_seq_) answered_seq_ = seq;
+    }
+  }
+
+  void publish_truth() {
+    const gw::SimDiagnostics& d = sim_->diagnostics();
+    truth_.sim_time_s(d.sim_time_s);
+    to_pose(d.hand_pose, truth_.world_from_hand());
+    truth_.hand_grasp_radius_m(d.hand_pose.grasp_radius_m);
+    hx::to_msg(d.hand_velocity_mps, truth_.hand_velocity());
+    to_pose(d.reference.pose, truth_.reference_pose());
+    truth_.reference_grasp_radius_m(d.reference.pose.grasp_radius_m);
+    hx::to_msg(d.felt.force_n, truth_.felt_force_n());
+    hx::to_msg(d.felt.moment_nm, truth_.felt_moment_nm());
+    truth_.felt_grasp_force_n(d.felt.grasp_force_n);
+    for (int i = 0; i < gw::kStringCount; ++i) truth_.true_tension_n()[i] = d.true_tensions_n[i];
+    truth_out_->write(truth_);
+  }
+
+  struct Published {
+    uint64_t seq = 0;
+    int64_t ns = 0;
+  };
+
+  gw::CableGateway gateway_;
+  gw::SimCableDriver* sim_ = nullptr;
+  gw::ControlMode mode_ = gw::ControlMode::hybrid;
+  hx::Output<hx::CableStatePubSubType>& state_out_;
+  hx::Output<hx::CableSimTruthPubSubType>* truth_out_ = nullptr;
+  hx::DurationHistogram& latency_;
+  std::atomic<double>& timeouts_;
+  std::atomic<double>& rejected_;
+  std::atomic<double>& driver_errors_;
+  std::atomic<double>& stale_cycles_;
+  std::atomic<double>& stale_permille_;
+  // The strand's (command input and cycle).
+  hx::CableCommand mailbox_;
+  bool mailbox_full_ = false;
+  bool commands_seen_ = false;
+  uint64_t answered_seq_ = 0;
+  std::array<Published, 64> published_{};
+  // The cycle's.
+  hx::CableCommand command_;
+  gw::CableSetpoint setpoint_;
+  gw::CableReading reading_;
+  hx::CableState state_;
+  hx::CableSimTruth truth_;
+  uint64_t driver_errors_total_ = 0, stale_cycles_total_ = 0, window_cycles_ = 0, window_stale_ = 0;
+  int64_t window_start_ns_ = 0;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"hx_cable_gateway: the 8 cable units (driver 'sim': physical simulation with a mocap-driven hand)"};
-  hx::NodeOptions node_options;
-  node_options.name = "cable_gateway";
-  node_options.rate_hz = 1000.0;
-  hx::add_node_options(app, node_options);
-  std::string config_file = std::string(HX_CONFIG_DIR) + "/cable/gateway.yaml";
-  std::string mode_name = "hybrid";
-  app.add_option("--config", config_file, "Gateway configuration (YAML)")->capture_default_str();
-  app.add_option("--mode", mode_name, "Inner loop: hybrid (the paper's position/force) or position_only")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"hybrid", "position_only"}));
-  CLI11_PARSE(app, argc, argv);
-
-  hx::run_node_main("hx_cable_gateway", [&]() -> int {
-    const gw::GatewayConfig config = gw::load_gateway_config(config_file);
-    node_options.rate_hz = config.cycle_rate_hz;
-    std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.driver_name);
-    if (!driver) throw hx::ConfigError(config_file + ": unknown driver '" + config.driver_name + "' (known: sim)");
-    hx::NodeRuntime node(node_options);
-    gw::CableGateway gateway(std::move(driver), config.safety);
-    const gw::ConfigureResult configured = gateway.configure(config.driver_section, config.platform, hx::monotonic_ns());
-    if (!configured.ok) throw hx::ConfigError(configured.message);
-    auto* sim = dynamic_cast<gw::SimCableDriver*>(&gateway.driver());
-    const gw::ControlMode mode = mode_name == "position_only" ? gw::ControlMode::position_only : gw::ControlMode::hybrid;
-
-    hx::Participant& p = node.participant();
-    hx::Reader<hx::CableCommandPubSubType> command_in(p, "hx/cable/command", "control_fast", nullptr,
-                                                      node.input_deadline_sink());
-    hx::Writer<hx::CableStatePubSubType> state_out(p, "hx/cable/state", "control_fast", node.name());
-    std::unique_ptr<hx::Writer<hx::CableSimTruthPubSubType>> truth_out;
-    if (sim) truth_out = std::make_unique<hx::Writer<hx::CableSimTruthPubSubType>>(p, "hx/cable/sim_truth", "control_fast", node.name());
-
-    hx::CableCommand command;
-    hx::CableState state;
-    hx::CableSimTruth truth;
-    gw::CableReading reading;
-    gw::CableSetpoint setpoint;
-    gateway.set_mode(mode);
-    std::atomic<double>& timeouts_metric = node.metric("timeouts");
-    std::atomic<double>& rejected_metric = node.metric("rejected");
-    std::atomic<double>& driver_errors_metric = node.metric("driver_errors");
-    uint64_t driver_errors = 0;
-    node.set_state(hx::NodeState::kRunning);
-    spdlog::info("{} running: driver {}, {} mode, {} Hz, timeout {} ms", node.name(), config.driver_name, mode_name,
-                 config.cycle_rate_hz, config.safety.command_timeout_ns / 1e6);
-    hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
-    while (loop.wait_next(node.stop_flag())) {
-      const int64_t now = hx::monotonic_ns();
-      if (command_in.take_latest(command)) {
-        gw::from_message(command, setpoint);
-        gateway.submit_command(setpoint, now);
-      }
-      const gw::CycleResult result = gateway.cycle(now, reading);
-      if (!result.ok()) driver_errors_metric.store(static_cast<double>(++driver_errors));
-      const gw::SafetyCounters& counters = gateway.safety_counters();
-      for (int i = 0; i < gw::kStringCount; ++i) {
-        state.length_m()[i] = reading.lengths_m[i];
-        state.tension_n()[i] = reading.tensions_n[i];
-        // What the inner loop applies: the set point plus the local grasp stop.
-        state.commanded_n()[i] = gateway.last_setpoint().tensions_n[i] +
-                                 reading.grasp_stop_force_n * gateway.last_setpoint().grasp_stop.tension_per_grasp_n[i];
-        state.unit_status()[i] = static_cast<uint8_t>(reading.unit_status[i]);
-      }
-      state.grasp_stop_force_n(reading.grasp_stop_force_n);
-      state.mode(counters.timed_out ? hx::CABLE_SAFE
-                                    : (mode == gw::ControlMode::hybrid ? hx::CABLE_HYBRID : hx::CABLE_POSITION_ONLY));
-      state.commands_accepted(counters.commands_accepted);
-      state.commands_rejected(counters.commands_rejected_non_finite);
-      state.commands_clamped(counters.values_clamped);
-      state.command_timeouts(counters.timeouts);
-      state_out.write(state);
-      timeouts_metric.store(static_cast<double>(counters.timeouts));
-      rejected_metric.store(static_cast<double>(counters.commands_rejected_non_finite));
-      if (truth_out) {
-        const gw::SimDiagnostics& d = sim->diagnostics();
-        truth.sim_time_s(d.sim_time_s);
-        to_pose(d.hand_pose, truth.world_from_hand());
-        truth.hand_grasp_radius_m(d.hand_pose.grasp_radius_m);
-        hx::to_msg(d.hand_velocity_mps, truth.hand_velocity());
-        to_pose(d.reference.pose, truth.reference_pose());
-        truth.reference_grasp_radius_m(d.reference.pose.grasp_radius_m);
-        hx::to_msg(d.felt.force_n, truth.felt_force_n());
-        hx::to_msg(d.felt.moment_nm, truth.felt_moment_nm());
-        truth.felt_grasp_force_n(d.felt.grasp_force_n);
-        for (int i = 0; i < gw::kStringCount; ++i) truth.true_tension_n()[i] = d.true_tensions_n[i];
-        truth_out->write(truth);
-      }
-    }
-    return 0;
-  });
+  return hx::run_component<CableGatewayNode>(
+      argc, argv,
+      {"cable_gateway",
+       "hx_cable_gateway: the 8 cable units (driver 'sim': physical simulation with a mocap-driven hand).\n"
+       "Publishes hx/cable/state every cycle and applies hx/cable/command through the safety guard.",
+       1000.0});
 }
