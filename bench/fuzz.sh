@@ -57,15 +57,16 @@ WRAP
 fi
 
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link"
+mkdir -p "$build"
 echo "== configuring $build (clang-14, HX_FUZZ=ON)"
 cmake -S "$source_dir" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_COMPILER=clang++-14 \
   "-DCMAKE_CXX_FLAGS=$sanitize" "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g -fno-omit-frame-pointer" \
-  -DHX_FUZZ=ON -DHX_BUILD_TESTS=ON -DHX_BUILD_BENCHMARKS=OFF >"$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log" >&2; exit 1; }
+  -DHX_FUZZ=ON -DHX_BUILD_TESTS=ON -DHX_BUILD_BENCHMARKS=OFF >"$build/configure.log" 2>&1 ||
+  { cat "$build/configure.log" >&2; exit 1; }
 echo "== building ${targets[*]/#/fuzz_} (-j$jobs)"
-cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}" >"$build.build.log" 2>&1 ||
-  { tail -50 "$build.build.log" >&2; exit 1; }
+cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}" >"$build/build.log" 2>&1 ||
+  { tail -50 "$build/build.log" >&2; exit 1; }
 bin=$(dirname "$(find "$build" -name fuzz_cdr_decoder -type f -perm -u+x | head -1)")
 [[ -n $bin && -d $bin ]] || { echo "fuzz.sh: no fuzz binaries in $build" >&2; exit 1; }
 
@@ -84,9 +85,23 @@ for t in "${targets[@]}"; do
   seeds=$(find "$run/corpus" -type f | wc -l)
   echo "== fuzz_$t: ${limit[*]}, $seeds seed inputs, log $run/fuzz.log"
   start=$(date +%s)
+  # Per-target flags (docs/reliability.md, "Fuzzing"):
+  #  - cdr_decoder: inputs up to 4 KB (the 21 KB LookupTables seed made most
+  #    executions render thousands of numbers);
+  #  - mesh_import: assimp leaks on some malformed files and crashes inside
+  #    its IFC loader on others, which hx cannot fix: leak detection off, and
+  #    fork mode with -ignore_crashes so that fuzzing goes on past them (every
+  #    crash input is still kept in crashes/ and counted).
+  extra=()
+  case $t in
+    cdr_decoder) extra=(-max_len=4096) ;;
+    mesh_import) extra=(-detect_leaks=0 -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1) ;;
+  esac
   # shellcheck disable=SC2086
-  "$bin/fuzz_$t" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$run/crashes/" ${HX_FUZZ_ARGS:-} "$run/corpus" >"$run/fuzz.log" 2>&1 &
+  asan=${ASAN_OPTIONS:-}
+  [[ $t == mesh_import ]] && asan="detect_leaks=0${asan:+:$asan}"
+  ASAN_OPTIONS=$asan "$bin/fuzz_$t" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$run/crashes/" "${extra[@]}" ${HX_FUZZ_ARGS:-} "$run/corpus" >"$run/fuzz.log" 2>&1 &
   pid=$!
   while kill -0 "$pid" 2>/dev/null; do
     for _ in 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15; do
@@ -94,7 +109,7 @@ for t in "${targets[@]}"; do
       kill -0 "$pid" 2>/dev/null || break
     done
     kill -0 "$pid" 2>/dev/null || break
-    line=$(grep -aoE '^#[0-9]+[[:space:]]+[A-Z]+.*exec/s: [0-9]+' "$run/fuzz.log" | tail -1 || true)
+    line=$(grep -aoE '^#[0-9]+(:|[[:space:]]+[A-Z]+).*exec/s: [0-9]+' "$run/fuzz.log" | tail -1 || true)
     execs=$(sed -E 's/^#([0-9]+).*/\1/' <<<"$line")
     rate=$(sed -E 's/.*exec\/s: ([0-9]+).*/\1/' <<<"$line")
     cov=$(sed -nE 's/.* cov: ([0-9]+).*/\1/p' <<<"$line")
@@ -104,6 +119,11 @@ for t in "${targets[@]}"; do
   wait "$pid" || status=$?
   execs=$(sed -nE 's/^stat::number_of_executed_units:[[:space:]]+([0-9]+)/\1/p' "$run/fuzz.log" | tail -1)
   rate=$(sed -nE 's/^stat::average_exec_per_sec:[[:space:]]+([0-9]+)/\1/p' "$run/fuzz.log" | tail -1)
+  if [[ -z $execs ]]; then  # fork mode: no final stats, the last status line counts
+    last=$(grep -aoE '^#[0-9]+:.*exec/s: [0-9]+' "$run/fuzz.log" | tail -1 || true)
+    execs=$(sed -nE 's/^#([0-9]+):.*/\1/p' <<<"$last")
+    rate=$(sed -nE 's/.*exec\/s: ([0-9]+).*/\1/p' <<<"$last")
+  fi
   crashes=$(find "$run/crashes" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
   if [[ $status -ne 0 && $crashes -eq 0 ]]; then
     crashes=1  # died without an artifact (e.g. a fatal signal in the runtime): see the log

@@ -17,6 +17,7 @@ hand_model: ../hand/right.yaml  # relative to this file
 side: right                     # right | left (left = right mirrored in x)
 command_rate_hz: 30             # frames and commands (seed 000 VII-C: 30 Hz)
 max_answer_age_frames: 3        # curve hits older than this many frames: stiffness 0
+answer_timeout_ms: 16.7         # no hits for the newest frame this long after it: a command with stiffness 0
 pose_timeout_ms: 200            # no valid hx/hand/pose for longer -> fixed_hand_pose
 # The sim lab's glove wearer and the platform's mocap user are two simulated
 # people: the glove keeps its own fixed hand pose over the book. With a real

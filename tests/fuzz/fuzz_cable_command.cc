@@ -28,6 +28,7 @@
 
 #include "cable_messages.h"
 #include "fuzz_support.h"
+#include "hx/core/safe_type.h"
 #include "hx/cable_gateway/cable_gateway.h"
 #include "hx/cable_gateway/command_guard.h"
 #include "hx/cable_gateway/inner_loop.h"
@@ -106,7 +107,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size - 1));
   if (size > 1) std::memcpy(payload.data, data + 1, size - 1);
   payload.length = static_cast<std::uint32_t>(size - 1);
-  hx::CableCommandPubSubType type;
+  hx::SafeType<hx::CableCommandPubSubType> type;  // as hx::Reader registers it (topic_io.h)
   hx::CableCommand message;
   if (!type.deserialize(&payload, &message)) return 0;  // Fast DDS drops the sample
 

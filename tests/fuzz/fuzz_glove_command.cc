@@ -14,13 +14,17 @@
 // glove reports applying is within the same limits.
 #include <cstring>
 #include <memory>
+#include <optional>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "fuzz_support.h"
+#include "hx/core/safe_type.h"
 #include "glove_messages.h"
 #include "hx/dexmo_gateway/command_safety.h"
+#include "hx/core/config.h"
 #include "hx/dexmo_gateway/gateway_config.h"
+#include "hx/dexmo_gateway/glove_driver.h"
 #include "hx/glovePubSubTypes.h"
 
 namespace gw = hx::dexmo_gateway;
@@ -30,9 +34,15 @@ namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 
-std::string& config_text() {
-  static std::string text;
-  return text;
+// The project's gateway file, parsed once: each execution builds a fresh
+// driver from it (make_glove_driver, as parse_gateway_config does).
+struct Setup {
+  std::optional<hx::ConfigNode> root;
+  gw::SafetyConfig safety;
+};
+Setup& setup() {
+  static Setup s;
+  return s;
 }
 
 bool same(const gw::GloveCommand& a, const gw::GloveCommand& b) {
@@ -57,7 +67,11 @@ void check_output(const gw::GloveCommand& out, double max_stiffness) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  config_text() = hx::fuzz::read_file(hx::fuzz::source_dir() + "/config/glove/sim.yaml");
+  Setup& s = setup();
+  s.root = hx::load_config(hx::fuzz::source_dir() + "/config/glove/sim.yaml");
+  s.safety = gw::parse_gateway_config(hx::fuzz::read_file(hx::fuzz::source_dir() + "/config/glove/sim.yaml"),
+                                      "config/glove/sim.yaml")
+                 .safety;
   return 0;
 }
 
@@ -67,13 +81,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size - 1));
   if (size > 1) std::memcpy(payload.data, data + 1, size - 1);
   payload.length = static_cast<std::uint32_t>(size - 1);
-  hx::GloveCommandPubSubType type;
+  hx::SafeType<hx::GloveCommandPubSubType> type;  // as hx::Reader registers it (topic_io.h)
   hx::GloveCommand message;
   if (!type.deserialize(&payload, &message)) return 0;  // Fast DDS drops the sample
   gw::GloveCommand command;
   gw::from_message(message, command);
 
-  gw::GatewayConfig config = gw::parse_gateway_config(config_text(), "config/glove/sim.yaml");
+  gw::GatewayConfig config;
+  config.safety = setup().safety;
+  config.driver = gw::make_glove_driver(*setup().root);
   const double a_max = config.safety.max_stiffness;
   gw::CommandSafety safety(config.safety);
   HX_FUZZ_CHECK(config.driver->start(0) == gw::DriverStatus::ok);

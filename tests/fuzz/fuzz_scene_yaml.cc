@@ -3,12 +3,14 @@
 // scratch directory as scenes/scene.yaml.
 //
 // Mesh imports are kept out of the executions: the loader is given a mesh
-// cache that already holds the meshes the seed scenes use (the project's
-// config/scenes/small.yaml: Collada/duck.dae and PLY/Wuson.ply under
-// /usr/share/assimp/models, imported once at start), so a scene naming them
-// is instanced without assimp; arbitrary bytes through assimp are
-// fuzz_mesh_import's. A scene naming another existing file still imports
-// it (rare, and then slow).
+// cache that already holds the small meshes the seed scenes use
+// (PLY/cube.ply, STL/triangle.stl and OBJ/box.obj under
+// /usr/share/assimp/models, imported once at start; the seeds are the
+// project's config/scenes/small.yaml with these in place of its duck and
+// Wuson, whose thousands of vertices per instance made executions slow), so
+// a scene naming them is instanced without assimp; arbitrary bytes through
+// assimp are fuzz_mesh_import's. A scene naming another existing file still
+// imports it (rare, and then slow).
 //
 // A bad file ends in an exception (hx::ConfigError, std::exception from
 // yaml-cpp's conversions); an accepted scene must be usable by the scene
@@ -36,7 +38,7 @@ scene::MeshCache& cache() {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   spdlog::set_level(spdlog::level::off);
-  for (const char* file : {"Collada/duck.dae", "PLY/Wuson.ply"}) {
+  for (const char* file : {"PLY/cube.ply", "STL/triangle.stl", "OBJ/box.obj"}) {
     const std::filesystem::path path = std::filesystem::path("/usr/share/assimp/models") / file;
     if (std::filesystem::is_regular_file(path)) cache().get(std::filesystem::weakly_canonical(path).string());
   }

@@ -19,6 +19,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "fuzz_support.h"
+#include "hx/core/safe_type.h"
 #include "hx/cable_gateway/command_validation.h"
 #include "hx/cablePubSubTypes.h"
 #include "hx/tension/grasp_stop.h"
@@ -75,7 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size - 1));
   if (size > 1) std::memcpy(payload.data, data + 1, size - 1);
   payload.length = static_cast<std::uint32_t>(size - 1);
-  hx::WrenchRequestPubSubType type;
+  hx::SafeType<hx::WrenchRequestPubSubType> type;  // as hx::Reader registers it (topic_io.h)
   hx::WrenchRequest message;
   if (!type.deserialize(&payload, &message)) return 0;  // Fast DDS drops the sample
 

@@ -1,7 +1,7 @@
 // hx_demo_environment — the paper's section-6 scene, behind the wrench topic.
 //
 // Reads                                   Writes
-//   hx/cable/effector  control_fast 1 kHz   hx/cable/wrench_request  control_fast 1 kHz
+//   hx/cable/effector  control_fast 1 kHz   hx/cable/wrench_request  control_fast, one per effector (echoes its seq)
 //                                           hx/diagnostics/status    1 Hz
 //
 // A cube frame of walls 300 mm apart (god-object proxy, spring-damper) and a
@@ -9,77 +9,90 @@
 // scene service replaces it behind the same topic.
 #include <spdlog/spdlog.h>
 
-#include <cstdio>
-
-#include "hx/cablePubSubTypes.h"
-#include "hx/core/config.h"
-#include "hx/core/loop.h"
+#include "hx/core/component.h"
 #include "hx/core/msg_eigen.h"
-#include "hx/core/node.h"
-#include "hx/core/stop.h"
-#include "hx/core/topic_io.h"
 #include "hx/demo_env/demo_environment.h"
 
 #ifndef HX_CONFIG_DIR
 #define HX_CONFIG_DIR "config"
 #endif
 
+namespace {
+
+class DemoEnvironmentNode final : public hx::Component {
+ public:
+  struct Options {
+    std::string config_file = std::string(HX_CONFIG_DIR) + "/cable/demo_env.yaml";
+  };
+  using Config = hx::demo_env::DemoEnvironmentModel;
+  static void add_options(CLI::App& app, Options& o) {
+    app.add_option("--config", o.config_file, "Scene configuration (YAML)")->capture_default_str();
+  }
+  static Config configure(const Options& o, hx::NodeOptions&) {
+    return hx::demo_env::load_demo_environment(hx::load_config(o.config_file));
+  }
+
+  DemoEnvironmentNode(hx::NodeRuntime& node, const Config& model)
+      : Component(node),
+        model_(model),
+        data_(hx::demo_env::make_demo_environment_data(model_)),
+        wrench_out_(output(hx::topics::kWrenchRequest)),
+        grasped_(node.metric("grasped")),
+        contact_(node.metric("wall_contact")),
+        object_x_(node.metric("object_x_m")),  // where the cylinder is (it follows the hand while grasped)
+        object_y_(node.metric("object_y_m")),
+        object_z_(node.metric("object_z_m")) {
+    hx::InputOptions trigger;
+    trigger.counts_as_cycle = true;
+    input(hx::topics::kCableEffector, [this](const hx::EffectorState& e, const hx::Received&) { on_effector(e); },
+          trigger);
+  }
+
+ private:
+  /// One haptic answer per effector estimate, echoing its seq.
+  void on_effector(const hx::EffectorState& in) {
+    if (in.status() != hx::KINEMATICS_OK) return;
+    effector_.position_m = hx::to_eigen(in.world_from_effector().position());
+    effector_.orientation = hx::to_eigen(in.world_from_effector().orientation());
+    effector_.grasp_radius_m = in.grasp_radius_m();
+    effector_.velocity_mps = hx::to_eigen(in.linear_velocity());
+    effector_.grasp_rate_mps = in.grasp_radius_rate();
+    const hx::demo_env::WrenchRequest w = hx::demo_env::compute_wrench(model_, data_, effector_);
+    out_.effector_seq(in.header().seq());
+    hx::to_msg(w.force_n, out_.force_n());
+    hx::to_msg(w.moment_nm, out_.moment_nm());
+    out_.grasp_force_n(w.grasp_force_n);
+    out_.grasp_enabled(true);
+    hx::CableGraspStop& stop = out_.grasp_stop();
+    stop.active(w.grasp_stop.active);
+    stop.radius_m(w.grasp_stop.radius_m);
+    stop.stiffness_n_per_m(w.grasp_stop.stiffness_n_per_m);
+    stop.damping_n_s_per_m(w.grasp_stop.damping_n_s_per_m);
+    stop.integral_n_per_m_s(w.grasp_stop.integral_n_per_m_s);
+    stop.force_limit_n(w.grasp_stop.force_limit_n);
+    wrench_out_.write(out_, in.header().stamp_ns());
+    grasped_.store(w.grasped ? 1.0 : 0.0, std::memory_order_relaxed);
+    contact_.store(w.wall_contact ? 1.0 : 0.0, std::memory_order_relaxed);
+    const Eigen::Vector3d object = data_.world_from_object.translation();
+    object_x_.store(object.x(), std::memory_order_relaxed);
+    object_y_.store(object.y(), std::memory_order_relaxed);
+    object_z_.store(object.z(), std::memory_order_relaxed);
+  }
+
+  const hx::demo_env::DemoEnvironmentModel model_;
+  hx::demo_env::DemoEnvironmentData data_;
+  hx::Output<hx::WrenchRequestPubSubType>& wrench_out_;
+  std::atomic<double>&grasped_, &contact_, &object_x_, &object_y_, &object_z_;
+  hx::demo_env::EffectorState effector_;
+  hx::WrenchRequest out_;
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"hx_demo_environment: walls 300 mm apart and a 60 mm cylinder (seed 001, sec. 6) for the platform"};
-  hx::NodeOptions node_options;
-  node_options.name = "demo_environment";
-  node_options.rate_hz = 1000.0;
-  hx::add_node_options(app, node_options);
-  std::string config_file = std::string(HX_CONFIG_DIR) + "/cable/demo_env.yaml";
-  app.add_option("--config", config_file, "Scene configuration (YAML)")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-  hx::run_node_main("hx_demo_environment", [&]() -> int {
-    const hx::demo_env::DemoEnvironmentModel model = hx::demo_env::load_demo_environment(hx::load_config(config_file));
-    hx::demo_env::DemoEnvironmentData data = hx::demo_env::make_demo_environment_data(model);
-    hx::NodeRuntime node(node_options);
-    hx::Participant& p = node.participant();
-    hx::Reader<hx::EffectorStatePubSubType> effector_in(p, "hx/cable/effector", "control_fast", nullptr,
-                                                        node.input_deadline_sink());
-    hx::Writer<hx::WrenchRequestPubSubType> wrench_out(p, "hx/cable/wrench_request", "control_fast", node.name());
-    std::atomic<double>& grasped_metric = node.metric("grasped");
-    std::atomic<double>& contact_metric = node.metric("wall_contact");
-    // Where the cylinder is (it follows the hand while grasped).
-    std::atomic<double>& object_x_metric = node.metric("object_x_m");
-    std::atomic<double>& object_y_metric = node.metric("object_y_m");
-    std::atomic<double>& object_z_metric = node.metric("object_z_m");
-    hx::EffectorState in;
-    hx::WrenchRequest out;
-    hx::demo_env::EffectorState effector;
-    node.set_state(hx::NodeState::kRunning);
-    hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
-    while (loop.wait_next(node.stop_flag())) {
-      if (!effector_in.take_latest(in) || in.status() != hx::KINEMATICS_OK) continue;
-      effector.position_m = hx::to_eigen(in.world_from_effector().position());
-      effector.orientation = hx::to_eigen(in.world_from_effector().orientation());
-      effector.grasp_radius_m = in.grasp_radius_m();
-      effector.velocity_mps = hx::to_eigen(in.linear_velocity());
-      effector.grasp_rate_mps = in.grasp_radius_rate();
-      const hx::demo_env::WrenchRequest w = hx::demo_env::compute_wrench(model, data, effector);
-      out.effector_seq(in.header().seq());
-      hx::to_msg(w.force_n, out.force_n());
-      hx::to_msg(w.moment_nm, out.moment_nm());
-      out.grasp_force_n(w.grasp_force_n);
-      out.grasp_enabled(true);
-      hx::CableGraspStop& stop = out.grasp_stop();
-      stop.active(w.grasp_stop.active);
-      stop.radius_m(w.grasp_stop.radius_m);
-      stop.stiffness_n_per_m(w.grasp_stop.stiffness_n_per_m);
-      stop.damping_n_s_per_m(w.grasp_stop.damping_n_s_per_m);
-      stop.integral_n_per_m_s(w.grasp_stop.integral_n_per_m_s);
-      stop.force_limit_n(w.grasp_stop.force_limit_n);
-      wrench_out.write(out);
-      grasped_metric.store(w.grasped ? 1.0 : 0.0);
-      contact_metric.store(w.wall_contact ? 1.0 : 0.0);
-      const Eigen::Vector3d object = data.world_from_object.translation();
-      object_x_metric.store(object.x());
-      object_y_metric.store(object.y());
-      object_z_metric.store(object.z());
-    }
-    return 0;
-  });
+  return hx::run_component<DemoEnvironmentNode>(
+      argc, argv,
+      {"demo_environment",
+       "hx_demo_environment: walls 300 mm apart and a 60 mm cylinder (seed 001, sec. 6) for the platform.\n"
+       "Answers every hx/cable/effector with an hx/cable/wrench_request echoing its seq."});
 }

@@ -5,7 +5,7 @@
 //
 // Reads
 //   hx/lookup/tables      LookupTables latched       (tables must arrive before any frame is answered)
-//   hx/lookup/frames      CurveFrames  control_slow  30 Hz; each is answered at once
+//   hx/lookup/frames      CurveFrames  control_slow  30 Hz; each is answered inside its arrival
 // Writes
 //   hx/scene/curve_hits   CurveHits    control_slow  one per frame: echoes frame_seq / frame_stamp_ns,
 //                                                    query_ns; per finger the first hit along the curve
@@ -25,10 +25,7 @@
 #include <optional>
 #include <string>
 
-#include "hx/core/clock.h"
-#include "hx/core/node.h"
-#include "hx/core/stop.h"
-#include "hx/core/topic_io.h"
+#include "hx/core/component.h"
 #include "hx/lookup/analytic_world.h"
 #include "lookup_messages.h"
 
@@ -68,124 +65,133 @@ void fill_info(const lookup::AnalyticScene& scene, const std::string& path, doub
   info.load_seconds(load_seconds);
 }
 
-int run(hx::NodeRuntime& node, const lookup::AnalyticScene& scene, const std::string& scene_path,
-        double load_seconds, double contact_margin_m) {
-  hx::Participant& p = node.participant();
-  hx::Wakeup wakeup;
-  hx::Reader<hx::LookupTablesPubSubType> tables_in(p, "hx/lookup/tables", "latched", &wakeup);
-  hx::Reader<hx::CurveFramesPubSubType> frames_in(p, "hx/lookup/frames", "control_slow", &wakeup,
-                                                  node.input_deadline_sink());
-  hx::Writer<hx::CurveHitsPubSubType> hits_out(p, "hx/scene/curve_hits", "control_slow", node.name());
-  hx::Writer<hx::SceneInfoPubSubType> info_out(p, "hx/scene/info", "latched", node.name());
-  hx::DurationHistogram& query_time = node.histogram("query");
-  std::atomic<double>& answered_metric = node.metric("frames_answered");
-  std::atomic<double>& stale_metric = node.metric("frames_for_other_tables");
-  std::atomic<double>& no_tables_metric = node.metric("frames_without_tables");
-
-  hx::SceneInfo info;
-  fill_info(scene, scene_path, load_seconds, info);
-  info_out.write(info);
-
-  std::optional<lookup::LookupTables> tables;
-  hx::LookupTables tables_message;
-  hx::CurveFrames frames;
-  hx::CurveHits out;
-  lookup::CurveFrames world_from_curve;
-  lookup::CurveHits hits;
-  uint64_t answered = 0, other_tables = 0, without_tables = 0;
-  node.set_state(hx::NodeState::kRunning);
-  while (!node.stop_requested()) {
-    wakeup.wait_for(std::chrono::milliseconds(20));
-    if (tables_in.take_latest(tables_message)) {
-      try {
-        tables = lookup::from_message(tables_message);
-        spdlog::info("tables version {:016x}: {} samples per finger", tables->version, tables->options.samples);
-      } catch (const std::exception& e) {
-        node.report_error(e.what());
-        tables.reset();
-      }
-    }
-    while (frames_in.take_next(frames)) {
-      if (!tables) {
-        if (without_tables++ % 30 == 0) spdlog::warn("hx/lookup/frames without hx/lookup/tables: not answered");
-        continue;
-      }
-      if (frames.model_version() != tables->version) {
-        ++other_tables;
-        continue;
-      }
-      const int64_t start = hx::monotonic_ns();
-      for (int f = 0; f < kFingers; ++f) world_from_curve[static_cast<std::size_t>(f)] = hx::to_isometry(frames.world_from_curve()[static_cast<std::size_t>(f)]);
-      scene.world.cast_curves(*tables, world_from_curve, hits);
-      for (int f = 0; f < kFingers; ++f) {
-        const auto fs = static_cast<std::size_t>(f);
-        hx::CurveHit& h = out.fingers()[fs];
-        const lookup::CurveHit& hit = hits[fs];
-        h.hit(hit.hit);
-        h.segment(static_cast<uint32_t>(hit.segment));
-        h.fraction(hit.fraction);
-        hx::to_msg(hit.point_world, h.point());
-        hx::to_msg(hit.normal_world, h.normal());
-        const int material = hit.hit ? hit.material_id : -1;
-        const bool known = material >= 0 && material < static_cast<int>(scene.materials.size());
-        h.material_id(known ? static_cast<uint32_t>(material) : 0u);
-        h.stiffness(known ? scene.materials[static_cast<std::size_t>(material)].stiffness : 0.0);
-        h.collider(0);
-        const Eigen::Vector3d tip = hx::to_eigen(frames.fingertip_world()[fs]);
-        const lookup::SurfaceQuery surface = scene.world.closest_surface(tip);
-        const bool contact = surface.material_id >= 0 && (surface.inside || surface.distance_m <= contact_margin_m);
-        h.proxy_valid(true);
-        hx::to_msg(contact ? surface.surface_point_world : tip, h.proxy_point());
-        if (contact && !hit.hit) {  // god-object contact without a curve hit: report its material
-          h.material_id(static_cast<uint32_t>(surface.material_id));
-          h.stiffness(scene.materials[static_cast<std::size_t>(surface.material_id)].stiffness);
-        }
-      }
-      const int64_t query_ns = hx::monotonic_ns() - start;
-      query_time.record(query_ns);
-      out.frame_seq(frames.header().seq());
-      out.frame_stamp_ns(frames.header().stamp_ns());
-      out.query_ns(query_ns);
-      hits_out.write(out);
-      ++answered;
-    }
-    answered_metric.store(static_cast<double>(answered));
-    stale_metric.store(static_cast<double>(other_tables));
-    no_tables_metric.store(static_cast<double>(without_tables));
+class AnalyticSceneNode final : public hx::Component {
+ public:
+  struct Options {
+    std::string scene_path = std::string(HX_SOURCE_DIR) + "/config/scenes/analytic_book.yaml";
+    double contact_margin_m = 0.0;
+  };
+  struct Config {
+    lookup::AnalyticScene scene;
+    std::string scene_path;
+    double load_seconds;
+    double contact_margin_m;
+  };
+  static void add_options(CLI::App& app, Options& o) {
+    app.add_option("--scene", o.scene_path, "Analytic scene YAML (materials, boxes, half_spaces)")->capture_default_str();
+    app.add_option("--contact-margin", o.contact_margin_m,
+                   "Hold the god-object proxy on a surface the fingertip is within this distance (m) of")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 0.05));
   }
-  spdlog::info("analytic scene: answered {} frames", answered);
-  return 0;
-}
+  static Config configure(const Options& o, hx::NodeOptions&) {
+    const int64_t start = hx::monotonic_ns();
+    lookup::AnalyticScene scene = lookup::load_analytic_scene_file(o.scene_path);
+    return Config{std::move(scene), o.scene_path, (hx::monotonic_ns() - start) * 1e-9, o.contact_margin_m};
+  }
+
+  AnalyticSceneNode(hx::NodeRuntime& node, const Config& config)
+      : Component(node),
+        scene_(config.scene),
+        contact_margin_m_(config.contact_margin_m),
+        hits_out_(output(hx::topics::kCurveHits)),
+        info_out_(output(hx::topics::kSceneInfo)),
+        query_time_(node.histogram("query")),
+        answered_metric_(node.metric("frames_answered")),
+        stale_metric_(node.metric("frames_for_other_tables")),
+        no_tables_metric_(node.metric("frames_without_tables")) {
+    spdlog::info("analytic scene '{}': {} boxes, {} half-spaces, {} materials", scene_.name, scene_.world.boxes.size(),
+                 scene_.world.half_spaces.size(), scene_.materials.size());
+    hx::SceneInfo info;
+    fill_info(scene_, config.scene_path, config.load_seconds, info);
+    info_out_.write(info);
+    hx::InputOptions newest;
+    newest.newest_only = true;
+    input(hx::topics::kLookupTables, [this](const hx::LookupTables& t, const hx::Received&) { on_tables(t); }, newest);
+    hx::InputOptions trigger;
+    trigger.counts_as_cycle = true;
+    input(hx::topics::kCurveFrames, [this](const hx::CurveFrames& f, const hx::Received&) { on_frames(f); }, trigger);
+  }
+
+ private:
+  void on_tables(const hx::LookupTables& message) {  // latched, on change: may allocate and log
+    try {
+      tables_ = lookup::from_message(message);
+      spdlog::info("tables version {:016x}: {} samples per finger", tables_->version, tables_->options.samples);
+    } catch (const std::exception& e) {
+      node().report_error(e.what());
+      tables_.reset();
+    }
+  }
+
+  void on_frames(const hx::CurveFrames& frames) {
+    if (!tables_) {
+      no_tables_metric_.store(static_cast<double>(++without_tables_), std::memory_order_relaxed);
+      return;  // nothing to cast yet
+    }
+    if (frames.model_version() != tables_->version) {
+      stale_metric_.store(static_cast<double>(++other_tables_), std::memory_order_relaxed);
+      return;
+    }
+    const int64_t start = hx::monotonic_ns();
+    for (int f = 0; f < kFingers; ++f)
+      world_from_curve_[static_cast<std::size_t>(f)] = hx::to_isometry(frames.world_from_curve()[static_cast<std::size_t>(f)]);
+    scene_.world.cast_curves(*tables_, world_from_curve_, hits_);
+    for (int f = 0; f < kFingers; ++f) {
+      const auto fs = static_cast<std::size_t>(f);
+      hx::CurveHit& h = out_.fingers()[fs];
+      const lookup::CurveHit& hit = hits_[fs];
+      h.hit(hit.hit);
+      h.segment(static_cast<uint32_t>(hit.segment));
+      h.fraction(hit.fraction);
+      hx::to_msg(hit.point_world, h.point());
+      hx::to_msg(hit.normal_world, h.normal());
+      const int material = hit.hit ? hit.material_id : -1;
+      const bool known = material >= 0 && material < static_cast<int>(scene_.materials.size());
+      h.material_id(known ? static_cast<uint32_t>(material) : 0u);
+      h.stiffness(known ? scene_.materials[static_cast<std::size_t>(material)].stiffness : 0.0);
+      h.collider(0);
+      const Eigen::Vector3d tip = hx::to_eigen(frames.fingertip_world()[fs]);
+      const lookup::SurfaceQuery surface = scene_.world.closest_surface(tip);
+      const bool contact = surface.material_id >= 0 && (surface.inside || surface.distance_m <= contact_margin_m_);
+      h.proxy_valid(true);
+      hx::to_msg(contact ? surface.surface_point_world : tip, h.proxy_point());
+      if (contact && !hit.hit) {  // god-object contact without a curve hit: report its material
+        h.material_id(static_cast<uint32_t>(surface.material_id));
+        h.stiffness(scene_.materials[static_cast<std::size_t>(surface.material_id)].stiffness);
+      }
+    }
+    const int64_t query_ns = hx::monotonic_ns() - start;
+    query_time_.record(query_ns);
+    out_.frame_seq(frames.header().seq());
+    out_.frame_stamp_ns(frames.header().stamp_ns());
+    out_.query_ns(query_ns);
+    hits_out_.write(out_);
+    answered_metric_.store(static_cast<double>(++answered_), std::memory_order_relaxed);
+  }
+
+  const lookup::AnalyticScene scene_;
+  const double contact_margin_m_;
+  hx::Output<hx::CurveHitsPubSubType>& hits_out_;
+  hx::Output<hx::SceneInfoPubSubType>& info_out_;
+  hx::DurationHistogram& query_time_;
+  std::atomic<double>& answered_metric_;
+  std::atomic<double>& stale_metric_;
+  std::atomic<double>& no_tables_metric_;
+  std::optional<lookup::LookupTables> tables_;
+  hx::CurveHits out_;
+  lookup::CurveFrames world_from_curve_;
+  lookup::CurveHits hits_;
+  uint64_t answered_ = 0, other_tables_ = 0, without_tables_ = 0;
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "hx_analytic_scene: TEST/DEMO STAND-IN for the scene service. Answers hx/lookup/frames with\n"
-      "hx/scene/curve_hits cast against an analytic world (boxes, half-spaces) from YAML. Example:\n"
-      "  hx_analytic_scene --scene config/scenes/analytic_book.yaml"};
-  hx::NodeOptions node_options;
-  node_options.name = "analytic_scene";
-  std::string scene_path = std::string(HX_SOURCE_DIR) + "/config/scenes/analytic_book.yaml";
-  double contact_margin_m = 0.0;
-  hx::add_node_options(app, node_options);
-  app.add_option("--scene", scene_path, "Analytic scene YAML (materials, boxes, half_spaces)")->capture_default_str();
-  app.add_option("--contact-margin", contact_margin_m, "Hold the god-object proxy on a surface the fingertip is within this distance (m) of")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.05));
-  CLI11_PARSE(app, argc, argv);
-  int code = 0;
-  try {
-    const int64_t start = hx::monotonic_ns();
-    const lookup::AnalyticScene scene = lookup::load_analytic_scene_file(scene_path);
-    const double load_seconds = (hx::monotonic_ns() - start) * 1e-9;
-    hx::NodeRuntime node(node_options);
-    spdlog::info("analytic scene '{}': {} boxes, {} half-spaces, {} materials", scene.name, scene.world.boxes.size(),
-                 scene.world.half_spaces.size(), scene.materials.size());
-    code = run(node, scene, scene_path, load_seconds, contact_margin_m);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hx_analytic_scene: %s\n", e.what());
-    code = 2;
-  }
-  hx::exit_process(code);
+  return hx::run_component<AnalyticSceneNode>(
+      argc, argv,
+      {"analytic_scene",
+       "hx_analytic_scene: TEST/DEMO STAND-IN for the scene service. Answers hx/lookup/frames with\n"
+       "hx/scene/curve_hits cast against an analytic world (boxes, half-spaces) from YAML. Example:\n"
+       "  hx_analytic_scene --scene config/scenes/analytic_book.yaml"});
 }

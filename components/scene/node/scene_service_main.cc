@@ -7,11 +7,13 @@
 //                                           hx/cable/wrench_request  control_fast, 1 kHz
 //                                           hx/diagnostics/status    1 Hz
 //
-// Two threads: the curve thread answers each CurveFrames sample (Embree first
-// hit along each finger's curve, plus a god-object proxy per fingertip); the
-// 1 kHz loop renders the platform's haptic wrench (FCL god object +
-// spring-damper). The scene is loaded once, with progress on stderr; a bad
-// scene file ends the service with a non-zero exit, never a half scene.
+// Driven by its inputs, in two strands so that neither loop waits for the
+// other: each CurveFrames sample is answered on arrival (Embree first hit
+// along each finger's curve, plus a god-object proxy per fingertip), and
+// each EffectorState on arrival with the platform's haptic wrench (FCL god
+// object + spring-damper), echoing its seq. The scene is loaded once, before
+// DDS starts, with progress on stderr; a bad scene file ends the service
+// with a non-zero exit, never a half scene.
 #include <spdlog/spdlog.h>
 
 #include <array>
@@ -19,19 +21,11 @@
 #include <thread>
 #include <vector>
 
-#include "hx/core/clock.h"
-#include "hx/core/config.h"
-#include "hx/core/loop.h"
+#include "hx/core/component.h"
 #include "hx/core/msg_eigen.h"
-#include "hx/core/node.h"
-#include "hx/core/stop.h"
-#include "hx/core/topic_io.h"
-#include "hx/cablePubSubTypes.h"
-#include "hx/lookupPubSubTypes.h"
 #include "hx/scene/contact.h"
 #include "hx/scene/curve_query.h"
 #include "hx/scene/scene_model.h"
-#include "hx/scenePubSubTypes.h"
 
 #ifndef HX_CONFIG_DIR
 #define HX_CONFIG_DIR "config"
@@ -89,79 +83,7 @@ struct CurveSet {
   std::array<std::vector<Eigen::Vector3d>, kFingerCount> points;
 };
 
-void curve_thread_main(hx::NodeRuntime& node, const hx::scene::CurveScene& curve_scene,
-                       const hx::scene::ContactScene& contact_scene, const ServiceConfig& config,
-                       hx::DurationHistogram& latency, hx::DurationHistogram& proxy_latency) {
-  hx::Participant& p = node.participant();
-  hx::Wakeup wakeup;
-  hx::Reader<hx::LookupTablesPubSubType> tables_in(p, "hx/lookup/tables", "latched", &wakeup);
-  hx::Reader<hx::CurveFramesPubSubType> frames_in(p, "hx/lookup/frames", "control_slow", &wakeup,
-                                                  node.input_deadline_sink());
-  hx::Writer<hx::CurveHitsPubSubType> hits_out(p, "hx/scene/curve_hits", "control_slow", node.name());
-  const auto& materials = curve_scene.model().materials;
-  hx::LookupTables tables;
-  hx::CurveFrames frames;
-  hx::CurveHits hits;
-  CurveSet curves;
-  hx::scene::CurveQueryWorkspace workspace(256);
-  hx::scene::ContactWorkspace contact_workspace;
-  std::array<hx::scene::GodObject, kFingerCount> proxies{};
-  std::array<hx::scene::CurveView, kFingerCount> views{};
-  std::array<hx::scene::CurveHit, kFingerCount> results{};
-  uint64_t frames_answered = 0;
-  std::atomic<double>& answered_metric = node.metric("frames_answered");
-  while (!node.stop_requested()) {
-    wakeup.wait_for(std::chrono::milliseconds(50));
-    if (tables_in.take_latest(tables)) {
-      for (int f = 0; f < kFingerCount; ++f) {
-        curves.points[f].clear();
-        for (const hx::Vector3& v : tables.curves()[f].points()) curves.points[f].push_back(to_eigen(v));
-      }
-      curves.model_version = tables.model_version();
-      curves.valid = true;
-      spdlog::info("lookup tables version {} received ({} points per curve)", curves.model_version,
-                   curves.points[1].size());
-    }
-    while (frames_in.take_next(frames)) {
-      if (!curves.valid) continue;  // frames before tables: nothing to cast yet
-      const int64_t start = hx::monotonic_ns();
-      for (int f = 0; f < kFingerCount; ++f) {
-        views[f].local_points = curves.points[f].data();
-        views[f].point_count = curves.points[f].size();
-        views[f].world_from_curve = to_isometry(frames.world_from_curve()[f]);
-      }
-      hx::scene::query_curves(curve_scene, views, workspace, results);
-      const int64_t query_ns = hx::monotonic_ns() - start;
-      latency.record(query_ns);
-      for (int f = 0; f < kFingerCount; ++f) {
-        hx::CurveHit& out = hits.fingers()[f];
-        const hx::scene::CurveHit& r = results[f];
-        out.hit(r.hit);
-        out.segment(r.hit ? static_cast<uint32_t>(r.segment_index) : 0);
-        out.fraction(r.hit ? r.fraction : 0.0);
-        to_msg(r.world_point, out.point());
-        to_msg(r.world_normal, out.normal());
-        out.material_id(r.hit && r.material_id >= 0 ? static_cast<uint32_t>(r.material_id) : 0);
-        out.stiffness(r.hit && r.material_id >= 0 ? materials[r.material_id].glove_stiffness : 0.0);
-        out.collider(r.hit && r.collider_id >= 0 ? static_cast<uint32_t>(r.collider_id) : 0);
-        // The fingertip's god-object proxy, for the lookup service's god-object mode.
-        const Eigen::Vector3d goal = to_eigen(frames.fingertip_world()[f]);
-        const Eigen::Vector3d proxy =
-            hx::scene::update_god_object(contact_scene, config.fingertip_proxy, goal, contact_workspace, proxies[f]);
-        out.proxy_valid(proxies[f].initialized);
-        to_msg(proxy, out.proxy_point());
-      }
-      proxy_latency.record(hx::monotonic_ns() - start - query_ns);
-      hits.frame_seq(frames.header().seq());
-      hits.frame_stamp_ns(frames.header().stamp_ns());
-      hits.query_ns(query_ns);
-      hits_out.write(hits);
-      answered_metric.store(static_cast<double>(++frames_answered));
-    }
-  }
-}
-
-void publish_scene_info(hx::NodeRuntime& node, hx::Writer<hx::SceneInfoPubSubType>& writer,
+void publish_scene_info(hx::NodeRuntime&, hx::Writer<hx::SceneInfoPubSubType>& writer,
                         const hx::scene::SceneModel& model, double load_seconds) {
   hx::SceneInfo info;
   info.name(model.name.substr(0, 128));
@@ -183,30 +105,24 @@ void publish_scene_info(hx::NodeRuntime& node, hx::Writer<hx::SceneInfoPubSubTyp
   writer.write(info);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"hx_scene_service: Embree curve queries for the glove, FCL haptics for the platform"};
-  hx::NodeOptions node_options;
-  node_options.name = "scene_service";
-  node_options.rate_hz = 1000.0;
-  hx::add_node_options(app, node_options);
-  std::string config_file = std::string(HX_CONFIG_DIR) + "/scenes/service.yaml";
-  std::string scene_override;
-  app.add_option("--config", config_file, "Service configuration (YAML)")->capture_default_str();
-  app.add_option("--scene", scene_override, "Scene file (YAML), overriding the one the configuration names");
-  CLI11_PARSE(app, argc, argv);
-
-  hx::run_node_main("hx_scene_service", [&]() -> int {
-    const ServiceConfig config = load_service_config(config_file, scene_override);
-    hx::NodeRuntime node(node_options);
-    hx::DurationHistogram& curve_latency = node.histogram("curve_query");
-    hx::DurationHistogram& proxy_latency = node.histogram("finger_proxies");
-    hx::DurationHistogram& haptic_latency = node.histogram("haptics");
-    std::atomic<double>& load_metric = node.metric("load_s");
-    std::atomic<double>& triangles_metric = node.metric("triangles");
-    hx::Writer<hx::SceneInfoPubSubType> info_out(node.participant(), "hx/scene/info", "latched", node.name());
-
+class SceneService final : public hx::Component {
+ public:
+  struct Options {
+    std::string config_file = std::string(HX_CONFIG_DIR) + "/scenes/service.yaml";
+    std::string scene_override;
+  };
+  struct Config {
+    ServiceConfig service;
+    std::shared_ptr<hx::scene::SceneModel> model;
+    double load_seconds = 0.0;
+  };
+  static void add_options(CLI::App& app, Options& o) {
+    app.add_option("--config", o.config_file, "Service configuration (YAML)")->capture_default_str();
+    app.add_option("--scene", o.scene_override, "Scene file (YAML), overriding the one the configuration names");
+  }
+  static Config configure(const Options& o, hx::NodeOptions&) {
+    Config c;
+    c.service = load_service_config(o.config_file, o.scene_override);
     // Load with progress on stderr (a line per stage step, one per 0.2 s at most).
     const int64_t load_start = hx::monotonic_ns();
     int64_t last_print = 0;
@@ -217,71 +133,176 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "scene_service: loading %-8s %4zu/%-4zu %s\n", pr.stage.c_str(), pr.done, pr.total,
                    pr.item.c_str());
     };
-    hx::scene::SceneModel model = hx::scene::load_scene(config.scene_file, progress);
-    if (node.stop_requested()) return 0;
-    hx::scene::CurveScene curve_scene(model);
+    c.model = std::make_shared<hx::scene::SceneModel>(hx::scene::load_scene(c.service.scene_file, progress));
+    c.load_seconds = (hx::monotonic_ns() - load_start) * 1e-9;
+    return c;
+  }
+
+  SceneService(hx::NodeRuntime& node, const Config& config)
+      : Component(node),
+        config_(config.service),
+        model_(config.model),
+        curve_scene_(*model_),
+        contact_scene_(*model_, reachable_box(config.service)),
+        glove_(add_strand()),
+        platform_(add_strand()),
+        hits_out_(output(hx::topics::kCurveHits)),
+        wrench_out_(output(hx::topics::kWrenchRequest)),
+        contact_out_(output(hx::topics::kEffectorContact)),
+        info_out_(output(hx::topics::kSceneInfo)),
+        curve_latency_(node.histogram("curve_query")),
+        proxy_latency_(node.histogram("finger_proxies")),
+        haptic_latency_(node.histogram("haptics")),
+        answered_metric_(node.metric("frames_answered")),
+        workspace_(256) {
+    node.metric("load_s").store(config.load_seconds);
+    node.metric("triangles").store(static_cast<double>(model_->triangle_count()));
+    spdlog::info("scene '{}' ready in {:.2f} s: {} triangles, {} colliders ({} near the workspace for contact)",
+                 model_->name, config.load_seconds, model_->triangle_count(), model_->colliders.size(),
+                 contact_scene_.modelled_collider_count());
+    publish_scene_info(node, info_out_, *model_, config.load_seconds);
+    hx::InputOptions tables;
+    tables.strand = &glove_;
+    tables.newest_only = true;
+    input(hx::topics::kLookupTables, [this](const hx::LookupTables& t, const hx::Received&) { on_tables(t); }, tables);
+    hx::InputOptions frames;
+    frames.strand = &glove_;
+    input(hx::topics::kCurveFrames, [this](const hx::CurveFrames& f, const hx::Received&) { on_frames(f); }, frames);
+    hx::InputOptions effector;
+    effector.strand = &platform_;
+    effector.counts_as_cycle = true;
+    input(hx::topics::kCableEffector, [this](const hx::EffectorState& e, const hx::Received&) { on_effector(e); },
+          effector);
+  }
+
+ private:
+  static Eigen::AlignedBox3d reachable_box(const ServiceConfig& config) {
     const Eigen::Vector3d half = Eigen::Vector3d::Constant(config.reachable_half_extent_m);
     Eigen::AlignedBox3d reachable(-half, half);
     reachable.extend(Eigen::AlignedBox3d(config.world_from_platform_translation - half,
                                          config.world_from_platform_translation + half));
-    hx::scene::ContactScene contact_scene(model, reachable);
-    const double load_seconds = (hx::monotonic_ns() - load_start) * 1e-9;
-    load_metric.store(load_seconds);
-    triangles_metric.store(static_cast<double>(model.triangle_count()));
-    spdlog::info("scene '{}' ready in {:.2f} s: {} triangles, {} colliders ({} near the workspace for contact)",
-                 model.name, load_seconds, model.triangle_count(), model.colliders.size(),
-                 contact_scene.modelled_collider_count());
-    publish_scene_info(node, info_out, model, load_seconds);
+    return reachable;
+  }
 
-    std::thread curve_thread(curve_thread_main, std::ref(node), std::cref(curve_scene), std::cref(contact_scene),
-                             std::cref(config), std::ref(curve_latency), std::ref(proxy_latency));
-
-    // The 1 kHz platform haptics loop.
-    hx::Participant& p = node.participant();
-    hx::Reader<hx::EffectorStatePubSubType> effector_in(p, "hx/cable/effector", "control_fast", nullptr,
-                                                        node.input_deadline_sink());
-    hx::Writer<hx::WrenchRequestPubSubType> wrench_out(p, "hx/cable/wrench_request", "control_fast", node.name());
-    hx::Writer<hx::EffectorContactPubSubType> contact_out(p, "hx/scene/effector_contact", "control_fast", node.name());
-    hx::EffectorState effector;
-    hx::WrenchRequest wrench;
-    hx::EffectorContact contact_sample;
-    hx::scene::ContactWorkspace workspace;
-    hx::scene::GodObject god_object;
-    hx::scene::EffectorSample sample;
-    hx::scene::EffectorContact contact;
-    bool have_effector = false;
-    node.set_state(hx::NodeState::kRunning);
-    hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
-    while (loop.wait_next(node.stop_flag())) {
-      if (effector_in.take_latest(effector) && effector.status() == hx::KINEMATICS_OK) have_effector = true;
-      if (!have_effector) continue;
-      const int64_t start = hx::monotonic_ns();
-      sample.world_from_effector = to_isometry(effector.world_from_effector());
-      sample.world_from_effector.translation() += config.world_from_platform_translation;
-      sample.linear_velocity_m_per_s = to_eigen(effector.linear_velocity());
-      const hx::scene::Wrench7 w =
-          hx::scene::render_haptic_wrench(contact_scene, config.haptics, sample, workspace, god_object);
-      hx::scene::effector_contact(contact_scene, config.effector_shape, sample.world_from_effector, 0.1, workspace,
-                                  contact);
-      haptic_latency.record(hx::monotonic_ns() - start);
-      // The platform frame is the world translated: forces and moments about
-      // the effector origin are the same in both.
-      wrench.effector_seq(effector.header().seq());
-      to_msg(w.head<3>(), wrench.force_n());
-      to_msg(w.segment<3>(3), wrench.moment_nm());
-      wrench.grasp_force_n(w[6]);
-      wrench.grasp_enabled(true);
-      wrench_out.write(wrench);
-      contact_sample.effector_seq(effector.header().seq());
-      contact_sample.in_contact(contact.in_contact);
-      to_msg(contact.world_point, contact_sample.point());
-      to_msg(contact.world_normal, contact_sample.normal());
-      contact_sample.penetration_m(contact.penetration_depth_m);
-      contact_sample.distance_m(contact.closest_distance_m);
-      contact_sample.material_id(contact.material_id >= 0 ? static_cast<uint32_t>(contact.material_id) : 0);
-      contact_out.write(contact_sample);
+  // ---- the glove strand
+  void on_tables(const hx::LookupTables& tables) {  // latched, on change: may allocate and log
+    for (int f = 0; f < kFingerCount; ++f) {
+      curves_.points[f].clear();
+      for (const hx::Vector3& v : tables.curves()[f].points()) curves_.points[f].push_back(to_eigen(v));
     }
-    curve_thread.join();
-    return 0;
-  });
+    curves_.model_version = tables.model_version();
+    curves_.valid = true;
+    spdlog::info("lookup tables version {} received ({} points per curve)", curves_.model_version,
+                 curves_.points[1].size());
+  }
+
+  void on_frames(const hx::CurveFrames& frames) {
+    if (!curves_.valid) return;  // frames before tables: nothing to cast yet
+    const auto& materials = curve_scene_.model().materials;
+    const int64_t start = hx::monotonic_ns();
+    for (int f = 0; f < kFingerCount; ++f) {
+      views_[f].local_points = curves_.points[f].data();
+      views_[f].point_count = curves_.points[f].size();
+      views_[f].world_from_curve = to_isometry(frames.world_from_curve()[f]);
+    }
+    hx::scene::query_curves(curve_scene_, views_, workspace_, results_);
+    const int64_t query_ns = hx::monotonic_ns() - start;
+    curve_latency_.record(query_ns);
+    for (int f = 0; f < kFingerCount; ++f) {
+      hx::CurveHit& out = hits_.fingers()[f];
+      const hx::scene::CurveHit& r = results_[f];
+      out.hit(r.hit);
+      out.segment(r.hit ? static_cast<uint32_t>(r.segment_index) : 0);
+      out.fraction(r.hit ? r.fraction : 0.0);
+      to_msg(r.world_point, out.point());
+      to_msg(r.world_normal, out.normal());
+      out.material_id(r.hit && r.material_id >= 0 ? static_cast<uint32_t>(r.material_id) : 0);
+      out.stiffness(r.hit && r.material_id >= 0 ? materials[r.material_id].glove_stiffness : 0.0);
+      out.collider(r.hit && r.collider_id >= 0 ? static_cast<uint32_t>(r.collider_id) : 0);
+      // The fingertip's god-object proxy, for the lookup service's god-object mode.
+      const Eigen::Vector3d goal = to_eigen(frames.fingertip_world()[f]);
+      const Eigen::Vector3d proxy = hx::scene::update_god_object(contact_scene_, config_.fingertip_proxy, goal,
+                                                                 finger_workspace_, proxies_[f]);
+      out.proxy_valid(proxies_[f].initialized);
+      to_msg(proxy, out.proxy_point());
+    }
+    proxy_latency_.record(hx::monotonic_ns() - start - query_ns);
+    hits_.frame_seq(frames.header().seq());
+    hits_.frame_stamp_ns(frames.header().stamp_ns());
+    hits_.query_ns(query_ns);
+    hits_out_.write(hits_);
+    answered_metric_.store(static_cast<double>(++frames_answered_), std::memory_order_relaxed);
+  }
+
+  // ---- the platform strand
+  void on_effector(const hx::EffectorState& effector) {
+    if (effector.status() != hx::KINEMATICS_OK) return;
+    const int64_t start = hx::monotonic_ns();
+    sample_.world_from_effector = to_isometry(effector.world_from_effector());
+    sample_.world_from_effector.translation() += config_.world_from_platform_translation;
+    sample_.linear_velocity_m_per_s = to_eigen(effector.linear_velocity());
+    const hx::scene::Wrench7 w =
+        hx::scene::render_haptic_wrench(contact_scene_, config_.haptics, sample_, effector_workspace_, god_object_);
+    // The platform frame is the world translated: forces and moments about
+    // the effector origin are the same in both.
+    wrench_.effector_seq(effector.header().seq());
+    to_msg(w.head<3>(), wrench_.force_n());
+    to_msg(w.segment<3>(3), wrench_.moment_nm());
+    wrench_.grasp_force_n(w[6]);
+    wrench_.grasp_enabled(true);
+    wrench_out_.write(wrench_, effector.header().stamp_ns());  // the answer first, the contact report after
+    hx::scene::effector_contact(contact_scene_, config_.effector_shape, sample_.world_from_effector, 0.1,
+                                effector_workspace_, contact_);
+    haptic_latency_.record(hx::monotonic_ns() - start);
+    contact_sample_.effector_seq(effector.header().seq());
+    contact_sample_.in_contact(contact_.in_contact);
+    to_msg(contact_.world_point, contact_sample_.point());
+    to_msg(contact_.world_normal, contact_sample_.normal());
+    contact_sample_.penetration_m(contact_.penetration_depth_m);
+    contact_sample_.distance_m(contact_.closest_distance_m);
+    contact_sample_.material_id(contact_.material_id >= 0 ? static_cast<uint32_t>(contact_.material_id) : 0);
+    contact_out_.write(contact_sample_, effector.header().stamp_ns());
+  }
+
+  const ServiceConfig config_;
+  std::shared_ptr<const hx::scene::SceneModel> model_;
+  hx::scene::CurveScene curve_scene_;
+  hx::scene::ContactScene contact_scene_;
+  hx::Strand& glove_;
+  hx::Strand& platform_;
+  hx::Output<hx::CurveHitsPubSubType>& hits_out_;
+  hx::Output<hx::WrenchRequestPubSubType>& wrench_out_;
+  hx::Output<hx::EffectorContactPubSubType>& contact_out_;
+  hx::Output<hx::SceneInfoPubSubType>& info_out_;
+  hx::DurationHistogram& curve_latency_;
+  hx::DurationHistogram& proxy_latency_;
+  hx::DurationHistogram& haptic_latency_;
+  std::atomic<double>& answered_metric_;
+  // The glove strand's.
+  CurveSet curves_;
+  hx::scene::CurveQueryWorkspace workspace_;
+  hx::scene::ContactWorkspace finger_workspace_;
+  std::array<hx::scene::GodObject, kFingerCount> proxies_{};
+  std::array<hx::scene::CurveView, kFingerCount> views_{};
+  std::array<hx::scene::CurveHit, kFingerCount> results_{};
+  hx::CurveHits hits_;
+  uint64_t frames_answered_ = 0;
+  // The platform strand's.
+  hx::scene::ContactWorkspace effector_workspace_;
+  hx::scene::GodObject god_object_;
+  hx::scene::EffectorSample sample_;
+  hx::scene::EffectorContact contact_;
+  hx::WrenchRequest wrench_;
+  hx::EffectorContact contact_sample_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return hx::run_component<SceneService>(
+      argc, argv,
+      {"scene_service",
+       "hx_scene_service: Embree curve queries for the glove, FCL haptics for the platform, each answered\n"
+       "as its input arrives (hx/lookup/frames -> hx/scene/curve_hits, hx/cable/effector ->\n"
+       "hx/cable/wrench_request)."});
 }

@@ -135,8 +135,12 @@ int SceneModel::collider_id(const std::string& collider_name) const {
 ImportedFile import_mesh_file(const std::string& path) {
   const auto start = std::chrono::steady_clock::now();
   Assimp::Importer importer;
-  const aiScene* ai = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                  aiProcess_SortByPType);
+  // ValidateDataStructure runs before the other steps: some malformed files
+  // (e.g. a binary PLY whose faces index past its vertices) import into a
+  // scene that the later steps, and the colliders, would read out of bounds
+  // (found by tests/fuzz/fuzz_mesh_import: a SEGV in assimp's post-processing).
+  const aiScene* ai = importer.ReadFile(path, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                                  aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (ai == nullptr || ai->mRootNode == nullptr) {
     throw std::runtime_error(std::string("assimp could not import '") + path + "': " + importer.GetErrorString());
   }

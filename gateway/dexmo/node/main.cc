@@ -1,147 +1,171 @@
 // hx_dexmo_gateway — the Dexmo glove gateway node: runs a GloveDriver (from
 // config: `driver: sim` is the built-in simulated glove and wearer) at the
-// device rate and passes commands through CommandSafety.
+// device rate and passes commands through CommandSafety. A device gateway:
+// it owns the glove's clock (loop_rate_hz).
 //
 // Reads
 //   hx/glove/command      GloveCommand control_slow  30 Hz (lookup service); every sample is
-//                                                    submitted to CommandSafety (γ → [0, 1],
-//                                                    a → [0, a_max], non-finite rejected)
+//                                                    submitted to CommandSafety as it arrives
+//                                                    (every field checked: γ → [0, 1], a → [0, a_max],
+//                                                    non-finite or unknown direction rejected)
 // Writes
 //   hx/glove/state        GloveState   control_slow  loop_rate_hz (sim: 100 Hz): readings, the
 //                                                    target/stiffness the device applies now, the
 //                                                    safety counters and safe_state
 //   hx/diagnostics/status ComponentStatus 1 Hz: commands_accepted, commands_rejected,
-//                         commands_clamped, command_timeouts, safe_state, device_status
+//                         commands_clamped, command_timeouts, safe_state, device_status,
+//                         answer_latency_p50_us / _p99_us (publication of the glove state a
+//                         command answers → the command's arrival)
 //
-// Each cycle: take the new commands → safety.submit; driver.write(safety.output(now))
-// (stiffness 0 after safety.command_timeout_ms without a command); driver.read → publish.
-// The sim device latches commands at sim.command_rate_hz (30 Hz).
+// Each cycle: driver.write(safety.output(now)) (stiffness 0 after
+// safety.command_timeout_ms without a command); driver.read → publish. The
+// sim device latches commands at sim.command_rate_hz (30 Hz). On exit every
+// finger is left without force.
 #include <spdlog/spdlog.h>
 
-#include <cmath>
-#include <cstdio>
+#include <array>
 #include <string>
 
-#include "hx/core/clock.h"
-#include "hx/core/config.h"
-#include "hx/core/loop.h"
-#include "hx/core/node.h"
-#include "hx/core/stop.h"
-#include "hx/core/topic_io.h"
 #include "glove_messages.h"
+#include "hx/core/component.h"
 #include "hx/dexmo_gateway/command_safety.h"
 #include "hx/dexmo_gateway/gateway_config.h"
 #include "hx/dexmo_gateway/glove_driver.h"
-#include "hx/glovePubSubTypes.h"
 
 namespace {
 
 namespace gw = hx::dexmo_gateway;
 
-int run(hx::NodeRuntime& node, gw::GatewayConfig& config) {
-  hx::Participant& p = node.participant();
-  hx::Reader<hx::GloveCommandPubSubType> command_in(p, "hx/glove/command", "control_slow", nullptr,
-                                                    node.input_deadline_sink());
-  hx::Writer<hx::GloveStatePubSubType> state_out(p, "hx/glove/state", "control_slow", node.name());
-  std::atomic<double>& accepted_metric = node.metric("commands_accepted");
-  std::atomic<double>& rejected_metric = node.metric("commands_rejected");
-  std::atomic<double>& clamped_metric = node.metric("commands_clamped");
-  std::atomic<double>& timeouts_metric = node.metric("command_timeouts");
-  std::atomic<double>& safe_metric = node.metric("safe_state");
-  std::atomic<double>& device_metric = node.metric("device_status");
-
-  gw::GloveDriver& driver = *config.driver;
-  gw::CommandSafety safety(config.safety);
-  const gw::DriverStatus started = driver.start(hx::monotonic_ns());
-  if (started != gw::DriverStatus::ok) {
-    node.report_error(std::string("driver start failed: ") + gw::to_string(started));
-    return 3;
+class DexmoGatewayNode final : public hx::Component {
+ public:
+  struct Options {
+    std::string config_path = std::string(HX_SOURCE_DIR) + "/config/glove/sim.yaml";
+    double rate_hz = 0.0;
+  };
+  using Config = gw::GatewayConfig;
+  static void add_options(CLI::App& app, Options& o) {
+    app.add_option("--config", o.config_path, "Gateway YAML (driver, side, loop_rate_hz, safety, sim)")
+        ->capture_default_str();
+    app.add_option("--rate", o.rate_hz, "Loop rate in Hz (default: the config's loop_rate_hz)")
+        ->check(CLI::Range(1.0, 10000.0));
   }
-  hx::GloveCommand command_message;
-  gw::GloveCommand command;
-  hx::GloveState state;
-  state.side(config.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
-  gw::GloveReading reading;
-  hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
-  node.set_state(hx::NodeState::kRunning);
-  bool degraded = false;
-  while (loop.wait_next(node.stop_flag())) {
-    const int64_t now = hx::monotonic_ns();
-    while (command_in.take_next(command_message)) {
-      gw::from_message(command_message, command);
-      safety.submit(now, command);
-    }
-    const gw::DriverStatus wrote = driver.write(now, safety.output(now));
-    const gw::DriverStatus read = driver.read(now, reading);
+  static Config configure(const Options& o, hx::NodeOptions& node) {
+    Config config = gw::load_gateway_config(o.config_path);
+    node.rate_hz = o.rate_hz > 0.0 ? o.rate_hz : config.loop_rate_hz;
+    spdlog::info("dexmo gateway: {} at {} Hz, command timeout {} ms, a_max {}", o.config_path, node.rate_hz,
+                 config.safety.command_timeout_ns / 1'000'000, config.safety.max_stiffness);
+    return config;
+  }
+
+  DexmoGatewayNode(hx::NodeRuntime& node, Config& config)
+      : Component(node),
+        driver_(std::move(config.driver)),
+        safety_(config.safety),
+        state_out_(output(hx::topics::kGloveState)),
+        latency_(node.histogram("answer_latency")),
+        accepted_(node.metric("commands_accepted")),
+        rejected_(node.metric("commands_rejected")),
+        clamped_(node.metric("commands_clamped")),
+        timeouts_(node.metric("command_timeouts")),
+        safe_(node.metric("safe_state")),
+        device_(node.metric("device_status")) {
+    state_.side(config.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
+    const gw::DriverStatus started = driver_->start(hx::monotonic_ns());
+    if (started != gw::DriverStatus::ok) throw std::runtime_error(std::string("driver start failed: ") + gw::to_string(started));
+    input(hx::topics::kGloveCommand, [this](const hx::GloveCommand& c, const hx::Received& r) { on_command(c, r); });
+  }
+
+  bool periodic() const override { return true; }
+
+  void cycle(int64_t now) override {
+    with(default_strand(), [&] { output_ = safety_.output(now); });
+    const gw::DriverStatus wrote = driver_->write(now, output_);
+    const gw::DriverStatus read = driver_->read(now, reading_);
     const bool ok = wrote == gw::DriverStatus::ok && read == gw::DriverStatus::ok;
-    if (ok == degraded) {
-      degraded = !ok;
-      node.set_state(ok ? hx::NodeState::kRunning : hx::NodeState::kDegraded);
+    if (ok == degraded_) {
+      degraded_ = !ok;
+      node().set_state(ok ? hx::NodeState::kRunning : hx::NodeState::kDegraded);
     }
     for (int f = 0; f < gw::kFingerCount; ++f) {
       const auto fs = static_cast<std::size_t>(f);
-      hx::FingerSensors& finger = state.fingers()[fs];
-      finger.bend(reading.bend[fs]);
-      finger.abduction(reading.abduction[fs]);
-      finger.applied_target(reading.applied_target[fs]);
-      finger.applied_stiffness(reading.applied_stiffness[fs]);
+      hx::FingerSensors& finger = state_.fingers()[fs];
+      finger.bend(reading_.bend[fs]);
+      finger.abduction(reading_.abduction[fs]);
+      finger.applied_target(reading_.applied_target[fs]);
+      finger.applied_stiffness(reading_.applied_stiffness[fs]);
     }
-    state.thumb_cmc_flexion(reading.thumb_cmc_flex);
-    state.thumb_cmc_abduction(reading.abduction[0]);
-    state.device_status(ok ? 0u : static_cast<uint32_t>(read != gw::DriverStatus::ok ? read : wrote));
-    const gw::SafetyCounters& counters = safety.counters();
-    state.commands_accepted(counters.accepted);
-    state.commands_rejected(counters.rejected_non_finite);
-    state.commands_clamped(counters.clamped_fields);
-    state.command_timeouts(counters.timeouts);
-    state.safe_state(safety.timed_out());
-    state_out.write(state);
+    state_.thumb_cmc_flexion(reading_.thumb_cmc_flex);
+    state_.thumb_cmc_abduction(reading_.abduction[0]);
+    state_.device_status(ok ? 0u : static_cast<uint32_t>(read != gw::DriverStatus::ok ? read : wrote));
+    gw::SafetyCounters counters;
+    bool timed_out = false;
+    with(default_strand(), [&] {
+      counters = safety_.counters();
+      timed_out = safety_.timed_out();
+    });
+    state_.commands_accepted(counters.accepted);
+    state_.commands_rejected(counters.rejected_non_finite);
+    state_.commands_clamped(counters.clamped_fields);
+    state_.command_timeouts(counters.timeouts);
+    state_.safe_state(timed_out);
+    const uint64_t seq = state_out_.last_seq() + 1;
+    const int64_t published_ns = hx::monotonic_ns();
+    with(default_strand(), [&] { published_[seq % published_.size()] = {seq, published_ns}; });
+    state_out_.write(state_);
 
-    accepted_metric.store(static_cast<double>(counters.accepted));
-    rejected_metric.store(static_cast<double>(counters.rejected_non_finite));
-    clamped_metric.store(static_cast<double>(counters.clamped_fields));
-    timeouts_metric.store(static_cast<double>(counters.timeouts));
-    safe_metric.store(safety.timed_out() ? 1.0 : 0.0);
-    device_metric.store(static_cast<double>(state.device_status()));
+    accepted_.store(static_cast<double>(counters.accepted), std::memory_order_relaxed);
+    rejected_.store(static_cast<double>(counters.rejected_non_finite), std::memory_order_relaxed);
+    clamped_.store(static_cast<double>(counters.clamped_fields), std::memory_order_relaxed);
+    timeouts_.store(static_cast<double>(counters.timeouts), std::memory_order_relaxed);
+    safe_.store(timed_out ? 1.0 : 0.0, std::memory_order_relaxed);
+    device_.store(static_cast<double>(state_.device_status()), std::memory_order_relaxed);
   }
-  // Leave the device without force.
-  gw::GloveCommand off;
-  for (gw::FingerCommand& f : off.fingers) f.stiffness = 0.0;
-  driver.write(hx::monotonic_ns(), off);
-  spdlog::info("dexmo gateway: {} states, {} commands accepted, {} rejected, {} timeouts", state_out.last_seq(),
-               safety.counters().accepted, safety.counters().rejected_non_finite, safety.counters().timeouts);
-  return 0;
-}
+
+  /// Leave the device without force.
+  void deactivate() override {
+    gw::GloveCommand off;
+    for (gw::FingerCommand& f : off.fingers) f.stiffness = 0.0;
+    driver_->write(hx::monotonic_ns(), off);
+    spdlog::info("dexmo gateway: {} states, {} commands accepted, {} rejected, {} timeouts", state_out_.last_seq(),
+                 safety_.counters().accepted, safety_.counters().rejected_non_finite, safety_.counters().timeouts);
+  }
+
+ private:
+  /// In the middleware's thread: every command through the safety, timed against its glove state.
+  void on_command(const hx::GloveCommand& message, const hx::Received& received) {
+    gw::from_message(message, command_);
+    safety_.submit(received.receive_ns, command_);
+    const uint64_t seq = message.glove_state_seq();
+    const Published& p = published_[seq % published_.size()];
+    if (seq != 0 && p.seq == seq) latency_.record(received.receive_ns - p.ns);
+  }
+
+  struct Published {
+    uint64_t seq = 0;
+    int64_t ns = 0;
+  };
+
+  std::unique_ptr<gw::GloveDriver> driver_;
+  gw::CommandSafety safety_;  // the strand's
+  hx::Output<hx::GloveStatePubSubType>& state_out_;
+  hx::DurationHistogram& latency_;
+  std::atomic<double>&accepted_, &rejected_, &clamped_, &timeouts_, &safe_, &device_;
+  std::array<Published, 64> published_{};  // the strand's
+  gw::GloveCommand command_;               // the strand's
+  gw::GloveCommand output_;
+  gw::GloveReading reading_;
+  hx::GloveState state_;
+  bool degraded_ = false;
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "hx_dexmo_gateway: Dexmo glove gateway. Publishes hx/glove/state at the device rate and applies\n"
-      "hx/glove/command through the command safety (clamping, non-finite rejection, 100 ms timeout).\n"
-      "Example (simulated glove and wearer):\n"
-      "  hx_dexmo_gateway --config config/glove/sim.yaml"};
-  hx::NodeOptions node_options;
-  node_options.name = "dexmo_gateway";
-  std::string config_path = std::string(HX_SOURCE_DIR) + "/config/glove/sim.yaml";
-  hx::add_node_options(app, node_options);
-  app.add_option("--config", config_path, "Gateway YAML (driver, side, loop_rate_hz, safety, sim)")
-      ->capture_default_str();
-  double rate_override = 0.0;
-  app.add_option("--rate", rate_override, "Loop rate in Hz (default: the config's loop_rate_hz)")
-      ->check(CLI::Range(1.0, 10000.0));
-  CLI11_PARSE(app, argc, argv);
-  int code = 0;
-  try {
-    gw::GatewayConfig config = gw::load_gateway_config(config_path);
-    node_options.rate_hz = rate_override > 0.0 ? rate_override : config.loop_rate_hz;
-    hx::NodeRuntime node(node_options);
-    spdlog::info("dexmo gateway: {} at {} Hz, command timeout {} ms, a_max {}", config_path, node_options.rate_hz,
-                 config.safety.command_timeout_ns / 1'000'000, config.safety.max_stiffness);
-    code = run(node, config);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hx_dexmo_gateway: %s\n", e.what());
-    code = 2;
-  }
-  hx::exit_process(code);
+  return hx::run_component<DexmoGatewayNode>(
+      argc, argv,
+      {"dexmo_gateway",
+       "hx_dexmo_gateway: Dexmo glove gateway. Publishes hx/glove/state at the device rate and applies\n"
+       "hx/glove/command through the command safety (clamping, non-finite rejection, 100 ms timeout).\n"
+       "Example (simulated glove and wearer):\n"
+       "  hx_dexmo_gateway --config config/glove/sim.yaml"});
 }

@@ -26,6 +26,7 @@
 
 #include "hx/core/clock.h"
 #include "hx/core/participant.h"
+#include "hx/core/safe_type.h"
 
 namespace hx {
 
@@ -111,7 +112,7 @@ class Writer {
          const std::string& source)
       : participant_(participant) {
     eprosima::fastdds::dds::Topic& topic =
-        participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+        participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new SafeType<PubSubType>()));
     writer_ = participant.publisher().create_datawriter(&topic, qos);
     if (!writer_) throw DdsError("cannot create a writer on '" + topic_name + "'");
     source_ = source;
@@ -158,7 +159,7 @@ class Reader {
          Wakeup* wakeup = nullptr, std::atomic<uint64_t>* deadline_sink = nullptr)
       : participant_(participant), events_(wakeup, deadline_sink) {
     eprosima::fastdds::dds::Topic& topic =
-        participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+        participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new SafeType<PubSubType>()));
     reader_ = participant.subscriber().create_datareader(&topic, qos, &events_,
                                                          eprosima::fastdds::dds::StatusMask::all());
     if (!reader_) throw DdsError("cannot create a reader on '" + topic_name + "'");

@@ -1,6 +1,3 @@
-# Small test scene (a few thousand triangles): a table with a book on it, a
-# duck and a Wuson figure next to the book. World frame: metres, z up; the
-# book's top surface is at z = 0, centred on the world origin.
 name: small
 mesh_root: /usr/share/assimp/models
 materials:
@@ -8,13 +5,13 @@ materials:
   - {name: paper, glove_stiffness: 0.8, friction: 0.6}
   - {name: toy,   glove_stiffness: 0.5, friction: 0.8}
 meshes:
-  - name: duck                      # Collada, converted to y up by assimp, ~1.6 units tall
-    file: Collada/duck.dae
+  - name: duck
+    file: PLY/cube.ply
     unit_scale: 0.1
     up_axis: y
     anchor: bottom_center
-  - name: wuson                     # PLY, y up, ~1.5 units tall
-    file: PLY/Wuson.ply
+  - name: wuson
+    file: OBJ/box.obj
     unit_scale: 0.1
     up_axis: y
     anchor: bottom_center

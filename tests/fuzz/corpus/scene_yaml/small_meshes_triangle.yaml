@@ -6,15 +6,15 @@ materials:
   - {name: toy,   glove_stiffness: 0.5, friction: 0.8}
 meshes:
   - name: duck
-    file: Collada/duck.dae
+    file: PLY/cube.ply
     unit_scale: 0.1
-    up_axis: y
-    anchor: bottom_center
+    up_axis: -x
+    anchor: center
   - name: wuson
-    file: PLY/Wuson.ply
+    file: STL/triangle.stl
     unit_scale: 0.1
-    up_axis: y
-    anchor: bottom_center
+    up_axis: -x
+    anchor: center
 objects:
   - {name: table_top, box: [1.2, 0.8, 0.04], translation: [0.0, 0.0, -0.05], material: wood}
   - {name: table_leg_1, box: [0.05, 0.05, 0.68], translation: [ 0.55,  0.35, -0.41], material: wood}

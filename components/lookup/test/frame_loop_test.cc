@@ -1,0 +1,63 @@
+// The lookup service's frame bookkeeping (hx/lookup/frame_loop.h): the rate
+// limit gives the configured average rate from faster states and restarts
+// after a gap; the history finds the last 32 frames and nothing older; the
+// god-object contact threshold.
+#include <gtest/gtest.h>
+
+#include "hx/lookup/frame_loop.h"
+
+namespace hx::lookup {
+namespace {
+
+constexpr int64_t kMs = 1'000'000;
+
+TEST(FrameSchedule, ThirtyHertzFromHundredHertzStatesOnAverage) {
+  FrameSchedule schedule(30.0);
+  int frames = 0;
+  int64_t last = -1, shortest = INT64_MAX, longest = 0;
+  for (int k = 0; k < 3000; ++k) {  // 30 s of 100 Hz states with +-0.3 ms of jitter
+    const int64_t now = k * 10 * kMs + ((k * 7919) % 7 - 3) * 100'000;
+    if (!schedule.due(now)) continue;
+    ++frames;
+    if (last >= 0) {
+      shortest = std::min(shortest, now - last);
+      longest = std::max(longest, now - last);
+    }
+    last = now;
+  }
+  EXPECT_NEAR(frames, 900, 2);  // 30 Hz over 30 s
+  EXPECT_GE(shortest, 29 * kMs);
+  EXPECT_LE(longest, 41 * kMs);
+}
+
+TEST(FrameSchedule, RestartsFromNowAfterAGap) {
+  FrameSchedule schedule(30.0);
+  EXPECT_TRUE(schedule.due(0));
+  EXPECT_FALSE(schedule.due(10 * kMs));
+  EXPECT_TRUE(schedule.due(1000 * kMs));   // after a 1 s gap: at once
+  EXPECT_FALSE(schedule.due(1010 * kMs));  // and no burst of catch-up frames
+  EXPECT_FALSE(schedule.due(1020 * kMs));
+  EXPECT_TRUE(schedule.due(1040 * kMs));
+}
+
+TEST(FrameHistory, FindsTheLast32FramesOnly) {
+  FrameHistory history;
+  for (uint64_t seq = 1; seq <= 100; ++seq) history.add(PublishedFrame{seq, static_cast<int64_t>(seq) * kMs});
+  for (uint64_t seq = 69; seq <= 100; ++seq) {
+    ASSERT_NE(history.find(seq), nullptr) << seq;
+    EXPECT_EQ(history.find(seq)->stamp_ns, static_cast<int64_t>(seq) * kMs);
+  }
+  EXPECT_EQ(history.find(68), nullptr);
+  EXPECT_EQ(history.find(101), nullptr);
+  EXPECT_EQ(history.find(0), nullptr);
+}
+
+TEST(GodObject, InContactWhenHeldBackMoreThanATenthOfAMillimetre) {
+  const Eigen::Vector3d tip(0.1, 0.2, 0.3);
+  EXPECT_FALSE(god_object_in_contact(tip, tip));
+  EXPECT_FALSE(god_object_in_contact(tip + Eigen::Vector3d(0, 0, 0.99e-4), tip));
+  EXPECT_TRUE(god_object_in_contact(tip + Eigen::Vector3d(0, 0, 1.01e-4), tip));
+}
+
+}  // namespace
+}  // namespace hx::lookup
