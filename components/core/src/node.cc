@@ -1,6 +1,8 @@
 #include "hx/core/node.h"
 
 #include <spdlog/spdlog.h>
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -30,6 +32,8 @@ struct NodeRuntime::StatusPublisher {
 void add_node_options(CLI::App& app, NodeOptions& options) {
   // A deployment (hx launch) passes its domain and profiles through the environment.
   if (const char* domain = std::getenv("HX_DOMAIN"); domain && *domain) options.domain_id = std::atoi(domain);
+  // A deployment-wide override of the nodes' default priority (0: normal scheduling everywhere).
+  if (const char* priority = std::getenv("HX_PRIORITY"); priority && *priority) options.priority = std::atoi(priority);
   app.add_option("--name", options.name, "Component instance name (in ComponentStatus and sample headers)")
       ->capture_default_str();
   if (options.rate_hz > 0.0)
@@ -43,7 +47,31 @@ void add_node_options(CLI::App& app, NodeOptions& options) {
   app.add_option("--duration", options.duration_s, "Stop after this many seconds (0: run until SIGINT/SIGTERM)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--priority", options.priority,
+                 "SCHED_FIFO priority of the node's threads, used when permitted (CAP_SYS_NICE or an rtprio "
+                 "limit); 0: normal scheduling")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 98));
 }
+
+namespace {
+
+/// SCHED_FIFO for the calling thread, before any other thread exists: the
+/// middleware's threads (where the handlers run) inherit it. Why: a loop
+/// closes through four processes on a machine that also compiles, records
+/// and serves clients; under normal scheduling each hop's wake-up waits for
+/// whatever else holds the core (docs/performance.md, "Scheduling").
+void use_realtime_priority(const std::string& name, int priority) {
+  if (priority <= 0) return;
+  sched_param param{};
+  param.sched_priority = priority;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) != 0) {
+    spdlog::warn("{}: SCHED_FIFO {} not permitted; normal scheduling (latencies follow the machine's load)", name,
+                 priority);
+  }
+}
+
+}  // namespace
 
 void run_node_main(const char* program, const std::function<int()>& body) {
   int code = 0;
@@ -62,6 +90,7 @@ void run_node_main(const char* program, const std::function<int()>& body) {
 NodeRuntime::NodeRuntime(const NodeOptions& options) : options_(options) {
   setup_logging(options_.name, options_.log_level);
   install_stop_handler();
+  use_realtime_priority(options_.name, options_.priority);
   ParticipantOptions dds;
   dds.domain_id = options_.domain_id;
   dds.profiles_file = options_.profiles_file;

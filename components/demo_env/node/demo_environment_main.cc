@@ -94,5 +94,6 @@ int main(int argc, char** argv) {
       argc, argv,
       {"demo_environment",
        "hx_demo_environment: walls 300 mm apart and a 60 mm cylinder (seed 001, sec. 6) for the platform.\n"
-       "Answers every hx/cable/effector with an hx/cable/wrench_request echoing its seq."});
+       "Answers every hx/cable/effector with an hx/cable/wrench_request echoing its seq.",
+       0.0, hx::kControlPriority});
 }

@@ -136,9 +136,9 @@ class LookupService final : public hx::Component {
     hx::InputOptions trigger;
     trigger.counts_as_cycle = true;
     input(hx::topics::kGloveState, [this](const hx::GloveState& s, const hx::Received& r) { on_state(s, r); }, trigger);
-    hx::InputOptions newest;
-    newest.newest_only = true;
-    input(hx::topics::kHandPose, [this](const hx::HandPose& p, const hx::Received& r) { on_pose(p, r); }, newest);
+    hx::InputOptions passive;  // 1 kHz, read by the 30 Hz frames: no wake-up per pose
+    passive.passive = true;
+    pose_in_ = &input(hx::topics::kHandPose, [](const hx::HandPose&, const hx::Received&) {}, passive);
     input(hx::topics::kCurveHits, [this](const hx::CurveHits& h, const hx::Received& r) { on_hits(h, r); });
   }
 
@@ -161,10 +161,11 @@ class LookupService final : public hx::Component {
                  tables_.options.samples);
   }
 
-  void on_pose(const hx::HandPose& pose, const hx::Received& received) {
-    if (!pose.valid() || !config_.use_hand_pose_topic) return;
-    world_from_palm_topic_ = hx::to_isometry(pose.world_from_palm());
-    pose_watchdog_.feed(received.receive_ns);
+  /// The newest hand pose, read when frames are placed.
+  void take_pose(int64_t now_ns) {
+    if (!pose_in_->take_newest(pose_) || !pose_.valid() || !config_.use_hand_pose_topic) return;
+    world_from_palm_topic_ = hx::to_isometry(pose_.world_from_palm());
+    pose_watchdog_.feed(now_ns);
     pose_from_topic_ = true;
   }
 
@@ -175,8 +176,9 @@ class LookupService final : public hx::Component {
     const int readers = tables_out_.matched_readers();
     if (readers > tables_readers_) tables_out_.write(tables_message_);
     tables_readers_ = readers;
-    pose_metric_.store(pose_from_topic_ ? 1.0 : 0.0, std::memory_order_relaxed);
     if (!schedule_.due(received.receive_ns)) return;
+    take_pose(received.receive_ns);
+    pose_metric_.store(pose_from_topic_ ? 1.0 : 0.0, std::memory_order_relaxed);
     for (int f = 0; f < kFingers; ++f) {
       const auto fs = static_cast<std::size_t>(f);
       glove_.bend[fs] = state.fingers()[fs].bend();
@@ -188,6 +190,7 @@ class LookupService final : public hx::Component {
     hand::forward_kinematics(model_, world_from_palm, glove_, data_);
     frames_.model_version(tables_.version);
     frames_.glove_state_seq(state.header().seq());
+    frames_.proxies_wanted(config_.lookup.inverse.mode == lookup::GoalMode::god_object);
     for (int f = 0; f < kFingers; ++f) {
       const auto fs = static_cast<std::size_t>(f);
       hx::to_msg(data_.world_from_curve[fs], frames_.world_from_curve()[fs]);
@@ -284,6 +287,8 @@ class LookupService final : public hx::Component {
   hx::Output<hx::GloveCommandPubSubType>& command_out_;
   hx::Timer& answer_timer_;
   hx::Watchdog& pose_watchdog_;
+  hx::Input<hx::HandPosePubSubType>* pose_in_ = nullptr;
+  hx::HandPose pose_;
   hx::DurationHistogram& latency_;
   std::atomic<double>& hits_rate_metric_;
   std::atomic<double>& finger_hits_metric_;
@@ -317,5 +322,6 @@ int main(int argc, char** argv) {
        "hx_lookup_service: glove inverse mapping. Publishes hx/lookup/tables (latched), hx/lookup/frames from\n"
        "hx/glove/state (at most command_rate_hz), hx/glove/command as hx/scene/curve_hits answer them;\n"
        "hx/hand/pose (or the config's fixed_hand_pose) places the hand. Example:\n"
-       "  hx_lookup_service --config config/glove/lookup.yaml --mode god_object"});
+       "  hx_lookup_service --config config/glove/lookup.yaml --mode god_object",
+       0.0, hx::kControlPriority});
 }

@@ -332,6 +332,8 @@ int main(int argc, char** argv) {
   CLI::App app{"hx_recorder: records every topic of the domain (any type, raw CDR) into an MCAP file"};
   hx::NodeOptions node_options;
   node_options.name = "recorder";
+  // Above normal load, below the control loops (hx::kControlPriority): it must see every sample.
+  node_options.priority = 10;
   RecorderOptions o;
   hx::add_node_options(app, node_options);
   app.add_option("-o,--output", o.output, "MCAP file (default: hx-YYYYmmdd-HHMMSS.mcap in --output-dir)");

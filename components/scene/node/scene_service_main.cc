@@ -3,8 +3,8 @@
 // Reads                                   Writes
 //   hx/lookup/tables   latched              hx/scene/info            latched, once loaded
 //   hx/lookup/frames   control_slow, 30 Hz  hx/scene/curve_hits      control_slow, per frame
-//   hx/cable/effector  control_fast, 1 kHz  hx/scene/effector_contact control_fast, 1 kHz
-//                                           hx/cable/wrench_request  control_fast, 1 kHz
+//   hx/cable/effector  control_fast, 1 kHz  hx/cable/wrench_request  control_fast, per effector (echoes its seq)
+//                                           hx/scene/effector_contact control_fast, effector_contact_rate_hz (100 Hz)
 //                                           hx/diagnostics/status    1 Hz
 //
 // Driven by its inputs, in two strands so that neither loop waits for the
@@ -42,6 +42,7 @@ struct ServiceConfig {
   hx::scene::GodObjectOptions fingertip_proxy;
   hx::scene::HapticParameters haptics;
   hx::scene::EffectorShape effector_shape;
+  int64_t effector_contact_period_ns = 10'000'000;  // hx/scene/effector_contact: a report, not a loop
 };
 
 std::string resolve_relative(const std::string& base_file, const std::string& path) {
@@ -53,7 +54,7 @@ std::string resolve_relative(const std::string& base_file, const std::string& pa
 ServiceConfig load_service_config(const std::string& file, const std::string& scene_override) {
   const hx::ConfigNode root = hx::load_config(file);
   root.expect_only_keys({"scene", "world_from_platform_translation_m", "reachable_half_extent_m", "fingertip_proxy",
-                         "haptics", "effector"});
+                         "haptics", "effector", "effector_contact_rate_hz"});
   ServiceConfig c;
   c.scene_file = scene_override.empty() ? resolve_relative(file, root.get<std::string>("scene")) : scene_override;
   const std::vector<double> t = root.get_vector("world_from_platform_translation_m", 3);
@@ -69,6 +70,8 @@ ServiceConfig load_service_config(const std::string& file, const std::string& sc
   c.haptics.damping_n_s_per_m = haptics.get_in_range<double>("damping_n_s_per_m", 0.0, 1e3);
   c.haptics.force_limit_n = haptics.get_in_range<double>("force_limit_n", 0.0, 200.0);
   c.effector_shape.radius_m = c.haptics.proxy.radius_m;
+  c.effector_contact_period_ns =
+      static_cast<int64_t>(1e9 / root.get_in_range_or<double>("effector_contact_rate_hz", 1.0, 1000.0, 100.0));
   return c;
 }
 
@@ -171,7 +174,7 @@ class SceneService final : public hx::Component {
     hx::InputOptions effector;
     effector.strand = &platform_;
     effector.counts_as_cycle = true;
-    input(hx::topics::kCableEffector, [this](const hx::EffectorState& e, const hx::Received&) { on_effector(e); },
+    input(hx::topics::kCableEffector, [this](const hx::EffectorState& e, const hx::Received& r) { on_effector(e, r); },
           effector);
   }
 
@@ -219,12 +222,19 @@ class SceneService final : public hx::Component {
       out.material_id(r.hit && r.material_id >= 0 ? static_cast<uint32_t>(r.material_id) : 0);
       out.stiffness(r.hit && r.material_id >= 0 ? materials[r.material_id].glove_stiffness : 0.0);
       out.collider(r.hit && r.collider_id >= 0 ? static_cast<uint32_t>(r.collider_id) : 0);
-      // The fingertip's god-object proxy, for the lookup service's god-object mode.
-      const Eigen::Vector3d goal = to_eigen(frames.fingertip_world()[f]);
-      const Eigen::Vector3d proxy = hx::scene::update_god_object(contact_scene_, config_.fingertip_proxy, goal,
-                                                                 finger_workspace_, proxies_[f]);
-      out.proxy_valid(proxies_[f].initialized);
-      to_msg(proxy, out.proxy_point());
+      // The fingertip's god-object proxy, for the lookup service's god-object
+      // mode (when asked for: about 90 us a finger in contact).
+      if (frames.proxies_wanted()) {
+        const Eigen::Vector3d goal = to_eigen(frames.fingertip_world()[f]);
+        const Eigen::Vector3d proxy = hx::scene::update_god_object(contact_scene_, config_.fingertip_proxy, goal,
+                                                                   finger_workspace_, proxies_[f]);
+        out.proxy_valid(proxies_[f].initialized);
+        to_msg(proxy, out.proxy_point());
+      } else {
+        proxies_[f] = hx::scene::GodObject{};  // restarts at the fingertip when asked for again
+        out.proxy_valid(false);
+        to_msg(Eigen::Vector3d::Zero(), out.proxy_point());
+      }
     }
     proxy_latency_.record(hx::monotonic_ns() - start - query_ns);
     hits_.frame_seq(frames.header().seq());
@@ -235,7 +245,7 @@ class SceneService final : public hx::Component {
   }
 
   // ---- the platform strand
-  void on_effector(const hx::EffectorState& effector) {
+  void on_effector(const hx::EffectorState& effector, const hx::Received& received) {
     if (effector.status() != hx::KINEMATICS_OK) return;
     const int64_t start = hx::monotonic_ns();
     sample_.world_from_effector = to_isometry(effector.world_from_effector());
@@ -251,9 +261,11 @@ class SceneService final : public hx::Component {
     wrench_.grasp_force_n(w[6]);
     wrench_.grasp_enabled(true);
     wrench_out_.write(wrench_, effector.header().stamp_ns());  // the answer first, the contact report after
+    haptic_latency_.record(hx::monotonic_ns() - start);
+    if (received.receive_ns - last_contact_ns_ < config_.effector_contact_period_ns) return;
+    last_contact_ns_ = received.receive_ns;
     hx::scene::effector_contact(contact_scene_, config_.effector_shape, sample_.world_from_effector, 0.1,
                                 effector_workspace_, contact_);
-    haptic_latency_.record(hx::monotonic_ns() - start);
     contact_sample_.effector_seq(effector.header().seq());
     contact_sample_.in_contact(contact_.in_contact);
     to_msg(contact_.world_point, contact_sample_.point());
@@ -294,6 +306,7 @@ class SceneService final : public hx::Component {
   hx::scene::EffectorContact contact_;
   hx::WrenchRequest wrench_;
   hx::EffectorContact contact_sample_;
+  int64_t last_contact_ns_ = 0;
 };
 
 }  // namespace
@@ -304,5 +317,6 @@ int main(int argc, char** argv) {
       {"scene_service",
        "hx_scene_service: Embree curve queries for the glove, FCL haptics for the platform, each answered\n"
        "as its input arrives (hx/lookup/frames -> hx/scene/curve_hits, hx/cable/effector ->\n"
-       "hx/cable/wrench_request)."});
+       "hx/cable/wrench_request).",
+       0.0, hx::kControlPriority});
 }

@@ -396,6 +396,13 @@ Eigen::Vector3d update_god_object(const ContactScene& scene, const GodObjectOpti
     depenetrate(state.proxy, normal, collider);
   }
 
+  // Free space, within the clearance measured last time: nothing to ask the scene.
+  if (state.free_clearance_m > 0.0 && (goal - state.free_center).norm() <= state.free_clearance_m - 2.0 * skin) {
+    state.proxy = goal;
+    return state.proxy;
+  }
+  state.free_clearance_m = 0.0;
+
   Eigen::Vector3d p = state.proxy;
   Eigen::Vector3d target = goal;
   Eigen::Vector3d planes[3];
@@ -462,6 +469,13 @@ Eigen::Vector3d update_god_object(const ContactScene& scene, const GodObjectOpti
   } else {
     state.in_contact = false;
     state.collider_id = -1;
+    if (options.free_space_cache_m > 0.0) {  // measure the clearance for the next updates
+      DistanceQuery clearance;
+      closest(scene, ws, place_sphere(ws, r, p), options.free_space_cache_m, clearance);
+      state.free_center = p;
+      state.free_clearance_m = clearance.collider_id >= 0 ? std::min(clearance.best, options.free_space_cache_m)
+                                                          : options.free_space_cache_m;
+    }
   }
   state.material_id = state.collider_id >= 0
                           ? scene.model().colliders[static_cast<std::size_t>(state.collider_id)].material_id

@@ -193,6 +193,38 @@ TEST(GodObject, StaysOnTheBookTopAndSlidesWithTheGoal) {
   EXPECT_FALSE(state.in_contact);
 }
 
+TEST(GodObject, FreeSpaceCacheChangesNothingButTheQueries) {
+  // A random walk (fixed seed) from far above the book down into it, along
+  // it and out again: with the free-space cache the proxy, the contact flag,
+  // normal and collider are those of the update without it, step by step.
+  const ContactScene& scene = small_contact_scene();
+  ContactWorkspace cached_ws, plain_ws;
+  GodObject cached, plain;
+  GodObjectOptions with_cache, without_cache;
+  without_cache.free_space_cache_m = 0.0;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> step(0.0, 0.0015);
+  Eigen::Vector3d goal(0.0, 0.0, 0.12);
+  int contacts = 0, cache_hits = 0;
+  for (int i = 0; i < 4000; ++i) {
+    goal += Eigen::Vector3d(step(rng), step(rng), step(rng) - (i < 2000 ? 0.0001 : -0.0001));
+    const double clearance_before = cached.free_clearance_m;
+    const Eigen::Vector3d a = update_god_object(scene, with_cache, goal, cached_ws, cached);
+    const Eigen::Vector3d b = update_god_object(scene, without_cache, goal, plain_ws, plain);
+    if (clearance_before > 0.0 && cached.free_clearance_m == clearance_before) ++cache_hits;
+    ASSERT_LT((a - b).norm(), 1e-12) << i;
+    ASSERT_EQ(cached.in_contact, plain.in_contact) << i;
+    if (plain.in_contact) {
+      ++contacts;
+      EXPECT_EQ(cached.collider_id, plain.collider_id) << i;
+      EXPECT_LT((cached.contact_normal - plain.contact_normal).norm(), 1e-12) << i;
+    }
+  }
+  std::printf("%d updates in contact, %d answered from the free-space cache\n", contacts, cache_hits);
+  EXPECT_GT(contacts, 200);
+  EXPECT_GT(cache_hits, 500);
+}
+
 TEST(HapticWrench, SpringForceFromMaterialStiffnessLimitedAndZeroInFreeSpace) {
   const ContactScene& scene = small_contact_scene();
   ContactWorkspace workspace;

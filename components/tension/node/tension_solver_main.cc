@@ -127,6 +127,12 @@ class TensionSolver final : public hx::Component {
     fk_failures_.store(static_cast<double>(data_.kinematics_failures), std::memory_order_relaxed);
     residual_.store(e.rms_residual_m * 1e6, std::memory_order_relaxed);
     if (!e.valid) return;  // no pose yet: nothing to command (the gateway holds Tmin)
+    pending_ = Pending{true, state.header().seq(), state.header().stamp_ns(), effector_out_.last_seq() + 1,
+                       received.receive_ns};
+    // Free space: nothing to wait for, so the command goes first (the
+    // gateway is waiting for it), the estimates after.
+    const bool wait_for_wrench = environment_live_ && budget_ns_ > 0;
+    if (!wait_for_wrench) answer(false);
     effector_.cable_state_seq(state.header().seq());
     hx::to_msg(e.pose.position_m, e.pose.orientation, effector_.world_from_effector());
     effector_.grasp_radius_m(e.pose.grasp_radius_m);
@@ -135,18 +141,11 @@ class TensionSolver final : public hx::Component {
     effector_.grasp_radius_rate(e.grasp_radius_rate_mps);
     effector_.status(to_idl(e.status));
     effector_.residual_m(e.rms_residual_m);
+    if (wait_for_wrench) budget_.arm(received.receive_ns + budget_ns_);
     effector_out_.write(effector_, state.header().stamp_ns());
     pose_.world_from_palm() = effector_.world_from_effector();
     pose_.valid(e.status == ht::ForwardKinematicsStatus::kConverged);
     pose_out_.write(pose_, state.header().stamp_ns());
-
-    pending_ = Pending{true, state.header().seq(), state.header().stamp_ns(), effector_out_.last_seq(),
-                       received.receive_ns};
-    if (environment_live_ && budget_ns_ > 0) {
-      budget_.arm(received.receive_ns + budget_ns_);
-    } else {
-      answer(false);  // free space: nothing to wait for
-    }
   }
 
   void on_wrench(const hx::WrenchRequest& message, const hx::Received& received) {
@@ -241,5 +240,6 @@ int main(int argc, char** argv) {
       {"tension_solver",
        "hx_tension_solver: forward kinematics and optimal tension distribution of the 8-string platform.\n"
        "Answers every hx/cable/state with hx/cable/effector and, once the environment's wrench for that\n"
-       "state arrives (or --wrench-budget-us passes), hx/cable/command."});
+       "state arrives (or --wrench-budget-us passes), hx/cable/command.",
+       0.0, hx::kControlPriority});
 }

@@ -66,6 +66,7 @@ class CableGatewayNode final : public hx::Component {
         gateway_(make_driver(config), config.gateway.safety),
         state_out_(output(hx::topics::kCableState)),
         latency_(node.histogram("answer_latency")),
+        haptic_latency_(node.histogram("haptic_latency")),
         timeouts_(node.metric("timeouts")),
         rejected_(node.metric("rejected")),
         driver_errors_(node.metric("driver_errors")),
@@ -90,15 +91,21 @@ class CableGatewayNode final : public hx::Component {
     // What the command input left since the last cycle (held only for the copy).
     bool have_command = false, commands_seen = false;
     uint64_t answered_seq = 0;
+    int64_t state_published_ns = 0;
     with(default_strand(), [&] {
       have_command = mailbox_full_;
-      if (have_command) command_ = mailbox_;
+      if (have_command) {
+        command_ = mailbox_;
+        const Published& p = published_[command_.cable_state_seq() % published_.size()];
+        state_published_ns = p.seq == command_.cable_state_seq() ? p.ns : 0;
+      }
       mailbox_full_ = false;
       answered_seq = answered_seq_;
       commands_seen = commands_seen_;
     });
     if (have_command) {
       gw::from_message(command_, setpoint_);
+      setpoint_.reference_stamp_ns = state_published_ns;  // the age of its position reference
       gateway_.submit_command(setpoint_, now);
     }
     const gw::SafetyCounters& counters = gateway_.safety_counters();
@@ -160,6 +167,7 @@ class CableGatewayNode final : public hx::Component {
     const Published& p = published_[seq % published_.size()];
     if (seq != 0 && p.seq == seq) {
       latency_.record(received.receive_ns - p.ns);
+      if (command.wrench_fresh()) haptic_latency_.record(received.receive_ns - p.ns);  // carries the scene's wrench for it
       if (seq > answered_seq_) answered_seq_ = seq;
     }
   }
@@ -190,6 +198,7 @@ class CableGatewayNode final : public hx::Component {
   hx::Output<hx::CableStatePubSubType>& state_out_;
   hx::Output<hx::CableSimTruthPubSubType>* truth_out_ = nullptr;
   hx::DurationHistogram& latency_;
+  hx::DurationHistogram& haptic_latency_;
   std::atomic<double>& timeouts_;
   std::atomic<double>& rejected_;
   std::atomic<double>& driver_errors_;
@@ -219,5 +228,5 @@ int main(int argc, char** argv) {
       {"cable_gateway",
        "hx_cable_gateway: the 8 cable units (driver 'sim': physical simulation with a mocap-driven hand).\n"
        "Publishes hx/cable/state every cycle and applies hx/cable/command through the safety guard.",
-       1000.0});
+       1000.0, hx::kDevicePriority});
 }

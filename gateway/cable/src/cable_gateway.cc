@@ -1,5 +1,6 @@
 #include "hx/cable_gateway/cable_gateway.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "hx/cable_gateway/sim_driver.h"
@@ -59,6 +60,10 @@ CycleResult CableGateway::cycle(std::int64_t now_ns, CableReading& reading) {
   // The safe state is tension control at Tmin: a position reference from a
   // command that no longer comes would be stale.
   last_setpoint_.mode = guard_.counters().timed_out ? ControlMode::hybrid : mode_;
+  last_setpoint_.reference_age_s =
+      last_setpoint_.reference_stamp_ns > 0
+          ? std::clamp((now_ns - last_setpoint_.reference_stamp_ns) * 1e-9, 0.0, kMaxReferenceAgeS)
+          : 0.0;
   result.write_status = driver_->write(last_setpoint_);
   return result;
 }

@@ -94,6 +94,7 @@ const CableSetpoint& CommandGuard::update(std::int64_t now_ns) {
   if (limited) ++counters_.cycles_slew_limited;
   output_.mode = target_.mode;
   output_.lengths_m = target_.lengths_m;
+  output_.reference_stamp_ns = target_.reference_stamp_ns;
   output_.grasp_stop = target_.grasp_stop;
   return output_;
 }

@@ -27,6 +27,7 @@ CheckResult check_cable_command(const CableSetpoint& in, const CableCommandLimit
     checked.lengths_m[s] = check.clamp(in.lengths_m[s], 0.0, limits.length_max_m, kLength[s]);
   }
   if (check.known(static_cast<std::uint8_t>(in.mode), 2, "mode")) checked.mode = in.mode;
+  checked.reference_stamp_ns = in.reference_stamp_ns;  // the gateway's own clock, not the wire's
 
   const GraspStop& stop = in.grasp_stop;
   GraspStop& out_stop = checked.grasp_stop;

@@ -163,7 +163,8 @@ const StringArray& InnerLoop::update(const StringArray& measured_tensions_n, con
       force -= g.inertia_feedforward_kg * acceleration_mps2_[s] + g.viscous_feedforward_n_s_per_m * v +
                g.coulomb_feedforward_n * std::clamp(v / g.coulomb_velocity_epsilon_mps, -1.0, 1.0);
     } else {
-      const double reference = setpoint.lengths_m[s];
+      // The reference moved on by the string's measured velocity over its age.
+      const double reference = setpoint.lengths_m[s] + velocity_mps_[s] * setpoint.reference_age_s;
       const double reference_velocity = have_reference_ ? (reference - previous_reference_m_[s]) / dt_s_ : 0.0;
       previous_reference_m_[s] = reference;
       // The free length that, stretched to `reference`, carries `set`.

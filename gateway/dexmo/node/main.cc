@@ -167,5 +167,6 @@ int main(int argc, char** argv) {
        "hx_dexmo_gateway: Dexmo glove gateway. Publishes hx/glove/state at the device rate and applies\n"
        "hx/glove/command through the command safety (clamping, non-finite rejection, 100 ms timeout).\n"
        "Example (simulated glove and wearer):\n"
-       "  hx_dexmo_gateway --config config/glove/sim.yaml"});
+       "  hx_dexmo_gateway --config config/glove/sim.yaml",
+       0.0, hx::kDevicePriority});
 }

@@ -141,6 +141,10 @@ struct InputOptions {
   Strand* strand = nullptr;      // default: the component's strand
   bool newest_only = false;      // one call with the newest of the samples waiting (a pose, a table)
   bool counts_as_cycle = false;  // each call is a cycle of the component (hx status: loop rate)
+  /// A data port, not an event port: no handler runs on arrival (no wake-up
+  /// at all); the component reads the newest sample when it needs it
+  /// (Input::take_newest), e.g. a 1 kHz pose read by a 30 Hz loop.
+  bool passive = false;
 };
 
 class InputBase {
@@ -164,13 +168,17 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
         strand_(strand),
         open_(open),
         newest_only_(options.newest_only),
+        passive_(options.passive),
         cycles_(options.counts_as_cycle ? &statistics.cycles : nullptr),
         deadline_sink_(deadline_sink) {
     namespace dds = eprosima::fastdds::dds;
     const std::string name(topic.name);
     dds::Topic& t = participant.topic(name, dds::TypeSupport(new PubSubType()));
     const dds::DataReaderQos qos = options.qos ? *options.qos : participant.reader_qos(std::string(topic.qos_profile));
-    reader_ = participant.subscriber().create_datareader(&t, qos, this, dds::StatusMask::all());
+    // A passive port listens for matches and deadlines only: data never wakes it.
+    dds::StatusMask mask = dds::StatusMask::all();
+    if (passive_) mask >> dds::StatusMask::data_available() >> dds::StatusMask::data_on_readers();
+    reader_ = participant.subscriber().create_datareader(&t, qos, this, mask);
     if (!reader_) throw DdsError("cannot create a reader on '" + name + "'");
   }
   ~Input() override { close(); }
@@ -187,6 +195,19 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
     reader_ = nullptr;
   }
   int matched_writers() const override { return matched_.load(std::memory_order_relaxed); }
+  /// Passive ports: takes every waiting sample into `out`, keeping the
+  /// newest; false when none was waiting. Call from the port's strand.
+  bool take_newest(Data& out) {
+    bool any = false;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_ && reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      received_.fetch_add(1, std::memory_order_relaxed);
+      out = scratch_;
+      any = true;
+    }
+    return any;
+  }
   uint64_t received() const { return received_.load(std::memory_order_relaxed); }
   uint64_t deadline_missed() const { return deadline_missed_.load(std::memory_order_relaxed); }
 
@@ -228,6 +249,7 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   Strand& strand_;
   const std::atomic<bool>& open_;
   const bool newest_only_;
+  const bool passive_;
   std::atomic<uint64_t>* cycles_;
   std::atomic<uint64_t>* deadline_sink_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
@@ -314,7 +336,14 @@ struct ComponentProgram {
   std::string name;          // default instance name, e.g. "tension_solver"
   std::string description;   // the --help text
   double rate_hz = 0.0;      // periodic components: the default cycle rate
+  /// Default SCHED_FIFO priority (--priority): the control loops' components
+  /// run above everything else on the machine when permitted. 0: normal.
+  int priority = 0;
 };
+
+/// Default priorities: devices above the components that answer them.
+inline constexpr int kDevicePriority = 30;
+inline constexpr int kControlPriority = 20;
 
 /// The main of a component process. C provides:
 ///   struct Options;                                    its command-line options
@@ -332,6 +361,7 @@ int run_component(int argc, char** argv, const ComponentProgram& program) {
   NodeOptions node_options;
   node_options.name = program.name;
   node_options.rate_hz = program.rate_hz;
+  node_options.priority = program.priority;
   add_node_options(app, node_options);
   typename C::Options options;
   C::add_options(app, options);

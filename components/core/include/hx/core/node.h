@@ -36,10 +36,13 @@ struct NodeOptions {
   std::string participant_profile = "hx_loopback";
   std::string log_level = "info";
   double duration_s = 0.0;      // stop after this long; 0: until SIGINT/SIGTERM
+  /// SCHED_FIFO priority of the node's threads (the main thread's, inherited
+  /// by every middleware thread created after it); 0: normal scheduling.
+  int priority = 0;
 };
 
-/// --name, --domain, --dds-profiles, --dds-participant, --log-level, --duration
-/// (and --rate when the node has a fixed rate).
+/// --name, --domain, --dds-profiles, --dds-participant, --log-level, --duration,
+/// --priority (and --rate when the node has a fixed rate).
 void add_node_options(CLI::App& app, NodeOptions& options);
 
 /// Runs a node's body and ends the process (hx::exit_process) with its exit

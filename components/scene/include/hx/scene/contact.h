@@ -103,6 +103,10 @@ struct GodObject {
   Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();  ///< on the scene
   int collider_id = -1;
   int material_id = -1;
+  /// Free-space cache: after an update that ended free, nothing of the
+  /// scene is nearer than free_clearance_m to the sphere at free_center.
+  Eigen::Vector3d free_center = Eigen::Vector3d::Zero();
+  double free_clearance_m = 0.0;  // 0: no cache
 };
 
 struct GodObjectOptions {
@@ -111,6 +115,12 @@ struct GodObjectOptions {
   double skin_m = 1e-4;
   int max_constraints = 3;
   int max_advance_steps = 24;
+  /// In free space, the clearance around the proxy is measured up to this
+  /// far; while the goal stays within that clearance (less twice the skin)
+  /// of where it was measured, the proxy is the goal and no query runs: the
+  /// proxy's path and the sphere at the goal lie in a ball known to be free.
+  /// 0 disables the cache (every update queries the scene).
+  double free_space_cache_m = 0.05;
 };
 
 /// Moves the proxy from its last free position toward `goal` (world), sliding

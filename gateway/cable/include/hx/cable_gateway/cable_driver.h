@@ -66,6 +66,13 @@ struct CableSetpoint {
   StringArray lengths_m{};
   ControlMode mode = ControlMode::hybrid;
   GraspStop grasp_stop;
+  /// When the state these lengths were solved from was published
+  /// (CLOCK_MONOTONIC; 0: unknown), and how old it is at this cycle (set by
+  /// the gateway each cycle). Position-only control moves its reference on
+  /// by the strings' own measured velocity times that age, so that a
+  /// reference one process loop old does not drag the hand back.
+  std::int64_t reference_stamp_ns = 0;
+  double reference_age_s = 0.0;
 };
 
 /// What every driver needs to know about the platform (config/cable/platform.yaml).

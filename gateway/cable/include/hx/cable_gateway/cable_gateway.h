@@ -37,6 +37,9 @@ struct CycleResult {
 
 class CableGateway {
  public:
+  /// A position reference older than this is not moved on further (the
+  /// command timeout ends position control well before).
+  static constexpr double kMaxReferenceAgeS = 0.02;
   /// Takes ownership of a driver (configured by configure()).
   CableGateway(std::unique_ptr<CableDriver> driver, const SafetyParams& safety);
   CableGateway(const CableGateway&) = delete;

@@ -24,6 +24,9 @@
 // on the encoder length towards the reference length minus the stretch the
 // set tension would cause, plus the tension set point as feed-forward:
 //   u = T_set + k_pos (l_enc - l_free_ref) + d_pos (v_hat - v_ref)
+// where the reference l_ref = l_cmd + v_hat * age is the commanded length
+// moved on by the string's own velocity over the age of the state it was
+// solved from (setpoint.reference_age_s; 0 in process).
 // The tension is then whatever the string's elasticity makes of the length
 // error; no force feedback.
 //
