@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
-# 1 kHz ping-pong between two processes: round-trip p50 / p99 / p99.9 for
-#   data-sharing (hx_loopback, data_sharing AUTOMATIC),
-#   shared-memory transport (hx_loopback, data-sharing off),
-#   UDP loopback (hx_udp_loopback, data-sharing off).
+# 1 kHz ping-pong between two processes: round-trip p50 / p99 / p99.9 of
+#   how a node wakes for its input (hx_probe --wake), with data-sharing:
+#     listener  the answer is written inside on_data_available (hx components)
+#     waitset   a WaitSet with a ReadCondition wakes the node's own thread
+#     thread    the listener signals a condition variable the node's thread waits on
+#   and the transports, answering in the listener:
+#     shared-memory transport (hx_loopback, data-sharing off)
+#     UDP loopback (hx_udp_loopback, data-sharing off)
+#   and, in the same run, the machine's anchor: Cyclone DDS's ddsperf
+#   ping-pong on loopback at 1 kHz (Debian cyclonedds-tools, benchmark only).
 # Usage: bench/dds_latency.sh [BUILD_DIR] [SECONDS_PER_CASE]
 set -euo pipefail
 build="${1:-build}"
@@ -10,16 +16,34 @@ seconds="${2:-20}"
 bin="$build/bin"
 [ -x "$bin/hx_probe" ] || { echo "dds_latency: $bin/hx_probe not built (cmake --build $build --target hx_probe)" >&2; exit 2; }
 domain=70
-run_case() {  # participant profile, extra flag
-  local profile="$1" flag="$2"
+run_case() {  # participant profile, wake, extra flag
+  local profile="$1" wake="$2" flag="$3"
   domain=$((domain + 1))
-  HX_DOMAIN=$domain "$bin/hx_probe" pong --dds-participant "$profile" $flag --log-level warn &
+  HX_DOMAIN=$domain "$bin/hx_probe" pong --dds-participant "$profile" --wake "$wake" $flag --log-level warn &
   local pong=$!
-  HX_DOMAIN=$domain "$bin/hx_probe" ping --dds-participant "$profile" $flag --rate 1000 \
+  HX_DOMAIN=$domain "$bin/hx_probe" ping --dds-participant "$profile" --wake "$wake" $flag --rate 1000 \
     --count $((seconds * 1000)) --log-level warn
   kill -TERM $pong; wait $pong || true
 }
 echo "# DDS round trip, 1 kHz, ${seconds} s per case, $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ)"
-run_case hx_loopback ""
-run_case hx_loopback --no-data-sharing
-run_case hx_udp_loopback --no-data-sharing
+run_case hx_loopback listener ""
+run_case hx_loopback waitset ""
+run_case hx_loopback thread ""
+run_case hx_loopback listener --no-data-sharing
+run_case hx_udp_loopback listener --no-data-sharing
+if command -v ddsperf >/dev/null 2>&1; then
+  config="$(mktemp /tmp/hx-cyclone.XXXXXX.xml)"
+  cat >"$config" <<'XML'
+<CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>
+XML
+  export CYCLONEDDS_URI="file://$config"
+  ddsperf -D $((seconds + 2)) -u pong >/dev/null 2>&1 &
+  pong=$!
+  sleep 1
+  echo "# anchor: ddsperf -u ping 1000Hz (round trip per 1 s window: 50% 90% 99%)"
+  ddsperf -D "$seconds" -u ping 1000Hz 2>&1 | grep -E " 50% " | sed -E 's/.*(50% [0-9.]+us).*(90% [0-9.]+us).*(99% [0-9.]+us).*/\1 \2 \3/'
+  wait $pong 2>/dev/null || true
+  rm -f "$config"
+else
+  echo "# anchor: ddsperf not installed (apt-get install cyclonedds-tools)"
+fi

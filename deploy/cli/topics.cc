@@ -1,5 +1,6 @@
-// hx topics: the topics on the domain with type, writer and reader counts,
-// and the measured rate of each.
+// hx topics: the topics on the domain with type, the contract's QoS profile
+// (hx/core/topics.h), writer and reader counts, and the measured rate of
+// each; --contract lists the registry itself.
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -9,6 +10,7 @@
 #include "cli.h"
 #include "hx/core/clock.h"
 #include "hx/core/stop.h"
+#include "hx/core/topics.h"
 #include "scan.h"
 
 namespace hx::cli {
@@ -19,7 +21,42 @@ struct TopicsOptions {
   DomainOptions domain;
   double duration_s = 3.0;
   bool json = false;
+  bool contract = false;
 };
+
+/// The contract (the topic registry), without joining the domain.
+int print_contract(bool json) {
+  if (json) {
+    std::cout << "[";
+    bool first = true;
+    for (const TopicInfo& t : topic_registry()) {
+      std::printf("%s{\"topic\":\"%.*s\",\"type\":\"%.*s\",\"qos\":\"%.*s\",\"writers\":\"%.*s\"}", first ? "" : ",",
+                  static_cast<int>(t.name.size()), t.name.data(), static_cast<int>(t.type_name.size()),
+                  t.type_name.data(), static_cast<int>(t.qos_profile.size()), t.qos_profile.data(),
+                  static_cast<int>(t.writers.size()), t.writers.data());
+      first = false;
+    }
+    std::cout << "]\n";
+    return 0;
+  }
+  std::printf("%-28s %-22s %-13s %-34s %s\n", "TOPIC", "TYPE", "QOS", "WRITTEN BY", "WHAT");
+  for (const TopicInfo& t : topic_registry()) {
+    std::printf("%-28.*s %-22.*s %-13.*s %-34.*s %.*s\n", static_cast<int>(t.name.size()), t.name.data(),
+                static_cast<int>(t.type_name.size()), t.type_name.data(), static_cast<int>(t.qos_profile.size()),
+                t.qos_profile.data(), static_cast<int>(t.writers.size()), t.writers.data(),
+                static_cast<int>(t.summary.size()), t.summary.data());
+  }
+  return 0;
+}
+
+/// The contract's QoS profile of `name`, "!type" when its type is not the
+/// contract's, "-" outside the contract.
+std::string contract_qos(const std::string& name, const std::string& type) {
+  const TopicInfo* info = find_topic(name);
+  if (!info) return "-";
+  if (info->type_name != type) return "!" + std::string(info->type_name);
+  return std::string(info->qos_profile);
+}
 
 struct RateCounter {
   std::unique_ptr<RawReader> reader;
@@ -29,6 +66,7 @@ struct RateCounter {
 };
 
 int run_topics(const TopicsOptions& options) {
+  if (options.contract) return print_contract(options.json);
   DiscoveryMonitor monitor;
   Participant participant(options.domain.participant("hx_topics"), &monitor);
   const std::string own = own_guid_prefix(participant);
@@ -67,8 +105,9 @@ int run_topics(const TopicsOptions& options) {
     std::cout << "[";
     bool first = true;
     for (const auto& [name, seen] : topics) {
-      std::printf("%s{\"topic\":\"%s\",\"type\":\"%s\",\"writers\":%zu,\"readers\":%zu,\"rate_hz\":%.2f,\"samples\":%llu}",
-                  first ? "" : ",", name.c_str(), seen.type.c_str(), seen.writers.size(), seen.readers.size(),
+      std::printf("%s{\"topic\":\"%s\",\"type\":\"%s\",\"qos\":\"%s\",\"writers\":%zu,\"readers\":%zu,\"rate_hz\":%.2f,\"samples\":%llu}",
+                  first ? "" : ",", name.c_str(), seen.type.c_str(), contract_qos(name, seen.type).c_str(),
+                  seen.writers.size(), seen.readers.size(),
                   rate_of(name), static_cast<unsigned long long>(rates.count(name) ? rates[name].count : 0));
       std::fflush(stdout);
       first = false;
@@ -76,15 +115,15 @@ int run_topics(const TopicsOptions& options) {
     std::cout << "]\n";
     return 0;
   }
-  std::printf("%-28s %-22s %7s %7s %10s\n", "TOPIC", "TYPE", "WRITERS", "READERS", "RATE (Hz)");
+  std::printf("%-28s %-22s %-13s %7s %7s %10s\n", "TOPIC", "TYPE", "QOS", "WRITERS", "READERS", "RATE (Hz)");
   for (const auto& [name, seen] : topics) {
     const double r = rate_of(name);
     char rate_text[32];
     if (seen.writers.empty()) std::snprintf(rate_text, sizeof(rate_text), "-");
     else if (r == 0.0) std::snprintf(rate_text, sizeof(rate_text), seen.any_transient_local_writer ? "latched" : "0");
     else std::snprintf(rate_text, sizeof(rate_text), "%.1f", r);
-    std::printf("%-28s %-22s %7zu %7zu %10s\n", name.c_str(), seen.type.c_str(), seen.writers.size(),
-                seen.readers.size(), rate_text);
+    std::printf("%-28s %-22s %-13s %7zu %7zu %10s\n", name.c_str(), seen.type.c_str(),
+                contract_qos(name, seen.type).c_str(), seen.writers.size(), seen.readers.size(), rate_text);
   }
   return 0;
 }
@@ -99,6 +138,8 @@ void add_topics_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0.2, 600.0));
   cmd->add_flag("--json", options->json, "One JSON array instead of a table");
+  cmd->add_flag("--contract", options->contract,
+                "List the topics of the hx contract (name, type, QoS profile, writer) without joining the domain");
   cmd->callback([options] { exit_code() = run_topics(*options); });
 }
 

@@ -6,6 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -230,6 +234,55 @@ TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
   check(topics::kCableSimTruth);
   check(topics::kStatus);
   EXPECT_EQ(find_topic("hx/no/such"), nullptr);
+}
+
+/// Splits "a, b (note), c" into {"a", "b", "c"}.
+std::vector<std::string> cell_items(std::string cell) {
+  std::vector<std::string> out;
+  std::string item;
+  int depth = 0;
+  for (char c : cell + ",") {
+    if (c == '(') ++depth;
+    if (c == ')') { --depth; continue; }
+    if (depth > 0) continue;
+    if (c == ',') {
+      const auto b = item.find_first_not_of(" `"), e = item.find_last_not_of(" `");
+      if (b != std::string::npos) out.push_back(item.substr(b, e - b + 1));
+      item.clear();
+    } else {
+      item += c;
+    }
+  }
+  return out;
+}
+
+TEST(TopicRegistry, ReadmeTopicTableAgreesWithTheRegistry) {
+  const char* dir = std::getenv("HX_SOURCE_DIR");
+  std::ifstream readme(std::string(dir ? dir : ".") + "/README.md");
+  ASSERT_TRUE(readme) << "README.md not found (HX_SOURCE_DIR)";
+  std::set<std::string> listed;
+  std::string line;
+  while (std::getline(readme, line)) {
+    if (line.rfind("| hx/", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream row(line.substr(1));
+    std::string cell;
+    while (std::getline(row, cell, '|')) cells.push_back(cell);
+    ASSERT_GE(cells.size(), 3u) << line;
+    const std::vector<std::string> names = cell_items(cells[0]), types = cell_items(cells[1]);
+    const std::vector<std::string> profile = cell_items(cells[2]);
+    ASSERT_EQ(names.size(), types.size()) << line;
+    ASSERT_EQ(profile.size(), 1u) << line;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const TopicInfo* info = find_topic(names[i]);
+      ASSERT_NE(info, nullptr) << "README lists " << names[i] << ", which is not in the registry";
+      EXPECT_EQ(std::string(info->type_name), "hx::" + types[i]) << names[i];
+      EXPECT_EQ(std::string(info->qos_profile), profile[0]) << names[i];
+      listed.insert(names[i]);
+    }
+  }
+  for (const TopicInfo& t : topic_registry())
+    EXPECT_EQ(listed.count(std::string(t.name)), 1u) << "README's topic table lacks " << t.name;
 }
 
 }  // namespace
