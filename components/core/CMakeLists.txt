@@ -1,7 +1,7 @@
 # hx_core_util: configuration, logging, clocks, loops, statistics and stop
 # signals. No DDS: the pure algorithm libraries may link it.
 hx_add_library(hx_core_util
-  SOURCES src/config.cc src/histogram.cc src/loop.cc src/stop.cc src/logging.cc
+  SOURCES src/config.cc src/histogram.cc src/loop.cc src/stop.cc src/logging.cc src/device.cc
   DEPS yaml-cpp spdlog::spdlog Threads::Threads)
 
 # hx_core: the DDS runtime of every node (participant from config/dds, typed

@@ -20,14 +20,14 @@ Platform bench_platform() {
 void BM_SimDriverCycle(benchmark::State& state) {
   tension::EffectorPose centre;
   centre.grasp_radius_m = 0.085;
-  SimCableDriver driver(std::make_unique<SinusoidHandTrajectory>(centre, Eigen::Vector3d(0.05, 0.02, 0.02), 2.0));
-  if (!driver.configure(SimParams{}, bench_platform()).ok) state.SkipWithError("configure failed");
+  SimCableDriver driver(bench_platform(), std::make_unique<SinusoidHandTrajectory>(centre, Eigen::Vector3d(0.05, 0.02, 0.02), 2.0));
+  if (!driver.configure(SimParams{}).ok) state.SkipWithError("configure failed");
   CableSetpoint set;
   set.tensions_n.fill(1.0);
   CableReading reading;
   for (auto _ : state) {
-    driver.write(set);
-    driver.read(reading);
+    driver.write(0, set);
+    driver.read(0, reading);
     benchmark::DoNotOptimize(reading);
   }
   state.SetLabel("one 1 ms gateway cycle of simulated time");

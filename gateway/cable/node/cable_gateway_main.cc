@@ -23,7 +23,6 @@
 
 #include "cable_messages.h"
 #include "hx/cable_gateway/cable_gateway.h"
-#include "hx/cable_gateway/sim_driver.h"
 #include "hx/core/component.h"
 #include "hx/core/msg_eigen.h"
 
@@ -73,12 +72,12 @@ class CableGatewayNode final : public hx::Component {
         stale_cycles_(node.metric("stale_cycles")),
         stale_permille_(node.metric("stale_permille")) {
     const gw::ConfigureResult configured =
-        gateway_.configure(config.gateway.driver_section, config.gateway.platform, hx::monotonic_ns());
+        gateway_.configure(config.gateway.driver_section, hx::monotonic_ns());
     if (!configured.ok) throw hx::ConfigError(configured.message);
     gateway_.set_mode(config.mode);
     mode_ = config.mode;
-    sim_ = dynamic_cast<gw::SimCableDriver*>(&gateway_.driver());
-    if (sim_) truth_out_ = &output(hx::topics::kCableSimTruth);
+    // A simulated device also says what only it knows.
+    if (gateway_.driver().ground_truth()) truth_out_ = &output(hx::topics::kCableSimTruth);
     input(hx::topics::kCableCommand, [this](const hx::CableCommand& c, const hx::Received& r) { on_command(c, r); });
     spdlog::info("{} running: driver {}, {} mode, {} Hz, timeout {} ms", name(), config.gateway.driver_name,
                  config.mode == gw::ControlMode::hybrid ? "hybrid" : "position_only", config.gateway.cycle_rate_hz,
@@ -86,6 +85,8 @@ class CableGatewayNode final : public hx::Component {
   }
 
   bool periodic() const override { return true; }
+  /// Every string to Tmin under tension control before the process exits.
+  void deactivate() override { gateway_.deactivate(hx::monotonic_ns()); }
 
   void cycle(int64_t now) override {
     // What the command input left since the last cycle (held only for the copy).
@@ -152,7 +153,7 @@ class CableGatewayNode final : public hx::Component {
 
  private:
   static std::unique_ptr<gw::CableDriver> make_driver(const Config& config) {
-    std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.gateway.driver_name);
+    std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.gateway.driver_name, config.gateway.platform);
     if (!driver)
       throw hx::ConfigError(config.config_file + ": unknown driver '" + config.gateway.driver_name + "' (known: sim)");
     return driver;
@@ -173,7 +174,7 @@ class CableGatewayNode final : public hx::Component {
   }
 
   void publish_truth() {
-    const gw::SimDiagnostics& d = sim_->diagnostics();
+    const gw::SimDiagnostics& d = *gateway_.driver().ground_truth();
     truth_.sim_time_s(d.sim_time_s);
     to_pose(d.hand_pose, truth_.world_from_hand());
     truth_.hand_grasp_radius_m(d.hand_pose.grasp_radius_m);
@@ -193,7 +194,6 @@ class CableGatewayNode final : public hx::Component {
   };
 
   gw::CableGateway gateway_;
-  gw::SimCableDriver* sim_ = nullptr;
   gw::ControlMode mode_ = gw::ControlMode::hybrid;
   hx::Output<hx::CableStatePubSubType>& state_out_;
   hx::Output<hx::CableSimTruthPubSubType>* truth_out_ = nullptr;

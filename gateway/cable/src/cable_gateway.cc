@@ -34,20 +34,20 @@ GatewayConfig load_gateway_config(const std::string& path) {
   return config;
 }
 
-std::unique_ptr<CableDriver> make_driver(const std::string& name) {
-  if (name == "sim") return std::make_unique<SimCableDriver>();
+std::unique_ptr<CableDriver> make_driver(const std::string& name, const Platform& platform) {
+  if (name == "sim") return std::make_unique<SimCableDriver>(platform);
   return nullptr;
 }
 
 CableGateway::CableGateway(std::unique_ptr<CableDriver> driver, const SafetyParams& safety)
     : driver_(std::move(driver)), guard_(safety) {}
 
-ConfigureResult CableGateway::configure(const hx::ConfigNode& driver_section, const Platform& platform,
-                                        std::int64_t now_ns) {
-  ConfigureResult result = driver_->configure(driver_section, platform);
+ConfigureResult CableGateway::configure(const hx::ConfigNode& driver_section, std::int64_t now_ns) {
+  ConfigureResult result = driver_->configure(driver_section);
   if (!result.ok) return result;
+  if (driver_->activate(now_ns) != DriverStatus::ok) return {false, "driver: activate failed"};
   CableReading reading;
-  if (driver_->read(reading) != DriverStatus::ok) return {false, "driver: first read failed"};
+  if (driver_->read(now_ns, reading) != DriverStatus::ok) return {false, "driver: first read failed"};
   guard_.reset(reading.tensions_n, now_ns);
   last_setpoint_ = guard_.update(now_ns);
   return result;
@@ -55,7 +55,7 @@ ConfigureResult CableGateway::configure(const hx::ConfigNode& driver_section, co
 
 CycleResult CableGateway::cycle(std::int64_t now_ns, CableReading& reading) {
   CycleResult result;
-  result.read_status = driver_->read(reading);
+  result.read_status = driver_->read(now_ns, reading);
   last_setpoint_ = guard_.update(now_ns);
   // The safe state is tension control at Tmin: a position reference from a
   // command that no longer comes would be stale.
@@ -64,7 +64,7 @@ CycleResult CableGateway::cycle(std::int64_t now_ns, CableReading& reading) {
       last_setpoint_.reference_stamp_ns > 0
           ? std::clamp((now_ns - last_setpoint_.reference_stamp_ns) * 1e-9, 0.0, kMaxReferenceAgeS)
           : 0.0;
-  result.write_status = driver_->write(last_setpoint_);
+  result.write_status = driver_->write(now_ns, last_setpoint_);
   return result;
 }
 

@@ -57,24 +57,26 @@ SimParams load_sim_params(const hx::ConfigNode& node, const Platform& platform) 
   return p;
 }
 
-SimCableDriver::SimCableDriver(std::unique_ptr<HandTrajectory> trajectory) : trajectory_(std::move(trajectory)) {}
+SimCableDriver::SimCableDriver(const Platform& platform, std::unique_ptr<HandTrajectory> trajectory)
+    : trajectory_(std::move(trajectory)), platform_(platform) {}
 
-ConfigureResult SimCableDriver::configure(const hx::ConfigNode& driver_config, const Platform& platform) {
+ConfigureResult SimCableDriver::configure(const hx::ConfigNode& driver_config) {
   try {
-    const SimParams params = load_sim_params(driver_config, platform);
+    const SimParams params = load_sim_params(driver_config, platform_);
     if (!trajectory_) {
       const hx::ConfigNode hand = driver_config.child("hand");
       const std::string base_dir = std::filesystem::path(driver_config.file()).parent_path().string();
       trajectory_ = load_hand_trajectory(hand.child("trajectory"), base_dir.empty() ? "." : base_dir);
     }
-    return configure(params, platform);
+    return configure(params);
   } catch (const std::exception& e) {
     configured_ = false;
     return {false, e.what()};
   }
 }
 
-ConfigureResult SimCableDriver::configure(const SimParams& params, const Platform& platform) {
+ConfigureResult SimCableDriver::configure(const SimParams& params) {
+  const Platform& platform = platform_;
   configured_ = false;
   if (!trajectory_) return {false, "sim driver: no hand trajectory"};
   if (!is_integer_ratio(params.controller.rate_hz, params.cycle_rate_hz) ||
@@ -86,7 +88,6 @@ ConfigureResult SimCableDriver::configure(const SimParams& params, const Platfor
   params_.controller.max_force_n = params.unit.motor.max_force_n;
   params_.controller.axial_stiffness_n = params.unit.string.axial_stiffness_n;
   params_.controller.stretch_compensation = params.stretch_compensation;
-  platform_ = platform;
   inner_steps_per_cycle_ = static_cast<int>(std::round(params.controller.rate_hz / params.cycle_rate_hz));
   substeps_per_inner_ = static_cast<int>(std::round(params.physics_rate_hz / params.controller.rate_hz));
   rng_.seed(params.seed);
@@ -215,7 +216,23 @@ void SimCableDriver::physics_step(double dt_s) {
   diagnostics_.geometric_lengths_m = lengths;
 }
 
-DriverStatus SimCableDriver::read(CableReading& reading) {
+DriverStatus SimCableDriver::activate(std::int64_t) {
+  if (!configured_) return DriverStatus::not_configured;
+  setpoint_ = CableSetpoint{};
+  setpoint_.tensions_n.fill(platform_.geometry.tension_min_n);
+  setpoint_.lengths_m = diagnostics_.geometric_lengths_m;
+  return DriverStatus::ok;
+}
+
+DriverStatus SimCableDriver::deactivate(std::int64_t now_ns) {
+  if (!configured_) return DriverStatus::not_configured;
+  CableSetpoint safe;
+  safe.tensions_n.fill(platform_.geometry.tension_min_n);
+  safe.lengths_m = diagnostics_.geometric_lengths_m;
+  return write(now_ns, safe);
+}
+
+DriverStatus SimCableDriver::read(std::int64_t, CableReading& reading) {
   if (!configured_) return DriverStatus::not_configured;
   reading.stamp_ns = static_cast<std::int64_t>(std::llround(diagnostics_.sim_time_s * 1e9));
   reading.grasp_stop_force_n = diagnostics_.grasp_stop_force_n;
@@ -238,13 +255,13 @@ DriverStatus SimCableDriver::read(CableReading& reading) {
   return DriverStatus::ok;
 }
 
-DriverStatus SimCableDriver::write(const CableSetpoint& setpoint) {
+DriverStatus SimCableDriver::write(std::int64_t, const CableSetpoint& setpoint) {
   if (!configured_) return DriverStatus::not_configured;
   DriverStatus status = DriverStatus::ok;
   if (all_finite(setpoint.tensions_n) && (setpoint.mode == ControlMode::hybrid || all_finite(setpoint.lengths_m))) {
     setpoint_ = setpoint;
   } else {
-    status = DriverStatus::invalid_setpoint;  // keep the previous setpoint
+    status = DriverStatus::invalid_command;  // keep the previous setpoint
   }
   const double dt_s = 1.0 / params_.physics_rate_hz;
   for (int inner = 0; inner < inner_steps_per_cycle_; ++inner) {

@@ -35,13 +35,13 @@ GraspRun run_grasp(bool with_stop, double stiffness, double damping, double inte
   start.grasp_radius_m = 0.085;
   constexpr double kObjectRadius = 0.060;
   auto driver = std::make_unique<SimCableDriver>(
-      std::make_unique<GraspClosingHandTrajectory>(start, 0.040, 0.05, /*start_s=*/0.3));
+      p, std::make_unique<GraspClosingHandTrajectory>(start, 0.040, 0.05, /*start_s=*/0.3));
   SimCableDriver* sim = driver.get();
   SafetyParams safety;
   safety.command = cable_command_limits(p.geometry);
   CableGateway gateway(std::move(driver), safety);
   const std::string section = "{hand: {}, controller: {rate_hz: " + std::to_string(controller_rate_hz) + "}}";
-  EXPECT_TRUE(gateway.configure(hx::parse_config(section, "inline"), p, 0).ok);
+  EXPECT_TRUE(gateway.configure(hx::parse_config(section, "inline"), 0).ok);
   const auto fk_model = tension::make_forward_kinematics_model(p.geometry);
   tension::ForwardKinematicsData fk_data;
   const auto td_model = tension::make_tension_distribution_model(p.geometry);
@@ -49,7 +49,7 @@ GraspRun run_grasp(bool with_stop, double stiffness, double damping, double inte
   tension::GraspStopData stop_data;
 
   CableReading reading;
-  EXPECT_TRUE(sim->read(reading) == DriverStatus::ok);
+  EXPECT_TRUE(sim->read(0, reading) == DriverStatus::ok);
   GraspRun run;
   int n = 0;
   constexpr int kCycles = 2500;

@@ -36,14 +36,14 @@ SafeRun run_safe(const std::string& section, double slew, double band_n, double 
   start.grasp_radius_m = p.geometry.grasp_radius_max_m;
   const double touch_x = scene.frame_half_width_m.x() - start.grasp_radius_m;
   auto driver = std::make_unique<SimCableDriver>(
-      std::make_unique<WallPushHandTrajectory>(start, touch_x, 0.3, 5.0, 0.005));
+      p, std::make_unique<WallPushHandTrajectory>(start, touch_x, 0.3, 5.0, 0.005));
   SimCableDriver* sim = driver.get();
   SafetyParams safety;
   safety.command = cable_command_limits(p.geometry);
   safety.slew_rate_n_per_s = slew;
   safety.safe_ramp_ns = static_cast<std::int64_t>(ramp_ms * 1e6);
   CableGateway gateway(std::move(driver), safety);
-  EXPECT_TRUE(gateway.configure(hx::parse_config(section, "inline"), p, 0).ok);
+  EXPECT_TRUE(gateway.configure(hx::parse_config(section, "inline"), 0).ok);
   const auto solver = tension::make_tension_distribution_model(p.geometry);
   tension::TensionDistributionData solver_data;
   CableReading reading;

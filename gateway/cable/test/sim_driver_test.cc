@@ -37,18 +37,21 @@ CableSetpoint equal_tensions(double t) {
 }
 
 TEST(SimDriverTest, ReadBeforeConfigureFails) {  // lifecycle
-  SimCableDriver driver(std::make_unique<ConstantHandTrajectory>(centre_pose()));
+  const Platform p = platform();
+  SimCableDriver driver(p, std::make_unique<ConstantHandTrajectory>(centre_pose()));
   CableReading reading;
-  EXPECT_EQ(driver.read(reading), DriverStatus::not_configured);
-  EXPECT_EQ(driver.write(CableSetpoint{}), DriverStatus::not_configured);
+  EXPECT_EQ(driver.read(0, reading), DriverStatus::not_configured);
+  EXPECT_EQ(driver.write(0, CableSetpoint{}), DriverStatus::not_configured);
+  EXPECT_EQ(driver.activate(0), DriverStatus::not_configured);
+  EXPECT_EQ(driver.deactivate(0), DriverStatus::not_configured);
 }
 
 TEST(SimDriverTest, StartsWithCommandEqualsState) {  // taut at Tmin, hand at rest
   const Platform p = platform();
-  SimCableDriver driver(std::make_unique<ConstantHandTrajectory>(centre_pose()));
-  ASSERT_TRUE(driver.configure(SimParams{}, p).ok);
+  SimCableDriver driver(p, std::make_unique<ConstantHandTrajectory>(centre_pose()));
+  ASSERT_TRUE(driver.configure(SimParams{}).ok);
   CableReading reading;
-  ASSERT_EQ(driver.read(reading), DriverStatus::ok);
+  ASSERT_EQ(driver.read(0, reading), DriverStatus::ok);
   const auto lengths = tension::string_lengths(p.geometry, centre_pose());
   for (int s = 0; s < kStringCount; ++s) {
     EXPECT_NEAR(driver.diagnostics().true_tensions_n[s], p.geometry.tension_min_n, 1e-9);
@@ -61,17 +64,17 @@ TEST(SimDriverTest, TracksConstantTensionWithHandStill) {  // inner loop: error 
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> tension(2.0, 12.0);
   for (int trial = 0; trial < 3; ++trial) {
-    SimCableDriver driver(std::make_unique<ConstantHandTrajectory>(centre_pose()));
+    SimCableDriver driver(p, std::make_unique<ConstantHandTrajectory>(centre_pose()));
     SimParams params;
     params.seed = 10 + trial;
-    ASSERT_TRUE(driver.configure(params, p).ok);
+    ASSERT_TRUE(driver.configure(params).ok);
     CableSetpoint set = equal_tensions(5.0);
     if (trial > 0) {
       for (double& t : set.tensions_n) t = tension(rng);
     }
     double worst = 0.0;
     for (int cycle = 0; cycle < 1000; ++cycle) {
-      ASSERT_EQ(driver.write(set), DriverStatus::ok);
+      ASSERT_EQ(driver.write(0, set), DriverStatus::ok);
       if (cycle >= 300) {
         for (int s = 0; s < kStringCount; ++s) {
           worst = std::max(worst, std::abs(driver.diagnostics().true_tensions_n[s] - set.tensions_n[s]));
@@ -85,20 +88,20 @@ TEST(SimDriverTest, TracksConstantTensionWithHandStill) {  // inner loop: error 
 
 TEST(SimDriverTest, SensorNoiseAndEncoderQuantizationSeenThroughRead) {  // sigma / 2 on T, q steps on l
   const Platform p = platform();
-  SimCableDriver driver(std::make_unique<SinusoidHandTrajectory>(centre_pose(), Eigen::Vector3d(0.03, 0.0, 0.0), 0.5));
+  SimCableDriver driver(p, std::make_unique<SinusoidHandTrajectory>(centre_pose(), Eigen::Vector3d(0.03, 0.0, 0.0), 0.5));
   SimParams params;
   params.stretch_compensation = false;
   params.unit.force_sensor.noise_sigma_n = 0.2;
-  ASSERT_TRUE(driver.configure(params, p).ok);
+  ASSERT_TRUE(driver.configure(params).ok);
   const double q = p.encoder.length_quantum_m();
   double sum = 0.0, sum2 = 0.0;
   int n = 0;
   CableReading first, reading;
-  driver.read(first);
+  driver.read(0, first);
   double largest_change = 0.0;
   for (int cycle = 0; cycle < 3000; ++cycle) {
-    driver.write(equal_tensions(3.0));
-    driver.read(reading);
+    driver.write(0, equal_tensions(3.0));
+    driver.read(0, reading);
     for (int s = 0; s < kStringCount; ++s) {
       const double steps = (reading.lengths_m[s] - first.lengths_m[s]) / q;
       ASSERT_NEAR(steps, std::round(steps), 1e-6);
@@ -137,8 +140,8 @@ enum class Setpoints { equal_tmin, optimal_zero_wrench };
 void run_free_space(ControlMode mode, std::unique_ptr<HandTrajectory> trajectory, double seconds, FeltForce& felt,
                     Setpoints setpoints = Setpoints::equal_tmin) {
   const Platform p = platform();
-  SimCableDriver driver(std::move(trajectory));
-  EXPECT_TRUE(driver.configure(SimParams{}, p).ok);
+  SimCableDriver driver(p, std::move(trajectory));
+  EXPECT_TRUE(driver.configure(SimParams{}).ok);
   CableSetpoint set = equal_tensions(p.geometry.tension_min_n);
   set.mode = mode;
   tension::TensionDistributionOptions options;
@@ -160,7 +163,7 @@ void run_free_space(ControlMode mode, std::unique_ptr<HandTrajectory> trajectory
       if (solved.status != tension::TensionStatus::kOptimal) ++felt.solver_failures;
       for (int s = 0; s < kStringCount; ++s) set.tensions_n[s] = solved.tension_n[s];
     }
-    EXPECT_EQ(driver.write(set), DriverStatus::ok);
+    EXPECT_EQ(driver.write(0, set), DriverStatus::ok);
     if (cycle < 500) continue;  // start-up transient
     const SimDiagnostics& d = driver.diagnostics();
     const double f = d.felt.force_n.norm();
@@ -242,8 +245,8 @@ TEST(SimDriverTest, FreeSpaceWithMotionCaptureHand) {  // real RightHand motion,
 
 TEST(SimDriverTest, RepoConfigRunsThroughGateway) {  // config/cable/gateway.yaml end to end
   const GatewayConfig config = load_gateway_config(source_dir() + "/config/cable/gateway.yaml");
-  CableGateway gateway(make_driver(config.driver_name), config.safety);
-  const ConfigureResult result = gateway.configure(config.driver_section, config.platform, 0);
+  CableGateway gateway(make_driver(config.driver_name, config.platform), config.safety);
+  const ConfigureResult result = gateway.configure(config.driver_section, 0);
   ASSERT_TRUE(result.ok) << result.message;
   CableReading reading;
   for (int k = 1; k <= 2000; ++k) {
@@ -255,18 +258,18 @@ TEST(SimDriverTest, RepoConfigRunsThroughGateway) {  // config/cable/gateway.yam
     EXPECT_TRUE(std::isfinite(reading.lengths_m[s]));
   }
   EXPECT_EQ(reading.stamp_ns, 1999 * kMs);  // read before the cycle's write
-  const auto& sim = dynamic_cast<SimCableDriver&>(gateway.driver());
-  EXPECT_TRUE(tension::pose_inside_frame(config.platform.geometry, sim.diagnostics().hand_pose));
+  ASSERT_NE(gateway.driver().ground_truth(), nullptr);  // the sim says what only it knows
+  EXPECT_TRUE(tension::pose_inside_frame(config.platform.geometry, gateway.driver().ground_truth()->hand_pose));
 }
 
 TEST(SimDriverTest, GatewayTimeoutRampsUnitsToTmin) {  // safe state on the simulated units
   const Platform p = platform();
   SafetyParams safety;
   safety.command = cable_command_limits(p.geometry);
-  auto driver = std::make_unique<SimCableDriver>(std::make_unique<ConstantHandTrajectory>(centre_pose()));
+  auto driver = std::make_unique<SimCableDriver>(p, std::make_unique<ConstantHandTrajectory>(centre_pose()));
   SimCableDriver* sim = driver.get();
   CableGateway gateway(std::move(driver), safety);
-  ASSERT_TRUE(gateway.configure(hx::parse_config("{hand: {}}", "inline"), p, 0).ok);
+  ASSERT_TRUE(gateway.configure(hx::parse_config("{hand: {}}", "inline"), 0).ok);
   CableReading reading;
   std::int64_t now = 0;
   for (int k = 1; k <= 300; ++k) {

@@ -31,12 +31,12 @@ TEST(WallContactTest, HandRestsAgainstTheWallAtTheRequestedForce) {  // equilibr
   const double touch_x = scene.frame_half_width_m.x() - start.grasp_radius_m;
   const double overshoot = 0.005, push = 5.0;
   auto driver = std::make_unique<SimCableDriver>(
-      std::make_unique<WallPushHandTrajectory>(start, touch_x, 0.3, push, overshoot));
+      p, std::make_unique<WallPushHandTrajectory>(start, touch_x, 0.3, push, overshoot));
   SimCableDriver* sim = driver.get();
   SafetyParams safety;
   safety.command = cable_command_limits(p.geometry);
   CableGateway gateway(std::move(driver), safety);
-  ASSERT_TRUE(gateway.configure(hx::parse_config("{hand: {}}", "inline"), p, 0).ok);
+  ASSERT_TRUE(gateway.configure(hx::parse_config("{hand: {}}", "inline"), 0).ok);
   tension::TensionDistributionOptions options;
   options.continuity = true;
   options.continuity_slack_n = 0.5;

@@ -70,8 +70,8 @@ class DexmoGatewayNode final : public hx::Component {
         safe_(node.metric("safe_state")),
         device_(node.metric("device_status")) {
     state_.side(config.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
-    const gw::DriverStatus started = driver_->start(hx::monotonic_ns());
-    if (started != gw::DriverStatus::ok) throw std::runtime_error(std::string("driver start failed: ") + gw::to_string(started));
+    const gw::DriverStatus started = driver_->activate(hx::monotonic_ns());
+    if (started != gw::DriverStatus::ok) throw std::runtime_error(std::string("driver activate failed: ") + hx::to_string(started));
     input(hx::topics::kGloveCommand, [this](const hx::GloveCommand& c, const hx::Received& r) { on_command(c, r); });
   }
 
@@ -103,9 +103,9 @@ class DexmoGatewayNode final : public hx::Component {
       counters = safety_.counters();
       timed_out = safety_.timed_out();
     });
-    state_.commands_accepted(counters.accepted);
-    state_.commands_rejected(counters.rejected_non_finite);
-    state_.commands_clamped(counters.clamped_fields);
+    state_.commands_accepted(counters.commands_accepted);
+    state_.commands_rejected(counters.commands_rejected_non_finite);
+    state_.commands_clamped(counters.values_clamped);
     state_.command_timeouts(counters.timeouts);
     state_.safe_state(timed_out);
     const uint64_t seq = state_out_.last_seq() + 1;
@@ -113,9 +113,9 @@ class DexmoGatewayNode final : public hx::Component {
     with(default_strand(), [&] { published_[seq % published_.size()] = {seq, published_ns}; });
     state_out_.write(state_);
 
-    accepted_.store(static_cast<double>(counters.accepted), std::memory_order_relaxed);
-    rejected_.store(static_cast<double>(counters.rejected_non_finite), std::memory_order_relaxed);
-    clamped_.store(static_cast<double>(counters.clamped_fields), std::memory_order_relaxed);
+    accepted_.store(static_cast<double>(counters.commands_accepted), std::memory_order_relaxed);
+    rejected_.store(static_cast<double>(counters.commands_rejected_non_finite), std::memory_order_relaxed);
+    clamped_.store(static_cast<double>(counters.values_clamped), std::memory_order_relaxed);
     timeouts_.store(static_cast<double>(counters.timeouts), std::memory_order_relaxed);
     safe_.store(timed_out ? 1.0 : 0.0, std::memory_order_relaxed);
     device_.store(static_cast<double>(state_.device_status()), std::memory_order_relaxed);
@@ -123,11 +123,9 @@ class DexmoGatewayNode final : public hx::Component {
 
   /// Leave the device without force.
   void deactivate() override {
-    gw::GloveCommand off;
-    for (gw::FingerCommand& f : off.fingers) f.stiffness = 0.0;
-    driver_->write(hx::monotonic_ns(), off);
+    driver_->deactivate(hx::monotonic_ns());
     spdlog::info("dexmo gateway: {} states, {} commands accepted, {} rejected, {} timeouts", state_out_.last_seq(),
-                 safety_.counters().accepted, safety_.counters().rejected_non_finite, safety_.counters().timeouts);
+                 safety_.counters().commands_accepted, safety_.counters().commands_rejected_non_finite, safety_.counters().timeouts);
   }
 
  private:

@@ -19,13 +19,13 @@ CommandSafety::CommandSafety(const SafetyConfig& config) : config_(config) {}
 bool CommandSafety::submit(std::int64_t now_ns, const GloveCommand& command) {
   last_check_ = check_glove_command(command, GloveCommandLimits{config_.max_stiffness}, accepted_);
   if (!last_check_.accepted) {
-    ++counters_.rejected_non_finite;
+    ++counters_.commands_rejected_non_finite;
     return false;
   }
-  counters_.clamped_fields += last_check_.clamped_values;
+  counters_.values_clamped += last_check_.clamped_values;
   has_command_ = true;
   last_accept_ns_ = now_ns;
-  ++counters_.accepted;
+  ++counters_.commands_accepted;
   return true;
 }
 

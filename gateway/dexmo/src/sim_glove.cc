@@ -19,15 +19,6 @@ bool finite_command(const GloveCommand& command) {
 
 }  // namespace
 
-const char* to_string(DriverStatus status) {
-  switch (status) {
-    case DriverStatus::ok: return "ok";
-    case DriverStatus::not_started: return "not_started";
-    case DriverStatus::error: return "error";
-  }
-  return "unknown";
-}
-
 SimGloveConfig load_sim_glove_config(const ConfigNode& node) {
   node.expect_only_keys({"physics_step_us", "command_rate_hz", "sensor_bits", "sensor_noise", "seed",
                          "bar_range_deg", "inertia_kg_m2", "damping_nm_s_per_rad", "initial_bend", "abduction",
@@ -65,8 +56,29 @@ SimGloveConfig load_sim_glove_config(const ConfigNode& node) {
 
 std::unique_ptr<GloveDriver> make_glove_driver(const ConfigNode& root) {
   const std::string name = root.get<std::string>("driver");
-  if (name == "sim") return std::make_unique<SimGlove>(load_sim_glove_config(root.child("sim")));
-  root.child("driver").fail("unknown driver '" + name + "' (available: sim)");
+  if (name != "sim") root.child("driver").fail("unknown driver '" + name + "' (available: sim)");
+  auto driver = std::make_unique<SimGlove>(SimGloveConfig{});
+  const ConfigureResult configured = driver->configure(root.child("sim"));
+  if (!configured.ok) throw ConfigError(configured.message);
+  return driver;
+}
+
+ConfigureResult SimGlove::configure(const ConfigNode& section) {
+  try {
+    config_ = load_sim_glove_config(section);
+  } catch (const std::exception& e) {
+    return {false, e.what()};
+  }
+  command_period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / config_.command_rate_hz));
+  rng_.seed(config_.seed);
+  started_ = false;
+  return {true, ""};
+}
+
+DriverStatus SimGlove::deactivate(std::int64_t now_ns) {
+  GloveCommand off;
+  for (FingerCommand& f : off.fingers) f.stiffness = 0.0;
+  return write(now_ns, off);  // a release takes effect at once
 }
 
 SimGlove::SimGlove(const SimGloveConfig& config)
@@ -74,7 +86,7 @@ SimGlove::SimGlove(const SimGloveConfig& config)
       command_period_ns_(static_cast<std::int64_t>(std::llround(1e9 / config.command_rate_hz))),
       rng_(config.seed) {}
 
-DriverStatus SimGlove::start(std::int64_t now_ns) {
+DriverStatus SimGlove::activate(std::int64_t now_ns) {
   time_ns_ = now_ns;
   next_command_tick_ns_ = now_ns;
   for (FingerState& s : state_) s = FingerState{config_.initial_bend, 0.0, 0.0};
@@ -92,7 +104,7 @@ double SimGlove::quantize(double normalised) {
 }
 
 DriverStatus SimGlove::read(std::int64_t now_ns, GloveReading& reading) {
-  if (!started_) return DriverStatus::not_started;
+  if (!started_) return DriverStatus::not_configured;
   advance_to(now_ns);
   reading.stamp_ns = time_ns_;
   for (int f = 0; f < kFingerCount; ++f) {
@@ -107,8 +119,8 @@ DriverStatus SimGlove::read(std::int64_t now_ns, GloveReading& reading) {
 }
 
 DriverStatus SimGlove::write(std::int64_t now_ns, const GloveCommand& command) {
-  if (!started_) return DriverStatus::not_started;
-  if (!finite_command(command)) return DriverStatus::error;
+  if (!started_) return DriverStatus::not_configured;
+  if (!finite_command(command)) return DriverStatus::invalid_command;
   advance_to(now_ns);
   ++counters_.commands_written;
   // A command that releases every finger (the gateway's safe state) takes
@@ -140,6 +152,10 @@ void SimGlove::advance_to(std::int64_t now_ns) {
     }
     for (int f = 0; f < kFingerCount; ++f) step_finger(f, dt_s);
     time_ns_ += config_.physics_step_ns;
+  }
+  for (int f = 0; f < kFingerCount; ++f) {
+    truth_.bend[static_cast<std::size_t>(f)] = state_[static_cast<std::size_t>(f)].bend;
+    truth_.device_torque_nm[static_cast<std::size_t>(f)] = state_[static_cast<std::size_t>(f)].device_torque_nm;
   }
 }
 

@@ -95,7 +95,7 @@ TEST(GloveCommandPropertyTest, NoCommandEverDrivesTheGloveOutsideItsLimits) {
   std::printf("%llu glove commands (%llu rejected, %llu clamped values, %llu timeouts, %llu cycles in the safe state): "
               "%llu values outside the limits, %llu good commands not taken exactly\n",
               static_cast<unsigned long long>(commands), static_cast<unsigned long long>(rejected),
-              static_cast<unsigned long long>(safety.counters().clamped_fields),
+              static_cast<unsigned long long>(safety.counters().values_clamped),
               static_cast<unsigned long long>(safety.counters().timeouts),
               static_cast<unsigned long long>(timed_out_cycles), static_cast<unsigned long long>(violations),
               static_cast<unsigned long long>(recovery_failures));

@@ -41,7 +41,7 @@ TEST(CommandSafety, ClampsTargetAndStiffness) {
   EXPECT_EQ(out.fingers[2].stiffness, 1.5);
   EXPECT_EQ(out.fingers[3].stiffness, 0.0);
   EXPECT_EQ(out.fingers[4].stiffness, 1.0);
-  EXPECT_EQ(safety.counters().clamped_fields, 4u);
+  EXPECT_EQ(safety.counters().values_clamped, 4u);
 }
 
 TEST(CommandSafety, RejectsNonFiniteAndKeepsThePreviousCommand) {
@@ -53,7 +53,7 @@ TEST(CommandSafety, RejectsNonFiniteAndKeepsThePreviousCommand) {
   bad.fingers[2].target_bend = 0.5;
   bad.fingers[4].stiffness = std::nan("");
   EXPECT_FALSE(safety.submit(20 * kMs, bad));
-  EXPECT_EQ(safety.counters().rejected_non_finite, 2u);
+  EXPECT_EQ(safety.counters().commands_rejected_non_finite, 2u);
   EXPECT_EQ(safety.output(30 * kMs).fingers[2].target_bend, 0.3);
   EXPECT_EQ(safety.output(30 * kMs).fingers[2].stiffness, 0.7);
 }

@@ -61,7 +61,7 @@ GraspResult run_grasp(lookup::GoalMode mode, lookup::Refinement refinement, bool
 
   SimGlove glove(load_sim_glove_config(gateway_config.child("sim")));
   CommandSafety safety(load_safety_config(gateway_config.child("safety")));
-  glove.start(0);
+  glove.activate(0);
   hand::HandData data(model);
   lookup::CurveHits hits;
   lookup::FingerTargets targets;
@@ -122,7 +122,7 @@ GraspResult run_grasp(lookup::GoalMode mode, lookup::Refinement refinement, bool
     result.engaged_at_end[fs] = engaged[fs];
   }
   EXPECT_EQ(safety.counters().timeouts, 0u);
-  EXPECT_EQ(safety.counters().rejected_non_finite, 0u);
+  EXPECT_EQ(safety.counters().commands_rejected_non_finite, 0u);
   return result;
 }
 

@@ -31,7 +31,7 @@ TEST(SimGlove, FreeClosingMatchesTheClosedFormSolution) {
   c.physics_step_ns = 10'000;  // 10 µs steps: integration error well below the tolerance
   c.user.fill(SimUserConfig{1.0, 0.15, 1000.0});  // saturated: constant τ_user
   SimGlove glove(c);
-  ASSERT_EQ(glove.start(0), DriverStatus::ok);
+  ASSERT_EQ(glove.activate(0), DriverStatus::ok);
   GloveReading r;
   ASSERT_EQ(glove.read(100 * kMs, r), DriverStatus::ok);
   // J θ̈ = τ − b θ̇ from rest: θ(t) = (τ/b) (t − (J/b)(1 − e^{−b t / J})).
@@ -44,7 +44,7 @@ TEST(SimGlove, FreeClosingMatchesTheClosedFormSolution) {
 
 TEST(SimGlove, StopsAtTargetWhenDeviceTorqueExceedsTheUsers) {
   SimGlove glove(file_config());
-  glove.start(0);
+  glove.activate(0);
   ASSERT_GT(hand::holding_torque_nm(1.0), 0.15);
   glove.write(0, constant_command(0.4, 1.0, ConstraintDirection::palmar));
   GloveReading r;
@@ -57,7 +57,7 @@ TEST(SimGlove, StopsAtTargetWhenDeviceTorqueExceedsTheUsers) {
 
 TEST(SimGlove, UserOvercomesAWeakDriver) {
   SimGlove glove(file_config());
-  glove.start(0);
+  glove.activate(0);
   ASSERT_LT(hand::holding_torque_nm(0.1), 0.15);
   glove.write(0, constant_command(0.4, 0.1, ConstraintDirection::palmar));
   GloveReading r;
@@ -73,7 +73,7 @@ TEST(SimGlove, DorsalConstraintStopsExtension) {
   c.initial_bend = 0.8;
   c.user.fill(SimUserConfig{0.0, 0.15, 0.5});  // the wearer opens the hand
   SimGlove glove(c);
-  glove.start(0);
+  glove.activate(0);
   glove.write(0, constant_command(0.5, 1.0, ConstraintDirection::dorsal));
   GloveReading r;
   glove.read(2000 * kMs, r);
@@ -82,7 +82,7 @@ TEST(SimGlove, DorsalConstraintStopsExtension) {
 
 TEST(SimGlove, ReadingsAreQuantizedTo12Bits) {
   SimGlove glove(file_config());
-  glove.start(0);
+  glove.activate(0);
   GloveReading r;
   for (int k = 1; k <= 30; ++k) {
     glove.read(k * 7 * kMs, r);
@@ -97,7 +97,7 @@ TEST(SimGlove, ReadingsAreQuantizedTo12Bits) {
 
 TEST(SimGlove, CommandsAreLatchedAt30Hz) {
   SimGlove glove(file_config());
-  glove.start(0);
+  glove.activate(0);
   GloveReading r;
   for (int k = 0; k < 1000; ++k) {  // 1 kHz writes for 1 s
     glove.read(k * kMs, r);
@@ -111,7 +111,7 @@ TEST(SimGlove, CommandsAreLatchedAt30Hz) {
 
 TEST(SimGlove, ACommandTakesEffectAtTheNextTickOnly) {
   SimGlove glove(file_config());
-  glove.start(0);
+  glove.activate(0);
   GloveReading r;
   glove.write(0, constant_command(0.2, 0.5, ConstraintDirection::palmar));
   glove.read(1 * kMs, r);  // tick 0 latched it
@@ -128,7 +128,7 @@ TEST(SimGlove, ACommandTakesEffectAtTheNextTickOnly) {
 // wait for the 30 Hz command slot.
 TEST(SimGlove, AReleaseTakesEffectAtOnce) {
   SimGlove glove(file_config());
-  glove.start(0);
+  glove.activate(0);
   GloveReading r;
   glove.write(0, constant_command(0.2, 0.5, ConstraintDirection::palmar));
   glove.read(1 * kMs, r);
@@ -142,7 +142,7 @@ TEST(SimGlove, AReleaseTakesEffectAtOnce) {
 // The reading reports what the device applies: the latched command, not the last written.
 TEST(SimGlove, ReadingReportsTheLatchedCommand) {
   SimGlove glove(file_config());
-  glove.start(0);
+  glove.activate(0);
   GloveReading r;
   glove.read(0, r);
   EXPECT_EQ(r.applied_stiffness[1], 0.0);  // starts without force
@@ -163,11 +163,11 @@ TEST(SimGlove, ReadingReportsTheLatchedCommand) {
 TEST(SimGlove, StatusBeforeStartAndNonFiniteCommands) {
   SimGlove glove(file_config());
   GloveReading r;
-  EXPECT_EQ(glove.read(0, r), DriverStatus::not_started);
-  glove.start(0);
+  EXPECT_EQ(glove.read(0, r), DriverStatus::not_configured);
+  glove.activate(0);
   GloveCommand bad = constant_command(0.5, 1.0, ConstraintDirection::palmar);
   bad.fingers[3].stiffness = std::nan("");
-  EXPECT_EQ(glove.write(0, bad), DriverStatus::error);
+  EXPECT_EQ(glove.write(0, bad), DriverStatus::invalid_command);
   EXPECT_EQ(glove.counters().commands_written, 0u);
 }
 

@@ -1,14 +1,16 @@
-// Driver interface of the 8 actuating units (ros2_control SystemInterface
-// style, conventions.md section 3): configure() validates the configuration
-// and opens the link, then read() / write() run every gateway cycle and
-// return a status, never throwing. A driver owns hardware: no copies.
+// Driver interface of the 8 actuating units: the device lifecycle every
+// gateway shares (hx/core/device.h: configure → activate → read / write each
+// cycle → deactivate), on the platform's reading and setpoint types.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <string>
 
+#include "hx/cable_gateway/hand_trajectory.h"
+#include "hx/cable_gateway/string_wrench.h"
 #include "hx/core/config.h"
+#include "hx/core/device.h"
 #include "hx/tension/geometry.h"
 #include "hx/tension/grasp_stop.h"
 
@@ -31,12 +33,8 @@ enum class UnitStatus : std::uint8_t {
   fault = 4,
 };
 
-enum class DriverStatus : std::uint8_t {
-  ok = 0,
-  not_configured = 1,
-  invalid_setpoint = 2,  // non-finite value: setpoint ignored, last one kept
-  hardware_error = 3,
-};
+using hx::ConfigureResult;
+using hx::DriverStatus;
 
 struct CableReading {
   std::int64_t stamp_ns = 0;  // acquisition time (sim: simulated time since configure)
@@ -84,26 +82,25 @@ struct Platform {
 /// hx::ConfigError naming file:line.
 Platform load_platform(const hx::ConfigNode& node);
 
-struct ConfigureResult {
-  bool ok = false;
-  std::string message;  // "file:line: key: ..." when !ok
+/// Everything a simulation knows and a real device would not (the sim
+/// driver's ground_truth(); hx/cable/sim_truth).
+struct SimDiagnostics {
+  double sim_time_s = 0.0;
+  tension::EffectorPose hand_pose;
+  Eigen::Vector3d hand_velocity_mps = Eigen::Vector3d::Zero();
+  HandTarget reference;
+  StringWrench felt;                   // strings on the hand
+  StringArray true_tensions_n{};
+  StringArray free_lengths_m{};        // paid-out, unstretched
+  StringArray geometric_lengths_m{};
+  StringArray motor_forces_n{};        // inner loop output
+  double grasp_stop_force_n = 0.0;     // inner loop's local grasp stop (0: none / not touching)
+  double grasp_stop_radius_estimate_m = 0.0;
 };
 
-class CableDriver {
- public:
-  CableDriver() = default;
-  CableDriver(const CableDriver&) = delete;
-  CableDriver& operator=(const CableDriver&) = delete;
-  virtual ~CableDriver() = default;
-
-  /// Validates `driver_config` (the driver's own section) against the
-  /// `platform`, opens the link and starts with command = state (every unit
-  /// holds its current tension). Never throws.
-  virtual ConfigureResult configure(const hx::ConfigNode& driver_config, const Platform& platform) = 0;
-  /// Latest sensor values. Never throws, never allocates.
-  virtual DriverStatus read(CableReading& reading) = 0;
-  /// Applies a setpoint for the next cycle. Never throws, never allocates.
-  virtual DriverStatus write(const CableSetpoint& setpoint) = 0;
-};
+/// A driver of the 8 units on a platform (given at construction). write()
+/// takes a setpoint that CommandGuard has checked; deactivate() leaves every
+/// string at Tmin under tension control.
+using CableDriver = hx::DeviceDriver<CableReading, CableSetpoint, SimDiagnostics>;
 
 }  // namespace hx::cable_gateway

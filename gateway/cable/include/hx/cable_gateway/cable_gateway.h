@@ -26,8 +26,8 @@ struct GatewayConfig {
 /// relative to the gateway file. Throws hx::ConfigError naming file:line.
 GatewayConfig load_gateway_config(const std::string& path);
 
-/// "sim" -> SimCableDriver; nullptr for an unknown name.
-std::unique_ptr<CableDriver> make_driver(const std::string& name);
+/// "sim" -> SimCableDriver on `platform`; nullptr for an unknown name.
+std::unique_ptr<CableDriver> make_driver(const std::string& name, const Platform& platform);
 
 struct CycleResult {
   DriverStatus read_status = DriverStatus::not_configured;
@@ -45,9 +45,11 @@ class CableGateway {
   CableGateway(const CableGateway&) = delete;
   CableGateway& operator=(const CableGateway&) = delete;
 
-  /// Configures the driver, reads the state once and starts with command =
-  /// state at now_ns.
-  ConfigureResult configure(const hx::ConfigNode& driver_section, const Platform& platform, std::int64_t now_ns);
+  /// Configures and activates the driver, reads the state once and starts
+  /// the guard with command = state at now_ns.
+  ConfigureResult configure(const hx::ConfigNode& driver_section, std::int64_t now_ns);
+  /// The device's safe output (every string at Tmin) before the process exits.
+  DriverStatus deactivate(std::int64_t now_ns) { return driver_->deactivate(now_ns); }
   /// The inner loop's mode (the gateway's --mode; default hybrid). A
   /// command's own mode is checked (a known value) but not obeyed: which
   /// loop runs the units is the gateway's choice, and the safe state is

@@ -37,15 +37,7 @@ struct SafetyParams {
 /// geometry, the grasp stop's gain limits optionally from `grasp_stop_limits`.
 SafetyParams load_safety_params(const hx::ConfigNode& node, const tension::Geometry& geometry);
 
-struct SafetyCounters {
-  std::uint64_t commands_accepted = 0;
-  std::uint64_t commands_rejected_non_finite = 0;  // a non-finite value or an unknown mode
-  std::uint64_t values_clamped = 0;         // tensions outside [Tmin, Tmax]
-  std::uint64_t cycles_slew_limited = 0;    // cycles where any string was slew limited
-  std::uint64_t timeouts = 0;               // entries into the timed-out state
-  std::uint64_t cycles_timed_out = 0;
-  bool timed_out = false;                   // now
-};
+using SafetyCounters = hx::DeviceCounters;
 
 class CommandGuard {
  public:

@@ -60,33 +60,27 @@ struct SimParams {
   HandImpedance hand;
 };
 
-/// Everything the simulation knows and a real device would not.
-struct SimDiagnostics {
-  double sim_time_s = 0.0;
-  tension::EffectorPose hand_pose;
-  Eigen::Vector3d hand_velocity_mps = Eigen::Vector3d::Zero();
-  HandTarget reference;
-  StringWrench felt;                   // strings on the hand
-  StringArray true_tensions_n{};
-  StringArray free_lengths_m{};        // paid-out, unstretched
-  StringArray geometric_lengths_m{};
-  StringArray motor_forces_n{};        // inner loop output
-  double grasp_stop_force_n = 0.0;     // inner loop's local grasp stop (0: none / not touching)
-  double grasp_stop_radius_estimate_m = 0.0;
-};
-
 class SimCableDriver final : public CableDriver {
  public:
-  /// Uses `trajectory` for the hand when given; otherwise configure() reads
-  /// hand.trajectory from the config.
-  explicit SimCableDriver(std::unique_ptr<HandTrajectory> trajectory = nullptr);
+  /// The units of `platform`. Uses `trajectory` for the hand when given;
+  /// otherwise configure() reads hand.trajectory from the config.
+  explicit SimCableDriver(const Platform& platform, std::unique_ptr<HandTrajectory> trajectory = nullptr);
 
-  ConfigureResult configure(const hx::ConfigNode& driver_config, const Platform& platform) override;
-  DriverStatus read(CableReading& reading) override;
-  DriverStatus write(const CableSetpoint& setpoint) override;
+  /// The sim section (config/cable/gateway.yaml): places the hand at rest at
+  /// its reference's first pose with every string taut at Tmin.
+  ConfigureResult configure(const hx::ConfigNode& driver_config) override;
+  /// Command = state: Tmin on every string, tension control.
+  DriverStatus activate(std::int64_t now_ns) override;
+  /// One write() advances one gateway cycle (1 / cycle_rate_hz of simulated
+  /// time, whatever now_ns says: the simulation is its own clock).
+  DriverStatus read(std::int64_t now_ns, CableReading& reading) override;
+  DriverStatus write(std::int64_t now_ns, const CableSetpoint& setpoint) override;
+  /// Every string to Tmin, tension control, for one cycle.
+  DriverStatus deactivate(std::int64_t now_ns) override;
+  const SimDiagnostics* ground_truth() const override { return &diagnostics_; }
 
   /// Configures from parsed parameters (tests); never throws.
-  ConfigureResult configure(const SimParams& params, const Platform& platform);
+  ConfigureResult configure(const SimParams& params);
   const SimDiagnostics& diagnostics() const { return diagnostics_; }
   const SimParams& params() const { return params_; }
 

@@ -7,6 +7,7 @@
 // counted). Before the first command the output is stiffness 0.
 #pragma once
 
+#include "hx/core/device.h"
 #include "hx/dexmo_gateway/command_validation.h"
 #include "hx/dexmo_gateway/glove_types.h"
 
@@ -25,12 +26,8 @@ struct SafetyConfig {
 /// Parses the `safety:` section (command_timeout_ms, max_stiffness).
 SafetyConfig load_safety_config(const ConfigNode& node);
 
-struct SafetyCounters {
-  std::uint64_t accepted = 0;
-  std::uint64_t rejected_non_finite = 0;  ///< a non-finite value or an unknown direction
-  std::uint64_t clamped_fields = 0;
-  std::uint64_t timeouts = 0;  ///< transitions into the timed-out state
-};
+/// The gateway's counters (one struct for every gateway, hx/core/device.h).
+using SafetyCounters = hx::DeviceCounters;
 
 class CommandSafety {
  public:

@@ -1,9 +1,9 @@
-// Device driver interface (ros2_control SystemInterface style): construct
-// from a validated configuration, start() opens the link with command =
-// state (no force), then read() / write() each cycle return a status and never
-// throw. A driver owns hardware: copying is deleted.
+// Driver interface of the glove: the device lifecycle every gateway shares
+// (hx/core/device.h: configure → activate → read / write each cycle →
+// deactivate), on the glove's reading and command types.
 #pragma once
 
+#include "hx/core/device.h"
 #include "hx/dexmo_gateway/glove_types.h"
 
 #include <cstdint>
@@ -15,26 +15,24 @@ class ConfigNode;
 
 namespace hx::dexmo_gateway {
 
-enum class DriverStatus { ok, not_started, error };
-const char* to_string(DriverStatus status);
+using hx::ConfigureResult;
+using hx::DriverStatus;
 
-class GloveDriver {
- public:
-  GloveDriver() = default;
-  virtual ~GloveDriver() = default;
-  GloveDriver(const GloveDriver&) = delete;
-  GloveDriver& operator=(const GloveDriver&) = delete;
-
-  /// Opens the device at time now_ns; every finger starts with stiffness 0.
-  virtual DriverStatus start(std::int64_t now_ns) = 0;
-  /// Latest sensor state at now_ns (monotonic clock).
-  virtual DriverStatus read(std::int64_t now_ns, GloveReading& reading) = 0;
-  /// Hands a command to the device (the device may latch it at its own rate).
-  virtual DriverStatus write(std::int64_t now_ns, const GloveCommand& command) = 0;
+/// What only a simulated glove knows: each finger's true (unquantized) bend
+/// and the torque the device applied in the last step.
+struct GloveTruth {
+  std::array<double, kFingerCount> bend{};
+  std::array<double, kFingerCount> device_torque_nm{};
 };
 
-/// Builds the driver named by `driver:` (only "sim" is built in). Throws
-/// hx::ConfigError (file:line) for a bad configuration.
+/// A glove driver. activate() starts with every finger at stiffness 0;
+/// write() hands a command to the device (which may latch it at its own
+/// rate); deactivate() leaves every finger without force.
+using GloveDriver = hx::DeviceDriver<GloveReading, GloveCommand, GloveTruth>;
+
+/// Builds the driver named by `driver:` (only "sim" is built in) and
+/// configures it with its section. Throws hx::ConfigError (file:line) for a
+/// bad configuration.
 std::unique_ptr<GloveDriver> make_glove_driver(const ConfigNode& root);
 
 }  // namespace hx::dexmo_gateway

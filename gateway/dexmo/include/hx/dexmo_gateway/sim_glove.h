@@ -51,11 +51,18 @@ struct SimGloveCounters {
 
 class SimGlove final : public GloveDriver {
  public:
+  /// A simulated glove and wearer (configured: configure() may replace the parameters).
   explicit SimGlove(const SimGloveConfig& config);
 
-  DriverStatus start(std::int64_t now_ns) override;
+  /// The `sim:` section (config/glove/sim.yaml).
+  ConfigureResult configure(const ConfigNode& section) override;
+  /// Opens the device at time now_ns; every finger starts with stiffness 0.
+  DriverStatus activate(std::int64_t now_ns) override;
   DriverStatus read(std::int64_t now_ns, GloveReading& reading) override;
   DriverStatus write(std::int64_t now_ns, const GloveCommand& command) override;
+  /// Every finger without force, at once.
+  DriverStatus deactivate(std::int64_t now_ns) override;
+  const GloveTruth* ground_truth() const override { return &truth_; }
 
   /// Ground truth for tests: the simulated (unquantized) bend of finger f.
   double true_bend(int finger) const { return state_[static_cast<std::size_t>(finger)].bend; }
@@ -84,6 +91,7 @@ class SimGlove final : public GloveDriver {
   GloveCommand pending_{};
   bool has_pending_ = false;
   SimGloveCounters counters_;
+  GloveTruth truth_;
   std::mt19937 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
 };
