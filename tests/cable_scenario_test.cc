@@ -205,12 +205,14 @@ std::string write_gateway_config(const std::string& dir, const std::string& traj
 /// whose simulation clock starts with it, after discovery has settled.
 struct PlatformLoop {
   PlatformLoop(const std::string& dir, int domain, const std::string& trajectory_yaml, bool with_scene,
-               const std::string& mode = "hybrid") {
+               const std::string& mode = "hybrid", const std::string& scene_config = "") {
     const std::string gateway_config = write_gateway_config(dir, trajectory_yaml);
     if (with_scene) {
       scene = std::make_unique<ChildProcess>(
           "hx_demo_environment",
-          std::vector<std::string>{"--config", source_dir() + "/config/cable/demo_env.yaml", "--log-level", "warn"},
+          std::vector<std::string>{"--config",
+                                   scene_config.empty() ? source_dir() + "/config/cable/demo_env.yaml" : scene_config,
+                                   "--log-level", "warn"},
           domain, dir + "/demo_env.log");
     }
     solver = std::make_unique<ChildProcess>("hx_tension_solver", std::vector<std::string>{"--log-level", "warn"}, domain,
@@ -592,6 +594,66 @@ TEST(CableScenario, GraspStopsAt60mmOnTheCylinderAndTheCylinderFollowsTheHand) {
   EXPECT_EQ(grasped, 1.0);
   EXPECT_GT((hand_at_end - hand_at_hold).norm(), 0.040);
   EXPECT_LT((object_moved - hand_moved).norm(), 2e-3);
+}
+
+// A figure, not a check (bench/grasp_remote.sh runs it): the grasp with the
+// stop rendered over the process loop (demo_env grasp_rendering: remote, the
+// grasp force k (R - r) - d r' computed by the environment for each effector
+// estimate and rendered by the solver's 7x8 distribution) at several
+// stiffnesses, beside the default local rendering in the gateway's inner
+// loop. Printed: the radius held still (min, max, mean) over the last second
+// before 4 s, and the felt grasp force.
+TEST(CableScenario, DISABLED_GraspRemoteRenderingStiffnessSweep) {
+  const Scene scene;
+  const double cylinder_r = scene.cylinder_radius_m();
+  const Eigen::Vector3d cylinder(scene.cylinder_coord(0), scene.cylinder_coord(1), scene.cylinder_coord(2));
+  char trajectory[320];
+  std::snprintf(trajectory, sizeof(trajectory),
+                "{type: grasp_closing, position_m: [%.4f, %.4f, %.4f], grasp_radius_m: 0.085, closed_radius_m: 0.040, "
+                "rate_mps: 0.05, start_s: 1.5}",
+                cylinder.x(), cylinder.y(), cylinder.z());
+  struct Case {
+    std::string rendering;
+    double stiffness;
+    double remote_integral = 0.0;
+  };
+  const std::vector<Case> cases = {{"local", 10000},        {"remote", 2000},        {"remote", 5000},
+                                   {"remote", 10000},       {"remote", 20000},       {"remote", 2000, 2e4},
+                                   {"remote", 5000, 2e4},   {"remote", 5000, 5e4},   {"remote", 5000, 1e5}};
+  int domain = 110;
+  for (const Case& c : cases) {
+    const std::string dir = scratch_dir("cable_grasp_" + c.rendering + "_" + std::to_string(static_cast<int>(c.stiffness)) +
+                                        "_" + std::to_string(static_cast<int>(c.remote_integral)));
+    YAML::Node config = YAML::LoadFile(source_dir() + "/config/cable/demo_env.yaml");
+    config["grasp_rendering"] = c.rendering;
+    config["grasp_stiffness_n_per_m"] = c.stiffness;
+    config["grasp_remote_integral_n_per_m_s"] = c.remote_integral;
+    YAML::Emitter emitted;
+    emitted << config;
+    const std::string config_file = dir + "/demo_env.yaml";
+    std::ofstream(config_file) << emitted.c_str() << "\n";
+    PlatformRecorder recorder(domain);
+    PlatformLoop loop(dir, domain, trajectory, /*with_scene=*/true, "hybrid", config_file);
+    ++domain;
+    ASSERT_TRUE(recorder.record_until_sim_time(4.0, 20.0)) << loop.logs();
+    loop.stop();
+    double lo = 1, hi = 0, sum = 0, felt = 0;
+    int n = 0;
+    for (const TruthRecord& t : recorder.truths) {
+      const double time = t.truth.sim_time_s(), r = t.truth.hand_grasp_radius_m();
+      if (time < 3.0 || time >= 4.0) continue;
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
+      sum += r;
+      felt = t.truth.felt_grasp_force_n();
+      ++n;
+    }
+    std::printf("[cable grasp sweep] %-6s k %6.0f N/m, remote k_i %6.0f N/(m s): radius %.3f-%.3f mm (mean %.3f, target %.1f +- 1 mm), "
+                "peak-to-peak %.3f mm, felt grasp force %.2f N, %s\n",
+                c.rendering.c_str(), c.stiffness, c.remote_integral, lo * 1e3, hi * 1e3, n ? sum / n * 1e3 : -1.0, cylinder_r * 1e3,
+                (hi - lo) * 1e3, felt,
+                n > 0 && std::abs(lo - cylinder_r) <= 1e-3 && std::abs(hi - cylinder_r) <= 1e-3 ? "holds" : "does not hold");
+  }
 }
 
 // ---------------------------------------------------------------- safety

@@ -26,10 +26,14 @@ release_hysteresis_m: 0.005
 # encoders (hx/tension/grasp_stop.h), no DDS round trip: 10 kN/m + integral
 # holds 59.93-59.95 mm against a ~20 N squeeze (gateway/cable/test/
 # grasp_stop_loop_test; 30 kN/m without integral oscillates +-1 mm at the 1 kHz
-# inner rate). remote: the grasp force k (R - r) - d r' is computed here and
-# crosses the DDS loop; stable only up to ~2 kN/m (then 53 mm at that squeeze).
+# inner rate). remote: the grasp force k max(R - r, 0) + k_i I - d r' is
+# computed here for each effector estimate and crosses the process loop: with
+# the event-driven loop a spring alone holds only 5 kN/m stably (56.6 mm at
+# that squeeze; 10 kN/m oscillates +-3 mm); with the remote integral, 2 kN/m +
+# k_i 2e4 or 5 kN/m + k_i 5e4 hold 59.91-59.96 mm (bench/grasp_remote.sh).
 grasp_rendering: local
 grasp_stiffness_n_per_m: 10000
 grasp_damping_n_s_per_m: 30
-grasp_integral_n_per_m_s: 200000   # local only
+grasp_integral_n_per_m_s: 200000   # local rendering
+grasp_remote_integral_n_per_m_s: 0 # remote rendering (e.g. 20000 with grasp_stiffness_n_per_m: 2000)
 grasp_force_limit_n: 30

@@ -57,6 +57,7 @@ class DemoEnvironmentNode final : public hx::Component {
     effector_.grasp_radius_m = in.grasp_radius_m();
     effector_.velocity_mps = hx::to_eigen(in.linear_velocity());
     effector_.grasp_rate_mps = in.grasp_radius_rate();
+    effector_.stamp_ns = in.header().stamp_ns();
     const hx::demo_env::WrenchRequest w = hx::demo_env::compute_wrench(model_, data_, effector_);
     out_.effector_seq(in.header().seq());
     hx::to_msg(w.force_n, out_.force_n());

@@ -25,7 +25,8 @@ DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
                          "force_limit_n", "cylinder_centre_m", "cylinder_radius_m", "cylinder_half_height_m",
                          "cylinder_mass_kg", "enclose_tolerance_m", "latch_tolerance_m", "release_hysteresis_m",
                          "grasp_rendering", "grasp_stiffness_n_per_m", "grasp_damping_n_s_per_m",
-                         "grasp_integral_n_per_m_s", "grasp_force_limit_n", "gravity_mps2"});
+                         "grasp_integral_n_per_m_s", "grasp_remote_integral_n_per_m_s", "grasp_force_limit_n",
+                         "gravity_mps2"});
   DemoEnvironmentModel m;
   m.frame_centre_m = vector3_or(node, "frame_centre_m", m.frame_centre_m);
   m.frame_half_width_m = vector3_or(node, "frame_half_width_m", m.frame_half_width_m);
@@ -51,6 +52,8 @@ DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
   m.grasp_local = rendering == "local";
   m.grasp_integral_n_per_m_s =
       node.get_in_range_or<double>("grasp_integral_n_per_m_s", 0.0, 1e8, m.grasp_integral_n_per_m_s);
+  m.grasp_remote_integral_n_per_m_s =
+      node.get_in_range_or<double>("grasp_remote_integral_n_per_m_s", 0.0, 1e8, m.grasp_remote_integral_n_per_m_s);
   m.grasp_stiffness_n_per_m = node.get_in_range_or<double>("grasp_stiffness_n_per_m", 0.0, 1e6, m.grasp_stiffness_n_per_m);
   m.grasp_damping_n_s_per_m = node.get_in_range_or<double>("grasp_damping_n_s_per_m", 0.0, 1e4, m.grasp_damping_n_s_per_m);
   m.grasp_force_limit_n = node.get_in_range_or<double>("grasp_force_limit_n", 0.0, 1e4, m.grasp_force_limit_n);
@@ -99,15 +102,24 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
     data.effector_from_object = world_from_effector.inverse() * data.world_from_object;
   } else if (data.grasped && r > R + model.release_hysteresis_m) {
     data.grasped = false;
+    data.grasp_integral_m_s = 0.0;
   }
   if (data.grasped) {
     data.world_from_object = world_from_effector * data.effector_from_object;
     if (model.grasp_local) {
       request.grasp_stop = {true, R, model.grasp_stiffness_n_per_m, model.grasp_damping_n_s_per_m,
                             model.grasp_integral_n_per_m_s, model.grasp_force_limit_n};
-    } else if (r < R) {
-      const double g = model.grasp_stiffness_n_per_m * (R - r) - model.grasp_damping_n_s_per_m * effector.grasp_rate_mps;
-      request.grasp_force_n = std::clamp(g, 0.0, model.grasp_force_limit_n);
+    } else {
+      // Remote: the grasp force for this estimate, rendered by the solver.
+      const double ki = model.grasp_remote_integral_n_per_m_s;
+      const double dt = data.previous_stamp_ns > 0 && effector.stamp_ns > data.previous_stamp_ns
+                            ? std::min(0.01, (effector.stamp_ns - data.previous_stamp_ns) * 1e-9)
+                            : 0.0;
+      data.grasp_integral_m_s =
+          ki > 0.0 ? std::clamp(data.grasp_integral_m_s + (R - r) * dt, 0.0, model.grasp_force_limit_n / ki) : 0.0;
+      const double g = model.grasp_stiffness_n_per_m * std::max(0.0, R - r) + ki * data.grasp_integral_m_s -
+                       model.grasp_damping_n_s_per_m * effector.grasp_rate_mps;
+      request.grasp_force_n = r < R || data.grasp_integral_m_s > 0.0 ? std::clamp(g, 0.0, model.grasp_force_limit_n) : 0.0;
     }
     force.z() -= model.cylinder_mass_kg * model.gravity_mps2;
     // The weight acts at the object's centre: a moment about the effector centre.
@@ -116,6 +128,7 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
   }
   request.force_n = force;
   request.grasped = data.grasped;
+  data.previous_stamp_ns = effector.stamp_ns;
   return request;
 }
 

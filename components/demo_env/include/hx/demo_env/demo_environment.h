@@ -61,7 +61,10 @@ struct DemoEnvironmentModel {
   bool grasp_local = true;                   // grasp_rendering: local (true) | remote
   double grasp_stiffness_n_per_m = 10000.0;
   double grasp_damping_n_s_per_m = 30.0;
-  double grasp_integral_n_per_m_s = 2.0e5;   // local only
+  double grasp_integral_n_per_m_s = 2.0e5;   // local rendering
+  /// Remote rendering's integral on the penetration (0: a spring-damper only,
+  /// as before); timed by the effector estimates' stamps.
+  double grasp_remote_integral_n_per_m_s = 0.0;
   double grasp_force_limit_n = 30.0;
   double gravity_mps2 = 9.81;
 };
@@ -77,6 +80,8 @@ struct DemoEnvironmentData {
   bool grasped = false;
   Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d effector_from_object = Eigen::Isometry3d::Identity();  // frozen at the latch
+  double grasp_integral_m_s = 0.0;   // remote rendering's integral of the penetration
+  int64_t previous_stamp_ns = 0;
 };
 /// The scene at rest: cylinder at its initial place, no proxy yet.
 DemoEnvironmentData make_demo_environment_data(const DemoEnvironmentModel& model);
@@ -88,6 +93,7 @@ struct EffectorState {
   double grasp_radius_m = 0.085;
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
   double grasp_rate_mps = 0.0;
+  int64_t stamp_ns = 0;  // acquisition time of the state it was estimated from
 };
 
 /// hx/cable/wrench_request: what the platform should apply to the hand.
