@@ -8,7 +8,7 @@
 //    the stop active and penetrating), then other non-finite fields and an
 //    unknown mode, alternating with good commands for 4 s;
 //  - glove: NaN / inf stiffness and target, an unknown direction.
-// DDS domains 106-107.
+// DDS domains 106-108.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,6 +18,7 @@
 #include "hx/cablePubSubTypes.h"
 #include "hx/core/clock.h"
 #include "hx/core/participant.h"
+#include "hx/core/raw.h"
 #include "hx/core/topic_io.h"
 #include "hx/glovePubSubTypes.h"
 #include "support/child_process.h"
@@ -242,6 +243,68 @@ TEST(BadCommandTest, GloveGatewayRejectsNonFiniteCommandsAndUnknownDirections) {
   EXPECT_EQ(rejected - rejected_before, bad_sent);  // reliable: every command arrives, every bad one is refused
   EXPECT_EQ(accepted - accepted_before, 90u - bad_sent);
   EXPECT_DOUBLE_EQ(highest_stiffness, 1.2);  // the good commands are applied
+  gateway.signal(SIGTERM);
+  EXPECT_EQ(gateway.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/gateway.log");
+}
+
+/// A sample's bytes as Fast DDS puts them on the wire (encapsulation first).
+std::vector<uint8_t> serialized(hx::CableCommand& command) {
+  hx::CableCommandPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
+  EXPECT_TRUE(type.serialize(&command, &payload));
+  return std::vector<uint8_t>(payload.data, payload.data + payload.length);
+}
+
+TEST(BadCommandTest, CableGatewaySurvivesSamplesThatDoNotDeserialize) {
+  // Found by tests/fuzz/fuzz_cable_command: Fast CDR throws on a bad
+  // encapsulation or a boolean byte other than 0 / 1, and the exception left
+  // take_next_sample and stopped the node. Now such a sample is dropped.
+  const std::string dir = scratch_dir("bad_command_malformed");
+  const int domain = 108;
+  ChildProcess gateway("hx_cable_gateway", {"--log-level", "warn"}, domain, dir + "/gateway.log");
+  hx::Participant participant(ParticipantOptions{domain, "", "hx_loopback", "bad_command_test"});
+  hx::RawWriterQos qos;  // the control_fast contract: best effort, deadline <= 2 ms, lease <= 50 ms
+  qos.deadline_ns = 1'000'000;
+  qos.liveliness_lease_ns = 50'000'000;
+  hx::RawWriter out(participant, "hx/cable/command", "hx::CableCommand", qos);
+  hx::Reader<hx::CableStatePubSubType> state_in(participant, "hx/cable/state",
+                                                deep(participant.reader_qos("control_fast")));
+  ASSERT_TRUE(wait_until([&] { return out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0))
+      << read_file(dir + "/gateway.log");
+  hx::CableCommand good = good_cable_command();
+  const std::vector<uint8_t> good_bytes = serialized(good);
+  std::vector<uint8_t> bad_encapsulation = good_bytes;
+  bad_encapsulation[1] = 0x05;  // 00 05 00 00: not plain CDR
+  std::vector<uint8_t> bad_boolean = good_bytes;
+  // The last boolean of the sample: CableCommand.grasp_stop.active sits
+  // after 4 + header; find it by serialising with active false and true.
+  hx::CableCommand off = good;
+  off.grasp_stop().active(false);
+  const std::vector<uint8_t> off_bytes = serialized(off);
+  for (std::size_t i = 0; i < off_bytes.size() && i < good_bytes.size(); ++i)
+    if (off_bytes[i] != good_bytes[i]) bad_boolean[i] = 7;
+  hx::RawSample sample;
+  uint64_t sent_bad = 0;
+  for (int k = 0; k < 600; ++k) {  // 0.6 s: good and bad samples in turn
+    sample.bytes = k % 3 == 0 ? good_bytes : (k % 3 == 1 ? bad_encapsulation : bad_boolean);
+    sent_bad += k % 3 != 0;
+    out.write(sample);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  hx::CableState state;
+  uint64_t states = 0, accepted = 0;
+  while (state_in.take_next(state)) {
+    ++states;
+    accepted = state.commands_accepted();
+  }
+  std::printf("[bad command] malformed: %llu undecodable samples sent among good ones; gateway running %d, %llu "
+              "commands accepted\n",
+              static_cast<unsigned long long>(sent_bad), gateway.running() ? 1 : 0,
+              static_cast<unsigned long long>(accepted));
+  ASSERT_TRUE(gateway.running()) << read_file(dir + "/gateway.log");
+  EXPECT_GT(states, 100u);
+  EXPECT_GT(accepted, 20u);  // the good ones still reach it
   gateway.signal(SIGTERM);
   EXPECT_EQ(gateway.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/gateway.log");
 }

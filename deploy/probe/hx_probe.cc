@@ -29,6 +29,7 @@
 #include "hx/core/clock.h"
 #include "hx/core/loop.h"
 #include "hx/core/node.h"
+#include "hx/core/safe_type.h"
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
 #include "hx/demoPubSubTypes.h"
@@ -233,7 +234,7 @@ void serve(hx::NodeRuntime& node, hx::Participant& p, const std::string& topic, 
       OnSample& f_;
       Data sample_;
     } listener(on_sample);
-    dds::Topic& t = p.topic(topic, dds::TypeSupport(new PubSubType()));
+    dds::Topic& t = p.topic(topic, dds::TypeSupport(new hx::SafeType<PubSubType>()));
     dds::DataReader* reader = p.subscriber().create_datareader(&t, qos, &listener, dds::StatusMask::data_available());
     while (!node.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     reader->set_listener(nullptr);
@@ -241,7 +242,7 @@ void serve(hx::NodeRuntime& node, hx::Participant& p, const std::string& topic, 
     return;
   }
   if (wake == Wake::waitset) {
-    dds::Topic& t = p.topic(topic, dds::TypeSupport(new PubSubType()));
+    dds::Topic& t = p.topic(topic, dds::TypeSupport(new hx::SafeType<PubSubType>()));
     dds::DataReader* reader = p.subscriber().create_datareader(&t, qos, nullptr, dds::StatusMask::none());
     dds::ReadCondition* ready =
         reader->create_readcondition(dds::ANY_SAMPLE_STATE, dds::ANY_VIEW_STATE, dds::ANY_INSTANCE_STATE);

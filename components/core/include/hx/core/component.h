@@ -65,6 +65,7 @@
 #include "hx/core/config.h"
 #include "hx/core/loop.h"
 #include "hx/core/node.h"
+#include "hx/core/safe_type.h"
 #include "hx/core/topic_io.h"
 #include "hx/core/topics.h"
 
@@ -173,7 +174,7 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
         deadline_sink_(deadline_sink) {
     namespace dds = eprosima::fastdds::dds;
     const std::string name(topic.name);
-    dds::Topic& t = participant.topic(name, dds::TypeSupport(new PubSubType()));
+    dds::Topic& t = participant.topic(name, dds::TypeSupport(new SafeType<PubSubType>()));  // a bad sample is dropped
     const dds::DataReaderQos qos = options.qos ? *options.qos : participant.reader_qos(std::string(topic.qos_profile));
     // A passive port listens for matches and deadlines only: data never wakes it.
     dds::StatusMask mask = dds::StatusMask::all();
