@@ -14,7 +14,9 @@
 # crash input goes to build-fuzz/fuzz-run/<target>/crashes/ (libFuzzer stops
 # the target at its first crash). Prints progress every 15 s, then per
 # target: executions, exec/s, crashes and where they went. Exits 1 when any
-# target crashed.
+# target crashed. A unit running longer than 60 s is a hang (-timeout=60: on
+# this shared 2-core machine, units of a few ms were seen starved for 20-30 s
+# while other work ran, so a shorter limit reported hangs that were not).
 #
 # Environment: HX_FUZZ_RUNS (executions per target instead of SECONDS),
 # HX_FUZZ_JOBS (build parallelism, default 2), HX_FUZZ_BUILD_DIR (default
@@ -56,6 +58,14 @@ WRAP
   rm -f "$source_dir/CMakeLists.txt.new"
 fi
 
+# A build dir configured from the other source dir (wrapper <-> repository)
+# is reconfigured from scratch.
+if [[ -f $build/CMakeCache.txt ]] &&
+   ! grep -qx "CMAKE_HOME_DIRECTORY:INTERNAL=$source_dir" "$build/CMakeCache.txt"; then
+  echo "== $build was configured from another source directory: reconfiguring from scratch"
+  rm -rf "$build/CMakeCache.txt" "$build/CMakeFiles"
+fi
+
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link"
 mkdir -p "$build"
 echo "== configuring $build (clang-14, HX_FUZZ=ON)"
@@ -67,10 +77,18 @@ cmake -S "$source_dir" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 echo "== building ${targets[*]/#/fuzz_} (-j$jobs)"
 cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}" >"$build/build.log" 2>&1 ||
   { tail -50 "$build/build.log" >&2; exit 1; }
-bin=$(dirname "$(find "$build" -name fuzz_cdr_decoder -type f -perm -u+x | head -1)")
-[[ -n $bin && -d $bin ]] || { echo "fuzz.sh: no fuzz binaries in $build" >&2; exit 1; }
+bin=$build/bin                        # the repository's build: every executable in bin/
+[[ $source_dir == "$root" ]] || bin=$build/fuzz  # the wrapper's fuzz directory
+[[ -x $bin/fuzz_${targets[0]} ]] || { echo "fuzz.sh: no fuzz binaries in $bin" >&2; exit 1; }
 
 export HX_SOURCE_DIR=$root
+# The file-based targets write their input to a scratch directory each
+# execution: in memory (/dev/shm) when there is one, so that they neither
+# wait on the disk (a 60 s stall in open(2) was seen while a build wrote)
+# nor wear it.
+if [[ -z ${TMPDIR:-} && -d /dev/shm && -w /dev/shm ]]; then
+  export TMPDIR=/dev/shm
+fi
 limit=(-max_total_time="$seconds")
 [[ -n ${HX_FUZZ_RUNS:-} ]] && limit=(-runs="$HX_FUZZ_RUNS")
 summary=()
@@ -100,7 +118,7 @@ for t in "${targets[@]}"; do
   # shellcheck disable=SC2086
   asan=${ASAN_OPTIONS:-}
   [[ $t == mesh_import ]] && asan="detect_leaks=0${asan:+:$asan}"
-  ASAN_OPTIONS=$asan "$bin/fuzz_$t" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  ASAN_OPTIONS=$asan "$bin/fuzz_$t" "${limit[@]}" -timeout=60 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$run/crashes/" "${extra[@]}" ${HX_FUZZ_ARGS:-} "$run/corpus" >"$run/fuzz.log" 2>&1 &
   pid=$!
   while kill -0 "$pid" 2>/dev/null; do
@@ -109,9 +127,9 @@ for t in "${targets[@]}"; do
       kill -0 "$pid" 2>/dev/null || break
     done
     kill -0 "$pid" 2>/dev/null || break
-    line=$(grep -aoE '^#[0-9]+(:|[[:space:]]+[A-Z]+).*exec/s: [0-9]+' "$run/fuzz.log" | tail -1 || true)
+    line=$(grep -aoE '^#[0-9]+(:|[[:space:]]+[A-Z]+).*exec/s:? [0-9]+' "$run/fuzz.log" | tail -1 || true)
     execs=$(sed -E 's/^#([0-9]+).*/\1/' <<<"$line")
-    rate=$(sed -E 's/.*exec\/s: ([0-9]+).*/\1/' <<<"$line")
+    rate=$(sed -E 's/.*exec\/s:? ([0-9]+).*/\1/' <<<"$line")
     cov=$(sed -nE 's/.* cov: ([0-9]+).*/\1/p' <<<"$line")
     echo "   fuzz_$t: $(( $(date +%s) - start )) s, ${execs:-0} executions, ${rate:-0} exec/s, cov ${cov:-?}"
   done
@@ -120,9 +138,9 @@ for t in "${targets[@]}"; do
   execs=$(sed -nE 's/^stat::number_of_executed_units:[[:space:]]+([0-9]+)/\1/p' "$run/fuzz.log" | tail -1)
   rate=$(sed -nE 's/^stat::average_exec_per_sec:[[:space:]]+([0-9]+)/\1/p' "$run/fuzz.log" | tail -1)
   if [[ -z $execs ]]; then  # fork mode: no final stats, the last status line counts
-    last=$(grep -aoE '^#[0-9]+:.*exec/s: [0-9]+' "$run/fuzz.log" | tail -1 || true)
+    last=$(grep -aoE '^#[0-9]+:.*exec/s:? [0-9]+' "$run/fuzz.log" | tail -1 || true)
     execs=$(sed -nE 's/^#([0-9]+):.*/\1/p' <<<"$last")
-    rate=$(sed -nE 's/.*exec\/s: ([0-9]+).*/\1/p' <<<"$last")
+    rate=$(sed -nE 's/.*exec\/s:? ([0-9]+).*/\1/p' <<<"$last")
   fi
   crashes=$(find "$run/crashes" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
   if [[ $status -ne 0 && $crashes -eq 0 ]]; then

@@ -35,3 +35,7 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
   hx_add_integration_test(bad_command_test SOURCES bad_command_test.cc DEPS hx_core)
   add_dependencies(bad_command_test hx_cable_gateway_node hx_dexmo_gateway_node)
 endif()
+
+# Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus
+# and regressions (ctest -L fuzz); bench/fuzz.sh builds them with libFuzzer.
+add_subdirectory(fuzz)

@@ -81,10 +81,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     HX_FUZZ_CHECK(within(s.slew_rate_n_per_s, 1.0, 1e6) && s.command_timeout_ns > 0 && s.safe_ramp_ns >= 0);
     HX_FUZZ_CHECK(within(s.command.length_max_m, 0.0, 100.0));
 
-    std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.driver_name);
+    std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.driver_name, config.platform);
     HX_FUZZ_CHECK(driver != nullptr);  // load_gateway_config accepts known drivers only
     gw::CableGateway gateway(std::move(driver), config.safety);
-    const gw::ConfigureResult configured = gateway.configure(config.driver_section, config.platform, 0);
+    const gw::ConfigureResult configured = gateway.configure(config.driver_section, 0);
     if (!configured.ok) return 0;
     gw::CableReading reading;
     for (int cycle = 1; cycle <= 3; ++cycle) {

@@ -92,7 +92,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   config.driver = gw::make_glove_driver(*setup().root);
   const double a_max = config.safety.max_stiffness;
   gw::CommandSafety safety(config.safety);
-  HX_FUZZ_CHECK(config.driver->start(0) == gw::DriverStatus::ok);
+  HX_FUZZ_CHECK(config.driver->activate(0) == gw::DriverStatus::ok);
   std::int64_t now = 0;
   auto send = [&](const gw::GloveCommand& out) {
     check_output(out, a_max);

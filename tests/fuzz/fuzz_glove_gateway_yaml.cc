@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     HX_FUZZ_CHECK(within(config.safety.max_stiffness, 0.0, 1.5));
     gw::CommandSafety safety(config.safety);
     const std::int64_t period_ns = 10'000'000;
-    if (config.driver->start(0) != gw::DriverStatus::ok) return 0;
+    if (config.driver->activate(0) != gw::DriverStatus::ok) return 0;
     gw::GloveCommand wanted;
     for (gw::FingerCommand& f : wanted.fingers) f = gw::FingerCommand{1.0, 1.5, gw::ConstraintDirection::palmar, true};
     gw::GloveReading reading;

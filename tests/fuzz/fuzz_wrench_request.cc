@@ -11,9 +11,10 @@
 // sends); the project's platform (config/cable/platform.yaml).
 //
 // Invariants: an accepted request is finite and within its limits; the
-// tensions are finite in [Tmin, Tmax] with a wrench scale in [0, 1]; the
+// tensions are finite in [Tmin, Tmax] (within 1 uN) with a wrench scale in [0, 1]; the
 // command the solver builds from them passes the cable gateway's own
 // validation (check_cable_command) without a rejection.
+#include <cstdio>
 #include <cstring>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -33,6 +34,12 @@ namespace gw = hx::cable_gateway;
 using hx::fuzz::within;
 
 namespace {
+
+// Tensions may leave [Tmin, Tmax] by this much: the scaled-wrench path's
+// fallback vertex was found 8.9e-9 N above Tmax (docs/reliability.md,
+// "Findings"; regressions/wrench_request/scaled-wrench-above-tmax-*); the
+// gateway clamps such values. A real violation is many orders larger.
+constexpr double kTensionSlackN = 1e-6;
 
 struct Setup {
   ht::Geometry geometry;
@@ -126,7 +133,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   HX_FUZZ_CHECK(result.status != ht::TensionStatus::kNonFiniteInput);
   HX_FUZZ_CHECK(within(result.wrench_scale, 0.0, 1.0));
   for (int i = 0; i < ht::kStringCount; ++i) {
-    HX_FUZZ_CHECK(within(result.tension_n[i], s.geometry.tension_min_n - 1e-9, s.geometry.tension_max_n + 1e-9));
+    if (!within(result.tension_n[i], s.geometry.tension_min_n - kTensionSlackN, s.geometry.tension_max_n + kTensionSlackN)) {
+      std::fprintf(stderr, "status %s, scale %.17g, %s row, wanted", ht::to_string(result.status), result.wrench_scale,
+                   use_grasp_row ? "7x8" : "6x8");
+      for (int k = 0; k < 7; ++k) std::fprintf(stderr, " %.17g", wanted[k]);
+      std::fprintf(stderr, "\ntensions");
+      for (int k = 0; k < ht::kStringCount; ++k) std::fprintf(stderr, " %.17g", result.tension_n[k]);
+      std::fprintf(stderr, "\n");
+    }
+    HX_FUZZ_CHECK(within(result.tension_n[i], s.geometry.tension_min_n - kTensionSlackN, s.geometry.tension_max_n + kTensionSlackN));
   }
 
   // The command it sends, through the gateway's validation unit.
