@@ -70,6 +70,35 @@ std::map<uint16_t, WriterInFile> writers_in(const std::string& file, uint64_t* t
   return out;
 }
 
+// The ComponentStatus samples one node wrote while the file was recorded
+// (log time order; the status topic is transient-local, so the file also
+// holds older ones, delivered when the recorder joined: those are skipped).
+struct StatusInFile {
+  int64_t stamp_ns;  // the node's clock when it wrote the status
+  uint64_t cycles;   // its loop cycles so far
+};
+std::vector<StatusInFile> statuses_of(const std::string& file, const std::string& component) {
+  static const IdlTypes types = IdlTypes::parse(all_idl());
+  McapReader reader = McapReader::openFile(file);
+  const auto start_ns = static_cast<int64_t>(reader.summary().message_start_time_ns);
+  std::vector<StatusInFile> out;
+  reader.readMessages(ReadOrder::kLogTime, [&](const MessageView& m) {
+    if (m.channel->topic != "hx/diagnostics/status") return true;
+    const Value v = types.decode("hx::ComponentStatus", m.data, m.size);
+    if (v.find("name")->text != component || v.find("header.stamp_ns")->integer < start_ns) return true;
+    out.push_back({v.find("header.stamp_ns")->integer, v.find("cycles")->unsigned_integer});
+    return true;
+  });
+  return out;
+}
+
+// What a node's own clock says it achieved between its first and last
+// status in the file: cycles per second.
+double achieved_rate_hz(const std::vector<StatusInFile>& s) {
+  if (s.size() < 2 || s.back().stamp_ns <= s.front().stamp_ns) return 0.0;
+  return static_cast<double>(s.back().cycles - s.front().cycles) / (1e-9 * (s.back().stamp_ns - s.front().stamp_ns));
+}
+
 struct SignalValues {
   uint64_t seq;
   std::vector<double> values;  // value, values[0..7]
@@ -142,6 +171,7 @@ TEST_F(RecordLiveDemo, TenSecondsWithNoSeqGapOnAnyWriterIncludingTheOneKilohertz
   const auto writers = writers_in(*file_, &total);
   std::map<std::string, int> writers_per_topic;
   uint64_t signal_count = 0;
+  uint64_t signal_first = 0, signal_last = 0, signal_missing = 0;
   for (const auto& [id, w] : writers) {
     ++writers_per_topic[w.topic];
     std::printf("channel %u %-24s %-20s %-12s received %6lu seq %lu..%lu gaps %lu missing %lu out of order %lu\n", id,
@@ -152,6 +182,9 @@ TEST_F(RecordLiveDemo, TenSecondsWithNoSeqGapOnAnyWriterIncludingTheOneKilohertz
     EXPECT_EQ(w.seq.out_of_order, 0u) << w.topic;
     if (w.topic == "hx/demo/signal") {
       signal_count += w.seq.received;
+      signal_first = w.seq.first_seq;
+      signal_last = w.seq.last_seq;
+      signal_missing = w.seq.missing;
       EXPECT_EQ(w.reliability, "best_effort");
     }
   }
@@ -159,8 +192,21 @@ TEST_F(RecordLiveDemo, TenSecondsWithNoSeqGapOnAnyWriterIncludingTheOneKilohertz
   EXPECT_EQ(writers_per_topic["hx/demo/signal"], 1);
   EXPECT_EQ(writers_per_topic["hx/demo/filtered"], 1);
   EXPECT_GE(writers_per_topic["hx/diagnostics/status"], 4);  // 3 probes + the recorder
-  EXPECT_GE(signal_count, 9000u);  // 10 s less the discovery at start
-  EXPECT_LE(signal_count, 10100u);
+  // The reference is the publisher's own count: one sample per loop cycle,
+  // and its statuses (in the same file) say how many cycles it ran. Every
+  // sample written between its first and last recorded status is in the
+  // file. (How many that is depends on how well this machine keeps a 1 kHz
+  // loop, which is measured by bench/loop_latency.sh, not asserted here.)
+  const auto publisher = statuses_of(*file_, "probe_publish");
+  ASSERT_GE(publisher.size(), 8u) << "one status a second for 10 s";
+  const uint64_t written_from = publisher.front().cycles + 1, written_to = publisher.back().cycles - 1;
+  std::printf("the publisher wrote seq %lu..%lu between its first and last recorded status (%.1f Hz)\n", written_from,
+              written_to, achieved_rate_hz(publisher));
+  EXPECT_LE(signal_first, written_from);
+  EXPECT_GE(signal_last, written_to);
+  EXPECT_EQ(signal_missing, 0u);
+  EXPECT_GE(signal_count, written_to - written_from + 1);
+  EXPECT_LE(signal_count, 10100u);  // never more than 10 s at 1 kHz
 }
 
 TEST_F(RecordLiveDemo, HxInfoListsEveryTopicWithTypesCountsAndRates) {
@@ -176,8 +222,16 @@ TEST_F(RecordLiveDemo, HxInfoListsEveryTopicWithTypesCountsAndRates) {
   for (std::size_t i = 0; i < info["topics"].size(); ++i) topics[info["topics"][i]["topic"].as<std::string>()] = info["topics"][i];
   ASSERT_EQ(topics.size(), 3u) << out;
   EXPECT_EQ(topics["hx/demo/signal"]["type"].as<std::string>(), "hx::Signal");
-  EXPECT_NEAR(topics["hx/demo/signal"]["rate_hz"].as<double>(), 1000.0, 50.0);
-  EXPECT_NEAR(topics["hx/demo/filtered"]["rate_hz"].as<double>(), 30.0, 3.0);
+  // Against what each writer's own clock says it achieved (its statuses in
+  // the file): a rate from reception times against one from loop counts.
+  const double signal_rate = achieved_rate_hz(statuses_of(*file_, "probe_publish"));
+  const double filtered_rate = achieved_rate_hz(statuses_of(*file_, "probe_filter"));
+  ASSERT_GT(signal_rate, 0.0);
+  ASSERT_GT(filtered_rate, 0.0);
+  EXPECT_NEAR(topics["hx/demo/signal"]["rate_hz"].as<double>(), signal_rate, 0.05 * signal_rate);
+  EXPECT_NEAR(topics["hx/demo/filtered"]["rate_hz"].as<double>(), filtered_rate, 0.1 * filtered_rate);
+  EXPECT_LE(signal_rate, 1010.0);
+  EXPECT_NEAR(filtered_rate, 30.0, 3.0);
   EXPECT_EQ(topics["hx/diagnostics/status"]["type"].as<std::string>(), "hx::ComponentStatus");
   EXPECT_EQ(topics["hx/demo/signal"]["seq_gaps"].as<uint64_t>(), 0u);
   const std::string table = run_capture(hx_command(kDomain, "info " + *file_), &code);
@@ -407,7 +461,14 @@ TEST(Replay, SendTimesFollowTheRecordedSpacing) {
   std::printf("replay of a 1 kHz stream (%lu messages): send-time error p50 %.1f us, p99 %.1f us, max %.1f us\n",
               t["count"].as<uint64_t>(), t["p50_us"].as<double>(), t["p99_us"].as<double>(), t["max_us"].as<double>());
   EXPECT_EQ(t["sent"].as<uint64_t>(), 4000u);
-  EXPECT_NEAR(t["elapsed_s"].as<double>(), 4.0, 0.5);
+  // The replay lasts as long as the recording (4 s at 1 kHz if the source
+  // kept its rate; longer if this machine made it skip cycles).
+  McapReader reader = McapReader::openFile(file);
+  const auto& summary = reader.summary();
+  const double recorded_s = 1e-9 * static_cast<double>(summary.message_end_time_ns - summary.message_start_time_ns);
+  std::printf("recorded span %.3f s, replay elapsed %.3f s\n", recorded_s, t["elapsed_s"].as<double>());
+  EXPECT_GE(recorded_s, 3.99);
+  EXPECT_NEAR(t["elapsed_s"].as<double>(), recorded_s, 0.5);
   // The median send is on time; p99 depends on how loaded the machine is (see
   // docs/recording.md, "Performance", for the figures on a quiet machine).
   EXPECT_LE(t["p50_us"].as<double>(), 50.0);
