@@ -35,11 +35,11 @@ using hx::fuzz::within;
 
 namespace {
 
-// Tensions may leave [Tmin, Tmax] by this much: the scaled-wrench path's
-// fallback vertex was found 8.9e-9 N above Tmax (docs/reliability.md,
-// "Findings"; regressions/wrench_request/scaled-wrench-above-tmax-*); the
-// gateway clamps such values. A real violation is many orders larger.
-constexpr double kTensionSlackN = 1e-6;
+// Tensions may leave [Tmin, Tmax] by this much (tension_distribution_test's
+// bound). The scaled-wrench path's fallback vertex was once found 8.9e-9 N
+// above Tmax (docs/reliability.md, "Findings";
+// regressions/wrench_request/scaled-wrench-above-tmax-*); it is clamped now.
+constexpr double kTensionSlackN = 1e-9;
 
 struct Setup {
   ht::Geometry geometry;

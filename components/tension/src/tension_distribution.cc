@@ -616,6 +616,13 @@ TensionResult distribute(const TensionDistributionModel& model, TensionDistribut
   }
 
   result.tension_n = base + basis * lambda;
+  if (result.status == TensionStatus::kScaledWrench) {
+    // The fallback's vertex (the max-scale LP's, when the min-max LP for
+    // s w fails) can sit a few nN outside the box (fuzz finding 5 in
+    // docs/reliability.md: 8.9e-9 N above Tmax); the bounds are the
+    // contract, the wrench is already a scaled one.
+    result.tension_n = result.tension_n.cwiseMax(model.tension_min_n).cwiseMin(model.tension_max_n);
+  }
   return finish<R>(model, data, result, scale);
 }
 
