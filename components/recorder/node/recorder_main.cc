@@ -332,8 +332,11 @@ int main(int argc, char** argv) {
   CLI::App app{"hx_recorder: records every topic of the domain (any type, raw CDR) into an MCAP file"};
   hx::NodeOptions node_options;
   node_options.name = "recorder";
-  // Above normal load, below the control loops (hx::kControlPriority): it must see every sample.
-  node_options.priority = 10;
+  // Normal scheduling: with SCHED_FIFO 10 (its zstd compression and file
+  // writes then preempt everything under normal scheduling, kernel workers
+  // included) the platform's command timeouts rose from 5 to 323 in 36 s of
+  // the simulated lab on 2 cores (docs/performance.md). --priority raises it.
+  node_options.priority = 0;
   RecorderOptions o;
   hx::add_node_options(app, node_options);
   app.add_option("-o,--output", o.output, "MCAP file (default: hx-YYYYmmdd-HHMMSS.mcap in --output-dir)");
