@@ -11,3 +11,5 @@ foreach(t hand_model_test forward_kinematics_test)
     target_compile_definitions(${t} PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()
+# The curve hit's DDS conversion (header-only, for nodes): needs the generated types.
+hx_add_test(curve_hit_messages_test SOURCES test/curve_hit_messages_test.cc DEPS hx_hand hx_core)

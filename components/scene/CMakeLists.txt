@@ -8,7 +8,7 @@ find_package(assimp REQUIRED)
 
 hx_add_library(hx_scene
   SOURCES src/scene_model.cc src/curve_query.cc src/contact.cc
-  DEPS hx_core_util Eigen3::Eigen embree fcl spdlog::spdlog
+  DEPS hx_core_util hx_hand Eigen3::Eigen embree fcl spdlog::spdlog
   PRIVATE_DEPS assimp::assimp)
 
 hx_add_test(scene_model_test SOURCES test/scene_model_test.cc DEPS hx_scene)

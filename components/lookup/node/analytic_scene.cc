@@ -27,6 +27,7 @@
 
 #include "hx/core/component.h"
 #include "hx/lookup/analytic_world.h"
+#include "hx/hand/curve_hit_messages.h"
 #include "lookup_messages.h"
 
 namespace {
@@ -141,13 +142,9 @@ class AnalyticSceneNode final : public hx::Component {
       const auto fs = static_cast<std::size_t>(f);
       hx::CurveHit& h = out_.fingers()[fs];
       const lookup::CurveHit& hit = hits_[fs];
-      h.hit(hit.hit);
-      h.segment(static_cast<uint32_t>(hit.segment));
-      h.fraction(hit.fraction);
-      hx::to_msg(hit.point_world, h.point());
-      hx::to_msg(hit.normal_world, h.normal());
       const int material = hit.hit ? hit.material_id : -1;
       const bool known = material >= 0 && material < static_cast<int>(scene_.materials.size());
+      hx::hand::to_message(hit, h);
       h.material_id(known ? static_cast<uint32_t>(material) : 0u);
       h.stiffness(known ? scene_.materials[static_cast<std::size_t>(material)].stiffness : 0.0);
       h.collider(0);

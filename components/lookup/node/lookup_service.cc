@@ -42,6 +42,7 @@
 #include "hx/lookup/analytic_world.h"
 #include "hx/lookup/frame_loop.h"
 #include "hx/lookup/inverse_mapping.h"
+#include "hx/hand/curve_hit_messages.h"
 #include "lookup_messages.h"
 
 namespace {
@@ -215,12 +216,7 @@ class LookupService final : public hx::Component {
     for (int f = 0; f < kFingers; ++f) {
       const auto fs = static_cast<std::size_t>(f);
       const hx::CurveHit& h = message.fingers()[fs];
-      hits_[fs].hit = h.hit() && h.segment() + 1 < static_cast<uint32_t>(tables_.fingers[fs].vertex_count());
-      hits_[fs].segment = static_cast<int>(h.segment());
-      hits_[fs].fraction = std::clamp(h.fraction(), 0.0, 1.0);
-      hits_[fs].point_world = hx::to_eigen(h.point());
-      hits_[fs].normal_world = hx::to_eigen(h.normal());
-      hits_[fs].material_id = static_cast<int>(h.material_id());
+      hits_[fs] = hx::hand::from_message(h, tables_.fingers[fs].vertex_count());
       god_objects_[fs].point_world = hx::to_eigen(h.proxy_point());
       god_objects_[fs].contact =
           h.proxy_valid() && lookup::god_object_in_contact(god_objects_[fs].point_world, answered->fingertip_world[fs]);

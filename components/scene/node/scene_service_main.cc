@@ -26,6 +26,7 @@
 #include "hx/scene/contact.h"
 #include "hx/scene/curve_query.h"
 #include "hx/scene/scene_model.h"
+#include "hx/hand/curve_hit_messages.h"
 
 #ifndef HX_CONFIG_DIR
 #define HX_CONFIG_DIR "config"
@@ -214,14 +215,8 @@ class SceneService final : public hx::Component {
     for (int f = 0; f < kFingerCount; ++f) {
       hx::CurveHit& out = hits_.fingers()[f];
       const hx::scene::CurveHit& r = results_[f];
-      out.hit(r.hit);
-      out.segment(r.hit ? static_cast<uint32_t>(r.segment_index) : 0);
-      out.fraction(r.hit ? r.fraction : 0.0);
-      to_msg(r.world_point, out.point());
-      to_msg(r.world_normal, out.normal());
-      out.material_id(r.hit && r.material_id >= 0 ? static_cast<uint32_t>(r.material_id) : 0);
+      hx::hand::to_message(r, out);
       out.stiffness(r.hit && r.material_id >= 0 ? materials[r.material_id].glove_stiffness : 0.0);
-      out.collider(r.hit && r.collider_id >= 0 ? static_cast<uint32_t>(r.collider_id) : 0);
       // The fingertip's god-object proxy, for the lookup service's god-object
       // mode (when asked for: about 90 us a finger in contact).
       if (frames.proxies_wanted()) {

@@ -255,10 +255,10 @@ bool query_curve(const CurveScene& scene, const CurveView& curve, CurveQueryWork
       normal = length > 0.0 ? Eigen::Vector3d(normal / length) : Eigen::Vector3d::UnitZ();
       if (normal.dot(b - a) > 0.0) normal = -normal;
       hit.hit = true;
-      hit.segment_index = static_cast<int>(segment);
+      hit.segment = static_cast<int>(segment);
       hit.fraction = s;
-      hit.world_point = a + s * (b - a);
-      hit.world_normal = normal;
+      hit.point_world = a + s * (b - a);
+      hit.normal_world = normal;
       hit.collider_id = static_cast<int>(ray_hit.hit.geomID);
       hit.material_id = collider.material_id;
       hit.triangle_index = triangle;

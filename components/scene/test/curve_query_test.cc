@@ -43,9 +43,9 @@ CurveHit brute_force_first_hit(const SceneModel& model, const std::vector<Eigen:
             s < best_s) {
           best_s = s;
           best.hit = true;
-          best.segment_index = static_cast<int>(i);
+          best.segment = static_cast<int>(i);
           best.fraction = s;
-          best.world_point = a + s * (b - a);
+          best.point_world = a + s * (b - a);
           best.collider_id = static_cast<int>(c);
           best.material_id = collider.material_id;
         }
@@ -76,10 +76,10 @@ TEST(CurveQuery, VerticalLineHitsBookTopAtZeroWithUpNormal) {
   CurveHit hit;
   ASSERT_TRUE(query_curve(scene, view, workspace, hit));
   ASSERT_TRUE(hit.hit);
-  EXPECT_EQ(hit.segment_index, 4);  // z from 0.02 to 0.0: the hit is at the segment's end
+  EXPECT_EQ(hit.segment, 4);  // z from 0.02 to 0.0: the hit is at the segment's end
   EXPECT_NEAR(hit.fraction, 1.0, 1e-6);
-  EXPECT_NEAR(hit.world_point.z(), 0.0, 1e-6);
-  EXPECT_NEAR(hit.world_normal.z(), 1.0, 1e-9);
+  EXPECT_NEAR(hit.point_world.z(), 0.0, 1e-6);
+  EXPECT_NEAR(hit.normal_world.z(), 1.0, 1e-9);
   EXPECT_EQ(model.colliders[hit.collider_id].name, "book");
   EXPECT_EQ(model.materials[hit.material_id].name, "paper");
 }
@@ -114,8 +114,8 @@ TEST(CurveQuery, FirstHitIsInCurveOrderNotNearestToStart) {
   CurveHit hit;
   ASSERT_TRUE(query_curve(scene, view, workspace, hit));
   ASSERT_TRUE(hit.hit);
-  EXPECT_EQ(hit.segment_index, 2);
-  EXPECT_NEAR(hit.world_point.z(), 0.0, 1e-6);
+  EXPECT_EQ(hit.segment, 2);
+  EXPECT_NEAR(hit.point_world.z(), 0.0, 1e-6);
 }
 
 // Randomized: finger arcs around the book and random polylines; every answer
@@ -143,11 +143,11 @@ TEST(CurveQuery, AgreesWithBruteForceOnRandomCurves) {
         continue;
       }
       ++hits;
-      EXPECT_EQ(result[f].segment_index, expected.segment_index) << "trial " << trial << " finger " << f;
-      EXPECT_LT((result[f].world_point - expected.world_point).norm(), 1e-5) << "trial " << trial;
+      EXPECT_EQ(result[f].segment, expected.segment) << "trial " << trial << " finger " << f;
+      EXPECT_LT((result[f].point_world - expected.point_world).norm(), 1e-5) << "trial " << trial;
       EXPECT_EQ(result[f].collider_id, expected.collider_id);
       EXPECT_EQ(result[f].material_id, expected.material_id);
-      EXPECT_NEAR(result[f].world_normal.norm(), 1.0, 1e-9);
+      EXPECT_NEAR(result[f].normal_world.norm(), 1.0, 1e-9);
     }
   }
   // Random walks through the whole table region (many hits on the legs too).
@@ -170,8 +170,8 @@ TEST(CurveQuery, AgreesWithBruteForceOnRandomCurves) {
       continue;
     }
     ++hits;
-    EXPECT_EQ(hit.segment_index, expected.segment_index) << "walk " << trial;
-    EXPECT_LT((hit.world_point - expected.world_point).norm(), 1e-5) << "walk " << trial;
+    EXPECT_EQ(hit.segment, expected.segment) << "walk " << trial;
+    EXPECT_LT((hit.point_world - expected.point_world).norm(), 1e-5) << "walk " << trial;
   }
   EXPECT_GT(hits, 400);
   EXPECT_GT(misses, 200);
@@ -200,8 +200,8 @@ TEST(CurveQuery, AgreesWithBruteForceOnPaperScaleSceneNearTheBook) {
       ASSERT_EQ(result[f].hit, expected.hit) << "trial " << trial << " finger " << f;
       if (!expected.hit) continue;
       ++hits;
-      EXPECT_EQ(result[f].segment_index, expected.segment_index);
-      EXPECT_LT((result[f].world_point - expected.world_point).norm(), 1e-5);
+      EXPECT_EQ(result[f].segment, expected.segment);
+      EXPECT_LT((result[f].point_world - expected.point_world).norm(), 1e-5);
       EXPECT_EQ(result[f].collider_id, expected.collider_id);
     }
   }

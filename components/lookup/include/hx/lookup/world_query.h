@@ -4,6 +4,7 @@
 // AnalyticWorld (analytic_world.h) is the in-process implementation for tests.
 #pragma once
 
+#include "hx/hand/curve_hit.h"
 #include "hx/hand/hand_model.h"
 #include "hx/lookup/lookup_table.h"
 
@@ -13,16 +14,10 @@
 
 namespace hx::lookup {
 
-/// First hit along one curve (vertex 0 → last). Coordinates in the world.
-struct CurveHit {
-  bool hit = false;
-  int segment = 0;        ///< segment i joins vertices i and i + 1
-  double fraction = 0.0;  ///< 0..1 within the segment
-  Eigen::Vector3d point_world = Eigen::Vector3d::Zero();
-  Eigen::Vector3d normal_world = Eigen::Vector3d::Zero();  ///< outward surface normal
-  int material_id = -1;
-};
-using CurveHits = std::array<CurveHit, hand::kFingerCount>;
+/// First hit along one curve (vertex 0 → last), in the world: the one
+/// curve-hit form, shared with the scene's curve query.
+using CurveHit = hand::CurveHit;
+using CurveHits = hand::CurveHits;
 using CurveFrames = std::array<Eigen::Isometry3d, hand::kFingerCount>;
 
 /// Surface information near a point (god-object / proxy queries).

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "hx/hand/curve_hit.h"
 #include "hx/scene/embree_handles.h"
 #include "hx/scene/scene_model.h"
 
@@ -33,18 +34,8 @@ struct CurveView {
   Eigen::Isometry3d world_from_curve = Eigen::Isometry3d::Identity();
 };
 
-/// The first hit of one curve.
-struct CurveHit {
-  bool hit = false;
-  int segment_index = -1;  ///< first segment (curve order) that meets the scene
-  double fraction = 0.0;   ///< in [0, 1] along that segment (nearest hit in it)
-  Eigen::Vector3d world_point = Eigen::Vector3d::Zero();
-  /// Unit geometric normal of the hit triangle, turned to face the segment's start.
-  Eigen::Vector3d world_normal = Eigen::Vector3d::Zero();
-  int material_id = -1;
-  int collider_id = -1;
-  int triangle_index = -1;  ///< within the collider
-};
+/// The first hit of one curve: the one curve-hit form, shared with the lookup.
+using CurveHit = hand::CurveHit;
 
 /// Conservative occupancy of the scene on a uniform grid: a cell is marked
 /// when some triangle may lie in it (the cell meets the triangle's bounds and
