@@ -1,5 +1,5 @@
 # Deployment files (config/deploy): the loader, without DDS.
-hx_add_library(hx_launch SOURCES launch/src/deployment.cc DEPS hx_core_util)
+hx_add_library(hx_launch SOURCES launch/src/deployment.cc launch/src/restart.cc DEPS hx_core_util)
 target_include_directories(hx_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/launch/include)
 
 # The hx command (deploy/cli) and the deployment files (config/deploy).
@@ -14,3 +14,5 @@ hx_warnings(hx)
 add_executable(hx_probe probe/hx_probe.cc)
 target_link_libraries(hx_probe PRIVATE hx_core)
 hx_warnings(hx_probe)
+
+hx_add_test(restart_test SOURCES launch/test/restart_test.cc DEPS hx_launch)

@@ -35,6 +35,12 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
   hx_add_integration_test(bad_command_test SOURCES bad_command_test.cc DEPS hx_core)
   add_dependencies(bad_command_test hx_cable_gateway_node hx_dexmo_gateway_node)
 endif()
+if(TARGET hx_scene_service AND TARGET hx_lookup_service AND TARGET hx_cable_gateway_node)
+  # hx launch's supervisor: restarts, giving up, stop_on_exit, domains 110-113.
+  hx_add_integration_test(supervisor_test SOURCES supervisor_test.cc DEPS yaml-cpp)
+  add_dependencies(supervisor_test hx hx_scene_service hx_lookup_service hx_tension_solver hx_cable_gateway_node
+                   hx_dexmo_gateway_node)
+endif()
 
 # Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus
 # and regressions (ctest -L fuzz); bench/fuzz.sh builds them with libFuzzer.

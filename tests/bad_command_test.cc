@@ -41,15 +41,6 @@ Qos deep(Qos qos) {
   return qos;
 }
 
-bool wait_until(const std::function<bool()>& condition, double seconds) {
-  const int64_t end = hx::monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
-  while (hx::monotonic_ns() < end) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return condition();
-}
-
 hx::CableCommand good_cable_command() {
   hx::CableCommand c;
   for (int i = 0; i < 8; ++i) {

@@ -8,6 +8,13 @@
 # Platform loop (seed 001, 1 kHz): sim cable units with the mocap-driven hand
 # → tension solver → scene service (FCL god object + spring-damper, the
 # platform 0.25 m above the book) → wrench request → tensions.
+#
+# Supervision (hx launch): a node whose process ends is started again after
+# 0.1 s, doubling per restart up to 1 s (restart: on-failure, the default;
+# also never or always), and given up after max_restarts (5) within
+# restart_window_s (60); the device gateways hold their safe outputs
+# meanwhile. stop_on_exit: true on a node stops the whole lab when it stops
+# for good (default false).
 name: sim_lab
 working_directory: ../..        # the repository: relative paths below start there
 description: glove + platform loops on the paper-scale scene, simulated devices

@@ -1,6 +1,9 @@
-// hx launch FILE: starts the nodes of a deployment (YAML), supervises them,
-// and stops them all on Ctrl-C, SIGTERM, --duration, or when a required
-// node exits. See config/deploy/*.yaml.
+// hx launch FILE: starts the nodes of a deployment (YAML) and supervises
+// them: a node whose process ends is restarted by its policy (restart:
+// on-failure by default, within 1 s, giving up after max_restarts within
+// restart_window_s); the deployment stops on Ctrl-C, SIGTERM, --duration, or
+// when a node marked stop_on_exit stops for good. See config/deploy/*.yaml
+// and docs/architecture.md ("Launch and supervision").
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -32,14 +35,20 @@ struct LaunchOptions {
   std::vector<std::string> extra_args;
 };
 
-/// A node of the deployment and its process.
+/// A node of the deployment, its process and its restart history.
 struct RunningNode {
+  explicit RunningNode(launch::NodeSpec s) : spec(std::move(s)), tracker(spec.restart) {}
   launch::NodeSpec spec;
-  pid_t pid = -1;
-  bool exited = false;
+  launch::RestartTracker tracker;
+  pid_t pid = -1;            // > 0 while a process runs
+  bool done = false;         // stopped for good
+  bool gave_up = false;      // ... because it was restarted too often
+  int64_t restart_at_ns = 0;  // > 0: start it again then
+  int64_t ended_ns = 0;       // when its last process ended
 };
 
-pid_t start_node(const launch::NodeSpec& spec, const LaunchOptions& options, const std::string& working_directory) {
+pid_t start_node(const launch::NodeSpec& spec, const LaunchOptions& options, const std::string& working_directory,
+                 int restarts) {
   const std::string path = launch::resolve_command(spec.command, executable_directory());
   std::vector<std::string> argv_text = {path};
   argv_text.insert(argv_text.end(), spec.args.begin(), spec.args.end());
@@ -55,11 +64,20 @@ pid_t start_node(const launch::NodeSpec& spec, const LaunchOptions& options, con
     }
     setenv("HX_DOMAIN", std::to_string(options.domain.domain_id).c_str(), 1);
     if (!options.domain.profiles_file.empty()) setenv("HX_DDS_PROFILES", options.domain.profiles_file.c_str(), 1);
+    // The node reports it in its ComponentStatus ("restarts", in hx status).
+    if (restarts > 0) setenv("HX_RESTARTS", std::to_string(restarts).c_str(), 1);
     execvp(argv[0], argv.data());
     std::fprintf(stderr, "hx launch: cannot start %s: %s\n", argv[0], std::strerror(errno));
     _exit(127);
   }
   return pid;
+}
+
+launch::ProcessEnd process_end(int status) {
+  launch::ProcessEnd end;
+  end.signaled = WIFSIGNALED(status);
+  end.code = end.signaled ? WTERMSIG(status) : WEXITSTATUS(status);
+  return end;
 }
 
 int run_launch(const LaunchOptions& options) {
@@ -73,10 +91,9 @@ int run_launch(const LaunchOptions& options) {
     recorder.name = "recorder";
     recorder.command = "hx_recorder";
     recorder.args = {"--name", "recorder", "--output-dir", options.record_dir};
-    recorder.required = false;
-    nodes.push_back({recorder});
+    nodes.emplace_back(recorder);
   }
-  for (const launch::NodeSpec& spec : loaded.nodes) nodes.push_back({spec});
+  for (const launch::NodeSpec& spec : loaded.nodes) nodes.emplace_back(spec);
   spdlog::set_level(spdlog::level::info);
   spdlog::info("hx launch: deployment '{}' with {} nodes on domain {}", deployment, nodes.size(),
                options.domain.domain_id);
@@ -85,25 +102,48 @@ int run_launch(const LaunchOptions& options) {
   for (RunningNode& n : nodes) {
     if (n.spec.start_delay_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(n.spec.start_delay_s));
     if (stop_flag().load()) break;
-    n.pid = start_node(n.spec, options, working_directory);
+    n.pid = start_node(n.spec, options, working_directory, 0);
     spdlog::info("hx launch: started {} (pid {})", n.spec.name, n.pid);
   }
   int64_t next_status = start + static_cast<int64_t>(options.status_every_s * 1e9);
   while (!stop_flag().load()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
     for (RunningNode& n : nodes) {
-      if (n.pid <= 0 || n.exited) continue;
+      const int64_t now = monotonic_ns();
+      if (n.restart_at_ns > 0 && now >= n.restart_at_ns) {
+        n.restart_at_ns = 0;
+        n.pid = start_node(n.spec, options, working_directory, n.tracker.restarts());
+        spdlog::warn("hx launch: restarted {} (pid {}, restart {}, {:.0f} ms after it ended)", n.spec.name, n.pid,
+                     n.tracker.restarts(), 1e-6 * static_cast<double>(monotonic_ns() - n.ended_ns));
+        continue;
+      }
+      if (n.pid <= 0) continue;
       int status = 0;
-      if (waitpid(n.pid, &status, WNOHANG) == n.pid) {
-        n.exited = true;
-        const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        if (n.spec.required) {
-          spdlog::error("hx launch: required node {} exited with status {}; stopping the deployment", n.spec.name, code);
-          exit_status = code == 0 ? 1 : code;
-          request_stop();
-        } else {
-          spdlog::warn("hx launch: node {} exited with status {}", n.spec.name, code);
-        }
+      if (waitpid(n.pid, &status, WNOHANG) != n.pid) continue;
+      n.pid = -1;
+      n.ended_ns = now;
+      const launch::ProcessEnd end = process_end(status);
+      const launch::RestartDecision d = n.tracker.on_end(end, 1e-9 * static_cast<double>(now));
+      if (d.restart) {
+        spdlog::warn("hx launch: {} ended ({}); restarting it in {:.0f} ms ({} of at most {} within {:.0f} s)",
+                     n.spec.name, launch::describe(end), 1e3 * d.delay_s, n.tracker.restarts(),
+                     n.spec.restart.max_restarts, n.spec.restart.window_s);
+        n.restart_at_ns = now + static_cast<int64_t>(d.delay_s * 1e9);
+        continue;
+      }
+      n.done = true;
+      n.gave_up = d.gave_up;
+      const bool failed = end.signaled || end.code != 0;
+      if (n.spec.stop_on_exit) {
+        spdlog::error("hx launch: {} ended ({}), not restarted: {}; it is marked stop_on_exit, stopping the deployment",
+                      n.spec.name, launch::describe(end), d.reason);
+        exit_status = failed ? (end.signaled ? 128 + end.code : end.code) : 1;
+        request_stop();
+      } else if (failed) {
+        spdlog::error("hx launch: {} ended ({}), not restarted: {}; the other nodes go on", n.spec.name,
+                      launch::describe(end), d.reason);
+      } else {
+        spdlog::info("hx launch: {} finished ({})", n.spec.name, d.reason);
       }
     }
     const int64_t now = monotonic_ns();
@@ -115,15 +155,15 @@ int run_launch(const LaunchOptions& options) {
   }
   // Stop in reverse start order: SIGTERM, then SIGKILL after 3 s.
   for (auto it = nodes.rbegin(); it != nodes.rend(); ++it)
-    if (it->pid > 0 && !it->exited) kill(it->pid, SIGTERM);
+    if (it->pid > 0) kill(it->pid, SIGTERM);
   const int64_t kill_at = monotonic_ns() + 3'000'000'000;
   for (RunningNode& n : nodes) {
-    while (n.pid > 0 && !n.exited) {
+    while (n.pid > 0) {
       int status = 0;
       if (waitpid(n.pid, &status, WNOHANG) == n.pid) {
-        n.exited = true;
-        const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        if (code != 0) spdlog::warn("hx launch: {} stopped with status {}", n.spec.name, code);
+        n.pid = -1;
+        const launch::ProcessEnd end = process_end(status);
+        if (end.signaled || end.code != 0) spdlog::warn("hx launch: {} stopped ({})", n.spec.name, launch::describe(end));
         break;
       }
       if (monotonic_ns() > kill_at) {
@@ -133,6 +173,13 @@ int run_launch(const LaunchOptions& options) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }
+  std::string given_up;
+  for (const RunningNode& n : nodes)
+    if (n.gave_up) given_up += (given_up.empty() ? "" : ", ") + n.spec.name;
+  if (!given_up.empty()) {
+    spdlog::error("hx launch: deployment '{}' stopped; given up after too many restarts: {}", deployment, given_up);
+    return exit_status != 0 ? exit_status : 1;
+  }
   spdlog::info("hx launch: deployment '{}' stopped", deployment);
   return exit_status;
 }
@@ -141,7 +188,10 @@ int run_launch(const LaunchOptions& options) {
 
 void add_launch_command(CLI::App& app) {
   auto options = std::make_shared<LaunchOptions>();
-  CLI::App* cmd = app.add_subcommand("launch", "Start and supervise the nodes of a deployment file (config/deploy/*.yaml)");
+  CLI::App* cmd = app.add_subcommand(
+      "launch",
+      "Start and supervise the nodes of a deployment file (config/deploy/*.yaml): a node that ends is restarted by "
+      "its policy (restart: on-failure by default); stops on Ctrl-C, SIGTERM, --duration or a stop_on_exit node");
   add_domain_options(*cmd, options->domain);
   cmd->add_option("file", options->file, "Deployment YAML")->required()->check(CLI::ExistingFile);
   cmd->add_option("--duration", options->duration_s, "Stop after this many seconds (0: until Ctrl-C)")

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -95,6 +96,16 @@ class ChildProcess {
   bool exited_ = false;
   int status_ = 0;
 };
+
+/// Polls `condition` every 10 ms for up to `seconds`; its last answer.
+inline bool wait_until(const std::function<bool()>& condition, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return condition();
+}
 
 inline std::string read_file(const std::string& path) {
   std::ifstream in(path);

@@ -99,6 +99,9 @@ NodeRuntime::NodeRuntime(const NodeOptions& options) : options_(options) {
   participant_ = std::make_unique<Participant>(dds);
   status_ = std::make_unique<StatusPublisher>(*participant_, options_.name);
   status_->window_start_ns = monotonic_ns();
+  // Started again by hx launch's supervisor: how often (hx status shows it).
+  if (const char* restarts = std::getenv("HX_RESTARTS"); restarts && std::atoi(restarts) > 0)
+    metric("restarts").store(std::atoi(restarts));
   publish_status(static_cast<uint8_t>(NodeState::kStarting));
   status_thread_ = std::thread([this] { status_thread_main(); });
   spdlog::info("{} started on domain {} ({}), pid {}", options_.name, options_.domain_id,

@@ -32,7 +32,8 @@ Deployment load_deployment(const std::string& file, const std::string& binary_di
   if (!nodes.is_sequence() || nodes.size() == 0) nodes.fail("expected a non-empty list of nodes");
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const ConfigNode n = nodes[i];
-    n.expect_only_keys({"name", "command", "args", "required", "start_delay_s"});
+    n.expect_only_keys({"name", "command", "args", "start_delay_s", "restart", "max_restarts", "restart_window_s",
+                        "stop_on_exit", "required"});
     NodeSpec spec;
     spec.name = n.get<std::string>("name");
     spec.command = n.get<std::string>("command");
@@ -40,8 +41,19 @@ Deployment load_deployment(const std::string& file, const std::string& binary_di
       if (!args->is_sequence()) args->fail("expected a list of arguments");
       for (std::size_t a = 0; a < args->size(); ++a) spec.args.push_back((*args)[a].as<std::string>());
     }
-    spec.required = n.get_or<bool>("required", true);
     spec.start_delay_s = n.get_in_range_or<double>("start_delay_s", 0.0, 60.0, 0.0);
+    if (auto restart = n.optional_child("restart")) {
+      try {
+        spec.restart.mode = parse_restart_mode(restart->as<std::string>());
+      } catch (const std::invalid_argument& e) {
+        restart->fail(e.what());
+      }
+    }
+    spec.restart.max_restarts = n.get_in_range_or<int>("max_restarts", 0, 1000, spec.restart.max_restarts);
+    spec.restart.window_s = n.get_in_range_or<double>("restart_window_s", 1.0, 86400.0, spec.restart.window_s);
+    if (n.optional_child("stop_on_exit") && n.optional_child("required"))
+      n.child("required").fail("'required' is the older name of 'stop_on_exit': give one of them");
+    spec.stop_on_exit = n.get_or<bool>("stop_on_exit", n.get_or<bool>("required", false));
     for (const NodeSpec& other : deployment.nodes)
       if (other.name == spec.name) n.child("name").fail("duplicate node name '" + spec.name + "'");
     const std::string resolved = resolve_command(spec.command, binary_directory);

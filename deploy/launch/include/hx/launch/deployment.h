@@ -5,14 +5,23 @@
 #include <string>
 #include <vector>
 
+#include "hx/launch/restart.h"
+
 namespace hx::launch {
 
 struct NodeSpec {
   std::string name;
   std::string command;            // a program next to hx, on PATH, or a path
   std::vector<std::string> args;
-  bool required = true;
   double start_delay_s = 0.0;
+  /// What the supervisor does when the process ends (keys restart,
+  /// max_restarts, restart_window_s).
+  RestartPolicy restart;
+  /// When the node stops for good (not restarted, or given up), stop the
+  /// whole deployment. Off by default: the device gateways hold their safe
+  /// outputs while a peer is down, so the rest goes on. (`required` is the
+  /// older name of this key.)
+  bool stop_on_exit = false;
 };
 
 struct Deployment {
