@@ -170,14 +170,19 @@ int run_subscribe(hx::NodeRuntime& node, const ProbeOptions& o) {
                                           &wakeup, node.input_deadline_sink());
   node.set_state(hx::NodeState::kRunning);
   hx::Signal s;
-  uint64_t received = 0, gaps = 0, missing = 0, last_seq = 0;
-  int64_t first_ns = 0, last_ns = 0;
+  uint64_t received = 0, gaps = 0, missing = 0, last_seq = 0, first_seq = 0;
+  int64_t first_ns = 0, last_ns = 0, first_stamp_ns = 0, last_stamp_ns = 0;
   while (!node.stop_requested()) {
     wakeup.wait_for(std::chrono::milliseconds(20));
     while (reader.take_next(s)) {
       const int64_t now = hx::monotonic_ns();
-      if (received == 0) first_ns = now;
+      if (received == 0) {
+        first_ns = now;
+        first_seq = s.header().seq();
+        first_stamp_ns = s.header().stamp_ns();
+      }
       last_ns = now;
+      last_stamp_ns = s.header().stamp_ns();
       if (last_seq != 0 && s.header().seq() != last_seq + 1) {
         ++gaps;
         missing += s.header().seq() > last_seq ? s.header().seq() - last_seq - 1 : 0;
@@ -191,14 +196,19 @@ int run_subscribe(hx::NodeRuntime& node, const ProbeOptions& o) {
   const int64_t first_miss_ns = reader.events().first_miss_after_data_ns.load();
   const double deadline_after_us = first_miss_ns > last_data_ns ? (first_miss_ns - last_data_ns) * 1e-3 : -1.0;
   const double rate = received > 1 ? (received - 1) / ((last_ns - first_ns) * 1e-9) : 0.0;
+  // What the writer achieved, by its own stamps: samples written per second
+  // between the first and the last one received.
+  const double writer_rate =
+      last_stamp_ns > first_stamp_ns ? (last_seq - first_seq) / ((last_stamp_ns - first_stamp_ns) * 1e-9) : 0.0;
   char json[768];
   std::snprintf(json, sizeof(json),
                 "{\"topic\":\"%s\",\"received\":%llu,\"first_seq\":%llu,\"last_seq\":%llu,\"gaps\":%llu,\"missing\":%llu,"
-                "\"rate_hz\":%.3f,\"deadline_missed\":%llu,\"deadline_after_last_sample_us\":%.1f}\n",
+                "\"rate_hz\":%.3f,\"writer_rate_hz\":%.3f,\"deadline_missed\":%llu,\"deadline_after_last_sample_us\":%.1f}\n",
                 o.topic.c_str(), static_cast<unsigned long long>(received),
                 static_cast<unsigned long long>(received ? last_seq - received - missing + 1 : 0),
                 static_cast<unsigned long long>(last_seq), static_cast<unsigned long long>(gaps),
-                static_cast<unsigned long long>(missing), rate, static_cast<unsigned long long>(reader.deadline_missed()),
+                static_cast<unsigned long long>(missing), rate, writer_rate,
+                static_cast<unsigned long long>(reader.deadline_missed()),
                 deadline_after_us);
   if (!o.report.empty()) std::ofstream(o.report) << json;
   std::fputs(json, stdout);
