@@ -41,7 +41,6 @@ struct RunningNode {
   launch::NodeSpec spec;
   launch::RestartTracker tracker;
   pid_t pid = -1;            // > 0 while a process runs
-  bool done = false;         // stopped for good
   bool gave_up = false;      // ... because it was restarted too often
   int64_t restart_at_ns = 0;  // > 0: start it again then
   int64_t ended_ns = 0;       // when its last process ended
@@ -131,7 +130,6 @@ int run_launch(const LaunchOptions& options) {
         n.restart_at_ns = now + static_cast<int64_t>(d.delay_s * 1e9);
         continue;
       }
-      n.done = true;
       n.gave_up = d.gave_up;
       const bool failed = end.signaled || end.code != 0;
       if (n.spec.stop_on_exit) {
