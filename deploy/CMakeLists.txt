@@ -1,9 +1,11 @@
-# Deployment files (config/deploy): the loader, without DDS.
-hx_add_library(hx_launch SOURCES launch/src/deployment.cc launch/src/restart.cc DEPS hx_core_util)
+# Deployment and lab files (config/deploy): the loader, the supervisor's
+# restart policy and the per-host DDS profiles, without DDS.
+hx_add_library(hx_launch SOURCES launch/src/deployment.cc launch/src/restart.cc launch/src/lab_profiles.cc
+               DEPS hx_core_util tinyxml2::tinyxml2)
 target_include_directories(hx_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/launch/include)
 
 # The hx command (deploy/cli) and the deployment files (config/deploy).
-add_executable(hx cli/main.cc cli/scan.cc cli/topics.cc cli/echo.cc cli/status.cc cli/launch.cc
+add_executable(hx cli/main.cc cli/scan.cc cli/topics.cc cli/echo.cc cli/status.cc cli/launch.cc cli/deploy.cc
                   cli/record.cc cli/info.cc cli/replay.cc)
 target_link_libraries(hx PRIVATE hx_core hx_idl_text hx_recorder_core hx_launch)
 # `hx record` runs the recorder node (components/recorder) found next to hx.
@@ -16,3 +18,4 @@ target_link_libraries(hx_probe PRIVATE hx_core)
 hx_warnings(hx_probe)
 
 hx_add_test(restart_test SOURCES launch/test/restart_test.cc DEPS hx_launch)
+hx_add_test(lab_test SOURCES launch/test/lab_test.cc DEPS hx_launch fastrtps)

@@ -36,10 +36,33 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
   add_dependencies(bad_command_test hx_cable_gateway_node hx_dexmo_gateway_node)
 endif()
 if(TARGET hx_scene_service AND TARGET hx_lookup_service AND TARGET hx_cable_gateway_node)
-  # hx launch's supervisor: restarts, giving up, stop_on_exit, domains 110-113.
+  # hx launch's supervisor: restarts, giving up, stop_on_exit, a killed supervisor, domains 110-114.
   hx_add_integration_test(supervisor_test SOURCES supervisor_test.cc DEPS yaml-cpp)
   add_dependencies(supervisor_test hx hx_scene_service hx_lookup_service hx_tension_solver hx_cable_gateway_node
                    hx_dexmo_gateway_node)
+endif()
+
+# hx deploy: systemd units checked by systemd-analyze, lab file errors.
+hx_add_integration_test(deploy_test SOURCES deploy_test.cc)
+add_dependencies(deploy_test hx)
+
+# A third-party subscriber that knows only the lab's addresses (plain Fast
+# DDS, no hx library): the multihost tests' outside client.
+add_executable(hx_peer_client support/peer_client.cc)
+target_link_libraries(hx_peer_client PRIVATE hx_idl)
+hx_warnings(hx_peer_client)
+
+# The lab across three hosts in network namespaces (needs root: ip netns),
+# domains 130-131. ctest -L multihost.
+if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
+  hx_add_test(multihost_test SOURCES multihost_test.cc DEPS hx_recorder_core hx_idl yaml-cpp LABELS multihost
+              TIMEOUT 420)
+  if(TARGET multihost_test)
+    target_include_directories(multihost_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(multihost_test PROPERTIES RUN_SERIAL TRUE)
+    add_dependencies(multihost_test hx hx_peer_client hx_recorder hx_scene_service hx_lookup_service
+                     hx_tension_solver hx_cable_gateway_node hx_dexmo_gateway_node)
+  endif()
 endif()
 
 # Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus

@@ -1,11 +1,12 @@
-// hx launch's supervisor against real processes (domains 110-113):
+// hx launch's supervisor against real processes (domains 110-114):
 // - kill -9 of the scene service in the simulated lab: it is restarted, the
 //   device gateways keep running (the same processes), hx status shows the
 //   restart, and both loops through the scene resume by themselves;
 // - a node that keeps failing is given up after max_restarts while the rest
 //   goes on, and hx launch then exits non-zero naming it;
 // - a stop_on_exit node stops the deployment; a configuration error (exit
-//   status 2) is not restarted.
+//   status 2) is not restarted;
+// - a supervisor killed with -9 leaves no node running.
 // Times (kill to restart) are printed, not asserted: docs/reliability.md.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -129,6 +130,37 @@ TEST(Supervisor, ANodeThatKeepsFailingIsGivenUpWhileTheOthersGoOn) {
       << out;
   EXPECT_NE(out.find("given up after too many restarts: crasher"), std::string::npos) << out;
   EXPECT_GE(elapsed_s, 4.5) << "the deployment went on until --duration";
+}
+
+TEST(Supervisor, NodesDoNotOutliveAKilledSupervisor) {
+  const std::string dir = scratch_dir("supervisor_killed");
+  const std::string file = write_deployment(dir,
+                                            "  - name: a\n    command: sleep\n    args: ['60']\n"
+                                            "  - name: b\n    command: sleep\n    args: ['60']\n");
+  ChildProcess lab("hx", {"launch", file}, 114, dir + "/launch.log");
+  std::vector<pid_t> nodes;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        nodes.clear();
+        const std::string log = read_file(dir + "/launch.log");
+        static const std::regex started(R"(started [ab] \(pid (\d+)\))");
+        for (std::sregex_iterator it(log.begin(), log.end(), started), end; it != end; ++it)
+          nodes.push_back(std::stoi((*it)[1].str()));
+        return nodes.size() == 2;
+      },
+      10.0))
+      << read_file(dir + "/launch.log");
+  lab.signal(SIGKILL);
+  EXPECT_EQ(lab.wait(std::chrono::seconds(5)), 128 + SIGKILL);
+  // Gone (reaped by init once they die): a supervisor restarted by systemd
+  // would otherwise start a second copy of each.
+  auto alive = [](pid_t pid) {  // a zombie (dead, not yet reaped) is not alive
+    const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
+    const std::size_t paren = stat.rfind(')');
+    return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
+  };
+  for (pid_t pid : nodes)
+    EXPECT_TRUE(wait_until([&] { return !alive(pid); }, 5.0)) << "node pid " << pid << " outlived hx launch";
 }
 
 TEST(Supervisor, AStopOnExitNodeStopsTheDeploymentAndAConfigErrorIsNotRestarted) {

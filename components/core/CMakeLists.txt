@@ -8,7 +8,7 @@ hx_add_library(hx_core_util
 # and raw endpoints, ComponentStatus at 1 Hz, CLI options).
 hx_add_library(hx_core
   SOURCES src/participant.cc src/raw.cc src/node.cc src/topics.cc src/component.cc
-  DEPS hx_core_util hx_idl fastrtps fastcdr CLI11::CLI11 Eigen3::Eigen)
+  DEPS hx_core_util hx_idl fastrtps fastcdr tinyxml2::tinyxml2 CLI11::CLI11 Eigen3::Eigen)
 target_compile_definitions(hx_core PRIVATE
   HX_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml")
 

@@ -10,7 +10,9 @@
                      no multicast. Every test uses it.
     hx_udp_loopback  UDP on 127.0.0.1 only (no shared memory); for the latency
                      benchmark's UDP case.
-    (multi-host: see multihost.xml, the discovery-server profile.)
+    (several machines: a lab file generates each host's profiles, with these
+    endpoint profiles and participant profiles hx_lab / hx_lab_observer;
+    hx deploy profiles, docs/deployment.md.)
 
   Endpoint QoS profiles (same names for data_writer and data_reader):
     control_fast  1 kHz control topics: best effort, keep last 1, volatile,

@@ -13,7 +13,7 @@ namespace hx::cli {
 struct DomainOptions {
   int domain_id = 0;
   std::string profiles_file;
-  std::string participant_profile = "hx_loopback";
+  std::string participant_profile;  // empty: hx_lab_observer, hx_lab or hx_loopback, the first in the file
   ParticipantOptions participant(const std::string& name) const;
 };
 void add_domain_options(CLI::App& app, DomainOptions& options);
@@ -22,6 +22,7 @@ void add_topics_command(CLI::App& app);
 void add_echo_command(CLI::App& app);
 void add_status_command(CLI::App& app);
 void add_launch_command(CLI::App& app);
+void add_deploy_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_replay_command(CLI::App& app);

@@ -43,6 +43,9 @@ struct TopicInfo {
   uint64_t seq_gaps = 0;
   uint64_t seq_missing = 0;
   bool seq_known = false;
+  uint64_t silences = 0;          // a writer silent for > max(250 ms, 5 periods): a gap in time
+  uint64_t longest_silence_ms = 0;
+  bool silences_known = false;    // older recordings carry no silence statistics
 };
 
 std::string json_escape(const std::string& s) {
@@ -147,6 +150,10 @@ int run_info(const InfoOptions& o) {
       t.seq_gaps += field_of(text, "gaps", found);
       t.seq_missing += field_of(text, "missing", found);
       t.seq_known = t.seq_known || found;
+      bool silence_found = false;
+      t.silences += field_of(text, "silences", silence_found);
+      t.longest_silence_ms = std::max(t.longest_silence_ms, field_of(text, "longest_silence_ms", silence_found));
+      t.silences_known = t.silences_known || silence_found;
     }
   }
   std::string compressions;
@@ -172,6 +179,7 @@ int run_info(const InfoOptions& o) {
           << "\",\"writers\":" << t.writers.size() << ",\"messages\":" << t.messages << ",\"rate_hz\":" << rate_hz(t)
           << ",\"qos\":\"" << t.qos << "\"";
       if (t.seq_known) out << ",\"seq_gaps\":" << t.seq_gaps << ",\"seq_missing\":" << t.seq_missing;
+      if (t.silences_known) out << ",\"silences\":" << t.silences << ",\"longest_silence_ms\":" << t.longest_silence_ms;
       out << "}";
       first = false;
     }
@@ -206,15 +214,22 @@ int run_info(const InfoOptions& o) {
   std::printf("topics:       %zu (%zu channels, %zu metadata records)\n", topics.size(), summary.channels.size(),
               metadata.size());
   if (!topics.empty()) {
-    std::printf("\n  %-30s %-24s %7s %9s %10s %-26s %s\n", "TOPIC", "TYPE", "WRITERS", "MESSAGES", "RATE (Hz)", "QOS",
-                "SEQ GAPS");
+    std::printf("\n  %-30s %-24s %7s %9s %10s %-26s %-22s %s\n", "TOPIC", "TYPE", "WRITERS", "MESSAGES", "RATE (Hz)",
+                "QOS", "SEQ GAPS", "SILENCES (longest)");
     for (const auto& [name, t] : topics) {
       char gaps[48] = "-";
       if (t.seq_known)
         std::snprintf(gaps, sizeof(gaps), "%llu (%llu missing)", static_cast<unsigned long long>(t.seq_gaps),
                       static_cast<unsigned long long>(t.seq_missing));
-      std::printf("  %-30s %-24s %7zu %9llu %10.1f %-26s %s\n", name.c_str(), t.type.c_str(), t.writers.size(),
-                  static_cast<unsigned long long>(t.messages), rate_hz(t), t.qos.empty() ? "-" : t.qos.c_str(), gaps);
+      char silences[48] = "-";
+      if (t.silences_known && t.silences > 0)
+        std::snprintf(silences, sizeof(silences), "%llu (%.2f s)", static_cast<unsigned long long>(t.silences),
+                      1e-3 * static_cast<double>(t.longest_silence_ms));
+      else if (t.silences_known)
+        std::snprintf(silences, sizeof(silences), "0");
+      std::printf("  %-30s %-24s %7zu %9llu %10.1f %-26s %-22s %s\n", name.c_str(), t.type.c_str(), t.writers.size(),
+                  static_cast<unsigned long long>(t.messages), rate_hz(t), t.qos.empty() ? "-" : t.qos.c_str(), gaps,
+                  silences);
     }
   }
   if (!diagnostics.empty()) {

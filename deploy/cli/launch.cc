@@ -1,16 +1,24 @@
-// hx launch FILE: starts the nodes of a deployment (YAML) and supervises
-// them: a node whose process ends is restarted by its policy (restart:
-// on-failure by default, within 1 s, giving up after max_restarts within
-// restart_window_s); the deployment stops on Ctrl-C, SIGTERM, --duration, or
-// when a node marked stop_on_exit stops for good. See config/deploy/*.yaml
-// and docs/architecture.md ("Launch and supervision").
+// hx launch FILE [--host NAME]: starts the nodes of a deployment (YAML) and
+// supervises them: a node whose process ends is restarted by its policy
+// (restart: on-failure by default, within 1 s, giving up after max_restarts
+// within restart_window_s); the deployment stops on Ctrl-C, SIGTERM,
+// --duration, or when a node marked stop_on_exit stops for good. A lab file
+// (with hosts) starts the part of one host, on DDS profiles generated for it.
+// See config/deploy/*.yaml, docs/architecture.md ("Launch and supervision")
+// and docs/deployment.md.
+#include <ifaddrs.h>
+#include <netinet/in.h>
+#include <arpa/inet.h>
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <climits>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -21,6 +29,7 @@
 #include "hx/core/config.h"
 #include "hx/core/stop.h"
 #include "hx/launch/deployment.h"
+#include "hx/launch/lab_profiles.h"
 
 namespace hx::cli {
 
@@ -29,6 +38,8 @@ namespace {
 struct LaunchOptions {
   DomainOptions domain;
   std::string file;
+  std::string host;           // a lab file's host (empty: found from this machine's addresses)
+  std::string profiles_out;   // where the host's generated profiles go
   double duration_s = 0.0;
   double status_every_s = 0.0;
   std::string record_dir;
@@ -51,18 +62,44 @@ pid_t start_node(const launch::NodeSpec& spec, const LaunchOptions& options, con
   const std::string path = launch::resolve_command(spec.command, executable_directory());
   std::vector<std::string> argv_text = {path};
   argv_text.insert(argv_text.end(), spec.args.begin(), spec.args.end());
-  argv_text.insert(argv_text.end(), options.extra_args.begin(), options.extra_args.end());
+  // The host's server profile: its transports (lab_profiles.h). -b: the
+  // server keeps its discovery database in a file (next to the profiles)
+  // and reloads it when restarted, so that its clients need not announce
+  // themselves again.
+  std::string directory = working_directory;
+  if (spec.discovery_server && !options.domain.profiles_file.empty()) {
+    argv_text.insert(argv_text.end(), {"-x", "hx_lab_server@" + options.domain.profiles_file, "-b"});
+    directory = options.domain.profiles_file.substr(0, options.domain.profiles_file.rfind('/') + 1);
+  }
+  if (!spec.discovery_server)
+    argv_text.insert(argv_text.end(), options.extra_args.begin(), options.extra_args.end());
   std::vector<char*> argv;
   for (std::string& a : argv_text) argv.push_back(a.data());
   argv.push_back(nullptr);
+  const pid_t supervisor = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
-    if (chdir(working_directory.c_str()) != 0) {
-      std::fprintf(stderr, "hx launch: cannot enter %s: %s\n", working_directory.c_str(), std::strerror(errno));
+    // A node does not outlive its supervisor: killed with -9, hx launch
+    // leaves no unsupervised nodes behind (a restarted supervisor would
+    // start a second copy of each). Its stop signal: the node stops as on
+    // Ctrl-C, a gateway through its safe state.
+    prctl(PR_SET_PDEATHSIG, spec.stop_signal);
+    if (getppid() != supervisor) _exit(1);  // it died before prctl
+    if (chdir(directory.c_str()) != 0) {
+      std::fprintf(stderr, "hx launch: cannot enter %s: %s\n", directory.c_str(), std::strerror(errno));
       _exit(126);
     }
     setenv("HX_DOMAIN", std::to_string(options.domain.domain_id).c_str(), 1);
-    if (!options.domain.profiles_file.empty()) setenv("HX_DDS_PROFILES", options.domain.profiles_file.c_str(), 1);
+    if (spec.discovery_server) {
+      // Fast DDS's own defaults: the hx profiles are for participants, and
+      // a server that loaded one as its default would be a client.
+      unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+      unsetenv("HX_DDS_PROFILES");
+    } else if (!options.domain.profiles_file.empty()) {
+      setenv("HX_DDS_PROFILES", options.domain.profiles_file.c_str(), 1);
+      // Any other Fast DDS participant the node's process creates, too.
+      setenv("FASTRTPS_DEFAULT_PROFILES_FILE", options.domain.profiles_file.c_str(), 1);
+    }
     // The node reports it in its ComponentStatus ("restarts", in hx status).
     if (restarts > 0) setenv("HX_RESTARTS", std::to_string(restarts).c_str(), 1);
     execvp(argv[0], argv.data());
@@ -79,21 +116,108 @@ launch::ProcessEnd process_end(int status) {
   return end;
 }
 
-int run_launch(const LaunchOptions& options) {
+/// The IPv4 addresses of this machine's interfaces.
+std::vector<std::string> local_addresses() {
+  std::vector<std::string> out;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return out;
+  for (ifaddrs* a = list; a; a = a->ifa_next) {
+    if (!a->ifa_addr || a->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN] = {0};
+    inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(a->ifa_addr)->sin_addr, text, sizeof(text));
+    out.emplace_back(text);
+  }
+  freeifaddrs(list);
+  return out;
+}
+
+/// The lab host this machine is: --host, else the one whose address is on a
+/// local interface.
+std::string choose_host(const launch::Deployment& lab, const std::string& wanted) {
+  std::string names;
+  for (const launch::LabHost& h : lab.hosts) names += (names.empty() ? "" : ", ") + h.name;
+  if (!wanted.empty()) {
+    lab.host(wanted);  // throws, naming the hosts
+    return wanted;
+  }
+  const std::vector<std::string> mine = local_addresses();
+  std::vector<std::string> matches;
+  for (const launch::LabHost& h : lab.hosts)
+    for (const std::string& a : mine)
+      if (a == h.address) matches.push_back(h.name);
+  if (matches.size() == 1) return matches[0];
+  std::string addresses;
+  for (const std::string& a : mine) addresses += (addresses.empty() ? "" : ", ") + a;
+  throw ConfigError(lab.file + " is a lab file (hosts: " + names + "): give --host NAME; " +
+                    (matches.empty() ? "no host's address is on this machine (" + addresses + ")"
+                                     : "several hosts' addresses are on this machine"));
+}
+
+/// Writes the host's generated profiles to `out` (default
+/// $XDG_RUNTIME_DIR/hx/ or /tmp/hx-UID/LAB-HOST.xml); returns the path.
+std::string write_host_profiles(const launch::Deployment& lab, const std::string& host, std::string out,
+                                const std::string& base) {
+  const std::string xml = launch::lab_profiles_xml(lab, host, base);
+  if (out.empty()) {
+    const char* runtime = std::getenv("XDG_RUNTIME_DIR");
+    std::string dir = runtime && *runtime ? std::string(runtime) + "/hx" : "/tmp/hx-" + std::to_string(getuid());
+    mkdir(dir.c_str(), 0700);
+    out = dir + "/" + lab.name + "-" + host + ".xml";
+  }
+  const std::string partial = out + ".new";
+  {
+    std::ofstream f(partial);
+    f << xml;
+    if (!f) throw std::runtime_error("cannot write the DDS profiles to " + partial + ": " + std::strerror(errno));
+  }
+  if (std::rename(partial.c_str(), out.c_str()) != 0)
+    throw std::runtime_error("cannot write the DDS profiles to " + out + ": " + std::strerror(errno));
+  return out;
+}
+
+int run_launch(LaunchOptions options) {
   const launch::Deployment loaded = launch::load_deployment(options.file, executable_directory());
   const std::string& deployment = loaded.name;
   const std::string& working_directory = loaded.working_directory;
+  spdlog::set_level(spdlog::level::info);
+  std::string host;
+  if (loaded.is_lab()) {
+    host = choose_host(loaded, options.host);
+    const std::string base = options.domain.profiles_file.empty() ? default_profiles_file() : options.domain.profiles_file;
+    options.domain.profiles_file = write_host_profiles(loaded, host, options.profiles_out, base);
+    spdlog::info("hx launch: host '{}' ({}) of lab '{}', {} discovery; DDS profiles {} (tools on this host: "
+                 "export HX_DDS_PROFILES={})",
+                 host, loaded.host(host).address, deployment, launch::to_string(loaded.discovery.mode),
+                 options.domain.profiles_file, options.domain.profiles_file);
+    bool server_here = false;
+    for (const std::string& s : loaded.discovery.servers) server_here = server_here || s == host;
+    spdlog::info("hx launch: this host receives {}{} (docs/deployment.md, \"Firewall\")",
+                 launch::rtps_ports_text(options.domain.domain_id, 8),
+                 server_here ? ", and UDP " + std::to_string(loaded.discovery.port) + " (its discovery server)" : "");
+  } else if (!options.host.empty()) {
+    throw ConfigError(options.file + ": --host " + options.host +
+                      " needs a lab file (with 'hosts'); this one runs on one machine");
+  }
   std::vector<RunningNode> nodes;
+  const std::vector<launch::NodeSpec> mine = loaded.nodes_on(host);
+  // Discovery servers first: the nodes announce themselves to them.
+  for (const launch::NodeSpec& spec : mine)
+    if (spec.discovery_server) nodes.emplace_back(spec);
   if (!options.record_dir.empty()) {
     // First to start and last to stop, so that it sees every sample.
     launch::NodeSpec recorder;
     recorder.name = "recorder";
     recorder.command = "hx_recorder";
-    recorder.args = {"--name", "recorder", "--output-dir", options.record_dir};
+    recorder.args = {"--name", host.empty() ? "recorder" : "recorder_" + host, "--output-dir", options.record_dir};
+    recorder.host = host;
     nodes.emplace_back(recorder);
   }
-  for (const launch::NodeSpec& spec : loaded.nodes) nodes.emplace_back(spec);
-  spdlog::set_level(spdlog::level::info);
+  for (const launch::NodeSpec& spec : mine)
+    if (!spec.discovery_server) nodes.emplace_back(spec);
+  if (nodes.empty()) {
+    spdlog::warn("hx launch: host '{}' runs no node of lab '{}' (nothing to supervise until stopped)", host,
+                 deployment);
+  }
   spdlog::info("hx launch: deployment '{}' with {} nodes on domain {}", deployment, nodes.size(),
                options.domain.domain_id);
   int exit_status = 0;
@@ -153,7 +277,7 @@ int run_launch(const LaunchOptions& options) {
   }
   // Stop in reverse start order: SIGTERM, then SIGKILL after 3 s.
   for (auto it = nodes.rbegin(); it != nodes.rend(); ++it)
-    if (it->pid > 0) kill(it->pid, SIGTERM);
+    if (it->pid > 0) kill(it->pid, it->spec.stop_signal);
   const int64_t kill_at = monotonic_ns() + 3'000'000'000;
   for (RunningNode& n : nodes) {
     while (n.pid > 0) {
@@ -191,7 +315,12 @@ void add_launch_command(CLI::App& app) {
       "Start and supervise the nodes of a deployment file (config/deploy/*.yaml): a node that ends is restarted by "
       "its policy (restart: on-failure by default); stops on Ctrl-C, SIGTERM, --duration or a stop_on_exit node");
   add_domain_options(*cmd, options->domain);
-  cmd->add_option("file", options->file, "Deployment YAML")->required()->check(CLI::ExistingFile);
+  cmd->add_option("file", options->file, "Deployment or lab YAML")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--host", options->host,
+                  "The lab file's host to start (default: the host whose address is on this machine)");
+  cmd->add_option("--profiles-out", options->profiles_out,
+                  "Where the host's generated DDS profiles go (default: $XDG_RUNTIME_DIR/hx/LAB-HOST.xml, else "
+                  "/tmp/hx-UID/)");
   cmd->add_option("--duration", options->duration_s, "Stop after this many seconds (0: until Ctrl-C)")
       ->capture_default_str();
   cmd->add_option("--status-every", options->status_every_s, "Print the `hx status` table every S seconds (0: never)")

@@ -1,5 +1,5 @@
 // hx — the command-line front end of an hx deployment.
-//   hx topics | echo TOPIC | status | launch FILE | record | info FILE | replay FILE
+//   hx topics | echo TOPIC | status | launch FILE | deploy profiles|systemd LAB | record | info FILE | replay FILE
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -23,6 +23,7 @@ ParticipantOptions DomainOptions::participant(const std::string& name) const {
   o.domain_id = domain_id;
   o.profiles_file = profiles_file;
   o.participant_profile = participant_profile;
+  o.observer = true;  // the tools watch every topic
   o.name = name;
   return o;
 }
@@ -32,8 +33,9 @@ void add_domain_options(CLI::App& app, DomainOptions& options) {
   app.add_option("--domain", options.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
   app.add_option("--dds-profiles", options.profiles_file,
                  "Fast DDS XML profiles file (default: $HX_DDS_PROFILES or " + default_profiles_file() + ")");
-  app.add_option("--dds-participant", options.participant_profile, "Participant profile in that file")
-      ->capture_default_str();
+  app.add_option("--dds-participant", options.participant_profile,
+                 "Participant profile in that file (default: hx_lab when the file is generated from a lab file, "
+                 "else hx_loopback)");
 }
 
 std::string executable_directory() {
@@ -58,6 +60,7 @@ int main(int argc, char** argv) {
   hx::cli::add_echo_command(app);
   hx::cli::add_status_command(app);
   hx::cli::add_launch_command(app);
+  hx::cli::add_deploy_command(app);
   hx::cli::add_record_command(app);
   hx::cli::add_info_command(app);
   hx::cli::add_replay_command(app);

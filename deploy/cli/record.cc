@@ -42,11 +42,12 @@ int run_record(RecordOptions& o) {
   if (o.output.empty()) o.output = default_file_name();
   const std::string recorder = executable_directory() + "/hx_recorder";
   std::vector<std::string> args = {recorder,       "--domain",    std::to_string(o.domain.domain_id),
-                                   "--dds-participant", o.domain.participant_profile,
                                    "--log-level",  o.log_level,   "-o",
                                    o.output,       "--compression", o.compression,
                                    "--flush-interval", std::to_string(o.flush_interval_s)};
   if (!o.domain.profiles_file.empty()) args.insert(args.end(), {"--dds-profiles", o.domain.profiles_file});
+  if (!o.domain.participant_profile.empty())
+    args.insert(args.end(), {"--dds-participant", o.domain.participant_profile});
   if (o.duration_s > 0.0) args.insert(args.end(), {"--duration", std::to_string(o.duration_s)});
   if (!o.all && !o.topics.empty()) {
     args.push_back("--topics");

@@ -339,7 +339,7 @@ int run_ping(hx::NodeRuntime& node, const ProbeOptions& o) {
   std::snprintf(json, sizeof(json),
                 "{\"transport\":\"%s%s\",\"wake\":\"%s\",\"sent\":%llu,\"answered\":%zu,\"lost\":%llu,"
                 "\"rtt_p50_us\":%.1f,\"rtt_p99_us\":%.1f,\"rtt_p999_us\":%.1f,\"rtt_max_us\":%.1f}\n",
-                node.options().participant_profile.c_str(), o.no_data_sharing ? "" : "+data_sharing", o.wake.c_str(),
+                node.participant().options().participant_profile.c_str(), o.no_data_sharing ? "" : "+data_sharing", o.wake.c_str(),
                 static_cast<unsigned long long>(sent), rtt_us.size(), static_cast<unsigned long long>(lost), pct(0.50),
                 pct(0.99), pct(0.999), rtt_us.empty() ? -1.0 : rtt_us.back());
   if (!o.report.empty()) std::ofstream(o.report) << json;

@@ -8,7 +8,9 @@
 // A bad file ends in an exception (hx::ConfigError, std::exception from
 // yaml-cpp's conversions); an accepted one must be launchable: a non-empty
 // list of nodes with unique names, commands that resolve, delays within
-// [0, 60] s, an existing working directory.
+// [0, 60] s, an existing working directory. A lab file (with hosts) must
+// put every node on one of its hosts, and give each host DDS profiles
+// (hx::launch::lab_profiles_xml) that name its address and no loopback.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -18,6 +20,7 @@
 
 #include "fuzz_support.h"
 #include "hx/launch/deployment.h"
+#include "hx/launch/lab_profiles.h"
 
 namespace {
 
@@ -48,6 +51,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       HX_FUZZ_CHECK(hx::fuzz::within(n.start_delay_s, 0.0, 60.0));
       const std::string resolved = hx::launch::resolve_command(n.command, binary_dir());
       HX_FUZZ_CHECK(resolved.find('/') == std::string::npos || ::access(resolved.c_str(), X_OK) == 0);
+    }
+    if (d.is_lab()) {
+      std::size_t placed = 0;
+      for (const hx::launch::LabHost& h : d.hosts) {
+        placed += d.nodes_on(h.name).size();
+        const std::string xml =
+            hx::launch::lab_profiles_xml(d, h.name, hx::fuzz::source_dir() + "/config/dds/hx_profiles.xml");
+        HX_FUZZ_CHECK(xml.find("<address>" + h.address + "</address>") != std::string::npos);
+        HX_FUZZ_CHECK(xml.find("127.0.0.1") == std::string::npos);
+      }
+      HX_FUZZ_CHECK(placed == d.nodes.size());
     }
   } catch (const std::exception&) {
   }

@@ -41,8 +41,9 @@ void add_node_options(CLI::App& app, NodeOptions& options) {
   app.add_option("--domain", options.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
   app.add_option("--dds-profiles", options.profiles_file,
                  "Fast DDS XML profiles file (default: $HX_DDS_PROFILES or " + default_profiles_file() + ")");
-  app.add_option("--dds-participant", options.participant_profile, "Participant profile in that file")
-      ->capture_default_str();
+  app.add_option("--dds-participant", options.participant_profile,
+                 "Participant profile in that file (default: hx_lab when the file is generated from a lab file, "
+                 "else hx_loopback)");
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error or off")->capture_default_str();
   app.add_option("--duration", options.duration_s, "Stop after this many seconds (0: run until SIGINT/SIGTERM)")
       ->capture_default_str()

@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <spdlog/spdlog.h>
+#include <tinyxml2.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -30,7 +31,15 @@ void load_profiles_once(const std::string& file) {
   if (loaded.count(file)) return;
   if (!std::ifstream(file)) throw DdsError("DDS profiles file '" + file + "' not found (set --dds-profiles or HX_DDS_PROFILES)");
   if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
-    throw DdsError("DDS profiles file '" + file + "' could not be parsed (see the Fast DDS error above)");
+    throw DdsError("DDS profiles file '" + file + "' could not be loaded (see the Fast DDS error above)" +
+                   [&] {
+                     const char* other = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+                     return other && *other && file != other
+                                ? std::string("; FASTRTPS_DEFAULT_PROFILES_FILE=") + other +
+                                      " was loaded first, and profiles of the same names cannot be loaded twice: "
+                                      "unset it, or point it at " + file
+                                : std::string();
+                   }());
   loaded[file] = true;
 }
 
@@ -41,10 +50,43 @@ std::string default_profiles_file() {
   return HX_DEFAULT_PROFILES_FILE;
 }
 
+std::vector<std::string> participant_profiles_in(const std::string& file) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(file.c_str()) != tinyxml2::XML_SUCCESS)
+    throw DdsError("DDS profiles file '" + file + "': " + (doc.ErrorStr() ? doc.ErrorStr() : "cannot be read"));
+  // <profiles> at the top, or inside <dds> (both are Fast DDS layouts).
+  const tinyxml2::XMLElement* profiles = doc.FirstChildElement("profiles");
+  if (!profiles)
+    if (const tinyxml2::XMLElement* dds_root = doc.FirstChildElement("dds"))
+      profiles = dds_root->FirstChildElement("profiles");
+  std::vector<std::string> names;
+  if (!profiles) return names;
+  for (const tinyxml2::XMLElement* e = profiles->FirstChildElement("participant"); e;
+       e = e->NextSiblingElement("participant"))
+    if (const char* name = e->Attribute("profile_name")) names.emplace_back(name);
+  return names;
+}
+
+std::string choose_participant_profile(const std::string& file, bool observer) {
+  const std::vector<std::string> defined = participant_profiles_in(file);
+  std::vector<std::string> wanted = {"hx_lab", "hx_loopback"};
+  if (observer) wanted.insert(wanted.begin(), "hx_lab_observer");
+  for (const std::string& w : wanted)
+    for (const std::string& d : defined)
+      if (w == d) return w;
+  std::string tried, there;
+  for (const std::string& w : wanted) tried += (tried.empty() ? "" : ", ") + w;
+  for (const std::string& d : defined) there += (there.empty() ? "" : ", ") + d;
+  throw DdsError("DDS profiles file '" + file + "' defines none of the participant profiles " + tried +
+                 " (it has: " + (there.empty() ? "none" : there) + "); name one with --dds-participant");
+}
+
 Participant::Participant(const ParticipantOptions& options, dds::DomainParticipantListener* listener)
     : options_(options) {
   if (options_.profiles_file.empty()) options_.profiles_file = default_profiles_file();
   load_profiles_once(options_.profiles_file);
+  if (options_.participant_profile.empty())
+    options_.participant_profile = choose_participant_profile(options_.profiles_file, options_.observer);
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(options_.participant_profile, qos) != ReturnCode_t::RETCODE_OK)

@@ -56,13 +56,19 @@ struct RecorderOptions {
   bool progress = false;
 };
 
-std::string default_file_name() {
+/// DIR/hx-YYYYmmdd-HHMMSS.mcap, or -2, -3, ... before .mcap when that file
+/// exists (a recorder restarted by hx launch within the same second must
+/// not overwrite the recording of the one that died).
+std::string default_file_name(const std::string& dir) {
   const std::time_t now = std::time(nullptr);
   std::tm local{};
   localtime_r(&now, &local);
   char name[64];
-  std::strftime(name, sizeof(name), "hx-%Y%m%d-%H%M%S.mcap", &local);
-  return name;
+  std::strftime(name, sizeof(name), "hx-%Y%m%d-%H%M%S", &local);
+  const std::string stem = (dir.empty() ? "" : dir + "/") + name;
+  std::string path = stem + ".mcap";
+  for (int n = 2; std::filesystem::exists(path); ++n) path = stem + "-" + std::to_string(n) + ".mcap";
+  return path;
 }
 
 std::string prefix_of(const rtps::GUID_t& guid) {
@@ -116,6 +122,7 @@ class Recorder {
     p.domain_id = node.options().domain_id;
     p.profiles_file = node.options().profiles_file;
     p.participant_profile = node.options().participant_profile;
+    p.observer = true;  // every topic of the lab, also with a discovery server
     p.name = node.name() + "_rx";
     // A participant of its own, so that the listener is there from the first
     // discovery event (the node runtime's participant has none).
@@ -365,7 +372,7 @@ int main(int argc, char** argv) {
     recording.mcap.chunk_size_bytes = o.chunk_size_bytes;
     recording.flush_interval_ns = static_cast<int64_t>(o.flush_interval_s * 1e9);
     if (!o.output_dir.empty()) std::filesystem::create_directories(o.output_dir);
-    if (o.output.empty()) o.output = (o.output_dir.empty() ? "" : o.output_dir + "/") + default_file_name();
+    if (o.output.empty()) o.output = default_file_name(o.output_dir);
 
     hx::NodeRuntime node(node_options);
     RecordingSession session(hx::recorder::McapWriter::openFile(o.output, recording.mcap), recording);

@@ -1,5 +1,6 @@
 #include "hx/recorder/recording.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <stdexcept>
@@ -119,6 +120,23 @@ void SeqStatistics::add(uint64_t seq) {
   last_seq = seq;
 }
 
+void SilenceStatistics::add(int64_t reception_ns) {
+  if (last_ns == 0) {
+    last_ns = reception_ns;
+    return;
+  }
+  const int64_t interval = reception_ns - last_ns;
+  last_ns = reception_ns;
+  const double threshold = std::max(static_cast<double>(kMinSilenceNs), 5.0 * mean_interval_ns);
+  if (intervals >= 10 && static_cast<double>(interval) > threshold) {
+    ++silences;
+    longest_ns = std::max(longest_ns, interval);
+    return;
+  }
+  ++intervals;
+  mean_interval_ns += (static_cast<double>(interval) - mean_interval_ns) / static_cast<double>(std::min<uint64_t>(intervals, 16));
+}
+
 RecordingSession::RecordingSession(std::unique_ptr<McapWriter> writer, RecordingOptions options,
                                    std::shared_ptr<const IdlTypes> idl_types)
     : writer_(std::move(writer)), options_(std::move(options)), idl_types_(std::move(idl_types)) {
@@ -191,6 +209,7 @@ void RecordingSession::record(WriterId id, const uint8_t* data, std::size_t size
   uint64_t seq = 0;
   if (w.has_header_seq && read_header_seq(data, size, seq)) w.seq.add(seq);
   else ++w.seq.received;
+  w.silence.add(reception_ns);
   writer_->writeMessage(w.channel_id, ++w.mcap_sequence, static_cast<uint64_t>(reception_ns < 0 ? 0 : reception_ns),
                         static_cast<uint64_t>(source_ns < 0 ? 0 : source_ns), data, size);
   ++statistics_.messages;
@@ -236,6 +255,8 @@ void RecordingSession::close() {
       text += " first_seq=" + std::to_string(q.first_seq) + " last_seq=" + std::to_string(q.last_seq) +
               " gaps=" + std::to_string(q.gaps) + " missing=" + std::to_string(q.missing) +
               " out_of_order=" + std::to_string(q.out_of_order);
+    text += " silences=" + std::to_string(w.silence.silences) +
+            " longest_silence_ms=" + std::to_string(w.silence.longest_ns / 1'000'000);
     stats["channel " + std::to_string(w.channel_id)] = text;
   }
   writer_->addMetadata("hx.recorder.writers", stats);

@@ -144,6 +144,29 @@ TEST(SeqStatistics, RandomDropsMatchAnIndependentCount) {
   }
 }
 
+TEST(SilenceStatistics, A5SecondCutIn1kHzAndA1HzWriterIsOneSilenceEach) {
+  constexpr int64_t kMs = 1'000'000;
+  // 1 kHz with jitter up to 30 ms (this host's stalls are not silences),
+  // then a 5 s cut, then 1 kHz again.
+  std::mt19937 rng(5);
+  SilenceStatistics fast;
+  int64_t t = 1000 * kMs;
+  for (int i = 0; i < 3000; ++i) fast.add(t += (i % 500 == 0 ? 30 : 1) * kMs + static_cast<int64_t>(rng() % 100'000));
+  EXPECT_EQ(fast.silences, 0u);
+  fast.add(t += 5000 * kMs);
+  for (int i = 0; i < 1000; ++i) fast.add(t += kMs);
+  EXPECT_EQ(fast.silences, 1u);
+  EXPECT_EQ(fast.longest_ns, 5000 * kMs);
+  // 1 Hz: its usual second is no silence; six seconds is.
+  SilenceStatistics slow;
+  t = 0;
+  for (int i = 0; i < 20; ++i) slow.add(t += 1000 * kMs);
+  EXPECT_EQ(slow.silences, 0u);
+  slow.add(t += 6000 * kMs);
+  EXPECT_EQ(slow.silences, 1u);
+  EXPECT_EQ(slow.longest_ns, 6000 * kMs);
+}
+
 TEST(SchemaName, DropsTheLeadingColons) {
   EXPECT_EQ(schema_name_of("::hx::Signal"), "hx::Signal");
   EXPECT_EQ(schema_name_of("hx::Signal"), "hx::Signal");

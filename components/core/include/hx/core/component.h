@@ -48,6 +48,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <condition_variable>
@@ -165,6 +166,7 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   Input(Participant& participant, const TopicSpec<PubSubType>& topic, Handler handler, const InputOptions& options,
         Strand& strand, const std::atomic<bool>& open, LoopStatistics& statistics, std::atomic<uint64_t>* deadline_sink)
       : participant_(participant),
+        topic_(topic.name),
         handler_(std::move(handler)),
         strand_(strand),
         open_(open),
@@ -207,6 +209,7 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
       out = scratch_;
       any = true;
     }
+    if (any) note_sample(monotonic_ns());
     return any;
   }
   uint64_t received() const { return received_.load(std::memory_order_relaxed); }
@@ -214,6 +217,7 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     const Received received{monotonic_ns()};
+    note_sample(received.receive_ns);
     std::lock_guard<std::mutex> lock(strand_.mutex());
     if (!open_.load(std::memory_order_acquire)) return;
     eprosima::fastdds::dds::SampleInfo info;
@@ -233,19 +237,34 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
     deadline_missed_.fetch_add(1, std::memory_order_relaxed);
     if (deadline_sink_) deadline_sink_->fetch_add(1, std::memory_order_relaxed);
+    // A writer that has sent before and is now silent for longer than a
+    // stall of this host (a partition, a peer that died): said once.
+    const int64_t last = last_sample_ns_.load(std::memory_order_relaxed);
+    const int64_t silent_ns = monotonic_ns() - last;
+    if (last > 0 && silent_ns > kSilenceReportNs && !silent_.exchange(true))
+      spdlog::warn("{}: no sample for {:.0f} ms (peer silent: link cut, or the writer stopped)", topic_,
+                   1e-6 * static_cast<double>(silent_ns));
   }
+
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
     matched_.store(status.current_count, std::memory_order_relaxed);
   }
 
  private:
+  static constexpr int64_t kSilenceReportNs = 250'000'000;
+  void note_sample(int64_t now_ns) {
+    const int64_t last = last_sample_ns_.exchange(now_ns, std::memory_order_relaxed);
+    if (silent_.exchange(false))
+      spdlog::info("{}: samples again after {:.0f} ms of silence", topic_, 1e-6 * static_cast<double>(now_ns - last));
+  }
   void call(const Received& received) {
     if (cycles_) cycles_->fetch_add(1, std::memory_order_relaxed);
     handler_(scratch_, received);
   }
 
   Participant& participant_;
+  const std::string topic_;
   Handler handler_;
   Strand& strand_;
   const std::atomic<bool>& open_;
@@ -258,6 +277,8 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   std::atomic<uint64_t> received_{0};
   std::atomic<uint64_t> deadline_missed_{0};
   std::atomic<int32_t> matched_{0};
+  std::atomic<int64_t> last_sample_ns_{0};
+  std::atomic<bool> silent_{false};
 };
 
 /// An output: the typed writer of hx/core/topic_io.h (stamps seq, time, source).

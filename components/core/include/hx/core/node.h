@@ -33,7 +33,7 @@ struct NodeOptions {
   double rate_hz = 0.0;         // target loop rate; 0 for event-driven nodes
   int domain_id = 0;
   std::string profiles_file;    // empty: default_profiles_file()
-  std::string participant_profile = "hx_loopback";
+  std::string participant_profile;  // empty: choose_participant_profile (hx_lab, else hx_loopback)
   std::string log_level = "info";
   double duration_s = 0.0;      // stop after this long; 0: until SIGINT/SIGTERM
   /// SCHED_FIFO priority of the node's threads (the main thread's, inherited

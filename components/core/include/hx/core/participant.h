@@ -18,6 +18,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace hx {
 
@@ -34,13 +35,27 @@ struct ParticipantOptions {
   int domain_id = 0;
   /// Empty: $HX_DDS_PROFILES, else the profiles file of this source tree.
   std::string profiles_file;
-  std::string participant_profile = "hx_loopback";
+  /// Empty: the file's profile for this role (choose_participant_profile).
+  std::string participant_profile;
   /// Participant name shown to other tools (defaults to the node name).
   std::string name = "hx";
+  /// A tool or the recorder, which watches every topic: in a lab file's
+  /// discovery-server mode it must learn every endpoint (SUPER_CLIENT).
+  bool observer = false;
 };
 
 /// The profiles file used when none is given.
 std::string default_profiles_file();
+
+/// The participant profiles a Fast DDS XML file defines, in file order.
+/// Throws DdsError when the file cannot be read or parsed.
+std::vector<std::string> participant_profiles_in(const std::string& file);
+
+/// The participant profile used when none is named: the first that `file`
+/// defines of hx_lab_observer (observers only), hx_lab (generated from a lab
+/// file: hx deploy profiles) and hx_loopback (config/dds/hx_profiles.xml).
+/// Throws DdsError naming the file and what it defines when none is there.
+std::string choose_participant_profile(const std::string& file, bool observer);
 
 class Participant {
  public:

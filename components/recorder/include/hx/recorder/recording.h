@@ -88,6 +88,21 @@ struct SeqStatistics {
   void add(uint64_t seq);
 };
 
+/// Silences of a writer: intervals between its samples' receptions longer
+/// than max(250 ms, 5 x its usual interval), e.g. a link cut or a writer
+/// that stopped and came back. Its usual interval is a running mean of the
+/// intervals that were not silences (after 10 samples).
+struct SilenceStatistics {
+  static constexpr int64_t kMinSilenceNs = 250'000'000;
+  uint64_t silences = 0;
+  int64_t longest_ns = 0;  ///< the longest silence
+  int64_t last_ns = 0;
+  double mean_interval_ns = 0.0;
+  uint64_t intervals = 0;
+
+  void add(int64_t reception_ns);
+};
+
 struct RecordingOptions {
   McapWriterOptions mcap;                    ///< zstd, 1 MiB chunks by default
   int64_t flush_interval_ns = 1'000'000'000;  ///< flush_if_due() closes the open chunk this often
@@ -140,6 +155,7 @@ class RecordingSession {
     bool checked_header = false;
     uint32_t mcap_sequence = 0;
     SeqStatistics seq;
+    SilenceStatistics silence;
   };
   const std::vector<WriterState>& writers() const { return writers_; }
   const RecordingStatistics& statistics() const { return statistics_; }

@@ -1,0 +1,219 @@
+// Lab files (hx/launch/deployment.h) and the per-host DDS profiles generated
+// from them (hx/launch/lab_profiles.h). The profiles are checked by Fast
+// DDS's own XML parser: what a node gets from the profile is what the lab
+// file says (transports, peers, servers, roles).
+#include <gtest/gtest.h>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "hx/core/config.h"
+#include "hx/launch/deployment.h"
+#include "hx/launch/lab_profiles.h"
+
+namespace hx::launch {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::IPLocator;
+
+std::string source_dir() {
+  const char* dir = std::getenv("HX_SOURCE_DIR");
+  return dir ? dir : ".";
+}
+
+std::string scratch(const std::string& name) {
+  const std::string dir = std::string(std::getenv("HX_BINARY_DIR") ? std::getenv("HX_BINARY_DIR") : "/tmp") +
+                          "/test-scratch/lab_test";
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  return dir + "/" + name;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string file = scratch(name);
+  std::ofstream(file) << text;
+  return file;
+}
+
+const char* kHosts =
+    "name: lab\nworking_directory: .\nhosts:\n"
+    "  - {name: devices, address: 10.88.0.11}\n"
+    "  - {name: compute, address: 10.88.0.12}\n";
+
+/// Loading `text` fails with a message containing `expected`.
+void expect_error(const std::string& text, const std::string& expected) {
+  const std::string file = write("bad.yaml", text);
+  try {
+    load_deployment(file, "/nonexistent");
+    ADD_FAILURE() << "accepted:\n" << text;
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+}
+
+TEST(LabFile, TheShippedThreeHostLab) {
+  const Deployment lab = load_deployment(source_dir() + "/config/deploy/three_hosts.yaml", "/nonexistent");
+  ASSERT_TRUE(lab.is_lab());
+  ASSERT_EQ(lab.hosts.size(), 3u);
+  EXPECT_EQ(lab.discovery.mode, DiscoveryMode::simple);
+  std::set<std::string> devices, compute, workstation;
+  for (const NodeSpec& n : lab.nodes_on("devices")) devices.insert(n.name);
+  for (const NodeSpec& n : lab.nodes_on("compute")) compute.insert(n.name);
+  for (const NodeSpec& n : lab.nodes_on("workstation")) workstation.insert(n.name);
+  EXPECT_EQ(devices, (std::set<std::string>{"cable_gateway", "dexmo_gateway"}));
+  EXPECT_EQ(compute, (std::set<std::string>{"scene_service", "tension_solver", "lookup_service"}));
+  EXPECT_EQ(workstation, (std::set<std::string>{"recorder"}));
+  EXPECT_THROW(lab.host("laptop"), ConfigError);
+}
+
+TEST(LabFile, MistakesNameTheLineAndTheValue) {
+  expect_error(std::string(kHosts) + "nodes:\n  - {name: a, command: sleep}\n",
+               "bad.yaml:7: nodes[0]: node 'a' has no 'host'");
+  expect_error(std::string(kHosts) + "nodes:\n  - {name: a, command: sleep, host: laptop}\n",
+               "bad.yaml:7: nodes[0].host:");
+  expect_error(std::string(kHosts) + "  - {name: x, address: 10.88.0.12}\nnodes:\n  - {name: a, command: sleep, host: x}\n",
+               "address 10.88.0.12 is also host 'compute'");
+  expect_error("name: lab\nworking_directory: .\nhosts:\n  - {name: a, address: 10.88.0.300}\nnodes: []\n",
+               "bad.yaml:4: hosts[0].address: '10.88.0.300' is not an IPv4 address");
+  expect_error("name: lab\nworking_directory: .\nhosts:\n  - {name: a, address: 127.0.0.1}\nnodes: []\n",
+               "is a loopback address");
+  expect_error(std::string(kHosts) + "discovery: {mode: server, servers: [compute, laptop]}\n"
+                                     "nodes:\n  - {name: a, command: sleep, host: compute}\n",
+               "bad.yaml:6: discovery.servers[1]: no host 'laptop' (hosts: devices, compute)");
+  expect_error(std::string(kHosts) + "discovery: {mode: mesh}\nnodes:\n  - {name: a, command: sleep, host: compute}\n",
+               "unknown discovery mode 'mesh' (expected simple or server)");
+  expect_error(std::string(kHosts) + "discovery: {mode: server}\nnodes:\n  - {name: a, command: sleep, host: compute}\n",
+               "mode: server needs 'servers'");
+  expect_error("name: one\nworking_directory: .\nnodes:\n  - {name: a, command: sleep, host: compute}\n",
+               "'host' needs a 'hosts' list");
+}
+
+TEST(LabFile, ServerModeStartsAServerFirstOnEachServerHost) {
+  const std::string file = write("server.yaml", std::string(kHosts) +
+                                                    "discovery: {mode: server, servers: [compute, devices], port: 12000}\n"
+                                                    "nodes:\n  - {name: a, command: sleep, host: compute}\n");
+  const Deployment lab = load_deployment(file, "/nonexistent");
+  const std::vector<NodeSpec> compute = lab.nodes_on("compute");
+  ASSERT_EQ(compute.size(), 2u);
+  EXPECT_TRUE(compute[0].discovery_server);
+  EXPECT_EQ(compute[0].name, "discovery_server_0");
+  EXPECT_EQ(compute[0].args, (std::vector<std::string>{"-i", "0", "-l", "10.88.0.12", "-p", "12000"}));
+  EXPECT_EQ(compute[0].stop_signal, 2);  // SIGINT: 2.9.1's server handles no other
+  EXPECT_EQ(compute[0].restart.mode, RestartMode::always);
+  const std::vector<NodeSpec> devices = lab.nodes_on("devices");
+  ASSERT_EQ(devices.size(), 1u);
+  EXPECT_EQ(devices[0].args[1], "1");
+}
+
+/// Loads generated profiles into Fast DDS and returns a participant profile's
+/// QoS. Fast DDS keeps what it loaded and refuses a second profile of the
+/// same name, so each file is loaded once per process: the tests that load
+/// one run it in a child (EXPECT_EXIT).
+fdds::DomainParticipantQos profile_qos(const std::string& xml, const std::string& profile) {
+  static std::string loaded;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (loaded.empty()) {
+    loaded = write("profiles_" + std::to_string(getpid()) + ".xml", xml);
+    EXPECT_EQ(factory->load_XML_profiles_file(loaded), ReturnCode_t::RETCODE_OK) << xml;
+  }
+  fdds::DomainParticipantQos qos;
+  EXPECT_EQ(factory->get_participant_qos_from_profile(profile, qos), ReturnCode_t::RETCODE_OK) << profile;
+  return qos;
+}
+
+/// Runs `checks` in a child process; its failures fail the test.
+template <class Checks>
+void in_child(Checks checks) {
+  EXPECT_EXIT(
+      {
+        checks();
+        std::exit(::testing::Test::HasFailure() ? 1 : 0);
+      },
+      ::testing::ExitedWithCode(0), "");
+}
+
+template <class Locators>
+std::set<std::string> addresses(const Locators& l) {
+  std::set<std::string> out;
+  for (const auto& locator : l) out.insert(IPLocator::toIPv4string(locator));
+  return out;
+}
+
+TEST(LabProfiles, SimpleDiscoveryPeersAreTheHostsAndUdpIsTheLabAddressOnly) {
+  const Deployment lab = load_deployment(source_dir() + "/config/deploy/three_hosts.yaml", "/nonexistent");
+  const std::string xml = lab_profiles_xml(lab, "compute", source_dir() + "/config/dds/hx_profiles.xml");
+  // Every endpoint profile of the base file is there, once.
+  for (const char* p : {"control_fast", "control_slow", "latched", "diagnostics"}) {
+    const std::string tag = std::string("<data_writer profile_name=\"") + p + "\"";
+    EXPECT_NE(xml.find(tag), std::string::npos) << p;
+    EXPECT_EQ(xml.find(tag), xml.rfind(tag)) << p;
+  }
+  EXPECT_EQ(xml.find("127.0.0.1"), std::string::npos) << "no loopback address in a lab host's profiles";
+  in_child([&] {
+  for (const char* profile : {"hx_lab", "hx_lab_observer"}) {
+    const fdds::DomainParticipantQos qos = profile_qos(xml, profile);
+    const auto& builtin = qos.wire_protocol().builtin;
+    EXPECT_EQ(builtin.discovery_config.discoveryProtocol, eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE);
+    EXPECT_EQ(addresses(builtin.initialPeersList), (std::set<std::string>{"10.88.0.11", "10.88.0.12", "10.88.0.13"}));
+    EXPECT_EQ(addresses(builtin.metatrafficUnicastLocatorList), (std::set<std::string>{"10.88.0.12"}));
+    EXPECT_TRUE(builtin.metatrafficMulticastLocatorList.empty());
+    EXPECT_FALSE(qos.transport().use_builtin_transports);
+    bool udp_on_lab_address = false;
+    for (const auto& t : qos.transport().user_transports)
+      if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t))
+        udp_on_lab_address = udp->interfaceWhiteList == std::vector<std::string>{"10.88.0.12"};
+    EXPECT_TRUE(udp_on_lab_address) << profile;
+  }
+  });
+}
+
+TEST(LabProfiles, ServerModeClientsObserversAndTheHostsServer) {
+  const std::string file =
+      write("server_lab.yaml", std::string(kHosts) + "  - {name: workstation, address: 10.88.0.13}\n"
+                                                     "discovery: {mode: server, servers: [compute, workstation]}\n"
+                                                     "nodes:\n  - {name: a, command: sleep, host: compute}\n");
+  const Deployment lab = load_deployment(file, "/nonexistent");
+  const std::string xml = lab_profiles_xml(lab, "workstation", source_dir() + "/config/dds/hx_profiles.xml");
+  using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+  in_child([&] {
+  const fdds::DomainParticipantQos client = profile_qos(xml, "hx_lab");
+  EXPECT_EQ(client.wire_protocol().builtin.discovery_config.discoveryProtocol, DiscoveryProtocol_t::CLIENT);
+  const auto& servers = client.wire_protocol().builtin.discovery_config.m_DiscoveryServers;
+  ASSERT_EQ(servers.size(), 2u);
+  std::ostringstream prefix0, prefix1;
+  prefix0 << servers.front().guidPrefix;
+  prefix1 << servers.back().guidPrefix;
+  EXPECT_EQ(prefix0.str(), "44.53.00.5f.45.50.52.4f.53.49.4d.41");
+  EXPECT_EQ(prefix1.str(), "44.53.01.5f.45.50.52.4f.53.49.4d.41");
+  EXPECT_EQ(addresses(servers.front().metatrafficUnicastLocatorList), (std::set<std::string>{"10.88.0.12"}));
+  EXPECT_EQ(servers.front().metatrafficUnicastLocatorList.begin()->port, 11811u);
+  EXPECT_EQ(profile_qos(xml, "hx_lab_observer").wire_protocol().builtin.discovery_config.discoveryProtocol,
+            DiscoveryProtocol_t::SUPER_CLIENT);
+  // The workstation runs server 1.
+  const fdds::DomainParticipantQos server = profile_qos(xml, "hx_lab_server");
+  EXPECT_EQ(server.wire_protocol().builtin.discovery_config.discoveryProtocol, DiscoveryProtocol_t::SERVER);
+  EXPECT_EQ(addresses(server.wire_protocol().builtin.metatrafficUnicastLocatorList),
+            (std::set<std::string>{"10.88.0.13"}));
+  });
+  // The devices host runs none.
+  EXPECT_EQ(lab_profiles_xml(lab, "devices", source_dir() + "/config/dds/hx_profiles.xml")
+                .find("profile_name=\"hx_lab_server\""),
+            std::string::npos);
+}
+
+TEST(LabProfiles, FirewallPortsFollowTheRtpsFormula) {
+  EXPECT_EQ(rtps_ports_text(0, 8).substr(0, 13), "UDP 7410-7425");
+  EXPECT_EQ(rtps_ports_text(2, 1).substr(0, 13), "UDP 7910-7911");
+}
+
+}  // namespace
+}  // namespace hx::launch

@@ -1,0 +1,135 @@
+// hx_peer_client — a third-party Fast DDS subscriber that knows nothing of
+// hx but the lab file's addresses: no hx library, no XML profile, Fast DDS's
+// own UDPv4 transport. It subscribes to hx/cable/state (idl/hx) for a while
+// and prints how many samples it got from which writer host.
+//
+//   hx_peer_client --peers 10.88.0.11,10.88.0.12,10.88.0.13 [--seconds 5]
+//   hx_peer_client --servers 10.88.0.12:11811,10.88.0.13:11811   (discovery-server mode)
+//
+// Used by tests/multihost_test.cc. Exit 0 when samples arrived, 1 otherwise.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hx/cablePubSubTypes.h"
+
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string item; std::getline(s, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+rtps::Locator_t udp(const std::string& address, uint32_t port) {
+  rtps::Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(l, address);
+  l.port = port;
+  return l;
+}
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: hx_peer_client (--peers A,B,... | --servers A:PORT,B:PORT,...) [--domain D] [--seconds S]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> peers, servers;
+  int domain = std::getenv("HX_DOMAIN") ? std::atoi(std::getenv("HX_DOMAIN")) : 0;
+  double seconds = 5.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) return usage();
+    if (a == "--peers") peers = split(argv[++i]);
+    else if (a == "--servers") servers = split(argv[++i]);
+    else if (a == "--domain") domain = std::atoi(argv[++i]);
+    else if (a == "--seconds") seconds = std::atof(argv[++i]);
+    else return usage();
+  }
+  if (peers.empty() == servers.empty()) return usage();
+
+  fdds::DomainParticipantQos qos;
+  qos.name("peer_client");
+  // UDP on every interface, no multicast: the metatraffic unicast locator
+  // 0.0.0.0 stands for every interface, and an explicit list keeps Fast DDS
+  // from adding its multicast default.
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.metatrafficUnicastLocatorList.push_back(udp("0.0.0.0", 0));
+  for (const std::string& p : peers) builtin.initialPeersList.push_back(udp(p, 0));
+  if (!servers.empty()) {
+    builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+    for (std::size_t id = 0; id < servers.size(); ++id) {
+      const std::size_t colon = servers[id].find(':');
+      if (colon == std::string::npos) return usage();
+      rtps::RemoteServerAttributes server;
+      char prefix[64];
+      std::snprintf(prefix, sizeof(prefix), "44.53.%02zx.5f.45.50.52.4f.53.49.4d.41", id);  // fast-discovery-server -i id
+      std::istringstream(prefix) >> server.guidPrefix;
+      server.metatrafficUnicastLocatorList.push_back(
+          udp(servers[id].substr(0, colon), static_cast<uint32_t>(std::atoi(servers[id].c_str() + colon + 1))));
+      builtin.discovery_config.m_DiscoveryServers.push_back(server);
+    }
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* participant = factory->create_participant(domain, qos);
+  if (!participant) {
+    std::fprintf(stderr, "hx_peer_client: cannot create a participant\n");
+    return 1;
+  }
+  fdds::TypeSupport type(new hx::CableStatePubSubType());
+  type.register_type(participant);
+  fdds::Topic* topic = participant->create_topic("hx/cable/state", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
+  rq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;  // the writer's (control_fast)
+  rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  rq.history().depth = 16;
+  fdds::DataReader* reader = subscriber->create_datareader(topic, rq);
+  unsigned long long received = 0, first_seq = 0, last_seq = 0;
+  std::string source;
+  const auto start = std::chrono::steady_clock::now();
+  double first_s = -1.0;
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < seconds) {
+    hx::CableState sample;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (received++ == 0) {
+        first_seq = sample.header().seq();
+        first_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      }
+      last_seq = sample.header().seq();
+      source = sample.header().source();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::printf("peer_client: %llu samples of hx/cable/state from '%s' (seq %llu..%llu), first after %.2f s\n", received,
+              source.c_str(), first_seq, last_seq, first_s);
+  participant->delete_contained_entities();
+  factory->delete_participant(participant);
+  return received > 0 ? 0 : 1;
+}
