@@ -7,13 +7,14 @@ find_package(fcl REQUIRED)
 find_package(assimp REQUIRED)
 
 hx_add_library(hx_scene
-  SOURCES src/scene_model.cc src/curve_query.cc src/contact.cc
+  SOURCES src/scene_model.cc src/isolated_import.cc src/curve_query.cc src/contact.cc
   DEPS hx_core_util hx_hand Eigen3::Eigen embree fcl spdlog::spdlog
   PRIVATE_DEPS assimp::assimp)
 
 hx_add_test(scene_model_test SOURCES test/scene_model_test.cc DEPS hx_scene)
 hx_add_test(curve_query_test SOURCES test/curve_query_test.cc DEPS hx_scene)
 hx_add_test(contact_test SOURCES test/contact_test.cc DEPS hx_scene)
+hx_add_test(isolated_import_test SOURCES test/isolated_import_test.cc DEPS hx_scene)
 
 if(HX_BUILD_BENCHMARKS)
   # Bullet is only the comparison baseline of the benchmark.

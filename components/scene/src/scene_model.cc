@@ -155,7 +155,7 @@ ImportedFile import_mesh_file(const std::string& path) {
 std::shared_ptr<const ImportedFile> MeshCache::get(const std::string& path) {
   for (const auto& f : files_)
     if (f->path == path) return f;
-  auto file = std::make_shared<const ImportedFile>(import_mesh_file(path));
+  auto file = std::make_shared<const ImportedFile>(import_mesh_file_isolated(path));
   spdlog::debug("scene: imported {} ({} meshes) in {:.3f} s", path, file->meshes.size(), file->import_seconds);
   files_.push_back(file);
   return file;

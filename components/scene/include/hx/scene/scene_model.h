@@ -90,6 +90,12 @@ class MeshCache {
 /// Imports one file with assimp (triangulated); throws std::runtime_error.
 ImportedFile import_mesh_file(const std::string& path);
 
+/// import_mesh_file in a child process (src/isolated_import.cc): a file that
+/// crashes assimp, or keeps it busy longer than `timeout_s`, throws
+/// std::runtime_error naming the file and the signal instead of ending the
+/// caller. What MeshCache (and so every scene load) uses.
+ImportedFile import_mesh_file_isolated(const std::string& path, double timeout_s = 300.0);
+
 /// Loads a scene YAML file. Throws hx::ConfigError naming the file (and the
 /// line and key) on a bad key, a missing mesh file or an assimp error.
 /// `cache` may be shared between loads (nullptr: a private cache).
