@@ -47,6 +47,12 @@ TEST(Deploy, ErrorsNameTheProblem) {
   EXPECT_EQ(code, 2) << out;
   EXPECT_NE(out.find("is a lab file (hosts: devices, compute, workstation): give --host NAME"), std::string::npos)
       << out;
+  // A host whose address this machine does not have is refused, before any DDS traffic.
+  out = run_capture(binary_dir() + "/hx launch " + source_dir() + "/config/deploy/three_hosts.yaml --host devices 2>&1",
+                    &code);
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("host 'devices' has the address 10.88.0.11, which is not on this machine"), std::string::npos)
+      << out;
 }
 
 }  // namespace

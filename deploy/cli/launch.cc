@@ -136,18 +136,24 @@ std::vector<std::string> local_addresses() {
 std::string choose_host(const launch::Deployment& lab, const std::string& wanted) {
   std::string names;
   for (const launch::LabHost& h : lab.hosts) names += (names.empty() ? "" : ", ") + h.name;
-  if (!wanted.empty()) {
-    lab.host(wanted);  // throws, naming the hosts
-    return wanted;
-  }
   const std::vector<std::string> mine = local_addresses();
+  std::string addresses;
+  for (const std::string& a : mine) addresses += (addresses.empty() ? "" : ", ") + a;
+  if (!wanted.empty()) {
+    // The profiles bind UDP to the host's address: on another machine the
+    // nodes would reach nobody (or the wrong network).
+    const std::string& address = lab.host(wanted).address;  // throws, naming the hosts
+    for (const std::string& a : mine)
+      if (a == address) return wanted;
+    throw ConfigError(lab.file + ": host '" + wanted + "' has the address " + address +
+                      ", which is not on this machine (" + addresses +
+                      "): start it on that host, or correct its address in the lab file");
+  }
   std::vector<std::string> matches;
   for (const launch::LabHost& h : lab.hosts)
     for (const std::string& a : mine)
       if (a == h.address) matches.push_back(h.name);
   if (matches.size() == 1) return matches[0];
-  std::string addresses;
-  for (const std::string& a : mine) addresses += (addresses.empty() ? "" : ", ") + a;
   throw ConfigError(lab.file + " is a lab file (hosts: " + names + "): give --host NAME; " +
                     (matches.empty() ? "no host's address is on this machine (" + addresses + ")"
                                      : "several hosts' addresses are on this machine"));
