@@ -1,7 +1,8 @@
 // The 8-string platform loop as real processes over the loopback profile
 // (issue 3's scenario tests): hx_cable_gateway (sim driver) + hx_tension_solver
 // (+ hx_demo_environment), the simulated user's hand driven by a scripted
-// trajectory written into a copy of config/cable/gateway.yaml. The figures come
+// trajectory written into a copy of config/cable/gateway.yaml, on the
+// gateway's lockstep clock (write_gateway_config says why). The figures come
 // from what only the simulation knows (hx/cable/sim_truth: the net string force
 // on the hand, the hand pose and radius) and from the gateway's hx/cable/state.
 //  - free space: hand moving at up to 1 m/s, zero-wrench optimum tensions:
@@ -188,11 +189,20 @@ struct Scene {
   double cylinder_coord(int k) const { return yaml["cylinder_centre_m"][k].as<double>(); }
 };
 
-/// config/cable/gateway.yaml with the platform path made absolute and the
-/// hand trajectory replaced; returns the written file.
+/// config/cable/gateway.yaml with the platform path made absolute, the
+/// lockstep clock and the hand trajectory replaced; returns the written file.
+/// Lockstep: these tests judge the closed-loop physics (the paper's figures),
+/// which must not depend on how this shared machine schedules four processes
+/// at 1 kHz. Under the realtime clock a host stall of a few ms (seen in CI:
+/// loops at 650 Hz, stalls up to 16 ms) drops commands, times the guard out
+/// and releases the wall; under lockstep the simulated platform waits for the
+/// answer to each state instead (cable_gateway_main.cc). The realtime loop's
+/// latency is measured by bench/ (docs/performance.md), its safety by
+/// bad_command_test and multihost_test.
 std::string write_gateway_config(const std::string& dir, const std::string& trajectory_yaml) {
   YAML::Node root = YAML::LoadFile(source_dir() + "/config/cable/gateway.yaml");
   root["gateway"]["platform"] = source_dir() + "/config/cable/platform.yaml";
+  root["gateway"]["clock"] = "lockstep";
   root["sim"]["hand"]["trajectory"] = YAML::Load(trajectory_yaml);
   YAML::Emitter out;
   out << root;
@@ -215,8 +225,13 @@ struct PlatformLoop {
                                    "--log-level", "warn"},
           domain, dir + "/demo_env.log");
     }
-    solver = std::make_unique<ChildProcess>("hx_tension_solver", std::vector<std::string>{"--log-level", "warn"}, domain,
-                                            dir + "/solver.log");
+    // Lockstep for the solver too: it waits for the environment's wrench
+    // answering each state (not 500 us), and a stalled environment is not
+    // taken for a gone one (free space) before 1 s.
+    solver = std::make_unique<ChildProcess>(
+        "hx_tension_solver",
+        std::vector<std::string>{"--wrench-budget-us", "50000", "--wrench-timeout-ms", "1000", "--log-level", "warn"},
+        domain, dir + "/solver.log");
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     gateway = std::make_unique<ChildProcess>(
         "hx_cable_gateway", std::vector<std::string>{"--config", gateway_config, "--mode", mode, "--log-level", "warn"},
@@ -457,10 +472,11 @@ WallFigures run_wall(int domain, const std::string& label) {
 }
 
 TEST(CableScenario, WallPenetrationAtMost1mmWithoutOscillationRadiusLockedAt85mm) {
-  // A safety timeout (a > 5 ms gap in the 1 kHz commands: a process was
-  // descheduled on this shared machine) drops the wall for a few ms; such a
-  // run is reported and repeated once, on another domain, and the run with
-  // fewer timeouts is judged (the figures must hold in it all the same).
+  // A safety timeout drops the wall for a few ms. Under the lockstep clock
+  // it takes five expired 100 ms waits in a row (a process stalled for half a
+  // second); such a run is reported and repeated once, on another domain,
+  // and the run with fewer timeouts is judged (the figures must hold in it
+  // all the same).
   WallFigures f = run_wall(102, "run1");
   if (f.timeouts > 0) {
     std::printf("[cable wall] disturbed run: %llu safety timeouts; repeating once\n",
@@ -678,9 +694,10 @@ TEST(CableScenario, KillingTheSolverBringsTheGatewayToTminWithinTheTimeoutPlus10
   for (double c : before.commanded_n()) max_commanded_before = std::max(max_commanded_before, c);
   const uint64_t timeouts_before = before.command_timeouts();
   const std::size_t states_before = recorder.states.size();
-  const int64_t kill_ns = hx::realtime_ns();  // writer stamps are CLOCK_REALTIME
+  const int64_t kill_ns = hx::monotonic_ns();  // wall clock (the stamps are the simulation's)
+  const double kill_sim_s = recorder.truths.back().truth.sim_time_s();
   loop.solver->signal(SIGKILL);
-  recorder.record_for(1.0);
+  ASSERT_TRUE(recorder.record_until_sim_time(kill_sim_s + 1.0, 20.0)) << loop.logs();
   EXPECT_EQ(loop.solver->wait(std::chrono::seconds(2)), 128 + SIGKILL);
   EXPECT_TRUE(loop.gateway->running()) << loop.logs();
   loop.stop();
@@ -689,24 +706,26 @@ TEST(CableScenario, KillingTheSolverBringsTheGatewayToTminWithinTheTimeoutPlus10
 
   // The gateway's view: the last cycle at which commands_accepted grew. If
   // samples were missed before it, the earlier received state's stamp is used
-  // (overestimates the delay, never underestimates it).
+  // (overestimates the delay, never underestimates it). Times are the state
+  // stamps: the simulation's clock (lockstep), which the guard runs on.
   const auto& states = recorder.states;
   ASSERT_GT(states.size(), states_before + 500);
   const uint64_t final_accepted = states.back().state.commands_accepted();
-  int64_t last_accept_ns = 0;
+  int64_t last_accept_ns = 0, last_accept_received_ns = 0;
   std::size_t last_accept_index = 0;
   for (std::size_t i = 1; i < states.size(); ++i) {
     if (states[i].state.commands_accepted() == final_accepted &&
         states[i - 1].state.commands_accepted() < final_accepted) {
       last_accept_ns = states[i - 1].state.header().stamp_ns();
+      last_accept_received_ns = states[i - 1].received_ns;
       last_accept_index = i;
       break;
     }
   }
   ASSERT_NE(last_accept_ns, 0) << "no change of commands_accepted seen";
-  int64_t last_command_stamp_ns = 0;  // the solver's own stamp of its last command
+  int64_t last_command_received_ns = 0;  // the solver's last command, received here
   for (const CommandRecord& c : recorder.commands)
-    last_command_stamp_ns = std::max<int64_t>(last_command_stamp_ns, c.command.header().stamp_ns());
+    last_command_received_ns = std::max<int64_t>(last_command_received_ns, c.received_ns);
   int64_t commanded_min_ns = 0, measured_min_ns = 0, safe_ns = 0;
   double worst_commanded_after = 0, worst_measured_after = 0, lowest_measured = 1e9, highest_measured = 0;
   for (std::size_t i = last_accept_index; i < states.size(); ++i) {
@@ -736,10 +755,10 @@ TEST(CableScenario, KillingTheSolverBringsTheGatewayToTminWithinTheTimeoutPlus10
   const double safe_ms = (safe_ns - last_accept_ns) * 1e-6;
   const double commanded_ms = (commanded_min_ns - last_accept_ns) * 1e-6;
   const double measured_ms = (measured_min_ns - last_accept_ns) * 1e-6;
-  const double kill_ms = (kill_ns - last_accept_ns) * 1e-6;
-  std::printf("[cable safety] before the kill: commanded max %.2f N (Tmin %.2f N); last command accepted by the "
-              "gateway %.1f ms before the kill (solver's last command stamp %.1f ms before it)\n",
-              max_commanded_before, limits.tension_min_n, -kill_ms, (kill_ns - last_command_stamp_ns) * 1e-6);
+  const double kill_ms = (kill_ns - last_accept_received_ns) * 1e-6;
+  std::printf("[cable safety] before the kill: commanded max %.2f N (Tmin %.2f N); wall clock: the state of the last "
+              "command's cycle received %.1f ms before the kill, the solver's last command %.1f ms before it\n",
+              max_commanded_before, limits.tension_min_n, -kill_ms, (kill_ns - last_command_received_ns) * 1e-6);
   std::printf("[cable safety] after the last accepted command: mode SAFE %.1f ms, every commanded_n within 0.05 N of "
               "Tmin %.1f ms, and every measured tension_n within 0.25 N too %.1f ms (timeout 5 ms + 10 ms = 15 ms); "
               "afterwards worst |commanded - Tmin| %.3f N, |measured - Tmin| %.3f N; timeouts %llu -> %llu\n",

@@ -17,9 +17,18 @@
 // command's arrival (answer_latency_p50_us / _p99_us in ComponentStatus and
 // `hx status`), and counts the cycles that start without the answer to the
 // previous cycle's state (stale_cycles; stale_permille over the last second).
+//
+// gateway.clock: lockstep (sim driver): while commands flow, a cycle first
+// waits (up to lockstep_wait_ms) for the command answering the previous
+// state; the cycle's time (the guard's timeout and slew, the state's stamp)
+// is the simulation's, start + cycles * period. A stalled host pauses the
+// simulated platform instead of starving its loop. realtime (the default):
+// the wall clock, as a real device.
 #include <spdlog/spdlog.h>
 
 #include <array>
+#include <chrono>
+#include <condition_variable>
 
 #include "cable_messages.h"
 #include "hx/cable_gateway/cable_gateway.h"
@@ -70,7 +79,11 @@ class CableGatewayNode final : public hx::Component {
         rejected_(node.metric("rejected")),
         driver_errors_(node.metric("driver_errors")),
         stale_cycles_(node.metric("stale_cycles")),
-        stale_permille_(node.metric("stale_permille")) {
+        stale_permille_(node.metric("stale_permille")),
+        lockstep_(config.gateway.lockstep),
+        lockstep_wait_ns_(config.gateway.lockstep_wait_ns),
+        period_ns_(node.period_ns()),
+        lockstep_waits_expired_(node.metric("lockstep_waits_expired")) {
     const gw::ConfigureResult configured =
         gateway_.configure(config.gateway.driver_section, hx::monotonic_ns());
     if (!configured.ok) throw hx::ConfigError(configured.message);
@@ -79,31 +92,39 @@ class CableGatewayNode final : public hx::Component {
     // A simulated device also says what only it knows.
     if (gateway_.driver().ground_truth()) truth_out_ = &output(hx::topics::kCableSimTruth);
     input(hx::topics::kCableCommand, [this](const hx::CableCommand& c, const hx::Received& r) { on_command(c, r); });
-    spdlog::info("{} running: driver {}, {} mode, {} Hz, timeout {} ms", name(), config.gateway.driver_name,
+    spdlog::info("{} running: driver {}, {} mode, {} Hz, timeout {} ms, {} clock", name(), config.gateway.driver_name,
                  config.mode == gw::ControlMode::hybrid ? "hybrid" : "position_only", config.gateway.cycle_rate_hz,
-                 config.gateway.safety.command_timeout_ns / 1e6);
+                 config.gateway.safety.command_timeout_ns / 1e6, lockstep_ ? "lockstep (simulation)" : "realtime");
   }
 
   bool periodic() const override { return true; }
   /// Every string to Tmin under tension control before the process exits.
   void deactivate() override { gateway_.deactivate(hx::monotonic_ns()); }
 
-  void cycle(int64_t now) override {
+  void cycle(int64_t wall_now) override {
+    const int64_t now = device_time(wall_now);
     // What the command input left since the last cycle (held only for the copy).
     bool have_command = false, commands_seen = false;
     uint64_t answered_seq = 0;
     int64_t state_published_ns = 0;
-    with(default_strand(), [&] {
+    {
+      std::unique_lock<std::mutex> lock(default_strand().mutex());
+      if (lockstep_ && commands_seen_ && state_out_.last_seq() > 0 && !gateway_.safety_counters().timed_out) {
+        const uint64_t previous = state_out_.last_seq();
+        if (!answered_.wait_for(lock, std::chrono::nanoseconds(lockstep_wait_ns_),
+                                [&] { return answered_seq_ >= previous; }))
+          lockstep_waits_expired_.store(static_cast<double>(++lockstep_expired_total_), std::memory_order_relaxed);
+      }
       have_command = mailbox_full_;
       if (have_command) {
         command_ = mailbox_;
         const Published& p = published_[command_.cable_state_seq() % published_.size()];
-        state_published_ns = p.seq == command_.cable_state_seq() ? p.ns : 0;
+        state_published_ns = p.seq == command_.cable_state_seq() ? p.device_ns : 0;
       }
       mailbox_full_ = false;
       answered_seq = answered_seq_;
       commands_seen = commands_seen_;
-    });
+    }
     if (have_command) {
       gw::from_message(command_, setpoint_);
       setpoint_.reference_stamp_ns = state_published_ns;  // the age of its position reference
@@ -118,10 +139,10 @@ class CableGatewayNode final : public hx::Component {
         stale_cycles_.store(static_cast<double>(++stale_cycles_total_), std::memory_order_relaxed);
       }
     }
-    if (now - window_start_ns_ >= 1'000'000'000) {
+    if (wall_now - window_start_ns_ >= 1'000'000'000) {
       stale_permille_.store(window_cycles_ ? 1000.0 * window_stale_ / window_cycles_ : 0.0, std::memory_order_relaxed);
       window_cycles_ = window_stale_ = 0;
-      window_start_ns_ = now;
+      window_start_ns_ = wall_now;
     }
 
     const gw::CycleResult result = gateway_.cycle(now, reading_);
@@ -144,11 +165,14 @@ class CableGatewayNode final : public hx::Component {
     // Its publication time, before the write: the answer may arrive before write() returns.
     const uint64_t seq = state_out_.last_seq() + 1;
     const int64_t published_ns = hx::monotonic_ns();
-    with(default_strand(), [&] { published_[seq % published_.size()] = {seq, published_ns}; });
-    state_out_.write(state_);
+    with(default_strand(), [&] { published_[seq % published_.size()] = {seq, published_ns, now}; });
+    // realtime: stamped now; lockstep: on the simulation's clock.
+    const int64_t stamp_ns = lockstep_ ? realtime_start_ns_ + (now - device_start_ns_) : 0;
+    state_out_.write(state_, stamp_ns);
     timeouts_.store(static_cast<double>(counters.timeouts), std::memory_order_relaxed);
     rejected_.store(static_cast<double>(counters.commands_rejected_non_finite), std::memory_order_relaxed);
-    if (truth_out_) publish_truth();
+    if (truth_out_) publish_truth(stamp_ns);
+    ++cycles_;
   }
 
  private:
@@ -157,6 +181,17 @@ class CableGatewayNode final : public hx::Component {
     if (!driver)
       throw hx::ConfigError(config.config_file + ": unknown driver '" + config.gateway.driver_name + "' (known: sim)");
     return driver;
+  }
+
+  /// The cycle's time: the wall clock, or (lockstep) the simulation's,
+  /// monotonic from the first cycle on at one period per cycle.
+  int64_t device_time(int64_t wall_now) {
+    if (!lockstep_) return wall_now;
+    if (cycles_ == 0) {
+      device_start_ns_ = wall_now;
+      realtime_start_ns_ = hx::realtime_ns();
+    }
+    return device_start_ns_ + static_cast<int64_t>(cycles_) * period_ns_;
   }
 
   /// In the middleware's thread: keep the newest command for the next cycle, time its answer.
@@ -169,11 +204,14 @@ class CableGatewayNode final : public hx::Component {
     if (seq != 0 && p.seq == seq) {
       latency_.record(received.receive_ns - p.ns);
       if (command.wrench_fresh()) haptic_latency_.record(received.receive_ns - p.ns);  // carries the scene's wrench for it
-      if (seq > answered_seq_) answered_seq_ = seq;
+      if (seq > answered_seq_) {
+        answered_seq_ = seq;
+        if (lockstep_) answered_.notify_one();  // the cycle may be waiting for it
+      }
     }
   }
 
-  void publish_truth() {
+  void publish_truth(int64_t stamp_ns) {
     const gw::SimDiagnostics& d = *gateway_.driver().ground_truth();
     truth_.sim_time_s(d.sim_time_s);
     to_pose(d.hand_pose, truth_.world_from_hand());
@@ -185,12 +223,13 @@ class CableGatewayNode final : public hx::Component {
     hx::to_msg(d.felt.moment_nm, truth_.felt_moment_nm());
     truth_.felt_grasp_force_n(d.felt.grasp_force_n);
     for (int i = 0; i < gw::kStringCount; ++i) truth_.true_tension_n()[i] = d.true_tensions_n[i];
-    truth_out_->write(truth_);
+    truth_out_->write(truth_, stamp_ns);
   }
 
   struct Published {
     uint64_t seq = 0;
-    int64_t ns = 0;
+    int64_t ns = 0;         // monotonic, when written (answer latency)
+    int64_t device_ns = 0;  // the cycle's time (the age of a command's position reference)
   };
 
   gw::CableGateway gateway_;
@@ -210,6 +249,14 @@ class CableGatewayNode final : public hx::Component {
   bool commands_seen_ = false;
   uint64_t answered_seq_ = 0;
   std::array<Published, 64> published_{};
+  std::condition_variable answered_;  // on_command -> a lockstep cycle waiting for its answer
+  // Lockstep.
+  const bool lockstep_;
+  const int64_t lockstep_wait_ns_;
+  const int64_t period_ns_;
+  std::atomic<double>& lockstep_waits_expired_;
+  uint64_t lockstep_expired_total_ = 0, cycles_ = 0;
+  int64_t device_start_ns_ = 0, realtime_start_ns_ = 0;
   // The cycle's.
   hx::CableCommand command_;
   gw::CableSetpoint setpoint_;

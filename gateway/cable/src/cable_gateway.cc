@@ -17,7 +17,7 @@ Platform load_platform(const hx::ConfigNode& node) {
 GatewayConfig load_gateway_config(const std::string& path) {
   const hx::ConfigNode root = hx::load_config(path);
   const hx::ConfigNode gateway = root.child("gateway");
-  gateway.expect_only_keys({"platform", "driver", "cycle_rate_hz", "safety"});
+  gateway.expect_only_keys({"platform", "driver", "cycle_rate_hz", "clock", "lockstep_wait_ms", "safety"});
   std::string platform_path = gateway.get<std::string>("platform");
   if (!platform_path.empty() && platform_path[0] != '/') {
     platform_path = (std::filesystem::path(path).parent_path() / platform_path).string();
@@ -31,6 +31,14 @@ GatewayConfig load_gateway_config(const std::string& path) {
                                              : load_safety_params(hx::parse_config("{}", path), platform.geometry),
                        gateway.get_in_range_or<double>("cycle_rate_hz", 10.0, 10000.0, 1000.0), driver_name,
                        root.child(driver_name)};
+  const std::string clock = gateway.get_or<std::string>("clock", "realtime");
+  if (clock != "realtime" && clock != "lockstep")
+    gateway.child("clock").fail("unknown clock '" + clock + "' (known: realtime, lockstep)");
+  config.lockstep = clock == "lockstep";
+  if (config.lockstep && driver_name != "sim")
+    gateway.child("clock").fail("clock: lockstep needs driver: sim (a real device does not wait)");
+  config.lockstep_wait_ns =
+      static_cast<std::int64_t>(gateway.get_in_range_or<double>("lockstep_wait_ms", 1.0, 10000.0, 100.0) * 1e6);
   return config;
 }
 

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <random>
 
 namespace hx::cable_gateway {
@@ -260,6 +261,32 @@ TEST(SimDriverTest, RepoConfigRunsThroughGateway) {  // config/cable/gateway.yam
   EXPECT_EQ(reading.stamp_ns, 1999 * kMs);  // read before the cycle's write
   ASSERT_NE(gateway.driver().ground_truth(), nullptr);  // the sim says what only it knows
   EXPECT_TRUE(tension::pose_inside_frame(config.platform.geometry, gateway.driver().ground_truth()->hand_pose));
+}
+
+// gateway.clock: realtime by default; lockstep parsed; a bad value names file:line and the value.
+TEST(SimDriverTest, GatewayClockIsRealtimeUnlessLockstepAndABadOneIsNamed) {
+  const std::string repo = source_dir() + "/config/cable/gateway.yaml";
+  EXPECT_FALSE(load_gateway_config(repo).lockstep);
+  const std::string dir = ::testing::TempDir();
+  auto write = [&](const std::string& name, const std::string& gateway_keys) {
+    const std::string path = dir + "/" + name;
+    std::ofstream(path) << "gateway:\n  platform: " << source_dir() << "/config/cable/platform.yaml\n  driver: sim\n"
+                        << gateway_keys << "sim: {}\n";
+    return path;
+  };
+  const GatewayConfig lockstep = load_gateway_config(write("lockstep.yaml", "  clock: lockstep\n  lockstep_wait_ms: 20\n"));
+  EXPECT_TRUE(lockstep.lockstep);
+  EXPECT_EQ(lockstep.lockstep_wait_ns, 20'000'000);
+  const std::string bad = write("bad_clock.yaml", "  clock: wallclock\n");
+  try {
+    load_gateway_config(bad);
+    ADD_FAILURE() << "clock: wallclock accepted";
+  } catch (const hx::ConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(bad + ":4"), std::string::npos) << message;
+    EXPECT_NE(message.find("'wallclock'"), std::string::npos) << message;
+  }
+  EXPECT_THROW(load_gateway_config(write("bad_wait.yaml", "  clock: lockstep\n  lockstep_wait_ms: 0\n")), hx::ConfigError);
 }
 
 TEST(SimDriverTest, GatewayTimeoutRampsUnitsToTmin) {  // safe state on the simulated units

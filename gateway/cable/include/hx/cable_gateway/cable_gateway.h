@@ -19,10 +19,19 @@ struct GatewayConfig {
   double cycle_rate_hz = 1000.0;
   std::string driver_name;          // "sim"
   hx::ConfigNode driver_section;    // the section named driver_name
+  /// clock: lockstep (sim driver only). The gateway's clock is the
+  /// simulation's: while commands flow, each cycle waits (up to
+  /// lockstep_wait_ns of wall time) for the command answering the previous
+  /// state, and the cycle's time (guard, stamps) is start + cycles * period.
+  /// A stalled host then pauses the simulated device instead of starving its
+  /// loop; closed-loop physics (the scenario tests) do not depend on the
+  /// machine's load. clock: realtime (the default) is a real device's clock.
+  bool lockstep = false;
+  std::int64_t lockstep_wait_ns = 100'000'000;
 };
 
 /// Reads config/cable/gateway.yaml: `gateway: {platform, driver,
-/// cycle_rate_hz, safety}` and the driver's section. The platform path is
+/// cycle_rate_hz, clock, lockstep_wait_ms, safety}` and the driver's section. The platform path is
 /// relative to the gateway file. Throws hx::ConfigError naming file:line.
 GatewayConfig load_gateway_config(const std::string& path);
 
