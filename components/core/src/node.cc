@@ -6,8 +6,10 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "hx/core/clock.h"
 #include "hx/core/config.h"
@@ -72,6 +74,34 @@ void use_realtime_priority(const std::string& name, int priority) {
   }
 }
 
+/// The shutdown budget. Once a stop is requested, a node that has not
+/// exited within kShutdownBudgetS exits anyway (SIGALRM, exit code 3). Why:
+/// a node stopped by its supervisor's death (PR_SET_PDEATHSIG) after its
+/// network namespace was removed was seen spinning in the middleware's
+/// teardown at SCHED_FIFO for 40 minutes, with nobody left to kill it.
+constexpr unsigned kShutdownBudgetS = 10;
+char g_shutdown_message[160];
+std::size_t g_shutdown_message_length = 0;
+
+extern "C" void on_shutdown_overrun(int) {
+  // Async-signal-safe: write(2) and _exit(2) only.
+  ssize_t ignored = write(STDERR_FILENO, g_shutdown_message, g_shutdown_message_length);
+  (void)ignored;
+  _exit(3);
+}
+
+void arm_shutdown_budget(const std::string& name) {
+  std::snprintf(g_shutdown_message, sizeof(g_shutdown_message),
+                "%s: shutdown did not finish within %u s of the stop request; exiting (code 3)\n", name.c_str(),
+                kShutdownBudgetS);
+  g_shutdown_message_length = std::strlen(g_shutdown_message);
+  struct sigaction action {};
+  action.sa_handler = on_shutdown_overrun;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGALRM, &action, nullptr);
+  alarm(kShutdownBudgetS);
+}
+
 }  // namespace
 
 void run_node_main(const char* program, const std::function<int()>& body) {
@@ -110,6 +140,7 @@ NodeRuntime::NodeRuntime(const NodeOptions& options) : options_(options) {
 }
 
 NodeRuntime::~NodeRuntime() {
+  arm_shutdown_budget(options_.name);  // the middleware's teardown too (again if the status thread did)
   status_thread_stop_.store(true);
   if (status_thread_.joinable()) status_thread_.join();
   publish_status(static_cast<uint8_t>(NodeState::kStopping));
@@ -146,10 +177,15 @@ std::atomic<double>& NodeRuntime::metric(const std::string& name) {
 void NodeRuntime::status_thread_main() {
   const int64_t start_ns = monotonic_ns();
   int64_t next_ns = start_ns + 1'000'000'000;
+  bool shutdown_budget_armed = false;
   while (!status_thread_stop_.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const int64_t now = monotonic_ns();
     if (options_.duration_s > 0.0 && now - start_ns >= static_cast<int64_t>(options_.duration_s * 1e9)) request_stop();
+    if (stop_requested() && !shutdown_budget_armed) {
+      arm_shutdown_budget(options_.name);
+      shutdown_budget_armed = true;
+    }
     if (now < next_ns) continue;
     next_ns += 1'000'000'000;
     if (next_ns < now) next_ns = now + 1'000'000'000;
