@@ -94,6 +94,9 @@ class NetLab {
 
  private:
   static void remove() {
+    // Nothing of a failed run outlives its hosts (a launcher killed by the
+    // test leaves its nodes to stop by themselves: PR_SET_PDEATHSIG).
+    for (const auto& [name, a] : kHosts) sh("ip netns pids " + ns_of(name) + " 2>/dev/null | xargs -r kill -9");
     for (const auto& [name, a] : kHosts) sh("ip netns del " + ns_of(name) + " 2>/dev/null");
     sh("ip netns del " + ns_of("switch") + " 2>/dev/null");
   }
@@ -157,9 +160,13 @@ std::map<std::string, YAML::Node> status_on(pid_t launcher, const std::string& d
   return out;
 }
 
+/// A value of a component's status; 0 when absent, NaN when not a number
+/// (hx status --json writes a non-finite value as "nan" / "inf").
 double value_of(const YAML::Node& component, const std::string& name) {
   const YAML::Node v = component["values"][name];
-  return v ? v.as<double>() : 0.0;
+  if (!v) return 0.0;
+  double d = NAN;
+  return YAML::convert<double>::decode(v, d) ? d : NAN;
 }
 
 /// The commands a gateway has taken, from its newest state sample
@@ -387,11 +394,15 @@ TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
     std::this_thread::sleep_for(std::chrono::milliseconds(700));
     const auto now = status_on(ws, dir, "workstation", kDomain);
     if (!now.count("cable_gateway") || !now.count("dexmo_gateway")) continue;
+    // A non-finite value (hx status writes "nan") is left out of the medians.
+    auto keep = [&](const std::string& name, double value) {
+      if (std::isfinite(value)) latency[name].push_back(value);
+    };
     for (const char* v : {"answer_latency_p50_us", "answer_latency_p99_us", "haptic_latency_p50_us",
                           "haptic_latency_p99_us", "stale_permille"})
-      latency[std::string("cable ") + v].push_back(value_of(now.at("cable_gateway"), v));
+      keep(std::string("cable ") + v, value_of(now.at("cable_gateway"), v));
     for (const char* v : {"answer_latency_p50_us", "answer_latency_p99_us"})
-      latency[std::string("glove ") + v].push_back(value_of(now.at("dexmo_gateway"), v));
+      keep(std::string("glove ") + v, value_of(now.at("dexmo_gateway"), v));
   }
   for (const auto& [name, values] : latency)
     std::printf("[multihost] across hosts, %s: median of %zu windows %.0f (max %.0f)\n", name.c_str(), values.size(),
@@ -437,7 +448,8 @@ TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
 
   // Partition: devices <-> compute, 5 s.
   std::map<std::string, pid_t> pids;
-  s = status_on(ws, dir, "workstation", kDomain);
+  // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
+  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
   for (const std::string& c : kComponents) pids[c] = s[c]["pid"].as<pid_t>();
   const int64_t cut_ns = realtime_ns();
   net_->cut("devices", "compute", true);
@@ -445,7 +457,8 @@ TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
   net_->cut("devices", "compute", false);
   const int64_t healed_ns = realtime_ns();
   std::this_thread::sleep_for(std::chrono::seconds(4));
-  s = status_on(ws, dir, "workstation", kDomain);
+  // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
+  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
   for (const std::string& c : kComponents) {
     ASSERT_TRUE(s.count(c)) << c << " is gone after the partition";
     EXPECT_EQ(s[c]["pid"].as<pid_t>(), pids[c]) << c << " was restarted by the partition";
@@ -459,7 +472,8 @@ TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
   };
   std::vector<Crash> crashes;
   for (const char* c : {"tension_solver", "scene_service", "lookup_service"}) {
-    s = status_on(ws, dir, "workstation", kDomain);
+    // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
+    ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
     ASSERT_TRUE(s.count(c));
     const pid_t pid = s[c]["pid"].as<pid_t>();
     const double accepted_cable = accepted_on(ws, dir, "workstation", kDomain, "hx/cable/state");
@@ -492,7 +506,8 @@ TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
         << "the loops did not resume after " << c << " was killed";
     crashes.push_back({c, killed_ns, restarted_ms});
   }
-  s = status_on(ws, dir, "workstation", kDomain);
+  // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
+  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
   EXPECT_EQ(s["cable_gateway"]["pid"].as<pid_t>(), pids["cable_gateway"]);
   EXPECT_EQ(s["dexmo_gateway"]["pid"].as<pid_t>(), pids["dexmo_gateway"]);
   for (const char* c : {"tension_solver", "scene_service", "lookup_service"}) EXPECT_EQ(value_of(s[c], "restarts"), 1.0);
@@ -596,8 +611,9 @@ TEST_F(MultiHost, DiscoveryServersServeTheToolsAndAThirdPartyAndSurviveAKill) {
   ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s))
       << describe(s) << "\n" << read_file(dir + "/compute.log") << read_file(dir + "/devices.log") << read_file(dir + "/workstation.log");
   // The compute host sees the whole lab too (a server's own host's clients).
-  const auto from_compute = status_on(pid_of("compute"), dir, "compute", kDomain);
-  EXPECT_TRUE(all_running(from_compute)) << "hx status on the compute host does not see the lab";
+  std::map<std::string, YAML::Node> from_compute;
+  EXPECT_TRUE(wait_for_lab(dir, "compute", kDomain, from_compute))
+      << "hx status on the compute host does not see the lab; " << describe(from_compute);
   expect_every_topic(ws, dir, "workstation", kDomain);
   int code = -1;
   std::string out = run_capture(on_host(ws, dir, "workstation",

@@ -1,4 +1,5 @@
 // hx status: a table of the ComponentStatus of every node on the domain.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -31,6 +32,16 @@ std::string json_escape(const std::string& s) {
   return out;
 }
 
+/// A JSON number, or for a non-finite value the string "nan" / "inf" /
+/// "-inf" as hx echo --json writes it (JSON has no NaN).
+std::string json_number(double v, const char* format = "%.6g") {
+  if (std::isnan(v)) return "\"nan\"";
+  if (std::isinf(v)) return v > 0 ? "\"inf\"" : "\"-inf\"";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
 struct StatusOptions {
   DomainOptions domain;
   double timeout_s = 2.5;
@@ -61,15 +72,18 @@ int print_status_table(const DomainOptions& domain, double timeout_s, bool json,
     std::cout << "[";
     bool first = true;
     for (const auto& [key, c] : latest) {
-      std::printf("%s{\"component\":\"%s\",\"host\":\"%s\",\"pid\":%u,\"state\":\"%s\",\"target_rate_hz\":%.3f,"
-                  "\"rate_hz\":%.3f,\"jitter_p50_us\":%.1f,\"jitter_p99_us\":%.1f,\"jitter_max_us\":%.1f,"
+      std::printf("%s{\"component\":\"%s\",\"host\":\"%s\",\"pid\":%u,\"state\":\"%s\",\"target_rate_hz\":%s,"
+                  "\"rate_hz\":%s,\"jitter_p50_us\":%s,\"jitter_p99_us\":%s,\"jitter_max_us\":%s,"
                   "\"cycles\":%llu,\"deadline_misses\":%llu,\"input_deadline_misses\":%llu,\"last_error\":\"%s\",\"values\":{",
-                  first ? "" : ",", c.name().c_str(), c.host().c_str(), c.pid(), state_name(c.state()),
-                  c.target_rate_hz(), c.loop_rate_hz(), c.jitter_p50_us(), c.jitter_p99_us(), c.jitter_max_us(),
+                  first ? "" : ",", json_escape(c.name().to_string()).c_str(), json_escape(c.host().to_string()).c_str(),
+                  c.pid(), state_name(c.state()), json_number(c.target_rate_hz(), "%.3f").c_str(),
+                  json_number(c.loop_rate_hz(), "%.3f").c_str(), json_number(c.jitter_p50_us(), "%.1f").c_str(),
+                  json_number(c.jitter_p99_us(), "%.1f").c_str(), json_number(c.jitter_max_us(), "%.1f").c_str(),
                   static_cast<unsigned long long>(c.cycles()), static_cast<unsigned long long>(c.deadline_misses()),
                   static_cast<unsigned long long>(c.input_deadline_misses()), json_escape(c.last_error().to_string()).c_str());
       for (std::size_t i = 0; i < c.values().size(); ++i)
-        std::printf("%s\"%s\":%.6g", i ? "," : "", c.values()[i].name().c_str(), c.values()[i].value());
+        std::printf("%s\"%s\":%s", i ? "," : "", json_escape(c.values()[i].name().to_string()).c_str(),
+                    json_number(c.values()[i].value()).c_str());
       std::printf("}}");
       first = false;
     }
