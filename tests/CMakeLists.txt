@@ -42,6 +42,16 @@ if(TARGET hx_scene_service AND TARGET hx_lookup_service AND TARGET hx_cable_gate
                    hx_dexmo_gateway_node)
 endif()
 
+if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver)
+  # DDS Security: hx security init/add, a secure platform loop, outsiders refused, domains 140-143. ctest -L security.
+  hx_add_test(security_test SOURCES security_test.cc DEPS hx_core LABELS security TIMEOUT 300)
+  if(TARGET security_test)
+    target_include_directories(security_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(security_test PROPERTIES RUN_SERIAL TRUE)
+    add_dependencies(security_test hx hx_cable_gateway_node hx_tension_solver)
+  endif()
+endif()
+
 # hx deploy: systemd units checked by systemd-analyze, lab file errors.
 hx_add_integration_test(deploy_test SOURCES deploy_test.cc)
 add_dependencies(deploy_test hx)

@@ -7,8 +7,8 @@ hx_add_library(hx_core_util
 # hx_core: the DDS runtime of every node (participant from config/dds, typed
 # and raw endpoints, ComponentStatus at 1 Hz, CLI options).
 hx_add_library(hx_core
-  SOURCES src/participant.cc src/raw.cc src/node.cc src/topics.cc src/component.cc
-  DEPS hx_core_util hx_idl fastrtps fastcdr tinyxml2::tinyxml2 CLI11::CLI11 Eigen3::Eigen)
+  SOURCES src/participant.cc src/raw.cc src/node.cc src/topics.cc src/component.cc src/security.cc
+  DEPS hx_core_util hx_idl fastrtps fastcdr tinyxml2::tinyxml2 CLI11::CLI11 Eigen3::Eigen OpenSSL::Crypto)
 target_compile_definitions(hx_core PRIVATE
   HX_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml")
 

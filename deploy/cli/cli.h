@@ -26,6 +26,7 @@ void add_deploy_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
+void add_security_command(CLI::App& app);
 
 /// The directory of the running hx executable (where its sibling nodes are).
 std::string executable_directory();

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "hx/core/security.h"
 #include "hx/core/stop.h"
 
 namespace hx::cli {
@@ -36,6 +37,7 @@ void add_domain_options(CLI::App& app, DomainOptions& options) {
   app.add_option("--dds-participant", options.participant_profile,
                  "Participant profile in that file (default: hx_lab when the file is generated from a lab file, "
                  "else hx_loopback)");
+  security::add_security_options(app, "observer");
 }
 
 std::string executable_directory() {
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
   hx::cli::add_record_command(app);
   hx::cli::add_info_command(app);
   hx::cli::add_replay_command(app);
+  hx::cli::add_security_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,6 +14,7 @@
 #include "hx/core/clock.h"
 #include "hx/core/config.h"
 #include "hx/core/logging.h"
+#include "hx/core/security.h"
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
 #include "hx/diagnosticsPubSubTypes.h"
@@ -41,6 +42,7 @@ void add_node_options(CLI::App& app, NodeOptions& options) {
   if (options.rate_hz > 0.0)
     app.add_option("--rate", options.rate_hz, "Loop rate in Hz")->capture_default_str()->check(CLI::Range(0.1, 20000.0));
   app.add_option("--domain", options.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
+  security::add_security_options(app, "this node's name");
   app.add_option("--dds-profiles", options.profiles_file,
                  "Fast DDS XML profiles file (default: $HX_DDS_PROFILES or " + default_profiles_file() + ")");
   app.add_option("--dds-participant", options.participant_profile,
@@ -119,6 +121,8 @@ void run_node_main(const char* program, const std::function<int()>& body) {
 }
 
 NodeRuntime::NodeRuntime(const NodeOptions& options) : options_(options) {
+  // Every participant of a secure node (the recorder has two) uses its identity.
+  if (std::getenv("HX_SECURITY_DIR")) setenv("HX_SECURITY_IDENTITY", options_.name.c_str(), 0);
   setup_logging(options_.name, options_.log_level);
   install_stop_handler();
   use_realtime_priority(options_.name, options_.priority);

@@ -5,7 +5,10 @@
 #include <tinyxml2.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+
+#include "hx/core/security.h"
 
 #ifndef HX_DEFAULT_PROFILES_FILE
 #define HX_DEFAULT_PROFILES_FILE "config/dds/hx_profiles.xml"
@@ -92,12 +95,23 @@ Participant::Participant(const ParticipantOptions& options, dds::DomainParticipa
   if (factory->get_participant_qos_from_profile(options_.participant_profile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("unknown participant profile '" + options_.participant_profile + "' in " + options_.profiles_file);
   qos.name(options_.name);
+  // DDS Security when the process is given a security directory
+  // (--security / $HX_SECURITY_DIR): never a silent run without it.
+  std::string secure;
+  if (const char* dir = std::getenv("HX_SECURITY_DIR"); dir && *dir) {
+    const security::Files files = security::files_for(std::filesystem::absolute(dir).lexically_normal().string(),
+                                                      security::identity_for(options_.name, options_.observer));
+    security::check(files);
+    security::apply(files, qos);
+    secure = " with DDS Security, identity '" + files.identity + "' of " + files.dir +
+             " (its permissions or the governance were refused: see the Fast DDS error above)";
+  }
   // Discovery callbacks reach `listener` whatever the mask; none keeps the
   // participant listener out of every endpoint status.
   participant_ = factory->create_participant(options_.domain_id, qos, listener, dds::StatusMask::none());
   if (!participant_)
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(options_.domain_id) +
-                   " with profile '" + options_.participant_profile + "'");
+                   " with profile '" + options_.participant_profile + "'" + secure);
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create the DDS publisher/subscriber");

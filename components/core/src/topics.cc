@@ -1,5 +1,7 @@
 #include "hx/core/topics.h"
 
+#include "hx/core/security.h"
+
 namespace hx {
 
 const std::vector<TopicInfo>& topic_registry() {
@@ -35,6 +37,51 @@ const std::vector<TopicInfo>& topic_registry() {
   };
   return registry;
 }
+
+}  // namespace hx
+
+namespace hx::security {
+
+// The grants of DDS Security (docs/security.md, "Roles"), beside the
+// registry above: what each component publishes and reads. Every component
+// publishes hx/diagnostics/status; a tool reads as an observer.
+const std::vector<Role>& roles() {
+  const auto n = [](std::string_view name) { return std::string(name); };
+  const std::string status = n(topics::kStatus.name);
+  static const std::vector<Role> all = {
+      {"cable_gateway", "the string platform's gateway",
+       {n(topics::kCableState.name), n(topics::kCableSimTruth.name), status}, {n(topics::kCableCommand.name)}},
+      {"dexmo_gateway", "the glove's gateway", {n(topics::kGloveState.name), status}, {n(topics::kGloveCommand.name)}},
+      {"tension_solver", "the only writer of string tensions",
+       {n(topics::kCableCommand.name), n(topics::kCableEffector.name), n(topics::kHandPose.name), status},
+       {n(topics::kCableState.name), n(topics::kWrenchRequest.name)}},
+      {"lookup_service", "the only writer of glove commands",
+       {n(topics::kGloveCommand.name), n(topics::kLookupTables.name), n(topics::kCurveFrames.name), status},
+       {n(topics::kGloveState.name), n(topics::kCurveHits.name), n(topics::kHandPose.name)}},
+      {"scene_service", "the scene collision service",
+       {n(topics::kCurveHits.name), n(topics::kSceneInfo.name), n(topics::kWrenchRequest.name), n(topics::kEffectorContact.name),
+        status},
+       {n(topics::kCurveFrames.name), n(topics::kLookupTables.name), n(topics::kCableEffector.name)}},
+      {"demo_environment", "the platform's demo scene", {n(topics::kWrenchRequest.name), status},
+       {n(topics::kCableEffector.name)}},
+      {"recorder", "reads every topic, publishes only its status", {status}, {"hx/*"}},
+      {"observer", "third-party clients and the hx tools: reads states, poses, the scene and statuses, writes nothing",
+       {},
+       {n(topics::kCableState.name), n(topics::kGloveState.name), n(topics::kHandPose.name), n(topics::kCableEffector.name),
+        n(topics::kSceneInfo.name), n(topics::kLookupTables.name), n(topics::kEffectorContact.name), status}},
+  };
+  return all;
+}
+
+const Role* find_role(std::string_view name) {
+  for (const Role& r : roles())
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+}  // namespace hx::security
+
+namespace hx {
 
 const TopicInfo* find_topic(std::string_view name) {
   for (const TopicInfo& t : topic_registry())

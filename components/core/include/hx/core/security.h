@@ -1,0 +1,68 @@
+// DDS Security for hx (docs/security.md): the roles that grant topics, the
+// layout of a security directory, the check of an identity's files and the
+// participant properties that turn the builtin plugins on.
+//
+//   DIR/identity_ca.pem  permissions_ca.pem  governance.p7s      (hx security init DIR)
+//   DIR/identities/NAME/cert.pem key.pem permissions.p7s role     (hx security add DIR NAME --role ROLE)
+//
+// A participant is secure when $HX_SECURITY_DIR is set (nodes: --security;
+// tools: --security); its identity is $HX_SECURITY_IDENTITY (--identity),
+// else a node's name, else "observer" for the tools.
+#pragma once
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hx::security {
+
+/// What one role may publish and subscribe (topic names or fnmatch patterns).
+struct Role {
+  std::string name;
+  std::string description;
+  std::vector<std::string> publishes;
+  std::vector<std::string> subscribes;
+};
+
+/// Every role, defined once beside the topic registry (topics.cc).
+const std::vector<Role>& roles();
+/// nullptr when unknown.
+const Role* find_role(std::string_view name);
+
+/// The files of one identity in a security directory.
+struct Files {
+  std::string dir, identity;
+  std::string identity_ca, permissions_ca, governance;  // shared by the lab
+  std::string certificate, private_key, permissions;    // the identity's
+};
+Files files_for(const std::string& dir, const std::string& identity);
+
+/// Checks that every file exists and is readable, that the certificate is
+/// valid now, issued by the lab's identity CA and matches the private key.
+/// Throws hx::DdsError naming the file and the reason.
+void check(const Files& files);
+
+/// The DDS Security properties (PKI-DH, Access-Permissions, AES-GCM-GMAC).
+void apply(const Files& files, eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+/// The identity a participant uses: $HX_SECURITY_IDENTITY, else `name`, or
+/// "observer" for a tool (observer participants).
+std::string identity_for(const std::string& name, bool observer);
+
+/// --security DIR and --identity NAME: set $HX_SECURITY_DIR and
+/// $HX_SECURITY_IDENTITY for every participant of the process.
+/// `default_identity` says what the identity is when none is given.
+void add_security_options(CLI::App& app, const std::string& default_identity);
+
+/// The governance document (unsigned): who may join, what is protected how.
+std::string governance_xml();
+/// The permissions document (unsigned) of `subject` (RFC 2253) with `role`,
+/// valid between the two times (ISO 8601, UTC, "2026-12-16T00:00:00").
+std::string permissions_xml(const std::string& grant_name, const std::string& subject, const Role& role,
+                            const std::string& not_before, const std::string& not_after);
+
+}  // namespace hx::security

@@ -1,0 +1,191 @@
+#include "hx/core/security.h"
+
+#include <openssl/bio.h>
+#include <openssl/evp.h>
+#include <openssl/pem.h>
+#include <openssl/x509.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+
+#include "hx/core/participant.h"
+
+namespace hx::security {
+
+Files files_for(const std::string& dir, const std::string& identity) {
+  Files f;
+  f.dir = dir;
+  f.identity = identity;
+  f.identity_ca = dir + "/identity_ca.pem";
+  f.permissions_ca = dir + "/permissions_ca.pem";
+  f.governance = dir + "/governance.p7s";
+  const std::string own = dir + "/identities/" + identity;
+  f.certificate = own + "/cert.pem";
+  f.private_key = own + "/key.pem";
+  f.permissions = own + "/permissions.p7s";
+  return f;
+}
+
+namespace {
+
+struct BioFree {
+  void operator()(BIO* b) const { BIO_free(b); }
+};
+struct X509Free {
+  void operator()(X509* x) const { X509_free(x); }
+};
+struct KeyFree {
+  void operator()(EVP_PKEY* k) const { EVP_PKEY_free(k); }
+};
+using Bio = std::unique_ptr<BIO, BioFree>;
+using Certificate = std::unique_ptr<X509, X509Free>;
+using Key = std::unique_ptr<EVP_PKEY, KeyFree>;
+
+[[noreturn]] void fail(const Files& f, const std::string& file, const std::string& reason) {
+  throw DdsError("security: " + file + ": " + reason + " (identity '" + f.identity + "' in " + f.dir +
+                 "; docs/security.md)");
+}
+
+void expect_readable(const Files& f, const std::string& file, const std::string& made_by) {
+  std::ifstream in(file);
+  if (!in) fail(f, file, "missing or unreadable (made by " + made_by + ")");
+}
+
+Certificate read_certificate(const Files& f, const std::string& file) {
+  Bio bio(BIO_new_file(file.c_str(), "r"));
+  if (!bio) fail(f, file, "cannot be opened");
+  Certificate cert(PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr));
+  if (!cert) fail(f, file, "not a PEM certificate");
+  return cert;
+}
+
+std::string time_text(const ASN1_TIME* t) {
+  Bio bio(BIO_new(BIO_s_mem()));
+  ASN1_TIME_print(bio.get(), t);
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(bio.get(), &data);
+  return std::string(data, static_cast<std::size_t>(n));
+}
+
+}  // namespace
+
+void check(const Files& f) {
+  const std::string init = "hx security init " + f.dir;
+  const std::string add = "hx security add " + f.dir + " " + f.identity + " --role ROLE";
+  expect_readable(f, f.identity_ca, init);
+  expect_readable(f, f.permissions_ca, init);
+  expect_readable(f, f.governance, init);
+  expect_readable(f, f.certificate, add);
+  expect_readable(f, f.private_key, add);
+  expect_readable(f, f.permissions, add);
+  const Certificate ca = read_certificate(f, f.identity_ca);
+  const Certificate cert = read_certificate(f, f.certificate);
+  if (X509_cmp_current_time(X509_get0_notAfter(cert.get())) < 0)
+    fail(f, f.certificate, "expired on " + time_text(X509_get0_notAfter(cert.get())) + " (issue a new one: " + add + ")");
+  if (X509_cmp_current_time(X509_get0_notBefore(cert.get())) > 0)
+    fail(f, f.certificate, "not valid before " + time_text(X509_get0_notBefore(cert.get())));
+  if (X509_cmp_current_time(X509_get0_notAfter(ca.get())) < 0)
+    fail(f, f.identity_ca, "the identity CA expired on " + time_text(X509_get0_notAfter(ca.get())));
+  EVP_PKEY* ca_key = X509_get0_pubkey(ca.get());
+  if (!ca_key || X509_verify(cert.get(), ca_key) != 1)
+    fail(f, f.certificate, "not issued by this lab's identity CA " + f.identity_ca);
+  Bio key_bio(BIO_new_file(f.private_key.c_str(), "r"));
+  Key key(key_bio ? PEM_read_bio_PrivateKey(key_bio.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (!key) fail(f, f.private_key, "not a PEM private key (or it is encrypted)");
+  if (X509_check_private_key(cert.get(), key.get()) != 1)
+    fail(f, f.private_key, "does not match the certificate " + f.certificate);
+}
+
+void apply(const Files& f, eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  auto& p = qos.properties().properties();
+  auto set = [&](const std::string& name, const std::string& value) { p.emplace_back(name, value); };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + f.identity_ca);
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + f.certificate);
+  set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + f.private_key);
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + f.permissions_ca);
+  set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + f.governance);
+  set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + f.permissions);
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+void add_security_options(CLI::App& app, const std::string& default_identity) {
+  app.add_option_function<std::string>(
+      "--security", [](const std::string& dir) { setenv("HX_SECURITY_DIR", dir.c_str(), 1); },
+      "DDS Security directory (hx security init; default: $HX_SECURITY_DIR, none: no security)");
+  app.add_option_function<std::string>(
+      "--identity", [](const std::string& name) { setenv("HX_SECURITY_IDENTITY", name.c_str(), 1); },
+      "Identity in that directory (hx security add; default: $HX_SECURITY_IDENTITY, else " + default_identity + ")");
+}
+
+std::string identity_for(const std::string& name, bool observer) {
+  if (const char* id = std::getenv("HX_SECURITY_IDENTITY"); id && *id) return id;
+  return observer ? "observer" : name;
+}
+
+std::string governance_xml() {
+  // One rule for every hx domain. Nobody unauthenticated joins; discovery
+  // and liveliness are encrypted (who is in the lab and what it offers is
+  // not for the network). Device and control topics: payload encrypted and
+  // submessages signed, so a command is neither read nor forged nor
+  // replayed out of order. Diagnostics: signed, not secret.
+  auto rule = [](const char* expression, const char* metadata, const char* data) {
+    return std::string("        <topic_rule>\n          <topic_expression>") + expression +
+           "</topic_expression>\n"
+           "          <enable_discovery_protection>true</enable_discovery_protection>\n"
+           "          <enable_liveliness_protection>true</enable_liveliness_protection>\n"
+           "          <enable_read_access_control>true</enable_read_access_control>\n"
+           "          <enable_write_access_control>true</enable_write_access_control>\n"
+           "          <metadata_protection_kind>" + metadata + "</metadata_protection_kind>\n"
+           "          <data_protection_kind>" + data + "</data_protection_kind>\n"
+           "        </topic_rule>\n";
+  };
+  return std::string(
+             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+             "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
+             "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd\">\n"
+             "  <domain_access_rules>\n"
+             "    <domain_rule>\n"
+             "      <domains><id_range><min>0</min><max>232</max></id_range></domains>\n"
+             "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
+             "      <enable_join_access_control>true</enable_join_access_control>\n"
+             "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
+             "      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>\n"
+             "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
+             "      <topic_access_rules>\n") +
+         rule("hx/diagnostics/*", "NONE", "SIGN") + rule("*", "SIGN", "ENCRYPT") +
+         "      </topic_access_rules>\n"
+         "    </domain_rule>\n"
+         "  </domain_access_rules>\n"
+         "</dds>\n";
+}
+
+std::string permissions_xml(const std::string& grant_name, const std::string& subject, const Role& role,
+                            const std::string& not_before, const std::string& not_after) {
+  auto topics = [](const char* kind, const std::vector<std::string>& names) {
+    if (names.empty()) return std::string();
+    std::string out = std::string("        <") + kind + ">\n          <topics>\n";
+    for (const std::string& n : names) out += "            <topic>" + n + "</topic>\n";
+    return out + "          </topics>\n        </" + kind + ">\n";
+  };
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+         "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
+         "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd\">\n"
+         "  <permissions>\n"
+         "    <grant name=\"" + grant_name + "\">\n"
+         "      <subject_name>" + subject + "</subject_name>\n"
+         "      <validity><not_before>" + not_before + "</not_before><not_after>" + not_after +
+         "</not_after></validity>\n"
+         "      <allow_rule>\n"
+         "        <domains><id_range><min>0</min><max>232</max></id_range></domains>\n" +
+         topics("publish", role.publishes) + topics("subscribe", role.subscribes) +
+         "      </allow_rule>\n"
+         "      <default>DENY</default>\n"
+         "    </grant>\n"
+         "  </permissions>\n"
+         "</dds>\n";
+}
+
+}  // namespace hx::security
