@@ -43,14 +43,34 @@ if(TARGET hx_scene_service AND TARGET hx_lookup_service AND TARGET hx_cable_gate
 endif()
 
 if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver)
-  # DDS Security: hx security init/add, a secure platform loop, outsiders refused, domains 140-143. ctest -L security.
-  hx_add_test(security_test SOURCES security_test.cc DEPS hx_core LABELS security TIMEOUT 300)
+  # DDS Security: hx security init/add, a secure platform loop, outsiders refused, the recorder and replay,
+  # the simulated lab from a secure deployment file; domains 140-147. ctest -L security.
+  hx_add_test(security_test SOURCES security_test.cc DEPS hx_core yaml-cpp LABELS security TIMEOUT 400)
   if(TARGET security_test)
     target_include_directories(security_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(security_test PROPERTIES RUN_SERIAL TRUE)
-    add_dependencies(security_test hx hx_cable_gateway_node hx_tension_solver)
+    add_dependencies(security_test hx hx_cable_gateway_node hx_tension_solver hx_recorder hx_scene_service
+                     hx_lookup_service hx_dexmo_gateway_node)
   endif()
 endif()
+
+# The scenario figures under DDS Security: the same test executables with
+# HX_SCENARIO_SECURITY=1 (tests/support/secure_run.h), label security.
+function(hx_add_secure_scenario name executable filter)
+  if(NOT TARGET ${executable})
+    return()
+  endif()
+  add_dependencies(${executable} hx)
+  add_test(NAME ${name} COMMAND ${executable} --gtest_filter=${filter})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS security RUN_SERIAL TRUE
+    ENVIRONMENT "HX_SCENARIO_SECURITY=1;HX_SOURCE_DIR=${PROJECT_SOURCE_DIR};HX_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml")
+endfunction()
+# The kill test is not among them: after the kill, the test's own observer
+# lost 70-200 consecutive states in 1 of 5 secure runs, so the 15 ms bound
+# could not be judged (security_test checks that the secure gateway goes safe).
+hx_add_secure_scenario(cable_scenario_secure_test cable_scenario_test
+  "CableScenario.Wall*:CableScenario.Grasp*")
+hx_add_secure_scenario(glove_scenario_secure_test glove_scenario_test "GloveScenario.Intersection*")
 
 # hx deploy: systemd units checked by systemd-analyze, lab file errors.
 hx_add_integration_test(deploy_test SOURCES deploy_test.cc)

@@ -149,7 +149,9 @@ TEST(BadCommandTest, CableGatewayRejectsNonFiniteCommandsAndKeepsEveryTensionWit
   // The stop of the good commands pushes every string above its 5 N: it is
   // rendered, not dropped, and the bad ones never take a string below them.
   EXPECT_GT(highest_commanded, 5.5);
-  if (safe_states == 0) EXPECT_GE(lowest_commanded, 5.0);
+  if (safe_states == 0) {
+    EXPECT_GE(lowest_commanded, 5.0);
+  }
   gateway.signal(SIGTERM);
   EXPECT_EQ(gateway.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/gateway.log");
 }

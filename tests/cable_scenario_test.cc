@@ -35,9 +35,14 @@
 #include "hx/core/topic_io.h"
 #include "hx/diagnosticsPubSubTypes.h"
 #include "support/child_process.h"
+#include "support/secure_run.h"
 
 namespace hx::test {
 namespace {
+
+// HX_SCENARIO_SECURITY=1: the same runs, secure (support/secure_run.h).
+::testing::Environment* const kSecureRun =
+    ::testing::AddGlobalTestEnvironment(new SecureRunIfAsked("cable_scenario", {{"cable_gateway", "cable_gateway"}, {"tension_solver", "tension_solver"}, {"demo_environment", "demo_environment"}}));
 
 struct TruthRecord {
   int64_t received_ns;  // monotonic

@@ -32,9 +32,14 @@
 #include "hx/hand/forward_kinematics.h"
 #include "hx/lookup/analytic_world.h"
 #include "support/child_process.h"
+#include "support/secure_run.h"
 
 namespace hx::test {
 namespace {
+
+// HX_SCENARIO_SECURITY=1: the same runs, secure (support/secure_run.h).
+::testing::Environment* const kSecureRun =
+    ::testing::AddGlobalTestEnvironment(new SecureRunIfAsked("glove_scenario", {{"dexmo_gateway", "dexmo_gateway"}, {"lookup_service", "lookup_service"}, {"analytic_scene", "scene_service"}}));
 
 constexpr int kFingers = hand::kFingerCount;
 

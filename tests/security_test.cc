@@ -6,14 +6,22 @@
 //  - a participant without security, or with a certificate of another CA,
 //    reads nothing, and its commands never reach the gateway;
 //  - an expired certificate or a missing identity stops the process at once
-//    with a message naming the file.
-// DDS domains 140-143. Label `security`.
+//    with a message naming the file;
+//  - the recorder, with its grant, records the secure loop, and hx replay
+//    into a secure lab needs the publishing grants of what it replays;
+//  - the simulated lab (sim_lab.yaml) runs secure from a deployment file's
+//    `security:` key: both loops answer their devices.
+// DDS domains 140-147. Label `security`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <regex>
+
+#include <yaml-cpp/yaml.h>
 
 #include "hx/cablePubSubTypes.h"
 #include "hx/core/participant.h"
@@ -41,7 +49,11 @@ const Labs& labs() {
     for (const std::string& args :
          {"security init " + x.lab, "security add " + x.lab + " cable_gateway --role cable_gateway",
           "security add " + x.lab + " tension_solver --role tension_solver",
-          "security add " + x.lab + " observer --role observer", "security init " + x.other,
+          "security add " + x.lab + " observer --role observer",
+          "security add " + x.lab + " recorder --role recorder", "security add " + x.lab + " replay --role replay",
+          "security add " + x.lab + " scene_service --role scene_service",
+          "security add " + x.lab + " lookup_service --role lookup_service",
+          "security add " + x.lab + " dexmo_gateway --role dexmo_gateway", "security init " + x.other,
           "security add " + x.other + " observer --role observer",
           "security add " + x.other + " tension_solver --role tension_solver"}) {
       const std::string out = run_capture(hx_command(args), &code);
@@ -66,6 +78,32 @@ long accepted_seen(int domain, const std::string& security_args, int samples = 3
     last = std::stol((*it)[1].str());
   if (code != 0) return -1;
   return last;
+}
+
+/// The secure platform loop: the solver first, the gateway once it is up.
+struct SecureLoop {
+  SecureLoop(const std::string& lab, int domain, const std::string& dir)
+      : solver("hx_tension_solver", {"--security", lab, "--log-level", "warn"}, domain, dir + "/solver.log") {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    gateway = std::make_unique<ChildProcess>(
+        "hx_cable_gateway",
+        std::vector<std::string>{"--config", source_dir() + "/config/cable/gateway.yaml", "--security", lab,
+                                 "--log-level", "warn"},
+        domain, dir + "/gateway.log");
+  }
+  ChildProcess solver;
+  std::unique_ptr<ChildProcess> gateway;
+};
+
+/// commands_accepted once the secure loop on `domain` runs: the first states
+/// an observer reads may come before the gateway and the solver have
+/// authenticated each other (0), so it reads again for up to 20 s.
+long accepted_once_running(int domain, const std::string& dir) {
+  long accepted = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (accepted <= 0 && std::chrono::steady_clock::now() < deadline)
+    accepted = accepted_seen(domain, "--security " + dir, 3, 15.0);
+  return accepted;
 }
 
 /// A participant in this process with `identity` of `dir` (none: no security).
@@ -109,15 +147,12 @@ TEST(Security, TheSecureLoopRunsAndOnlyGrantedParticipantsTakePart) {
   const Labs& l = labs();
   const int domain = 140;
   const std::string dir = scratch_dir("security_loop");
-  ChildProcess solver("hx_tension_solver", {"--security", l.lab, "--log-level", "warn"}, domain, dir + "/solver.log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  ChildProcess gateway("hx_cable_gateway",
-                       {"--config", source_dir() + "/config/cable/gateway.yaml", "--security", l.lab, "--log-level",
-                        "warn"},
-                       domain, dir + "/gateway.log");
+  SecureLoop loop(l.lab, domain, dir);
+  ChildProcess& solver = loop.solver;
+  ChildProcess& gateway = *loop.gateway;
 
   // The authenticated observer reads the state: the loop runs secure.
-  const long first = accepted_seen(domain, "--security " + l.lab, 3, 15.0);
+  const long first = accepted_once_running(domain, l.lab);
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const long second = accepted_seen(domain, "--security " + l.lab);
   std::printf("[security] observer: commands_accepted %ld, 2 s later %ld\n", first, second);
@@ -138,6 +173,21 @@ TEST(Security, TheSecureLoopRunsAndOnlyGrantedParticipantsTakePart) {
                                                                                : "refused at creation");
   ASSERT_TRUE(gateway.running()) << read_file(dir + "/gateway.log");
   ASSERT_TRUE(solver.running()) << read_file(dir + "/solver.log");
+
+  // The secure gateway still falls back to its safe state when its only
+  // commander dies (its timing, 15 ms, is cable_scenario_test's).
+  solver.signal(SIGKILL);
+  EXPECT_EQ(solver.wait(std::chrono::seconds(2)), 128 + SIGKILL);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  out = run_capture(hx_command("echo hx/cable/state -n 1 --json --timeout 8 --domain " + std::to_string(domain) +
+                               " --security " + l.lab),
+                    &code);
+  const std::size_t from = std::min(out.find("\"commanded_n\""), out.size());
+  std::printf("[security] 1 s after kill -9 of the secure solver: %s", out.substr(from).c_str());
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("\"mode\":2,"), std::string::npos) << "not CABLE_SAFE: " << out;
+  EXPECT_NE(out.find("\"commanded_n\":[1,1,1,1,1,1,1,1]"), std::string::npos) << "not at Tmin (1 N): " << out;
+  EXPECT_TRUE(gateway.running()) << read_file(dir + "/gateway.log");
 }
 
 TEST(Security, WithoutSecurityOrWithAnotherCaNothingIsReadAndNoCommandArrives) {
@@ -209,6 +259,181 @@ TEST(Security, AnExpiredCertificateOrAMissingIdentityStopsTheProcessNamingTheFil
   std::printf("[security] missing identity: %s", log.c_str());
   EXPECT_NE(log.find(l.lab + "/identities/nobody/cert.pem"), std::string::npos) << log;
   EXPECT_NE(log.find("hx security add"), std::string::npos) << log;
+}
+
+/// The topics of `hx info --json FILE` with their message counts.
+std::map<std::string, long> messages_per_topic(const std::string& file, std::string* out_text = nullptr) {
+  int code = -1;
+  const std::string out = run_capture(binary_dir() + "/hx info --json " + file + " 2>/dev/null", &code);
+  if (out_text) *out_text = out;
+  std::map<std::string, long> counts;
+  if (code != 0) return counts;
+  const YAML::Node info = YAML::Load(out);
+  for (std::size_t i = 0; i < info["topics"].size(); ++i)
+    counts[info["topics"][i]["topic"].as<std::string>()] = info["topics"][i]["messages"].as<long>();
+  return counts;
+}
+
+TEST(Security, TheRecorderRecordsTheSecureLoopAndReplayNeedsThePublishingGrants) {
+  const Labs& l = labs();
+  const int domain = 144;
+  const std::string dir = scratch_dir("security_record");
+  const std::string file = dir + "/secure.mcap";
+  {
+    ChildProcess recorder("hx_recorder", {"-o", file, "--security", l.lab, "--log-level", "warn"}, domain,
+                          dir + "/recorder.log");
+    SecureLoop loop(l.lab, domain, dir);
+    // Until the observer sees the loop run, then 3 s more of it.
+    EXPECT_GT(accepted_once_running(domain, l.lab), 0) << read_file(dir + "/gateway.log");
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    recorder.signal(SIGINT);
+    EXPECT_EQ(recorder.wait(std::chrono::seconds(10)), 0) << read_file(dir + "/recorder.log");
+  }
+  std::string info;
+  std::map<std::string, long> counts = messages_per_topic(file, &info);
+  std::printf("[security] the recorder's file: hx/cable/state %ld, hx/cable/command %ld, hx/cable/effector %ld, "
+              "hx/diagnostics/status %ld messages\n",
+              counts["hx/cable/state"], counts["hx/cable/command"], counts["hx/cable/effector"],
+              counts["hx/diagnostics/status"]);
+  // Every topic of the loop, the commands included (its grant reads them all).
+  EXPECT_GT(counts["hx/cable/state"], 1000) << info << read_file(dir + "/recorder.log");
+  EXPECT_GT(counts["hx/cable/command"], 500) << info;
+  EXPECT_GT(counts["hx/cable/effector"], 500) << info;
+  EXPECT_GT(counts["hx/diagnostics/status"], 2) << info;
+  EXPECT_EQ(read_file(dir + "/recorder.log").find("cannot record"), std::string::npos) << read_file(dir + "/recorder.log");
+
+  // Replay as the observer: no grant to publish, said before anything is sent.
+  int code = -1;
+  const std::string replay = "replay " + file + " --wait-readers 0 --domain 145 --security " + l.lab;
+  std::string out = run_capture(hx_command(replay + " --topics hx/cable/state"), &code);
+  std::printf("[security] replay as the observer: exit %d: %s", code, out.c_str());
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("identity 'observer' in " + l.lab + " (role observer) may not publish hx/cable/state"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("--identity replay"), std::string::npos) << out;
+  // The replay role: every topic but the devices' commands.
+  out = run_capture(hx_command(replay + " --identity replay"), &code);
+  std::printf("[security] replay of everything as 'replay': exit %d: %s", code, out.c_str());
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("may not publish hx/cable/command"), std::string::npos) << out;
+  EXPECT_EQ(out.find("hx/cable/state"), std::string::npos) << out;
+
+  // With the grant, the replayed states reach an authenticated observer.
+  ChildProcess echo("hx", {"echo", "hx/cable/state", "-n", "20", "--timeout", "30", "--security", l.lab}, 145,
+                    dir + "/echo.log");
+  out = run_capture(hx_command("replay " + file + " --topics hx/cable/state --identity replay --wait-readers 1 "
+                               "--wait-timeout 20 --quiet --domain 145 --security " + l.lab),
+                    &code);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_EQ(echo.wait(std::chrono::seconds(30)), 0) << read_file(dir + "/echo.log");
+  const std::string echoed = read_file(dir + "/echo.log");
+  EXPECT_NE(echoed.find("commands_accepted"), std::string::npos) << echoed;
+}
+
+/// `field` of `component` in `hx status --json`, NaN when absent.
+double status_value(const YAML::Node& status, const std::string& component, const std::string& field) {
+  for (std::size_t i = 0; i < status.size(); ++i) {
+    if (status[i]["component"].as<std::string>() != component) continue;
+    const YAML::Node v = status[i][field] ? status[i][field] : status[i]["values"][field];
+    try {
+      return v ? v.as<double>() : std::nan("");
+    } catch (const YAML::Exception&) {
+      return std::nan("");
+    }
+  }
+  return std::nan("");
+}
+
+TEST(Security, TheSimulatedLabRunsSecureFromItsDeploymentFile) {
+  const Labs& l = labs();
+  const int domain = 146;
+  const std::string dir = scratch_dir("security_lab");
+  // sim_lab.yaml with the deployment file's security key.
+  YAML::Node lab = YAML::LoadFile(source_dir() + "/config/deploy/sim_lab.yaml");
+  lab["working_directory"] = source_dir();
+  YAML::Node security;
+  security["directory"] = l.lab;
+  lab["security"] = security;
+  YAML::Emitter emitter;
+  emitter << lab;
+  const std::string file = dir + "/secure_lab.yaml";
+  std::ofstream(file) << emitter.c_str() << "\n";
+
+  ChildProcess launch("hx", {"launch", file, "--duration", "40"}, domain, dir + "/launch.log");
+  auto status = [&] {
+    int code = -1;
+    const std::string out = run_capture(binary_dir() + "/hx status --json --timeout 6 --domain " +
+                                            std::to_string(domain) + " --security " + l.lab + " 2>/dev/null",
+                                        &code);
+    return out.empty() || out[0] != '[' ? YAML::Node() : YAML::Load(out);
+  };
+  // Until both gateways take commands (the scene loads ~2 s, the glove starts 3 s after it).
+  YAML::Node first;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(25);
+  while (std::chrono::steady_clock::now() < deadline) {
+    first = status();
+    if (status_value(first, "dexmo_gateway", "commands_accepted") > 30 &&
+        status_value(first, "cable_gateway", "commands_accepted") > 1000)
+      break;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::seconds(6));
+  const YAML::Node second = status();
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(second.IsSequence()) << read_file(dir + "/launch.log");
+  const double cable_rate = status_value(second, "cable_gateway", "rate_hz");
+  const double cable_answers =
+      (status_value(second, "cable_gateway", "commands_accepted") - status_value(first, "cable_gateway", "commands_accepted")) / dt;
+  const double glove_answers =
+      (status_value(second, "dexmo_gateway", "commands_accepted") - status_value(first, "dexmo_gateway", "commands_accepted")) / dt;
+  std::printf("[security] secure simulated lab: %zu components; cable gateway loop %.0f Hz, %.0f commands/s accepted, "
+              "answer latency p50 %.0f us p99 %.0f us, stale %.0f permille; glove %.1f commands/s accepted, answer "
+              "latency p50 %.0f us\n",
+              second.size(), cable_rate, cable_answers, status_value(second, "cable_gateway", "answer_latency_p50_us"),
+              status_value(second, "cable_gateway", "answer_latency_p99_us"),
+              status_value(second, "cable_gateway", "stale_permille"), glove_answers,
+              status_value(second, "dexmo_gateway", "answer_latency_p50_us"));
+  // Every component is there and both loops answer their devices: the
+  // platform nearly every cycle, the glove at its 30 Hz command rate. (How
+  // fast they answer is measured by bench/security_cost.sh, not here.)
+  EXPECT_EQ(second.size(), 5u) << read_file(dir + "/launch.log");
+  EXPECT_GT(cable_answers, 0.5 * cable_rate) << read_file(dir + "/launch.log");
+  EXPECT_GT(glove_answers, 15.0) << read_file(dir + "/launch.log");
+  launch.signal(SIGINT);
+  EXPECT_EQ(launch.wait(std::chrono::seconds(20)), 0) << read_file(dir + "/launch.log");
+  const std::string log = read_file(dir + "/launch.log");
+  EXPECT_NE(log.find("DDS Security on (" + l.lab + "): 5 identities checked"), std::string::npos) << log;
+}
+
+TEST(Security, ALabFileRefusesSecurityWithDiscoveryServersAndAMissingIdentityBeforeAnyNodeStarts) {
+  const Labs& l = labs();
+  const std::string dir = scratch_dir("security_refused");
+  int code = -1;
+  // A node whose identity was never issued: nothing starts.
+  std::ofstream(dir + "/missing.yaml") << "name: missing\nworking_directory: " << source_dir()
+                                       << "\nsecurity: {directory: " << l.lab
+                                       << "}\nnodes:\n  - {name: tension_solver, command: hx_tension_solver}\n"
+                                          "  - {name: stranger, command: hx_tension_solver, args: [--name, stranger]}\n";
+  std::string out = run_capture(hx_command("launch " + dir + "/missing.yaml --duration 5 --domain 147"), &code);
+  std::printf("[security] a node without an identity: exit %d: %s", code, out.c_str());
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find(l.lab + "/identities/stranger/cert.pem: missing"), std::string::npos) << out;
+  EXPECT_EQ(out.find("started tension_solver"), std::string::npos) << out;
+  // --security beside a file that names another directory.
+  out = run_capture(hx_command("launch " + dir + "/missing.yaml --duration 5 --domain 147 --security " + l.other), &code);
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("give one of them"), std::string::npos) << out;
+  // $HX_SECURITY_DIR with discovery servers (the file's own key is refused by its loader: lab_test).
+  std::ofstream(dir + "/server.yaml") << "name: server\nworking_directory: " << source_dir()
+                                      << "\nhosts:\n  - {name: a, address: 10.88.7.1}\n"
+                                         "discovery: {mode: server, servers: [a]}\n"
+                                         "nodes:\n  - {name: tension_solver, command: hx_tension_solver, host: a}\n";
+  out = run_capture(hx_command("launch " + dir + "/server.yaml --host a --duration 5 --domain 147 --security " + l.lab),
+                    &code);
+  std::printf("[security] security with discovery servers: exit %d: %s", code, out.c_str());
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("aborts inside Fast DDS 2.9"), std::string::npos) << out;
 }
 
 }  // namespace

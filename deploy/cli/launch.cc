@@ -18,6 +18,7 @@
 #include <climits>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -27,6 +28,7 @@
 #include "cli.h"
 #include "hx/core/clock.h"
 #include "hx/core/config.h"
+#include "hx/core/security.h"
 #include "hx/core/stop.h"
 #include "hx/launch/deployment.h"
 #include "hx/launch/lab_profiles.h"
@@ -51,6 +53,7 @@ struct RunningNode {
   explicit RunningNode(launch::NodeSpec s) : spec(std::move(s)), tracker(spec.restart) {}
   launch::NodeSpec spec;
   launch::RestartTracker tracker;
+  std::string identity;      // its DDS Security identity when the deployment is secure
   pid_t pid = -1;            // > 0 while a process runs
   bool gave_up = false;      // ... because it was restarted too often
   int64_t restart_at_ns = 0;  // > 0: start it again then
@@ -58,7 +61,7 @@ struct RunningNode {
 };
 
 pid_t start_node(const launch::NodeSpec& spec, const LaunchOptions& options, const std::string& working_directory,
-                 int restarts) {
+                 int restarts, const std::string& identity) {
   const std::string path = launch::resolve_command(spec.command, executable_directory());
   std::vector<std::string> argv_text = {path};
   argv_text.insert(argv_text.end(), spec.args.begin(), spec.args.end());
@@ -100,6 +103,11 @@ pid_t start_node(const launch::NodeSpec& spec, const LaunchOptions& options, con
       // Any other Fast DDS participant the node's process creates, too.
       setenv("FASTRTPS_DEFAULT_PROFILES_FILE", options.domain.profiles_file.c_str(), 1);
     }
+    // DDS Security: the node's own identity (check_identities), never the
+    // one this process may have been given for its own participant.
+    if (spec.discovery_server || identity.empty()) unsetenv("HX_SECURITY_IDENTITY");
+    else setenv("HX_SECURITY_IDENTITY", identity.c_str(), 1);
+    if (spec.discovery_server) unsetenv("HX_SECURITY_DIR");
     // The node reports it in its ComponentStatus ("restarts", in hx status).
     if (restarts > 0) setenv("HX_RESTARTS", std::to_string(restarts).c_str(), 1);
     execvp(argv[0], argv.data());
@@ -181,11 +189,61 @@ std::string write_host_profiles(const launch::Deployment& lab, const std::string
   return out;
 }
 
+/// The value after `flag` in `args`, or "".
+std::string argument_of(const std::vector<std::string>& args, const std::string& flag) {
+  for (std::size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == flag) return args[i + 1];
+  return "";
+}
+
+/// DDS Security for the deployment (docs/security.md): the file's
+/// `security: {directory: DIR}` or --security / $HX_SECURITY_DIR, not two
+/// different ones; refused with discovery servers (Fast DDS 2.9 aborts).
+/// Returns the absolute directory ("" without security) and exports it for
+/// the nodes, which start in the working directory.
+std::string security_directory(const launch::Deployment& lab) {
+  namespace fs = std::filesystem;
+  const char* given = std::getenv("HX_SECURITY_DIR");
+  std::string dir = lab.security_directory;
+  if (given && *given) {
+    if (!dir.empty() && fs::weakly_canonical(given) != fs::weakly_canonical(dir))
+      throw ConfigError(lab.file + ": its security directory " + dir + " is not the one of --security or " +
+                        "$HX_SECURITY_DIR (" + given + "): give one of them");
+    if (dir.empty()) dir = given;
+  }
+  if (dir.empty()) return "";
+  if (lab.discovery.mode == launch::DiscoveryMode::server)
+    throw ConfigError(lab.file + ": DDS Security with discovery: mode: server aborts inside Fast DDS 2.9 (fixed "
+                      "upstream in 2.10); a secure lab uses mode: simple (unicast initial peers)");
+  if (!fs::is_directory(dir))
+    throw ConfigError(lab.file + ": no security directory " + dir + " (make it: hx security init " + dir + ")");
+  dir = fs::absolute(dir).lexically_normal().string();
+  setenv("HX_SECURITY_DIR", dir.c_str(), 1);
+  return dir;
+}
+
+/// Every node's identity (--identity, else --name, else its name in the
+/// file), checked before any node starts: a missing or expired certificate
+/// is one clear error, not a node failing on its own.
+void check_identities(const std::string& dir, std::vector<RunningNode>& nodes) {
+  int checked = 0;
+  for (RunningNode& n : nodes) {
+    if (n.spec.discovery_server) continue;
+    ++checked;
+    n.identity = argument_of(n.spec.args, "--identity");
+    if (n.identity.empty()) n.identity = argument_of(n.spec.args, "--name");
+    if (n.identity.empty()) n.identity = n.spec.name;
+    security::check(security::files_for(dir, n.identity));
+  }
+  spdlog::info("hx launch: DDS Security on ({}): {} identities checked", dir, checked);
+}
+
 int run_launch(LaunchOptions options) {
   const launch::Deployment loaded = launch::load_deployment(options.file, executable_directory());
   const std::string& deployment = loaded.name;
   const std::string& working_directory = loaded.working_directory;
   spdlog::set_level(spdlog::level::info);
+  const std::string secure_dir = security_directory(loaded);
   std::string host;
   if (loaded.is_lab()) {
     host = choose_host(loaded, options.host);
@@ -214,12 +272,15 @@ int run_launch(LaunchOptions options) {
     launch::NodeSpec recorder;
     recorder.name = "recorder";
     recorder.command = "hx_recorder";
-    recorder.args = {"--name", host.empty() ? "recorder" : "recorder_" + host, "--output-dir", options.record_dir};
+    recorder.args = {"--name",     host.empty() ? "recorder" : "recorder_" + host,
+                     "--identity", "recorder",  // its grant, when the lab is secure
+                     "--output-dir", options.record_dir};
     recorder.host = host;
     nodes.emplace_back(recorder);
   }
   for (const launch::NodeSpec& spec : mine)
     if (!spec.discovery_server) nodes.emplace_back(spec);
+  if (!secure_dir.empty()) check_identities(secure_dir, nodes);
   if (nodes.empty()) {
     spdlog::warn("hx launch: host '{}' runs no node of lab '{}' (nothing to supervise until stopped)", host,
                  deployment);
@@ -231,7 +292,7 @@ int run_launch(LaunchOptions options) {
   for (RunningNode& n : nodes) {
     if (n.spec.start_delay_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(n.spec.start_delay_s));
     if (stop_flag().load()) break;
-    n.pid = start_node(n.spec, options, working_directory, 0);
+    n.pid = start_node(n.spec, options, working_directory, 0, n.identity);
     spdlog::info("hx launch: started {} (pid {})", n.spec.name, n.pid);
   }
   int64_t next_status = start + static_cast<int64_t>(options.status_every_s * 1e9);
@@ -241,7 +302,7 @@ int run_launch(LaunchOptions options) {
       const int64_t now = monotonic_ns();
       if (n.restart_at_ns > 0 && now >= n.restart_at_ns) {
         n.restart_at_ns = 0;
-        n.pid = start_node(n.spec, options, working_directory, n.tracker.restarts());
+        n.pid = start_node(n.spec, options, working_directory, n.tracker.restarts(), n.identity);
         spdlog::warn("hx launch: restarted {} (pid {}, restart {}, {:.0f} ms after it ended)", n.spec.name, n.pid,
                      n.tracker.restarts(), 1e-6 * static_cast<double>(monotonic_ns() - n.ended_ns));
         continue;

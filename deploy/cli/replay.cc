@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 #include <cstdio>
@@ -25,6 +26,7 @@
 #include "hx/core/clock.h"
 #include "hx/core/loop.h"
 #include "hx/core/raw.h"
+#include "hx/core/security.h"
 #include "hx/core/stop.h"
 #include "hx/recorder/mcap_reader.h"
 #include "hx/recorder/recording.h"
@@ -140,6 +142,29 @@ int run_replay(const ReplayOptions& o) {
     return 1;
   }
 
+  // A secure lab: the identity's role must grant every replayed topic, or
+  // its writers would be refused one by one (or, with another lab's
+  // permissions, never matched). Said before anything is sent.
+  if (const char* dir = std::getenv("HX_SECURITY_DIR"); dir && *dir) {
+    const std::string identity = security::identity_for("hx_replay", true);
+    const std::string role_name = security::role_of(dir, identity);
+    const security::Role* role = security::find_role(role_name);
+    std::string refused;
+    for (std::size_t id = 0; id < selected.size(); ++id)
+      if (replay_channel[id] && (!role || !security::may_publish(*role, selected[id].topic)) &&
+          refused.find(" " + selected[id].topic + ",") == std::string::npos)
+        refused += " " + selected[id].topic + ",";
+    if (!refused.empty()) {
+      refused.pop_back();
+      std::cerr << "hx replay: identity '" << identity << "' in " << dir << " ("
+                << (role ? "role " + role_name : role_name.empty() ? "no role file" : "unknown role " + role_name)
+                << ") may not publish" << refused
+                << ". Replay with an identity whose role grants them (hx security roles): hx security add " << dir
+                << " replay --role replay, then --identity replay (every topic but the device commands; those only "
+                   "with the solver's or the lookup's identity), or leave them out with --exclude\n";
+      return 2;
+    }
+  }
   Participant participant(o.domain.participant("hx_replay"));
   std::vector<ChannelWriter> writers(selected.size());
   std::map<std::string, int> topics;
@@ -147,7 +172,18 @@ int run_replay(const ReplayOptions& o) {
     if (!replay_channel[id]) continue;
     const recorder::WriterDescription& w = selected[id];
     writers[id].topic = w.topic;
-    writers[id].writer = std::make_unique<RawWriter>(participant, w.topic, w.type, offered_qos(w));
+    try {
+      writers[id].writer = std::make_unique<RawWriter>(participant, w.topic, w.type, offered_qos(w));
+    } catch (const DdsError& e) {
+      const char* dir = std::getenv("HX_SECURITY_DIR");
+      std::cerr << "hx replay: " << e.what()
+                << (dir && *dir ? "; in a secure lab: are the permissions of identity '" +
+                                      security::identity_for("hx_replay", true) + "' in " + dir +
+                                      " signed by this lab and do they grant it? (hx security add --replace)"
+                                : std::string())
+                << "\n";
+      return 2;
+    }
     ++topics[w.topic];
   }
 

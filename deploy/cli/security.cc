@@ -32,6 +32,7 @@ struct SecurityOptions {
   std::string dir, name, role;
   int days = 0;
   bool replace = false;
+  std::string protection = "encrypt";
 };
 
 std::string read_all(const std::string& path) {
@@ -116,10 +117,10 @@ int run_init(const SecurityOptions& o) {
   make_ca(o.dir, "identity_ca", "hx identity CA", o.days);
   std::cerr << "hx security: permissions CA (signs the governance and every permissions document)\n";
   make_ca(o.dir, "permissions_ca", "hx permissions CA", o.days);
-  write_file(o.dir + "/governance.xml", security::governance_xml());
+  write_file(o.dir + "/governance.xml", security::governance_xml(security::parse_protection(o.protection)));
   sign(o.dir, o.dir + "/governance.xml", o.dir + "/governance.p7s");
   std::cerr << "hx security: wrote " << o.dir << "/{identity_ca,permissions_ca}.{pem,key}, governance.xml and its "
-            << "signed governance.p7s (valid " << o.days << " days). Keep the two .key files off the lab's machines; "
+            << "signed governance.p7s (protection " << o.protection << ", valid " << o.days << " days). Keep the two .key files off the lab's machines; "
             << "next: hx security add " << o.dir << " NAME --role ROLE\n";
   return 0;
 }
@@ -193,6 +194,12 @@ void add_security_command(CLI::App& app) {
   i->add_option("dir", init->dir, "The new security directory")->required();
   i->add_option("--days", init->days, "Validity of the CAs and the governance")->capture_default_str()->check(
       CLI::Range(1, 36500));
+  i->add_option("--protection", init->protection,
+                "How the hx topics are protected (diagnostics are signed either way): encrypt = payload encrypted "
+                "and submessages signed (no replay); payload = payload encrypted only, about half the cost per "
+                "hop, without replay protection; sign = signed, readable on the wire (docs/security.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"encrypt", "payload", "sign"}));
   i->callback([init] { exit_code() = run_init(*init); });
 
   auto add = std::make_shared<SecurityOptions>();

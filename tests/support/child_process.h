@@ -2,6 +2,7 @@
 // wait for it, signal it; killed (SIGKILL) on destruction if still running.
 #pragma once
 
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -46,6 +47,12 @@ class ChildProcess {
     pid_ = fork();
     if (pid_ == 0) {
       setenv("HX_DOMAIN", std::to_string(domain).c_str(), 1);
+      // A node's DDS Security identity is its own name (or its --identity),
+      // never the one the test process uses for its participants.
+      unsetenv("HX_SECURITY_IDENTITY");
+      // Normal scheduling, whatever the test's own (a node sets its own).
+      sched_param normal{};
+      sched_setscheduler(0, SCHED_OTHER, &normal);
       if (!log_file.empty()) {
         FILE* f = std::fopen(log_file.c_str(), "w");
         if (f) {

@@ -5,9 +5,12 @@
 #include <openssl/pem.h>
 #include <openssl/x509.h>
 
+#include <fnmatch.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <stdexcept>
 
 #include "hx/core/participant.h"
 
@@ -125,7 +128,27 @@ std::string identity_for(const std::string& name, bool observer) {
   return observer ? "observer" : name;
 }
 
-std::string governance_xml() {
+bool may_publish(const Role& role, const std::string& topic) {
+  for (const std::string& pattern : role.publishes)
+    if (fnmatch(pattern.c_str(), topic.c_str(), 0) == 0) return true;
+  return false;
+}
+
+std::string role_of(const std::string& dir, const std::string& identity) {
+  std::ifstream in(dir + "/identities/" + identity + "/role");
+  std::string role;
+  std::getline(in, role);
+  return role;
+}
+
+Protection parse_protection(const std::string& text) {
+  if (text == "encrypt") return Protection::encrypt;
+  if (text == "payload") return Protection::payload;
+  if (text == "sign") return Protection::sign;
+  throw std::invalid_argument("unknown protection '" + text + "' (expected encrypt, payload or sign)");
+}
+
+std::string governance_xml(Protection protection) {
   // One rule for every hx domain. Nobody unauthenticated joins; discovery
   // and liveliness are encrypted (who is in the lab and what it offers is
   // not for the network). Device and control topics: payload encrypted and
@@ -155,7 +178,8 @@ std::string governance_xml() {
              "      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>\n"
              "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
              "      <topic_access_rules>\n") +
-         rule("hx/diagnostics/*", "NONE", "SIGN") + rule("*", "SIGN", "ENCRYPT") +
+         rule("hx/diagnostics/*", "NONE", "SIGN") +
+         rule("*", protection == Protection::payload ? "NONE" : "SIGN", protection == Protection::sign ? "SIGN" : "ENCRYPT") +
          "      </topic_access_rules>\n"
          "    </domain_rule>\n"
          "  </domain_access_rules>\n"

@@ -45,6 +45,15 @@ namespace hx::security {
 // The grants of DDS Security (docs/security.md, "Roles"), beside the
 // registry above: what each component publishes and reads. Every component
 // publishes hx/diagnostics/status; a tool reads as an observer.
+namespace {
+std::vector<std::string> replayable() {
+  std::vector<std::string> out;
+  for (const TopicInfo& t : topic_registry())
+    if (t.name != topics::kCableCommand.name && t.name != topics::kGloveCommand.name) out.emplace_back(t.name);
+  return out;
+}
+}  // namespace
+
 const std::vector<Role>& roles() {
   const auto n = [](std::string_view name) { return std::string(name); };
   const std::string status = n(topics::kStatus.name);
@@ -65,6 +74,13 @@ const std::vector<Role>& roles() {
       {"demo_environment", "the platform's demo scene", {n(topics::kWrenchRequest.name), status},
        {n(topics::kCableEffector.name)}},
       {"recorder", "reads every topic, publishes only its status", {status}, {"hx/*"}},
+      // hx replay into a secure lab: every topic of the registry but the
+      // devices' commands, which stay the solver's and the lookup's (replay
+      // those with their identity, deliberately: --identity tension_solver).
+      {"replay", "hx replay: publishes every recorded topic but the device commands, reads nothing",
+       replayable(), {}},
+      {"probe", "hx_probe, the DDS benchmarks and checks: hx/bench/* and hx/demo/* only",
+       {"hx/bench/*", "hx/demo/*", status}, {"hx/bench/*", "hx/demo/*"}},
       {"observer", "third-party clients and the hx tools: reads states, poses, the scene and statuses, writes nothing",
        {},
        {n(topics::kCableState.name), n(topics::kGloveState.name), n(topics::kHandPose.name), n(topics::kCableEffector.name),

@@ -105,11 +105,27 @@ void load_discovery(const ConfigNode& root, Deployment& deployment) {
   }
 }
 
+void load_security(const ConfigNode& root, Deployment& deployment) {
+  const auto s = root.optional_child("security");
+  if (!s) return;
+  if (!s->is_map()) s->fail("expected 'security: {directory: DIR}' (DIR made by hx security init)");
+  s->expect_only_keys({"directory"});
+  std::string dir = s->get<std::string>("directory");
+  if (dir.empty()) s->child("directory").fail("empty directory");
+  // Fast DDS 2.9 aborts (an assertion in its SecurityManager) when a secure
+  // participant uses a discovery server; fixed in 2.10.
+  if (deployment.discovery.mode == DiscoveryMode::server)
+    s->fail("DDS Security with discovery: mode: server aborts inside Fast DDS 2.9 (fixed upstream in 2.10); a secure "
+            "lab uses mode: simple (unicast initial peers)");
+  if (dir[0] != '/') dir = deployment.working_directory + "/" + dir;
+  deployment.security_directory = dir;
+}
+
 }  // namespace
 
 Deployment load_deployment(const std::string& file, const std::string& binary_directory) {
   const ConfigNode root = load_config(file);
-  root.expect_only_keys({"name", "description", "working_directory", "hosts", "discovery", "nodes"});
+  root.expect_only_keys({"name", "description", "working_directory", "hosts", "discovery", "security", "nodes"});
   Deployment deployment;
   deployment.file = file;
   deployment.name = root.get_or<std::string>("name", file);
@@ -125,6 +141,7 @@ Deployment load_deployment(const std::string& file, const std::string& binary_di
     root.child("working_directory").fail("no directory '" + working_directory + "'");
   load_hosts(root, deployment);
   load_discovery(root, deployment);
+  load_security(root, deployment);
   // Server mode: each server host starts its discovery server first.
   for (std::size_t id = 0; id < deployment.discovery.servers.size(); ++id) {
     NodeSpec server;

@@ -97,6 +97,29 @@ TEST(LabFile, MistakesNameTheLineAndTheValue) {
                "'host' needs a 'hosts' list");
 }
 
+TEST(LabFile, SecurityIsADirectoryBesideTheWorkingDirectoryAndNeverWithDiscoveryServers) {
+  const Deployment lab = load_deployment(
+      write("secure.yaml", std::string(kHosts) + "security: {directory: lab-security}\n"
+                                                 "nodes:\n  - {name: a, command: sleep, host: compute}\n"),
+      "/nonexistent");
+  EXPECT_EQ(lab.security_directory, lab.working_directory + "/lab-security");
+  EXPECT_EQ(load_deployment(write("absolute.yaml", "name: one\nsecurity: {directory: /etc/hx/security}\n"
+                                                   "nodes:\n  - {name: a, command: sleep}\n"),
+                            "/nonexistent")
+                .security_directory,
+            "/etc/hx/security");
+  EXPECT_TRUE(load_deployment(source_dir() + "/config/deploy/three_hosts.yaml", "/nonexistent").security_directory.empty());
+  // Fast DDS 2.9 aborts with both: refused where the file says it.
+  expect_error(std::string(kHosts) + "discovery: {mode: server, servers: [compute]}\n"
+                                     "security: {directory: lab-security}\n"
+                                     "nodes:\n  - {name: a, command: sleep, host: compute}\n",
+               "bad.yaml:7: security: DDS Security with discovery: mode: server aborts inside Fast DDS 2.9");
+  expect_error(std::string(kHosts) + "security: lab-security\nnodes:\n  - {name: a, command: sleep, host: compute}\n",
+               "bad.yaml:6: security: expected 'security: {directory: DIR}'");
+  expect_error(std::string(kHosts) + "security: {dir: x}\nnodes:\n  - {name: a, command: sleep, host: compute}\n",
+               "bad.yaml:6: security");
+}
+
 TEST(LabFile, ServerModeStartsAServerFirstOnEachServerHost) {
   const std::string file = write("server.yaml", std::string(kHosts) +
                                                     "discovery: {mode: server, servers: [compute, devices], port: 12000}\n"

@@ -76,6 +76,7 @@ class CableGatewayNode final : public hx::Component {
         latency_(node.histogram("answer_latency")),
         haptic_latency_(node.histogram("haptic_latency")),
         timeouts_(node.metric("timeouts")),
+        accepted_(node.metric("commands_accepted")),
         rejected_(node.metric("rejected")),
         driver_errors_(node.metric("driver_errors")),
         stale_cycles_(node.metric("stale_cycles")),
@@ -170,6 +171,7 @@ class CableGatewayNode final : public hx::Component {
     const int64_t stamp_ns = lockstep_ ? realtime_start_ns_ + (now - device_start_ns_) : 0;
     state_out_.write(state_, stamp_ns);
     timeouts_.store(static_cast<double>(counters.timeouts), std::memory_order_relaxed);
+    accepted_.store(static_cast<double>(counters.commands_accepted), std::memory_order_relaxed);
     rejected_.store(static_cast<double>(counters.commands_rejected_non_finite), std::memory_order_relaxed);
     if (truth_out_) publish_truth(stamp_ns);
     ++cycles_;
@@ -239,6 +241,7 @@ class CableGatewayNode final : public hx::Component {
   hx::DurationHistogram& latency_;
   hx::DurationHistogram& haptic_latency_;
   std::atomic<double>& timeouts_;
+  std::atomic<double>& accepted_;
   std::atomic<double>& rejected_;
   std::atomic<double>& driver_errors_;
   std::atomic<double>& stale_cycles_;

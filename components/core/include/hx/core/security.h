@@ -32,6 +32,11 @@ struct Role {
 const std::vector<Role>& roles();
 /// nullptr when unknown.
 const Role* find_role(std::string_view name);
+/// Whether `role` grants publishing `topic` (its names are fnmatch patterns).
+bool may_publish(const Role& role, const std::string& topic);
+/// The role `hx security add` gave `identity` in `dir` (DIR/identities/NAME/role);
+/// empty when the file is missing.
+std::string role_of(const std::string& dir, const std::string& identity);
 
 /// The files of one identity in a security directory.
 struct Files {
@@ -58,8 +63,22 @@ std::string identity_for(const std::string& name, bool observer);
 /// `default_identity` says what the identity is when none is given.
 void add_security_options(CLI::App& app, const std::string& default_identity);
 
+/// How the governance protects the hx topics other than diagnostics (which
+/// are signed either way; docs/security.md, "Protection"):
+///  - encrypt (the default of `hx security init`): payload encrypted and
+///    every submessage signed, so a recorded sample cannot be replayed with a
+///    new sequence number;
+///  - payload (`--protection payload`): payload encrypted (AES-GCM, which
+///    also authenticates it), submessages unsigned; about half the cost per
+///    hop, without that replay protection;
+///  - sign (`--protection sign`): payload and submessages signed, readable
+///    on the wire (to measure what encryption itself costs).
+enum class Protection { encrypt, payload, sign };
+/// "encrypt", "payload" or "sign"; throws std::invalid_argument otherwise.
+Protection parse_protection(const std::string& text);
+
 /// The governance document (unsigned): who may join, what is protected how.
-std::string governance_xml();
+std::string governance_xml(Protection protection = Protection::encrypt);
 /// The permissions document (unsigned) of `subject` (RFC 2253) with `role`,
 /// valid between the two times (ISO 8601, UTC, "2026-12-16T00:00:00").
 std::string permissions_xml(const std::string& grant_name, const std::string& subject, const Role& role,

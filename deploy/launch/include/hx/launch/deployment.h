@@ -61,6 +61,9 @@ struct Deployment {
   std::vector<NodeSpec> nodes;
   std::vector<LabHost> hosts;     // empty: one host, this machine
   Discovery discovery;
+  /// `security: {directory: DIR}`: DDS Security for every node (docs/security.md);
+  /// DIR relative to the working directory. Empty: no security from the file.
+  std::string security_directory;
   bool is_lab() const { return !hosts.empty(); }
   /// The host named `name`; throws hx::ConfigError listing the lab's hosts.
   const LabHost& host(const std::string& name) const;
