@@ -67,8 +67,8 @@ lab() {  # label, security dir ("" = off)
   # CPU of each node (hx launch's children) since it started: ps's lifetime
   # average, so the scene service's load is in its figure.
   local cpu
-  cpu="$(ps -o comm=,pcpu= --ppid "$launch" |
-         awk '{sub(/^hx_/, "", $1); printf "%s%s %s%%", (NR > 1 ? ", " : ""), $1, $2}')"
+  cpu="$(ps -o pcpu=,args= --ppid "$launch" |
+         awk '{n = split($2, p, "/"); name = p[n]; sub(/^hx_/, "", name); printf "%s%s %s%%", (NR > 1 ? ", " : ""), name, $1}')"
   wait $launch || { echo "security_cost: hx launch failed:"; tail -n 20 "$out/launch-$domain.log"; return 1; }
   value() { status_value "$out/status-$domain.txt" "$1" "$2"; }
   printf '%-10s platform: answer p50 %s us, p99 %s us, stale %s permille, haptic chain p50 %s us; glove: answer p50 %s us, p99 %s us; components %s\n' \
