@@ -201,6 +201,17 @@ TEST(Security, WithoutSecurityOrWithAnotherCaNothingIsReadAndNoCommandArrives) {
                        domain, dir + "/gateway.log");
   EXPECT_EQ(accepted_seen(domain, "--security " + l.lab, 1, 15.0), 0) << read_file(dir + "/gateway.log");
 
+  // It discovers nothing: no topic at all, where an observer of the lab sees the gateway's.
+  int code = -1;
+  const std::string outsider = run_capture(
+      binary_dir() + "/hx topics --json --duration 4 --domain " + std::to_string(domain) + " 2>/dev/null", &code);
+  const std::string insider = run_capture(binary_dir() + "/hx topics --json --duration 6 --domain " +
+                                              std::to_string(domain) + " --security " + l.lab + " 2>/dev/null",
+                                          &code);
+  std::printf("[security] hx topics without security: %s[security] hx topics as the lab's observer: %.300s\n",
+              outsider.c_str(), insider.c_str());
+  EXPECT_EQ(outsider.find("hx/"), std::string::npos) << "a participant without security discovered: " << outsider;
+  EXPECT_NE(insider.find("hx/cable/state"), std::string::npos) << insider;
   EXPECT_EQ(accepted_seen(domain, "", 1, 4.0), -1) << "a participant without security read hx/cable/state";
   EXPECT_EQ(accepted_seen(domain, "--security " + l.other, 1, 4.0), -1)
       << "a participant with another CA's certificate read hx/cable/state";

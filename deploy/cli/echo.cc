@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "cli.h"
+#include "hx/core/security.h"
 #include "hx/cdr_decoder.h"
 #include "hx/core/clock.h"
 #include "hx/core/stop.h"
@@ -47,6 +48,11 @@ int run_echo(const EchoOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   if (stop_flag().load()) return 0;
+  if (const std::string why = security::refusal(security::identity_for("hx_echo", true), options.topic, false);
+      !why.empty()) {
+    std::cerr << "hx echo: " << why << "\n";
+    return 2;
+  }
   const TopicSeen& seen = topics[options.topic];
   const bool known = types.has(seen.type);
   if (!known) std::cerr << "hx echo: type " << seen.type << " is not an hx type; printing sizes only\n";

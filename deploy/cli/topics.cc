@@ -5,10 +5,12 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <set>
 #include <thread>
 
 #include "cli.h"
 #include "hx/core/clock.h"
+#include "hx/core/security.h"
 #include "hx/core/stop.h"
 #include "hx/core/topics.h"
 #include "scan.h"
@@ -72,13 +74,18 @@ int run_topics(const TopicsOptions& options) {
   const std::string own = own_guid_prefix(participant);
   std::map<std::string, TopicSeen> topics;
   std::map<std::string, RateCounter> rates;
+  std::set<std::string> not_granted;  // a secure lab's topics this identity may not read
   RawSample sample;
   eprosima::fastdds::dds::SampleInfo info;
   const int64_t end = monotonic_ns() + static_cast<int64_t>(options.duration_s * 1e9);
   while (monotonic_ns() < end && !stop_flag().load()) {
     apply_discovery(monitor.drain(), own, topics);
     for (auto& [name, seen] : topics) {
-      if (seen.writers.empty() || rates.count(name)) continue;
+      if (seen.writers.empty() || rates.count(name) || not_granted.count(name)) continue;
+      if (!security::refusal(security::identity_for("hx_topics", true), name, false).empty()) {
+        not_granted.insert(name);  // listed, without a rate
+        continue;
+      }
       // Best effort + volatile matches every writer; the rate is of live samples.
       rates[name].reader = std::make_unique<RawReader>(participant, name, seen.type, false, false);
     }
@@ -105,10 +112,11 @@ int run_topics(const TopicsOptions& options) {
     std::cout << "[";
     bool first = true;
     for (const auto& [name, seen] : topics) {
-      std::printf("%s{\"topic\":\"%s\",\"type\":\"%s\",\"qos\":\"%s\",\"writers\":%zu,\"readers\":%zu,\"rate_hz\":%.2f,\"samples\":%llu}",
+      std::printf("%s{\"topic\":\"%s\",\"type\":\"%s\",\"qos\":\"%s\",\"writers\":%zu,\"readers\":%zu,\"rate_hz\":%.2f,\"samples\":%llu%s}",
                   first ? "" : ",", name.c_str(), seen.type.c_str(), contract_qos(name, seen.type).c_str(),
                   seen.writers.size(), seen.readers.size(),
-                  rate_of(name), static_cast<unsigned long long>(rates.count(name) ? rates[name].count : 0));
+                  rate_of(name), static_cast<unsigned long long>(rates.count(name) ? rates[name].count : 0),
+                  not_granted.count(name) ? ",\"read_granted\":false" : "");
       std::fflush(stdout);
       first = false;
     }
@@ -119,7 +127,8 @@ int run_topics(const TopicsOptions& options) {
   for (const auto& [name, seen] : topics) {
     const double r = rate_of(name);
     char rate_text[32];
-    if (seen.writers.empty()) std::snprintf(rate_text, sizeof(rate_text), "-");
+    if (not_granted.count(name)) std::snprintf(rate_text, sizeof(rate_text), "no grant");
+    else if (seen.writers.empty()) std::snprintf(rate_text, sizeof(rate_text), "-");
     else if (r == 0.0) std::snprintf(rate_text, sizeof(rate_text), seen.any_transient_local_writer ? "latched" : "0");
     else std::snprintf(rate_text, sizeof(rate_text), "%.1f", r);
     std::printf("%-28s %-22s %-13s %7zu %7zu %10s\n", name.c_str(), seen.type.c_str(),

@@ -1,12 +1,16 @@
 #include "hx/core/participant.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <spdlog/spdlog.h>
 #include <tinyxml2.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <mutex>
 
 #include "hx/core/security.h"
 
@@ -24,6 +28,16 @@ std::string known_profiles() {
   std::string out;
   for (const char* p : kQosProfiles) out += std::string(out.empty() ? "" : ", ") + p;
   return out;
+}
+
+// Fast DDS's own log (errors and warnings: a refused reader, a profile it
+// cannot parse) on stderr, not in a tool's stdout (hx topics --json, hx echo).
+void log_middleware_to_stderr_once() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    eprosima::fastdds::dds::Log::ClearConsumers();
+    eprosima::fastdds::dds::Log::RegisterConsumer(std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>());
+  });
 }
 
 // Loads each profiles file once per process (the factory keeps them).
@@ -86,6 +100,7 @@ std::string choose_participant_profile(const std::string& file, bool observer) {
 
 Participant::Participant(const ParticipantOptions& options, dds::DomainParticipantListener* listener)
     : options_(options) {
+  log_middleware_to_stderr_once();
   if (options_.profiles_file.empty()) options_.profiles_file = default_profiles_file();
   load_profiles_once(options_.profiles_file);
   if (options_.participant_profile.empty())

@@ -134,6 +134,23 @@ bool may_publish(const Role& role, const std::string& topic) {
   return false;
 }
 
+bool may_subscribe(const Role& role, const std::string& topic) {
+  for (const std::string& pattern : role.subscribes)
+    if (fnmatch(pattern.c_str(), topic.c_str(), 0) == 0) return true;
+  return false;
+}
+
+std::string refusal(const std::string& identity, const std::string& topic, bool publish) {
+  const char* dir = std::getenv("HX_SECURITY_DIR");
+  if (!dir || !*dir) return "";
+  const std::string role_name = role_of(dir, identity);
+  const Role* role = find_role(role_name);
+  if (role && (publish ? may_publish(*role, topic) : may_subscribe(*role, topic))) return "";
+  return "identity '" + identity + "' in " + dir + " (" +
+         (role ? "role " + role_name : role_name.empty() ? std::string("no role file") : "unknown role " + role_name) +
+         ") may not " + (publish ? "publish " : "read ") + topic + " (hx security roles; docs/security.md)";
+}
+
 std::string role_of(const std::string& dir, const std::string& identity) {
   std::ifstream in(dir + "/identities/" + identity + "/role");
   std::string role;
