@@ -1,6 +1,7 @@
 // hx status: a table of the ComponentStatus of every node on the domain.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -115,9 +116,14 @@ void add_status_command(CLI::App& app) {
   auto options = std::make_shared<StatusOptions>();
   CLI::App* cmd = app.add_subcommand("status", "Show the ComponentStatus of every node: rate, jitter, deadline misses");
   add_domain_options(*cmd, options->domain);
-  cmd->add_option("--timeout", options->timeout_s, "Seconds to listen (statuses come at 1 Hz)")->capture_default_str();
+  CLI::Option* timeout =
+      cmd->add_option("--timeout", options->timeout_s,
+                      "Seconds to listen (statuses come at 1 Hz; default 2.5, or 6 in a secure lab, where each "
+                      "participant first authenticates with every other)");
   cmd->add_flag("--json", options->json, "One JSON array instead of a table");
-  cmd->callback([options] {
+  cmd->callback([options, timeout] {
+    const char* secure = std::getenv("HX_SECURITY_DIR");
+    if (timeout->count() == 0 && secure && *secure) options->timeout_s = 6.0;
     exit_code() = print_status_table(options->domain, options->timeout_s, options->json, false) > 0 ? 0 : 1;
   });
 }
