@@ -106,6 +106,21 @@ void update_bounds(Collider& collider) {
   for (const auto& p : collider.world_vertices) collider.world_bounds.extend(p.cast<double>());
 }
 
+/// The scene service works in single precision: every world vertex must be
+/// finite and within kWorldLimitM of the origin (at 1e5 m a float still
+/// resolves 8 mm). Fuzzing found a box side of 4e42 m accepted, its
+/// vertices infinite (docs/reliability.md, finding 6).
+constexpr double kWorldLimitM = 1e5;
+
+void check_in_world(const Collider& c, const ConfigNode& object) {
+  for (const Eigen::Vector3f& v : c.world_vertices) {
+    if (v.allFinite() && v.cast<double>().cwiseAbs().maxCoeff() <= kWorldLimitM) continue;
+    object.fail("a vertex of '" + c.name + "' lies at (" + std::to_string(v.x()) + ", " + std::to_string(v.y()) + ", " +
+                std::to_string(v.z()) + ") m, beyond 1e5 m of the world origin or not finite: check its box, scale and "
+                "translation, and the mesh's unit_scale and anchor (anchor: center brings a georeferenced model home)");
+  }
+}
+
 }  // namespace
 
 std::size_t SceneModel::triangle_count() const {
@@ -276,6 +291,7 @@ SceneModel load_scene(const std::string& yaml_path, const LoadProgressCallback& 
       world_from_box.translation() = translation;
       world_from_box.linear() = rotation;
       model.colliders.push_back(make_box_collider(name, size, world_from_box, material_id));
+      check_in_world(model.colliders.back(), o);
       continue;
     }
     const std::string mesh_name = o.get<std::string>("mesh");
@@ -296,6 +312,7 @@ SceneModel load_scene(const std::string& yaml_path, const LoadProgressCallback& 
       for (const auto& p : mesh.vertices) c.world_vertices.push_back(linear * p + offset);
       c.triangles = mesh.triangles;  // positive scales and proper rotations keep the winding
       update_bounds(c);
+      check_in_world(c, o);
       model.colliders.push_back(std::move(c));
     }
   }

@@ -144,6 +144,23 @@ TEST(SceneModelErrors, NameTheFileLineAndProblem) {
   EXPECT_NE(e.find("stiff.yaml:2"), std::string::npos) << e;
   EXPECT_NE(e.find("glove_stiffness"), std::string::npos) << e;
 
+  // Fuzz finding 6: a box side of 4e42 m had infinite vertices (the world is float).
+  const std::string huge = write_scene("huge.yaml", kHeader +
+      "objects:\n"
+      "  - {name: a, box: [1, 1, 1], material: wood}\n"
+      "  - {name: leg, box: [4444444444444444444444444444444444444444440.05, 0.05, 0.68], material: wood}\n");
+  e = load_error(huge);
+  EXPECT_NE(e.find("huge.yaml:6"), std::string::npos) << e;
+  EXPECT_NE(e.find("beyond 1e5 m of the world origin or not finite"), std::string::npos) << e;
+  const std::string far = write_scene("far.yaml", kHeader +
+      "meshes:\n"
+      "  - {name: m, file: PLY/cube.ply, unit_scale: 1000000}\n"
+      "objects:\n"
+      "  - {name: a, mesh: m, material: wood, translation: [0, 0, 0]}\n");
+  e = load_error(far);
+  EXPECT_NE(e.find("far.yaml:7"), std::string::npos) << e;
+  EXPECT_NE(e.find("'a/0"), std::string::npos) << e;
+
   const std::string material = write_scene("material.yaml", kHeader +
       "objects:\n"
       "  - {name: a, box: [1, 1, 1], material: steel}\n");
