@@ -7,12 +7,16 @@
 //  - cable: issue 11's exact command (grasp_stop.integral_n_per_m_s = NaN,
 //    the stop active and penetrating), then other non-finite fields and an
 //    unknown mode, alternating with good commands for 4 s;
-//  - glove: NaN / inf stiffness and target, an unknown direction.
-// DDS domains 106-108.
+//  - glove: NaN / inf stiffness and target, an unknown direction;
+//  - cable: commands that answer no recent state, or an older state than a
+//    command already taken (a recorded one sent again), are dropped.
+// DDS domains 106-109.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <limits>
 
 #include "hx/cablePubSubTypes.h"
@@ -76,16 +80,29 @@ hx::CableCommand bad_cable_command(int variant) {
   return c;
 }
 
+/// A cable gateway alone, a command writer on the control contract and a deep state reader.
+struct CableGatewayUnderTest {
+  CableGatewayUnderTest(const std::string& dir, int domain, const std::string& writer)
+      : gateway("hx_cable_gateway", {"--log-level", "warn"}, domain, dir + "/gateway.log"),
+        participant(ParticipantOptions{domain, "", "hx_loopback", "bad_command_test"}),
+        command_out(participant, "hx/cable/command", "control_fast", writer),
+        state_in(participant, "hx/cable/state", deep(participant.reader_qos("control_fast"))) {}
+  bool matched() {
+    return wait_until([&] { return command_out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0);
+  }
+  ChildProcess gateway;
+  hx::Participant participant;
+  hx::Writer<hx::CableCommandPubSubType> command_out;
+  hx::Reader<hx::CableStatePubSubType> state_in;
+};
+
 TEST(BadCommandTest, CableGatewayRejectsNonFiniteCommandsAndKeepsEveryTensionWithinLimits) {
   const std::string dir = scratch_dir("bad_command_cable");
-  const int domain = 106;
-  ChildProcess gateway("hx_cable_gateway", {"--log-level", "warn"}, domain, dir + "/gateway.log");
-  hx::Participant participant(ParticipantOptions{domain, "", "hx_loopback", "bad_command_test"});
-  hx::Writer<hx::CableCommandPubSubType> command_out(participant, "hx/cable/command", "control_fast", "third_party");
-  hx::Reader<hx::CableStatePubSubType> state_in(participant, "hx/cable/state",
-                                                deep(participant.reader_qos("control_fast")));
-  ASSERT_TRUE(wait_until([&] { return command_out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0))
-      << read_file(dir + "/gateway.log");
+  CableGatewayUnderTest under_test(dir, 106, "third_party");
+  ChildProcess& gateway = under_test.gateway;
+  auto& command_out = under_test.command_out;
+  auto& state_in = under_test.state_in;
+  ASSERT_TRUE(under_test.matched()) << read_file(dir + "/gateway.log");
 
   // 4 s at 1 kHz: every third sample is bad (a different kind each 100 ms),
   // so a good command still arrives well within the 5 ms command timeout.
@@ -298,6 +315,78 @@ TEST(BadCommandTest, CableGatewaySurvivesSamplesThatDoNotDeserialize) {
   ASSERT_TRUE(gateway.running()) << read_file(dir + "/gateway.log");
   EXPECT_GT(states, 100u);
   EXPECT_GT(accepted, 20u);  // the good ones still reach it
+  gateway.signal(SIGTERM);
+  EXPECT_EQ(gateway.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/gateway.log");
+}
+
+/// commands_accepted of the newest state in `in` (keeps `latest_seq` the newest state's seq).
+uint64_t drain_states(hx::Reader<hx::CableStatePubSubType>& in, uint64_t& latest_seq) {
+  hx::CableState state;
+  uint64_t accepted = 0;
+  while (in.take_next(state)) {
+    latest_seq = state.header().seq();
+    accepted = state.commands_accepted();
+  }
+  return accepted;
+}
+
+TEST(BadCommandTest, CableGatewayDropsCommandsThatAnswerNoRecentStateOrAnOlderOne) {
+  const std::string dir = scratch_dir("bad_command_replayed");
+  const int domain = 109;
+  CableGatewayUnderTest under_test(dir, domain, "solver_like");
+  ChildProcess& gateway = under_test.gateway;
+  auto& command_out = under_test.command_out;
+  auto& state_in = under_test.state_in;
+  ASSERT_TRUE(under_test.matched()) << read_file(dir + "/gateway.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // well over 64 states published
+  uint64_t seq = 0;
+  drain_states(state_in, seq);
+  ASSERT_GT(seq, 100u);
+  hx::CableCommand c = good_cable_command();
+  auto send_for = [&](int n, const std::function<uint64_t()>& echo) {
+    for (int k = 0; k < n; ++k) {
+      drain_states(state_in, seq);
+      c.cable_state_seq(echo());
+      command_out.write(c);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    return drain_states(state_in, seq);
+  };
+  // A recorded command sent again (state 3, long gone), and one that answers
+  // a state not yet published: neither is taken.
+  const uint64_t after_replayed = send_for(300, [] { return uint64_t{3}; });
+  const uint64_t after_future = send_for(300, [&] { return seq + 1'000'000; });
+  // Answering each newest state, as the solver does: taken.
+  uint64_t last_answered = 0;
+  const uint64_t after_answers = send_for(300, [&] { return last_answered = seq; });
+  // Then a state older than the one last answered, still among the recent
+  // ones when sent (a sample reordered across hosts): not taken.
+  const uint64_t after_older = send_for(10, [&] { return last_answered - 5; });
+  // A client that names no state (0) is taken, as before.
+  const uint64_t after_unnamed = send_for(300, [] { return uint64_t{0}; });
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // a status (1 Hz) that counts them all
+  int code = -1;
+  const std::string status = run_capture(binary_dir() + "/hx status --json --timeout 3 --domain " +
+                                         std::to_string(domain) + " 2>/dev/null", &code);
+  const std::string key = "\"commands_out_of_order\":";
+  const std::size_t at = status.find(key);
+  const double out_of_order = at == std::string::npos ? -1.0 : std::atof(status.c_str() + at + key.size());
+  std::printf("[bad command] replayed: commands_accepted after 300 for state 3: %llu, after 300 for unpublished "
+              "states: %llu, after 300 answers: %llu, after 10 for an older state: %llu, after 300 naming none: "
+              "%llu; commands_out_of_order %.0f\n",
+              static_cast<unsigned long long>(after_replayed), static_cast<unsigned long long>(after_future),
+              static_cast<unsigned long long>(after_answers), static_cast<unsigned long long>(after_older),
+              static_cast<unsigned long long>(after_unnamed), out_of_order);
+  EXPECT_EQ(after_replayed, 0u);
+  EXPECT_EQ(after_future, 0u);
+  EXPECT_GT(after_answers, 100u);
+  // The cycle that takes the last answer may count it after the answers' read.
+  EXPECT_LE(after_older, after_answers + 1);
+  EXPECT_GT(after_unnamed, after_older + 100);
+  // Each dropped command is counted (best effort on a loaded host may lose a few before they arrive).
+  EXPECT_GE(out_of_order, 0.9 * (600 + 10)) << status;
+  ASSERT_TRUE(gateway.running()) << read_file(dir + "/gateway.log");
   gateway.signal(SIGTERM);
   EXPECT_EQ(gateway.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/gateway.log");
 }

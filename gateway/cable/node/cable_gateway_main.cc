@@ -17,6 +17,8 @@
 // command's arrival (answer_latency_p50_us / _p99_us in ComponentStatus and
 // `hx status`), and counts the cycles that start without the answer to the
 // previous cycle's state (stale_cycles; stale_permille over the last second).
+// A command that answers none of the last 64 states, or a state older than
+// one a command already taken answered, is dropped (commands_out_of_order).
 //
 // gateway.clock: lockstep (sim driver): while commands flow, a cycle first
 // waits (up to lockstep_wait_ms) for the command answering the previous
@@ -77,6 +79,7 @@ class CableGatewayNode final : public hx::Component {
         haptic_latency_(node.histogram("haptic_latency")),
         timeouts_(node.metric("timeouts")),
         accepted_(node.metric("commands_accepted")),
+        out_of_order_(node.metric("commands_out_of_order")),
         rejected_(node.metric("rejected")),
         driver_errors_(node.metric("driver_errors")),
         stale_cycles_(node.metric("stale_cycles")),
@@ -197,13 +200,24 @@ class CableGatewayNode final : public hx::Component {
   }
 
   /// In the middleware's thread: keep the newest command for the next cycle, time its answer.
+  /// A command that names the state it answers (cable_state_seq, as the
+  /// solver's do) must answer one of the last states published (64 cycles),
+  /// and none older than a command already taken: a sample reordered across
+  /// hosts, one left from before this gateway started, or a recorded one sent
+  /// again (docs/security.md, "Protection") is dropped and counted
+  /// (commands_out_of_order). A client that names no state (0) is taken.
   void on_command(const hx::CableCommand& command, const hx::Received& received) {
+    const uint64_t seq = command.cable_state_seq();
+    const Published& p = published_[seq % published_.size()];
+    if (seq != 0 && (p.seq != seq || seq < newest_taken_seq_)) {
+      out_of_order_.store(static_cast<double>(++out_of_order_total_), std::memory_order_relaxed);
+      return;
+    }
+    if (seq != 0) newest_taken_seq_ = seq;
     mailbox_ = command;
     mailbox_full_ = true;
     commands_seen_ = true;
-    const uint64_t seq = command.cable_state_seq();
-    const Published& p = published_[seq % published_.size()];
-    if (seq != 0 && p.seq == seq) {
+    if (seq != 0) {
       latency_.record(received.receive_ns - p.ns);
       if (command.wrench_fresh()) haptic_latency_.record(received.receive_ns - p.ns);  // carries the scene's wrench for it
       if (seq > answered_seq_) {
@@ -242,6 +256,7 @@ class CableGatewayNode final : public hx::Component {
   hx::DurationHistogram& haptic_latency_;
   std::atomic<double>& timeouts_;
   std::atomic<double>& accepted_;
+  std::atomic<double>& out_of_order_;
   std::atomic<double>& rejected_;
   std::atomic<double>& driver_errors_;
   std::atomic<double>& stale_cycles_;
@@ -251,6 +266,7 @@ class CableGatewayNode final : public hx::Component {
   bool mailbox_full_ = false;
   bool commands_seen_ = false;
   uint64_t answered_seq_ = 0;
+  uint64_t newest_taken_seq_ = 0, out_of_order_total_ = 0;
   std::array<Published, 64> published_{};
   std::condition_variable answered_;  // on_command -> a lockstep cycle waiting for its answer
   // Lockstep.
