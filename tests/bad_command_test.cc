@@ -253,6 +253,40 @@ TEST(BadCommandTest, GloveGatewayRejectsNonFiniteCommandsAndUnknownDirections) {
   EXPECT_EQ(rejected - rejected_before, bad_sent);  // reliable: every command arrives, every bad one is refused
   EXPECT_EQ(accepted - accepted_before, 90u - bad_sent);
   EXPECT_DOUBLE_EQ(highest_stiffness, 1.2);  // the good commands are applied
+
+  // Commands naming a state long gone, or one not yet published, are dropped;
+  // one answering the newest state is taken (reliable: exact counts).
+  drain();
+  const uint64_t accepted_named = accepted;
+  hx::GloveCommand named;
+  for (hx::FingerCommand& f : named.fingers()) f.stiffness(0.5);
+  for (const uint64_t seq : {uint64_t{3}, state.header().seq() + 1'000'000}) {
+    for (int k = 0; k < 10; ++k) {
+      named.glove_state_seq(seq);
+      command_out.write(named);
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  drain();
+  const uint64_t after_stale = accepted;
+  for (int k = 0; k < 10; ++k) {
+    drain();
+    named.glove_state_seq(state.header().seq());
+    command_out.write(named);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(wait_until(
+      [&] {
+        drain();
+        return accepted >= after_stale + 10;
+      },
+      2.0));
+  std::printf("[bad command] glove: 20 commands naming a stale or unpublished state: accepted %llu; 10 answering "
+              "the newest: accepted %llu\n",
+              static_cast<unsigned long long>(after_stale - accepted_named),
+              static_cast<unsigned long long>(accepted - after_stale));
+  EXPECT_EQ(after_stale, accepted_named);
+  EXPECT_EQ(accepted, after_stale + 10);
   gateway.signal(SIGTERM);
   EXPECT_EQ(gateway.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/gateway.log");
 }

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <climits>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -86,6 +87,13 @@ pid_t start_node(const launch::NodeSpec& spec, const LaunchOptions& options, con
     // leaves no unsupervised nodes behind (a restarted supervisor would
     // start a second copy of each). Its stop signal: the node stops as on
     // Ctrl-C, a gateway through its safe state.
+    // The stop signals as the node will have them after exec: this process's
+    // copy of hx launch's handler would only set a flag, and a parent-death
+    // signal arriving before exec was lost that way (1 start in 40 outlived a
+    // supervisor killed at once: supervisor_test).
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    std::signal(spec.stop_signal, SIG_DFL);
     prctl(PR_SET_PDEATHSIG, spec.stop_signal);
     if (getppid() != supervisor) _exit(1);  // it died before prctl
     if (chdir(directory.c_str()) != 0) {

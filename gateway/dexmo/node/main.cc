@@ -68,7 +68,8 @@ class DexmoGatewayNode final : public hx::Component {
         clamped_(node.metric("commands_clamped")),
         timeouts_(node.metric("command_timeouts")),
         safe_(node.metric("safe_state")),
-        device_(node.metric("device_status")) {
+        device_(node.metric("device_status")),
+        out_of_order_(node.metric("commands_out_of_order")) {
     state_.side(config.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
     const gw::DriverStatus started = driver_->activate(hx::monotonic_ns());
     if (started != gw::DriverStatus::ok) throw std::runtime_error(std::string("driver activate failed: ") + hx::to_string(started));
@@ -130,12 +131,24 @@ class DexmoGatewayNode final : public hx::Component {
 
  private:
   /// In the middleware's thread: every command through the safety, timed against its glove state.
+  /// A command that names the glove state it answers must answer one of the
+  /// last 64 states published (0.64 s at 100 Hz), none older than a command
+  /// already taken answered: otherwise (reordered, from before this gateway
+  /// started, or a recorded one sent again) it is dropped and counted
+  /// (commands_out_of_order). A client that names no state (0) is taken.
   void on_command(const hx::GloveCommand& message, const hx::Received& received) {
-    gw::from_message(message, command_);
-    safety_.submit(received.receive_ns, command_);
     const uint64_t seq = message.glove_state_seq();
     const Published& p = published_[seq % published_.size()];
-    if (seq != 0 && p.seq == seq) latency_.record(received.receive_ns - p.ns);
+    if (seq != 0 && (p.seq != seq || seq < newest_taken_seq_)) {
+      out_of_order_.store(static_cast<double>(++out_of_order_total_), std::memory_order_relaxed);
+      return;
+    }
+    gw::from_message(message, command_);
+    safety_.submit(received.receive_ns, command_);
+    if (seq != 0) {
+      newest_taken_seq_ = seq;
+      latency_.record(received.receive_ns - p.ns);
+    }
   }
 
   struct Published {
@@ -148,7 +161,9 @@ class DexmoGatewayNode final : public hx::Component {
   hx::Output<hx::GloveStatePubSubType>& state_out_;
   hx::DurationHistogram& latency_;
   std::atomic<double>&accepted_, &rejected_, &clamped_, &timeouts_, &safe_, &device_;
+  std::atomic<double>& out_of_order_;
   std::array<Published, 64> published_{};  // the strand's
+  uint64_t newest_taken_seq_ = 0, out_of_order_total_ = 0;  // the strand's
   gw::GloveCommand command_;               // the strand's
   gw::GloveCommand output_;
   gw::GloveReading reading_;
