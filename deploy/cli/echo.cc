@@ -48,7 +48,8 @@ int run_echo(const EchoOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   if (stop_flag().load()) return 0;
-  if (const std::string why = security::refusal(security::identity_for("hx_echo", true), options.topic, false);
+  if (const std::string why =
+          security::refusal(security::identity_for("hx_echo", true), std::vector<std::string>{options.topic}, false);
       !why.empty()) {
     std::cerr << "hx echo: " << why << "\n";
     return 2;

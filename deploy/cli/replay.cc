@@ -145,25 +145,15 @@ int run_replay(const ReplayOptions& o) {
   // A secure lab: the identity's role must grant every replayed topic, or
   // its writers would be refused one by one (or, with another lab's
   // permissions, never matched). Said before anything is sent.
-  if (const char* dir = std::getenv("HX_SECURITY_DIR"); dir && *dir) {
-    const std::string identity = security::identity_for("hx_replay", true);
-    const std::string role_name = security::role_of(dir, identity);
-    const security::Role* role = security::find_role(role_name);
-    std::string refused;
-    for (std::size_t id = 0; id < selected.size(); ++id)
-      if (replay_channel[id] && (!role || !security::may_publish(*role, selected[id].topic)) &&
-          refused.find(" " + selected[id].topic + ",") == std::string::npos)
-        refused += " " + selected[id].topic + ",";
-    if (!refused.empty()) {
-      refused.pop_back();
-      std::cerr << "hx replay: identity '" << identity << "' in " << dir << " ("
-                << (role ? "role " + role_name : role_name.empty() ? "no role file" : "unknown role " + role_name)
-                << ") may not publish" << refused
-                << ". Replay with an identity whose role grants them (hx security roles): hx security add " << dir
-                << " replay --role replay, then --identity replay (every topic but the device commands; those only "
-                   "with the solver's or the lookup's identity), or leave them out with --exclude\n";
-      return 2;
-    }
+  std::vector<std::string> replayed;
+  for (std::size_t id = 0; id < selected.size(); ++id)
+    if (replay_channel[id]) replayed.push_back(selected[id].topic);
+  if (const std::string why = security::refusal(security::identity_for("hx_replay", true), replayed, true);
+      !why.empty()) {
+    std::cerr << "hx replay: " << why << ". Replay with an identity whose role grants them: hx security add DIR "
+                 "replay --role replay, then --identity replay (every topic but the device commands; those only "
+                 "with the solver's or the lookup's identity), or leave them out with --exclude\n";
+    return 2;
   }
   Participant participant(o.domain.participant("hx_replay"));
   std::vector<ChannelWriter> writers(selected.size());

@@ -82,7 +82,8 @@ int run_topics(const TopicsOptions& options) {
     apply_discovery(monitor.drain(), own, topics);
     for (auto& [name, seen] : topics) {
       if (seen.writers.empty() || rates.count(name) || not_granted.count(name)) continue;
-      if (!security::refusal(security::identity_for("hx_topics", true), name, false).empty()) {
+      if (!security::refusal(security::identity_for("hx_topics", true), std::vector<std::string>{name}, false)
+               .empty()) {
         not_granted.insert(name);  // listed, without a rate
         continue;
       }

@@ -140,15 +140,21 @@ bool may_subscribe(const Role& role, const std::string& topic) {
   return false;
 }
 
-std::string refusal(const std::string& identity, const std::string& topic, bool publish) {
+std::string refusal(const std::string& identity, const std::vector<std::string>& topics, bool publish) {
   const char* dir = std::getenv("HX_SECURITY_DIR");
   if (!dir || !*dir) return "";
   const std::string role_name = role_of(dir, identity);
   const Role* role = find_role(role_name);
-  if (role && (publish ? may_publish(*role, topic) : may_subscribe(*role, topic))) return "";
+  std::string refused;
+  for (const std::string& topic : topics) {
+    const bool granted = role && (publish ? may_publish(*role, topic) : may_subscribe(*role, topic));
+    if (!granted && (" " + refused + ",").find(" " + topic + ",") == std::string::npos)
+      refused += (refused.empty() ? "" : ", ") + topic;
+  }
+  if (refused.empty()) return "";
   return "identity '" + identity + "' in " + dir + " (" +
          (role ? "role " + role_name : role_name.empty() ? std::string("no role file") : "unknown role " + role_name) +
-         ") may not " + (publish ? "publish " : "read ") + topic + " (hx security roles; docs/security.md)";
+         ") may not " + (publish ? "publish " : "read ") + refused + " (hx security roles; docs/security.md)";
 }
 
 std::string role_of(const std::string& dir, const std::string& identity) {

@@ -36,11 +36,11 @@ const Role* find_role(std::string_view name);
 bool may_publish(const Role& role, const std::string& topic);
 /// Whether `role` grants reading `topic`.
 bool may_subscribe(const Role& role, const std::string& topic);
-/// In a secure process ($HX_SECURITY_DIR set): why `identity` may not read
-/// (or, with `publish`, write) `topic`, naming its role and the directory;
-/// "" when it may, or without security. From the role file that
-/// `hx security add` wrote beside the signed permissions.
-std::string refusal(const std::string& identity, const std::string& topic, bool publish);
+/// In a secure process ($HX_SECURITY_DIR set): which of `topics` `identity`
+/// may not read (or, with `publish`, write), naming its role and the
+/// directory; "" when it may use them all, or without security. From the
+/// role file that `hx security add` wrote beside the signed permissions.
+std::string refusal(const std::string& identity, const std::vector<std::string>& topics, bool publish);
 /// The role `hx security add` gave `identity` in `dir` (DIR/identities/NAME/role);
 /// empty when the file is missing.
 std::string role_of(const std::string& dir, const std::string& identity);
