@@ -405,12 +405,14 @@ TEST(Security, TheSimulatedLabRunsSecureFromItsDeploymentFile) {
               status_value(second, "cable_gateway", "answer_latency_p99_us"),
               status_value(second, "cable_gateway", "stale_permille"), glove_answers,
               status_value(second, "dexmo_gateway", "answer_latency_p50_us"));
-  // Every component is there and both loops answer their devices: the
-  // platform nearly every cycle, the glove at its 30 Hz command rate. (How
-  // fast they answer is measured by bench/security_cost.sh, not here.)
+  // Every component is there and both loops answer their devices, judged
+  // against each gateway's own loop rate so that a slow host slows both
+  // sides alike. (How fast they answer is bench/security_cost.sh's.)
   EXPECT_EQ(second.size(), 5u) << read_file(dir + "/launch.log");
   EXPECT_GT(cable_answers, 0.5 * cable_rate) << read_file(dir + "/launch.log");
-  EXPECT_GT(glove_answers, 15.0) << read_file(dir + "/launch.log");
+  // Commands come at 30 Hz against a 100 Hz glove loop: at least half of that share.
+  const double glove_rate = status_value(second, "dexmo_gateway", "rate_hz");
+  EXPECT_GT(glove_answers, 0.5 * 0.3 * glove_rate) << read_file(dir + "/launch.log");
   launch.signal(SIGINT);
   EXPECT_EQ(launch.wait(std::chrono::seconds(20)), 0) << read_file(dir + "/launch.log");
   const std::string log = read_file(dir + "/launch.log");
