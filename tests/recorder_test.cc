@@ -17,6 +17,7 @@
 #include <map>
 #include <random>
 #include <regex>
+#include <set>
 
 #include "hx/cdr_decoder.h"
 #include "hx/idl_text.h"
@@ -121,6 +122,28 @@ std::vector<SignalValues> signals_on(const std::string& file, const std::string&
     return true;
   });
   std::stable_sort(out.begin(), out.end(), [](const SignalValues& a, const SignalValues& b) { return a.seq < b.seq; });
+  return out;
+}
+
+// Every message of a file in log-time order: what hx recover, cut and merge
+// must keep byte for byte.
+struct MessageInFile {
+  std::string topic;
+  uint64_t log_time_ns;
+  uint64_t publish_time_ns;
+  std::vector<uint8_t> bytes;
+  bool operator==(const MessageInFile& o) const {
+    return topic == o.topic && log_time_ns == o.log_time_ns && publish_time_ns == o.publish_time_ns &&
+           bytes == o.bytes;
+  }
+};
+std::vector<MessageInFile> messages_in(const std::string& file) {
+  McapReader reader = McapReader::openFile(file);
+  std::vector<MessageInFile> out;
+  reader.readMessages(ReadOrder::kLogTime, [&](const MessageView& m) {
+    out.push_back({m.channel->topic, m.log_time_ns, m.publish_time_ns, std::vector<uint8_t>(m.data, m.data + m.size)});
+    return true;
+  });
   return out;
 }
 
@@ -363,6 +386,138 @@ TEST(Recorder, KilledWithSigkillTheFileOpensAndHoldsEverythingFlushedBefore) {
   EXPECT_EQ(total, recovered);
   const std::string table = run_capture(hx_command(domain, "info " + file), &code);
   EXPECT_NE(table.find("recovered"), std::string::npos) << table;
+  EXPECT_NE(table.find("hx recover " + file + " -o FIXED.mcap"), std::string::npos) << table;
+
+  // hx recover: an indexed file that Foxglove's indexed reader opens, with
+  // every recovered message, byte for byte.
+  const std::string fixed = dir + "/fixed.mcap";
+  const std::string recover_out = run_capture(hx_command(domain, "recover " + file + " -o " + fixed + " 2>&1"), &code);
+  ASSERT_EQ(code, 0) << recover_out;
+  EXPECT_NE(recover_out.find(std::to_string(recovered) + " messages"), std::string::npos) << recover_out;
+  const std::string check = run_capture(node_executable() + " " + source_dir() + "/tests/mcap_compat/check.mjs " +
+                                            fixed + " 2>&1",
+                                        &code);
+  EXPECT_EQ(code, 0) << check;
+  const YAML::Node checked = YAML::Load(check);
+  EXPECT_EQ(checked["errors"].size(), 0u) << check;
+  uint64_t decoded = 0;
+  for (const auto& topic : checked["topics"]) decoded += topic.second["decoded"].as<uint64_t>();
+  EXPECT_EQ(decoded, recovered) << check;
+  const std::string fixed_info = run_capture(hx_command(domain, "info " + fixed), &code);
+  EXPECT_EQ(code, 0) << fixed_info;
+  EXPECT_NE(fixed_info.find("status:       ok"), std::string::npos) << fixed_info;
+  EXPECT_TRUE(messages_in(fixed) == messages_in(file));
+  // Never over the input, never over a file without --force.
+  EXPECT_NE(run_capture(hx_command(domain, "recover " + file + " -o " + file + " 2>&1"), &code).find("is the input"),
+            std::string::npos);
+  EXPECT_EQ(code, 2);
+  run_capture(hx_command(domain, "recover " + file + " -o " + fixed + " 2>&1"), &code);
+  EXPECT_EQ(code, 2);
+}
+
+// ---------------------------------------------------------------------------
+// hx cut and hx merge on the live demo's recording: a window cut out holds
+// exactly the messages of the window; two halves merged give the original
+// back; every output passes Foxglove's libraries.
+TEST_F(RecordLiveDemo, CutHoldsExactlyTheWindowAndTheHalvesMergeBackIntoTheOriginal) {
+  ASSERT_EQ(record_code_, 0) << *record_output_;
+  const std::vector<MessageInFile> all = messages_in(*file_);
+  ASSERT_GT(all.size(), 5000u);
+  const uint64_t t0 = all.front().log_time_ns;
+  auto window = [&](double from_s, double to_s, const std::string& topic) {
+    std::vector<MessageInFile> out;
+    for (const MessageInFile& m : all)
+      if (m.log_time_ns >= t0 + static_cast<uint64_t>(from_s * 1e9) &&
+          m.log_time_ns <= t0 + static_cast<uint64_t>(to_s * 1e9) && (topic.empty() || m.topic == topic))
+        out.push_back(m);
+    return out;
+  };
+  int code = -1;
+  const std::string cut = *dir_ + "/cut.mcap";
+  std::string out = run_capture(
+      hx_command(kDomain, "cut " + *file_ + " --start 2 --end 5.5 --topics hx/demo/signal -o " + cut + " 2>&1"), &code);
+  ASSERT_EQ(code, 0) << out;
+  const auto expected = window(2, 5.5, "hx/demo/signal");
+  EXPECT_GT(expected.size(), 3000u);
+  EXPECT_TRUE(messages_in(cut) == expected) << messages_in(cut).size() << " vs " << expected.size();
+
+  const std::string first = *dir_ + "/first.mcap", second = *dir_ + "/second.mcap", merged = *dir_ + "/merged.mcap";
+  out = run_capture(hx_command(kDomain, "cut " + *file_ + " --end 4 -o " + first + " 2>&1"), &code);
+  ASSERT_EQ(code, 0) << out;
+  // The second half starts just after the first's end (--end is inclusive).
+  const uint64_t split_ns = t0 + 4'000'000'000;
+  std::size_t in_first = 0;
+  for (const MessageInFile& m : all) in_first += m.log_time_ns <= split_ns;
+  out = run_capture(hx_command(kDomain, "cut " + *file_ + " --start 4.000000001 -o " + second + " 2>&1"), &code);
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_EQ(messages_in(first).size(), in_first);
+  out = run_capture(hx_command(kDomain, "merge " + second + " " + first + " -o " + merged + " 2>&1"), &code);
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_TRUE(messages_in(merged) == all) << messages_in(merged).size() << " vs " << all.size();
+  // The file merged with itself: each sample once.
+  const std::string twice = *dir_ + "/twice.mcap";
+  out = run_capture(hx_command(kDomain, "merge " + *file_ + " " + *file_ + " -o " + twice + " 2>&1"), &code);
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find(std::to_string(all.size()) + " duplicates dropped"), std::string::npos) << out;
+  EXPECT_TRUE(messages_in(twice) == all);
+  for (const std::string& f : {cut, merged, twice}) {
+    const std::string check =
+        run_capture(node_executable() + " " + source_dir() + "/tests/mcap_compat/check.mjs " + f + " 2>&1", &code);
+    EXPECT_EQ(code, 0) << f << ": " << check;
+  }
+  // hx info reads the seq statistics written again for the cut's channels.
+  out = run_capture(hx_command(kDomain, "info --json " + cut), &code);
+  ASSERT_EQ(code, 0) << out;
+  const YAML::Node info = YAML::Load(out);
+  ASSERT_EQ(info["topics"].size(), 1u) << out;
+  EXPECT_EQ(info["topics"][0]["seq_gaps"].as<uint64_t>(), 0u) << out;
+}
+
+// ---------------------------------------------------------------------------
+// Two recorders of one lab (as on two hosts), overlapping in time: hx merge
+// gives one file with every sample either of them holds, each once, in order.
+TEST(Merge, TwoOverlappingRecordersOfOneLabMergeIntoOneFileWithEverySampleOnce) {
+  const std::string dir = scratch_dir("recorder_merge");
+  const std::string a = dir + "/host_a.mcap", b = dir + "/host_b.mcap", merged = dir + "/merged.mcap";
+  const int domain = 87;
+  {
+    ChildProcess source("hx_probe", {"publish", "--topic", "hx/demo/signal", "--rate", "1000", "--log-level", "warn"},
+                        domain, dir + "/source.log");
+    ChildProcess recorder_a("hx_recorder", {"-o", a, "--topics", "hx/demo/signal", "--log-level", "warn"}, domain,
+                            dir + "/recorder_a.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+    ChildProcess recorder_b("hx_recorder", {"-o", b, "--topics", "hx/demo/signal", "--log-level", "warn"}, domain,
+                            dir + "/recorder_b.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+    recorder_a.signal(SIGINT);
+    ASSERT_EQ(recorder_a.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/recorder_a.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    recorder_b.signal(SIGINT);
+    ASSERT_EQ(recorder_b.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/recorder_b.log");
+  }
+  int code = -1;
+  const std::string out = run_capture(hx_command(domain, "merge " + a + " " + b + " -o " + merged + " 2>&1"), &code);
+  ASSERT_EQ(code, 0) << out;
+  std::printf("%s", out.c_str());
+  std::set<uint64_t> expected;
+  for (const std::string& f : {a, b})
+    for (const SignalValues& s : signals_on(f, "hx/demo/signal")) expected.insert(s.seq);
+  const auto got = signals_on(merged, "hx/demo/signal");
+  std::vector<uint64_t> seqs;
+  for (const SignalValues& s : got) seqs.push_back(s.seq);
+  EXPECT_EQ(std::set<uint64_t>(seqs.begin(), seqs.end()).size(), seqs.size()) << "a sample written twice";
+  EXPECT_TRUE(std::set<uint64_t>(seqs.begin(), seqs.end()) == expected);
+  const std::size_t overlap = signals_on(a, "hx/demo/signal").size() + signals_on(b, "hx/demo/signal").size() -
+                              expected.size();
+  EXPECT_GT(overlap, 1000u) << "the recorders overlapped by ~2 s at 1 kHz";
+  EXPECT_NE(out.find(std::to_string(overlap) + " duplicates dropped"), std::string::npos) << out;
+  // Log-time order, and the libraries read it.
+  const auto merged_messages = messages_in(merged);
+  EXPECT_TRUE(std::is_sorted(merged_messages.begin(), merged_messages.end(),
+                             [](const MessageInFile& x, const MessageInFile& y) { return x.log_time_ns < y.log_time_ns; }));
+  const std::string check =
+      run_capture(node_executable() + " " + source_dir() + "/tests/mcap_compat/check.mjs " + merged + " 2>&1", &code);
+  EXPECT_EQ(code, 0) << check;
 }
 
 // ---------------------------------------------------------------------------

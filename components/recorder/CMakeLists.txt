@@ -30,7 +30,7 @@ endif()
 # and messages; QoS in channel metadata; per-writer seq gaps) and the replay
 # schedule. The node below and `hx replay` wire it to DDS.
 hx_add_library(hx_recorder_core
-  SOURCES src/recording.cc src/replay.cc
+  SOURCES src/recording.cc src/replay.cc src/rewrite.cc
   DEPS hx_mcap hx_idl_text)
 
 hx_add_test(recording_test SOURCES test/recording_test.cc DEPS hx_recorder_core hx_idl)

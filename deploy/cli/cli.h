@@ -27,6 +27,7 @@ void add_record_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
 void add_security_command(CLI::App& app);
+void add_rewrite_commands(CLI::App& app);  // recover, cut, merge
 
 /// The directory of the running hx executable (where its sibling nodes are).
 std::string executable_directory();

@@ -169,7 +169,8 @@ int run_info(const InfoOptions& o) {
   if (o.json) {
     std::ostringstream out;
     out << "{\"file\":\"" << json_escape(o.file) << "\",\"size_bytes\":" << st.st_size << ",\"ok\":" << (ok ? "true" : "false")
-        << ",\"indexed\":" << (reader->isIndexed() ? "true" : "false") << ",\"profile\":\"" << json_escape(summary.profile)
+        << ",\"indexed\":" << (reader->isIndexed() ? "true" : "false")
+        << (reader->isIndexed() ? "" : ",\"hint\":\"hx recover FILE -o FIXED.mcap\"") << ",\"profile\":\"" << json_escape(summary.profile)
         << "\",\"messages\":" << summary.message_count << ",\"chunks\":" << summary.chunk_count
         << ",\"duration_s\":" << duration_s << ",\"start_ns\":" << summary.message_start_time_ns
         << ",\"end_ns\":" << summary.message_end_time_ns << ",\"compression\":\"" << compressions << "\",\"topics\":[";
@@ -236,6 +237,9 @@ int run_info(const InfoOptions& o) {
     std::printf("\ndiagnostics (%zu):\n", diagnostics.size());
     for (const McapDiagnostic& d : diagnostics) std::printf("  %s\n", d.toString().c_str());
   }
+  if (!reader->isIndexed())
+    std::printf("\nno summary: Foxglove's indexed reader will refuse this file. Write a fixed copy, every complete "
+                "message kept:\n  hx recover %s -o FIXED.mcap\n", o.file.c_str());
   std::fflush(stdout);
   return ok ? 0 : 1;
 }

@@ -120,6 +120,17 @@ void SeqStatistics::add(uint64_t seq) {
   last_seq = seq;
 }
 
+std::string writer_statistics_text(const std::string& topic, const SeqStatistics& seq, bool has_header_seq,
+                                   const SilenceStatistics& silence) {
+  std::string text = "topic=" + topic + " received=" + std::to_string(seq.received);
+  if (has_header_seq)
+    text += " first_seq=" + std::to_string(seq.first_seq) + " last_seq=" + std::to_string(seq.last_seq) +
+            " gaps=" + std::to_string(seq.gaps) + " missing=" + std::to_string(seq.missing) +
+            " out_of_order=" + std::to_string(seq.out_of_order);
+  return text + " silences=" + std::to_string(silence.silences) +
+         " longest_silence_ms=" + std::to_string(silence.longest_ns / 1'000'000);
+}
+
 void SilenceStatistics::add(int64_t reception_ns) {
   if (last_ns == 0) {
     last_ns = reception_ns;
@@ -249,17 +260,10 @@ void RecordingSession::close() {
   if (writer_->isClosed()) return;
   KeyValueMap stats;
   for (const WriterState& w : writers_) {
-    const SeqStatistics& q = w.seq;
-    std::string text = "topic=" + w.description.topic + " received=" + std::to_string(q.received);
-    if (w.has_header_seq)
-      text += " first_seq=" + std::to_string(q.first_seq) + " last_seq=" + std::to_string(q.last_seq) +
-              " gaps=" + std::to_string(q.gaps) + " missing=" + std::to_string(q.missing) +
-              " out_of_order=" + std::to_string(q.out_of_order);
-    text += " silences=" + std::to_string(w.silence.silences) +
-            " longest_silence_ms=" + std::to_string(w.silence.longest_ns / 1'000'000);
-    stats["channel " + std::to_string(w.channel_id)] = text;
+    stats["channel " + std::to_string(w.channel_id)] =
+        writer_statistics_text(w.description.topic, w.seq, w.has_header_seq, w.silence);
   }
-  writer_->addMetadata("hx.recorder.writers", stats);
+  writer_->addMetadata(kWriterStatisticsMetadata, stats);
   writer_->close();
   const McapWriterStatistics& s = writer_->statistics();
   statistics_.messages_in_file = statistics_.messages;

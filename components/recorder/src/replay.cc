@@ -114,6 +114,7 @@ void MessagePrefetcher::produce(McapReader& reader, const Filter& keep) {
     // The slot at `tail` is free: only this thread touches it until count_ grows.
     PrefetchedMessage& slot = slots_[tail];
     slot.channel_id = m.channel->id;
+    slot.sequence = m.sequence;
     slot.log_time_ns = m.log_time_ns;
     slot.publish_time_ns = m.publish_time_ns;
     slot.bytes.assign(m.data, m.data + m.size);

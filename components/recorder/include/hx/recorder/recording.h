@@ -103,6 +103,14 @@ struct SilenceStatistics {
   void add(int64_t reception_ns);
 };
 
+/// The Metadata record of per-writer statistics that a closed recording ends
+/// with: key "channel ID", value writer_statistics_text() ("topic=.. received=..
+/// first_seq=.. last_seq=.. gaps=.. missing=.. out_of_order=.. silences=..
+/// longest_silence_ms=..", the seq fields only for types with a SampleHeader).
+inline constexpr const char* kWriterStatisticsMetadata = "hx.recorder.writers";
+std::string writer_statistics_text(const std::string& topic, const SeqStatistics& seq, bool has_header_seq,
+                                   const SilenceStatistics& silence);
+
 struct RecordingOptions {
   McapWriterOptions mcap;                    ///< zstd, 1 MiB chunks by default
   int64_t flush_interval_ns = 1'000'000'000;  ///< flush_if_due() closes the open chunk this often

@@ -63,6 +63,7 @@ class TimingErrors {
 /// One message copied out of the file.
 struct PrefetchedMessage {
   uint16_t channel_id = 0;
+  uint32_t sequence = 0;
   uint64_t log_time_ns = 0;
   uint64_t publish_time_ns = 0;
   std::vector<uint8_t> bytes;
