@@ -30,11 +30,12 @@ endif()
 # and messages; QoS in channel metadata; per-writer seq gaps) and the replay
 # schedule. The node below and `hx replay` wire it to DDS.
 hx_add_library(hx_recorder_core
-  SOURCES src/recording.cc src/replay.cc src/rewrite.cc
+  SOURCES src/recording.cc src/replay.cc src/rewrite.cc src/compare.cc
   DEPS hx_mcap hx_idl_text)
 
 hx_add_test(recording_test SOURCES test/recording_test.cc DEPS hx_recorder_core hx_idl)
 hx_add_test(replay_schedule_test SOURCES test/replay_schedule_test.cc DEPS hx_recorder_core)
+hx_add_test(compare_test SOURCES test/compare_test.cc DEPS hx_recorder_core hx_idl)
 hx_add_benchmark(recorder_bench SOURCES bench/recorder_bench.cc DEPS hx_recorder_core)
 
 # hx_recorder: the node (DDS discovery, raw readers, ComponentStatus).

@@ -15,7 +15,10 @@
 #include <cstring>
 
 #include <cstdio>
+#include <deque>
 #include <fstream>
+#include <limits>
+#include <sstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -28,6 +31,10 @@
 #include "hx/core/raw.h"
 #include "hx/core/security.h"
 #include "hx/core/stop.h"
+#include "hx/core/topics.h"
+#include "hx/cdr_decoder.h"
+#include "hx/idl_text.h"
+#include "hx/recorder/compare.h"
 #include "hx/recorder/mcap_reader.h"
 #include "hx/recorder/recording.h"
 #include "hx/recorder/replay.h"
@@ -55,7 +62,175 @@ struct ReplayOptions {
   bool priority_explicit = false;  // --priority given: a refusal is a warning
   std::string timing_report;
   bool quiet = false;
+  // Replay into a component under test (docs/recording.md).
+  std::string inputs_of;
+  std::vector<std::string> compare;
+  std::vector<std::string> tolerances;
+  bool lockstep = false;
+  double answer_timeout_s = 1.0;
+  double warmup_s = 0.0;
+  std::string compare_report;
 };
+
+// In --lockstep, an input that answers one of the component's outputs (the
+// environment's wrench request answers the solver's effector estimate, by
+// effector_seq). The recorded command for state k names the request it was
+// solved for (wrench_seq) and whether that request answered state k's own
+// estimate (wrench_fresh):
+//   - fresh: after state k, once the solver under test has published its
+//     estimate for k, that request is sent with effector_seq set to the
+//     estimate's seq, so the solver takes it as the answer, as it did;
+//   - stale: the request (and no newer one) is sent after state k, and the
+//     solver answers when its budget expires, for the newest request, as it
+//     did. The solver under test runs with a budget longer than any hop
+//     (--wrench-budget-us 20000) and --wrench-timeout-ms 10000, so that
+//     neither a slow machine nor a paused replay changes what it solves for.
+struct GuidedInput {
+  std::string node;
+  std::string topic;        // the input held back: hx/cable/wrench_request
+  std::string guide_topic;  // the compared output that names it: hx/cable/command
+  std::string guide_field;  // by its header.seq: wrench_seq
+  std::string fresh_field;  // whether it answered the trigger's own ack: wrench_fresh
+  std::string ack_topic;    // the output it answers: hx/cable/effector
+  // Sets the echo of the ack in a serialized sample of `topic`.
+  bool (*set_echo)(std::vector<uint8_t>& bytes, uint64_t ack_seq);
+};
+
+template <class PubSubType, class Message, class Setter>
+bool rewrite_sample(std::vector<uint8_t>& bytes, Setter set) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t in(static_cast<uint32_t>(bytes.size()));
+  std::memcpy(in.data, bytes.data(), bytes.size());
+  in.length = static_cast<uint32_t>(bytes.size());
+  Message message;
+  if (!type.deserialize(&in, &message)) return false;
+  set(message);
+  eprosima::fastrtps::rtps::SerializedPayload_t out(type.getSerializedSizeProvider(&message)());
+  if (!type.serialize(&message, &out)) return false;
+  bytes.assign(out.data, out.data + out.length);
+  return true;
+}
+
+const std::vector<GuidedInput>& guided_inputs() {
+  static const std::vector<GuidedInput> all = {
+      {"tension_solver", "hx/cable/wrench_request", "hx/cable/command", "wrench_seq", "wrench_fresh",
+       "hx/cable/effector", [](std::vector<uint8_t>& bytes, uint64_t ack_seq) {
+         return rewrite_sample<hx::WrenchRequestPubSubType, hx::WrenchRequest>(
+             bytes, [&](hx::WrenchRequest& w) { w.effector_seq(ack_seq); });
+       }}};
+  return all;
+}
+
+std::string node_role_name(std::string node) {
+  if (node.rfind("hx_", 0) == 0) node = node.substr(3);
+  return node;
+}
+
+// The component under test's outputs, matched to the recorded ones.
+struct ComponentReplay {
+  std::shared_ptr<const IdlTypes> types;
+  std::vector<std::unique_ptr<recorder::OutputComparison>> comparisons;
+  std::vector<std::unique_ptr<RawReader>> readers;  // by comparison
+  Wakeup wakeup;
+  std::string trigger;  // the input the outputs echo
+  const GuidedInput* guided = nullptr;
+  recorder::OutputComparison* guide = nullptr;
+  recorder::OutputComparison* ack = nullptr;
+  std::deque<std::pair<uint64_t, recorder::PrefetchedMessage>> held;  // guided input samples by header.seq
+  std::deque<recorder::PrefetchedMessage> lookahead;  // read past while looking for a held sample
+  recorder::PrefetchedMessage current;
+  uint64_t triggers_sent = 0, triggers_unanswered = 0, triggers_skipped = 0, guided_sent = 0, guided_answers = 0,
+           guided_missing = 0;
+  bool answering = false;  // a trigger with a recorded answer was sent
+
+  /// Takes every output that arrived and compares it.
+  void drain() {
+    RawSample sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    for (std::size_t i = 0; i < readers.size(); ++i)
+      while (readers[i]->take_next(sample, info))
+        if (info.valid_data) comparisons[i]->add_replayed(sample.bytes.data(), sample.bytes.size());
+  }
+  /// Waits until every compared topic that recorded an answer to trigger `seq`
+  /// has the component's answer (or, when none recorded one, 2 ms of quiet).
+  bool wait_for_answers(uint64_t seq, double timeout_s) {
+    bool expected = false;
+    for (const auto& c : comparisons) expected = expected || c->has_recorded(seq);
+    const int64_t end = monotonic_ns() + (expected ? static_cast<int64_t>(timeout_s * 1e9) : 2'000'000);
+    for (;;) {
+      drain();
+      bool all = true;
+      for (const auto& c : comparisons) all = all && (!c->has_recorded(seq) || c->has_replayed(seq));
+      if (expected && all) return true;
+      if (monotonic_ns() >= end || stop_flag().load()) return !expected;
+      wakeup.wait_for(std::chrono::milliseconds(1));
+    }
+  }
+};
+
+uint64_t header_seq(const std::vector<uint8_t>& bytes) {
+  uint64_t seq = 0;
+  return recorder::read_header_seq(bytes.data(), bytes.size(), seq) ? seq : 0;
+}
+
+std::string number_text(double v) {
+  char text[40];
+  std::snprintf(text, sizeof(text), "%.3g", v);
+  return text;
+}
+
+std::string exact_text(double v) {
+  char text[40];
+  std::snprintf(text, sizeof(text), "%.17g", v);
+  return text;
+}
+
+// The comparison's figures, as text (stderr) and as JSON (--compare-report).
+void report_comparison(const ComponentReplay& r, const ReplayOptions& o, std::ostream& json) {
+  json << "{\"inputs_of\":\"" << o.inputs_of << "\",\"lockstep\":" << (o.lockstep ? "true" : "false")
+       << ",\"triggers_sent\":" << r.triggers_sent << ",\"triggers_unanswered\":" << r.triggers_unanswered
+       << ",\"triggers_skipped\":" << r.triggers_skipped
+       << ",\"topics\":[";
+  bool first_topic = true;
+  for (const auto& c : r.comparisons) {
+    std::fprintf(stderr,
+                 "hx replay: compare %s (by %s): %llu recorded (%llu more in the warm-up), %llu matched, %llu past "
+                 "tolerance, %llu unanswered, %llu without a recorded counterpart\n",
+                 c->topic().c_str(), c->echo_field().c_str(), static_cast<unsigned long long>(c->recorded()),
+                 static_cast<unsigned long long>(c->warmup()),
+                 static_cast<unsigned long long>(c->matched()), static_cast<unsigned long long>(c->mismatched()),
+                 static_cast<unsigned long long>(c->unanswered()), static_cast<unsigned long long>(c->unrecorded()));
+    std::vector<const recorder::FieldDifference*> worst;
+    for (const auto& [path, d] : c->worst()) worst.push_back(&d);
+    std::stable_sort(worst.begin(), worst.end(), [](auto* a, auto* b) { return a->difference > b->difference; });
+    std::string line;
+    for (std::size_t i = 0; i < worst.size() && i < 6; ++i)
+      line += (i ? ", " : "") + worst[i]->path + " " + number_text(worst[i]->difference) + " (tolerance " +
+              number_text(worst[i]->tolerance) + ")";
+    if (!line.empty()) std::fprintf(stderr, "  worst differences: %s\n", line.c_str());
+    if (const auto& m = c->first_mismatch())
+      std::fprintf(stderr, "  first mismatch: the output for input seq %llu: %s recorded %s, replayed %s (difference %s, tolerance %s)\n",
+                   static_cast<unsigned long long>(m->echo), m->path.c_str(), m->recorded.c_str(), m->replayed.c_str(),
+                   number_text(m->difference).c_str(), number_text(m->tolerance).c_str());
+    json << (first_topic ? "" : ",") << "{\"topic\":\"" << c->topic() << "\",\"echo_field\":\"" << c->echo_field()
+         << "\",\"recorded\":" << c->recorded() << ",\"warmup\":" << c->warmup() << ",\"matched\":" << c->matched()
+         << ",\"mismatched\":" << c->mismatched() << ",\"unanswered\":" << c->unanswered()
+         << ",\"unrecorded\":" << c->unrecorded() << ",\"undecodable\":" << c->undecodable() << ",\"worst\":{";
+    bool first = true;
+    for (const auto& [path, d] : c->worst()) {
+      json << (first ? "" : ",") << "\"" << path << "\":"
+           << (std::isfinite(d.difference) ? exact_text(d.difference) : std::string("1e308"));
+      first = false;
+    }
+    json << "}";
+    if (const auto& m = c->first_mismatch())
+      json << ",\"first_mismatch\":{\"input_seq\":" << m->echo << ",\"field\":\"" << m->path
+           << "\",\"recorded\":\"" << m->recorded << "\",\"replayed\":\"" << m->replayed << "\"}";
+    json << "}";
+    first_topic = false;
+  }
+  json << "]}\n";
+}
 
 dds::LivelinessQosPolicyKind liveliness_kind(const std::string& name) {
   if (name == "manual_by_participant") return dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS;
@@ -91,14 +266,45 @@ int run_replay(const ReplayOptions& o) {
   for (const auto& d : reader.diagnostics()) std::cerr << "hx replay: " << o.file << ": " << d.toString() << "\n";
   const recorder::McapSummary summary = reader.summary();
 
+  // --inputs-of NODE: what the node's role reads (components/core/src/topics.cc).
+  std::vector<std::string> selection = o.topics;
+  if (!o.inputs_of.empty()) {
+    const security::Role* role = security::find_role(node_role_name(o.inputs_of));
+    if (!role || role->subscribes.empty() || role->name == "recorder" || role->name == "observer") {
+      std::string known;
+      for (const security::Role& r : security::roles())
+        if (!r.subscribes.empty() && r.name != "recorder" && r.name != "observer" && r.name != "probe")
+          known += (known.empty() ? "" : ", ") + r.name;
+      std::cerr << "hx replay: --inputs-of '" << o.inputs_of << "': not a component that reads topics (known: " << known
+                << ")\n";
+      return 2;
+    }
+    selection = role->subscribes;
+  }
+  if (o.lockstep && o.compare.empty()) {
+    std::cerr << "hx replay: --lockstep needs --compare TOPICS: the outputs that answer each input\n";
+    return 2;
+  }
+  if (!o.compare.empty() && o.loop) {
+    std::cerr << "hx replay: --compare and --loop: a comparison is one pass\n";
+    return 2;
+  }
+  std::vector<std::string> exclude = o.exclude;
+  exclude.insert(exclude.end(), o.compare.begin(), o.compare.end());  // outputs are never replayed
+  for (const std::string& c : o.compare)
+    if (recorder::topic_selected(c, o.topics) && !o.topics.empty()) {
+      std::cerr << "hx replay: " << c << " is both replayed (--topics) and compared (--compare)\n";
+      return 2;
+    }
+
   // The channels to replay and the time span they cover.
   std::vector<recorder::WriterDescription> selected(summary.channels.size() + 1);
   std::vector<bool> replay_channel(65536, false);
   uint64_t first_ns = UINT64_MAX, last_ns = 0, total_messages = 0;
   std::size_t channel_count = 0;
   for (const recorder::ChannelSummary& c : summary.channels) {
-    if (!recorder::topic_selected(c.topic, o.topics) ||
-        (!o.exclude.empty() && recorder::topic_selected(c.topic, o.exclude)))
+    if (!recorder::topic_selected(c.topic, selection) ||
+        (!exclude.empty() && recorder::topic_selected(c.topic, exclude)))
       continue;
     const recorder::Channel* channel = reader.channel(c.channel_id);
     if (!channel) continue;
@@ -131,7 +337,7 @@ int run_replay(const ReplayOptions& o) {
     }
   }
   if (channel_count == 0 || total_messages == 0) {
-    std::cerr << "hx replay: nothing to replay in " << o.file << (o.topics.empty() ? "" : " for the selected topics")
+    std::cerr << "hx replay: nothing to replay in " << o.file << (selection.empty() ? "" : " for the selected topics")
               << "\n";
     return 1;
   }
@@ -140,6 +346,69 @@ int run_replay(const ReplayOptions& o) {
     std::cerr << "hx replay: --start " << o.start_s << " s is past the end of the recording ("
               << (last_ns - first_ns) * 1e-9 << " s)\n";
     return 1;
+  }
+
+  // --compare: the recorded outputs, by the input seq they echo.
+  std::unique_ptr<ComponentReplay> component;
+  if (!o.compare.empty()) {
+    component = std::make_unique<ComponentReplay>();
+    component->types = std::make_shared<const IdlTypes>(IdlTypes::parse(all_idl()));
+    std::vector<recorder::ToleranceRule> rules;
+    try {
+      for (const std::string& t : o.tolerances) rules.push_back(recorder::parse_tolerance_rule(t));
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "hx replay: --tolerance " << e.what() << "\n";
+      return 2;
+    }
+    std::map<std::string, recorder::OutputComparison*> by_topic;
+    for (const std::string& topic : o.compare) {
+      std::string type;
+      for (const recorder::ChannelSummary& c : summary.channels)
+        if (c.topic == topic && !c.schema_name.empty()) type = c.schema_name;
+      if (type.empty()) {
+        std::cerr << "hx replay: --compare " << topic << ": not in " << o.file << " (or recorded without a schema)\n";
+        return 2;
+      }
+      try {
+        component->comparisons.push_back(
+            std::make_unique<recorder::OutputComparison>(*component->types, topic, type, rules));
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "hx replay: --compare " << e.what() << "\n";
+        return 2;
+      }
+      by_topic[topic] = component->comparisons.back().get();
+      const std::string trigger = recorder::output_contract(type)->echoed_topic;
+      if (!component->trigger.empty() && trigger != component->trigger) {
+        std::cerr << "hx replay: --compare " << topic << " answers " << trigger << ", the others "
+                  << component->trigger << ": compare the outputs of one input at a time\n";
+        return 2;
+      }
+      component->trigger = trigger;
+    }
+    reader.readMessages(recorder::ReadOrder::kLogTime, [&](const MessageView& m) {
+      auto it = by_topic.find(m.channel->topic);
+      if (it != by_topic.end()) it->second->add_recorded(m.data, m.size);
+      return true;
+    });
+    bool trigger_replayed = false;
+    for (std::size_t id = 0; id < selected.size(); ++id)
+      trigger_replayed = trigger_replayed || (replay_channel[id] && selected[id].topic == component->trigger);
+    if (o.lockstep && !trigger_replayed) {
+      std::cerr << "hx replay: --lockstep: the compared outputs answer " << component->trigger
+                << ", which is not replayed (select it with --topics or --inputs-of)\n";
+      return 2;
+    }
+    for (const GuidedInput& g : guided_inputs())
+      if (o.lockstep && g.node == node_role_name(o.inputs_of) && by_topic.count(g.guide_topic)) {
+        if (!by_topic.count(g.ack_topic)) {
+          std::cerr << "hx replay: --lockstep into " << g.node << ": compare " << g.ack_topic << " too (" << g.topic
+                    << " answers it)\n";
+          return 2;
+        }
+        component->guided = &g;
+        component->guide = by_topic[g.guide_topic];
+        component->ack = by_topic[g.ack_topic];
+      }
   }
 
   // A secure lab: the identity's role must grant every replayed topic, or
@@ -175,6 +444,24 @@ int run_replay(const ReplayOptions& o) {
       return 2;
     }
     ++topics[w.topic];
+  }
+
+  // The readers go before the participant does.
+  struct ReadersFirst {
+    ComponentReplay* c;
+    ~ReadersFirst() {
+      if (c) c->readers.clear();
+    }
+  } readers_first{component.get()};
+  if (component) {
+    for (const auto& c : component->comparisons) {
+      std::string type;
+      for (const recorder::ChannelSummary& ch : summary.channels)
+        if (ch.topic == c->topic()) type = ch.schema_name;
+      // Best effort matches every writer; keep-all: nothing is lost between drains.
+      component->readers.push_back(
+          std::make_unique<RawReader>(participant, c->topic(), type, false, false, &component->wakeup));
+    }
   }
 
   // Let the readers of the domain match first.
@@ -237,24 +524,129 @@ int run_replay(const ReplayOptions& o) {
     prefetcher.wait_until_filled();
     recorder::ReplaySchedule schedule(start_log_ns, monotonic_ns() + 1'000'000, o.rate);
     int64_t next_progress = monotonic_ns() + 1'000'000'000;
-    while (const recorder::PrefetchedMessage* m = prefetcher.next()) {
-      if (stop_flag().load()) break;
-      const int64_t due = schedule.deadline_ns(m->log_time_ns);
-      const int64_t now = recorder::wait_until(due, spin_ns);
-      if (now < due) break;  // interrupted (Ctrl-C)
-      errors.add(now - due);
-      sample.bytes.assign(m->bytes.begin(), m->bytes.end());
-      const bool written = writers[m->channel_id].writer->write(sample);
-      write_times.add(monotonic_ns() - now);
-      if (written) {
-        ++writers[m->channel_id].sent;
+    auto send = [&](const recorder::PrefetchedMessage& message) {
+      sample.bytes.assign(message.bytes.begin(), message.bytes.end());
+      if (writers[message.channel_id].writer->write(sample)) {
+        ++writers[message.channel_id].sent;
         ++sent;
       } else {
         ++failed;
       }
+    };
+    // In lockstep the messages read past while looking for a held sample come first.
+    auto next_message = [&]() -> const recorder::PrefetchedMessage* {
+      if (component && !component->lookahead.empty()) {
+        component->current = std::move(component->lookahead.front());
+        component->lookahead.pop_front();
+        return &component->current;
+      }
+      return prefetcher.next();
+    };
+    while (const recorder::PrefetchedMessage* m = next_message()) {
+      if (stop_flag().load()) break;
+      int64_t now = 0;
+      const uint64_t log_time_ns = m->log_time_ns;  // m is invalid once more is read (lockstep)
+      if (component && o.lockstep) {
+        // As fast as the component answers: each trigger after the answers to the previous one.
+        now = monotonic_ns();
+        ComponentReplay& c = *component;
+        const std::string& topic = writers[m->channel_id].topic;
+        if (c.guided && topic == c.guided->topic) {
+          c.held.emplace_back(header_seq(m->bytes), *m);
+          continue;
+        }
+        if (topic != c.trigger) {
+          send(*m);
+          continue;
+        }
+        const uint64_t seq = header_seq(m->bytes);
+        if (log_time_ns < start_log_ns + static_cast<uint64_t>(o.warmup_s * 1e9))
+          for (const auto& comparison : c.comparisons) comparison->exclude(seq);
+        // The request the recorded answer names (0: none recorded, or free space).
+        const double named = c.guided ? c.guide->recorded_field(seq, c.guided->guide_field).value_or(0.0) : 0.0;
+        const bool fresh = named > 0 && c.guide->recorded_field(seq, c.guided->fresh_field).value_or(0.0) != 0.0;
+        // Requests that are not the answer to this state go with no echo, so
+        // that the component takes none of them for the answer to the state
+        // it waits on (the original did not: they came late or were stale).
+        auto send_held_up_to = [&](double last) {
+          while (!c.held.empty() && static_cast<double>(c.held.front().first) <= last) {
+            c.guided->set_echo(c.held.front().second.bytes, 0);
+            send(c.held.front().second);
+            ++c.guided_sent;
+            c.held.pop_front();
+          }
+        };
+        // A trigger the recording shows no answer to, after the first answered
+        // one, never reached the original (lost on the way, or replaced while
+        // it was busy): sending it would give the component a history the
+        // original did not have.
+        bool answered = false;
+        for (const auto& comparison : c.comparisons) answered = answered || comparison->has_recorded(seq);
+        if (answered) c.answering = true;
+        if (!answered && c.answering) {
+          ++c.triggers_skipped;
+          continue;
+        }
+        const recorder::PrefetchedMessage trigger = *m;  // m is invalid once more is read
+        if (named > 0) {
+          // The request it was solved for may be logged after it: read ahead to it.
+          while ((c.held.empty() || static_cast<double>(c.held.back().first) < named)) {
+            const recorder::PrefetchedMessage* ahead = prefetcher.next();
+            if (!ahead) break;
+            if (writers[ahead->channel_id].topic == c.guided->topic)
+              c.held.emplace_back(header_seq(ahead->bytes), *ahead);
+            else
+              c.lookahead.push_back(*ahead);
+          }
+        }
+        if (named > 0) {
+          // Older requests the original had before this state (e.g. the first
+          // ones, which make the environment live): before it, given 2 ms to land.
+          const uint64_t before = c.guided_sent;
+          send_held_up_to(named - 1);
+          if (c.guided_sent > before) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+        send(trigger);
+        ++c.triggers_sent;
+        // Stale: the solver waits out its budget and takes the newest request there is.
+        if (named > 0 && !fresh) send_held_up_to(named);
+        if (fresh) {
+          // Wait for the ack, then send the request as its answer.
+          const int64_t end = monotonic_ns() + static_cast<int64_t>(o.answer_timeout_s * 1e9);
+          while (!c.ack->has_replayed(seq) && monotonic_ns() < end && !stop_flag().load()) {
+            c.drain();
+            if (!c.ack->has_replayed(seq)) c.wakeup.wait_for(std::chrono::milliseconds(1));
+          }
+          while (!c.held.empty() && static_cast<double>(c.held.front().first) < named) c.held.pop_front();
+          if (!c.held.empty() && static_cast<double>(c.held.front().first) == named && c.ack->has_replayed(seq)) {
+            recorder::PrefetchedMessage answer = std::move(c.held.front().second);
+            c.held.pop_front();
+            if (c.guided->set_echo(answer.bytes, c.ack->replayed_header_seq(seq))) {
+              send(answer);
+              ++c.guided_answers;
+            } else {
+              ++c.guided_missing;
+            }
+          } else {
+            ++c.guided_missing;
+          }
+        }
+        if (!c.wait_for_answers(seq, o.answer_timeout_s)) ++c.triggers_unanswered;
+      } else {
+        const int64_t due = schedule.deadline_ns(m->log_time_ns);
+        now = recorder::wait_until(due, spin_ns);
+        if (now < due) break;  // interrupted (Ctrl-C)
+        errors.add(now - due);
+        if (component && log_time_ns < start_log_ns + static_cast<uint64_t>(o.warmup_s * 1e9) &&
+            writers[m->channel_id].topic == component->trigger)
+          for (const auto& comparison : component->comparisons) comparison->exclude(header_seq(m->bytes));
+        send(*m);
+        write_times.add(monotonic_ns() - now);
+        if (component) component->drain();
+      }
       if (!o.quiet && now >= next_progress) {
         next_progress += 1'000'000'000;
-        const double at_s = (m->log_time_ns - start_log_ns) * 1e-9 / o.rate;
+        const double at_s = (log_time_ns - start_log_ns) * 1e-9 / o.rate;
         std::fprintf(stderr, "%sreplay%s: %.1f / %.1f s (%3.0f%%), %llu messages%s", tty ? "\r" : "",
                      o.loop ? (" pass " + std::to_string(pass)).c_str() : "", at_s, span_s,
                      span_s > 0 ? 100.0 * at_s / span_s : 100.0, static_cast<unsigned long long>(sent),
@@ -278,6 +670,40 @@ int run_replay(const ReplayOptions& o) {
                  errors.percentile_abs_ns(0.5) * 1e-3, errors.percentile_abs_ns(0.99) * 1e-3,
                  errors.max_abs_ns() * 1e-3,
                  failed ? (", " + std::to_string(failed) + " writes refused").c_str() : "");
+  }
+  if (component) {  // the last answers
+    const int64_t end = monotonic_ns() + static_cast<int64_t>(o.answer_timeout_s * 1e9);
+    while (monotonic_ns() < end && !stop_flag().load()) {
+      component->drain();
+      component->wakeup.wait_for(std::chrono::milliseconds(5));
+    }
+    component->drain();
+    if (o.lockstep)
+      std::fprintf(stderr,
+                   "hx replay: lockstep: %llu inputs of %s sent, %llu unanswered within %.2g s, %llu not sent (no "
+                   "answer in the recording: they never reached the original)%s\n",
+                   static_cast<unsigned long long>(component->triggers_sent), component->trigger.c_str(),
+                   static_cast<unsigned long long>(component->triggers_unanswered), o.answer_timeout_s,
+                   static_cast<unsigned long long>(component->triggers_skipped),
+                   component->guided ? (", " + component->guided->topic + ": " + std::to_string(component->guided_answers) +
+                                        " sent as answers to " + component->guided->ack_topic + ", " +
+                                        std::to_string(component->guided_sent) + " otherwise (older or stale), " +
+                                        std::to_string(component->guided_missing) + " missing")
+                                           .c_str()
+                                     : "");
+    std::ostringstream json;
+    report_comparison(*component, o, json);
+    if (!o.compare_report.empty()) std::ofstream(o.compare_report) << json.str();
+    bool differs = component->triggers_unanswered > 0 && o.lockstep;
+    for (const auto& c : component->comparisons) differs = differs || c->mismatched() > 0;
+    if (differs) {
+      std::fprintf(stderr, "hx replay: the outputs differ from the recording%s\n",
+                   node_role_name(o.inputs_of) == "tension_solver"
+                       ? " (is the solver under test run with --wrench-budget-us 20000 --wrench-timeout-ms 10000? "
+                         "docs/recording.md)"
+                       : "");
+      return 1;
+    }
   }
   if (!o.timing_report.empty()) {
     std::ofstream report(o.timing_report);
@@ -323,6 +749,27 @@ void add_replay_command(CLI::App& app) {
       ->check(CLI::Range(0, 99))
       ->each([options](const std::string&) { options->priority_explicit = true; });
   cmd->add_option("--timing-report", options->timing_report, "Write send-time error percentiles (JSON) to this file");
+  cmd->add_option("--inputs-of", options->inputs_of,
+                  "Replay only what this component reads (e.g. tension_solver, lookup_service), to feed one under test")
+      ->excludes("--topics");
+  cmd->add_option("--compare", options->compare,
+                  "Read these topics from the component under test and match each output to the recorded one for "
+                  "the same input (by the seq it echoes); exit 1 past the tolerance");
+  cmd->add_option("--tolerance", options->tolerances,
+                  "FIELD=VALUE or FIELD=ignore (fnmatch on the field path, e.g. 'tension_n*=1e-6'); default: reals "
+                  "1e-9, integers exact, header ignored");
+  cmd->add_flag("--lockstep", options->lockstep,
+                "Send each input only once the component has answered the previous one (not on the recorded "
+                "timing): the comparison does not depend on load");
+  cmd->add_option("--answer-timeout", options->answer_timeout_s, "Longest wait for an answer in --lockstep, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 60.0));
+  cmd->add_option("--warmup", options->warmup_s,
+                  "Do not compare the outputs for the inputs of the first S seconds (a component started on a "
+                  "window of a recording lacks the original's history: filters, warm starts)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--compare-report", options->compare_report, "Write the comparison's figures (JSON) to this file");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress line or summary");
   cmd->callback([options] { exit_code() = run_replay(*options); });
 }

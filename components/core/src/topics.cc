@@ -46,6 +46,11 @@ namespace hx::security {
 // registry above: what each component publishes and reads. Every component
 // publishes hx/diagnostics/status; a tool reads as an observer.
 namespace {
+std::vector<std::string> registered() {
+  std::vector<std::string> out;
+  for (const TopicInfo& t : topic_registry()) out.emplace_back(t.name);
+  return out;
+}
 std::vector<std::string> replayable() {
   std::vector<std::string> out;
   for (const TopicInfo& t : topic_registry())
@@ -77,8 +82,9 @@ const std::vector<Role>& roles() {
       // hx replay into a secure lab: every topic of the registry but the
       // devices' commands, which stay the solver's and the lookup's (replay
       // those with their identity, deliberately: --identity tension_solver).
-      {"replay", "hx replay: publishes every recorded topic but the device commands, reads nothing",
-       replayable(), {}},
+      // It reads every topic for --compare (the component under test's outputs).
+      {"replay", "hx replay: publishes every recorded topic but the device commands, reads every topic",
+       replayable(), registered()},
       {"probe", "hx_probe, the DDS benchmarks and checks: hx/bench/* and hx/demo/* only",
        {"hx/bench/*", "hx/demo/*", status}, {"hx/bench/*", "hx/demo/*"}},
       {"observer", "third-party clients and the hx tools: reads states, poses, the scene and statuses, writes nothing",

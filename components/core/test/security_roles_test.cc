@@ -49,8 +49,9 @@ TEST(SecurityRoles, ReplayMayPublishEveryRegisteredTopicButTheCommands) {
     const std::string name(t.name);
     const bool command = name == "hx/cable/command" || name == "hx/glove/command";
     EXPECT_EQ(may_publish(*replay, name), !command) << name;
+    // hx replay --compare reads the outputs of the component under test.
+    EXPECT_TRUE(may_subscribe(*replay, name)) << name;
   }
-  EXPECT_TRUE(replay->subscribes.empty());
 }
 
 TEST(SecurityRoles, EveryTopicAComponentReadsHasAWriterRole) {

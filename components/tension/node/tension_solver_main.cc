@@ -52,6 +52,7 @@ class TensionSolver final : public hx::Component {
     double wrench_budget_us = 500.0;
     double velocity_filter_hz = 50.0;
     bool continuity = false;
+    double continuity_slack_n = 0.0;
   };
   struct Config {
     ht::PlatformSolverModel model;
@@ -73,11 +74,16 @@ class TensionSolver final : public hx::Component {
         ->check(CLI::Range(1.0, 500.0));
     app.add_flag("--continuity", o.continuity,
                  "Keep tensions continuous where the optimal vertex changes (docs/tension.md)");
+    app.add_option("--continuity-slack-n", o.continuity_slack_n,
+                   "With --continuity: peak tension given up for smoother tensions (0: the exact optimum)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 100.0));
   }
   static Config configure(const Options& o, hx::NodeOptions&) {
     ht::PlatformSolverOptions options;
     options.velocity_filter_hz = o.velocity_filter_hz;
     options.continuity = o.continuity;
+    options.continuity_slack_n = o.continuity_slack_n;
     return Config{ht::make_platform_solver_model(ht::load_geometry_file(o.platform_file), options),
                   static_cast<int64_t>(o.wrench_timeout_ms * 1e6), static_cast<int64_t>(o.wrench_budget_us * 1e3)};
   }

@@ -12,6 +12,7 @@ namespace hx::tension {
 PlatformSolverModel make_platform_solver_model(const Geometry& geometry, const PlatformSolverOptions& options) {
   TensionDistributionOptions distribution;
   distribution.continuity = options.continuity;
+  distribution.continuity_slack_n = options.continuity_slack_n;
   return PlatformSolverModel{geometry, options, make_forward_kinematics_model(geometry),
                              make_tension_distribution_model(geometry, distribution), wrench_request_limits(geometry)};
 }

@@ -35,6 +35,7 @@ namespace hx::tension {
 struct PlatformSolverOptions {
   double velocity_filter_hz = 50.0;
   bool continuity = false;                          // tension_distribution.h
+  double continuity_slack_n = 0.0;                  // with continuity: peak tension given up for smoothness
   double remote_stop_stiffness_max_n_per_m = 2000.0;  // stable through the process loop (docs/tension.md)
 };
 

@@ -1,0 +1,222 @@
+// Comparing a component's outputs with a recording's: see compare.h.
+#include "hx/recorder/compare.h"
+
+#include <fnmatch.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace hx::recorder {
+
+namespace {
+
+void flatten_into(const Value& v, const std::string& path, std::vector<Leaf>& out) {
+  switch (v.kind) {
+    case Value::Kind::kStruct:
+      for (const auto& [name, field] : v.fields) flatten_into(field, path.empty() ? name : path + "." + name, out);
+      return;
+    case Value::Kind::kList:
+      for (std::size_t i = 0; i < v.items.size(); ++i) flatten_into(v.items[i], path + "[" + std::to_string(i) + "]", out);
+      return;
+    case Value::Kind::kInteger:
+      out.push_back({path, true, false, static_cast<double>(v.integer), std::to_string(v.integer)});
+      return;
+    case Value::Kind::kUnsigned:
+      out.push_back({path, true, false, static_cast<double>(v.unsigned_integer), std::to_string(v.unsigned_integer)});
+      return;
+    case Value::Kind::kBoolean:
+      out.push_back({path, true, false, v.boolean ? 1.0 : 0.0, v.boolean ? "true" : "false"});
+      return;
+    case Value::Kind::kReal: {
+      char text[40];
+      std::snprintf(text, sizeof(text), "%.17g", v.real);
+      out.push_back({path, true, true, v.real, text});
+      return;
+    }
+    case Value::Kind::kString:
+      out.push_back({path, false, false, 0.0, v.text});
+      return;
+  }
+}
+
+}  // namespace
+
+std::vector<Leaf> flatten(const Value& value) {
+  std::vector<Leaf> out;
+  flatten_into(value, "", out);
+  return out;
+}
+
+ToleranceRule parse_tolerance_rule(const std::string& text) {
+  const auto eq = text.rfind('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw std::invalid_argument("tolerance '" + text + "': expected FIELD=VALUE or FIELD=ignore (e.g. tension_n*=1e-6)");
+  ToleranceRule rule;
+  rule.pattern = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  if (value == "ignore") {
+    rule.ignore = true;
+    return rule;
+  }
+  char* end = nullptr;
+  rule.tolerance = std::strtod(value.c_str(), &end);
+  if (end == value.c_str() || *end != '\0' || !std::isfinite(rule.tolerance) || rule.tolerance < 0)
+    throw std::invalid_argument("tolerance '" + text + "': '" + value + "' is not a finite number >= 0 or 'ignore'");
+  return rule;
+}
+
+std::optional<OutputContract> output_contract(const std::string& type_name) {
+  const std::string type = type_name.rfind("::", 0) == 0 ? type_name.substr(2) : type_name;
+  OutputContract c;
+  if (type == "hx::CableCommand") {
+    c.echo_field = "cable_state_seq";
+    c.echoed_topic = "hx/cable/state";
+    // Whether the wrench answered this very state's effector: the replayed
+    // environment's requests echo the original solver's effector seqs.
+    c.rules.push_back({"wrench_fresh", 0.0, true});
+  } else if (type == "hx::EffectorState") {
+    c.echo_field = "cable_state_seq";
+    c.echoed_topic = "hx/cable/state";
+  } else if (type == "hx::GloveCommand") {
+    c.echo_field = "glove_state_seq";
+    c.echoed_topic = "hx/glove/state";
+    // The component's own frame numbering and clock.
+    c.rules.push_back({"frame_seq", 0.0, true});
+    c.rules.push_back({"frame_stamp_ns", 0.0, true});
+  } else if (type == "hx::CurveFrames") {
+    c.echo_field = "glove_state_seq";
+    c.echoed_topic = "hx/glove/state";
+  } else if (type == "hx::CurveHits") {
+    c.echo_field = "frame_seq";
+    c.echoed_topic = "hx/lookup/frames";
+    c.rules.push_back({"frame_stamp_ns", 0.0, true});
+    c.rules.push_back({"query_ns", 0.0, true});  // time spent in the query
+  } else if (type == "hx::WrenchRequest") {
+    c.echo_field = "effector_seq";
+    c.echoed_topic = "hx/cable/effector";
+  } else {
+    return std::nullopt;
+  }
+  c.rules.insert(c.rules.begin(), {"header.*", 0.0, true});
+  return c;
+}
+
+OutputComparison::OutputComparison(const IdlTypes& types, std::string topic, std::string type_name,
+                                   const std::vector<ToleranceRule>& extra_rules)
+    : types_(types), topic_(std::move(topic)), type_(std::move(type_name)) {
+  auto contract = output_contract(type_);
+  if (!contract)
+    throw std::invalid_argument(topic_ + " (" + type_ +
+                                ") echoes no input seq: its outputs cannot be matched to the recorded ones "
+                                "(comparable: CableCommand, EffectorState, GloveCommand, CurveFrames, CurveHits, "
+                                "WrenchRequest)");
+  contract_ = *contract;
+  contract_.rules.insert(contract_.rules.end(), extra_rules.begin(), extra_rules.end());
+  if (type_.rfind("::", 0) == 0) type_ = type_.substr(2);
+}
+
+const ToleranceRule* OutputComparison::rule_for(const std::string& path) const {
+  // Any ignore rule that matches wins (a broad "*=1e-6" does not bring the
+  // header back); otherwise the last tolerance rule that matches.
+  const ToleranceRule* found = nullptr;
+  for (const ToleranceRule& r : contract_.rules) {
+    if (fnmatch(r.pattern.c_str(), path.c_str(), 0) != 0) continue;
+    if (r.ignore) return &r;
+    found = &r;
+  }
+  return found;
+}
+
+void OutputComparison::add_recorded(const uint8_t* data, std::size_t size) {
+  Value v;
+  try {
+    v = types_.decode(type_, data, size);
+  } catch (const std::exception&) {
+    ++undecodable_;
+    return;
+  }
+  const Value* echo = v.find(contract_.echo_field);
+  if (!echo) return;
+  auto [it, added] = recorded_.try_emplace(echo->unsigned_integer);
+  if (!added) {
+    ++recorded_repeats_;
+    return;
+  }
+  it->second = flatten(v);
+}
+
+std::optional<double> OutputComparison::recorded_field(uint64_t echo, const std::string& path) const {
+  auto it = recorded_.find(echo);
+  if (it == recorded_.end()) return std::nullopt;
+  for (const Leaf& leaf : it->second)
+    if (leaf.path == path && leaf.numeric) return leaf.number;
+  return std::nullopt;
+}
+
+bool OutputComparison::add_replayed(const uint8_t* data, std::size_t size) {
+  Value v;
+  try {
+    v = types_.decode(type_, data, size);
+  } catch (const std::exception&) {
+    ++undecodable_;
+    return false;
+  }
+  const Value* echo_value = v.find(contract_.echo_field);
+  if (!echo_value) return false;
+  const uint64_t echo = echo_value->unsigned_integer;
+  auto recorded = recorded_.find(echo);
+  if (recorded == recorded_.end()) {
+    ++unrecorded_;
+    return true;
+  }
+  const Value* own_seq = v.find("header.seq");
+  if (!replayed_.try_emplace(echo, own_seq ? own_seq->unsigned_integer : 0).second) {
+    ++replayed_repeats_;  // the first answer is the one compared
+    return true;
+  }
+  if (excluded_.count(echo)) return true;  // warm-up: answered, not compared
+  const std::vector<Leaf> leaves = flatten(v);
+  bool within = leaves.size() == recorded->second.size();
+  std::optional<FieldDifference> first;
+  for (std::size_t i = 0; i < leaves.size() && i < recorded->second.size(); ++i) {
+    const Leaf& a = recorded->second[i];
+    const Leaf& b = leaves[i];
+    const ToleranceRule* rule = rule_for(a.path);
+    if (rule && rule->ignore) continue;
+    const double tolerance = rule ? rule->tolerance : (a.real ? 1e-9 : 0.0);
+    double difference = 0.0;
+    if (a.path != b.path || a.numeric != b.numeric) {
+      difference = std::numeric_limits<double>::infinity();
+    } else if (!a.numeric || (tolerance == 0.0 && !a.real)) {
+      difference = a.text == b.text ? 0.0 : (a.numeric ? std::fabs(a.number - b.number) : std::numeric_limits<double>::infinity());
+      if (a.text != b.text && difference == 0.0) difference = std::numeric_limits<double>::min();  // beyond double precision
+    } else if (std::isnan(a.number) || std::isnan(b.number)) {
+      difference = std::isnan(a.number) && std::isnan(b.number) ? 0.0 : std::numeric_limits<double>::infinity();
+    } else {
+      difference = a.number == b.number ? 0.0 : std::fabs(a.number - b.number);
+    }
+    FieldDifference d{a.path, difference, tolerance, a.text, b.text, echo};
+    auto [w, added] = worst_.try_emplace(a.path, d);
+    if (!added && difference > w->second.difference) w->second = d;
+    if (difference > tolerance) {
+      within = false;
+      if (!first) first = d;
+    }
+  }
+  if (within) {
+    ++matched_;
+  } else {
+    ++mismatched_;
+    if (!first_mismatch_) {
+      first_mismatch_ = first ? *first
+                              : FieldDifference{"(fields)", std::numeric_limits<double>::infinity(), 0.0,
+                                                std::to_string(recorded->second.size()) + " fields",
+                                                std::to_string(leaves.size()) + " fields", echo};
+    }
+  }
+  return within;
+}
+
+}  // namespace hx::recorder
