@@ -30,10 +30,11 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_
   hx_add_integration_test(cable_scenario_test SOURCES cable_scenario_test.cc DEPS hx_core yaml-cpp Eigen3::Eigen)
   add_dependencies(cable_scenario_test hx_cable_gateway_node hx_tension_solver hx_demo_environment)
 endif()
-if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment)
-  # hx replay --inputs-of / --compare / --lockstep into a solver under test, domains 88-89.
+if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment AND TARGET hx_lookup)
+  # hx replay --inputs-of / --compare / --lockstep into a solver and a lookup service under test, domains 88-89.
   hx_add_integration_test(replay_into_test SOURCES replay_into_test.cc DEPS hx_recorder_core yaml-cpp)
-  add_dependencies(replay_into_test hx hx_recorder hx_cable_gateway_node hx_tension_solver hx_demo_environment)
+  add_dependencies(replay_into_test hx hx_recorder hx_cable_gateway_node hx_tension_solver hx_demo_environment
+                   hx_lookup_service hx_analytic_scene hx_dexmo_gateway_node)
 endif()
 if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
   # Bad commands from a third-party writer into both gateways, domains 106-107.

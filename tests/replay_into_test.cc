@@ -7,12 +7,18 @@
 //   diff reports the commands that changed, and only those: the test counts
 //   them itself from a recording of the replayed solver, checks the solver's
 //   estimates are untouched, and that no peak tension rose by more than the
-//   slack (what the option trades).
+//   slack (what the option trades);
+// - the glove loop (analytic scene, lookup service, glove gateway) recorded
+//   from its start, replayed into the same lookup build: every command and
+//   frame equal; into a lookup with refinement: exact (F re-evaluated in
+//   the hit segment): only the targets move, each by less than one segment,
+//   and the frames stay equal.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 
 #include "hx/cdr_decoder.h"
@@ -49,68 +55,92 @@ std::map<uint64_t, std::vector<double>> tensions_by_state(const std::string& fil
   return out;
 }
 
+// Records `topics` of a loop from its start: the recorder and `nodes` first,
+// then `driver` (whose samples drive the loop) 1.5 s later, for `run_ms`.
+// True when the recorder closed the file.
+bool record_from_the_start(const std::string& dir, const std::string& file, const std::vector<std::string>& topics,
+                           const std::vector<std::string>& nodes, const std::string& driver, int run_ms) {
+  std::vector<std::string> args = {"-o", file, "--log-level", "warn", "--topics"};
+  args.insert(args.end(), topics.begin(), topics.end());
+  ChildProcess recorder("hx_recorder", args, kLabDomain, dir + "/recorder.log");
+  std::vector<std::unique_ptr<ChildProcess>> running;
+  for (const std::string& n : nodes)
+    running.push_back(std::make_unique<ChildProcess>(n, std::vector<std::string>{"--log-level", "warn"}, kLabDomain,
+                                                     dir + "/" + n + ".log"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ChildProcess drive(driver, {"--log-level", "warn"}, kLabDomain, dir + "/" + driver + ".log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(run_ms));
+  drive.signal(SIGINT);
+  drive.wait(std::chrono::seconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  recorder.signal(SIGINT);
+  return recorder.wait(std::chrono::seconds(10)) == 0;
+}
+
+// One replay of `file` into a fresh `program` on the replay domain, in
+// lockstep, comparing `compare`; with `record_to`, a recorder of the node's
+// outputs runs beside it. Returns hx replay's exit code; the JSON report goes
+// to `report`, its text to `output`.
+struct ReplayInto {
+  std::string dir, file, name, program;
+  std::vector<std::string> args;
+  std::string inputs_of, compare, record_to, record_topic;
+};
+int replay_into_node(const ReplayInto& r, YAML::Node& report, std::string& output) {
+  std::vector<std::string> args = {"--log-level", "warn"};
+  args.insert(args.end(), r.args.begin(), r.args.end());
+  ChildProcess node(r.program, args, kReplayDomain, r.dir + "/" + r.name + "_node.log");
+  std::unique_ptr<ChildProcess> recorder;
+  if (!r.record_to.empty())
+    recorder = std::make_unique<ChildProcess>(
+        "hx_recorder", std::vector<std::string>{"-o", r.record_to, "--topics", r.record_topic, "--log-level", "warn"},
+        kReplayDomain, r.dir + "/" + r.name + "_recorder.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const std::string json = r.dir + "/" + r.name + ".json";
+  int code = -1;
+  output = run_capture(hx_command(kReplayDomain, "replay " + r.file + " --inputs-of " + r.inputs_of + " --compare " +
+                                                     r.compare + " --lockstep --wait-timeout 10 --compare-report " +
+                                                     json + " 2>&1"),
+                       &code);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  if (recorder) {
+    recorder->signal(SIGINT);
+    recorder->wait(std::chrono::seconds(10));
+  }
+  report = YAML::LoadFile(json);
+  return code;
+}
+
+YAML::Node topic_of(const YAML::Node& report, const std::string& name) {
+  for (const auto& t : report["topics"])
+    if (t["topic"].as<std::string>() == name) return t;
+  return YAML::Node();
+}
+
 class ReplayIntoSolver : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(scratch_dir("replay_into_solver"));
     lab_ = new std::string(*dir_ + "/lab.mcap");
-    // From the loop's start: the recorder first and the gateway (whose states
-    // drive everything) last, so that the file holds every state the solver saw.
-    ChildProcess recorder("hx_recorder",
-                          {"-o", *lab_, "--topics", "hx/cable/state", "hx/cable/wrench_request", "hx/cable/command",
-                           "hx/cable/effector", "--log-level", "warn"},
-                          kLabDomain, *dir_ + "/recorder.log");
-    ChildProcess solver("hx_tension_solver", {"--log-level", "warn"}, kLabDomain, *dir_ + "/solver.log");
-    ChildProcess environment("hx_demo_environment", {"--log-level", "warn"}, kLabDomain, *dir_ + "/environment.log");
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    ChildProcess gateway("hx_cable_gateway", {"--log-level", "warn"}, kLabDomain, *dir_ + "/gateway.log");
-    std::this_thread::sleep_for(std::chrono::milliseconds(5000));
-    gateway.signal(SIGINT);
-    gateway.wait(std::chrono::seconds(10));
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    recorder.signal(SIGINT);
-    recorded_ = recorder.wait(std::chrono::seconds(10)) == 0;
+    // The file holds every state the solver saw.
+    recorded_ = record_from_the_start(*dir_, *lab_,
+                                      {"hx/cable/state", "hx/cable/wrench_request", "hx/cable/command", "hx/cable/effector"},
+                                      {"hx_tension_solver", "hx_demo_environment"}, "hx_cable_gateway", 5000);
   }
   static void TearDownTestSuite() {
     delete lab_;
     delete dir_;
   }
 
-  // Runs a solver with `solver_args` on the replay domain (and, with
-  // `record_to`, a recorder of its commands), replays the lab into it and
-  // returns hx replay's exit code; the report goes to `report`.
+  // Replays the lab into a solver with `solver_args` (and, with `record_to`,
+  // records its commands); returns hx replay's exit code.
   static int replay_into(const std::vector<std::string>& solver_args, const std::string& name, YAML::Node& report,
                          std::string& output, const std::string& record_to = "") {
-    std::vector<std::string> args = {"--log-level", "warn", "--wrench-budget-us", "20000", "--wrench-timeout-ms",
-                                     "10000"};
+    std::vector<std::string> args = {"--wrench-budget-us", "20000", "--wrench-timeout-ms", "10000"};
     args.insert(args.end(), solver_args.begin(), solver_args.end());
-    ChildProcess solver("hx_tension_solver", args, kReplayDomain, *dir_ + "/" + name + "_solver.log");
-    std::unique_ptr<ChildProcess> recorder;
-    if (!record_to.empty())
-      recorder = std::make_unique<ChildProcess>(
-          "hx_recorder", std::vector<std::string>{"-o", record_to, "--topics", "hx/cable/command", "--log-level", "warn"},
-          kReplayDomain, *dir_ + "/" + name + "_recorder.log");
-    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-    const std::string json = *dir_ + "/" + name + ".json";
-    int code = -1;
-    output = run_capture(hx_command(kReplayDomain, "replay " + *lab_ +
-                                                       " --inputs-of tension_solver --compare hx/cable/command "
-                                                       "hx/cable/effector --lockstep --wait-timeout 10 --compare-report " +
-                                                       json + " 2>&1"),
-                         &code);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    if (recorder) {
-      recorder->signal(SIGINT);
-      recorder->wait(std::chrono::seconds(10));
-    }
-    report = YAML::LoadFile(json);
-    return code;
-  }
-
-  static YAML::Node topic(const YAML::Node& report, const std::string& name) {
-    for (const auto& t : report["topics"])
-      if (t["topic"].as<std::string>() == name) return t;
-    return YAML::Node();
+    return replay_into_node({*dir_, *lab_, name, "hx_tension_solver", args, "tension_solver",
+                             "hx/cable/command hx/cable/effector", record_to, "hx/cable/command"},
+                            report, output);
   }
 
   static std::string* dir_;
@@ -130,14 +160,14 @@ TEST_F(ReplayIntoSolver, TheSameBuildGivesEveryCommandAndEstimateWithinOneNanone
   EXPECT_EQ(code, 0) << output;
   EXPECT_EQ(report["triggers_unanswered"].as<uint64_t>(), 0u);
   for (const char* name : {"hx/cable/command", "hx/cable/effector"}) {
-    const YAML::Node t = topic(report, name);
+    const YAML::Node t = topic_of(report, name);
     ASSERT_TRUE(t) << name;
     EXPECT_GT(t["recorded"].as<uint64_t>(), 3000u) << name;  // 5 s at 1 kHz, on a loaded machine too
     EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>()) << name;
     EXPECT_EQ(t["mismatched"].as<uint64_t>(), 0u) << name;
     EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u) << name;
   }
-  const YAML::Node worst = topic(report, "hx/cable/command")["worst"];
+  const YAML::Node worst = topic_of(report, "hx/cable/command")["worst"];
   for (int i = 0; i < 8; ++i)
     EXPECT_LE(worst["tension_n[" + std::to_string(i) + "]"].as<double>(), 1e-9) << "tension_n[" << i << "]";
 }
@@ -152,7 +182,7 @@ TEST_F(ReplayIntoSolver, WithContinuityTheDiffReportsExactlyTheCommandsThatChang
   EXPECT_EQ(code, 1) << "past the tolerance: " << output;
   EXPECT_NE(output.find("first mismatch"), std::string::npos) << output;
   // The estimates do not depend on the option.
-  EXPECT_EQ(topic(report, "hx/cable/effector")["mismatched"].as<uint64_t>(), 0u);
+  EXPECT_EQ(topic_of(report, "hx/cable/effector")["mismatched"].as<uint64_t>(), 0u);
 
   // The test's own count, from the two files.
   const auto recorded = tensions_by_state(*lab_);
@@ -170,16 +200,106 @@ TEST_F(ReplayIntoSolver, WithContinuityTheDiffReportsExactlyTheCommandsThatChang
     peak_rise = std::max(peak_rise, *std::max_element(it->second.begin(), it->second.end()) -
                                         *std::max_element(t.begin(), t.end()));
   }
-  const YAML::Node command = topic(report, "hx/cable/command");
+  const YAML::Node command = topic_of(report, "hx/cable/command");
   std::printf("continuity: %lu of %lu commands changed, largest change %.3f N, peak tension rise at most %.3f N\n",
               changed, compared, worst, peak_rise);
-  EXPECT_EQ(compared, command["recorded"].as<uint64_t>());
+  // The test's recorder may lose a best-effort sample under load: what it
+  // did not get is the only slack in the count.
+  const uint64_t lost = command["recorded"].as<uint64_t>() - compared;
+  EXPECT_LE(lost, compared / 100) << "the test's own recording lost too much to check the count";
   EXPECT_GT(changed, 0u);
-  EXPECT_EQ(command["mismatched"].as<uint64_t>(), changed);
+  EXPECT_GE(command["mismatched"].as<uint64_t>(), changed);
+  EXPECT_LE(command["mismatched"].as<uint64_t>(), changed + lost);
   double reported = 0.0;
   for (int i = 0; i < 8; ++i) reported = std::max(reported, command["worst"]["tension_n[" + std::to_string(i) + "]"].as<double>());
-  EXPECT_DOUBLE_EQ(reported, worst);
+  if (lost == 0) {
+    EXPECT_DOUBLE_EQ(reported, worst);
+  }
+  EXPECT_GE(reported, worst);
   EXPECT_LE(peak_rise, 0.5 + 1e-6) << "the slack bounds what the option gives up";
+}
+
+// ---------------------------------------------------------------------------
+class ReplayIntoLookup : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(scratch_dir("replay_into_lookup"));
+    lab_ = new std::string(*dir_ + "/glove.mcap");
+    // The simulated wearer closes the hand in the 6 s.
+    recorded_ = record_from_the_start(
+        *dir_, *lab_, {"hx/glove/state", "hx/scene/curve_hits", "hx/hand/pose", "hx/glove/command", "hx/lookup/frames"},
+        {"hx_analytic_scene", "hx_lookup_service"}, "hx_dexmo_gateway", 6000);
+  }
+  static void TearDownTestSuite() {
+    delete lab_;
+    delete dir_;
+  }
+  static int replay_into(const std::vector<std::string>& lookup_args, const std::string& name, YAML::Node& report,
+                         std::string& output) {
+    std::vector<std::string> args = {"--every-state", "--answer-timeout-ms", "250"};
+    args.insert(args.end(), lookup_args.begin(), lookup_args.end());
+    return replay_into_node({*dir_, *lab_, name, "hx_lookup_service", args, "lookup_service",
+                             "hx/glove/command hx/lookup/frames", "", ""},
+                            report, output);
+  }
+  static std::string* dir_;
+  static std::string* lab_;
+  static bool recorded_;
+};
+std::string* ReplayIntoLookup::dir_ = nullptr;
+std::string* ReplayIntoLookup::lab_ = nullptr;
+bool ReplayIntoLookup::recorded_ = false;
+
+TEST_F(ReplayIntoLookup, TheSameBuildGivesEveryCommandAndFrame) {
+  ASSERT_TRUE(recorded_) << read_file(*dir_ + "/recorder.log");
+  YAML::Node report;
+  std::string output;
+  const int code = replay_into({}, "same", report, output);
+  std::printf("%s", output.c_str());
+  EXPECT_EQ(code, 0) << output;
+  for (const char* name : {"hx/glove/command", "hx/lookup/frames"}) {
+    const YAML::Node t = topic_of(report, name);
+    ASSERT_TRUE(t) << name;
+    EXPECT_GT(t["recorded"].as<uint64_t>(), 120u) << name;  // 6 s at 30 Hz
+    EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>()) << name;
+    EXPECT_EQ(t["mismatched"].as<uint64_t>(), 0u) << name;
+    EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u) << name;
+    for (const auto& field : t["worst"]) EXPECT_EQ(field.second.as<double>(), 0.0) << name << " " << field.first;
+  }
+}
+
+TEST_F(ReplayIntoLookup, ExactRefinementMovesTargetsWithinTheirSegmentAndLeavesTheFramesAlone) {
+  ASSERT_TRUE(recorded_) << read_file(*dir_ + "/recorder.log");
+  // config/glove/lookup.yaml with F re-evaluated inside the hit segment.
+  std::string config = read_file(source_dir() + "/config/glove/lookup.yaml");
+  const auto at = config.find("refinement: none");
+  ASSERT_NE(at, std::string::npos);
+  config.replace(at, 16, "refinement: exact");
+  const auto model = config.find("../hand/right.yaml");
+  ASSERT_NE(model, std::string::npos);
+  config.replace(model, 18, source_dir() + "/config/hand/right.yaml");
+  const std::string refined = *dir_ + "/lookup_exact.yaml";
+  std::ofstream(refined) << config;
+  YAML::Node report;
+  std::string output;
+  const int code = replay_into({"--config", refined}, "refined", report, output);
+  std::printf("%s", output.c_str());
+  EXPECT_EQ(code, 1) << output;
+  const YAML::Node commands = topic_of(report, "hx/glove/command");
+  EXPECT_GT(commands["mismatched"].as<uint64_t>(), 0u);
+  EXPECT_EQ(commands["unanswered"].as<uint64_t>(), 0u);
+  // Only the targets move, and by less than one segment of the 128-sample curve.
+  for (const auto& field : commands["worst"]) {
+    const std::string path = field.first.as<std::string>();
+    if (path.find(".target") != std::string::npos) {
+      EXPECT_LE(field.second.as<double>(), 1.0 / 127.0) << path;
+    } else {
+      EXPECT_EQ(field.second.as<double>(), 0.0) << path;
+    }
+  }
+  const YAML::Node frames = topic_of(report, "hx/lookup/frames");
+  EXPECT_EQ(frames["mismatched"].as<uint64_t>(), 0u);
+  EXPECT_EQ(frames["matched"].as<uint64_t>(), frames["recorded"].as<uint64_t>());
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include <sstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -85,6 +86,7 @@ struct ReplayOptions {
 //     did. The solver under test runs with a budget longer than any hop
 //     (--wrench-budget-us 20000) and --wrench-timeout-ms 10000, so that
 //     neither a slow machine nor a paused replay changes what it solves for.
+// The lookup service's hits are guided the same way (always fresh).
 struct GuidedInput {
   std::string node;
   std::string topic;        // the input held back: hx/cable/wrench_request
@@ -94,6 +96,7 @@ struct GuidedInput {
   std::string ack_topic;    // the output it answers: hx/cable/effector
   // Sets the echo of the ack in a serialized sample of `topic`.
   bool (*set_echo)(std::vector<uint8_t>& bytes, uint64_t ack_seq);
+  std::string key_field = "header.seq";  // what guide_field names in a sample of `topic`
 };
 
 template <class PubSubType, class Message, class Setter>
@@ -117,13 +120,28 @@ const std::vector<GuidedInput>& guided_inputs() {
        "hx/cable/effector", [](std::vector<uint8_t>& bytes, uint64_t ack_seq) {
          return rewrite_sample<hx::WrenchRequestPubSubType, hx::WrenchRequest>(
              bytes, [&](hx::WrenchRequest& w) { w.effector_seq(ack_seq); });
-       }}};
+       }},
+      // The lookup service: the scene's hits answer its frames (frame_seq);
+      // the recorded command names the frame whose hits it used (frame_seq).
+      // The lookup under test runs with --every-state (the recording chose the
+      // states that placed frames) and --answer-timeout-ms 250.
+      {"lookup_service", "hx/scene/curve_hits", "hx/glove/command", "frame_seq", "", "hx/lookup/frames",
+       [](std::vector<uint8_t>& bytes, uint64_t ack_seq) {
+         return rewrite_sample<hx::CurveHitsPubSubType, hx::CurveHits>(bytes,
+                                                                       [&](hx::CurveHits& h) { h.frame_seq(ack_seq); });
+       },
+       "frame_seq"}};
   return all;
 }
 
 std::string node_role_name(std::string node) {
   if (node.rfind("hx_", 0) == 0) node = node.substr(3);
   return node;
+}
+
+uint64_t header_seq(const std::vector<uint8_t>& bytes) {
+  uint64_t seq = 0;
+  return recorder::read_header_seq(bytes.data(), bytes.size(), seq) ? seq : 0;
 }
 
 // The component under test's outputs, matched to the recorded ones.
@@ -139,6 +157,18 @@ struct ComponentReplay {
   std::deque<std::pair<uint64_t, recorder::PrefetchedMessage>> held;  // guided input samples by header.seq
   std::deque<recorder::PrefetchedMessage> lookahead;  // read past while looking for a held sample
   recorder::PrefetchedMessage current;
+  std::string guided_type;  // the DDS type of the guided input
+  /// The key the guide names in a held sample (its header.seq, or e.g. CurveHits.frame_seq).
+  uint64_t held_key(const std::vector<uint8_t>& bytes) const {
+    if (guided->key_field == "header.seq") return header_seq(bytes);
+    try {
+      const Value v = types->decode(recorder::schema_name_of(guided_type), bytes);
+      const Value* key = v.find(guided->key_field);
+      return key ? key->unsigned_integer : 0;
+    } catch (const std::exception&) {
+      return 0;
+    }
+  }
   uint64_t triggers_sent = 0, triggers_unanswered = 0, triggers_skipped = 0, guided_sent = 0, guided_answers = 0,
            guided_missing = 0;
   bool answering = false;  // a trigger with a recorded answer was sent
@@ -168,11 +198,6 @@ struct ComponentReplay {
   }
 };
 
-uint64_t header_seq(const std::vector<uint8_t>& bytes) {
-  uint64_t seq = 0;
-  return recorder::read_header_seq(bytes.data(), bytes.size(), seq) ? seq : 0;
-}
-
 std::string number_text(double v) {
   char text[40];
   std::snprintf(text, sizeof(text), "%.3g", v);
@@ -194,10 +219,11 @@ void report_comparison(const ComponentReplay& r, const ReplayOptions& o, std::os
   bool first_topic = true;
   for (const auto& c : r.comparisons) {
     std::fprintf(stderr,
-                 "hx replay: compare %s (by %s): %llu recorded (%llu more in the warm-up), %llu matched, %llu past "
-                 "tolerance, %llu unanswered, %llu without a recorded counterpart\n",
+                 "hx replay: compare %s (by %s): %llu recorded (not compared: %llu in the warm-up, %llu whose input "
+                 "the file lacks), %llu matched, %llu past tolerance, %llu unanswered, %llu without a recorded "
+                 "counterpart\n",
                  c->topic().c_str(), c->echo_field().c_str(), static_cast<unsigned long long>(c->recorded()),
-                 static_cast<unsigned long long>(c->warmup()),
+                 static_cast<unsigned long long>(c->warmup()), static_cast<unsigned long long>(c->input_missing()),
                  static_cast<unsigned long long>(c->matched()), static_cast<unsigned long long>(c->mismatched()),
                  static_cast<unsigned long long>(c->unanswered()), static_cast<unsigned long long>(c->unrecorded()));
     std::vector<const recorder::FieldDifference*> worst;
@@ -207,15 +233,22 @@ void report_comparison(const ComponentReplay& r, const ReplayOptions& o, std::os
     for (std::size_t i = 0; i < worst.size() && i < 6; ++i)
       line += (i ? ", " : "") + worst[i]->path + " " + number_text(worst[i]->difference) + " (tolerance " +
               number_text(worst[i]->tolerance) + ")";
-    if (!line.empty()) std::fprintf(stderr, "  worst differences: %s\n", line.c_str());
+    if (!worst.empty() && worst.front()->difference == 0.0)
+      std::fprintf(stderr, "  worst differences: none (%zu fields compared, every one equal)\n", worst.size());
+    else if (!line.empty())
+      std::fprintf(stderr, "  worst differences: %s\n", line.c_str());
+    if (const uint64_t u = c->first_unanswered())
+      std::fprintf(stderr, "  first unanswered: the output for input seq %llu\n", static_cast<unsigned long long>(u));
     if (const auto& m = c->first_mismatch())
       std::fprintf(stderr, "  first mismatch: the output for input seq %llu: %s recorded %s, replayed %s (difference %s, tolerance %s)\n",
                    static_cast<unsigned long long>(m->echo), m->path.c_str(), m->recorded.c_str(), m->replayed.c_str(),
                    number_text(m->difference).c_str(), number_text(m->tolerance).c_str());
     json << (first_topic ? "" : ",") << "{\"topic\":\"" << c->topic() << "\",\"echo_field\":\"" << c->echo_field()
-         << "\",\"recorded\":" << c->recorded() << ",\"warmup\":" << c->warmup() << ",\"matched\":" << c->matched()
+         << "\",\"recorded\":" << c->recorded() << ",\"warmup\":" << c->warmup()
+         << ",\"input_missing\":" << c->input_missing() << ",\"matched\":" << c->matched()
          << ",\"mismatched\":" << c->mismatched() << ",\"unanswered\":" << c->unanswered()
-         << ",\"unrecorded\":" << c->unrecorded() << ",\"undecodable\":" << c->undecodable() << ",\"worst\":{";
+         << ",\"unrecorded\":" << c->unrecorded() << ",\"undecodable\":" << c->undecodable()
+         << ",\"first_unanswered\":" << c->first_unanswered() << ",\"worst\":{";
     bool first = true;
     for (const auto& [path, d] : c->worst()) {
       json << (first ? "" : ",") << "\"" << path << "\":"
@@ -385,11 +418,15 @@ int run_replay(const ReplayOptions& o) {
       }
       component->trigger = trigger;
     }
+    std::set<uint64_t> triggers;  // the inputs the recording holds
     reader.readMessages(recorder::ReadOrder::kLogTime, [&](const MessageView& m) {
       auto it = by_topic.find(m.channel->topic);
       if (it != by_topic.end()) it->second->add_recorded(m.data, m.size);
+      uint64_t seq = 0;
+      if (m.channel->topic == component->trigger && recorder::read_header_seq(m.data, m.size, seq)) triggers.insert(seq);
       return true;
     });
+    for (const auto& c : component->comparisons) c->exclude_unless_input_in(triggers);
     bool trigger_replayed = false;
     for (std::size_t id = 0; id < selected.size(); ++id)
       trigger_replayed = trigger_replayed || (replay_channel[id] && selected[id].topic == component->trigger);
@@ -408,6 +445,8 @@ int run_replay(const ReplayOptions& o) {
         component->guided = &g;
         component->guide = by_topic[g.guide_topic];
         component->ack = by_topic[g.ack_topic];
+        for (const recorder::ChannelSummary& ch : summary.channels)
+          if (ch.topic == g.topic && !ch.schema_name.empty()) component->guided_type = ch.schema_name;
       }
   }
 
@@ -552,7 +591,7 @@ int run_replay(const ReplayOptions& o) {
         ComponentReplay& c = *component;
         const std::string& topic = writers[m->channel_id].topic;
         if (c.guided && topic == c.guided->topic) {
-          c.held.emplace_back(header_seq(m->bytes), *m);
+          c.held.emplace_back(c.held_key(m->bytes), *m);
           continue;
         }
         if (topic != c.trigger) {
@@ -564,7 +603,8 @@ int run_replay(const ReplayOptions& o) {
           for (const auto& comparison : c.comparisons) comparison->exclude(seq);
         // The request the recorded answer names (0: none recorded, or free space).
         const double named = c.guided ? c.guide->recorded_field(seq, c.guided->guide_field).value_or(0.0) : 0.0;
-        const bool fresh = named > 0 && c.guide->recorded_field(seq, c.guided->fresh_field).value_or(0.0) != 0.0;
+        const bool fresh = named > 0 && (c.guided->fresh_field.empty() ||
+                                         c.guide->recorded_field(seq, c.guided->fresh_field).value_or(0.0) != 0.0);
         // Requests that are not the answer to this state go with no echo, so
         // that the component takes none of them for the answer to the state
         // it waits on (the original did not: they came late or were stale).
@@ -594,7 +634,7 @@ int run_replay(const ReplayOptions& o) {
             const recorder::PrefetchedMessage* ahead = prefetcher.next();
             if (!ahead) break;
             if (writers[ahead->channel_id].topic == c.guided->topic)
-              c.held.emplace_back(header_seq(ahead->bytes), *ahead);
+              c.held.emplace_back(c.held_key(ahead->bytes), *ahead);
             else
               c.lookahead.push_back(*ahead);
           }
@@ -699,8 +739,11 @@ int run_replay(const ReplayOptions& o) {
     if (differs) {
       std::fprintf(stderr, "hx replay: the outputs differ from the recording%s\n",
                    node_role_name(o.inputs_of) == "tension_solver"
-                       ? " (is the solver under test run with --wrench-budget-us 20000 --wrench-timeout-ms 10000? "
-                         "docs/recording.md)"
+                       ? " (if that is not expected: is the solver under test run with --wrench-budget-us 20000 "
+                         "--wrench-timeout-ms 10000? docs/recording.md)"
+                   : node_role_name(o.inputs_of) == "lookup_service"
+                       ? " (if that is not expected: is the lookup under test run with --every-state "
+                         "--answer-timeout-ms 250? docs/recording.md)"
                        : "");
       return 1;
     }

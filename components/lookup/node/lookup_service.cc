@@ -59,6 +59,7 @@ struct ServiceConfig {
   double command_rate_hz = 30.0;
   int max_answer_age_frames = 3;
   int64_t answer_timeout_ns = 16'666'667;  // half a frame period
+  bool every_state = false;                // no rate limit (--every-state)
   int64_t pose_timeout_ns = 200'000'000;
   bool use_hand_pose_topic = true;
   Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
@@ -93,6 +94,8 @@ class LookupService final : public hx::Component {
   struct Options {
     std::string config_path = std::string(HX_SOURCE_DIR) + "/config/glove/lookup.yaml";
     std::string mode;
+    bool every_state = false;
+    double answer_timeout_ms = 0.0;  // 0: the config's
   };
   struct Config {
     ServiceConfig service;
@@ -103,11 +106,19 @@ class LookupService final : public hx::Component {
     app.add_option("--config", o.config_path, "Lookup service YAML (samples, mode, hand_model, fixed_hand_pose, ...)")
         ->capture_default_str();
     app.add_option("--mode", o.mode, "Override the config's mode")->check(CLI::IsMember({"intersection", "god_object"}));
+    app.add_flag("--every-state", o.every_state,
+                 "Place frames for every glove state, with no rate limit (under hx replay --lockstep, where the "
+                 "recording chose the states)");
+    app.add_option("--answer-timeout-ms", o.answer_timeout_ms,
+                   "Override the config's answer_timeout_ms (no hits for a frame this long: a safe command)")
+        ->check(CLI::Range(1.0, 100000.0));
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
     ServiceConfig config = load_service_config(o.config_path);
     if (o.mode == "intersection") config.lookup.inverse.mode = lookup::GoalMode::intersection;
     if (o.mode == "god_object") config.lookup.inverse.mode = lookup::GoalMode::god_object;
+    config.every_state = o.every_state;
+    if (o.answer_timeout_ms > 0) config.answer_timeout_ns = static_cast<int64_t>(o.answer_timeout_ms * 1e6);
     const hand::HandModel right = hand::load_hand_model_file(config.hand_model_path);
     node.rate_hz = config.command_rate_hz;  // shown as the target rate; not a loop
     return Config{config, config.side == hand::Side::left ? hand::mirrored(right) : right, o.config_path};
@@ -177,7 +188,7 @@ class LookupService final : public hx::Component {
     const int readers = tables_out_.matched_readers();
     if (readers > tables_readers_) tables_out_.write(tables_message_);
     tables_readers_ = readers;
-    if (!schedule_.due(received.receive_ns)) return;
+    if (!config_.every_state && !schedule_.due(received.receive_ns)) return;
     take_pose(received.receive_ns);
     pose_metric_.store(pose_from_topic_ ? 1.0 : 0.0, std::memory_order_relaxed);
     for (int f = 0; f < kFingers; ++f) {

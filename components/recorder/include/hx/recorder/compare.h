@@ -84,6 +84,14 @@ class OutputComparison {
     if (recorded_.count(echo) && excluded_.insert(echo).second) ++warmup_;
   }
   uint64_t warmup() const { return warmup_; }
+  /// Leaves out every recorded output whose input is not in `inputs` (the
+  /// recording does not hold it, e.g. it was sent before the recorder
+  /// matched the writer): it cannot be reproduced. Counted in input_missing().
+  void exclude_unless_input_in(const std::set<uint64_t>& inputs) {
+    for (const auto& [echo, leaves] : recorded_)
+      if (!inputs.count(echo) && excluded_.insert(echo).second) ++input_missing_;
+  }
+  uint64_t input_missing() const { return input_missing_; }
   /// True when a recorded output echoes input `echo` (and its field `field`, for guiding).
   bool has_recorded(uint64_t echo) const { return recorded_.count(echo) != 0; }
   /// A numeric field of the recorded output for input `echo` (e.g. "wrench_seq").
@@ -98,7 +106,8 @@ class OutputComparison {
 
   const std::string& topic() const { return topic_; }
   const std::string& echo_field() const { return contract_.echo_field; }
-  uint64_t recorded() const { return recorded_.size() - warmup_; }  ///< to compare (warm-up not included)
+  /// To compare (the warm-up and the outputs of missing inputs not included).
+  uint64_t recorded() const { return recorded_.size() - warmup_ - input_missing_; }
   uint64_t recorded_repeats() const { return recorded_repeats_; }
   uint64_t matched() const { return matched_; }
   uint64_t mismatched() const { return mismatched_; }  ///< outputs with a field past its tolerance
@@ -107,6 +116,12 @@ class OutputComparison {
   uint64_t undecodable() const { return undecodable_; }
   /// Recorded outputs the component did not answer.
   uint64_t unanswered() const { return recorded() - matched_ - mismatched_; }
+  /// The first input (lowest seq) whose recorded output the component did not answer; 0 when none.
+  uint64_t first_unanswered() const {
+    for (const auto& [echo, leaves] : recorded_)
+      if (!replayed_.count(echo) && !excluded_.count(echo)) return echo;
+    return 0;
+  }
   /// The worst difference of each compared field, by path.
   const std::map<std::string, FieldDifference>& worst() const { return worst_; }
   /// The first output past the tolerance (its first field past it).
@@ -121,7 +136,7 @@ class OutputComparison {
   std::map<uint64_t, std::vector<Leaf>> recorded_;
   std::map<uint64_t, uint64_t> replayed_;  // input seq -> the output's header.seq
   std::set<uint64_t> excluded_;
-  uint64_t warmup_ = 0;
+  uint64_t warmup_ = 0, input_missing_ = 0;
   uint64_t recorded_repeats_ = 0, matched_ = 0, mismatched_ = 0, unrecorded_ = 0, replayed_repeats_ = 0,
            undecodable_ = 0;
   std::map<std::string, FieldDifference> worst_;
