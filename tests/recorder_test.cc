@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <random>
@@ -471,6 +472,142 @@ TEST_F(RecordLiveDemo, CutHoldsExactlyTheWindowAndTheHalvesMergeBackIntoTheOrigi
   const YAML::Node info = YAML::Load(out);
   ASSERT_EQ(info["topics"].size(), 1u) << out;
   EXPECT_EQ(info["topics"][0]["seq_gaps"].as<uint64_t>(), 0u) << out;
+}
+
+// ---------------------------------------------------------------------------
+// Stepping through time over hx/replay/control (hx replay-control), on the
+// live demo's recording, domain 79: pause, step one message and N messages,
+// step one period and a given span (counted against the file), seek,
+// rate; and --start/--end cut a window of exactly the file's messages.
+TEST_F(RecordLiveDemo, ReplayPausesStepsSeeksAndChangesRateOnItsControlTopic) {
+  ASSERT_EQ(record_code_, 0) << *record_output_;
+  constexpr int kReplayDomain = 79;
+  const std::vector<MessageInFile> all = [&] {
+    std::vector<MessageInFile> out;
+    for (const MessageInFile& m : messages_in(*file_))
+      if (m.topic.rfind("hx/replay/", 0) != 0) out.push_back(m);
+    return out;
+  }();
+  const uint64_t t0 = all.front().log_time_ns;
+  ChildProcess replay("hx", {"replay", *file_, "--wait-readers", "0", "--no-keys"}, kReplayDomain,
+                      *dir_ + "/stepping_replay.log");
+  auto control = [&](const std::string& args) {
+    int code = -1;
+    const std::string out = run_capture(hx_command(kReplayDomain, "replay-control " + args + " --json 2>&1"), &code);
+    EXPECT_EQ(code, 0) << args << ": " << out;
+    return YAML::Load(out);
+  };
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const YAML::Node paused = control("pause");
+  ASSERT_TRUE(paused["paused"].as<bool>());
+  const uint64_t at = paused["sent"].as<uint64_t>();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(control("state")["sent"].as<uint64_t>(), at) << "nothing sent while paused";
+  EXPECT_EQ(control("step")["sent"].as<uint64_t>(), at + 1);
+  EXPECT_EQ(control("step 25")["sent"].as<uint64_t>(), at + 26);
+  // A span of log time (without a value: the fastest topic's period).
+  const YAML::Node before = control("state");
+  const double position = before["position_s"].as<double>();
+  const YAML::Node after = control("step-period 0.25");
+  // In the file: the messages of the 0.25 s of log time from the next one on.
+  const uint64_t from = t0 + static_cast<uint64_t>(std::llround(position * 1e9));
+  uint64_t next_ns = 0;
+  std::size_t in_span = 0;
+  for (const MessageInFile& m : all) {
+    if (m.log_time_ns <= from) continue;
+    if (next_ns == 0) next_ns = m.log_time_ns;
+    in_span += m.log_time_ns < next_ns + 250'000'000;
+  }
+  EXPECT_EQ(after["sent"].as<uint64_t>() - before["sent"].as<uint64_t>(), in_span);
+  EXPECT_NEAR(after["position_s"].as<double>(), position + 0.25, 0.01);
+  EXPECT_TRUE(after["paused"].as<bool>());
+  const YAML::Node sought = control("seek 8.5");
+  EXPECT_NEAR(sought["position_s"].as<double>(), 8.5, 1e-6);
+  EXPECT_TRUE(sought["paused"].as<bool>());
+  EXPECT_DOUBLE_EQ(control("rate 2")["rate"].as<double>(), 2.0);
+  const YAML::Node resumed = control("resume");
+  EXPECT_FALSE(resumed["paused"].as<bool>());
+  // What is left after 8.5 s, at twice the speed: done in about 0.75 s.
+  EXPECT_EQ(replay.wait(std::chrono::seconds(10)), 0) << read_file(*dir_ + "/stepping_replay.log");
+  std::size_t after_seek = 0;
+  for (const MessageInFile& m : all) after_seek += m.log_time_ns >= t0 + 8'500'000'000;
+  const std::string log = read_file(*dir_ + "/stepping_replay.log");
+  EXPECT_NE(log.find("hx replay: " + std::to_string(at + 26 + in_span + after_seek) + " messages"), std::string::npos)
+      << log << " expected " << at + 26 + in_span + after_seek;
+  // No replay: a clear error.
+  int code = -1;
+  const std::string none = run_capture(hx_command(kReplayDomain, "replay-control pause --wait 0.5 2>&1"), &code);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(none.find("no hx replay is running on domain 79"), std::string::npos) << none;
+
+  // --start/--end: exactly the file's messages in the window.
+  std::size_t window = 0;
+  for (const MessageInFile& m : all)
+    window += m.log_time_ns >= t0 + 2'000'000'000 && m.log_time_ns <= t0 + 3'000'000'000;
+  const std::string cut = run_capture(
+      hx_command(kReplayDomain, "replay " + *file_ + " --start 2 --end 3 --wait-readers 0 --no-keys 2>&1"), &code);
+  EXPECT_EQ(code, 0) << cut;
+  EXPECT_NE(cut.find("hx replay: " + std::to_string(window) + " messages"), std::string::npos) << cut << window;
+}
+
+// ---------------------------------------------------------------------------
+// hx record --split-duration: the parts follow one another with no sample
+// lost between them, hx info DIR lists them in order, and they merge back
+// into one file with no seq gap. Domain 78.
+TEST(Recorder, ASplitRecordingLosesNothingBetweenItsPartsAndHxInfoListsThemInOrder) {
+  const std::string dir = scratch_dir("recorder_split");
+  std::filesystem::remove_all(dir + "/parts");
+  const int domain = 78;
+  {
+    ChildProcess source("hx_probe", {"publish", "--topic", "hx/demo/signal", "--profile", "control_slow", "--rate",
+                                     "1000", "--log-level", "warn"},
+                        domain, dir + "/source.log");
+    int code = -1;
+    const std::string out = run_capture(
+        hx_command(domain, "record --topics hx/demo/signal --split-duration 1 --duration 4.5 -q -o " + dir +
+                               "/parts/run.mcap 2>&1"),
+        &code);
+    ASSERT_EQ(code, 0) << out;
+  }
+  int code = -1;
+  const std::string out = run_capture(hx_command(domain, "info --json " + dir + "/parts"), &code);
+  ASSERT_EQ(code, 0) << out;
+  const YAML::Node info = YAML::Load(out);
+  const YAML::Node files = info["files"];
+  ASSERT_GE(files.size(), 4u) << out;
+  uint64_t total = 0, last_seq = 0;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string file = files[i]["file"].as<std::string>();
+    char expected[32];
+    std::snprintf(expected, sizeof(expected), "run-%04zu.mcap", i + 1);
+    EXPECT_NE(file.find(expected), std::string::npos) << "in order: " << file;
+    total += files[i]["messages"].as<uint64_t>();
+    const auto signals = signals_on(file, "hx/demo/signal");
+    ASSERT_FALSE(signals.empty()) << file;
+    // Reliable: each part starts where the one before ended.
+    if (i > 0) {
+      EXPECT_EQ(signals.front().seq, last_seq + 1) << file;
+    }
+    for (std::size_t k = 1; k < signals.size(); ++k) EXPECT_EQ(signals[k].seq, signals[k - 1].seq + 1) << file;
+    last_seq = signals.back().seq;
+  }
+  EXPECT_EQ(info["messages"].as<uint64_t>(), total);
+  // Merged back: one file, no seq gap.
+  std::string parts;
+  for (const auto& f : files) parts += " " + f["file"].as<std::string>();
+  const std::string merged = dir + "/merged.mcap";
+  std::filesystem::remove(merged);
+  const std::string merge_out = run_capture(hx_command(domain, "merge" + parts + " -o " + merged + " 2>&1"), &code);
+  ASSERT_EQ(code, 0) << merge_out;
+  const YAML::Node merged_info = YAML::Load(run_capture(hx_command(domain, "info --json " + merged), &code));
+  ASSERT_EQ(code, 0);
+  EXPECT_EQ(merged_info["messages"].as<uint64_t>(), total);
+  EXPECT_EQ(merged_info["topics"][0]["seq_gaps"].as<uint64_t>(), 0u);
+  // A folder with none: a clear error.
+  std::filesystem::create_directories(dir + "/empty");
+  EXPECT_NE(run_capture(hx_command(domain, "info " + dir + "/empty 2>&1"), &code).find("no .mcap file"),
+            std::string::npos);
+  EXPECT_EQ(code, 2);
 }
 
 // ---------------------------------------------------------------------------

@@ -26,6 +26,7 @@ void add_deploy_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
+void add_replay_control_command(CLI::App& app);
 void add_security_command(CLI::App& app);
 void add_rewrite_commands(CLI::App& app);  // recover, cut, merge
 

@@ -6,7 +6,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <filesystem>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -91,12 +93,108 @@ uint64_t field_of(const std::string& text, const std::string& key, bool& found) 
   return std::strtoull(text.c_str() + at + needle.size(), nullptr, 10);
 }
 
+// hx info DIR: the recordings in a folder (e.g. the parts of a split
+// recording), in the order of their first message, with the gap between one
+// file's last message and the next one's first.
+int run_info_directory(const InfoOptions& o) {
+  struct Entry {
+    std::string path;
+    uint64_t size = 0;
+    recorder::McapSummary summary;
+    bool ok = false;
+    std::size_t problems = 0;
+  };
+  std::vector<Entry> entries;
+  for (const auto& item : std::filesystem::directory_iterator(o.file)) {
+    if (!item.is_regular_file() || item.path().extension() != ".mcap") continue;
+    Entry e;
+    e.path = item.path().string();
+    e.size = item.file_size();
+    try {
+      McapReader reader = McapReader::openFile(e.path);
+      if (!o.fast) reader.validate();
+      e.summary = reader.summary();
+      e.ok = reader.ok() && reader.isIndexed();
+      e.problems = reader.diagnostics().size();
+    } catch (const std::exception& ex) {
+      std::cerr << "hx info: " << ex.what() << "\n";
+    }
+    entries.push_back(std::move(e));
+  }
+  if (entries.empty()) {
+    std::cerr << "hx info: no .mcap file in " << o.file << "\n";
+    return 2;
+  }
+  std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    return a.summary.message_start_time_ns != b.summary.message_start_time_ns
+               ? a.summary.message_start_time_ns < b.summary.message_start_time_ns
+               : a.path < b.path;
+  });
+  uint64_t messages = 0, bytes = 0;
+  bool all_ok = true;
+  for (const Entry& e : entries) {
+    messages += e.summary.message_count;
+    bytes += e.size;
+    all_ok = all_ok && e.ok;
+  }
+  const uint64_t first = entries.front().summary.message_start_time_ns;
+  uint64_t last = 0;
+  for (const Entry& e : entries) last = std::max(last, e.summary.message_end_time_ns);
+  auto gap_s = [&](std::size_t i) {
+    if (i == 0) return 0.0;
+    const auto& prev = entries[i - 1].summary;
+    const auto& cur = entries[i].summary;
+    return cur.message_start_time_ns > prev.message_end_time_ns
+               ? (cur.message_start_time_ns - prev.message_end_time_ns) * 1e-9
+               : -((prev.message_end_time_ns - cur.message_start_time_ns) * 1e-9);  // overlap
+  };
+  if (o.json) {
+    std::ostringstream out;
+    out << "{\"directory\":\"" << json_escape(o.file) << "\",\"ok\":" << (all_ok ? "true" : "false")
+        << ",\"messages\":" << messages << ",\"size_bytes\":" << bytes << ",\"start_ns\":" << first
+        << ",\"end_ns\":" << last << ",\"files\":[";
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const Entry& e = entries[i];
+      out << (i ? "," : "") << "{\"file\":\"" << json_escape(e.path) << "\",\"ok\":" << (e.ok ? "true" : "false")
+          << ",\"messages\":" << e.summary.message_count << ",\"start_ns\":" << e.summary.message_start_time_ns
+          << ",\"end_ns\":" << e.summary.message_end_time_ns << ",\"size_bytes\":" << e.size
+          << ",\"gap_before_s\":" << gap_s(i) << ",\"problems\":" << e.problems << "}";
+    }
+    out << "]}\n";
+    std::cout << out.str();
+    return all_ok ? 0 : 1;
+  }
+  std::printf("directory:    %s\n", o.file.c_str());
+  std::printf("files:        %zu (%s)\n", entries.size(), human_bytes(bytes).c_str());
+  std::printf("messages:     %llu\n", static_cast<unsigned long long>(messages));
+  std::printf("span:         %s .. %s (%.3f s)\n\n", utc_time(first).c_str(), utc_time(last).c_str(),
+              last > first ? (last - first) * 1e-9 : 0.0);
+  std::printf("  %-44s %-10s %-27s %10s %10s %10s %12s\n", "FILE", "STATUS", "START", "DURATION", "MESSAGES", "SIZE",
+              "GAP BEFORE");
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const Entry& e = entries[i];
+    const auto& m = e.summary;
+    char gap[32] = "-";
+    if (i > 0) std::snprintf(gap, sizeof(gap), "%.3f s", gap_s(i));
+    std::printf("  %-44s %-10s %-27s %8.3f s %10llu %10s %12s\n",
+                std::filesystem::path(e.path).filename().string().c_str(),
+                e.ok ? "ok" : (e.summary.message_count ? "recovered" : "damaged"),
+                m.message_count ? utc_time(m.message_start_time_ns).c_str() : "-",
+                m.message_end_time_ns > m.message_start_time_ns ? (m.message_end_time_ns - m.message_start_time_ns) * 1e-9
+                                                                : 0.0,
+                static_cast<unsigned long long>(m.message_count), human_bytes(e.size).c_str(), gap);
+  }
+  if (!all_ok) std::printf("\nsome files have problems: hx info FILE for each (hx recover FILE -o FIXED.mcap)\n");
+  return all_ok ? 0 : 1;
+}
+
 int run_info(const InfoOptions& o) {
   struct stat st {};
   if (stat(o.file.c_str(), &st) != 0) {
     std::cerr << "hx info: cannot open " << o.file << ": " << std::strerror(errno) << "\n";
     return 2;
   }
+  if (S_ISDIR(st.st_mode)) return run_info_directory(o);
   std::unique_ptr<McapReader> reader;
   try {
     reader = std::make_unique<McapReader>(McapReader::openFile(o.file));
@@ -248,8 +346,10 @@ int run_info(const InfoOptions& o) {
 
 void add_info_command(CLI::App& app) {
   auto options = std::make_shared<InfoOptions>();
-  CLI::App* cmd = app.add_subcommand("info", "Summarise an MCAP recording and report any damage with its byte offset");
-  cmd->add_option("file", options->file, "MCAP file")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "info", "Summarise an MCAP recording (or a folder of them, in order) and report any damage with its byte offset");
+  cmd->add_option("file", options->file, "MCAP file, or a folder of them (e.g. the parts of a split recording)")
+      ->required();
   cmd->add_flag("--json", options->json, "One JSON object instead of text");
   cmd->add_flag("--fast", options->fast, "Trust the summary: skip the check of every chunk");
   cmd->callback([options] { exit_code() = run_info(*options); });

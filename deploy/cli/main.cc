@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
   hx::cli::add_record_command(app);
   hx::cli::add_info_command(app);
   hx::cli::add_replay_command(app);
+  hx::cli::add_replay_control_command(app);
   hx::cli::add_rewrite_commands(app);
   hx::cli::add_security_command(app);
   try {

@@ -25,6 +25,8 @@ struct RecordOptions {
   double duration_s = 0.0;
   std::string compression = "zstd";
   double flush_interval_s = 1.0;
+  double split_size_mb = 0.0;
+  double split_duration_s = 0.0;
   std::string log_level = "warn";
   bool quiet = false;
 };
@@ -58,9 +60,15 @@ int run_record(RecordOptions& o) {
     args.insert(args.end(), o.exclude.begin(), o.exclude.end());
   }
   if (!o.quiet) args.push_back("--progress");
+  if (o.split_size_mb > 0) args.insert(args.end(), {"--split-size", std::to_string(o.split_size_mb)});
+  if (o.split_duration_s > 0) args.insert(args.end(), {"--split-duration", std::to_string(o.split_duration_s)});
   if (!o.quiet)
     std::cerr << "hx record: recording " << (o.all || o.topics.empty() ? "every topic" : "the selected topics")
-              << " of domain " << o.domain.domain_id << " to " << o.output
+              << " of domain " << o.domain.domain_id << " to "
+              << (o.split_size_mb > 0 || o.split_duration_s > 0
+                      ? o.output.substr(0, o.output.size() - (o.output.size() > 5 && o.output.rfind(".mcap") == o.output.size() - 5 ? 5 : 0)) +
+                            "-0001.mcap, -0002, ..."
+                      : o.output)
               << (o.duration_s > 0 ? " for " + std::to_string(o.duration_s) + " s" : " (Ctrl-C to stop)") << "\n";
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -89,6 +97,12 @@ void add_record_command(CLI::App& app) {
                   "Seconds between chunk flushes (a crash loses at most this much)")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 60.0));
+  cmd->add_option("--split-size", options->split_size_mb,
+                  "Start a new file once this one holds this many MB (NAME-0001.mcap, -0002, ...; hx info DIR lists "
+                  "them)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--split-duration", options->split_duration_s, "Start a new file every this many seconds")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--log-level", options->log_level, "Recorder log level")->capture_default_str();
   cmd->add_flag("-q,--quiet", options->quiet, "No progress line");
   cmd->callback([options] { exit_code() = run_record(*options); });

@@ -5,8 +5,10 @@
 // a busy-wait of the last --spin-us). Payloads are sent byte for byte as
 // recorded. A progress line goes to stderr; --timing-report writes the
 // send-time error figures (actual send time - deadline) as JSON.
+#include <poll.h>
 #include <pthread.h>
 #include <sched.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +18,8 @@
 
 #include <cstdio>
 #include <deque>
+#include <functional>
+#include <optional>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -56,6 +60,8 @@ struct ReplayOptions {
   std::vector<std::string> topics;
   std::vector<std::string> exclude;
   double start_s = 0.0;
+  double end_s = -1.0;  // < 0: to the end
+  bool no_keys = false;
   int wait_readers = 1;
   double wait_timeout_s = 2.0;
   double spin_us = 300.0;
@@ -294,6 +300,226 @@ struct ChannelWriter {
   uint64_t sent = 0;
 };
 
+// Pause, step, rate, seek and quit, as asked by keys or hx/replay/control;
+// the sending thread consults it before each message.
+struct Player {
+  explicit Player(double initial_rate) : rate(initial_rate) {}
+  recorder::ReplayRequests requests;
+  double rate;
+  bool paused = false;
+  uint64_t step_messages = 0;  // paused: messages still to send at once
+  uint64_t step_until_ns = 0;  // paused: send at once while the log time is below this (0: none)
+  double period_s = 0.001;     // the fastest replayed topic's period (a "period" step)
+  std::atomic<uint64_t> position_ns{0};  // log time of the last message sent
+  std::atomic<double> shown_rate{1.0};
+  std::atomic<bool> shown_paused{false};
+  // The last request (ticket) taken and acted on: hx/replay/state is sent once it is.
+  std::atomic<uint64_t> handled{0};
+  uint64_t taken = 0;
+  void mark_handled() { handled.store(taken, std::memory_order_release); }
+
+  struct Decision {
+    bool quit = false;
+    std::optional<uint64_t> seek_ns;  // from the first message of the recording
+    bool rebase = false;              // the schedule restarts at this message, now
+    bool stepping = false;            // send at once (paused, stepping)
+  };
+
+  /// Before the message logged at `log_time_ns`: acts on the requests and,
+  /// while paused, waits (publishing where it is with `publish`).
+  Decision before(uint64_t log_time_ns, const std::function<void()>& publish) {
+    Decision d;
+    const bool was_paused = paused;
+    for (;;) {
+      if (requests.pending())
+        for (const recorder::ReplayRequest& r : requests.take()) {
+          apply(r, log_time_ns, d);
+          taken = std::max(taken, r.ticket);
+        }
+      shown_rate.store(rate);
+      shown_paused.store(paused);
+      if (d.quit || d.seek_ns || stop_flag().load()) return d;
+      if (!paused) break;
+      if (step_messages > 0 || (step_until_ns != 0 && log_time_ns < step_until_ns)) {
+        d.stepping = true;
+        return d;
+      }
+      step_until_ns = 0;
+      mark_handled();
+      publish();
+      requests.wait_for(100'000'000);
+    }
+    d.rebase = d.rebase || was_paused;
+    return d;
+  }
+  void after_send(uint64_t log_time_ns) {
+    position_ns.store(log_time_ns);
+    if (step_messages > 0) --step_messages;
+  }
+
+ private:
+  void apply(const recorder::ReplayRequest& r, uint64_t log_time_ns, Decision& d) {
+    using K = recorder::ReplayRequest::Kind;
+    switch (r.kind) {
+      case K::kPause: paused = true; break;
+      case K::kResume: paused = false; step_messages = 0; step_until_ns = 0; break;
+      case K::kToggle: paused = !paused; break;
+      case K::kStepMessage:
+        paused = true;
+        step_messages += r.value >= 1.0 ? static_cast<uint64_t>(r.value) : 1;
+        break;
+      case K::kStepPeriod:
+        paused = true;
+        step_until_ns = log_time_ns + static_cast<uint64_t>((r.value > 0 ? r.value : period_s) * 1e9);
+        break;
+      case K::kSeek: d.seek_ns = static_cast<uint64_t>(std::max(0.0, r.value) * 1e9); break;
+      case K::kRate:
+        if (r.value >= 0.001 && r.value <= 1000.0 && std::isfinite(r.value)) {
+          rate = r.value;
+          d.rebase = true;
+        } else {
+          std::fprintf(stderr, "hx replay: rate %g ignored (0.001 to 1000)\n", r.value);
+        }
+        break;
+      case K::kQuit: d.quit = true; break;
+    }
+  }
+};
+
+// hx/replay/control in, hx/replay/state out (10 Hz), on a thread of its own.
+// A control stamped before this replay started is ignored: the topic is
+// transient local, so a late joiner would otherwise get old ones.
+class ControlChannel {
+ public:
+  ControlChannel(Participant& participant, Player& player, const ReplayOptions& o, uint64_t first_ns,
+                 uint64_t start_ns, uint64_t end_ns)
+      : player_(player),
+        first_ns_(first_ns),
+        duration_s_((end_ns - start_ns) * 1e-9),
+        started_realtime_ns_(realtime_ns()),
+        control_in_(participant, std::string(topics::kReplayControl.name), std::string(topics::kReplayControl.qos_profile),
+                    &wakeup_),
+        state_out_(participant, std::string(topics::kReplayState.name), std::string(topics::kReplayState.qos_profile),
+                   "hx_replay") {
+    (void)o;
+    thread_ = std::thread([this] { run(); });
+  }
+  ~ControlChannel() {
+    done_.store(true);
+    wakeup_.notify();
+    thread_.join();
+    if (player_.handled.load() >= posted_) acted_stamp_ns_ = posted_stamp_ns_;  // e.g. quit
+    publish();  // the last position
+    state_out_.dds().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500'000'000));
+  }
+  /// Where the replay is (sending thread; atomics only).
+  void update(uint64_t log_time_ns, uint64_t sent, uint32_t pass) {
+    position_ns_.store(log_time_ns, std::memory_order_relaxed);
+    sent_.store(sent, std::memory_order_relaxed);
+    pass_.store(pass, std::memory_order_relaxed);
+  }
+
+ private:
+  void run() {
+    using K = recorder::ReplayRequest::Kind;
+    int64_t next_state = monotonic_ns();
+    hx::ReplayControl c;
+    while (!done_.load()) {
+      wakeup_.wait_for(std::chrono::milliseconds(20));
+      while (control_in_.take_next(c)) {
+        if (c.header().stamp_ns() < started_realtime_ns_) continue;
+        static const K kinds[] = {K::kPause, K::kResume, K::kToggle, K::kStepMessage,
+                                  K::kStepPeriod, K::kSeek, K::kRate, K::kQuit};
+        if (c.command() < sizeof(kinds) / sizeof(kinds[0])) {
+          posted_ = player_.requests.post({kinds[c.command()], c.value()});
+          posted_stamp_ns_ = c.header().stamp_ns();
+        }
+      }
+      // Where it is as soon as the replay has acted on what came in (then every 100 ms).
+      const bool acted = posted_ > announced_ && player_.handled.load(std::memory_order_acquire) >= posted_;
+      if (acted) {
+        announced_ = posted_;
+        acted_stamp_ns_ = posted_stamp_ns_;
+      }
+      if (acted || monotonic_ns() >= next_state) {
+        publish();
+        next_state = monotonic_ns() + 100'000'000;
+      }
+    }
+  }
+  void publish() {
+    hx::ReplayState st;
+    const uint64_t at = position_ns_.load(std::memory_order_relaxed);
+    st.position_s(at > first_ns_ ? (at - first_ns_) * 1e-9 : 0.0);
+    st.duration_s(duration_s_);
+    st.rate(player_.shown_rate.load());
+    st.paused(player_.shown_paused.load());
+    st.sent(sent_.load(std::memory_order_relaxed));
+    st.pass(pass_.load(std::memory_order_relaxed));
+    st.control_stamp_ns(acted_stamp_ns_);
+    state_out_.write(st);
+  }
+
+  Player& player_;
+  const uint64_t first_ns_;
+  const double duration_s_;
+  const int64_t started_realtime_ns_;
+  Wakeup wakeup_;
+  Reader<hx::ReplayControlPubSubType> control_in_;
+  Writer<hx::ReplayStatePubSubType> state_out_;
+  std::atomic<uint64_t> position_ns_{0}, sent_{0};
+  std::atomic<uint32_t> pass_{0};
+  uint64_t posted_ = 0, announced_ = 0;  // tickets
+  int64_t posted_stamp_ns_ = 0, acted_stamp_ns_ = 0;
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+// The keys of recorder::replay_keys_help() on a terminal (raw mode, restored
+// at the end); nothing when `fd` is not a terminal.
+class KeyReader {
+ public:
+  KeyReader(Player& player, int fd, uint64_t first_ns) : first_ns_(first_ns), player_(player), fd_(fd) {
+    if (fd_ < 0 || !isatty(fd_) || tcgetattr(fd_, &saved_) != 0) {
+      fd_ = -1;
+      return;
+    }
+    termios raw = saved_;
+    raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
+    raw.c_cc[VMIN] = 0;
+    raw.c_cc[VTIME] = 0;
+    tcsetattr(fd_, TCSANOW, &raw);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~KeyReader() {
+    if (fd_ < 0) return;
+    done_.store(true);
+    thread_.join();
+    tcsetattr(fd_, TCSANOW, &saved_);
+  }
+  bool active() const { return fd_ >= 0; }
+
+ private:
+  void run() {
+    while (!done_.load() && !stop_flag().load()) {
+      pollfd p{fd_, POLLIN, 0};
+      if (poll(&p, 1, 100) <= 0) continue;
+      char key = 0;
+      if (read(fd_, &key, 1) != 1) continue;
+      const uint64_t at = player_.position_ns.load();
+      if (auto r = recorder::request_for_key(key, at > first_ns_ ? (at - first_ns_) * 1e-9 : 0.0, player_.shown_rate.load()))
+        player_.requests.post(*r);
+    }
+  }
+
+  const uint64_t first_ns_;  // for seeks relative to the position
+  Player& player_;
+  int fd_;
+  termios saved_{};
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
 int run_replay(const ReplayOptions& o) {
   McapReader reader = McapReader::openFile(o.file);
   for (const auto& d : reader.diagnostics()) std::cerr << "hx replay: " << o.file << ": " << d.toString() << "\n";
@@ -324,6 +550,7 @@ int run_replay(const ReplayOptions& o) {
   }
   std::vector<std::string> exclude = o.exclude;
   exclude.insert(exclude.end(), o.compare.begin(), o.compare.end());  // outputs are never replayed
+  exclude.push_back("hx/replay/*");  // a recorded replay's controls would drive this one
   for (const std::string& c : o.compare)
     if (recorder::topic_selected(c, o.topics) && !o.topics.empty()) {
       std::cerr << "hx replay: " << c << " is both replayed (--topics) and compared (--compare)\n";
@@ -380,6 +607,12 @@ int run_replay(const ReplayOptions& o) {
               << (last_ns - first_ns) * 1e-9 << " s)\n";
     return 1;
   }
+  if (o.end_s >= 0 && o.end_s < o.start_s) {
+    std::cerr << "hx replay: --end " << o.end_s << " s is before --start " << o.start_s << " s\n";
+    return 2;
+  }
+  const uint64_t end_log_ns =
+      o.end_s >= 0 ? std::min(last_ns, first_ns + static_cast<uint64_t>(o.end_s * 1e9)) : last_ns;
 
   // --compare: the recorded outputs, by the input seq they echo.
   std::unique_ptr<ComponentReplay> component;
@@ -523,7 +756,7 @@ int run_replay(const ReplayOptions& o) {
     std::cerr << " (replaying anyway)\n";
   }
 
-  const double span_s = (last_ns - start_log_ns) * 1e-9 / o.rate;
+  const double span_s = (end_log_ns - start_log_ns) * 1e-9;  // of the recording
   const int64_t spin_ns = static_cast<int64_t>(o.spin_us * 1e3);
   const bool tty = isatty(2);
   // The sending thread only (the middleware's and the reader's threads stay
@@ -548,20 +781,40 @@ int run_replay(const ReplayOptions& o) {
   write_times.reserve(static_cast<std::size_t>(total_messages));
   RawSample sample;
   sample.bytes.reserve(64 * 1024);
-  uint64_t sent = 0, failed = 0, pass = 0;
+  uint64_t sent = 0, failed = 0;
+  uint32_t pass = 0;
   const int64_t replay_start = monotonic_ns();
-  do {
-    ++pass;
+  // Controls: keys on a terminal, hx/replay/control from a viewer or a script.
+  Player player(o.rate);
+  ControlChannel controls(participant, player, o, first_ns, start_log_ns, end_log_ns);
+  double fastest_s = 0.0;  // a "period" step: the fastest replayed topic's period
+  for (const recorder::ChannelSummary& c : summary.channels)
+    if (c.channel_id < replay_channel.size() && replay_channel[c.channel_id] && c.message_count > 1 &&
+        c.last_log_time_ns > c.first_log_time_ns) {
+      const double interval = (c.last_log_time_ns - c.first_log_time_ns) * 1e-9 / static_cast<double>(c.message_count - 1);
+      fastest_s = fastest_s == 0.0 ? interval : std::min(fastest_s, interval);
+    }
+  if (fastest_s > 0.0) player.period_s = fastest_s;
+  KeyReader keys(player, o.no_keys || o.quiet ? -1 : 0, first_ns);
+  if (keys.active()) std::fprintf(stderr, "hx replay: %s\n", recorder::replay_keys_help());
+  uint64_t pass_start_ns = start_log_ns;
+  bool seeking = false;
+  for (;;) {
+    if (!seeking) ++pass;
+    seeking = false;
     // Read ahead as much as fits (up to 1 M messages, 256 MiB): a recording
     // that fits is in memory before the first send, and a larger one is
     // refilled in batches, so reading rarely runs next to the sends.
     const std::size_t capacity =
         static_cast<std::size_t>(std::clamp<uint64_t>(total_messages + 1, 4096, uint64_t{1} << 20));
     recorder::MessagePrefetcher prefetcher(
-        reader, [&](const MessageView& m) { return replay_channel[m.channel->id] && m.log_time_ns >= start_log_ns; },
+        reader,
+        [&](const MessageView& m) {
+          return replay_channel[m.channel->id] && m.log_time_ns >= pass_start_ns && m.log_time_ns <= end_log_ns;
+        },
         capacity);
     prefetcher.wait_until_filled();
-    recorder::ReplaySchedule schedule(start_log_ns, monotonic_ns() + 1'000'000, o.rate);
+    recorder::ReplaySchedule schedule(pass_start_ns, monotonic_ns() + 1'000'000, player.rate);
     int64_t next_progress = monotonic_ns() + 1'000'000'000;
     auto send = [&](const recorder::PrefetchedMessage& message) {
       sample.bytes.assign(message.bytes.begin(), message.bytes.end());
@@ -571,9 +824,20 @@ int run_replay(const ReplayOptions& o) {
       } else {
         ++failed;
       }
+      player.after_send(message.log_time_ns);
+      controls.update(message.log_time_ns, sent, pass);
+      player.mark_handled();
     };
-    // In lockstep the messages read past while looking for a held sample come first.
+    // A message put back (a control came while waiting for it) and, in
+    // lockstep, the messages read past while looking for a held sample come first.
+    std::optional<recorder::PrefetchedMessage> again;
+    recorder::PrefetchedMessage again_current;
     auto next_message = [&]() -> const recorder::PrefetchedMessage* {
+      if (again) {
+        again_current = std::move(*again);
+        again.reset();
+        return &again_current;
+      }
       if (component && !component->lookahead.empty()) {
         component->current = std::move(component->lookahead.front());
         component->lookahead.pop_front();
@@ -585,6 +849,26 @@ int run_replay(const ReplayOptions& o) {
       if (stop_flag().load()) break;
       int64_t now = 0;
       const uint64_t log_time_ns = m->log_time_ns;  // m is invalid once more is read (lockstep)
+      // Pause, step, rate and seek: before the message is sent.
+      const Player::Decision decision =
+          player.before(log_time_ns, [&] { controls.update(player.position_ns.load(), sent, pass); });
+      if (decision.quit) {
+        player.mark_handled();
+        stop_flag().store(true);
+        break;
+      }
+      if (decision.seek_ns) {
+        if (component) {
+          std::fprintf(stderr, "hx replay: seeking is not available with --compare (each input once); ignored\n");
+        } else {
+          pass_start_ns = std::clamp(first_ns + *decision.seek_ns, start_log_ns, end_log_ns);
+          player.position_ns.store(pass_start_ns);
+          controls.update(pass_start_ns, sent, pass);
+          seeking = true;
+          break;
+        }
+      }
+      if (decision.rebase) schedule.rebase(log_time_ns, monotonic_ns(), player.rate);
       if (component && o.lockstep) {
         // As fast as the component answers: each trigger after the answers to the previous one.
         now = monotonic_ns();
@@ -672,8 +956,23 @@ int run_replay(const ReplayOptions& o) {
           }
         }
         if (!c.wait_for_answers(seq, o.answer_timeout_s)) ++c.triggers_unanswered;
+      } else if (decision.stepping) {
+        now = monotonic_ns();  // a step sends at once
+        send(*m);
       } else {
         const int64_t due = schedule.deadline_ns(m->log_time_ns);
+        // A long gap is slept in slices, so that a control is acted on within 20 ms.
+        bool replan = false;
+        while (due - monotonic_ns() > spin_ns + 20'000'000 && !stop_flag().load()) {
+          if (player.requests.wait_for(20'000'000)) {
+            replan = true;
+            break;
+          }
+        }
+        if (replan || stop_flag().load()) {
+          again = *m;  // act on it before this message
+          continue;
+        }
         now = recorder::wait_until(due, spin_ns);
         if (now < due) break;  // interrupted (Ctrl-C)
         errors.add(now - due);
@@ -685,16 +984,20 @@ int run_replay(const ReplayOptions& o) {
         if (component) component->drain();
       }
       if (!o.quiet && now >= next_progress) {
-        next_progress += 1'000'000'000;
-        const double at_s = (log_time_ns - start_log_ns) * 1e-9 / o.rate;
-        std::fprintf(stderr, "%sreplay%s: %.1f / %.1f s (%3.0f%%), %llu messages%s", tty ? "\r" : "",
+        next_progress = now + 1'000'000'000;
+        const double at_s = (log_time_ns - first_ns) * 1e-9;
+        std::fprintf(stderr, "%sreplay%s: %.1f / %.1f s (%3.0f%%), %llu messages, rate %g%s%s", tty ? "\r" : "",
                      o.loop ? (" pass " + std::to_string(pass)).c_str() : "", at_s, span_s,
-                     span_s > 0 ? 100.0 * at_s / span_s : 100.0, static_cast<unsigned long long>(sent),
+                     span_s > 0 ? 100.0 * (log_time_ns - start_log_ns) * 1e-9 / span_s : 100.0,
+                     static_cast<unsigned long long>(sent), player.rate, player.paused ? ", paused" : "",
                      tty ? "   " : "\n");
         std::fflush(stderr);
       }
     }
-  } while (o.loop && !stop_flag().load());
+    if (seeking && !stop_flag().load()) continue;
+    if (!o.loop || stop_flag().load()) break;
+    pass_start_ns = start_log_ns;
+  }
   const double elapsed_s = (monotonic_ns() - replay_start) * 1e-9;
 
   // Reliable readers get the last samples before the writers go.
@@ -763,6 +1066,110 @@ int run_replay(const ReplayOptions& o) {
 
 }  // namespace
 
+struct ReplayControlOptions {
+  DomainOptions domain;
+  std::string command;
+  double value = 0.0;
+  double wait_s = 3.0;
+  bool json = false;
+};
+
+std::string state_text(const hx::ReplayState& st, bool json) {
+  char text[256];
+  if (json)
+    std::snprintf(text, sizeof(text),
+                  "{\"position_s\":%.9f,\"duration_s\":%.9f,\"rate\":%g,\"paused\":%s,\"sent\":%llu,\"pass\":%u}",
+                  st.position_s(), st.duration_s(), st.rate(), st.paused() ? "true" : "false",
+                  static_cast<unsigned long long>(st.sent()), st.pass());
+  else
+    std::snprintf(text, sizeof(text), "%s at %.3f / %.3f s, rate %g, %llu messages sent%s",
+                  st.paused() ? "paused" : "playing", st.position_s(), st.duration_s(), st.rate(),
+                  static_cast<unsigned long long>(st.sent()), st.pass() > 1 ? (", pass " + std::to_string(st.pass())).c_str() : "");
+  return text;
+}
+
+// hx replay-control COMMAND [VALUE]: one hx/replay/control sample to the
+// running hx replay of the domain, then where it is (hx/replay/state).
+int run_replay_control(const ReplayControlOptions& o) {
+  static const std::map<std::string, uint8_t> commands = {
+      {"pause", hx::REPLAY_PAUSE},         {"resume", hx::REPLAY_RESUME},   {"toggle", hx::REPLAY_TOGGLE},
+      {"step", hx::REPLAY_STEP_MESSAGE},   {"step-period", hx::REPLAY_STEP_PERIOD},
+      {"seek", hx::REPLAY_SEEK},           {"rate", hx::REPLAY_RATE},       {"quit", hx::REPLAY_QUIT}};
+  const auto it = commands.find(o.command);
+  if (o.command != "state" && it == commands.end()) {
+    std::cerr << "hx replay-control: unknown command '" << o.command
+              << "' (pause, resume, toggle, step [N], step-period [S], seek S, rate R, quit, state)\n";
+    return 2;
+  }
+  if (o.command == "rate" && o.value <= 0.0) {
+    std::cerr << "hx replay-control: rate needs a value > 0 (e.g. rate 0.5)\n";
+    return 2;
+  }
+  Participant participant(o.domain.participant("hx_replay_control"));
+  Wakeup wakeup;
+  Reader<hx::ReplayStatePubSubType> state_in(participant, std::string(topics::kReplayState.name),
+                                             std::string(topics::kReplayState.qos_profile), &wakeup);
+  const int64_t end = monotonic_ns() + static_cast<int64_t>(o.wait_s * 1e9);
+  hx::ReplayState st;
+  bool have_state = false;
+  if (o.command != "state") {
+    Writer<hx::ReplayControlPubSubType> control_out(participant, std::string(topics::kReplayControl.name),
+                                                    std::string(topics::kReplayControl.qos_profile),
+                                                    "hx_replay_control");
+    while (control_out.matched_readers() == 0 && monotonic_ns() < end && !stop_flag().load())
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (control_out.matched_readers() == 0) {
+      std::cerr << "hx replay-control: no hx replay is running on domain " << o.domain.domain_id << " (waited "
+                << o.wait_s << " s)\n";
+      return 1;
+    }
+    hx::ReplayControl c;
+    c.command(it->second);
+    c.value(o.value);
+    const int64_t sent_at = realtime_ns();
+    control_out.write(c, sent_at);
+    control_out.dds().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    // The state that says the command was acted on (the replay says so within ~20 ms).
+    const int64_t state_end = monotonic_ns() + 1'000'000'000;
+    while (monotonic_ns() < state_end) {
+      hx::ReplayState s;
+      while (state_in.take_next(s))
+        if (s.control_stamp_ns() == sent_at) {
+          st = s;
+          have_state = true;
+        }
+      if (have_state) break;
+      wakeup.wait_for(std::chrono::milliseconds(20));
+    }
+  } else {
+    while (!have_state && monotonic_ns() < end && !stop_flag().load()) {
+      have_state = state_in.take_latest(st);
+      if (!have_state) wakeup.wait_for(std::chrono::milliseconds(20));
+    }
+  }
+  if (!have_state) {
+    std::cerr << "hx replay-control: no hx/replay/state from a replay on domain " << o.domain.domain_id << "\n";
+    return 1;
+  }
+  std::cout << state_text(st, o.json) << "\n";
+  return 0;
+}
+
+void add_replay_control_command(CLI::App& app) {
+  auto options = std::make_shared<ReplayControlOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "replay-control", "Pause, resume, step, seek or change the rate of the running hx replay (hx/replay/control)");
+  add_domain_options(*cmd, options->domain);
+  cmd->add_option("command", options->command,
+                  "pause, resume, toggle, step [N messages], step-period [S seconds; default the fastest topic's "
+                  "period], seek S (from the start), rate R, quit, or state (only say where it is)")
+      ->required();
+  cmd->add_option("value", options->value, "The command's number");
+  cmd->add_option("--wait", options->wait_s, "Longest wait for the replay to be found, s")->capture_default_str();
+  cmd->add_flag("--json", options->json, "Print the state as one JSON object");
+  cmd->callback([options] { exit_code() = run_replay_control(*options); });
+}
+
 void add_replay_command(CLI::App& app) {
   auto options = std::make_shared<ReplayOptions>();
   CLI::App* cmd = app.add_subcommand(
@@ -778,6 +1185,10 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--start", options->start_s, "Seconds into the recording to start at")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--end", options->end_s, "Seconds into the recording to end at (default: the end)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--no-keys", options->no_keys,
+                "Do not read keys from the terminal (space pause/resume, . step, s step a period, + - rate, [ ] seek)");
   cmd->add_option("--wait-readers", options->wait_readers,
                   "Before starting, wait until every writer has matched this many readers (0: do not wait)")
       ->capture_default_str();

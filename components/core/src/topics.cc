@@ -34,6 +34,10 @@ const std::vector<TopicInfo>& topic_registry() {
        "what only the simulation knows: the hand's pose, felt force, true tensions"},
       {topics::kStatus.name, "hx::ComponentStatus", topics::kStatus.qos_profile, "every component",
        "state, rate, jitter, deadline misses and figures, 1 Hz"},
+      {topics::kReplayControl.name, "hx::ReplayControl", topics::kReplayControl.qos_profile,
+       "hx replay-control / a viewer", "pause, resume, step, seek, rate of a running hx replay"},
+      {topics::kReplayState.name, "hx::ReplayState", topics::kReplayState.qos_profile, "hx replay",
+       "where a replay is: position, rate, paused, messages sent"},
   };
   return registry;
 }
@@ -46,9 +50,11 @@ namespace hx::security {
 // registry above: what each component publishes and reads. Every component
 // publishes hx/diagnostics/status; a tool reads as an observer.
 namespace {
-std::vector<std::string> registered() {
+// What hx replay reads: every topic (--compare) and the controls, but not its own state.
+std::vector<std::string> replay_reads() {
   std::vector<std::string> out;
-  for (const TopicInfo& t : topic_registry()) out.emplace_back(t.name);
+  for (const TopicInfo& t : topic_registry())
+    if (t.name != topics::kReplayState.name) out.emplace_back(t.name);
   return out;
 }
 std::vector<std::string> replayable() {
@@ -84,7 +90,12 @@ const std::vector<Role>& roles() {
       // those with their identity, deliberately: --identity tension_solver).
       // It reads every topic for --compare (the component under test's outputs).
       {"replay", "hx replay: publishes every recorded topic but the device commands, reads every topic",
-       replayable(), registered()},
+       replayable(), replay_reads()},
+      {"operator", "a person or a script at a tool: what an observer reads, and drives hx replay",
+       {n(topics::kReplayControl.name)},
+       {n(topics::kCableState.name), n(topics::kGloveState.name), n(topics::kHandPose.name), n(topics::kCableEffector.name),
+        n(topics::kSceneInfo.name), n(topics::kLookupTables.name), n(topics::kEffectorContact.name), status,
+        n(topics::kReplayState.name)}},
       {"probe", "hx_probe, the DDS benchmarks and checks: hx/bench/* and hx/demo/* only",
        {"hx/bench/*", "hx/demo/*", status}, {"hx/bench/*", "hx/demo/*"}},
       {"observer", "third-party clients and the hx tools: reads states, poses, the scene and statuses, writes nothing",

@@ -208,7 +208,7 @@ TEST(Component, WatchdogFiresOncePerSilenceAndRearmsWhenFed) {
 }
 
 TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
-  EXPECT_EQ(topic_registry().size(), 14u);
+  EXPECT_EQ(topic_registry().size(), 16u);
   auto check = [](const auto& spec) {
     using P = typename std::decay_t<decltype(spec)>::PubSubType;
     const TopicInfo* info = find_topic(spec.name);
@@ -233,6 +233,8 @@ TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
   check(topics::kEffectorContact);
   check(topics::kCableSimTruth);
   check(topics::kStatus);
+  check(topics::kReplayControl);
+  check(topics::kReplayState);
   EXPECT_EQ(find_topic("hx/no/such"), nullptr);
 }
 

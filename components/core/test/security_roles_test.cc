@@ -32,7 +32,7 @@ TEST(SecurityRoles, OnlyTheGatewaysPublishTheDeviceStatesBesidesAReplay) {
 
 TEST(SecurityRoles, EveryComponentPublishesItsStatusAndTheObserverWritesNothing) {
   for (const Role& r : roles()) {
-    if (r.name == "observer" || r.name == "replay") continue;
+    if (r.name == "observer" || r.name == "replay" || r.name == "operator") continue;  // tools, not components
     EXPECT_TRUE(may_publish(r, std::string(topics::kStatus.name))) << r.name;
   }
   const Role* observer = find_role("observer");
@@ -49,8 +49,9 @@ TEST(SecurityRoles, ReplayMayPublishEveryRegisteredTopicButTheCommands) {
     const std::string name(t.name);
     const bool command = name == "hx/cable/command" || name == "hx/glove/command";
     EXPECT_EQ(may_publish(*replay, name), !command) << name;
-    // hx replay --compare reads the outputs of the component under test.
-    EXPECT_TRUE(may_subscribe(*replay, name)) << name;
+    // hx replay --compare reads the outputs of the component under test (and
+    // its controls), but not its own position.
+    EXPECT_EQ(may_subscribe(*replay, name), name != "hx/replay/state") << name;
   }
 }
 
@@ -58,7 +59,10 @@ TEST(SecurityRoles, EveryTopicAComponentReadsHasAWriterRole) {
   for (const Role& r : roles())
     for (const std::string& topic : r.subscribes) {
       if (topic.find('*') != std::string::npos) continue;
-      EXPECT_FALSE(publishers_of(topic, false).empty()) << r.name << " reads " << topic << ", which nobody may write";
+      // A replay republishes what others wrote, but its own position only it writes.
+      const bool replay_writes = topic.rfind("hx/replay/", 0) == 0;
+      EXPECT_FALSE(publishers_of(topic, replay_writes).empty())
+          << r.name << " reads " << topic << ", which nobody may write";
     }
 }
 

@@ -12,6 +12,7 @@
 //   hx_recorder [-o FILE | --output-dir DIR] [--topics T ...] [--exclude T ...]
 //               [--compression zstd|lz4|none] [--chunk-size BYTES]
 //               [--flush-interval S] [--duration S] [--progress]
+//               [--split-size MB] [--split-duration S]
 //
 // The node thread sleeps on a Wakeup that the readers' listeners signal, takes
 // every sample, and hands it to RecordingSession. Chunks are written as they
@@ -54,7 +55,19 @@ struct RecorderOptions {
   std::size_t chunk_size_bytes = 1024 * 1024;
   double flush_interval_s = 1.0;
   bool progress = false;
+  uint64_t split_size_bytes = 0;  // 0: one file
+  double split_duration_s = 0.0;  // 0: one file
+  std::string split_stem;         // files are STEM-0001.mcap, STEM-0002.mcap, ...
+  hx::recorder::McapWriterOptions mcap;
+  hx::recorder::KeyValueMap metadata;  // "hx.recording", in every file
 };
+
+/// The name of part `n` (1, 2, ...) of a split recording: sorts in order.
+std::string part_name(const std::string& stem, uint32_t n) {
+  char suffix[16];
+  std::snprintf(suffix, sizeof(suffix), "-%04u.mcap", n);
+  return stem + suffix;
+}
 
 /// DIR/hx-YYYYmmdd-HHMMSS.mcap, or -2, -3, ... before .mcap when that file
 /// exists (a recorder restarted by hx launch within the same second must
@@ -150,6 +163,7 @@ class Recorder {
       wakeup_.wait_for(std::chrono::milliseconds(20));
       apply_discovery();
       drain();
+      if (split_due()) rotate();
       if (session_.flush_if_due(hx::realtime_ns()) || session_.statistics().chunks != chunks_logged) {
         chunks_logged = session_.statistics().chunks;
         spdlog::debug("flushed: {} messages in the file, {} bytes", session_.statistics().messages_in_file,
@@ -287,6 +301,32 @@ class Recorder {
     }
   }
 
+  // Split recordings: a new file once this one holds --split-size bytes or
+  // --split-duration seconds. Nothing is lost in between: the same thread
+  // closes one file and opens the next between two takes.
+  bool split_due() const {
+    if (options_.split_size_bytes > 0 && session_.statistics().file_bytes >= options_.split_size_bytes) return true;
+    return options_.split_duration_s > 0 &&
+           hx::monotonic_ns() - file_started_ns_ >= static_cast<int64_t>(options_.split_duration_s * 1e9);
+  }
+  void rotate() {
+    const std::string next = part_name(options_.split_stem, session_.files() + 1);
+    try {
+      session_.rotate(hx::recorder::McapWriter::openFile(next, options_.mcap));
+      hx::recorder::KeyValueMap metadata = options_.metadata;
+      metadata["part"] = std::to_string(session_.files());
+      session_.mcap().addMetadata("hx.recording", metadata);
+    } catch (const std::exception& e) {
+      node_.report_error("cannot start " + next + ": " + e.what());
+      node_.set_state(hx::NodeState::kFailed);
+      hx::request_stop();
+      return;
+    }
+    file_started_ns_ = hx::monotonic_ns();
+    spdlog::info("recording to {} (part {})", next, session_.files());
+    if (options_.progress) std::fprintf(stderr, "%srecording: now %s\n", isatty(2) ? "\n" : "", next.c_str());
+  }
+
   void publish_metrics() {
     const auto& s = session_.statistics();
     messages_->store(static_cast<double>(s.messages));
@@ -331,6 +371,7 @@ class Recorder {
   std::atomic<double>* dropped_;
   std::atomic<double>* seq_missing_;
   std::atomic<double>* in_file_;
+  int64_t file_started_ns_ = hx::monotonic_ns();
 };
 
 }  // namespace
@@ -360,8 +401,15 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.01, 60.0));
   app.add_flag("--progress", o.progress, "A progress line on stderr every second");
+  double split_size_mb = 0.0;
+  app.add_option("--split-size", split_size_mb,
+                 "Start a new file once this one holds this many MB (files NAME-0001.mcap, -0002, ...; 0: one file)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--split-duration", o.split_duration_s, "Start a new file every this many seconds (0: one file)")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   if (all) o.topics.clear();
+  o.split_size_bytes = static_cast<uint64_t>(split_size_mb * 1e6);
 
   int code = 0;
   try {
@@ -373,6 +421,15 @@ int main(int argc, char** argv) {
     recording.flush_interval_ns = static_cast<int64_t>(o.flush_interval_s * 1e9);
     if (!o.output_dir.empty()) std::filesystem::create_directories(o.output_dir);
     if (o.output.empty()) o.output = default_file_name(o.output_dir);
+    if (o.split_size_bytes > 0 || o.split_duration_s > 0) {
+      o.split_stem = o.output.size() > 5 && o.output.substr(o.output.size() - 5) == ".mcap"
+                         ? o.output.substr(0, o.output.size() - 5)
+                         : o.output;
+      o.output = part_name(o.split_stem, 1);
+    }
+    o.mcap = recording.mcap;
+    if (const auto parent = std::filesystem::path(o.output).parent_path(); !parent.empty())
+      std::filesystem::create_directories(parent);  // -o DIR/NAME.mcap: DIR is made as --output-dir is
 
     hx::NodeRuntime node(node_options);
     RecordingSession session(hx::recorder::McapWriter::openFile(o.output, recording.mcap), recording);
@@ -380,12 +437,15 @@ int main(int argc, char** argv) {
     gethostname(host, sizeof(host) - 1);
     std::string patterns;
     for (const auto& t : o.topics) patterns += (patterns.empty() ? "" : " ") + t;
-    session.mcap().addMetadata("hx.recording", {{"recorder", node.name()},
-                                                {"host", host},
-                                                {"pid", std::to_string(getpid())},
-                                                {"domain_id", std::to_string(node_options.domain_id)},
-                                                {"start_time_ns", std::to_string(hx::realtime_ns())},
-                                                {"topics", patterns.empty() ? "*" : patterns}});
+    o.metadata = {{"recorder", node.name()},
+                  {"host", host},
+                  {"pid", std::to_string(getpid())},
+                  {"domain_id", std::to_string(node_options.domain_id)},
+                  {"start_time_ns", std::to_string(hx::realtime_ns())},
+                  {"topics", patterns.empty() ? "*" : patterns}};
+    hx::recorder::KeyValueMap first = o.metadata;
+    if (!o.split_stem.empty()) first["part"] = "1";
+    session.mcap().addMetadata("hx.recording", first);
     spdlog::info("recording to {} ({}, chunks of {} bytes, flushed every {} s)", o.output, o.compression,
                  o.chunk_size_bytes, o.flush_interval_s);
     {
@@ -395,8 +455,13 @@ int main(int argc, char** argv) {
       const auto& s = session.statistics();
       spdlog::info("wrote {}: {} messages on {} topics ({} writers), {:.2f} MB, {} dropped by DDS", o.output,
                    s.messages, s.topics, s.channels, s.file_bytes * 1e-6, recorder.dropped());
-      std::fprintf(stderr, "hx_recorder: wrote %s: %llu messages on %u topics, %.2f MB\n", o.output.c_str(),
-                   static_cast<unsigned long long>(s.messages), s.topics, s.file_bytes * 1e-6);
+      if (session.files() > 1)
+        std::fprintf(stderr, "hx_recorder: wrote %u files %s to %s: %llu messages on %u topics\n", session.files(),
+                     part_name(o.split_stem, 1).c_str(), part_name(o.split_stem, session.files()).c_str(),
+                     static_cast<unsigned long long>(s.messages), s.topics);
+      else
+        std::fprintf(stderr, "hx_recorder: wrote %s: %llu messages on %u topics, %.2f MB\n", o.output.c_str(),
+                     static_cast<unsigned long long>(s.messages), s.topics, s.file_bytes * 1e-6);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hx_recorder: %s\n", e.what());

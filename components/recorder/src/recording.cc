@@ -169,24 +169,9 @@ RecordingSession::WriterId RecordingSession::add_writer(const WriterDescription&
     const WriterDescription& d = writers_[i].description;
     if (d.guid == writer.guid && d.topic == writer.topic && d.type == writer.type) return static_cast<WriterId>(i);
   }
-  uint16_t schema_id = 0;
-  bool found = false;
-  for (const auto& [type, id] : schemas_) {
-    if (type == writer.type) {
-      schema_id = id;
-      found = true;
-      break;
-    }
-  }
-  if (!found) {
-    const std::string name = schema_name_of(writer.type);
-    const std::string idl = self_contained_idl(name);
-    if (!idl.empty()) schema_id = writer_->addSchema(name, "omgidl", idl);
-    schemas_.emplace_back(writer.type, schema_id);
-  }
   WriterState state;
   state.description = writer;
-  state.channel_id = writer_->addChannel(writer.topic, "cdr", schema_id, channel_metadata(writer));
+  state.channel_id = writer_->addChannel(writer.topic, "cdr", schema_for(writer.type), channel_metadata(writer));
   writers_.push_back(std::move(state));
   bool new_topic = true;
   for (const std::string& t : topics_) new_topic = new_topic && t != writer.topic;
@@ -194,6 +179,36 @@ RecordingSession::WriterId RecordingSession::add_writer(const WriterDescription&
   statistics_.channels = static_cast<uint32_t>(writers_.size());
   statistics_.topics = static_cast<uint32_t>(topics_.size());
   return static_cast<WriterId>(writers_.size() - 1);
+}
+
+uint16_t RecordingSession::schema_for(const std::string& type) {
+  for (const auto& [known, id] : schemas_)
+    if (known == type) return id;
+  uint16_t schema_id = 0;
+  const std::string name = schema_name_of(type);
+  const std::string idl = self_contained_idl(name);
+  if (!idl.empty()) schema_id = writer_->addSchema(name, "omgidl", idl);
+  schemas_.emplace_back(type, schema_id);
+  return schema_id;
+}
+
+void RecordingSession::rotate(std::unique_ptr<McapWriter> next) {
+  if (!next) throw std::invalid_argument("RecordingSession::rotate: no MCAP writer");
+  close();
+  writer_ = std::move(next);
+  schemas_.clear();
+  for (WriterState& w : writers_) {
+    w.channel_id = writer_->addChannel(w.description.topic, "cdr", schema_for(w.description.type),
+                                       channel_metadata(w.description));
+    w.mcap_sequence = 0;
+    w.seq = SeqStatistics{};
+    w.silence = SilenceStatistics{};
+  }
+  ++files_;
+  last_chunk_count_ = 0;
+  statistics_.messages_in_file = statistics_.messages;  // close() wrote them all
+  statistics_.chunks = 0;
+  statistics_.file_bytes = writer_->statistics().bytes_written;
 }
 
 bool RecordingSession::type_has_header(const std::string& type, const uint8_t* data, std::size_t size) {

@@ -46,6 +46,62 @@ int64_t ReplaySchedule::deadline_ns(uint64_t log_time_ns) const {
   return start_ns_ + static_cast<int64_t>(std::llround(static_cast<double>(offset) / rate_));
 }
 
+void ReplaySchedule::rebase(uint64_t log_time_ns, int64_t monotonic_ns, double rate) {
+  if (!(rate > 0.0) || !std::isfinite(rate))
+    throw std::invalid_argument("replay rate must be a positive number, got " + std::to_string(rate));
+  first_log_time_ns_ = log_time_ns;
+  start_ns_ = monotonic_ns;
+  rate_ = rate;
+}
+
+std::optional<ReplayRequest> request_for_key(char key, double position_s, double rate) {
+  using K = ReplayRequest::Kind;
+  switch (key) {
+    case ' ': return ReplayRequest{K::kToggle, 0.0};
+    case '.': case 'n': return ReplayRequest{K::kStepMessage, 0.0};
+    case 's': return ReplayRequest{K::kStepPeriod, 0.0};
+    case '+': case '=': return ReplayRequest{K::kRate, std::min(rate * 2.0, 1000.0)};
+    case '-': case '_': return ReplayRequest{K::kRate, std::max(rate / 2.0, 0.001)};
+    case ']': return ReplayRequest{K::kSeek, position_s + 1.0};
+    case '[': return ReplayRequest{K::kSeek, std::max(0.0, position_s - 1.0)};
+    case '}': return ReplayRequest{K::kSeek, position_s + 10.0};
+    case '{': return ReplayRequest{K::kSeek, std::max(0.0, position_s - 10.0)};
+    case '0': return ReplayRequest{K::kSeek, 0.0};
+    case 'q': return ReplayRequest{K::kQuit, 0.0};
+    default: return std::nullopt;
+  }
+}
+
+const char* replay_keys_help() {
+  return "keys: space pause/resume, . one message, s one period, + - rate x2 /2, ] [ seek +-1 s, } { +-10 s, "
+         "0 the start, q quit";
+}
+
+uint64_t ReplayRequests::post(ReplayRequest request) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    request.ticket = ++tickets_;
+    queue_.push_back(request);
+    pending_.store(true, std::memory_order_release);
+  }
+  cv_.notify_all();
+  return request.ticket;
+}
+
+std::vector<ReplayRequest> ReplayRequests::take() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<ReplayRequest> out;
+  out.swap(queue_);
+  pending_.store(false, std::memory_order_release);
+  return out;
+}
+
+bool ReplayRequests::wait_for(int64_t timeout_ns) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait_for(lock, std::chrono::nanoseconds(std::max<int64_t>(timeout_ns, 0)), [&] { return !queue_.empty(); });
+  return !queue_.empty();
+}
+
 int64_t wait_until(int64_t deadline_ns, int64_t spin_ns) {
   const int64_t sleep_until = deadline_ns - spin_ns;
   int64_t now = now_monotonic_ns();

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "hx/recorder/mcap_writer.h"
 #include "hx/recorder/replay.h"
@@ -51,6 +52,47 @@ TEST(ReplaySchedule, RandomDeadlinesMatchLongDoubleArithmetic) {
     const long double expected = static_cast<long double>(start) + static_cast<long double>(offset) / r;
     EXPECT_NEAR(static_cast<long double>(s.deadline_ns(first + offset)), expected, 1.0L) << i;
   }
+}
+
+TEST(ReplaySchedule, RebaseMakesTheMessageDueThenAndLaterOnesAtTheNewRate) {
+  ReplaySchedule schedule(1'000'000'000, 5'000, 1.0);
+  EXPECT_EQ(schedule.deadline_ns(1'500'000'000), 500'005'000);
+  // Paused at log 1.5 s, resumed at monotonic 9 s at twice the speed.
+  schedule.rebase(1'500'000'000, 9'000'000'000, 2.0);
+  EXPECT_EQ(schedule.deadline_ns(1'500'000'000), 9'000'000'000);
+  EXPECT_EQ(schedule.deadline_ns(2'500'000'000), 9'500'000'000);
+  EXPECT_DOUBLE_EQ(schedule.rate(), 2.0);
+  EXPECT_THROW(schedule.rebase(0, 0, 0.0), std::invalid_argument);
+  EXPECT_THROW(schedule.rebase(0, 0, std::nan("")), std::invalid_argument);
+}
+
+TEST(ReplayRequests, KeysMapToRequestsAndTicketsFollowThePostingOrder) {
+  using K = ReplayRequest::Kind;
+  EXPECT_EQ(request_for_key(' ', 3.0, 1.0)->kind, K::kToggle);
+  EXPECT_EQ(request_for_key('.', 3.0, 1.0)->kind, K::kStepMessage);
+  EXPECT_EQ(request_for_key('s', 3.0, 1.0)->kind, K::kStepPeriod);
+  EXPECT_EQ(request_for_key('+', 3.0, 1.0)->value, 2.0);
+  EXPECT_EQ(request_for_key('-', 3.0, 0.002)->value, 0.001);  // never below the slowest rate
+  EXPECT_EQ(request_for_key(']', 3.0, 1.0)->value, 4.0);
+  EXPECT_EQ(request_for_key('[', 0.5, 1.0)->value, 0.0);  // never before the start
+  EXPECT_EQ(request_for_key('}', 3.0, 1.0)->value, 13.0);
+  EXPECT_EQ(request_for_key('0', 3.0, 1.0)->kind, K::kSeek);
+  EXPECT_EQ(request_for_key('q', 3.0, 1.0)->kind, K::kQuit);
+  EXPECT_FALSE(request_for_key('x', 3.0, 1.0).has_value());
+
+  ReplayRequests requests;
+  EXPECT_FALSE(requests.pending());
+  EXPECT_FALSE(requests.wait_for(1'000'000));
+  EXPECT_EQ(requests.post({K::kPause, 0.0}), 1u);
+  std::thread other([&] { requests.post({K::kRate, 0.5}); });
+  other.join();
+  EXPECT_TRUE(requests.pending());
+  EXPECT_TRUE(requests.wait_for(0));
+  const auto taken = requests.take();
+  ASSERT_EQ(taken.size(), 2u);
+  EXPECT_EQ(taken[0].kind, K::kPause);
+  EXPECT_EQ(taken[1].ticket, 2u);
+  EXPECT_FALSE(requests.pending());
 }
 
 TEST(TopicSelected, NamesAndGlobs) {

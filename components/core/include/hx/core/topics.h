@@ -14,6 +14,7 @@
 #include "hx/glovePubSubTypes.h"
 #include "hx/handPubSubTypes.h"
 #include "hx/lookupPubSubTypes.h"
+#include "hx/replayPubSubTypes.h"
 #include "hx/scenePubSubTypes.h"
 
 namespace hx {
@@ -45,6 +46,10 @@ inline constexpr TopicSpec<EffectorContactPubSubType> kEffectorContact{"hx/scene
 inline constexpr TopicSpec<CableSimTruthPubSubType> kCableSimTruth{"hx/cable/sim_truth", "control_fast"};
 // Every component.
 inline constexpr TopicSpec<ComponentStatusPubSubType> kStatus{"hx/diagnostics/status", "diagnostics"};
+// hx replay's controls and position (a control stamped before a replay
+// started is ignored by it: the profile is transient local).
+inline constexpr TopicSpec<ReplayControlPubSubType> kReplayControl{"hx/replay/control", "diagnostics"};
+inline constexpr TopicSpec<ReplayStatePubSubType> kReplayState{"hx/replay/state", "diagnostics"};
 }  // namespace topics
 
 /// A registry entry without its C++ type (for the CLI, the recorder and docs).

@@ -155,6 +155,13 @@ class RecordingSession {
   /// Writes a Metadata record "hx.recorder.writers" (per-writer seq statistics) and
   /// closes the file (summary, footer).
   void close();
+  /// Closes the current file (as close()) and goes on in `next` (split
+  /// recordings): every writer keeps its WriterId, its channel is declared
+  /// again in the new file, and its seq and silence statistics start again
+  /// (each file's describe that file). statistics().messages stays the total.
+  void rotate(std::unique_ptr<McapWriter> next);
+  /// Files written to so far (1 + rotations).
+  uint32_t files() const { return files_; }
 
   struct WriterState {
     WriterDescription description;
@@ -181,6 +188,8 @@ class RecordingSession {
   RecordingStatistics statistics_;
   int64_t last_flush_ns_ = 0;
   uint32_t last_chunk_count_ = 0;
+  uint32_t files_ = 1;
+  uint16_t schema_for(const std::string& type);
 };
 
 }  // namespace hx::recorder

@@ -7,7 +7,9 @@
 // Deadlines are absolute (CLOCK_MONOTONIC): the k-th message is due at
 // start + (log_time_k - log_time_first) / rate, so errors never accumulate.
 
+#include <atomic>
 #include <condition_variable>
+#include <optional>
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -31,12 +33,51 @@ class ReplaySchedule {
   int64_t deadline_ns(uint64_t log_time_ns) const;
   /// Restarts at `start_monotonic_ns` (for --loop).
   void restart(int64_t start_monotonic_ns) { start_ns_ = start_monotonic_ns; }
+  /// From now on the message logged at `log_time_ns` is due at
+  /// `monotonic_ns`, and later ones `rate` times faster than recorded (after
+  /// a pause, a step or a change of rate). Throws std::invalid_argument for a
+  /// rate that is not positive.
+  void rebase(uint64_t log_time_ns, int64_t monotonic_ns, double rate);
   double rate() const { return rate_; }
 
  private:
   uint64_t first_log_time_ns_;
   int64_t start_ns_;
   double rate_;
+};
+
+/// What a running replay is asked to do (keys, hx/replay/control).
+struct ReplayRequest {
+  enum class Kind { kPause, kResume, kToggle, kStepMessage, kStepPeriod, kSeek, kRate, kQuit };
+  Kind kind = Kind::kPause;
+  double value = 0.0;  ///< kStepPeriod: seconds (0: the fastest topic's period); kSeek: s from the start; kRate
+  uint64_t ticket = 0;  ///< 1, 2, ... in posting order (set by ReplayRequests::post)
+};
+
+/// The request a key stands for (space pause/resume, '.' one message, 's'
+/// one period, '+'/'-' rate x2 / /2, ']'/'[' seek +-1 s, '}'/'{' +-10 s,
+/// '0' the start, 'q' quit). `position_s` and `rate` are where the replay is.
+std::optional<ReplayRequest> request_for_key(char key, double position_s, double rate);
+/// "space pause/resume, . step ..." for the start-up line.
+const char* replay_keys_help();
+
+/// Requests in arrival order, from any thread; the sending thread checks
+/// pending() (one atomic load) before each message.
+class ReplayRequests {
+ public:
+  /// Returns the request's ticket.
+  uint64_t post(ReplayRequest request);
+  bool pending() const { return pending_.load(std::memory_order_acquire); }
+  std::vector<ReplayRequest> take();
+  /// Waits until a request is pending or `timeout_ns` passed; returns pending().
+  bool wait_for(int64_t timeout_ns);
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<ReplayRequest> queue_;
+  uint64_t tickets_ = 0;
+  std::atomic<bool> pending_{false};
 };
 
 /// Sleeps until `deadline_ns` (CLOCK_MONOTONIC): clock_nanosleep(TIMER_ABSTIME) to
