@@ -1,5 +1,5 @@
 // The recorder and replay against real processes (hx_probe demo nodes,
-// hx_recorder, the hx command), each case on its own DDS domain (80-86):
+// hx_recorder, the hx command), each case on its own DDS domain (78-87):
 // - 10 s of the live demo graph recorded with no seq gap on any writer, the
 //   1 kHz best-effort topic included; hx info lists every topic; the file
 //   passes the Foxglove TypeScript libraries (tests/mcap_compat/check.mjs);
@@ -8,7 +8,11 @@
 // - kill -9 mid-run: the file opens and holds every message flushed before;
 // - truncated / corrupt / foreign files: hx info names the offset and the
 //   problem and exits non-zero without crashing;
-// - replay send-time error against the recorded spacing (figures printed).
+// - replay send-time error against the recorded spacing (figures printed);
+// - hx recover (the killed recorder's file), hx cut and hx merge (domain 87):
+//   outputs read by Foxglove's libraries, messages byte for byte;
+// - stepping a replay over hx/replay/control (domain 79) and --start/--end;
+// - split recordings and hx info DIR (domain 78).
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 

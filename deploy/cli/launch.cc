@@ -282,7 +282,8 @@ int run_launch(LaunchOptions options) {
     recorder.command = "hx_recorder";
     recorder.args = {"--name",     host.empty() ? "recorder" : "recorder_" + host,
                      "--identity", "recorder",  // its grant, when the lab is secure
-                     "--output-dir", options.record_dir};
+                     // Where the user is, not the deployment's working_directory.
+                     "--output-dir", std::filesystem::absolute(options.record_dir).string()};
     recorder.host = host;
     nodes.emplace_back(recorder);
   }

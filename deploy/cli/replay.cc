@@ -392,10 +392,10 @@ struct Player {
 class ControlChannel {
  public:
   ControlChannel(Participant& participant, Player& player, const ReplayOptions& o, uint64_t first_ns,
-                 uint64_t start_ns, uint64_t end_ns)
+                 uint64_t /*start_ns*/, uint64_t end_ns)
       : player_(player),
         first_ns_(first_ns),
-        duration_s_((end_ns - start_ns) * 1e-9),
+        duration_s_((end_ns - first_ns) * 1e-9),
         started_realtime_ns_(realtime_ns()),
         control_in_(participant, std::string(topics::kReplayControl.name), std::string(topics::kReplayControl.qos_profile),
                     &wakeup_),
