@@ -219,6 +219,23 @@ TEST_F(ReplayIntoSolver, WithContinuityTheDiffReportsExactlyTheCommandsThatChang
   EXPECT_LE(peak_rise, 0.5 + 1e-6) << "the slack bounds what the option gives up";
 }
 
+// The environment of the same recording: no guided input, the estimates are
+// the trigger and each request echoes one.
+TEST_F(ReplayIntoSolver, TheDemoEnvironmentAnswersEveryRecordedEstimateAlike) {
+  ASSERT_TRUE(recorded_) << read_file(*dir_ + "/recorder.log");
+  YAML::Node report;
+  std::string output;
+  const int code = replay_into_node(
+      {*dir_, *lab_, "environment", "hx_demo_environment", {}, "demo_environment", "hx/cable/wrench_request", "", ""},
+      report, output);
+  std::printf("%s", output.c_str());
+  EXPECT_EQ(code, 0) << output;
+  const YAML::Node t = topic_of(report, "hx/cable/wrench_request");
+  EXPECT_GT(t["recorded"].as<uint64_t>(), 3000u);
+  EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>());
+  EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u);
+}
+
 // ---------------------------------------------------------------------------
 class ReplayIntoLookup : public ::testing::Test {
  protected:
