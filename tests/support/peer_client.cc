@@ -111,6 +111,21 @@ int main(int argc, char** argv) {
   fdds::DataReader* reader = subscriber->create_datareader(topic, rq);
   unsigned long long received = 0, first_seq = 0, last_seq = 0;
   std::string source;
+  // Discovery first (through the servers it can take a few of their sync
+  // periods; once in a CI run no sample came in the whole window), up to
+  // 15 s, said apart from the count.
+  const auto created = std::chrono::steady_clock::now();
+  fdds::SubscriptionMatchedStatus matched;
+  while (reader->get_subscription_matched_status(matched) == ReturnCode_t::RETCODE_OK && matched.current_count == 0 &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - created).count() < 15.0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const double matched_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - created).count();
+  if (matched.current_count == 0) {
+    std::printf("peer_client: no writer of hx/cable/state matched in %.1f s\n", matched_s);
+    participant->delete_contained_entities();
+    factory->delete_participant(participant);
+    return 1;
+  }
   const auto start = std::chrono::steady_clock::now();
   double first_s = -1.0;
   while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < seconds) {
@@ -127,8 +142,9 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  std::printf("peer_client: %llu samples of hx/cable/state from '%s' (seq %llu..%llu), first after %.2f s\n", received,
-              source.c_str(), first_seq, last_seq, first_s);
+  std::printf("peer_client: matched after %.2f s; %llu samples of hx/cable/state from '%s' (seq %llu..%llu), first after "
+              "%.2f s\n",
+              matched_s, received, source.c_str(), first_seq, last_seq, first_s);
   participant->delete_contained_entities();
   factory->delete_participant(participant);
   return received > 0 ? 0 : 1;
