@@ -17,6 +17,7 @@
 // The node thread sleeps on a Wakeup that the readers' listeners signal, takes
 // every sample, and hands it to RecordingSession. Chunks are written as they
 // fill and at least every --flush-interval, so a kill -9 loses at most that.
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -409,6 +410,13 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   if (all) o.topics.clear();
+  // Keep what the recording path frees (chunk and compression buffers of a
+  // few MiB, the middleware's sample buffers): by default glibc returns
+  // blocks above a dynamic threshold to the system and takes them again on
+  // the next chunk, so the resident size swung by ~2 MB in a soak and each
+  // swing cost page faults in the path that takes the samples.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
   o.split_size_bytes = static_cast<uint64_t>(split_size_mb * 1e6);
 
   int code = 0;
