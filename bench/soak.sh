@@ -34,7 +34,9 @@ while kill -0 $launch 2>/dev/null; do
     rss=$(awk '/^VmRSS:/ {print $2}' "/proc/$pid/status" 2>/dev/null || echo 0)
     echo "$now,$name,$pid,$rss" >>"$out/rss.csv"
   done
-  if [ $now -ge $((seconds - 6)) ] && [ ! -s "$out/status.json" ]; then
+  # Samples are ~10.5 s apart and hx status takes a few seconds: start it at
+  # the first sample of the last 20 s, so that one lands while the lab runs.
+  if [ $now -ge $((seconds - 20)) ] && [ ! -s "$out/status.json" ]; then
     "$bin/hx" status --domain "$domain" --json >"$out/status.json" 2>/dev/null || true
   fi
   if [ $((now % 60)) -lt 10 ] && [ $now -ge 60 ]; then echo "soak: ${now} s of ${seconds} s" >&2; fi
@@ -68,6 +70,8 @@ try:
 except Exception:
     status = []
 print("\n## components at the end (hx status)")
+if not status:
+    print("hx status was not captured (no reply before the lab stopped): no figures below")
 print("| component | rate (Hz) | deadline misses | input deadline misses | timeouts / stale | values |")
 print("|---|---|---|---|---|---|")
 for c in sorted(status, key=lambda c: c.get("component", "")):
