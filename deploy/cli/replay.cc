@@ -1064,8 +1064,6 @@ int run_replay(const ReplayOptions& o) {
   return failed ? 1 : 0;
 }
 
-}  // namespace
-
 struct ReplayControlOptions {
   DomainOptions domain;
   std::string command;
@@ -1154,6 +1152,8 @@ int run_replay_control(const ReplayControlOptions& o) {
   std::cout << state_text(st, o.json) << "\n";
   return 0;
 }
+
+}  // namespace
 
 void add_replay_control_command(CLI::App& app) {
   auto options = std::make_shared<ReplayControlOptions>();
