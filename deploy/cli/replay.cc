@@ -391,8 +391,7 @@ struct Player {
 // transient local, so a late joiner would otherwise get old ones.
 class ControlChannel {
  public:
-  ControlChannel(Participant& participant, Player& player, const ReplayOptions& o, uint64_t first_ns,
-                 uint64_t /*start_ns*/, uint64_t end_ns)
+  ControlChannel(Participant& participant, Player& player, uint64_t first_ns, uint64_t end_ns)
       : player_(player),
         first_ns_(first_ns),
         duration_s_((end_ns - first_ns) * 1e-9),
@@ -401,7 +400,6 @@ class ControlChannel {
                     &wakeup_),
         state_out_(participant, std::string(topics::kReplayState.name), std::string(topics::kReplayState.qos_profile),
                    "hx_replay") {
-    (void)o;
     thread_ = std::thread([this] { run(); });
   }
   ~ControlChannel() {
@@ -786,7 +784,7 @@ int run_replay(const ReplayOptions& o) {
   const int64_t replay_start = monotonic_ns();
   // Controls: keys on a terminal, hx/replay/control from a viewer or a script.
   Player player(o.rate);
-  ControlChannel controls(participant, player, o, first_ns, start_log_ns, end_log_ns);
+  ControlChannel controls(participant, player, first_ns, end_log_ns);
   double fastest_s = 0.0;  // a "period" step: the fastest replayed topic's period
   for (const recorder::ChannelSummary& c : summary.channels)
     if (c.channel_id < replay_channel.size() && replay_channel[c.channel_id] && c.message_count > 1 &&
