@@ -59,14 +59,17 @@ std::map<uint64_t, std::vector<double>> tensions_by_state(const std::string& fil
 // then `driver` (whose samples drive the loop) 1.5 s later, for `run_ms`.
 // True when the recorder closed the file.
 bool record_from_the_start(const std::string& dir, const std::string& file, const std::vector<std::string>& topics,
-                           const std::vector<std::string>& nodes, const std::string& driver, int run_ms) {
+                           const std::vector<std::string>& nodes, const std::string& driver, int run_ms,
+                           const std::map<std::string, std::vector<std::string>>& node_args = {}) {
   std::vector<std::string> args = {"-o", file, "--log-level", "warn", "--topics"};
   args.insert(args.end(), topics.begin(), topics.end());
   ChildProcess recorder("hx_recorder", args, kLabDomain, dir + "/recorder.log");
   std::vector<std::unique_ptr<ChildProcess>> running;
-  for (const std::string& n : nodes)
-    running.push_back(std::make_unique<ChildProcess>(n, std::vector<std::string>{"--log-level", "warn"}, kLabDomain,
-                                                     dir + "/" + n + ".log"));
+  for (const std::string& n : nodes) {
+    std::vector<std::string> args = {"--log-level", "warn"};
+    if (auto it = node_args.find(n); it != node_args.end()) args.insert(args.end(), it->second.begin(), it->second.end());
+    running.push_back(std::make_unique<ChildProcess>(n, args, kLabDomain, dir + "/" + n + ".log"));
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ChildProcess drive(driver, {"--log-level", "warn"}, kLabDomain, dir + "/" + driver + ".log");
   std::this_thread::sleep_for(std::chrono::milliseconds(run_ms));
@@ -283,6 +286,38 @@ TEST_F(ReplayIntoLookup, TheSameBuildGivesEveryCommandAndFrame) {
     EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u) << name;
     for (const auto& field : t["worst"]) EXPECT_EQ(field.second.as<double>(), 0.0) << name << " " << field.first;
   }
+}
+
+// An original lookup whose hits came after its answer timeout published the
+// safe command for the frame and then the command from those hits (CI saw
+// it once, on the first frame). Here the scene holds every answer 25 ms,
+// past the lookup's 16.7 ms, so every frame is answered twice; the lookup
+// under test, given each frame's hits at once, answers once, and its answer
+// is the original's last.
+TEST(ReplayIntoLookupLate, AnOriginalAnsweredLateIsComparedByItsLastAnswer) {
+  const std::string dir = scratch_dir("replay_into_lookup_late");
+  const std::string lab = dir + "/glove_late.mcap";
+  ASSERT_TRUE(record_from_the_start(dir, lab,
+                                    {"hx/glove/state", "hx/scene/curve_hits", "hx/hand/pose", "hx/glove/command",
+                                     "hx/lookup/frames"},
+                                    {"hx_analytic_scene", "hx_lookup_service"}, "hx_dexmo_gateway", 3000,
+                                    {{"hx_analytic_scene", {"--answer-delay-ms", "25"}}}))
+      << read_file(dir + "/recorder.log");
+  YAML::Node report;
+  std::string output;
+  const int code = replay_into_node({dir, lab, "late", "hx_lookup_service", {"--every-state", "--answer-timeout-ms", "250"},
+                                     "lookup_service", "hx/glove/command hx/lookup/frames", "", ""},
+                                    report, output);
+  std::printf("%s", output.c_str());
+  EXPECT_EQ(code, 0) << output;
+  const YAML::Node t = topic_of(report, "hx/glove/command");
+  ASSERT_TRUE(t);
+  EXPECT_GT(t["recorded"].as<uint64_t>(), 60u);  // 3 s at 30 Hz
+  EXPECT_GE(t["recorded_repeats"].as<uint64_t>(), t["recorded"].as<uint64_t>() - 2)
+      << "every frame of the original was answered late";
+  EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>());
+  EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u);
+  EXPECT_EQ(t["replayed_repeats"].as<uint64_t>(), 0u);
 }
 
 TEST_F(ReplayIntoLookup, ExactRefinementMovesTargetsWithinTheirSegmentAndLeavesTheFramesAlone) {

@@ -232,6 +232,12 @@ void report_comparison(const ComponentReplay& r, const ReplayOptions& o, std::os
                  static_cast<unsigned long long>(c->warmup()), static_cast<unsigned long long>(c->input_missing()),
                  static_cast<unsigned long long>(c->matched()), static_cast<unsigned long long>(c->mismatched()),
                  static_cast<unsigned long long>(c->unanswered()), static_cast<unsigned long long>(c->unrecorded()));
+    if (c->recorded_repeats() || c->replayed_repeats())
+      std::fprintf(stderr,
+                   "  answered twice: %llu recorded, %llu replayed (each input's last answer compared: a lookup's "
+                   "safe command for a frame whose hits came late is followed by the command from them)\n",
+                   static_cast<unsigned long long>(c->recorded_repeats()),
+                   static_cast<unsigned long long>(c->replayed_repeats()));
     std::vector<const recorder::FieldDifference*> worst;
     for (const auto& [path, d] : c->worst()) worst.push_back(&d);
     std::stable_sort(worst.begin(), worst.end(), [](auto* a, auto* b) { return a->difference > b->difference; });
@@ -254,6 +260,7 @@ void report_comparison(const ComponentReplay& r, const ReplayOptions& o, std::os
          << ",\"input_missing\":" << c->input_missing() << ",\"matched\":" << c->matched()
          << ",\"mismatched\":" << c->mismatched() << ",\"unanswered\":" << c->unanswered()
          << ",\"unrecorded\":" << c->unrecorded() << ",\"undecodable\":" << c->undecodable()
+         << ",\"recorded_repeats\":" << c->recorded_repeats() << ",\"replayed_repeats\":" << c->replayed_repeats()
          << ",\"first_unanswered\":" << c->first_unanswered() << ",\"worst\":{";
     bool first = true;
     for (const auto& [path, d] : c->worst()) {

@@ -18,6 +18,11 @@
 // surface point to CurveFrames.fingertip_world (AnalyticWorld::closest_surface)
 // while the fingertip is inside a solid or within --contact-margin of its
 // surface, else the fingertip itself (free space).
+//
+// --answer-delay-ms holds each answer that long after its frame arrived (a
+// scene slower than the lookup's answer timeout, for tests of what the
+// lookup and a replay do then); a frame arriving while one is held sends the
+// held one first.
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -71,12 +76,14 @@ class AnalyticSceneNode final : public hx::Component {
   struct Options {
     std::string scene_path = std::string(HX_SOURCE_DIR) + "/config/scenes/analytic_book.yaml";
     double contact_margin_m = 0.0;
+    double answer_delay_ms = 0.0;
   };
   struct Config {
     lookup::AnalyticScene scene;
     std::string scene_path;
     double load_seconds;
     double contact_margin_m;
+    int64_t answer_delay_ns;
   };
   static void add_options(CLI::App& app, Options& o) {
     app.add_option("--scene", o.scene_path, "Analytic scene YAML (materials, boxes, half_spaces)")->capture_default_str();
@@ -84,18 +91,25 @@ class AnalyticSceneNode final : public hx::Component {
                    "Hold the god-object proxy on a surface the fingertip is within this distance (m) of")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 0.05));
+    app.add_option("--answer-delay-ms", o.answer_delay_ms,
+                   "Hold each answer this long after its frame arrived (a slow scene, for tests)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1000.0));
   }
   static Config configure(const Options& o, hx::NodeOptions&) {
     const int64_t start = hx::monotonic_ns();
     lookup::AnalyticScene scene = lookup::load_analytic_scene_file(o.scene_path);
-    return Config{std::move(scene), o.scene_path, (hx::monotonic_ns() - start) * 1e-9, o.contact_margin_m};
+    return Config{std::move(scene), o.scene_path, (hx::monotonic_ns() - start) * 1e-9, o.contact_margin_m,
+                  static_cast<int64_t>(o.answer_delay_ms * 1e6)};
   }
 
   AnalyticSceneNode(hx::NodeRuntime& node, const Config& config)
       : Component(node),
         scene_(config.scene),
         contact_margin_m_(config.contact_margin_m),
+        answer_delay_ns_(config.answer_delay_ns),
         hits_out_(output(hx::topics::kCurveHits)),
+        delay_timer_(timer([this](int64_t) { send_held(); })),
         info_out_(output(hx::topics::kSceneInfo)),
         query_time_(node.histogram("query")),
         answered_metric_(node.metric("frames_answered")),
@@ -111,7 +125,8 @@ class AnalyticSceneNode final : public hx::Component {
     input(hx::topics::kLookupTables, [this](const hx::LookupTables& t, const hx::Received&) { on_tables(t); }, newest);
     hx::InputOptions trigger;
     trigger.counts_as_cycle = true;
-    input(hx::topics::kCurveFrames, [this](const hx::CurveFrames& f, const hx::Received&) { on_frames(f); }, trigger);
+    input(hx::topics::kCurveFrames, [this](const hx::CurveFrames& f, const hx::Received& r) { on_frames(f, r); },
+          trigger);
   }
 
  private:
@@ -125,7 +140,8 @@ class AnalyticSceneNode final : public hx::Component {
     }
   }
 
-  void on_frames(const hx::CurveFrames& frames) {
+  void on_frames(const hx::CurveFrames& frames, const hx::Received& received) {
+    send_held();
     if (!tables_) {
       no_tables_metric_.store(static_cast<double>(++without_tables_), std::memory_order_relaxed);
       return;  // nothing to cast yet
@@ -163,13 +179,28 @@ class AnalyticSceneNode final : public hx::Component {
     out_.frame_seq(frames.header().seq());
     out_.frame_stamp_ns(frames.header().stamp_ns());
     out_.query_ns(query_ns);
+    if (answer_delay_ns_ > 0) {
+      held_ = true;
+      delay_timer_.arm(received.receive_ns + answer_delay_ns_);
+      return;
+    }
+    hits_out_.write(out_);
+    answered_metric_.store(static_cast<double>(++answered_), std::memory_order_relaxed);
+  }
+
+  void send_held() {
+    if (!held_) return;
+    held_ = false;
+    delay_timer_.cancel();
     hits_out_.write(out_);
     answered_metric_.store(static_cast<double>(++answered_), std::memory_order_relaxed);
   }
 
   const lookup::AnalyticScene scene_;
   const double contact_margin_m_;
+  const int64_t answer_delay_ns_;
   hx::Output<hx::CurveHitsPubSubType>& hits_out_;
+  hx::Timer& delay_timer_;
   hx::Output<hx::SceneInfoPubSubType>& info_out_;
   hx::DurationHistogram& query_time_;
   std::atomic<double>& answered_metric_;
@@ -180,6 +211,7 @@ class AnalyticSceneNode final : public hx::Component {
   lookup::CurveFrames world_from_curve_;
   lookup::CurveHits hits_;
   uint64_t answered_ = 0, other_tables_ = 0, without_tables_ = 0;
+  bool held_ = false;
 };
 
 }  // namespace

@@ -129,22 +129,25 @@ const ToleranceRule* OutputComparison::rule_for(const std::string& path) const {
   return found;
 }
 
-void OutputComparison::add_recorded(const uint8_t* data, std::size_t size) {
-  Value v;
+std::optional<Value> OutputComparison::decode(const uint8_t* data, std::size_t size) {
   try {
-    v = types_.decode(type_, data, size);
+    return types_.decode(type_, data, size);
   } catch (const std::exception&) {
     ++undecodable_;
-    return;
+    return std::nullopt;
   }
+}
+
+void OutputComparison::add_recorded(const uint8_t* data, std::size_t size) {
+  const std::optional<Value> decoded = decode(data, size);
+  if (!decoded) return;
+  const Value& v = *decoded;
   const Value* echo = v.find(contract_.echo_field);
   if (!echo) return;
   auto [it, added] = recorded_.try_emplace(echo->unsigned_integer);
-  if (!added) {
-    ++recorded_repeats_;
-    return;
-  }
+  if (!added) ++recorded_repeats_;  // the later answer is the original's last word
   it->second = flatten(v);
+  evaluated_ = false;
 }
 
 std::optional<double> OutputComparison::recorded_field(uint64_t echo, const std::string& path) const {
@@ -155,34 +158,13 @@ std::optional<double> OutputComparison::recorded_field(uint64_t echo, const std:
   return std::nullopt;
 }
 
-bool OutputComparison::add_replayed(const uint8_t* data, std::size_t size) {
-  Value v;
-  try {
-    v = types_.decode(type_, data, size);
-  } catch (const std::exception&) {
-    ++undecodable_;
-    return false;
-  }
-  const Value* echo_value = v.find(contract_.echo_field);
-  if (!echo_value) return false;
-  const uint64_t echo = echo_value->unsigned_integer;
-  auto recorded = recorded_.find(echo);
-  if (recorded == recorded_.end()) {
-    ++unrecorded_;
-    return true;
-  }
-  const Value* own_seq = v.find("header.seq");
-  if (!replayed_.try_emplace(echo, own_seq ? own_seq->unsigned_integer : 0).second) {
-    ++replayed_repeats_;  // the first answer is the one compared
-    return true;
-  }
-  if (excluded_.count(echo)) return true;  // warm-up: answered, not compared
-  const std::vector<Leaf> leaves = flatten(v);
-  bool within = leaves.size() == recorded->second.size();
-  std::optional<FieldDifference> first;
-  for (std::size_t i = 0; i < leaves.size() && i < recorded->second.size(); ++i) {
-    const Leaf& a = recorded->second[i];
-    const Leaf& b = leaves[i];
+bool OutputComparison::compare(const std::vector<Leaf>& recorded, const std::vector<Leaf>& replayed, uint64_t echo,
+                               std::map<std::string, FieldDifference>* worst,
+                               std::optional<FieldDifference>* first) const {
+  bool within = replayed.size() == recorded.size();
+  for (std::size_t i = 0; i < replayed.size() && i < recorded.size(); ++i) {
+    const Leaf& a = recorded[i];
+    const Leaf& b = replayed[i];
     const ToleranceRule* rule = rule_for(a.path);
     if (rule && rule->ignore) continue;
     const double tolerance = rule ? rule->tolerance : (a.real ? 1e-9 : 0.0);
@@ -198,25 +180,61 @@ bool OutputComparison::add_replayed(const uint8_t* data, std::size_t size) {
       difference = a.number == b.number ? 0.0 : std::fabs(a.number - b.number);
     }
     FieldDifference d{a.path, difference, tolerance, a.text, b.text, echo};
-    auto [w, added] = worst_.try_emplace(a.path, d);
-    if (!added && difference > w->second.difference) w->second = d;
+    if (worst) {
+      auto [w, added] = worst->try_emplace(a.path, d);
+      if (!added && difference > w->second.difference) w->second = d;
+    }
     if (difference > tolerance) {
       within = false;
-      if (!first) first = d;
+      if (first && !*first) *first = d;
     }
   }
-  if (within) {
-    ++matched_;
-  } else {
-    ++mismatched_;
-    if (!first_mismatch_) {
-      first_mismatch_ = first ? *first
-                              : FieldDifference{"(fields)", std::numeric_limits<double>::infinity(), 0.0,
-                                                std::to_string(recorded->second.size()) + " fields",
-                                                std::to_string(leaves.size()) + " fields", echo};
-    }
+  if (!within && first && !*first) {
+    *first = FieldDifference{"(fields)", std::numeric_limits<double>::infinity(), 0.0,
+                             std::to_string(recorded.size()) + " fields", std::to_string(replayed.size()) + " fields",
+                             echo};
   }
   return within;
+}
+
+bool OutputComparison::add_replayed(const uint8_t* data, std::size_t size) {
+  const std::optional<Value> decoded = decode(data, size);
+  if (!decoded) return false;
+  const Value& v = *decoded;
+  const Value* echo_value = v.find(contract_.echo_field);
+  if (!echo_value) return false;
+  const uint64_t echo = echo_value->unsigned_integer;
+  auto recorded = recorded_.find(echo);
+  if (recorded == recorded_.end()) {
+    ++unrecorded_;
+    return true;
+  }
+  const Value* own_seq = v.find("header.seq");
+  auto [it, added] = replayed_.try_emplace(echo);
+  if (!added) ++replayed_repeats_;  // the later answer is the component's last word
+  it->second.header_seq = own_seq ? own_seq->unsigned_integer : 0;
+  it->second.leaves = flatten(v);
+  evaluated_ = false;
+  if (excluded_.count(echo)) return true;  // warm-up: answered, not compared
+  return compare(recorded->second, it->second.leaves, echo, nullptr, nullptr);
+}
+
+void OutputComparison::evaluate() const {
+  if (evaluated_) return;
+  matched_ = mismatched_ = 0;
+  worst_.clear();
+  first_mismatch_.reset();
+  for (const auto& [echo, replayed] : replayed_) {  // by input seq: the first mismatch is the earliest input's
+    if (excluded_.count(echo)) continue;
+    auto recorded = recorded_.find(echo);
+    if (recorded == recorded_.end()) continue;
+    if (compare(recorded->second, replayed.leaves, echo, &worst_, &first_mismatch_)) {
+      ++matched_;
+    } else {
+      ++mismatched_;
+    }
+  }
+  evaluated_ = true;
 }
 
 }  // namespace hx::recorder

@@ -6,17 +6,35 @@
 #include <limits>
 
 #include "hx/cablePubSubTypes.h"
+#include "hx/glovePubSubTypes.h"
 #include "hx/idl_text.h"
 #include "hx/recorder/compare.h"
 
 namespace hx::recorder {
 namespace {
 
-std::vector<uint8_t> serialize(hx::CableCommand& c) {
-  hx::CableCommandPubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&c)());
-  EXPECT_TRUE(type.serialize(&c, &payload));
+template <class PubSubType, class Message>
+std::vector<uint8_t> serialize_as(Message& m) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
+  EXPECT_TRUE(type.serialize(&m, &payload));
   return std::vector<uint8_t>(payload.data, payload.data + payload.length);
+}
+std::vector<uint8_t> serialize(hx::CableCommand& c) { return serialize_as<hx::CableCommandPubSubType>(c); }
+std::vector<uint8_t> serialize(hx::GloveCommand& c) { return serialize_as<hx::GloveCommandPubSubType>(c); }
+
+/// The lookup's command for glove state `state_seq`: the safe one (what it
+/// publishes when the frame's hits are late) or the one from the hits.
+hx::GloveCommand glove_command(uint64_t state_seq, bool safe) {
+  hx::GloveCommand c;
+  c.glove_state_seq(state_seq);
+  c.frame_seq(state_seq + 7);
+  for (std::size_t f = 0; f < c.fingers().size(); ++f) {
+    c.fingers()[f].enabled(!safe);
+    c.fingers()[f].target(safe ? 0.0 : 0.1 * static_cast<double>(f + 1));
+    c.fingers()[f].stiffness(safe ? 0.0 : 0.5);
+  }
+  return c;
 }
 
 hx::CableCommand command(uint64_t state_seq, double tension) {
@@ -103,6 +121,44 @@ TEST(OutputComparison, GivenRulesWidenTolerancesButNeverBringTheHeaderBack) {
   bytes = serialize(replayed);
   EXPECT_TRUE(c.add_replayed(bytes.data(), bytes.size()));
   EXPECT_EQ(c.matched(), 1u);
+}
+
+// The original lookup's hits for frame 446 came after its answer timeout:
+// it published the safe command, then the command from the hits. The
+// component under test, given the hits at once, answers with the second;
+// the last answer on each side is the one compared.
+TEST(OutputComparison, EachSidesLastAnswerToAnInputIsTheOneCompared) {
+  OutputComparison c(types(), "hx/glove/command", "hx::GloveCommand", {});
+  for (auto m : {glove_command(445, false), glove_command(446, true), glove_command(446, false),
+                 glove_command(447, true)}) {
+    const auto bytes = serialize(m);
+    c.add_recorded(bytes.data(), bytes.size());
+  }
+  EXPECT_EQ(c.recorded(), 3u);
+  EXPECT_EQ(c.recorded_repeats(), 1u);
+  EXPECT_EQ(c.recorded_field(446, "fingers[0].enabled").value(), 1.0);
+  // 445 at once; 446 safe first (its own timeout), then from the hits; 447
+  // from hits the original never got in time, never replaced: a difference.
+  for (auto m : {glove_command(445, false), glove_command(446, true), glove_command(446, false),
+                 glove_command(447, false)}) {
+    const auto bytes = serialize(m);
+    c.add_replayed(bytes.data(), bytes.size());
+  }
+  EXPECT_EQ(c.replayed_repeats(), 1u);
+  EXPECT_EQ(c.matched(), 2u);
+  EXPECT_EQ(c.mismatched(), 1u);
+  EXPECT_EQ(c.unanswered(), 0u);
+  ASSERT_TRUE(c.first_mismatch().has_value());
+  EXPECT_EQ(c.first_mismatch()->echo, 447u);
+  EXPECT_EQ(c.first_mismatch()->path, "fingers[0].target");  // the IDL's first field
+  EXPECT_EQ(c.worst().at("fingers[4].target").difference, 0.5);
+  // A later answer can also turn a match into a mismatch: the last is compared.
+  hx::GloveCommand safe = glove_command(445, true);
+  const auto late = serialize(safe);
+  c.add_replayed(late.data(), late.size());
+  EXPECT_EQ(c.matched(), 1u);
+  EXPECT_EQ(c.mismatched(), 2u);
+  EXPECT_EQ(c.first_mismatch()->echo, 445u);
 }
 
 TEST(ToleranceRule, BadTextIsNamed) {

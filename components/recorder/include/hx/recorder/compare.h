@@ -71,17 +71,22 @@ class OutputComparison {
   OutputComparison(const IdlTypes& types, std::string topic, std::string type_name,
                    const std::vector<ToleranceRule>& extra_rules);
 
-  /// A recorded output (CDR with encapsulation). A second one echoing the same
-  /// input replaces nothing: the first is kept, the repeat counted.
+  /// A recorded output (CDR with encapsulation). A later one echoing the same
+  /// input replaces the earlier (counted in recorded_repeats()): an input's
+  /// last answer is the one compared. A lookup whose hits came after its
+  /// answer timeout first published the safe command for the frame, then the
+  /// command from those hits; the first depends on timing, the last on the input.
   void add_recorded(const uint8_t* data, std::size_t size);
-  /// An output of the component under test: compared with the recorded one
-  /// for the same input at once. Returns false past the tolerance.
+  /// An output of the component under test; its last answer to an input is the
+  /// one compared, as for the recording (counted in replayed_repeats()). Returns
+  /// false when this output is past the tolerance.
   bool add_replayed(const uint8_t* data, std::size_t size);
   /// Leaves the output for input `echo` out of the comparison (warm-up: a
   /// component started on a window of a recording lacks the history the
   /// original had). Counted in warmup().
   void exclude(uint64_t echo) {
     if (recorded_.count(echo) && excluded_.insert(echo).second) ++warmup_;
+    evaluated_ = false;
   }
   uint64_t warmup() const { return warmup_; }
   /// Leaves out every recorded output whose input is not in `inputs` (the
@@ -90,6 +95,7 @@ class OutputComparison {
   void exclude_unless_input_in(const std::set<uint64_t>& inputs) {
     for (const auto& [echo, leaves] : recorded_)
       if (!inputs.count(echo) && excluded_.insert(echo).second) ++input_missing_;
+    evaluated_ = false;
   }
   uint64_t input_missing() const { return input_missing_; }
   /// True when a recorded output echoes input `echo` (and its field `field`, for guiding).
@@ -101,7 +107,7 @@ class OutputComparison {
   /// The header.seq the component gave its output for input `echo` (0: none yet).
   uint64_t replayed_header_seq(uint64_t echo) const {
     auto it = replayed_.find(echo);
-    return it == replayed_.end() ? 0 : it->second;
+    return it == replayed_.end() ? 0 : it->second.header_seq;
   }
 
   const std::string& topic() const { return topic_; }
@@ -109,13 +115,20 @@ class OutputComparison {
   /// To compare (the warm-up and the outputs of missing inputs not included).
   uint64_t recorded() const { return recorded_.size() - warmup_ - input_missing_; }
   uint64_t recorded_repeats() const { return recorded_repeats_; }
-  uint64_t matched() const { return matched_; }
-  uint64_t mismatched() const { return mismatched_; }  ///< outputs with a field past its tolerance
+  uint64_t matched() const {
+    evaluate();
+    return matched_;
+  }
+  /// Inputs whose (last) output has a field past its tolerance.
+  uint64_t mismatched() const {
+    evaluate();
+    return mismatched_;
+  }
   uint64_t unrecorded() const { return unrecorded_; }  ///< replayed outputs with no recorded counterpart
   uint64_t replayed_repeats() const { return replayed_repeats_; }
   uint64_t undecodable() const { return undecodable_; }
   /// Recorded outputs the component did not answer.
-  uint64_t unanswered() const { return recorded() - matched_ - mismatched_; }
+  uint64_t unanswered() const { return recorded() - matched() - mismatched(); }
   /// The first input (lowest seq) whose recorded output the component did not answer; 0 when none.
   uint64_t first_unanswered() const {
     for (const auto& [echo, leaves] : recorded_)
@@ -123,24 +136,42 @@ class OutputComparison {
     return 0;
   }
   /// The worst difference of each compared field, by path.
-  const std::map<std::string, FieldDifference>& worst() const { return worst_; }
-  /// The first output past the tolerance (its first field past it).
-  const std::optional<FieldDifference>& first_mismatch() const { return first_mismatch_; }
+  const std::map<std::string, FieldDifference>& worst() const {
+    evaluate();
+    return worst_;
+  }
+  /// The output past the tolerance for the lowest input seq (its first field past it).
+  const std::optional<FieldDifference>& first_mismatch() const {
+    evaluate();
+    return first_mismatch_;
+  }
 
  private:
+  struct Replayed {
+    uint64_t header_seq = 0;
+    std::vector<Leaf> leaves;
+  };
   const ToleranceRule* rule_for(const std::string& path) const;
+  /// nullopt (counted in undecodable()) when the bytes are not a sample of the type.
+  std::optional<Value> decode(const uint8_t* data, std::size_t size);
+  /// Field by field; the worst differences and the first field past its tolerance into the given.
+  bool compare(const std::vector<Leaf>& recorded, const std::vector<Leaf>& replayed, uint64_t echo,
+               std::map<std::string, FieldDifference>* worst, std::optional<FieldDifference>* first) const;
+  /// The counts, worst differences and first mismatch from each input's last answers.
+  void evaluate() const;
 
   const IdlTypes& types_;
   std::string topic_, type_;
   OutputContract contract_;
   std::map<uint64_t, std::vector<Leaf>> recorded_;
-  std::map<uint64_t, uint64_t> replayed_;  // input seq -> the output's header.seq
+  std::map<uint64_t, Replayed> replayed_;  // by input seq: the component's last answer
   std::set<uint64_t> excluded_;
   uint64_t warmup_ = 0, input_missing_ = 0;
-  uint64_t recorded_repeats_ = 0, matched_ = 0, mismatched_ = 0, unrecorded_ = 0, replayed_repeats_ = 0,
-           undecodable_ = 0;
-  std::map<std::string, FieldDifference> worst_;
-  std::optional<FieldDifference> first_mismatch_;
+  uint64_t recorded_repeats_ = 0, unrecorded_ = 0, replayed_repeats_ = 0, undecodable_ = 0;
+  mutable bool evaluated_ = false;
+  mutable uint64_t matched_ = 0, mismatched_ = 0;
+  mutable std::map<std::string, FieldDifference> worst_;
+  mutable std::optional<FieldDifference> first_mismatch_;
 };
 
 }  // namespace hx::recorder
