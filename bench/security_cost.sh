@@ -16,7 +16,7 @@ build="${1:-$here/build}"
 seconds="${2:-20}"
 lab_seconds="${3:-40}"
 bin="$build/bin"
-for b in hx hx_probe hx_cable_gateway hx_tension_solver hx_scene_service hx_lookup_service hx_dexmo_gateway; do
+for b in hx hx_probe hx_cable_gateway hx_tension_solver hx_scene_service hx_lookup_service hx_dexmo_gateway hx_frames; do
   [ -x "$bin/$b" ] || { echo "security_cost: $bin/$b not built (cmake --build $build)" >&2; exit 2; }
 done
 out="$(mktemp -d /tmp/hx-security-cost.XXXXXX)"
@@ -24,7 +24,7 @@ trap 'rm -rf "$out"' EXIT
 export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$here/config/dds/hx_profiles.xml}"
 for protection in encrypt payload sign; do
   "$bin/hx" security init "$out/$protection" --protection "$protection" 2>/dev/null
-  for id in probe cable_gateway tension_solver scene_service lookup_service dexmo_gateway observer; do
+  for id in probe cable_gateway tension_solver scene_service lookup_service dexmo_gateway frames observer; do
     "$bin/hx" security add "$out/$protection" "$id" --role "$id" 2>/dev/null
   done
 done

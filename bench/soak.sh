@@ -13,7 +13,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 minutes="${1:-10}"
 build="${2:-$here/build}"
 bin="$build/bin"
-for b in hx hx_recorder hx_cable_gateway hx_tension_solver hx_scene_service hx_lookup_service hx_dexmo_gateway; do
+for b in hx hx_recorder hx_cable_gateway hx_tension_solver hx_scene_service hx_lookup_service hx_dexmo_gateway hx_frames; do
   [ -x "$bin/$b" ] || { echo "soak: $bin/$b not built (cmake --build $build)" >&2; exit 2; }
 done
 seconds=$((minutes * 60))

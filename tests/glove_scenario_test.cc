@@ -9,7 +9,6 @@
 //  - latency: frame → command from the command's frame_seq / frame_stamp_ns echo, printed only
 //    (it depends on the machine's load; bench/loop_latency.sh measures it);
 //  - safety: SIGKILL of the lookup service → stiffness 0 within the timeout plus a gateway period;
-//  - hand pose: hx/hand/pose places the curves, fixed_hand_pose is the fallback.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,7 +26,6 @@
 #include "hx/core/node.h"
 #include "hx/diagnosticsPubSubTypes.h"
 #include "hx/glovePubSubTypes.h"
-#include "hx/handPubSubTypes.h"
 #include "hx/lookupPubSubTypes.h"
 #include "hx/hand/forward_kinematics.h"
 #include "hx/lookup/analytic_world.h"
@@ -375,74 +373,6 @@ TEST(GloveScenario, KillingTheLookupServiceZeroesTheStiffnessWithinTheTimeoutPlu
   EXPECT_LE(zero_ms, 100.0 + 2 * kGatewayPeriodMs + kSlackMs);
   EXPECT_EQ(timeouts, 1u);
   EXPECT_TRUE(loop.gateway->running());
-}
-
-// hx/hand/pose places the curves while it is fresh; without it (pose_timeout_ms)
-// the lookup service falls back to fixed_hand_pose. The test plays the gateway
-// and the platform, and checks the frames against place_curves.
-TEST(GloveScenario, HandPoseTopicPlacesTheCurvesAndFixedPoseIsTheFallback) {
-  const std::string dir = scratch_dir("glove_hand_pose");
-  const int domain = 95;
-  const World world;
-  Participant participant(ParticipantOptions{domain, "", "hx_loopback", "glove_pose_test"});
-  Writer<hx::GloveStatePubSubType> state_out(participant, "hx/glove/state", "control_slow", "test_gateway");
-  Writer<hx::HandPosePubSubType> pose_out(participant, "hx/hand/pose", "control_fast", "test_platform");
-  Wakeup wakeup;
-  Reader<hx::CurveFramesPubSubType> frames_in(participant, "hx/lookup/frames", "control_slow", &wakeup);
-  ChildProcess lookup("hx_lookup_service", {"--log-level", "warn"}, domain, dir + "/lookup.log");
-
-  hx::GloveState state;
-  for (auto& finger : state.fingers()) {
-    finger.bend(0.3);
-    finger.abduction(0.5);
-  }
-  state.thumb_cmc_abduction(0.5);
-  state.thumb_cmc_flexion(0.5);
-  Eigen::Isometry3d world_from_palm = Eigen::Isometry3d::Identity();
-  world_from_palm.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  world_from_palm.translation() << 0.5, -0.25, 1.2;
-  hx::HandPose pose;
-  pose.valid(true);
-  hx::to_msg(world_from_palm, pose.world_from_palm());
-
-  // Publishes for `seconds`, with or without the pose; returns the last frames.
-  auto run_for = [&](double seconds, bool with_pose) {
-    hx::CurveFrames frames, last;
-    bool any = false;
-    const int64_t end = hx::monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
-    while (hx::monotonic_ns() < end) {
-      state_out.write(state);
-      if (with_pose) pose_out.write(pose);
-      wakeup.wait_for(std::chrono::milliseconds(10));
-      while (frames_in.take_next(frames)) {
-        last = frames;
-        any = true;
-      }
-    }
-    EXPECT_TRUE(any) << read_file(dir + "/lookup.log");
-    return last;
-  };
-  auto expect_frames_at = [&](const hx::CurveFrames& frames, const Eigen::Isometry3d& expected_world_from_palm,
-                              const char* what) {
-    World placed;
-    placed.world_from_palm = expected_world_from_palm;
-    const auto expected = curves_for(placed, state);
-    for (int f = 0; f < kFingers; ++f) {
-      const auto fs = static_cast<std::size_t>(f);
-      const hx::Vector3& p = frames.world_from_curve()[fs].position();
-      EXPECT_NEAR(p.x(), expected[fs].translation().x(), 1e-9) << what << " " << hand::finger_name(f);
-      EXPECT_NEAR(p.y(), expected[fs].translation().y(), 1e-9) << what << " " << hand::finger_name(f);
-      EXPECT_NEAR(p.z(), expected[fs].translation().z(), 1e-9) << what << " " << hand::finger_name(f);
-      const Eigen::Vector3d tip = expected[fs] * hand::fingertip_in_curve_frame(world.model, f, 0.3);
-      const hx::Vector3& t = frames.fingertip_world()[fs];
-      EXPECT_NEAR((Eigen::Vector3d(t.x(), t.y(), t.z()) - tip).norm(), 0.0, 1e-6) << what << " " << hand::finger_name(f);
-    }
-  };
-  run_for(1.5, false);  // discovery
-  expect_frames_at(run_for(1.0, true), world_from_palm, "with hx/hand/pose");
-  expect_frames_at(run_for(1.0, false), world.world_from_palm, "fixed_hand_pose after the pose stopped");
-  lookup.signal(SIGTERM);
-  EXPECT_EQ(lookup.wait(std::chrono::seconds(5)), 0);
 }
 
 }  // namespace

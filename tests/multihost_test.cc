@@ -302,10 +302,10 @@ Outage outage(const std::vector<DeviceState>& states, int64_t from_ns, int64_t u
 
 const std::vector<std::string> kLabTopics = {
     "hx/cable/command",  "hx/cable/effector", "hx/cable/sim_truth", "hx/cable/state",         "hx/cable/wrench_request",
-    "hx/diagnostics/status", "hx/glove/command", "hx/glove/state", "hx/hand/pose",         "hx/lookup/frames",
+    "hx/diagnostics/status", "hx/glove/command", "hx/glove/state", "hx/frames/static",     "hx/lookup/frames",
     "hx/lookup/tables",  "hx/scene/curve_hits", "hx/scene/effector_contact", "hx/scene/info"};
-const std::vector<std::string> kComponents = {"scene_service",  "tension_solver", "lookup_service",
-                                              "cable_gateway", "dexmo_gateway",  "recorder"};
+const std::vector<std::string> kComponents = {"frames",        "scene_service", "tension_solver", "lookup_service",
+                                              "cable_gateway", "dexmo_gateway", "recorder"};
 
 bool all_running(const std::map<std::string, YAML::Node>& s) {
   for (const std::string& c : kComponents)
@@ -383,7 +383,7 @@ TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
   ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s))
       << describe(s) << "\n" << read_file(dir + "/compute.log") << read_file(dir + "/devices.log") << read_file(dir + "/workstation.log");
   for (const char* c : {"cable_gateway", "dexmo_gateway"}) EXPECT_EQ(s[c]["host"].as<std::string>(), "devices");
-  for (const char* c : {"scene_service", "tension_solver", "lookup_service"})
+  for (const char* c : {"frames", "scene_service", "tension_solver", "lookup_service"})
     EXPECT_EQ(s[c]["host"].as<std::string>(), "compute");
   EXPECT_EQ(s["recorder"]["host"].as<std::string>(), "workstation");
 

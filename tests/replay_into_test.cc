@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 
@@ -55,29 +56,60 @@ std::map<uint64_t, std::vector<double>> tensions_by_state(const std::string& fil
   return out;
 }
 
-// Records `topics` of a loop from its start: the recorder and `nodes` first,
-// then `driver` (whose samples drive the loop) 1.5 s later, for `run_ms`.
-// True when the recorder closed the file.
+// The lowest header.seq of `topic` in a file (0: none).
+uint64_t first_seq(const std::string& file, const std::string& topic) {
+  static const IdlTypes types = IdlTypes::parse(all_idl());
+  McapReader reader = McapReader::openFile(file);
+  uint64_t first = 0;
+  reader.readMessages(ReadOrder::kLogTime, [&](const MessageView& m) {
+    if (m.channel->topic != topic || !m.schema) return true;
+    const uint64_t seq = types.decode(m.schema->name, m.data, m.size).find("header.seq")->unsigned_integer;
+    if (first == 0 || seq < first) first = seq;
+    return true;
+  });
+  return first;
+}
+
+// Records `topics` of a loop: the recorder and `nodes` first, then `driver`
+// (whose samples drive the loop) 1.5 s later, for `run_ms`. True when the
+// recorder closed the file. With `driver_topic`, the file must hold the
+// driver's first sample (seq 1): a recorder that matched the driver's writer
+// only after its first samples (discovery on a loaded machine; CI saw 6
+// states missing) leaves the component's history before them out of the
+// file, and a replay cannot be bit-exact then (docs/recording.md): such a
+// recording is made again, up to three times.
 bool record_from_the_start(const std::string& dir, const std::string& file, const std::vector<std::string>& topics,
                            const std::vector<std::string>& nodes, const std::string& driver, int run_ms,
-                           const std::map<std::string, std::vector<std::string>>& node_args = {}) {
-  std::vector<std::string> args = {"-o", file, "--log-level", "warn", "--topics"};
-  args.insert(args.end(), topics.begin(), topics.end());
-  ChildProcess recorder("hx_recorder", args, kLabDomain, dir + "/recorder.log");
-  std::vector<std::unique_ptr<ChildProcess>> running;
-  for (const std::string& n : nodes) {
-    std::vector<std::string> args = {"--log-level", "warn"};
-    if (auto it = node_args.find(n); it != node_args.end()) args.insert(args.end(), it->second.begin(), it->second.end());
-    running.push_back(std::make_unique<ChildProcess>(n, args, kLabDomain, dir + "/" + n + ".log"));
+                           const std::map<std::string, std::vector<std::string>>& node_args = {},
+                           const std::string& driver_topic = "") {
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    std::remove(file.c_str());
+    std::vector<std::string> args = {"-o", file, "--log-level", "warn", "--topics"};
+    args.insert(args.end(), topics.begin(), topics.end());
+    ChildProcess recorder("hx_recorder", args, kLabDomain, dir + "/recorder.log");
+    std::vector<std::unique_ptr<ChildProcess>> running;
+    for (const std::string& n : nodes) {
+      std::vector<std::string> node_argv = {"--log-level", "warn"};
+      if (auto it = node_args.find(n); it != node_args.end())
+        node_argv.insert(node_argv.end(), it->second.begin(), it->second.end());
+      running.push_back(std::make_unique<ChildProcess>(n, node_argv, kLabDomain, dir + "/" + n + ".log"));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ChildProcess drive(driver, {"--log-level", "warn"}, kLabDomain, dir + "/" + driver + ".log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(run_ms));
+    drive.signal(SIGINT);
+    drive.wait(std::chrono::seconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    recorder.signal(SIGINT);
+    if (recorder.wait(std::chrono::seconds(10)) != 0) return false;
+    if (driver_topic.empty()) return true;
+    const uint64_t first = first_seq(file, driver_topic);
+    if (first == 1) return true;
+    std::printf("recording %d: the recorder missed the first %llu samples of %s (it matched the writer late): "
+                "recording again\n",
+                attempt, static_cast<unsigned long long>(first == 0 ? 0 : first - 1), driver_topic.c_str());
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ChildProcess drive(driver, {"--log-level", "warn"}, kLabDomain, dir + "/" + driver + ".log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(run_ms));
-  drive.signal(SIGINT);
-  drive.wait(std::chrono::seconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  recorder.signal(SIGINT);
-  return recorder.wait(std::chrono::seconds(10)) == 0;
+  return false;
 }
 
 // One replay of `file` into a fresh `program` on the replay domain, in
@@ -128,7 +160,8 @@ class ReplayIntoSolver : public ::testing::Test {
     // The file holds every state the solver saw.
     recorded_ = record_from_the_start(*dir_, *lab_,
                                       {"hx/cable/state", "hx/cable/wrench_request", "hx/cable/command", "hx/cable/effector"},
-                                      {"hx_tension_solver", "hx_demo_environment"}, "hx_cable_gateway", 5000);
+                                      {"hx_tension_solver", "hx_demo_environment"}, "hx_cable_gateway", 5000, {},
+                                      "hx/cable/state");
   }
   static void TearDownTestSuite() {
     delete lab_;
@@ -247,7 +280,7 @@ class ReplayIntoLookup : public ::testing::Test {
     lab_ = new std::string(*dir_ + "/glove.mcap");
     // The simulated wearer closes the hand in the 6 s.
     recorded_ = record_from_the_start(
-        *dir_, *lab_, {"hx/glove/state", "hx/scene/curve_hits", "hx/hand/pose", "hx/glove/command", "hx/lookup/frames"},
+        *dir_, *lab_, {"hx/glove/state", "hx/scene/curve_hits", "hx/frames/static", "hx/glove/command", "hx/lookup/frames"},
         {"hx_analytic_scene", "hx_lookup_service"}, "hx_dexmo_gateway", 6000);
   }
   static void TearDownTestSuite() {
@@ -298,7 +331,7 @@ TEST(ReplayIntoLookupLate, AnOriginalAnsweredLateIsComparedByItsLastAnswer) {
   const std::string dir = scratch_dir("replay_into_lookup_late");
   const std::string lab = dir + "/glove_late.mcap";
   ASSERT_TRUE(record_from_the_start(dir, lab,
-                                    {"hx/glove/state", "hx/scene/curve_hits", "hx/hand/pose", "hx/glove/command",
+                                    {"hx/glove/state", "hx/scene/curve_hits", "hx/frames/static", "hx/glove/command",
                                      "hx/lookup/frames"},
                                     {"hx_analytic_scene", "hx_lookup_service"}, "hx_dexmo_gateway", 3000,
                                     {{"hx_analytic_scene", {"--answer-delay-ms", "25"}}}))

@@ -53,6 +53,7 @@ const Labs& labs() {
           "security add " + x.lab + " recorder --role recorder", "security add " + x.lab + " replay --role replay",
           "security add " + x.lab + " scene_service --role scene_service",
           "security add " + x.lab + " lookup_service --role lookup_service",
+          "security add " + x.lab + " frames --role frames",
           "security add " + x.lab + " dexmo_gateway --role dexmo_gateway", "security init " + x.other,
           "security add " + x.other + " observer --role observer",
           "security add " + x.other + " tension_solver --role tension_solver"}) {
@@ -408,7 +409,7 @@ TEST(Security, TheSimulatedLabRunsSecureFromItsDeploymentFile) {
   // Every component is there and both loops answer their devices, judged
   // against each gateway's own loop rate so that a slow host slows both
   // sides alike. (How fast they answer is bench/security_cost.sh's.)
-  EXPECT_EQ(second.size(), 5u) << read_file(dir + "/launch.log");
+  EXPECT_EQ(second.size(), 6u) << read_file(dir + "/launch.log");  // frames, scene, solver, two gateways, lookup
   EXPECT_GT(cable_answers, 0.5 * cable_rate) << read_file(dir + "/launch.log");
   // Commands come at 30 Hz against a 100 Hz glove loop: at least half of that share.
   const double glove_rate = status_value(second, "dexmo_gateway", "rate_hz");
@@ -416,7 +417,7 @@ TEST(Security, TheSimulatedLabRunsSecureFromItsDeploymentFile) {
   launch.signal(SIGINT);
   EXPECT_EQ(launch.wait(std::chrono::seconds(20)), 0) << read_file(dir + "/launch.log");
   const std::string log = read_file(dir + "/launch.log");
-  EXPECT_NE(log.find("DDS Security on (" + l.lab + "): 5 identities checked"), std::string::npos) << log;
+  EXPECT_NE(log.find("DDS Security on (" + l.lab + "): 6 identities checked"), std::string::npos) << log;
 }
 
 TEST(Security, ALabFileRefusesSecurityWithDiscoveryServersAndAMissingIdentityBeforeAnyNodeStarts) {

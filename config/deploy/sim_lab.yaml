@@ -7,7 +7,8 @@
 # 1013 colliders) → glove commands; the simulated hand closes on the book.
 # Platform loop (seed 001, 1 kHz): sim cable units with the mocap-driven hand
 # → tension solver → scene service (FCL god object + spring-damper, the
-# platform 0.25 m above the book) → wrench request → tensions.
+# platform 0.25 m above the book: config/frames.yaml, from hx_frames) →
+# wrench request → tensions.
 #
 # Supervision (hx launch): a node whose process ends is started again after
 # 0.1 s, doubling per restart up to 1 s (restart: on-failure, the default;
@@ -19,6 +20,9 @@ name: sim_lab
 working_directory: ../..        # the repository: relative paths below start there
 description: glove + platform loops on the paper-scale scene, simulated devices
 nodes:
+  - name: frames                 # the lab's static transforms, latched (config/frames.yaml)
+    command: hx_frames
+    args: [--name, frames]
   - name: scene_service          # loads the scene first (about 2 s)
     command: hx_scene_service
     args: [--name, scene_service]            # config/scenes/service.yaml

@@ -26,6 +26,10 @@ hosts:
 discovery:
   mode: simple
 nodes:
+  - name: frames
+    host: compute
+    command: hx_frames
+    args: [--name, frames]
   - name: scene_service
     host: compute
     command: hx_scene_service

@@ -18,11 +18,11 @@ side: right                     # right | left (left = right mirrored in x)
 command_rate_hz: 30             # frames and commands (seed 000 VII-C: 30 Hz)
 max_answer_age_frames: 3        # curve hits older than this many frames: stiffness 0
 answer_timeout_ms: 16.7         # no hits for the newest frame this long after it: a command with stiffness 0
-pose_timeout_ms: 200            # no valid hx/hand/pose for longer -> fixed_hand_pose
+pose_timeout_ms: 200            # no valid platform pose (hx/cable/effector + hx/frames/static) for longer -> fixed_hand_pose
 # The sim lab's glove wearer and the platform's mocap user are two simulated
 # people: the glove keeps its own fixed hand pose over the book. With a real
 # glove worn on the platform's exoskeleton, set this to true.
-use_hand_pose_topic: false
+use_platform_pose: false
 fixed_hand_pose:                # world_from_palm (wrist frame) when no platform runs
   position: [-0.03, -0.07, 0.042]   # above config/scenes/paper_scale.yaml's book (top at z = 0)
   rpy_deg: [0, 0, 0]            # palm down: wrist x = world x, y = world y, z (dorsal) = world z

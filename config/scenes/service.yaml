@@ -1,11 +1,13 @@
 # hx_scene_service configuration.
 scene: paper_scale.yaml                 # relative to this file
-# Where the cable platform's frame (origin at the frame centre) sits in the
-# scene's world (z up): its centre 0.25 m above the book on the table.
-world_from_platform_translation_m: [0.0, 0.0, 0.25]
-# FCL models (proxies, contacts) exist only for colliders within this box
-# around the world origin (the glove's hand) and around the platform.
-reachable_half_extent_m: 0.6
+# Where the platform sits in the world is not set here: config/frames.yaml
+# (world_from_platform), published by hx_frames on hx/frames/static.
+# FCL models (proxies, contacts) exist only for colliders meeting this world
+# box: where the hands can reach (the glove's hand around the world origin,
+# the platform's centre 0.25 m above it).
+contact_region_m:
+  min: [-0.6, -0.6, -0.6]
+  max: [0.6, 0.6, 0.85]
 fingertip_proxy:
   radius_m: 0.008                        # god-object sphere of a glove fingertip
 haptics:                                 # platform: god object + spring-damper

@@ -21,6 +21,7 @@ void add_domain_options(CLI::App& app, DomainOptions& options);
 void add_topics_command(CLI::App& app);
 void add_echo_command(CLI::App& app);
 void add_status_command(CLI::App& app);
+void add_frames_command(CLI::App& app);
 void add_launch_command(CLI::App& app);
 void add_deploy_command(CLI::App& app);
 void add_record_command(CLI::App& app);

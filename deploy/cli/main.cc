@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   hx::cli::add_topics_command(app);
   hx::cli::add_echo_command(app);
   hx::cli::add_status_command(app);
+  hx::cli::add_frames_command(app);
   hx::cli::add_launch_command(app);
   hx::cli::add_deploy_command(app);
   hx::cli::add_record_command(app);

@@ -42,7 +42,7 @@ struct ServiceConfig {
   double command_rate_hz = 30.0;
   int max_answer_age_frames = 3;
   int64_t pose_timeout_ns = 200'000'000;
-  bool use_hand_pose_topic = true;
+  bool use_platform_pose = true;
   Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
 };
 
@@ -63,7 +63,7 @@ ServiceConfig load_service_config(const std::string& path) {
   c.command_rate_hz = root.get_in_range_or<double>("command_rate_hz", 1.0, 200.0, 30.0);
   c.max_answer_age_frames = root.get_in_range_or<int>("max_answer_age_frames", 1, 100, 3);
   c.pose_timeout_ns = static_cast<int64_t>(root.get_in_range_or<double>("pose_timeout_ms", 1.0, 1e5, 200.0) * 1e6);
-  c.use_hand_pose_topic = root.get_or<bool>("use_hand_pose_topic", true);
+  c.use_platform_pose = root.get_or<bool>("use_platform_pose", true);
   c.fixed_world_from_palm = lookup::load_pose(root.child("fixed_hand_pose"));
   return c;
 }

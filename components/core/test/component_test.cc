@@ -227,7 +227,7 @@ TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
   check(topics::kSceneInfo);
   check(topics::kCableState);
   check(topics::kCableEffector);
-  check(topics::kHandPose);
+  check(topics::kFramesStatic);
   check(topics::kWrenchRequest);
   check(topics::kCableCommand);
   check(topics::kEffectorContact);

@@ -52,8 +52,8 @@ class DemoEnvironmentNode final : public hx::Component {
   /// One haptic answer per effector estimate, echoing its seq.
   void on_effector(const hx::EffectorState& in) {
     if (in.status() != hx::KINEMATICS_OK) return;
-    effector_.position_m = hx::to_eigen(in.world_from_effector().position());
-    effector_.orientation = hx::to_eigen(in.world_from_effector().orientation());
+    effector_.position_m = hx::to_eigen(in.platform_from_effector().position());
+    effector_.orientation = hx::to_eigen(in.platform_from_effector().orientation());
     effector_.grasp_radius_m = in.grasp_radius_m();
     effector_.velocity_mps = hx::to_eigen(in.linear_velocity());
     effector_.grasp_rate_mps = in.grasp_radius_rate();

@@ -3,10 +3,17 @@
 // curves from the glove state and the hand pose, and turns the scene's curve
 // hits into finger targets and stiffness.
 //
+// The hand pose (docs/frames.md): world_from_palm = world_from_platform *
+// platform_from_effector * effector_from_palm, the static two from
+// hx/frames/static (hx_frames), the moving one the newest hx/cable/effector.
+//
 // Reads
 //   hx/glove/state        GloveState   control_slow  100 Hz (gateway)
-//   hx/hand/pose          HandPose     control_fast  (optional; without a valid pose
-//                                                    for pose_timeout_ms: fixed_hand_pose)
+//   hx/cable/effector     EffectorState control_fast (passive, 1 kHz: the newest is read
+//                                                    per frame; without a valid one, or
+//                                                    without the frames below, for
+//                                                    pose_timeout_ms: fixed_hand_pose)
+//   hx/frames/static      FrameTransforms latched    world_from_platform, effector_from_palm
 //   hx/scene/curve_hits   CurveHits    control_slow  30 Hz, echoes frame_seq
 // Writes
 //   hx/lookup/tables      LookupTables latched       at start-up, again when a new reader matches
@@ -15,7 +22,7 @@
 //                                                    frame_seq / frame_stamp_ns it answers
 //   hx/diagnostics/status ComponentStatus 1 Hz: latency_p50_us / latency_p99_us
 //                         (frame stamp → command), curve_hits_per_s, finger_hits_per_s,
-//                         engaged_fingers, unanswered_frames, pose_from_topic
+//                         engaged_fingers, unanswered_frames, pose_from_platform
 //
 // Driven by its inputs, with no poll in between: a glove state places the
 // curves and publishes the frames, at most at command_rate_hz (a rate limit
@@ -34,9 +41,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "hx/core/component.h"
+#include "hx/core/frame_messages.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/hand/forward_kinematics.h"
 #include "hx/lookup/analytic_world.h"
@@ -61,7 +70,7 @@ struct ServiceConfig {
   int64_t answer_timeout_ns = 16'666'667;  // half a frame period
   bool every_state = false;                // no rate limit (--every-state)
   int64_t pose_timeout_ns = 200'000'000;
-  bool use_hand_pose_topic = true;
+  bool use_platform_pose = true;
   Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
 };
 
@@ -84,7 +93,7 @@ ServiceConfig load_service_config(const std::string& path) {
   c.answer_timeout_ns = static_cast<int64_t>(
       root.get_in_range_or<double>("answer_timeout_ms", 1.0, 1000.0, 500.0 / c.command_rate_hz) * 1e6);
   c.pose_timeout_ns = static_cast<int64_t>(root.get_in_range_or<double>("pose_timeout_ms", 1.0, 1e5, 200.0) * 1e6);
-  c.use_hand_pose_topic = root.get_or<bool>("use_hand_pose_topic", true);
+  c.use_platform_pose = root.get_or<bool>("use_platform_pose", true);
   c.fixed_world_from_palm = lookup::load_pose(root.child("fixed_hand_pose"));
   return c;
 }
@@ -133,13 +142,13 @@ class LookupService final : public hx::Component {
         frames_out_(output(hx::topics::kCurveFrames)),
         command_out_(output(hx::topics::kGloveCommand)),
         answer_timer_(timer([this](int64_t) { on_unanswered(); })),
-        pose_watchdog_(watchdog("pose", config.service.pose_timeout_ns, [this](int64_t) { pose_from_topic_ = false; })),
+        pose_watchdog_(watchdog("pose", config.service.pose_timeout_ns, [this](int64_t) { pose_from_platform_ = false; })),
         latency_(node.histogram("latency")),
         hits_rate_metric_(node.metric("curve_hits_per_s")),
         finger_hits_metric_(node.metric("finger_hits_per_s")),
         engaged_metric_(node.metric("engaged_fingers")),
         unanswered_metric_(node.metric("unanswered_frames")),
-        pose_metric_(node.metric("pose_from_topic")),
+        pose_metric_(node.metric("pose_from_platform")),
         data_(model_) {
     spdlog::info("lookup service: mode {}, hand {} ({}), config {}",
                  config_.lookup.inverse.mode == lookup::GoalMode::intersection ? "intersection" : "god_object",
@@ -150,7 +159,11 @@ class LookupService final : public hx::Component {
     input(hx::topics::kGloveState, [this](const hx::GloveState& s, const hx::Received& r) { on_state(s, r); }, trigger);
     hx::InputOptions passive;  // 1 kHz, read by the 30 Hz frames: no wake-up per pose
     passive.passive = true;
-    pose_in_ = &input(hx::topics::kHandPose, [](const hx::HandPose&, const hx::Received&) {}, passive);
+    effector_in_ = &input(hx::topics::kCableEffector, [](const hx::EffectorState&, const hx::Received&) {}, passive);
+    hx::InputOptions latched;
+    latched.newest_only = true;
+    input(hx::topics::kFramesStatic, [this](const hx::FrameTransforms& t, const hx::Received&) { on_frame_tree(t); },
+          latched);
     input(hx::topics::kCurveHits, [this](const hx::CurveHits& h, const hx::Received& r) { on_hits(h, r); });
   }
 
@@ -173,12 +186,30 @@ class LookupService final : public hx::Component {
                  tables_.options.samples);
   }
 
-  /// The newest hand pose, read when frames are placed.
+  /// The lab's static transforms (latched, on change: may allocate and log).
+  void on_frame_tree(const hx::FrameTransforms& message) {
+    try {
+      const hx::FrameTree tree = hx::from_message(message);
+      platform_frames_ = PlatformFrames{tree.get(hx::frames::kWorld, hx::frames::kPlatform),
+                                        tree.get(hx::frames::kEffector, hx::frames::kPalm)};
+      const Eigen::Vector3d p = platform_frames_->world_from_platform.translation();
+      const Eigen::Vector3d m = platform_frames_->effector_from_palm.translation();
+      spdlog::info("frames from {}: world_from_platform [{:.4f}, {:.4f}, {:.4f}] m, effector_from_palm "
+                   "[{:.4f}, {:.4f}, {:.4f}] m",
+                   message.header().source().to_string(), p.x(), p.y(), p.z(), m.x(), m.y(), m.z());
+    } catch (const std::exception& e) {
+      node().report_error(std::string("hx/frames/static: ") + e.what());  // the previous frames stay
+    }
+  }
+
+  /// The newest effector pose, read when frames are placed: the palm in the world.
   void take_pose(int64_t now_ns) {
-    if (!pose_in_->take_newest(pose_) || !pose_.valid() || !config_.use_hand_pose_topic) return;
-    world_from_palm_topic_ = hx::to_isometry(pose_.world_from_palm());
+    if (!config_.use_platform_pose || !platform_frames_) return;
+    if (!effector_in_->take_newest(effector_) || effector_.status() != hx::KINEMATICS_OK) return;
+    world_from_palm_topic_ = platform_frames_->world_from_platform * hx::to_isometry(effector_.platform_from_effector()) *
+                             platform_frames_->effector_from_palm;
     pose_watchdog_.feed(now_ns);
-    pose_from_topic_ = true;
+    pose_from_platform_ = true;
   }
 
   /// A glove state: the frames it places, when the rate limit is due.
@@ -190,7 +221,7 @@ class LookupService final : public hx::Component {
     tables_readers_ = readers;
     if (!config_.every_state && !schedule_.due(received.receive_ns)) return;
     take_pose(received.receive_ns);
-    pose_metric_.store(pose_from_topic_ ? 1.0 : 0.0, std::memory_order_relaxed);
+    pose_metric_.store(pose_from_platform_ ? 1.0 : 0.0, std::memory_order_relaxed);
     for (int f = 0; f < kFingers; ++f) {
       const auto fs = static_cast<std::size_t>(f);
       glove_.bend[fs] = state.fingers()[fs].bend();
@@ -198,7 +229,7 @@ class LookupService final : public hx::Component {
     }
     glove_.abduction[0] = state.thumb_cmc_abduction();
     glove_.thumb_cmc_flex = state.thumb_cmc_flexion();
-    const Eigen::Isometry3d& world_from_palm = pose_from_topic_ ? world_from_palm_topic_ : config_.fixed_world_from_palm;
+    const Eigen::Isometry3d& world_from_palm = pose_from_platform_ ? world_from_palm_topic_ : config_.fixed_world_from_palm;
     hand::forward_kinematics(model_, world_from_palm, glove_, data_);
     frames_.model_version(tables_.version);
     frames_.glove_state_seq(state.header().seq());
@@ -294,8 +325,13 @@ class LookupService final : public hx::Component {
   hx::Output<hx::GloveCommandPubSubType>& command_out_;
   hx::Timer& answer_timer_;
   hx::Watchdog& pose_watchdog_;
-  hx::Input<hx::HandPosePubSubType>* pose_in_ = nullptr;
-  hx::HandPose pose_;
+  hx::Input<hx::EffectorStatePubSubType>* effector_in_ = nullptr;
+  hx::EffectorState effector_;
+  struct PlatformFrames {
+    Eigen::Isometry3d world_from_platform;
+    Eigen::Isometry3d effector_from_palm;
+  };
+  std::optional<PlatformFrames> platform_frames_;  // hx/frames/static
   hx::DurationHistogram& latency_;
   std::atomic<double>& hits_rate_metric_;
   std::atomic<double>& finger_hits_metric_;
@@ -307,7 +343,7 @@ class LookupService final : public hx::Component {
   int tables_readers_ = 0;
   hand::HandData data_;
   hand::GloveParameters glove_;
-  bool pose_from_topic_ = false;
+  bool pose_from_platform_ = false;
   Eigen::Isometry3d world_from_palm_topic_ = Eigen::Isometry3d::Identity();
   lookup::FrameHistory history_;
   lookup::CurveHits hits_;
@@ -328,7 +364,7 @@ int main(int argc, char** argv) {
       {"lookup_service",
        "hx_lookup_service: glove inverse mapping. Publishes hx/lookup/tables (latched), hx/lookup/frames from\n"
        "hx/glove/state (at most command_rate_hz), hx/glove/command as hx/scene/curve_hits answer them;\n"
-       "hx/hand/pose (or the config's fixed_hand_pose) places the hand. Example:\n"
+       "hx/cable/effector with hx/frames/static (or the config's fixed_hand_pose) places the hand. Example:\n"
        "  hx_lookup_service --config config/glove/lookup.yaml --mode god_object",
        0.0, hx::kControlPriority});
 }

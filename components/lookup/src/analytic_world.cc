@@ -138,22 +138,6 @@ SurfaceQuery AnalyticWorld::closest_surface(const Eigen::Vector3d& point_world) 
   return best;
 }
 
-Eigen::Isometry3d load_pose(const ConfigNode& node) {
-  node.expect_only_keys({"position", "rpy_deg"});
-  const std::vector<double> p = node.get_vector("position", 3);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation() << p[0], p[1], p[2];
-  if (node.has("rpy_deg")) {
-    const std::vector<double> r = node.get_vector("rpy_deg", 3);
-    constexpr double kDeg = M_PI / 180.0;
-    pose.linear() = (Eigen::AngleAxisd(r[2] * kDeg, Eigen::Vector3d::UnitZ()) *
-                     Eigen::AngleAxisd(r[1] * kDeg, Eigen::Vector3d::UnitY()) *
-                     Eigen::AngleAxisd(r[0] * kDeg, Eigen::Vector3d::UnitX()))
-                        .toRotationMatrix();
-  }
-  return pose;
-}
-
 AnalyticScene load_analytic_scene(const ConfigNode& root) {
   root.expect_only_keys({"name", "materials", "boxes", "half_spaces"});
   AnalyticScene scene;

@@ -126,12 +126,16 @@ double MaterialTable::stiffness(int material_id) const {
 }
 
 LookupServiceConfig load_lookup_service_config(const ConfigNode& root) {
+  if (root.has("use_hand_pose_topic"))
+    root.child("use_hand_pose_topic")
+        .fail("renamed use_platform_pose: the hand is placed by hx/cable/effector and hx/frames/static "
+              "(docs/frames.md)");
   // hand_model, side, fixed_hand_pose, command_rate_hz, pose_timeout_ms and
   // max_answer_age_frames are the service node's (components/lookup/node).
   root.expect_only_keys({"samples", "joint_angle_attributes", "mode", "refinement", "refine_iterations",
                          "god_object_contact_margin_m", "materials", "hand_model", "side", "fixed_hand_pose",
                          "command_rate_hz", "pose_timeout_ms", "max_answer_age_frames", "answer_timeout_ms",
-                         "use_hand_pose_topic"});
+                         "use_platform_pose"});
   LookupServiceConfig config;
   config.lookup.samples = root.get_in_range_or<int>("samples", 2, 1 << 16, 128);
   config.lookup.joint_angle_attributes = root.get_or<bool>("joint_angle_attributes", false);

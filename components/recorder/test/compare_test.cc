@@ -175,7 +175,7 @@ TEST(ToleranceRule, BadTextIsNamed) {
 }
 
 TEST(OutputComparison, ATypeThatEchoesNoInputIsRefused) {
-  EXPECT_THROW(OutputComparison(types(), "hx/hand/pose", "hx::HandPose", {}), std::invalid_argument);
+  EXPECT_THROW(OutputComparison(types(), "hx/frames/static", "hx::FrameTransforms", {}), std::invalid_argument);
 }
 
 }  // namespace

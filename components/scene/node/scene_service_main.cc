@@ -4,7 +4,7 @@
 //   hx/lookup/tables   latched              hx/scene/info            latched, once loaded
 //   hx/lookup/frames   control_slow, 30 Hz  hx/scene/curve_hits      control_slow, per frame
 //   hx/cable/effector  control_fast, 1 kHz  hx/cable/wrench_request  control_fast, per effector (echoes its seq)
-//                                           hx/scene/effector_contact control_fast, effector_contact_rate_hz (100 Hz)
+//   hx/frames/static   latched              hx/scene/effector_contact control_fast, effector_contact_rate_hz (100 Hz)
 //                                           hx/diagnostics/status    1 Hz
 //
 // Driven by its inputs, in two strands so that neither loop waits for the
@@ -14,14 +14,23 @@
 // object + spring-damper), echoing its seq. The scene is loaded once, before
 // DDS starts, with progress on stderr; a bad scene file ends the service
 // with a non-zero exit, never a half scene.
+//
+// Frames (docs/frames.md): the effector pose comes in the platform's frame;
+// world_from_platform is read from hx/frames/static (hx_frames), never
+// configured here. Until it arrives no estimate is answered (counted in
+// effector_without_frames; the solver renders no force meanwhile). The
+// wrench is computed in the world and sent in the platform's frame.
 #include <spdlog/spdlog.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <thread>
 #include <vector>
 
 #include "hx/core/component.h"
+#include "hx/core/frame_messages.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/scene/contact.h"
 #include "hx/scene/curve_query.h"
@@ -38,8 +47,7 @@ using hx::scene::kFingerCount;
 
 struct ServiceConfig {
   std::string scene_file;
-  Eigen::Vector3d world_from_platform_translation = Eigen::Vector3d::Zero();
-  double reachable_half_extent_m = 0.6;
+  Eigen::AlignedBox3d contact_region;  // world: FCL models only for colliders meeting it
   hx::scene::GodObjectOptions fingertip_proxy;
   hx::scene::HapticParameters haptics;
   hx::scene::EffectorShape effector_shape;
@@ -54,13 +62,28 @@ std::string resolve_relative(const std::string& base_file, const std::string& pa
 
 ServiceConfig load_service_config(const std::string& file, const std::string& scene_override) {
   const hx::ConfigNode root = hx::load_config(file);
-  root.expect_only_keys({"scene", "world_from_platform_translation_m", "reachable_half_extent_m", "fingertip_proxy",
-                         "haptics", "effector", "effector_contact_rate_hz"});
+  if (root.has("world_from_platform_translation_m"))
+    root.child("world_from_platform_translation_m")
+        .fail("world_from_platform is set in config/frames.yaml now, published by hx_frames on hx/frames/static "
+              "(docs/frames.md); remove it here");
+  if (root.has("reachable_half_extent_m"))
+    root.child("reachable_half_extent_m")
+        .fail("replaced by contact_region_m: {min: [x, y, z], max: [x, y, z]} (the world box where contact is modelled)");
+  root.expect_only_keys({"scene", "contact_region_m", "fingertip_proxy", "haptics", "effector",
+                         "effector_contact_rate_hz"});
   ServiceConfig c;
   c.scene_file = scene_override.empty() ? resolve_relative(file, root.get<std::string>("scene")) : scene_override;
-  const std::vector<double> t = root.get_vector("world_from_platform_translation_m", 3);
-  c.world_from_platform_translation = Eigen::Vector3d(t[0], t[1], t[2]);
-  c.reachable_half_extent_m = root.get_in_range<double>("reachable_half_extent_m", 0.05, 10.0);
+  const hx::ConfigNode region = root.child("contact_region_m");
+  region.expect_only_keys({"min", "max"});
+  const std::vector<double> lo = region.get_vector("min", 3);
+  const std::vector<double> hi = region.get_vector("max", 3);
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!std::isfinite(lo[k]) || !std::isfinite(hi[k]) || !(lo[k] < hi[k]))
+      region.child("max").fail("expected finite min < max on every axis, got min " + std::to_string(lo[k]) +
+                               ", max " + std::to_string(hi[k]));
+  }
+  c.contact_region = Eigen::AlignedBox3d(Eigen::Vector3d(lo[0], lo[1], lo[2]), Eigen::Vector3d(hi[0], hi[1], hi[2]));
   const hx::ConfigNode proxy = root.child("fingertip_proxy");
   proxy.expect_only_keys({"radius_m"});
   c.fingertip_proxy.radius_m = proxy.get_in_range<double>("radius_m", 0.001, 0.05);
@@ -147,7 +170,7 @@ class SceneService final : public hx::Component {
         config_(config.service),
         model_(config.model),
         curve_scene_(*model_),
-        contact_scene_(*model_, reachable_box(config.service)),
+        contact_scene_(*model_, config.service.contact_region),
         glove_(add_strand()),
         platform_(add_strand()),
         hits_out_(output(hx::topics::kCurveHits)),
@@ -158,6 +181,7 @@ class SceneService final : public hx::Component {
         proxy_latency_(node.histogram("finger_proxies")),
         haptic_latency_(node.histogram("haptics")),
         answered_metric_(node.metric("frames_answered")),
+        without_frames_metric_(node.metric("effector_without_frames")),
         workspace_(256) {
     node.metric("load_s").store(config.load_seconds);
     node.metric("triangles").store(static_cast<double>(model_->triangle_count()));
@@ -177,17 +201,14 @@ class SceneService final : public hx::Component {
     effector.counts_as_cycle = true;
     input(hx::topics::kCableEffector, [this](const hx::EffectorState& e, const hx::Received& r) { on_effector(e, r); },
           effector);
+    hx::InputOptions tree;
+    tree.strand = &platform_;
+    tree.newest_only = true;
+    input(hx::topics::kFramesStatic, [this](const hx::FrameTransforms& t, const hx::Received&) { on_frame_tree(t); },
+          tree);
   }
 
  private:
-  static Eigen::AlignedBox3d reachable_box(const ServiceConfig& config) {
-    const Eigen::Vector3d half = Eigen::Vector3d::Constant(config.reachable_half_extent_m);
-    Eigen::AlignedBox3d reachable(-half, half);
-    reachable.extend(Eigen::AlignedBox3d(config.world_from_platform_translation - half,
-                                         config.world_from_platform_translation + half));
-    return reachable;
-  }
-
   // ---- the glove strand
   void on_tables(const hx::LookupTables& tables) {  // latched, on change: may allocate and log
     for (int f = 0; f < kFingerCount; ++f) {
@@ -240,19 +261,40 @@ class SceneService final : public hx::Component {
   }
 
   // ---- the platform strand
+  void on_frame_tree(const hx::FrameTransforms& message) {  // latched, on change: may allocate and log
+    try {
+      const hx::FrameTree tree = hx::from_message(message);
+      const Eigen::Isometry3d world_from_platform = tree.get(hx::frames::kWorld, hx::frames::kPlatform);
+      const Eigen::Vector3d p = world_from_platform.translation();
+      spdlog::info("frames from {}: world_from_platform position [{:.4f}, {:.4f}, {:.4f}] m",
+                   message.header().source().to_string(), p.x(), p.y(), p.z());
+      if (!config_.contact_region.contains(p))
+        spdlog::warn("the platform's origin [{:.3f}, {:.3f}, {:.3f}] is outside contact_region_m: no contact is "
+                     "modelled there",
+                     p.x(), p.y(), p.z());
+      world_from_platform_ = world_from_platform;
+    } catch (const std::exception& e) {
+      node().report_error(std::string("hx/frames/static: ") + e.what());  // the previous tree stays
+    }
+  }
+
   void on_effector(const hx::EffectorState& effector, const hx::Received& received) {
     if (effector.status() != hx::KINEMATICS_OK) return;
+    if (!world_from_platform_) {
+      without_frames_metric_.store(static_cast<double>(++without_frames_), std::memory_order_relaxed);
+      return;  // no world_from_platform yet: nothing to place the effector in the scene with
+    }
     const int64_t start = hx::monotonic_ns();
-    sample_.world_from_effector = to_isometry(effector.world_from_effector());
-    sample_.world_from_effector.translation() += config_.world_from_platform_translation;
-    sample_.linear_velocity_m_per_s = to_eigen(effector.linear_velocity());
+    const Eigen::Matrix3d world_r_platform = world_from_platform_->linear();
+    sample_.world_from_effector = *world_from_platform_ * to_isometry(effector.platform_from_effector());
+    sample_.linear_velocity_m_per_s = world_r_platform * to_eigen(effector.linear_velocity());
     const hx::scene::Wrench7 w =
         hx::scene::render_haptic_wrench(contact_scene_, config_.haptics, sample_, effector_workspace_, god_object_);
-    // The platform frame is the world translated: forces and moments about
-    // the effector origin are the same in both.
+    // Computed in the world, about the effector origin; sent in the
+    // platform's frame, where the solver maps it onto the strings.
     wrench_.effector_seq(effector.header().seq());
-    to_msg(w.head<3>(), wrench_.force_n());
-    to_msg(w.segment<3>(3), wrench_.moment_nm());
+    to_msg(world_r_platform.transpose() * w.head<3>(), wrench_.force_n());
+    to_msg(world_r_platform.transpose() * w.segment<3>(3), wrench_.moment_nm());
     wrench_.grasp_force_n(w[6]);
     wrench_.grasp_enabled(true);
     wrench_out_.write(wrench_, effector.header().stamp_ns());  // the answer first, the contact report after
@@ -268,6 +310,7 @@ class SceneService final : public hx::Component {
     contact_sample_.penetration_m(contact_.penetration_depth_m);
     contact_sample_.distance_m(contact_.closest_distance_m);
     contact_sample_.material_id(contact_.material_id >= 0 ? static_cast<uint32_t>(contact_.material_id) : 0);
+    to_msg(sample_.world_from_effector.translation(), contact_sample_.effector_point());
     contact_out_.write(contact_sample_, effector.header().stamp_ns());
   }
 
@@ -285,6 +328,7 @@ class SceneService final : public hx::Component {
   hx::DurationHistogram& proxy_latency_;
   hx::DurationHistogram& haptic_latency_;
   std::atomic<double>& answered_metric_;
+  std::atomic<double>& without_frames_metric_;
   // The glove strand's.
   CurveSet curves_;
   hx::scene::CurveQueryWorkspace workspace_;
@@ -302,6 +346,8 @@ class SceneService final : public hx::Component {
   hx::WrenchRequest wrench_;
   hx::EffectorContact contact_sample_;
   int64_t last_contact_ns_ = 0;
+  std::optional<Eigen::Isometry3d> world_from_platform_;  // hx/frames/static
+  uint64_t without_frames_ = 0;
 };
 
 }  // namespace

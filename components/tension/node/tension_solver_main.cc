@@ -3,8 +3,7 @@
 //
 // Reads                                        Writes
 //   hx/cable/state           control_fast 1 kHz  hx/cable/effector  per state (echoes cable_state_seq)
-//   hx/cable/wrench_request  control_fast 1 kHz  hx/hand/pose       per state
-//                                                hx/cable/command   per state (echoes cable_state_seq)
+//   hx/cable/wrench_request  control_fast 1 kHz  hx/cable/command   per state (echoes cable_state_seq)
 //                                                hx/diagnostics/status 1 Hz
 //
 // State k arrives → forward kinematics → hx/cable/effector for k. The
@@ -93,7 +92,6 @@ class TensionSolver final : public hx::Component {
         model_(config.model),
         budget_ns_(config.wrench_budget_ns),
         effector_out_(output(hx::topics::kCableEffector)),
-        pose_out_(output(hx::topics::kHandPose)),
         command_out_(output(hx::topics::kCableCommand)),
         budget_(timer([this](int64_t) { answer(false); })),
         state_watchdog_(watchdog("state", 20'000'000, [this](int64_t) { this->node().set_state(hx::NodeState::kDegraded); })),
@@ -140,7 +138,7 @@ class TensionSolver final : public hx::Component {
     const bool wait_for_wrench = environment_live_ && budget_ns_ > 0;
     if (!wait_for_wrench) answer(false);
     effector_.cable_state_seq(state.header().seq());
-    hx::to_msg(e.pose.position_m, e.pose.orientation, effector_.world_from_effector());
+    hx::to_msg(e.pose.position_m, e.pose.orientation, effector_.platform_from_effector());
     effector_.grasp_radius_m(e.pose.grasp_radius_m);
     hx::to_msg(e.linear_velocity_mps, effector_.linear_velocity());
     hx::to_msg(e.angular_velocity_rad_s, effector_.angular_velocity());
@@ -149,9 +147,6 @@ class TensionSolver final : public hx::Component {
     effector_.residual_m(e.rms_residual_m);
     if (wait_for_wrench) budget_.arm(received.receive_ns + budget_ns_);
     effector_out_.write(effector_, state.header().stamp_ns());
-    pose_.world_from_palm() = effector_.world_from_effector();
-    pose_.valid(e.status == ht::ForwardKinematicsStatus::kConverged);
-    pose_out_.write(pose_, state.header().stamp_ns());
   }
 
   void on_wrench(const hx::WrenchRequest& message, const hx::Received& received) {
@@ -216,7 +211,6 @@ class TensionSolver final : public hx::Component {
   ht::PlatformSolverData data_;
   const int64_t budget_ns_;
   hx::Output<hx::EffectorStatePubSubType>& effector_out_;
-  hx::Output<hx::HandPosePubSubType>& pose_out_;
   hx::Output<hx::CableCommandPubSubType>& command_out_;
   hx::Timer& budget_;
   hx::Watchdog& state_watchdog_;
@@ -234,7 +228,6 @@ class TensionSolver final : public hx::Component {
   ht::WrenchRequest received_request_, request_;
   uint64_t request_seq_ = 0, requests_rejected_ = 0, stale_answers_ = 0;
   hx::EffectorState effector_;
-  hx::HandPose pose_;
   hx::CableCommand command_;
 };
 

@@ -70,7 +70,7 @@ TEST(LabFile, TheShippedThreeHostLab) {
   for (const NodeSpec& n : lab.nodes_on("compute")) compute.insert(n.name);
   for (const NodeSpec& n : lab.nodes_on("workstation")) workstation.insert(n.name);
   EXPECT_EQ(devices, (std::set<std::string>{"cable_gateway", "dexmo_gateway"}));
-  EXPECT_EQ(compute, (std::set<std::string>{"scene_service", "tension_solver", "lookup_service"}));
+  EXPECT_EQ(compute, (std::set<std::string>{"frames", "scene_service", "tension_solver", "lookup_service"}));
   EXPECT_EQ(workstation, (std::set<std::string>{"recorder"}));
   EXPECT_THROW(lab.host("laptop"), ConfigError);
 }

@@ -13,7 +13,7 @@ side: right
 command_rate_hz: 30
 max_answer_age_frames: 3
 pose_timeout_ms: 200
-use_hand_pose_topic: false
+use_platform_pose: false
 fixed_hand_pose:
   position: [-0.03, -0.07, 0.042]
   rpy_deg: [0, 0, 0]

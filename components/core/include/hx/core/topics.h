@@ -11,8 +11,8 @@
 
 #include "hx/cablePubSubTypes.h"
 #include "hx/diagnosticsPubSubTypes.h"
+#include "hx/framesPubSubTypes.h"
 #include "hx/glovePubSubTypes.h"
-#include "hx/handPubSubTypes.h"
 #include "hx/lookupPubSubTypes.h"
 #include "hx/replayPubSubTypes.h"
 #include "hx/scenePubSubTypes.h"
@@ -39,11 +39,12 @@ inline constexpr TopicSpec<SceneInfoPubSubType> kSceneInfo{"hx/scene/info", "lat
 // Platform loop (seed 001).
 inline constexpr TopicSpec<CableStatePubSubType> kCableState{"hx/cable/state", "control_fast"};
 inline constexpr TopicSpec<EffectorStatePubSubType> kCableEffector{"hx/cable/effector", "control_fast"};
-inline constexpr TopicSpec<HandPosePubSubType> kHandPose{"hx/hand/pose", "control_fast"};
 inline constexpr TopicSpec<WrenchRequestPubSubType> kWrenchRequest{"hx/cable/wrench_request", "control_fast"};
 inline constexpr TopicSpec<CableCommandPubSubType> kCableCommand{"hx/cable/command", "control_fast"};
 inline constexpr TopicSpec<EffectorContactPubSubType> kEffectorContact{"hx/scene/effector_contact", "control_fast"};
 inline constexpr TopicSpec<CableSimTruthPubSubType> kCableSimTruth{"hx/cable/sim_truth", "control_fast"};
+// The lab's static frame tree (docs/frames.md), from hx_frames.
+inline constexpr TopicSpec<FrameTransformsPubSubType> kFramesStatic{"hx/frames/static", "latched"};
 // Every component.
 inline constexpr TopicSpec<ComponentStatusPubSubType> kStatus{"hx/diagnostics/status", "diagnostics"};
 // hx replay's controls and position (a control stamped before a replay

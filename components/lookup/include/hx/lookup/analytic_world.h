@@ -2,6 +2,7 @@
 // with exact segment intersection (slab method; plane crossing).
 #pragma once
 
+#include "hx/core/frames.h"
 #include "hx/lookup/world_query.h"
 
 #include <string>
@@ -47,7 +48,7 @@ class AnalyticWorld final : public WorldQuery {
 
 /// A pose in YAML: {position: [x, y, z], rpy_deg: [roll, pitch, yaw]}
 /// (R = Rz(yaw) Ry(pitch) Rx(roll); rpy_deg optional). Errors name file:line.
-Eigen::Isometry3d load_pose(const ConfigNode& node);
+using hx::load_pose;
 
 struct AnalyticMaterial {
   std::string name;

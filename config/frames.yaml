@@ -1,0 +1,23 @@
+# The lab's static frame tree (docs/frames.md), published by hx_frames on
+# hx/frames/static (latched): the one place these transforms are set. The
+# scene service, the lookup service, the CLI (hx frames) and viewers read them
+# from the topic and apply them the same way.
+#
+# Each transform is parent_from_child: position (m) and rpy_deg (roll, pitch,
+# yaw: R = Rz(yaw) Ry(pitch) Rx(roll)) of the child frame's origin and axes in
+# the parent's.
+transforms:
+  # The string platform's frame (origin at the frame centre) in the scene's
+  # world (z up): its centre 0.25 m above the book on the table.
+  - parent: world
+    child: platform
+    position: [0.0, 0.0, 0.25]
+    rpy_deg: [0, 0, 0]
+  # The glove's mount on the exoskeleton: the hand model's root (the wrist
+  # frame of config/hand/right.yaml) in the effector's frame. Measure it on
+  # your mount; the exoskeleton holds the hand at the effector origin, palm
+  # down (wrist x = effector x, z dorsal = effector z).
+  - parent: effector
+    child: palm
+    position: [0.0, 0.0, 0.0]
+    rpy_deg: [0, 0, 0]
