@@ -39,6 +39,7 @@ bool decode(const hx::recorder::MessageView& m, typename PubSubType::type& out) 
 }
 
 struct Hop {
+  explicit Hop(std::string n) : name(std::move(n)) {}
   std::string name;
   std::vector<double> us;
   uint64_t of = 0;  // how many could have been answered

@@ -23,6 +23,12 @@ if(TARGET hx_scene_service)
   hx_add_integration_test(frames_test SOURCES frames_test.cc DEPS hx_core hx_lookup)
   add_dependencies(frames_test hx_frames hx_scene_service hx_lookup_service)
 endif()
+if(TARGET hx_cable_gateway_node)
+  # The glove placed by the moving platform, with and without pose prediction, domain 117.
+  hx_add_integration_test(glove_on_platform_test SOURCES glove_on_platform_test.cc DEPS hx_core hx_hand yaml-cpp)
+  add_dependencies(glove_on_platform_test hx_frames hx_cable_gateway_node hx_tension_solver hx_analytic_scene
+                   hx_lookup_service)
+endif()
 hx_add_integration_test(recorder_test SOURCES recorder_test.cc DEPS hx_recorder_core yaml-cpp)
 if(TARGET recorder_test)
   add_dependencies(recorder_test hx hx_recorder hx_probe)

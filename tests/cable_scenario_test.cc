@@ -123,8 +123,8 @@ class PlatformRecorder {
       for (const TruthRecord& t : truths) {
         const hx::CableSimTruth& d = t.truth;
         std::fprintf(f, "%llu,%.4f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f\n",
-                     static_cast<unsigned long long>(d.header().seq()), d.sim_time_s(), d.world_from_hand().position().x(),
-                     d.world_from_hand().position().y(), d.world_from_hand().position().z(), d.hand_grasp_radius_m(),
+                     static_cast<unsigned long long>(d.header().seq()), d.sim_time_s(), d.platform_from_hand().position().x(),
+                     d.platform_from_hand().position().y(), d.platform_from_hand().position().z(), d.hand_grasp_radius_m(),
                      d.hand_velocity().x(), d.hand_velocity().y(), d.hand_velocity().z(), d.felt_force_n().x(),
                      d.felt_force_n().y(), d.felt_force_n().z(), d.felt_grasp_force_n(), d.reference_pose().position().x(),
                      d.reference_grasp_radius_m());
@@ -435,7 +435,7 @@ WallFigures run_wall(int domain, const std::string& label) {
   for (const TruthRecord& t : recorder.truths) {
     const double time = t.truth.sim_time_s();
     if (f.first_command_s < 0 || time < f.first_command_s) continue;
-    const double x = t.truth.world_from_hand().position().x();
+    const double x = t.truth.platform_from_hand().position().x();
     const double penetration = x - w.touch_x_m;
     if (penetration > 0.0 && f.contact_s < 0) f.contact_s = time;
     f.max_penetration_m = std::max(f.max_penetration_m, penetration);
@@ -561,7 +561,7 @@ TEST(CableScenario, GraspStopsAt60mmOnTheCylinderAndTheCylinderFollowsTheHand) {
     if (time < first_command_s) continue;
     if (reach_s < 0 && r <= cylinder_r + 1e-3) {  // the scene latches here (latch_tolerance_m 1 mm)
       reach_s = time;
-      hand_at_latch = position(t.truth.world_from_hand());
+      hand_at_latch = position(t.truth.platform_from_hand());
     }
     if (reach_s > 0) overall_min = std::min(overall_min, r);
     if (time >= kMoveStartS - 1.0 && time < kMoveStartS) {
@@ -569,7 +569,7 @@ TEST(CableScenario, GraspStopsAt60mmOnTheCylinderAndTheCylinderFollowsTheHand) {
       hold_max = std::max(hold_max, r);
       hold_sum += r;
       felt_grasp_hold = t.truth.felt_grasp_force_n();
-      hand_at_hold = position(t.truth.world_from_hand());
+      hand_at_hold = position(t.truth.platform_from_hand());
       ++hold_n;
     }
     if (time >= kMoveStartS && time <= move_end_s) {
@@ -580,7 +580,7 @@ TEST(CableScenario, GraspStopsAt60mmOnTheCylinderAndTheCylinderFollowsTheHand) {
     if (time > move_end_s) {
       end_min = std::min(end_min, r);
       end_max = std::max(end_max, r);
-      hand_at_end = position(t.truth.world_from_hand());
+      hand_at_end = position(t.truth.platform_from_hand());
     }
   }
   const double grasped = recorder.status_value("demo_environment", "grasped");

@@ -6,6 +6,10 @@
 // The hand pose (docs/frames.md): world_from_palm = world_from_platform *
 // platform_from_effector * effector_from_palm, the static two from
 // hx/frames/static (hx_frames), the moving one the newest hx/cable/effector.
+// pose_prediction_ms > 0: platform_from_effector is first carried forward
+// with the estimate's linear and angular velocity from its stamp to the
+// glove state's stamp plus pose_prediction_ms (when the command the frame
+// gives is in effect at the glove: docs/frames.md).
 //
 // Reads
 //   hx/glove/state        GloveState   control_slow  100 Hz (gateway)
@@ -22,7 +26,9 @@
 //                                                    frame_seq / frame_stamp_ns it answers
 //   hx/diagnostics/status ComponentStatus 1 Hz: latency_p50_us / latency_p99_us
 //                         (frame stamp → command), curve_hits_per_s, finger_hits_per_s,
-//                         engaged_fingers, unanswered_frames, pose_from_platform
+//                         engaged_fingers, unanswered_frames, pose_from_platform,
+//                         pose_age_p50_us / pose_age_p99_us (the placing estimate's
+//                         stamp → its frame's hits back)
 //
 // Driven by its inputs, with no poll in between: a glove state places the
 // curves and publishes the frames, at most at command_rate_hz (a rate limit
@@ -71,6 +77,7 @@ struct ServiceConfig {
   bool every_state = false;                // no rate limit (--every-state)
   int64_t pose_timeout_ns = 200'000'000;
   bool use_platform_pose = true;
+  double pose_prediction_s = 0.0;  // 0: the estimate as it is
   Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
 };
 
@@ -94,6 +101,7 @@ ServiceConfig load_service_config(const std::string& path) {
       root.get_in_range_or<double>("answer_timeout_ms", 1.0, 1000.0, 500.0 / c.command_rate_hz) * 1e6);
   c.pose_timeout_ns = static_cast<int64_t>(root.get_in_range_or<double>("pose_timeout_ms", 1.0, 1e5, 200.0) * 1e6);
   c.use_platform_pose = root.get_or<bool>("use_platform_pose", true);
+  c.pose_prediction_s = root.get_in_range_or<double>("pose_prediction_ms", 0.0, 200.0, 0.0) * 1e-3;
   c.fixed_world_from_palm = lookup::load_pose(root.child("fixed_hand_pose"));
   return c;
 }
@@ -105,6 +113,7 @@ class LookupService final : public hx::Component {
     std::string mode;
     bool every_state = false;
     double answer_timeout_ms = 0.0;  // 0: the config's
+    bool platform_pose = false;
   };
   struct Config {
     ServiceConfig service;
@@ -121,6 +130,9 @@ class LookupService final : public hx::Component {
     app.add_option("--answer-timeout-ms", o.answer_timeout_ms,
                    "Override the config's answer_timeout_ms (no hits for a frame this long: a safe command)")
         ->check(CLI::Range(1.0, 100000.0));
+    app.add_flag("--platform-pose", o.platform_pose,
+                 "Place the hand with the platform's effector pose even where the config says use_platform_pose: false "
+                 "(the glove worn on the platform: config/deploy/glove_on_platform.yaml)");
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
     ServiceConfig config = load_service_config(o.config_path);
@@ -128,6 +140,7 @@ class LookupService final : public hx::Component {
     if (o.mode == "god_object") config.lookup.inverse.mode = lookup::GoalMode::god_object;
     config.every_state = o.every_state;
     if (o.answer_timeout_ms > 0) config.answer_timeout_ns = static_cast<int64_t>(o.answer_timeout_ms * 1e6);
+    if (o.platform_pose) config.use_platform_pose = true;
     const hand::HandModel right = hand::load_hand_model_file(config.hand_model_path);
     node.rate_hz = config.command_rate_hz;  // shown as the target rate; not a loop
     return Config{config, config.side == hand::Side::left ? hand::mirrored(right) : right, o.config_path};
@@ -144,6 +157,7 @@ class LookupService final : public hx::Component {
         answer_timer_(timer([this](int64_t) { on_unanswered(); })),
         pose_watchdog_(watchdog("pose", config.service.pose_timeout_ns, [this](int64_t) { pose_from_platform_ = false; })),
         latency_(node.histogram("latency")),
+        pose_age_(node.histogram("pose_age")),
         hits_rate_metric_(node.metric("curve_hits_per_s")),
         finger_hits_metric_(node.metric("finger_hits_per_s")),
         engaged_metric_(node.metric("engaged_fingers")),
@@ -202,12 +216,25 @@ class LookupService final : public hx::Component {
     }
   }
 
-  /// The newest effector pose, read when frames are placed: the palm in the world.
-  void take_pose(int64_t now_ns) {
+  /// The newest effector pose, read when frames are placed: the palm in the
+  /// world, predicted to `state_stamp_ns` + pose_prediction_ms when asked.
+  void take_pose(int64_t now_ns, int64_t state_stamp_ns) {
     if (!config_.use_platform_pose || !platform_frames_) return;
     if (!effector_in_->take_newest(effector_) || effector_.status() != hx::KINEMATICS_OK) return;
-    world_from_palm_topic_ = platform_frames_->world_from_platform * hx::to_isometry(effector_.platform_from_effector()) *
-                             platform_frames_->effector_from_palm;
+    Eigen::Isometry3d platform_from_effector = hx::to_isometry(effector_.platform_from_effector());
+    prediction_s_ = 0.0;
+    if (config_.pose_prediction_s > 0.0) {
+      // From the estimate's stamp to when the command is in effect; both
+      // stamps are acquisition times (CLOCK_REALTIME), so a replay gives the same.
+      prediction_s_ = (state_stamp_ns - effector_.header().stamp_ns()) * 1e-9 + config_.pose_prediction_s;
+      if (!(prediction_s_ >= 0.0 && prediction_s_ < 0.5)) prediction_s_ = config_.pose_prediction_s;  // clocks apart
+      platform_from_effector = lookup::predict_pose(platform_from_effector, hx::to_eigen(effector_.linear_velocity()),
+                                                    hx::to_eigen(effector_.angular_velocity()), prediction_s_);
+    }
+    world_from_palm_topic_ =
+        platform_frames_->world_from_platform * platform_from_effector * platform_frames_->effector_from_palm;
+    effector_seq_ = effector_.header().seq();
+    effector_stamp_ns_ = effector_.header().stamp_ns();
     pose_watchdog_.feed(now_ns);
     pose_from_platform_ = true;
   }
@@ -220,7 +247,7 @@ class LookupService final : public hx::Component {
     if (readers > tables_readers_) tables_out_.write(tables_message_);
     tables_readers_ = readers;
     if (!config_.every_state && !schedule_.due(received.receive_ns)) return;
-    take_pose(received.receive_ns);
+    take_pose(received.receive_ns, state.header().stamp_ns());
     pose_metric_.store(pose_from_platform_ ? 1.0 : 0.0, std::memory_order_relaxed);
     for (int f = 0; f < kFingers; ++f) {
       const auto fs = static_cast<std::size_t>(f);
@@ -234,6 +261,9 @@ class LookupService final : public hx::Component {
     frames_.model_version(tables_.version);
     frames_.glove_state_seq(state.header().seq());
     frames_.proxies_wanted(config_.lookup.inverse.mode == lookup::GoalMode::god_object);
+    frames_.effector_seq(pose_from_platform_ ? effector_seq_ : 0);
+    frames_.effector_stamp_ns(pose_from_platform_ ? effector_stamp_ns_ : 0);
+    frames_.pose_prediction_s(pose_from_platform_ ? prediction_s_ : 0.0);
     for (int f = 0; f < kFingers; ++f) {
       const auto fs = static_cast<std::size_t>(f);
       hx::to_msg(data_.world_from_curve[fs], frames_.world_from_curve()[fs]);
@@ -242,7 +272,7 @@ class LookupService final : public hx::Component {
     const int64_t frame_stamp_ns = hx::realtime_ns();
     frames_out_.write(frames_, frame_stamp_ns);
     history_.add({frames_out_.last_seq(), frame_stamp_ns, state.header().seq(), data_.world_from_curve,
-                  data_.fingertip_world});
+                  data_.fingertip_world, pose_from_platform_ ? effector_stamp_ns_ : 0});
     answer_timer_.arm(received.receive_ns + config_.answer_timeout_ns);
   }
 
@@ -284,6 +314,7 @@ class LookupService final : public hx::Component {
     }
     publish_command(*answered);
     latency_.record(command_.header().stamp_ns() - answered->stamp_ns);
+    if (answered->effector_stamp_ns != 0) pose_age_.record(command_.header().stamp_ns() - answered->effector_stamp_ns);
     window_finger_hits_ += static_cast<uint64_t>(engaged);
     engaged_metric_.store(engaged, std::memory_order_relaxed);
     const int64_t window_ns = received.receive_ns - window_start_ns_;
@@ -333,6 +364,7 @@ class LookupService final : public hx::Component {
   };
   std::optional<PlatformFrames> platform_frames_;  // hx/frames/static
   hx::DurationHistogram& latency_;
+  hx::DurationHistogram& pose_age_;
   std::atomic<double>& hits_rate_metric_;
   std::atomic<double>& finger_hits_metric_;
   std::atomic<double>& engaged_metric_;
@@ -344,6 +376,9 @@ class LookupService final : public hx::Component {
   hand::HandData data_;
   hand::GloveParameters glove_;
   bool pose_from_platform_ = false;
+  uint64_t effector_seq_ = 0;
+  int64_t effector_stamp_ns_ = 0;
+  double prediction_s_ = 0.0;
   Eigen::Isometry3d world_from_palm_topic_ = Eigen::Isometry3d::Identity();
   lookup::FrameHistory history_;
   lookup::CurveHits hits_;

@@ -40,9 +40,40 @@ TEST(FrameSchedule, RestartsFromNowAfterAGap) {
   EXPECT_TRUE(schedule.due(1040 * kMs));
 }
 
+// Against a motion integrated in 10 000 small steps (first order, the
+// reference) and a hand case: a quarter turn about z in 0.5 s at pi rad/s.
+TEST(PosePrediction, MatchesTheIntegratedConstantTwist) {
+  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+  start.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  start.translation() << 0.1, -0.2, 0.05;
+  const Eigen::Vector3d v(0.3, -0.1, 0.05), w(0.5, 1.5, -2.0);
+  for (const double dt : {0.0, 0.001, 0.018, 0.033, -0.01}) {
+    Eigen::Isometry3d integrated = start;
+    const int steps = 10000;
+    for (int i = 0; i < steps; ++i) {
+      const double h = dt / steps;
+      integrated.translation() += v * h;
+      integrated.linear() = (Eigen::AngleAxisd(w.norm() * h, w.normalized()) * Eigen::Quaterniond(integrated.linear()))
+                                .normalized()
+                                .toRotationMatrix();
+    }
+    const Eigen::Isometry3d predicted = hx::lookup::predict_pose(start, v, w, dt);
+    EXPECT_LT((predicted.translation() - integrated.translation()).norm(), 1e-12) << dt;
+    EXPECT_LT((predicted.linear() - integrated.linear()).cwiseAbs().maxCoeff(), 1e-9) << dt;
+  }
+  const Eigen::Isometry3d quarter =
+      hx::lookup::predict_pose(Eigen::Isometry3d::Identity(), Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, M_PI), 0.5);
+  EXPECT_LT((quarter * Eigen::Vector3d(1, 0, 0) - Eigen::Vector3d(0, 1, 0)).norm(), 1e-12);
+}
+
 TEST(FrameHistory, FindsTheLast32FramesOnly) {
   FrameHistory history;
-  for (uint64_t seq = 1; seq <= 100; ++seq) history.add(PublishedFrame{seq, static_cast<int64_t>(seq) * kMs});
+  for (uint64_t seq = 1; seq <= 100; ++seq) {
+    PublishedFrame frame;
+    frame.seq = seq;
+    frame.stamp_ns = static_cast<int64_t>(seq) * kMs;
+    history.add(frame);
+  }
   for (uint64_t seq = 69; seq <= 100; ++seq) {
     ASSERT_NE(history.find(seq), nullptr) << seq;
     EXPECT_EQ(history.find(seq)->stamp_ns, static_cast<int64_t>(seq) * kMs);

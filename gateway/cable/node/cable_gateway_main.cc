@@ -31,9 +31,12 @@
 #include <array>
 #include <chrono>
 #include <condition_variable>
+#include <filesystem>
 
 #include "cable_messages.h"
 #include "hx/cable_gateway/cable_gateway.h"
+#include "hx/cable_gateway/hand_trajectory.h"
+#include "hx/cable_gateway/sim_driver.h"
 #include "hx/core/component.h"
 #include "hx/core/msg_eigen.h"
 
@@ -52,21 +55,35 @@ class CableGatewayNode final : public hx::Component {
   struct Options {
     std::string config_file = std::string(HX_CONFIG_DIR) + "/cable/gateway.yaml";
     std::string mode = "hybrid";
+    std::string trajectory_file;
   };
   struct Config {
     gw::GatewayConfig gateway;
     gw::ControlMode mode;
     std::string config_file;
+    std::string trajectory_file;
   };
   static void add_options(CLI::App& app, Options& o) {
     app.add_option("--config", o.config_file, "Gateway configuration (YAML)")->capture_default_str();
     app.add_option("--mode", o.mode, "Inner loop: hybrid (the paper's position/force) or position_only")
         ->capture_default_str()
         ->check(CLI::IsMember({"hybrid", "position_only"}));
+    app.add_option("--trajectory", o.trajectory_file,
+                   "Sim driver: the simulated hand's trajectory from this YAML file (a sim.hand.trajectory mapping, "
+                   "e.g. config/cable/trajectories/reach_book.yaml) instead of the config's")
+        ->check(CLI::ExistingFile);
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
     Config c{gw::load_gateway_config(o.config_file),
-             o.mode == "position_only" ? gw::ControlMode::position_only : gw::ControlMode::hybrid, o.config_file};
+             o.mode == "position_only" ? gw::ControlMode::position_only : gw::ControlMode::hybrid, o.config_file,
+             o.trajectory_file};
+    if (!c.trajectory_file.empty()) {
+      if (c.gateway.driver_name != "sim")
+        throw hx::ConfigError("--trajectory " + c.trajectory_file + ": only the sim driver has a simulated hand (" +
+                              o.config_file + " names driver '" + c.gateway.driver_name + "')");
+      const std::string dir = std::filesystem::path(c.trajectory_file).parent_path().string();
+      gw::load_hand_trajectory(hx::load_config(c.trajectory_file), dir.empty() ? "." : dir);  // errors now, named
+    }
     node.rate_hz = c.gateway.cycle_rate_hz;
     return c;
   }
@@ -182,6 +199,11 @@ class CableGatewayNode final : public hx::Component {
 
  private:
   static std::unique_ptr<gw::CableDriver> make_driver(const Config& config) {
+    if (!config.trajectory_file.empty()) {
+      const std::string dir = std::filesystem::path(config.trajectory_file).parent_path().string();
+      return std::make_unique<gw::SimCableDriver>(
+          config.gateway.platform, gw::load_hand_trajectory(hx::load_config(config.trajectory_file), dir.empty() ? "." : dir));
+    }
     std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.gateway.driver_name, config.gateway.platform);
     if (!driver)
       throw hx::ConfigError(config.config_file + ": unknown driver '" + config.gateway.driver_name + "' (known: sim)");
@@ -230,7 +252,7 @@ class CableGatewayNode final : public hx::Component {
   void publish_truth(int64_t stamp_ns) {
     const gw::SimDiagnostics& d = *gateway_.driver().ground_truth();
     truth_.sim_time_s(d.sim_time_s);
-    to_pose(d.hand_pose, truth_.world_from_hand());
+    to_pose(d.hand_pose, truth_.platform_from_hand());
     truth_.hand_grasp_radius_m(d.hand_pose.grasp_radius_m);
     hx::to_msg(d.hand_velocity_mps, truth_.hand_velocity());
     to_pose(d.reference.pose, truth_.reference_pose());

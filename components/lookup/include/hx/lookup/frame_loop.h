@@ -39,6 +39,20 @@ class FrameSchedule {
   int64_t next_ns_ = 0;
 };
 
+/// `parent_from_child` `dt_s` later, moving at a constant linear velocity
+/// `v` (of the child's origin) and angular velocity `w` (rad/s), both in the
+/// parent's frame: p + v dt, exp([w] dt) R. The lookup predicts the
+/// platform's effector pose to when its glove command is in effect
+/// (pose_prediction_ms, docs/frames.md).
+inline Eigen::Isometry3d predict_pose(const Eigen::Isometry3d& parent_from_child, const Eigen::Vector3d& v,
+                                      const Eigen::Vector3d& w, double dt_s) {
+  Eigen::Isometry3d out = parent_from_child;
+  out.translation() += v * dt_s;
+  const double angle = w.norm() * dt_s;
+  if (angle != 0.0) out.linear() = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix() * parent_from_child.linear();
+  return out;
+}
+
 /// A frame as published: what a hit echoing its seq is interpreted against.
 struct PublishedFrame {
   uint64_t seq = 0;
@@ -46,6 +60,7 @@ struct PublishedFrame {
   uint64_t glove_state_seq = 0;
   CurveFrames world_from_curve;
   std::array<Eigen::Vector3d, hand::kFingerCount> fingertip_world;
+  int64_t effector_stamp_ns = 0;  ///< the estimate that placed the hand (0: fixed_hand_pose)
 };
 
 /// The last 32 frames by seq (no allocation).

@@ -1,0 +1,36 @@
+# Glove on the platform: one hand, one world, both devices rendering the
+# same scene (docs/frames.md). Run it with
+#   deploy/run-lab --deployment config/deploy/glove_on_platform.yaml
+# (or, built: build/bin/hx launch config/deploy/glove_on_platform.yaml --status-every 5).
+#
+# The simulated user's hand hangs in the platform (CMU-free scripted reach:
+# config/cable/trajectories/reach_book.yaml): it lowers onto the paper-scale
+# book, where the scene's god object holds it; the lookup service places the
+# glove's hand model where the platform's forward kinematics put the
+# effector (world_from_platform * platform_from_effector * effector_from_palm,
+# hx/frames/static from hx_frames, predicted 17 ms ahead), so the fingers the
+# simulated wearer closes stop at the book's surface in world coordinates.
+name: glove_on_platform
+working_directory: ../..
+description: the glove on the platform's exoskeleton, one simulated hand, the paper-scale scene
+nodes:
+  - name: frames
+    command: hx_frames
+    args: [--name, frames]                   # config/frames.yaml
+  - name: scene_service                      # loads the scene first (about 2 s)
+    command: hx_scene_service
+    args: [--name, scene_service]
+  - name: tension_solver
+    command: hx_tension_solver
+    args: [--name, tension_solver]
+  - name: lookup_service
+    command: hx_lookup_service
+    args: [--name, lookup_service, --config, config/glove/lookup_paper_scale.yaml, --platform-pose]
+  - name: cable_gateway                      # after the scene: the hand reaches the book at t = 2..4 s
+    command: hx_cable_gateway
+    args: [--name, cable_gateway, --trajectory, config/cable/trajectories/reach_book.yaml]
+    start_delay_s: 3.0
+  - name: dexmo_gateway                      # the wearer closes the fingers once the hand is on the book
+    command: hx_dexmo_gateway
+    args: [--name, dexmo_gateway]
+    start_delay_s: 8.0
