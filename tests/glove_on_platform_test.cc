@@ -36,6 +36,7 @@
 #include "hx/glovePubSubTypes.h"
 #include "hx/hand/forward_kinematics.h"
 #include "hx/lookupPubSubTypes.h"
+#include "hx/scenePubSubTypes.h"
 #include "support/child_process.h"
 
 namespace hx::test {
@@ -202,6 +203,241 @@ TEST(GloveOnPlatform, PosePredictionBringsTheMovingFingertipsCloserToTheTrueHand
   const double ratio = percentile(predicted.over_hold_mm, 0.5) / percentile(plain.over_hold_mm, 0.5);
   std::printf("[glove_on_platform] over the hold, p50 with / without prediction: %.2f\n", ratio);
   EXPECT_LT(ratio, 0.8) << "the prediction must bring the fingertips closer over the time each command holds";
+}
+
+// ---------------------------------------------------------------------------
+// config/deploy/glove_on_platform.yaml itself (hx launch, domain 118): the
+// platform lowers the simulated hand onto the paper-scale book and the scene
+// holds it there (pressing: in contact, penetration <= 1 mm); the simulated
+// wearer closes the fingers on the same book and they hold their contact
+// (every finger engaged); then each loop is killed in turn (safety). The
+// fingertips' height over the scene file's book (top at z = 0, 0.24 x 0.17 m
+// turned 10 deg), from the true hand (hx/cable/sim_truth) and the bends the
+// glove reports, is printed, not yet asserted: they stop 10-30 mm below the
+// mesh book's top (docs/frames.md, issue 14 open).
+
+constexpr int kLabDomain = 118;
+
+struct GloveSample {
+  int64_t stamp_ns;
+  hx::GloveState state;
+};
+struct CableSample {
+  int64_t stamp_ns;
+  hx::CableState state;
+};
+
+/// The fingertip's height over the book's top (m), or NaN when it is not above the book.
+double height_over_book(const Eigen::Vector3d& tip) {
+  const Eigen::Vector2d local = Eigen::Rotation2Dd(-10.0 * M_PI / 180.0) * tip.head<2>();
+  if (std::fabs(local.x()) > 0.12 || std::fabs(local.y()) > 0.085) return std::nan("");
+  return tip.z();
+}
+
+std::map<std::string, YAML::Node> lab_status() {
+  int code = -1;
+  const std::string out = run_capture("HX_DOMAIN=" + std::to_string(kLabDomain) + " " + binary_dir() +
+                                          "/hx status --json --timeout 2.5 2>/dev/null",
+                                      &code);
+  std::map<std::string, YAML::Node> by_name;
+  if (code != 0) return by_name;
+  const YAML::Node all = YAML::Load(out);
+  for (std::size_t i = 0; i < all.size(); ++i) by_name[all[i]["component"].as<std::string>()] = all[i];
+  return by_name;
+}
+
+TEST(GloveOnPlatform, OnTheBookThePlatformHoldsTheHandTheFingersEngageAndEachLoopFailsAlone) {
+  const std::string dir = scratch_dir("glove_on_platform_lab");
+  YAML::Node lab = YAML::LoadFile(source_dir() + "/config/deploy/glove_on_platform.yaml");
+  lab["working_directory"] = source_dir();
+  YAML::Emitter emitted;
+  emitted << lab;
+  const std::string lab_file = dir + "/glove_on_platform.yaml";
+  std::ofstream(lab_file) << emitted.c_str() << "\n";
+
+  Participant participant(ParticipantOptions{kLabDomain, "", "hx_loopback", "glove_on_platform_lab_test"});
+  Wakeup wakeup;
+  Reader<hx::GloveStatePubSubType> glove_in(participant, "hx/glove/state", "control_slow", &wakeup);
+  Reader<hx::GloveCommandPubSubType> glove_commands_in(participant, "hx/glove/command", "control_slow", &wakeup);
+  Reader<hx::CableStatePubSubType> cable_in(participant, "hx/cable/state", "control_fast", &wakeup);
+  Reader<hx::CableCommandPubSubType> cable_commands_in(participant, "hx/cable/command", "control_fast", &wakeup);
+  Reader<hx::CableSimTruthPubSubType> truth_in(participant, "hx/cable/sim_truth", "control_fast", &wakeup);
+  Reader<hx::EffectorContactPubSubType> contact_in(participant, "hx/scene/effector_contact", "control_fast", &wakeup);
+  ChildProcess launch("hx", {"launch", lab_file}, kLabDomain, dir + "/launch.log");
+
+  std::vector<GloveSample> glove;
+  std::vector<CableSample> cable;
+  std::vector<Truth> truth;
+  std::vector<hx::EffectorContact> contacts;
+  std::vector<hx::GloveCommand> glove_commands;
+  std::vector<int64_t> glove_command_ns, cable_command_ns, contact_ns;  // arrivals, realtime
+  hx::GloveState gs;
+  hx::GloveCommand gc;
+  hx::CableState cs;
+  hx::CableCommand cc;
+  hx::CableSimTruth ts;
+  hx::EffectorContact ec;
+  auto record_for = [&](double seconds) {
+    const int64_t end = hx::monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
+    while (hx::monotonic_ns() < end) {
+      wakeup.wait_for(std::chrono::milliseconds(1));
+      const int64_t now = hx::realtime_ns();
+      while (glove_in.take_next(gs)) glove.push_back({gs.header().stamp_ns(), gs});
+      while (glove_commands_in.take_next(gc)) {
+        glove_commands.push_back(gc);
+        glove_command_ns.push_back(now);
+      }
+      while (cable_in.take_next(cs)) cable.push_back({cs.header().stamp_ns(), cs});
+      while (cable_commands_in.take_next(cc)) cable_command_ns.push_back(now);
+      while (truth_in.take_next(ts))
+        truth.push_back({ts.header().stamp_ns(), hx::to_isometry(ts.platform_from_hand()), 0.0});
+      while (contact_in.take_next(ec)) {
+        contacts.push_back(ec);
+        contact_ns.push_back(now);
+      }
+    }
+  };
+  // The hand is on the book by 6 s; the wearer starts closing at 8 s.
+  record_for(20.0);
+  const int64_t window_start = hx::realtime_ns() - 5'000'000'000;
+  ASSERT_GT(glove.size(), 600u) << read_file(dir + "/launch.log");  // 100 Hz from 8 s on
+  ASSERT_GT(truth.size(), 10000u) << read_file(dir + "/launch.log");
+
+  // Static and pressing, the last 5 s.
+  const FrameTree tree = load_frame_tree_file(source_dir() + "/config/frames.yaml");
+  const Eigen::Isometry3d world_from_platform = tree.get(frames::kWorld, frames::kPlatform);
+  const Eigen::Isometry3d effector_from_palm = tree.get(frames::kEffector, frames::kPalm);
+  const hand::HandModel model = hand::load_hand_model_file(source_dir() + "/config/hand/right.yaml");
+  hand::HandData data(model);
+  std::array<double, kFingers> lo, hi, sum;
+  lo.fill(1e9);
+  hi.fill(-1e9);
+  sum.fill(0.0);
+  std::size_t n = 0, ti = 0, off_book = 0;
+  for (const GloveSample& g : glove) {
+    if (g.stamp_ns < window_start) continue;
+    while (ti + 1 < truth.size() && truth[ti + 1].stamp_ns <= g.stamp_ns) ++ti;
+    hand::GloveParameters p;
+    for (int f = 0; f < kFingers; ++f) {
+      const auto fs = static_cast<std::size_t>(f);
+      p.bend[fs] = g.state.fingers()[fs].bend();
+      p.abduction[fs] = g.state.fingers()[fs].abduction();
+    }
+    p.abduction[0] = g.state.thumb_cmc_abduction();
+    p.thumb_cmc_flex = g.state.thumb_cmc_flexion();
+    hand::forward_kinematics(model, world_from_platform * truth[ti].platform_from_hand * effector_from_palm, p, data);
+    for (int f = 0; f < kFingers; ++f) {
+      const auto fs = static_cast<std::size_t>(f);
+      const double h = height_over_book(data.fingertip_world[fs]);
+      if (std::isnan(h)) {
+        ++off_book;
+        continue;
+      }
+      lo[fs] = std::min(lo[fs], h);
+      hi[fs] = std::max(hi[fs], h);
+      sum[fs] += h;
+    }
+    ++n;
+  }
+  ASSERT_GT(n, 300u);
+  std::printf("[glove_on_platform] %zu fingertip samples off the book's footprint\n", off_book);
+  for (int f = 0; f < kFingers; ++f) {
+    const auto fs = static_cast<std::size_t>(f);
+    std::printf("[glove_on_platform] %-6s fingertip over the book: %+.3f mm (true hand, world), p2p %.4f mm over 5 s "
+                "(measured, not yet asserted)\n",
+                hand::finger_name(f), sum[fs] / static_cast<double>(n) * 1e3, (hi[fs] - lo[fs]) * 1e3);
+  }
+  // The fingers hold their contact: every command of the last 5 s engages all five.
+  std::size_t engaged_commands = 0, recent_commands = 0;
+  for (std::size_t i = 0; i < glove_commands.size(); ++i) {
+    if (glove_command_ns[i] < window_start) continue;
+    ++recent_commands;
+    bool all = true;
+    for (const auto& finger : glove_commands[i].fingers()) all = all && finger.enabled() && finger.stiffness() > 0.0;
+    engaged_commands += all ? 1 : 0;
+  }
+  std::printf("[glove_on_platform] the fingers: %zu of %zu glove commands of the last 5 s engage all five\n",
+              engaged_commands, recent_commands);
+  EXPECT_GT(recent_commands, 120u);
+  EXPECT_EQ(engaged_commands, recent_commands);
+  double penetration_max = 0.0;
+  std::size_t in_contact = 0, recent = 0;
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    if (contact_ns[i] < window_start) continue;
+    ++recent;
+    in_contact += contacts[i].in_contact() ? 1 : 0;
+    penetration_max = std::max(penetration_max, contacts[i].penetration_m());
+  }
+  std::printf("[glove_on_platform] the platform on the book: %zu of %zu contact reports in contact, penetration at "
+              "most %.3f mm\n",
+              in_contact, recent, penetration_max * 1e3);
+  EXPECT_GT(recent, 300u);
+  EXPECT_EQ(in_contact, recent);
+  EXPECT_LE(penetration_max, 0.001);
+
+  // Safety 1: kill -9 the lookup service. The glove goes safe within its
+  // 100 ms command timeout and a 10 ms period; the platform goes on.
+  auto status = lab_status();
+  ASSERT_TRUE(status.count("lookup_service")) << read_file(dir + "/launch.log");
+  const std::size_t glove_before = glove.size(), contacts_before = contacts.size(),
+                    cable_commands_before = cable_command_ns.size();
+  const int64_t lookup_killed_ns = hx::realtime_ns();
+  kill(status["lookup_service"]["pid"].as<pid_t>(), SIGKILL);
+  record_for(1.0);
+  // The last command of the killed lookup (the supervisor starts another after 0.1 s).
+  int64_t last_glove_command = 0;
+  for (const int64_t t : glove_command_ns)
+    if (t <= lookup_killed_ns + 5'000'000) last_glove_command = t;
+  double glove_safe_ms = std::nan("");
+  for (std::size_t i = glove_before; i < glove.size(); ++i) {
+    bool zero = true;
+    for (const auto& finger : glove[i].state.fingers()) zero = zero && finger.applied_stiffness() == 0.0;
+    if (zero && glove[i].stamp_ns > last_glove_command - 20'000'000) {
+      glove_safe_ms = (glove[i].stamp_ns - last_glove_command) * 1e-6;
+      break;
+    }
+  }
+  const std::size_t contacts_after = contacts.size() - contacts_before;
+  const std::size_t cable_commands_after = cable_command_ns.size() - cable_commands_before;
+  std::printf("[glove_on_platform] lookup killed: glove at stiffness 0 %.1f ms after its last command; meanwhile %zu "
+              "contact reports and %zu cable commands in 1 s\n",
+              glove_safe_ms, contacts_after, cable_commands_after);
+  EXPECT_LE(glove_safe_ms, 100.0 + 10.0 + 15.0);
+  EXPECT_GT(contacts_after, 50u) << "the platform goes on rendering the book";
+  EXPECT_GT(cable_commands_after, 500u);
+
+  // The supervisor restarts the lookup; then kill -9 the solver: the platform
+  // goes safe (Tmin), the glove goes on.
+  record_for(3.0);
+  status = lab_status();
+  ASSERT_TRUE(status.count("tension_solver")) << read_file(dir + "/launch.log");
+  const std::size_t cable_before = cable.size(), glove_commands_before = glove_command_ns.size();
+  const int64_t solver_killed_ns = hx::realtime_ns();
+  kill(status["tension_solver"]["pid"].as<pid_t>(), SIGKILL);
+  record_for(1.0);
+  int64_t last_cable_command = 0;
+  for (const int64_t t : cable_command_ns)
+    if (t <= solver_killed_ns + 2'000'000) last_cable_command = t;
+  double cable_safe_ms = std::nan("");
+  for (std::size_t i = cable_before; i < cable.size(); ++i) {
+    bool at_min = cable[i].stamp_ns > last_cable_command;
+    for (double t : cable[i].state.commanded_n()) at_min = at_min && std::fabs(t - 1.0) < 1e-6;
+    if (at_min) {
+      cable_safe_ms = (cable[i].stamp_ns - last_cable_command) * 1e-6;
+      break;
+    }
+  }
+  bool glove_safe_after = false;
+  for (std::size_t i = glove.size() - 10; i < glove.size(); ++i) glove_safe_after = glove_safe_after || glove[i].state.safe_state();
+  const std::size_t glove_commands_after = glove_command_ns.size() - glove_commands_before;
+  std::printf("[glove_on_platform] solver killed: cable units at Tmin %.1f ms after their last command; meanwhile %zu "
+              "glove commands in 1 s\n",
+              cable_safe_ms, glove_commands_after);
+  EXPECT_LE(cable_safe_ms, 5.0 + 7.0 + 5.0) << "command timeout 5 ms + 7 ms ramp";
+  EXPECT_GT(glove_commands_after, 20u) << "the glove goes on";
+  EXPECT_FALSE(glove_safe_after);
+  launch.signal(SIGINT);
+  EXPECT_EQ(launch.wait(std::chrono::seconds(20)), 0) << read_file(dir + "/launch.log");
 }
 
 }  // namespace
