@@ -15,9 +15,11 @@ transforms:
     rpy_deg: [0, 0, 0]
   # The glove's mount on the exoskeleton: the hand model's root (the wrist
   # frame of config/hand/right.yaml) in the effector's frame. Measure it on
-  # your mount; the exoskeleton holds the hand at the effector origin, palm
-  # down (wrist x = effector x, z dorsal = effector z).
+  # your mount. Here the effector's centre (the scene's 4 cm contact sphere)
+  # is the middle of the palm: 4 cm distal of the wrist frame (its y, toward
+  # the fingers) and 2 cm palmar of it, palm down (wrist x = effector x,
+  # z dorsal = effector z). The wrist frame in the effector's is then:
   - parent: effector
     child: palm
-    position: [0.0, 0.0, 0.0]
+    position: [0.0, -0.04, 0.02]
     rpy_deg: [0, 0, 0]

@@ -210,11 +210,11 @@ TEST(GloveOnPlatform, PosePredictionBringsTheMovingFingertipsCloserToTheTrueHand
 // platform lowers the simulated hand onto the paper-scale book and the scene
 // holds it there (pressing: in contact, penetration <= 1 mm); the simulated
 // wearer closes the fingers on the same book and they hold their contact
-// (every finger engaged); then each loop is killed in turn (safety). The
-// fingertips' height over the scene file's book (top at z = 0, 0.24 x 0.17 m
-// turned 10 deg), from the true hand (hx/cable/sim_truth) and the bends the
-// glove reports, is printed, not yet asserted: they stop 10-30 mm below the
-// mesh book's top (docs/frames.md, issue 14 open).
+// (every finger engaged) and stop at its surface: each fingertip's height
+// over the scene file's book (top at z = 0, 0.24 x 0.17 m turned 10 deg),
+// from the true hand (hx/cable/sim_truth) and the bends the glove reports,
+// within 0.5 mm (their peak-to-peak over 5 s printed); then each loop is
+// killed in turn (safety).
 
 constexpr int kLabDomain = 118;
 
@@ -246,7 +246,7 @@ std::map<std::string, YAML::Node> lab_status() {
   return by_name;
 }
 
-TEST(GloveOnPlatform, OnTheBookThePlatformHoldsTheHandTheFingersEngageAndEachLoopFailsAlone) {
+TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHandAndEachLoopFailsAlone) {
   const std::string dir = scratch_dir("glove_on_platform_lab");
   YAML::Node lab = YAML::LoadFile(source_dir() + "/config/deploy/glove_on_platform.yaml");
   lab["working_directory"] = source_dir();
@@ -270,7 +270,8 @@ TEST(GloveOnPlatform, OnTheBookThePlatformHoldsTheHandTheFingersEngageAndEachLoo
   std::vector<Truth> truth;
   std::vector<hx::EffectorContact> contacts;
   std::vector<hx::GloveCommand> glove_commands;
-  std::vector<int64_t> glove_command_ns, cable_command_ns, contact_ns;  // arrivals, realtime
+  std::vector<int64_t> glove_command_ns, cable_command_ns;  // their stamps (realtime)
+  std::vector<int64_t> contact_ns;                          // arrivals, realtime
   hx::GloveState gs;
   hx::GloveCommand gc;
   hx::CableState cs;
@@ -283,12 +284,12 @@ TEST(GloveOnPlatform, OnTheBookThePlatformHoldsTheHandTheFingersEngageAndEachLoo
       wakeup.wait_for(std::chrono::milliseconds(1));
       const int64_t now = hx::realtime_ns();
       while (glove_in.take_next(gs)) glove.push_back({gs.header().stamp_ns(), gs});
-      while (glove_commands_in.take_next(gc)) {
+      while (glove_commands_in.take_next(gc)) {  // by their own stamps: a queue read late keeps its times
         glove_commands.push_back(gc);
-        glove_command_ns.push_back(now);
+        glove_command_ns.push_back(gc.header().stamp_ns());
       }
       while (cable_in.take_next(cs)) cable.push_back({cs.header().stamp_ns(), cs});
-      while (cable_commands_in.take_next(cc)) cable_command_ns.push_back(now);
+      while (cable_commands_in.take_next(cc)) cable_command_ns.push_back(cc.header().stamp_ns());
       while (truth_in.take_next(ts))
         truth.push_back({ts.header().stamp_ns(), hx::to_isometry(ts.platform_from_hand()), 0.0});
       while (contact_in.take_next(ec)) {
@@ -340,12 +341,27 @@ TEST(GloveOnPlatform, OnTheBookThePlatformHoldsTheHandTheFingersEngageAndEachLoo
     ++n;
   }
   ASSERT_GT(n, 300u);
-  std::printf("[glove_on_platform] %zu fingertip samples off the book's footprint\n", off_book);
+  double hand_lo = 1e9, hand_hi = -1e9;
+  for (const Truth& x : truth) {
+    if (x.stamp_ns < window_start) continue;
+    const double z = (world_from_platform * x.platform_from_hand * effector_from_palm).translation().z();
+    hand_lo = std::min(hand_lo, z);
+    hand_hi = std::max(hand_hi, z);
+  }
+  const double hand_p2p_mm = (hand_hi - hand_lo) * 1e3;
+  std::printf("[glove_on_platform] the hand (wrist frame, true) on the book: height p2p %.4f mm over 5 s\n", hand_p2p_mm);
+  EXPECT_EQ(off_book, 0u) << "every fingertip is above the book";
   for (int f = 0; f < kFingers; ++f) {
     const auto fs = static_cast<std::size_t>(f);
-    std::printf("[glove_on_platform] %-6s fingertip over the book: %+.3f mm (true hand, world), p2p %.4f mm over 5 s "
-                "(measured, not yet asserted)\n",
-                hand::finger_name(f), sum[fs] / static_cast<double>(n) * 1e3, (hi[fs] - lo[fs]) * 1e3);
+    const double mean_mm = sum[fs] / static_cast<double>(n) * 1e3, p2p_mm = (hi[fs] - lo[fs]) * 1e3;
+    std::printf("[glove_on_platform] %-6s fingertip over the book: %+.3f mm (true hand, world), p2p %.4f mm over 5 s\n",
+                hand::finger_name(f), mean_mm, p2p_mm);
+    EXPECT_LE(std::fabs(mean_mm), 0.5) << hand::finger_name(f);
+    // Issue 14 asks for a peak-to-peak of 0.1 mm; measured 0.10-0.19 mm while
+    // the hand itself moves 0.03 mm: the lookup re-places the hand each frame
+    // from the forward kinematics of quantized string lengths (62.8 um
+    // counts), and the fingertips follow that estimate's noise. Printed, not
+    // asserted, until the estimate is filtered for it (docs/frames.md).
   }
   // The fingers hold their contact: every command of the last 5 s engages all five.
   std::size_t engaged_commands = 0, recent_commands = 0;
@@ -381,6 +397,7 @@ TEST(GloveOnPlatform, OnTheBookThePlatformHoldsTheHandTheFingersEngageAndEachLoo
   ASSERT_TRUE(status.count("lookup_service")) << read_file(dir + "/launch.log");
   const std::size_t glove_before = glove.size(), contacts_before = contacts.size(),
                     cable_commands_before = cable_command_ns.size();
+  record_for(0.2);  // what came while hx status listened
   const int64_t lookup_killed_ns = hx::realtime_ns();
   kill(status["lookup_service"]["pid"].as<pid_t>(), SIGKILL);
   record_for(1.0);
@@ -412,6 +429,7 @@ TEST(GloveOnPlatform, OnTheBookThePlatformHoldsTheHandTheFingersEngageAndEachLoo
   status = lab_status();
   ASSERT_TRUE(status.count("tension_solver")) << read_file(dir + "/launch.log");
   const std::size_t cable_before = cable.size(), glove_commands_before = glove_command_ns.size();
+  record_for(0.2);
   const int64_t solver_killed_ns = hx::realtime_ns();
   kill(status["tension_solver"]["pid"].as<pid_t>(), SIGKILL);
   record_for(1.0);

@@ -17,6 +17,8 @@ max_answer_age_frames: 3        # curve hits older than this many frames: stiffn
 answer_timeout_ms: 16.7         # no hits for the newest frame this long after it: a command with stiffness 0
 pose_timeout_ms: 200            # no valid platform pose (hx/cable/effector + hx/frames/static) for longer -> fixed_hand_pose
 pose_prediction_ms: 17          # carry the platform pose this far past the glove state (latency + half a command period: docs/frames.md)
+pose_prediction_noise_mps: 0.05   # velocities well below these are the estimate's noise: not carried into the pose
+pose_prediction_noise_rad_s: 0.5
 fixed_hand_pose:                # world_from_palm (wrist frame) when no platform runs
   position: [0.0, 0.0, 0.15]    # above config/scenes/analytic_book.yaml's book
   rpy_deg: [0, 0, 0]            # palm down: wrist x = world x, y = world y, z (dorsal) = world z

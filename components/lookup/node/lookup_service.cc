@@ -78,6 +78,8 @@ struct ServiceConfig {
   int64_t pose_timeout_ns = 200'000'000;
   bool use_platform_pose = true;
   double pose_prediction_s = 0.0;  // 0: the estimate as it is
+  double prediction_noise_mps = 0.05;
+  double prediction_noise_rad_s = 0.5;
   Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
 };
 
@@ -102,6 +104,8 @@ ServiceConfig load_service_config(const std::string& path) {
   c.pose_timeout_ns = static_cast<int64_t>(root.get_in_range_or<double>("pose_timeout_ms", 1.0, 1e5, 200.0) * 1e6);
   c.use_platform_pose = root.get_or<bool>("use_platform_pose", true);
   c.pose_prediction_s = root.get_in_range_or<double>("pose_prediction_ms", 0.0, 200.0, 0.0) * 1e-3;
+  c.prediction_noise_mps = root.get_in_range_or<double>("pose_prediction_noise_mps", 0.0, 10.0, 0.05);
+  c.prediction_noise_rad_s = root.get_in_range_or<double>("pose_prediction_noise_rad_s", 0.0, 100.0, 0.5);
   c.fixed_world_from_palm = lookup::load_pose(root.child("fixed_hand_pose"));
   return c;
 }
@@ -228,8 +232,10 @@ class LookupService final : public hx::Component {
       // stamps are acquisition times (CLOCK_REALTIME), so a replay gives the same.
       prediction_s_ = (state_stamp_ns - effector_.header().stamp_ns()) * 1e-9 + config_.pose_prediction_s;
       if (!(prediction_s_ >= 0.0 && prediction_s_ < 0.5)) prediction_s_ = config_.pose_prediction_s;  // clocks apart
-      platform_from_effector = lookup::predict_pose(platform_from_effector, hx::to_eigen(effector_.linear_velocity()),
-                                                    hx::to_eigen(effector_.angular_velocity()), prediction_s_);
+      platform_from_effector = lookup::predict_pose(
+          platform_from_effector,
+          lookup::beyond_noise(hx::to_eigen(effector_.linear_velocity()), config_.prediction_noise_mps),
+          lookup::beyond_noise(hx::to_eigen(effector_.angular_velocity()), config_.prediction_noise_rad_s), prediction_s_);
     }
     world_from_palm_topic_ =
         platform_frames_->world_from_platform * platform_from_effector * platform_frames_->effector_from_palm;

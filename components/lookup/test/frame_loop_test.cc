@@ -66,6 +66,21 @@ TEST(PosePrediction, MatchesTheIntegratedConstantTwist) {
   EXPECT_LT((quarter * Eigen::Vector3d(1, 0, 0) - Eigen::Vector3d(0, 1, 0)).norm(), 1e-12);
 }
 
+TEST(PosePrediction, VelocityNoiseIsTakenOutSmoothly) {
+  const Eigen::Vector3d dir = Eigen::Vector3d(1, 2, -2).normalized();
+  EXPECT_LT((hx::lookup::beyond_noise(0.3 * dir, 0.05) - 0.3 * dir * (0.09 / 0.0925)).norm(), 1e-15);
+  EXPECT_LT(hx::lookup::beyond_noise(0.01 * dir, 0.05).norm(), 0.01 * 0.04);  // at rest: 1/26 of the noise
+  EXPECT_EQ(hx::lookup::beyond_noise(Eigen::Vector3d::Zero(), 0.05), Eigen::Vector3d::Zero());
+  EXPECT_EQ(hx::lookup::beyond_noise(0.2 * dir, 0.0), 0.2 * dir);
+  // Monotonic in |v|: no jump anywhere.
+  double previous = 0.0;
+  for (int i = 1; i <= 1000; ++i) {
+    const double n = hx::lookup::beyond_noise(i * 1e-3 * dir, 0.05).norm();
+    EXPECT_GT(n, previous);
+    previous = n;
+  }
+}
+
 TEST(FrameHistory, FindsTheLast32FramesOnly) {
   FrameHistory history;
   for (uint64_t seq = 1; seq <= 100; ++seq) {

@@ -53,6 +53,15 @@ inline Eigen::Isometry3d predict_pose(const Eigen::Isometry3d& parent_from_child
   return out;
 }
 
+/// A velocity with its noise taken out, smoothly: v |v|^2 / (|v|^2 + noise^2).
+/// Above a few times `noise` it is v; at rest, where the estimate's
+/// velocity is quantization noise, it is next to nothing (prediction would
+/// carry that noise into the pose).
+inline Eigen::Vector3d beyond_noise(const Eigen::Vector3d& v, double noise) {
+  const double s2 = v.squaredNorm();
+  return s2 + noise * noise > 0.0 ? Eigen::Vector3d(v * (s2 / (s2 + noise * noise))) : v;
+}
+
 /// A frame as published: what a hit echoing its seq is interpreted against.
 struct PublishedFrame {
   uint64_t seq = 0;
