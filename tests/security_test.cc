@@ -20,6 +20,8 @@
 #include <fstream>
 #include <memory>
 #include <regex>
+#include <set>
+#include <string>
 
 #include <yaml-cpp/yaml.h>
 
@@ -409,7 +411,18 @@ TEST(Security, TheSimulatedLabRunsSecureFromItsDeploymentFile) {
   // Every component is there and both loops answer their devices, judged
   // against each gateway's own loop rate so that a slow host slows both
   // sides alike. (How fast they answer is bench/security_cost.sh's.)
-  EXPECT_EQ(second.size(), 6u) << read_file(dir + "/launch.log");  // frames, scene, solver, two gateways, lookup
+  // Every component is there: frames, scene, solver, two gateways, lookup.
+  // One hx status may miss one (its participant authenticates with each
+  // node in turn, six of them on two loaded cores): the union of this one and
+  // up to three more.
+  std::set<std::string> seen;
+  auto add_seen = [&seen](const YAML::Node& s) {
+    if (!s.IsSequence()) return;
+    for (std::size_t i = 0; i < s.size(); ++i) seen.insert(s[i]["component"].as<std::string>());
+  };
+  add_seen(second);
+  for (int i = 0; i < 3 && seen.size() < 6; ++i) add_seen(status());
+  EXPECT_EQ(seen.size(), 6u) << read_file(dir + "/launch.log");
   EXPECT_GT(cable_answers, 0.5 * cable_rate) << read_file(dir + "/launch.log");
   // Commands come at 30 Hz against a 100 Hz glove loop: at least half of that share.
   const double glove_rate = status_value(second, "dexmo_gateway", "rate_hz");
