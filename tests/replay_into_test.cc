@@ -172,7 +172,7 @@ class ReplayIntoSolver : public ::testing::Test {
   // records its commands); returns hx replay's exit code.
   static int replay_into(const std::vector<std::string>& solver_args, const std::string& name, YAML::Node& report,
                          std::string& output, const std::string& record_to = "") {
-    std::vector<std::string> args = {"--wrench-budget-us", "20000", "--wrench-timeout-ms", "10000"};
+    std::vector<std::string> args = {"--wrench-budget-us", "100000", "--wrench-timeout-ms", "10000"};
     args.insert(args.end(), solver_args.begin(), solver_args.end());
     return replay_into_node({*dir_, *lab_, name, "hx_tension_solver", args, "tension_solver",
                              "hx/cable/command hx/cable/effector", record_to, "hx/cable/command"},

@@ -90,7 +90,7 @@ struct ReplayOptions {
 //   - stale: the request (and no newer one) is sent after state k, and the
 //     solver answers when its budget expires, for the newest request, as it
 //     did. The solver under test runs with a budget longer than any hop
-//     (--wrench-budget-us 20000) and --wrench-timeout-ms 10000, so that
+//     (--wrench-budget-us 100000) and --wrench-timeout-ms 10000, so that
 //     neither a slow machine nor a paused replay changes what it solves for.
 // The lookup service's hits are guided the same way (always fresh).
 struct GuidedInput {
@@ -1047,7 +1047,7 @@ int run_replay(const ReplayOptions& o) {
     if (differs) {
       std::fprintf(stderr, "hx replay: the outputs differ from the recording%s\n",
                    node_role_name(o.inputs_of) == "tension_solver"
-                       ? " (if that is not expected: is the solver under test run with --wrench-budget-us 20000 "
+                       ? " (if that is not expected: is the solver under test run with --wrench-budget-us 100000 "
                          "--wrench-timeout-ms 10000? docs/recording.md)"
                    : node_role_name(o.inputs_of) == "lookup_service"
                        ? " (if that is not expected: is the lookup under test run with --every-state "
