@@ -10,6 +10,7 @@
 //    effector_from_palm (the frames equal forward kinematics there);
 //  - the effector origin lands at the same world point in both;
 //  - `hx frames --point` maps the same point from the topic;
+//  - an estimate with a non-finite velocity is not used (fixed_hand_pose);
 //  - without an effector pose for pose_timeout_ms the lookup falls back to
 //    fixed_hand_pose; a restarted hx_frames with another tree is followed.
 #include <gtest/gtest.h>
@@ -18,6 +19,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <thread>
 
@@ -59,9 +61,8 @@ std::string frames_yaml(const std::string& world_from_platform, const std::strin
 
 class Lab {
  public:
-  explicit Lab(const std::string& dir)
-      : dir_(dir),
-        participant_(ParticipantOptions{kDomain, "", "hx_loopback", "frames_test"}),
+  Lab()
+      : participant_(ParticipantOptions{kDomain, "", "hx_loopback", "frames_test"}),
         state_out_(participant_, "hx/glove/state", "control_slow", "test_gateway"),
         effector_out_(participant_, "hx/cable/effector", "control_fast", "test_solver"),
         frames_in_(participant_, "hx/lookup/frames", "control_slow", &wakeup_),
@@ -78,13 +79,14 @@ class Lab {
 
   /// Glove states at 100 Hz and, with `platform_from_effector`, effector
   /// estimates beside them, for `seconds`; keeps the last of each answer.
-  void run_for(double seconds, const Eigen::Isometry3d* platform_from_effector) {
+  void run_for(double seconds, const Eigen::Isometry3d* platform_from_effector, double velocity_mps = 0.0) {
     got_frames = got_contact = got_wrench = false;
     const int64_t end = hx::monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
     while (hx::monotonic_ns() < end) {
       state_out_.write(state_);
       if (platform_from_effector) {
         hx::to_msg(*platform_from_effector, effector_.platform_from_effector());
+        effector_.linear_velocity().x(velocity_mps);
         effector_out_.write(effector_);
       }
       wakeup_.wait_for(std::chrono::milliseconds(10));
@@ -110,7 +112,6 @@ class Lab {
   bool got_frames = false, got_contact = false, got_wrench = false;
 
  private:
-  std::string dir_;
   Participant participant_;
   Wakeup wakeup_;
   Writer<hx::GloveStatePubSubType> state_out_;
@@ -181,7 +182,7 @@ TEST(Frames, APlatformPointLandsAtTheSameWorldPointInTheSceneAndTheLookup) {
                      dir + "/scene.log");
   ChildProcess lookup("hx_lookup_service", {"--log-level", "warn"}, kDomain, dir + "/lookup.log");
   const hand::HandModel model = hand::load_hand_model_file(source_dir() + "/config/hand/right.yaml");
-  Lab lab(dir);
+  Lab lab;
 
   // The effector 0.19 m below the platform's centre, turned: 0.06 m above the
   // book in the world, out of contact.
@@ -242,10 +243,17 @@ TEST(Frames, APlatformPointLandsAtTheSameWorldPointInTheSceneAndTheLookup) {
       << "force in the platform's frame " << force_platform.transpose() << ", world up there "
       << up_in_platform.transpose();
 
-  // No effector: after pose_timeout_ms (200 ms) the config's fixed_hand_pose.
-  lab.run_for(1.0, nullptr);
+  // An estimate with a non-finite velocity (carried forward by the 17 ms
+  // prediction) places nothing: after pose_timeout_ms, fixed_hand_pose.
   const Eigen::Isometry3d fixed =
       lookup::load_pose(load_config(source_dir() + "/config/glove/lookup.yaml").child("fixed_hand_pose"));
+  lab.run_for(1.0, &platform_from_effector, std::numeric_limits<double>::quiet_NaN());
+  expect_frames_at(lab.frames, model, lab.state(), fixed, "fixed_hand_pose with a NaN velocity");
+  lab.run_for(0.5, &platform_from_effector);
+  expect_frames_at(lab.frames, model, lab.state(), world_from_effector * effector_from_palm, "a good estimate again");
+
+  // No effector: after pose_timeout_ms (200 ms) the config's fixed_hand_pose.
+  lab.run_for(1.0, nullptr);
   expect_frames_at(lab.frames, model, lab.state(), fixed, "fixed_hand_pose after the effector stopped");
 
   // Another tree, from a restarted owner: both follow.

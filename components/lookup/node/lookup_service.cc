@@ -27,6 +27,7 @@
 //   hx/diagnostics/status ComponentStatus 1 Hz: latency_p50_us / latency_p99_us
 //                         (frame stamp → command), curve_hits_per_s, finger_hits_per_s,
 //                         engaged_fingers, unanswered_frames, pose_from_platform,
+//                         pose_rejected (estimates with a non-finite pose or velocity),
 //                         pose_age_p50_us / pose_age_p99_us (the placing estimate's
 //                         stamp → its frame's hits back)
 //
@@ -167,6 +168,7 @@ class LookupService final : public hx::Component {
         engaged_metric_(node.metric("engaged_fingers")),
         unanswered_metric_(node.metric("unanswered_frames")),
         pose_metric_(node.metric("pose_from_platform")),
+        pose_rejected_metric_(node.metric("pose_rejected")),
         data_(model_) {
     spdlog::info("lookup service: mode {}, hand {} ({}), config {}",
                  config_.lookup.inverse.mode == lookup::GoalMode::intersection ? "intersection" : "god_object",
@@ -237,8 +239,13 @@ class LookupService final : public hx::Component {
           lookup::beyond_noise(hx::to_eigen(effector_.linear_velocity()), config_.prediction_noise_mps),
           lookup::beyond_noise(hx::to_eigen(effector_.angular_velocity()), config_.prediction_noise_rad_s), prediction_s_);
     }
-    world_from_palm_topic_ =
+    const Eigen::Isometry3d world_from_palm =
         platform_frames_->world_from_platform * platform_from_effector * platform_frames_->effector_from_palm;
+    if (!world_from_palm.matrix().allFinite()) {  // a non-finite pose or velocity: not a place for the hand
+      pose_rejected_metric_.store(static_cast<double>(++pose_rejected_), std::memory_order_relaxed);
+      return;
+    }
+    world_from_palm_topic_ = world_from_palm;
     effector_seq_ = effector_.header().seq();
     effector_stamp_ns_ = effector_.header().stamp_ns();
     pose_watchdog_.feed(now_ns);
@@ -376,6 +383,7 @@ class LookupService final : public hx::Component {
   std::atomic<double>& engaged_metric_;
   std::atomic<double>& unanswered_metric_;
   std::atomic<double>& pose_metric_;
+  std::atomic<double>& pose_rejected_metric_;
   lookup::LookupTables tables_;
   hx::LookupTables tables_message_;
   int tables_readers_ = 0;
@@ -385,6 +393,7 @@ class LookupService final : public hx::Component {
   uint64_t effector_seq_ = 0;
   int64_t effector_stamp_ns_ = 0;
   double prediction_s_ = 0.0;
+  uint64_t pose_rejected_ = 0;
   Eigen::Isometry3d world_from_palm_topic_ = Eigen::Isometry3d::Identity();
   lookup::FrameHistory history_;
   lookup::CurveHits hits_;
