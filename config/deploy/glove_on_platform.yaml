@@ -8,8 +8,12 @@
 # book, where the scene's god object holds it; the lookup service places the
 # glove's hand model where the platform's forward kinematics put the
 # effector (world_from_platform * platform_from_effector * effector_from_palm,
-# hx/frames/static from hx_frames, predicted 17 ms ahead), so the fingers the
-# simulated wearer closes stop at the book's surface in world coordinates.
+# hx/frames/static from hx_frames, predicted 17 ms ahead; a resting hand by
+# the mean of its estimates), so the fingers stop at the book's surface in
+# world coordinates. One simulated person: the glove's wearer is the
+# platform's simulated hand (hx_dexmo_gateway --hand-from-platform reads
+# hx/cable/sim_truth) and closes the fingers at the end of its reach, once
+# the hand rests on the book (about 4.4 s after the cable gateway starts).
 name: glove_on_platform
 working_directory: ../..
 description: the glove on the platform's exoskeleton, one simulated hand, the paper-scale scene
@@ -30,7 +34,7 @@ nodes:
     command: hx_cable_gateway
     args: [--name, cable_gateway, --trajectory, config/cable/trajectories/reach_book.yaml]
     start_delay_s: 3.0
-  - name: dexmo_gateway                      # the wearer closes the fingers once the hand is on the book
-    command: hx_dexmo_gateway
-    args: [--name, dexmo_gateway]
-    start_delay_s: 8.0
+  - name: dexmo_gateway                      # one simulated person: the wearer closes the fingers at the
+    command: hx_dexmo_gateway                #   end of the platform hand's reach (hx/cable/sim_truth)
+    args: [--name, dexmo_gateway, --hand-from-platform]
+    start_delay_s: 1.0                       # any time: it waits for the hand

@@ -22,6 +22,9 @@ pose_timeout_ms: 200            # no valid platform pose (hx/cable/effector + hx
 pose_prediction_ms: 17          # carry the platform pose this far past the glove state (latency + half a command period: docs/frames.md)
 pose_prediction_noise_mps: 0.05   # velocities well below these are the estimate's noise: not carried into the pose
 pose_prediction_noise_rad_s: 0.5
+pose_rest_band_mm: 0.3          # a resting hand (each estimate within these of the mean since it came to rest)
+pose_rest_band_mrad: 3.0        #   is placed by that mean over the last pose_rest_window_ms: the fingers do not
+pose_rest_window_ms: 1000       #   follow the estimate's count flips (docs/frames.md); 0: every estimate as it is
 # The sim lab's glove wearer and the platform's mocap user are two simulated
 # people: the glove keeps its own fixed hand pose over the book. With a real
 # glove worn on the platform's exoskeleton, set this to true.

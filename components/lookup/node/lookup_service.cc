@@ -9,7 +9,10 @@
 // pose_prediction_ms > 0: platform_from_effector is first carried forward
 // with the estimate's linear and angular velocity from its stamp to the
 // glove state's stamp plus pose_prediction_ms (when the command the frame
-// gives is in effect at the glove: docs/frames.md).
+// gives is in effect at the glove: docs/frames.md). A resting hand is placed
+// by the mean of its estimates since it came to rest (pose_rest_band_mm /
+// _mrad, pose_rest_window_ms: lookup::PoseRestFilter), so the fingers it
+// stops on a surface do not follow the estimate's count flips.
 //
 // Reads
 //   hx/glove/state        GloveState   control_slow  100 Hz (gateway)
@@ -28,6 +31,7 @@
 //                         (frame stamp → command), curve_hits_per_s, finger_hits_per_s,
 //                         engaged_fingers, unanswered_frames, pose_from_platform,
 //                         pose_rejected (estimates with a non-finite pose or velocity),
+//                         pose_averaged (estimates in the resting hand's mean, 1 moving),
 //                         pose_age_p50_us / pose_age_p99_us (the placing estimate's
 //                         stamp → its frame's hits back)
 //
@@ -81,6 +85,9 @@ struct ServiceConfig {
   double pose_prediction_s = 0.0;  // 0: the estimate as it is
   double prediction_noise_mps = 0.05;
   double prediction_noise_rad_s = 0.5;
+  double rest_band_m = 0.0003;  // pose_rest_*: lookup::PoseRestFilter
+  double rest_band_rad = 0.003;
+  double rest_window_s = 1.0;
   Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
 };
 
@@ -107,6 +114,9 @@ ServiceConfig load_service_config(const std::string& path) {
   c.pose_prediction_s = root.get_in_range_or<double>("pose_prediction_ms", 0.0, 200.0, 0.0) * 1e-3;
   c.prediction_noise_mps = root.get_in_range_or<double>("pose_prediction_noise_mps", 0.0, 10.0, 0.05);
   c.prediction_noise_rad_s = root.get_in_range_or<double>("pose_prediction_noise_rad_s", 0.0, 100.0, 0.5);
+  c.rest_band_m = root.get_in_range_or<double>("pose_rest_band_mm", 0.0, 10.0, 0.3) * 1e-3;
+  c.rest_band_rad = root.get_in_range_or<double>("pose_rest_band_mrad", 0.0, 100.0, 3.0) * 1e-3;
+  c.rest_window_s = root.get_in_range_or<double>("pose_rest_window_ms", 0.0, 2000.0, 1000.0) * 1e-3;
   c.fixed_world_from_palm = lookup::load_pose(root.child("fixed_hand_pose"));
   return c;
 }
@@ -160,7 +170,12 @@ class LookupService final : public hx::Component {
         frames_out_(output(hx::topics::kCurveFrames)),
         command_out_(output(hx::topics::kGloveCommand)),
         answer_timer_(timer([this](int64_t) { on_unanswered(); })),
-        pose_watchdog_(watchdog("pose", config.service.pose_timeout_ns, [this](int64_t) { pose_from_platform_ = false; })),
+        pose_watchdog_(watchdog("pose", config.service.pose_timeout_ns, [this](int64_t) {
+          pose_from_platform_ = false;
+          rest_filter_.reset();
+        })),
+        rest_filter_(config.service.rest_band_m, config.service.rest_band_rad,
+                     static_cast<int>(std::lround(config.service.rest_window_s * config.service.command_rate_hz))),
         latency_(node.histogram("latency")),
         pose_age_(node.histogram("pose_age")),
         hits_rate_metric_(node.metric("curve_hits_per_s")),
@@ -169,6 +184,7 @@ class LookupService final : public hx::Component {
         unanswered_metric_(node.metric("unanswered_frames")),
         pose_metric_(node.metric("pose_from_platform")),
         pose_rejected_metric_(node.metric("pose_rejected")),
+        pose_averaged_metric_(node.metric("pose_averaged")),
         data_(model_) {
     spdlog::info("lookup service: mode {}, hand {} ({}), config {}",
                  config_.lookup.inverse.mode == lookup::GoalMode::intersection ? "intersection" : "god_object",
@@ -227,7 +243,14 @@ class LookupService final : public hx::Component {
   void take_pose(int64_t now_ns, int64_t state_stamp_ns) {
     if (!config_.use_platform_pose || !platform_frames_) return;
     if (!effector_in_->take_newest(effector_) || effector_.status() != hx::KINEMATICS_OK) return;
-    Eigen::Isometry3d platform_from_effector = hx::to_isometry(effector_.platform_from_effector());
+    const Eigen::Isometry3d measured = hx::to_isometry(effector_.platform_from_effector());
+    if (!measured.matrix().allFinite()) {
+      pose_rejected_metric_.store(static_cast<double>(++pose_rejected_), std::memory_order_relaxed);
+      return;
+    }
+    // At rest, the mean of the estimates since it came to rest (their counts flip).
+    Eigen::Isometry3d platform_from_effector = rest_filter_.filter(measured);
+    pose_averaged_metric_.store(static_cast<double>(rest_filter_.averaged()), std::memory_order_relaxed);
     prediction_s_ = 0.0;
     if (config_.pose_prediction_s > 0.0) {
       // From the estimate's stamp to when the command is in effect; both
@@ -369,6 +392,7 @@ class LookupService final : public hx::Component {
   hx::Output<hx::GloveCommandPubSubType>& command_out_;
   hx::Timer& answer_timer_;
   hx::Watchdog& pose_watchdog_;
+  lookup::PoseRestFilter rest_filter_;  // pose_rest_*: a resting hand's estimates averaged
   hx::Input<hx::EffectorStatePubSubType>* effector_in_ = nullptr;
   hx::EffectorState effector_;
   struct PlatformFrames {
@@ -384,6 +408,7 @@ class LookupService final : public hx::Component {
   std::atomic<double>& unanswered_metric_;
   std::atomic<double>& pose_metric_;
   std::atomic<double>& pose_rejected_metric_;
+  std::atomic<double>& pose_averaged_metric_;
   lookup::LookupTables tables_;
   hx::LookupTables tables_message_;
   int tables_readers_ = 0;

@@ -1,8 +1,10 @@
 // The lookup service's frame bookkeeping (hx/lookup/frame_loop.h): the rate
 // limit gives the configured average rate from faster states and restarts
 // after a gap; the history finds the last 32 frames and nothing older; the
-// god-object contact threshold.
+// god-object contact threshold; the platform pose held still at rest.
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "hx/lookup/frame_loop.h"
 
@@ -78,6 +80,66 @@ TEST(PosePrediction, VelocityNoiseIsTakenOutSmoothly) {
     const double n = hx::lookup::beyond_noise(i * 1e-3 * dir, 0.05).norm();
     EXPECT_GT(n, previous);
     previous = n;
+  }
+}
+
+// A hand at rest placed by noisy estimates (fixed seed: +-0.1 mm, +-1 mrad,
+// uniform, like counts flipping): the filtered poses spread far less than
+// the estimates and sit at the true pose (the reference) within the noise
+// of a 15-pose mean; moving 10 mm per frame, every pose passes as it is.
+TEST(PoseRestFilter, HoldsARestingHandStillAndFollowsAMovingOneWithoutLag) {
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, -0.4).normalized()).toRotationMatrix();
+  truth.translation() << 0.01, -0.03, -0.17;
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  PoseRestFilter filter(0.0003, 0.003, 15);
+  double raw_lo = 1, raw_hi = -1, lo = 1, hi = -1, worst_m = 0, worst_rad = 0;
+  for (int k = 0; k < 300; ++k) {
+    Eigen::Isometry3d noisy = truth;
+    noisy.translation() += 1e-4 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    noisy.linear() = Eigen::AngleAxisd(1e-3 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()) * truth.linear();
+    const Eigen::Isometry3d out = filter.filter(noisy);
+    if (k < 15) continue;  // the mean fills
+    EXPECT_EQ(filter.averaged(), 15);
+    raw_lo = std::min(raw_lo, noisy.translation().z());
+    raw_hi = std::max(raw_hi, noisy.translation().z());
+    lo = std::min(lo, out.translation().z());
+    hi = std::max(hi, out.translation().z());
+    worst_m = std::max(worst_m, (out.translation() - truth.translation()).norm());
+    worst_rad = std::max(worst_rad, Eigen::AngleAxisd(out.linear() * truth.linear().transpose()).angle());
+  }
+  EXPECT_EQ(filter.restarts(), 1u);  // only the first pose started it
+  EXPECT_GT(raw_hi - raw_lo, 1.8e-4);
+  EXPECT_LT(hi - lo, 0.5 * (raw_hi - raw_lo));
+  EXPECT_LT(worst_m, 0.6e-4);   // 1e-4 / sqrt(3 * 15) per axis, 3 axes, < 3 sigma
+  EXPECT_LT(worst_rad, 0.6e-3);
+
+  Eigen::Isometry3d moving = truth;
+  for (int k = 0; k < 20; ++k) {
+    moving.translation().x() += 0.010;
+    const Eigen::Isometry3d out = filter.filter(moving);
+    EXPECT_TRUE(out.isApprox(moving, 1e-12)) << k;
+    EXPECT_EQ(filter.averaged(), 1);
+  }
+}
+
+// The mean rotation of +a and -a about one axis is the rotation between
+// them (the reference: slerp at one half); a window of 1 or band 0 passes.
+TEST(PoseRestFilter, AveragesRotationsAndCanBeTurnedOff) {
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  Eigen::Isometry3d a = base, b = base;
+  a.linear() = Eigen::AngleAxisd(+0.001, Eigen::Vector3d::UnitZ()) * base.linear();
+  b.linear() = Eigen::AngleAxisd(-0.001, Eigen::Vector3d::UnitZ()) * base.linear();
+  PoseRestFilter filter(0.001, 0.01, 8);
+  filter.filter(a);
+  const Eigen::Isometry3d mean = filter.filter(b);
+  const Eigen::Quaterniond half = Eigen::Quaterniond(a.linear()).slerp(0.5, Eigen::Quaterniond(b.linear()));
+  EXPECT_LT(Eigen::AngleAxisd(mean.linear() * half.toRotationMatrix().transpose()).angle(), 1e-12);
+  for (PoseRestFilter off : {PoseRestFilter(0.001, 0.01, 1), PoseRestFilter(0.0, 0.0, 8)}) {
+    off.filter(a);
+    EXPECT_TRUE(off.filter(b).isApprox(b, 1e-12));
   }
 }
 

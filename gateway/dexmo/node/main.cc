@@ -8,6 +8,10 @@
 //                                                    submitted to CommandSafety as it arrives
 //                                                    (every field checked: γ → [0, 1], a → [0, a_max],
 //                                                    non-finite or unknown direction rejected)
+//   hx/cable/sim_truth    CableSimTruth control_fast (--hand-from-platform only, passive, the
+//                                                    newest read each cycle): the platform's simulated
+//                                                    hand is the wearer's; the wearer closes the fingers
+//                                                    at the end of its reach (sim_person.h)
 // Writes
 //   hx/glove/state        GloveState   control_slow  loop_rate_hz (sim: 100 Hz): readings, the
 //                                                    target/stiffness the device applies now, the
@@ -15,7 +19,9 @@
 //   hx/diagnostics/status ComponentStatus 1 Hz: commands_accepted, commands_rejected,
 //                         commands_clamped, command_timeouts, safe_state, device_status,
 //                         answer_latency_p50_us / _p99_us (publication of the glove state a
-//                         command answers → the command's arrival)
+//                         command answers → the command's arrival); with --hand-from-platform
+//                         wearer_closing (0 until the platform's hand ended its reach) and
+//                         wearer_reach_mm
 //
 // Each cycle: driver.write(safety.output(now)) (stiffness 0 after
 // safety.command_timeout_ms without a command); driver.read → publish. The
@@ -27,10 +33,14 @@
 #include <string>
 
 #include "glove_messages.h"
+#include "hx/cablePubSubTypes.h"
 #include "hx/core/component.h"
+#include "hx/core/msg_eigen.h"
 #include "hx/dexmo_gateway/command_safety.h"
 #include "hx/dexmo_gateway/gateway_config.h"
 #include "hx/dexmo_gateway/glove_driver.h"
+#include "hx/dexmo_gateway/sim_glove.h"
+#include "hx/dexmo_gateway/sim_person.h"
 
 namespace {
 
@@ -41,26 +51,36 @@ class DexmoGatewayNode final : public hx::Component {
   struct Options {
     std::string config_path = std::string(HX_SOURCE_DIR) + "/config/glove/sim.yaml";
     double rate_hz = 0.0;
+    bool hand_from_platform = false;
   };
-  using Config = gw::GatewayConfig;
+  struct Config {
+    gw::GatewayConfig gateway;
+    bool hand_from_platform = false;
+  };
   static void add_options(CLI::App& app, Options& o) {
     app.add_option("--config", o.config_path, "Gateway YAML (driver, side, loop_rate_hz, safety, sim)")
         ->capture_default_str();
     app.add_option("--rate", o.rate_hz, "Loop rate in Hz (default: the config's loop_rate_hz)")
         ->check(CLI::Range(1.0, 10000.0));
+    app.add_flag("--hand-from-platform", o.hand_from_platform,
+                 "The simulated wearer is the platform's simulated person (driver: sim, glove on the platform): "
+                 "the fingers stay open until the hand the cable gateway simulates (hx/cable/sim_truth) has ended "
+                 "its reach (moved 10 mm, then below 5 mm/s for 0.3 s), then close (docs/frames.md)");
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
-    Config config = gw::load_gateway_config(o.config_path);
-    node.rate_hz = o.rate_hz > 0.0 ? o.rate_hz : config.loop_rate_hz;
+    Config config{gw::load_gateway_config(o.config_path), o.hand_from_platform};
+    node.rate_hz = o.rate_hz > 0.0 ? o.rate_hz : config.gateway.loop_rate_hz;
     spdlog::info("dexmo gateway: {} at {} Hz, command timeout {} ms, a_max {}", o.config_path, node.rate_hz,
-                 config.safety.command_timeout_ns / 1'000'000, config.safety.max_stiffness);
+                 config.gateway.safety.command_timeout_ns / 1'000'000, config.gateway.safety.max_stiffness);
+    if (o.hand_from_platform && dynamic_cast<gw::SimGlove*>(config.gateway.driver.get()) == nullptr)
+      throw std::runtime_error("--hand-from-platform needs the simulated glove (driver: sim in " + o.config_path + ")");
     return config;
   }
 
   DexmoGatewayNode(hx::NodeRuntime& node, Config& config)
       : Component(node),
-        driver_(std::move(config.driver)),
-        safety_(config.safety),
+        driver_(std::move(config.gateway.driver)),
+        safety_(config.gateway.safety),
         state_out_(output(hx::topics::kGloveState)),
         latency_(node.histogram("answer_latency")),
         accepted_(node.metric("commands_accepted")),
@@ -70,15 +90,27 @@ class DexmoGatewayNode final : public hx::Component {
         safe_(node.metric("safe_state")),
         device_(node.metric("device_status")),
         out_of_order_(node.metric("commands_out_of_order")) {
-    state_.side(config.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
+    state_.side(config.gateway.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
     const gw::DriverStatus started = driver_->activate(hx::monotonic_ns());
     if (started != gw::DriverStatus::ok) throw std::runtime_error(std::string("driver activate failed: ") + hx::to_string(started));
     input(hx::topics::kGloveCommand, [this](const hx::GloveCommand& c, const hx::Received& r) { on_command(c, r); });
+    if (config.hand_from_platform) {
+      sim_ = dynamic_cast<gw::SimGlove*>(driver_.get());
+      sim_->set_user_closing(false);
+      closing_metric_ = &node.metric("wearer_closing");
+      reach_metric_ = &node.metric("wearer_reach_mm");
+      hx::InputOptions passive;  // 1 kHz, read by the 100 Hz loop
+      passive.passive = true;
+      truth_in_ = &input(hx::topics::kCableSimTruth, [](const hx::CableSimTruth&, const hx::Received&) {}, passive);
+      spdlog::info("dexmo gateway: the wearer is the platform's simulated person (hx/cable/sim_truth): the fingers "
+                   "close at the end of its hand's reach");
+    }
   }
 
   bool periodic() const override { return true; }
 
   void cycle(int64_t now) override {
+    if (truth_in_ != nullptr) follow_platform_hand();
     with(default_strand(), [&] { output_ = safety_.output(now); });
     const gw::DriverStatus wrote = driver_->write(now, output_);
     const gw::DriverStatus read = driver_->read(now, reading_);
@@ -151,6 +183,23 @@ class DexmoGatewayNode final : public hx::Component {
     }
   }
 
+  /// The platform's simulated hand (the newest hx/cable/sim_truth): the
+  /// wearer closes the fingers at the end of its reach.
+  void follow_platform_hand() {
+    if (person_.closing() || !truth_in_->take_newest(truth_)) return;
+    const Eigen::Vector3d hand = hx::to_eigen(truth_.platform_from_hand().position());
+    const double speed = hx::to_eigen(truth_.hand_velocity()).norm();
+    if (!hand.allFinite() || !std::isfinite(truth_.sim_time_s())) return;
+    const bool closing = person_.add(truth_.sim_time_s(), hand, speed);
+    reach_metric_->store(person_.reach_m() * 1e3, std::memory_order_relaxed);
+    if (!closing) return;
+    sim_->set_user_closing(true);
+    closing_metric_->store(1.0, std::memory_order_relaxed);
+    spdlog::info("dexmo gateway: the platform's hand ended its reach ({:.1f} mm) at [{:.4f}, {:.4f}, {:.4f}] m "
+                 "(platform), sim time {:.2f} s: the wearer closes the fingers",
+                 person_.reach_m() * 1e3, hand.x(), hand.y(), hand.z(), truth_.sim_time_s());
+  }
+
   struct Published {
     uint64_t seq = 0;
     int64_t ns = 0;
@@ -169,6 +218,13 @@ class DexmoGatewayNode final : public hx::Component {
   gw::GloveReading reading_;
   hx::GloveState state_;
   bool degraded_ = false;
+  // --hand-from-platform (the loop's thread only)
+  gw::SimGlove* sim_ = nullptr;
+  hx::Input<hx::CableSimTruthPubSubType>* truth_in_ = nullptr;
+  hx::CableSimTruth truth_;
+  gw::ReachThenGrasp person_;
+  std::atomic<double>* closing_metric_ = nullptr;
+  std::atomic<double>* reach_metric_ = nullptr;
 };
 
 }  // namespace
@@ -180,6 +236,8 @@ int main(int argc, char** argv) {
        "hx_dexmo_gateway: Dexmo glove gateway. Publishes hx/glove/state at the device rate and applies\n"
        "hx/glove/command through the command safety (clamping, non-finite rejection, 100 ms timeout).\n"
        "Example (simulated glove and wearer):\n"
-       "  hx_dexmo_gateway --config config/glove/sim.yaml",
+       "  hx_dexmo_gateway --config config/glove/sim.yaml\n"
+       "The glove on the platform, one simulated person (config/deploy/glove_on_platform.yaml):\n"
+       "  hx_dexmo_gateway --hand-from-platform",
        0.0, hx::kDevicePriority});
 }

@@ -4,6 +4,7 @@
 // god object counts as in contact.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -61,6 +62,71 @@ inline Eigen::Vector3d beyond_noise(const Eigen::Vector3d& v, double noise) {
   const double s2 = v.squaredNorm();
   return s2 + noise * noise > 0.0 ? Eigen::Vector3d(v * (s2 / (s2 + noise * noise))) : v;
 }
+
+/// The platform pose for the glove, held still while the hand rests: the
+/// effector estimate is forward kinematics of quantized string lengths, so
+/// a hand at rest is placed a little differently each frame (counts
+/// flipping), and the fingers the glove stops on a surface would follow
+/// that noise. While each new pose stays within `band_m` / `band_rad` of
+/// the mean of the poses since the hand came to rest, the mean of the last
+/// `window` of them is used (translation: the mean; rotation: the
+/// normalized mean quaternion); a pose outside the band (the hand moves:
+/// 0.3 m/s is 10 mm per 30 Hz frame) starts again from itself, with no lag.
+/// A slow drift within the band lags by up to the band. band 0 or
+/// window <= 1: every pose as it is. No allocation.
+class PoseRestFilter {
+ public:
+  static constexpr int kMaxWindow = 64;
+  PoseRestFilter(double band_m = 0.0, double band_rad = 0.0, int window = 1)
+      : band_m_(band_m), band_rad_(band_rad), window_(std::clamp(window, 1, kMaxWindow)) {}
+
+  Eigen::Isometry3d filter(const Eigen::Isometry3d& pose) {
+    const bool within = count_ > 0 && window_ > 1 && band_m_ > 0.0 &&
+                        (pose.translation() - mean_.translation()).norm() <= band_m_ &&
+                        Eigen::AngleAxisd(pose.linear() * mean_.linear().transpose()).angle() <= band_rad_;
+    if (!within) {
+      count_ = 0;
+      head_ = 0;
+      ++restarts_;
+    }
+    ring_[static_cast<std::size_t>(head_)] = pose;
+    head_ = (head_ + 1) % window_;
+    count_ = std::min(count_ + 1, window_);
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    Eigen::Vector4d q = Eigen::Vector4d::Zero();
+    const Eigen::Quaterniond reference(pose.linear());
+    for (int k = 0; k < count_; ++k) {
+      const Eigen::Isometry3d& p = ring_[static_cast<std::size_t>(k)];
+      t += p.translation();
+      Eigen::Quaterniond r(p.linear());
+      if (r.dot(reference) < 0.0) r.coeffs() = -r.coeffs();  // one hemisphere
+      q += r.coeffs();
+    }
+    mean_ = Eigen::Isometry3d::Identity();
+    mean_.translation() = t / static_cast<double>(count_);
+    mean_.linear() = Eigen::Quaterniond(q / q.norm()).toRotationMatrix();
+    return mean_;
+  }
+  /// Starts again from the next pose (the hand was placed otherwise meanwhile).
+  void reset() {
+    count_ = 0;
+    head_ = 0;
+  }
+  /// Poses averaged in the last output (1: the pose as it was).
+  int averaged() const { return count_; }
+  /// Times a pose outside the band started the average again.
+  uint64_t restarts() const { return restarts_; }
+
+ private:
+  double band_m_;
+  double band_rad_;
+  int window_;
+  std::array<Eigen::Isometry3d, kMaxWindow> ring_{};
+  int head_ = 0;
+  int count_ = 0;
+  uint64_t restarts_ = 0;
+  Eigen::Isometry3d mean_ = Eigen::Isometry3d::Identity();
+};
 
 /// A frame as published: what a hit echoing its seq is interpreted against.
 struct PublishedFrame {
