@@ -40,11 +40,14 @@ bool defines_type(const IdlFile& file, const std::string& short_name) {
 }  // namespace
 
 std::string self_contained_idl(const std::string& type_name) {
-  const std::string prefix = "hx::";
-  if (type_name.rfind(prefix, 0) != 0) return {};
-  const std::string short_name = type_name.substr(prefix.size());
+  // "hx::CableState", "foxglove::SceneUpdate": a file of that module that defines the name.
+  const std::string name = type_name.rfind("::", 0) == 0 ? type_name.substr(2) : type_name;
+  const auto scope = name.find("::"), last = name.rfind("::");
+  if (scope == std::string::npos) return {};
+  const std::string module = name.substr(0, scope), short_name = name.substr(last + 2);
+  const std::regex module_line("\\bmodule\\s+" + module + "\\b");
   for (const IdlFile& f : idl_files()) {
-    if (!defines_type(f, short_name)) continue;
+    if (!std::regex_search(std::string(f.text), module_line) || !defines_type(f, short_name)) continue;
     std::set<std::string> done;
     std::string out;
     inline_file(f, done, out);

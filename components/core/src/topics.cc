@@ -32,6 +32,12 @@ const std::vector<TopicInfo>& topic_registry() {
        "what only the simulation knows: the hand's pose, felt force, true tensions"},
       {topics::kFramesStatic.name, "hx::FrameTransforms", topics::kFramesStatic.qos_profile, "frames",
        "the lab's static transforms (world_from_platform, effector_from_palm), latched"},
+      {topics::kViewScene.name, "foxglove::SceneUpdate", topics::kViewScene.qos_profile, "view",
+       "the scene's meshes decimated for display (Foxglove's 3D panel, the built-in page), latched"},
+      {topics::kViewLive.name, "foxglove::SceneUpdate", topics::kViewLive.qos_profile, "view",
+       "the platform's strings coloured by tension, the effector, the hand's curves, hits and god objects, 30 Hz"},
+      {topics::kViewTransforms.name, "foxglove::FrameTransforms", topics::kViewTransforms.qos_profile, "view",
+       "world -> platform -> effector -> palm for the 3D view, 30 Hz"},
       {topics::kStatus.name, "hx::ComponentStatus", topics::kStatus.qos_profile, "every component",
        "state, rate, jitter, deadline misses and figures, 1 Hz"},
       {topics::kReplayControl.name, "hx::ReplayControl", topics::kReplayControl.qos_profile,
@@ -71,7 +77,8 @@ const std::vector<Role>& roles() {
   static const std::vector<Role> all = {
       {"cable_gateway", "the string platform's gateway",
        {n(topics::kCableState.name), n(topics::kCableSimTruth.name), status}, {n(topics::kCableCommand.name)}},
-      {"dexmo_gateway", "the glove's gateway", {n(topics::kGloveState.name), status}, {n(topics::kGloveCommand.name)}},
+      {"dexmo_gateway", "the glove's gateway", {n(topics::kGloveState.name), status},
+       {n(topics::kGloveCommand.name), n(topics::kCableSimTruth.name)}},  // sim truth: --hand-from-platform
       {"tension_solver", "the only writer of string tensions",
        {n(topics::kCableCommand.name), n(topics::kCableEffector.name), status},
        {n(topics::kCableState.name), n(topics::kWrenchRequest.name)}},
@@ -85,6 +92,10 @@ const std::vector<Role>& roles() {
         status},
        {n(topics::kCurveFrames.name), n(topics::kLookupTables.name), n(topics::kCableEffector.name),
         n(topics::kFramesStatic.name)}},
+      {"view", "hx_view, the live view's scene: reads the loops, writes hx/view/*",
+       {n(topics::kViewScene.name), n(topics::kViewLive.name), n(topics::kViewTransforms.name), status},
+       {n(topics::kFramesStatic.name), n(topics::kCableEffector.name), n(topics::kCableState.name),
+        n(topics::kLookupTables.name), n(topics::kCurveFrames.name), n(topics::kCurveHits.name)}},
       {"demo_environment", "the platform's demo scene", {n(topics::kWrenchRequest.name), status},
        {n(topics::kCableEffector.name)}},
       {"recorder", "reads every topic, publishes only its status", {status}, {"hx/*"}},
@@ -105,7 +116,8 @@ const std::vector<Role>& roles() {
        {},
        {n(topics::kCableState.name), n(topics::kGloveState.name), n(topics::kCableEffector.name),
         n(topics::kSceneInfo.name), n(topics::kLookupTables.name), n(topics::kEffectorContact.name),
-        n(topics::kFramesStatic.name), status}},
+        n(topics::kFramesStatic.name), status, n(topics::kViewScene.name), n(topics::kViewLive.name),
+        n(topics::kViewTransforms.name)}},
   };
   return all;
 }

@@ -208,7 +208,7 @@ TEST(Component, WatchdogFiresOncePerSilenceAndRearmsWhenFed) {
 }
 
 TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
-  EXPECT_EQ(topic_registry().size(), 16u);
+  EXPECT_EQ(topic_registry().size(), 19u);
   auto check = [](const auto& spec) {
     using P = typename std::decay_t<decltype(spec)>::PubSubType;
     const TopicInfo* info = find_topic(spec.name);
@@ -233,6 +233,9 @@ TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
   check(topics::kEffectorContact);
   check(topics::kCableSimTruth);
   check(topics::kStatus);
+  check(topics::kViewScene);
+  check(topics::kViewLive);
+  check(topics::kViewTransforms);
   check(topics::kReplayControl);
   check(topics::kReplayState);
   EXPECT_EQ(find_topic("hx/no/such"), nullptr);
@@ -278,7 +281,9 @@ TEST(TopicRegistry, ReadmeTopicTableAgreesWithTheRegistry) {
     for (std::size_t i = 0; i < names.size(); ++i) {
       const TopicInfo* info = find_topic(names[i]);
       ASSERT_NE(info, nullptr) << "README lists " << names[i] << ", which is not in the registry";
-      EXPECT_EQ(std::string(info->type_name), "hx::" + types[i]) << names[i];
+      // hx types by their short name, others scoped (foxglove::SceneUpdate).
+      const std::string type = types[i].find("::") == std::string::npos ? "hx::" + types[i] : types[i];
+      EXPECT_EQ(std::string(info->type_name), type) << names[i];
       EXPECT_EQ(std::string(info->qos_profile), profile[0]) << names[i];
       listed.insert(names[i]);
     }

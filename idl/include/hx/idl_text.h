@@ -15,8 +15,9 @@ struct IdlFile {
 const std::vector<IdlFile>& idl_files();
 
 /// One self-contained IDL text (no #include) holding `type_name` (e.g.
-/// "hx::CableState"): the file that defines it with its includes inlined.
-/// Empty when no hx file defines that type. This is the MCAP "omgidl" schema.
+/// "hx::CableState", "foxglove::SceneUpdate"): the file of that module that
+/// defines it, with its includes inlined. Empty when no file of idl/hx
+/// defines that type. This is the MCAP "omgidl" schema.
 std::string self_contained_idl(const std::string& type_name);
 
 /// All hx files concatenated without #include lines (every hx type).

@@ -23,6 +23,8 @@
 #include <cstdint>
 #include <mutex>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include "hx/core/clock.h"
 #include "hx/core/participant.h"
@@ -99,6 +101,13 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<bool> awaiting_first_miss_{false};
 };
 
+namespace detail {
+template <class T, class = void>
+struct has_header : std::false_type {};
+template <class T>
+struct has_header<T, std::void_t<decltype(std::declval<T&>().header())>> : std::true_type {};
+}  // namespace detail
+
 template <class PubSubType>
 class Writer {
  public:
@@ -124,11 +133,16 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
 
   /// Stamps the header (seq + 1, stamp_ns = acquisition time, default now,
-  /// source) and writes. Returns false when DDS refused the sample.
+  /// source) and writes. Returns false when DDS refused the sample. A type
+  /// without a SampleHeader (Foxglove's schemas: idl/hx/foxglove.idl) is
+  /// written as it is; last_seq() still counts it.
   bool write(Data& sample, int64_t stamp_ns = 0) {
-    sample.header().seq(++seq_);
-    sample.header().stamp_ns(stamp_ns != 0 ? stamp_ns : realtime_ns());
-    sample.header().source(source_);
+    ++seq_;
+    if constexpr (detail::has_header<Data>::value) {
+      sample.header().seq(seq_);
+      sample.header().stamp_ns(stamp_ns != 0 ? stamp_ns : realtime_ns());
+      sample.header().source(source_);
+    }
     return writer_->write(&sample);
   }
   uint64_t last_seq() const { return seq_; }

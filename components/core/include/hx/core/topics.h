@@ -11,6 +11,7 @@
 
 #include "hx/cablePubSubTypes.h"
 #include "hx/diagnosticsPubSubTypes.h"
+#include "hx/foxglovePubSubTypes.h"
 #include "hx/framesPubSubTypes.h"
 #include "hx/glovePubSubTypes.h"
 #include "hx/lookupPubSubTypes.h"
@@ -45,6 +46,10 @@ inline constexpr TopicSpec<EffectorContactPubSubType> kEffectorContact{"hx/scene
 inline constexpr TopicSpec<CableSimTruthPubSubType> kCableSimTruth{"hx/cable/sim_truth", "control_fast"};
 // The lab's static frame tree (docs/frames.md), from hx_frames.
 inline constexpr TopicSpec<FrameTransformsPubSubType> kFramesStatic{"hx/frames/static", "latched"};
+// The live view (hx_view, docs/live_view.md): Foxglove's own schemas.
+inline constexpr TopicSpec<foxglove::SceneUpdatePubSubType> kViewScene{"hx/view/scene", "latched"};
+inline constexpr TopicSpec<foxglove::SceneUpdatePubSubType> kViewLive{"hx/view/live", "control_slow"};
+inline constexpr TopicSpec<foxglove::FrameTransformsPubSubType> kViewTransforms{"hx/view/transforms", "control_slow"};
 // Every component.
 inline constexpr TopicSpec<ComponentStatusPubSubType> kStatus{"hx/diagnostics/status", "diagnostics"};
 // hx replay's controls and position (a control stamped before a replay

@@ -1,0 +1,288 @@
+#include "hx/view/view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace hx::view {
+
+namespace {
+
+foxglove::base::Pose identity_pose() {
+  foxglove::base::Pose p;
+  p.orientation().w(1.0);
+  return p;
+}
+
+foxglove::Point3 point(const Eigen::Vector3d& v) {
+  foxglove::Point3 p;
+  p.x(v.x());
+  p.y(v.y());
+  p.z(v.z());
+  return p;
+}
+
+foxglove::base::Color rgba(double r, double g, double b, double a) {
+  foxglove::base::Color c;
+  c.r(r);
+  c.g(g);
+  c.b(b);
+  c.a(a);
+  return c;
+}
+
+foxglove::SceneEntity entity(const std::string& id, const std::string& frame, int64_t stamp_ns) {
+  foxglove::SceneEntity e;
+  e.timestamp(to_time(stamp_ns));
+  e.frame_id(frame);
+  e.id(id);
+  e.frame_locked(true);
+  return e;
+}
+
+foxglove::SpherePrimitive sphere(const Eigen::Vector3d& centre, double diameter, const foxglove::base::Color& color) {
+  foxglove::SpherePrimitive s;
+  s.pose(identity_pose());
+  s.pose().position().x(centre.x());
+  s.pose().position().y(centre.y());
+  s.pose().position().z(centre.z());
+  s.size().x(diameter);
+  s.size().y(diameter);
+  s.size().z(diameter);
+  s.color(color);
+  return s;
+}
+
+foxglove::LinePrimitive line(foxglove::LineType type, double thickness, const foxglove::base::Color& color) {
+  foxglove::LinePrimitive l;
+  l.type(type);
+  l.pose(identity_pose());
+  l.thickness(thickness);
+  l.scale_invariant(false);
+  l.color(color);
+  return l;
+}
+
+// A few distinct, muted colours, by material id.
+foxglove::base::Color material_color(int id) {
+  static const double palette[][3] = {{0.62, 0.60, 0.55}, {0.55, 0.42, 0.30}, {0.36, 0.48, 0.62},
+                                      {0.60, 0.36, 0.36}, {0.40, 0.58, 0.42}, {0.58, 0.52, 0.30},
+                                      {0.50, 0.40, 0.60}, {0.35, 0.55, 0.58}};
+  const auto& c = palette[static_cast<std::size_t>(std::max(id, 0)) % (sizeof(palette) / sizeof(palette[0]))];
+  return rgba(c[0], c[1], c[2], 1.0);
+}
+
+}  // namespace
+
+foxglove::Time to_time(int64_t stamp_ns) {
+  foxglove::Time t;
+  const int64_t ns = std::max<int64_t>(stamp_ns, 0);
+  t.sec(static_cast<uint32_t>(ns / 1'000'000'000));
+  t.nsec(static_cast<uint32_t>(ns % 1'000'000'000));
+  return t;
+}
+
+DisplayMesh cluster_vertices(const scene::Collider& collider, double cell_m) {
+  DisplayMesh out;
+  out.name = collider.name;
+  out.material_id = collider.material_id;
+  out.cell_m = cell_m;
+  const double inv = 1.0 / cell_m;
+  std::unordered_map<uint64_t, uint32_t> cell_index;
+  std::vector<Eigen::Vector3d> sum;
+  std::vector<uint32_t> count;
+  std::vector<uint32_t> cluster_of(collider.world_vertices.size());
+  cell_index.reserve(collider.world_vertices.size());
+  for (std::size_t i = 0; i < collider.world_vertices.size(); ++i) {
+    const Eigen::Vector3d v = collider.world_vertices[i].cast<double>();
+    // 21 bits per axis: +-1 M cells (+-2 km at 2 mm), ample for a lab scene.
+    const auto key_of = [&](double x) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(x * inv)) + (1 << 20)) & 0x1FFFFF; };
+    const uint64_t key = key_of(v.x()) | key_of(v.y()) << 21 | key_of(v.z()) << 42;
+    const auto [it, fresh] = cell_index.emplace(key, static_cast<uint32_t>(sum.size()));
+    if (fresh) {
+      sum.emplace_back(Eigen::Vector3d::Zero());
+      count.push_back(0);
+    }
+    sum[it->second] += v;
+    ++count[it->second];
+    cluster_of[i] = it->second;
+  }
+  // Only the clusters a kept triangle uses become vertices.
+  std::vector<int64_t> vertex_of(sum.size(), -1);
+  std::unordered_map<uint64_t, bool> seen;  // a triangle kept once (sorted cluster triple)
+  for (const Eigen::Vector3i& t : collider.triangles) {
+    const uint32_t a = cluster_of[static_cast<std::size_t>(t[0])], b = cluster_of[static_cast<std::size_t>(t[1])],
+                   c = cluster_of[static_cast<std::size_t>(t[2])];
+    if (a == b || b == c || a == c) continue;  // collapsed
+    std::array<uint64_t, 3> s{a, b, c};
+    std::sort(s.begin(), s.end());
+    if (s[2] < (1u << 21)) {
+      if (!seen.emplace(s[0] | s[1] << 21 | s[2] << 42, true).second) continue;
+    }
+    for (const uint32_t k : {a, b, c}) {
+      if (vertex_of[k] < 0) {
+        vertex_of[k] = static_cast<int64_t>(out.vertices.size());
+        out.vertices.push_back((sum[k] / count[k]).cast<float>());
+      }
+      out.indices.push_back(static_cast<uint32_t>(vertex_of[k]));
+    }
+  }
+  return out;
+}
+
+DecimatedScene decimate_scene(const scene::SceneModel& model, std::size_t max_triangles, double min_cell_m) {
+  DecimatedScene out;
+  out.triangles_in = model.triangle_count();
+  for (double fraction = 1.0 / 1024.0;; fraction *= 2.0) {
+    out.meshes.clear();
+    out.triangles_out = 0;
+    for (const scene::Collider& c : model.colliders) {
+      const double cell = std::max(min_cell_m, fraction * c.world_bounds.diagonal().norm());
+      DisplayMesh m = cluster_vertices(c, cell);
+      out.triangles_out += m.indices.size() / 3;
+      if (!m.indices.empty()) out.meshes.push_back(std::move(m));
+    }
+    out.relative_cell = fraction;
+    if (out.triangles_out <= max_triangles || fraction >= 1.0) return out;
+  }
+}
+
+foxglove::SceneUpdate scene_update(const DecimatedScene& scene, const std::vector<scene::Material>& materials,
+                                   int64_t stamp_ns) {
+  foxglove::SceneUpdate update;
+  foxglove::SceneEntityDeletion clear;
+  clear.timestamp(to_time(stamp_ns));
+  clear.type(foxglove::ALL);
+  update.deletions().push_back(clear);
+  for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+    const DisplayMesh& m = scene.meshes[i];
+    foxglove::SceneEntity e = entity("scene/" + std::to_string(i), "world", stamp_ns);
+    foxglove::KeyValuePair name, material;
+    name.key("collider");
+    name.value(m.name);
+    material.key("material");
+    material.value(m.material_id >= 0 && static_cast<std::size_t>(m.material_id) < materials.size()
+                       ? materials[static_cast<std::size_t>(m.material_id)].name
+                       : std::to_string(m.material_id));
+    e.metadata().push_back(name);
+    e.metadata().push_back(material);
+    foxglove::TriangleListPrimitive t;
+    t.pose(identity_pose());
+    t.color(material_color(m.material_id));
+    t.points().reserve(m.vertices.size());
+    for (const Eigen::Vector3f& v : m.vertices) t.points().push_back(point(v.cast<double>()));
+    t.indices(m.indices);
+    e.triangles().push_back(std::move(t));
+    update.entities().push_back(std::move(e));
+  }
+  return update;
+}
+
+foxglove::base::Color tension_color(double tension_n, double tension_min_n, double tension_max_n) {
+  const double span = tension_max_n - tension_min_n;
+  double u = span > 0.0 ? (tension_n - tension_min_n) / span : 0.0;
+  u = std::isfinite(u) ? std::clamp(u, 0.0, 1.0) : 0.0;
+  // blue (0) -> green (0.5) -> red (1)
+  const double r = std::clamp(2.0 * u - 1.0, 0.0, 1.0), b = std::clamp(1.0 - 2.0 * u, 0.0, 1.0);
+  return rgba(r, 1.0 - r - b, b, 1.0);
+}
+
+foxglove::SceneUpdate live_update(const LiveInputs& in, int64_t stamp_ns) {
+  foxglove::SceneUpdate update;
+  const tension::Geometry& g = *in.geometry;
+
+  // The frame: the box's 12 edges between the anchors (A1..A8 at (+-a, +-b, +-c)).
+  foxglove::SceneEntity frame = entity("platform/frame", "platform", stamp_ns);
+  foxglove::LinePrimitive edges = line(foxglove::LINE_LIST, 0.004, rgba(0.75, 0.75, 0.78, 1.0));
+  const double a = g.half_width_x_m, b = g.half_width_y_m, c = g.half_width_z_m;
+  for (int axis = 0; axis < 3; ++axis)
+    for (const double s1 : {-1.0, 1.0})
+      for (const double s2 : {-1.0, 1.0}) {
+        Eigen::Vector3d p, q;
+        if (axis == 0) p = {-a, s1 * b, s2 * c}, q = {a, s1 * b, s2 * c};
+        if (axis == 1) p = {s1 * a, -b, s2 * c}, q = {s1 * a, b, s2 * c};
+        if (axis == 2) p = {s1 * a, s2 * b, -c}, q = {s1 * a, s2 * b, c};
+        edges.points().push_back(point(p));
+        edges.points().push_back(point(q));
+      }
+  frame.lines().push_back(std::move(edges));
+  update.entities().push_back(std::move(frame));
+
+  if (in.effector) {
+    const std::array<Eigen::Vector3d, tension::kStringCount> attach = tension::attachment_points(g, *in.effector);
+    foxglove::SceneEntity strings = entity("platform/strings", "platform", stamp_ns);
+    for (int i = 0; i < tension::kStringCount; ++i) {
+      const auto is = static_cast<std::size_t>(i);
+      const double t = in.tension_n ? (*in.tension_n)[is] : std::nan("");
+      foxglove::LinePrimitive s = line(foxglove::LINE_STRIP, 0.003,
+                                       in.tension_n ? tension_color(t, g.tension_min_n, g.tension_max_n)
+                                                    : rgba(0.6, 0.6, 0.6, 1.0));
+      s.points().push_back(point(g.frame_anchor[is]));
+      s.points().push_back(point(attach[is]));
+      strings.lines().push_back(std::move(s));
+      foxglove::KeyValuePair kv;
+      kv.key("string " + std::to_string(i + 1) + " N");
+      kv.value(std::isfinite(t) ? std::to_string(t) : "-");
+      strings.metadata().push_back(kv);
+    }
+    update.entities().push_back(std::move(strings));
+
+    // The effector circle (its plane: the effector's local x-z, docs in geometry.h).
+    foxglove::SceneEntity circle = entity("platform/effector", "platform", stamp_ns);
+    foxglove::LinePrimitive ring = line(foxglove::LINE_LOOP, 0.004, rgba(0.95, 0.75, 0.2, 1.0));
+    const Eigen::Matrix3d r = in.effector->orientation.toRotationMatrix();
+    for (int k = 0; k < 48; ++k) {
+      const double phi = 2.0 * M_PI * k / 48.0;
+      ring.points().push_back(point(in.effector->position_m +
+                                    in.effector->grasp_radius_m * (std::cos(phi) * r.col(0) + std::sin(phi) * r.col(2))));
+    }
+    circle.lines().push_back(std::move(ring));
+    circle.spheres().push_back(sphere(in.effector->position_m, 0.01, rgba(0.95, 0.75, 0.2, 1.0)));
+    update.entities().push_back(std::move(circle));
+  }
+
+  if (in.hand) {
+    foxglove::SceneEntity curves = entity("hand/curves", "world", stamp_ns);
+    foxglove::SceneEntity hits = entity("hand/hits", "world", stamp_ns);
+    foxglove::SceneEntity proxies = entity("hand/god_objects", "world", stamp_ns);
+    for (const LiveInputs::Finger& f : *in.hand) {
+      foxglove::LinePrimitive l = line(foxglove::LINE_STRIP, 0.002, rgba(0.3, 0.8, 1.0, 1.0));
+      for (const Eigen::Vector3d& p : f.curve_world) l.points().push_back(point(p));
+      if (!l.points().empty()) curves.lines().push_back(std::move(l));
+      curves.spheres().push_back(sphere(f.fingertip_world, 0.008, rgba(0.9, 0.9, 0.95, 1.0)));
+      if (f.hit_world) hits.spheres().push_back(sphere(*f.hit_world, 0.006, rgba(1.0, 0.25, 0.2, 1.0)));
+      if (f.proxy_world) proxies.spheres().push_back(sphere(*f.proxy_world, 0.016, rgba(0.3, 1.0, 0.4, 0.5)));
+    }
+    update.entities().push_back(std::move(curves));
+    update.entities().push_back(std::move(hits));
+    update.entities().push_back(std::move(proxies));
+  }
+  return update;
+}
+
+foxglove::FrameTransforms frame_transforms(const Eigen::Isometry3d& world_from_platform,
+                                           const std::optional<Eigen::Isometry3d>& platform_from_effector,
+                                           const Eigen::Isometry3d& effector_from_palm, int64_t stamp_ns) {
+  foxglove::FrameTransforms out;
+  const auto add = [&](const char* parent, const char* child, const Eigen::Isometry3d& x) {
+    foxglove::FrameTransform t;
+    t.timestamp(to_time(stamp_ns));
+    t.parent_frame_id(parent);
+    t.child_frame_id(child);
+    t.translation().x(x.translation().x());
+    t.translation().y(x.translation().y());
+    t.translation().z(x.translation().z());
+    const Eigen::Quaterniond q(x.linear());
+    t.rotation().x(q.x());
+    t.rotation().y(q.y());
+    t.rotation().z(q.z());
+    t.rotation().w(q.w());
+    out.transforms().push_back(t);
+  };
+  add("world", "platform", world_from_platform);
+  if (platform_from_effector) add("platform", "effector", *platform_from_effector);
+  add("effector", "palm", effector_from_palm);
+  return out;
+}
+
+}  // namespace hx::view

@@ -1,0 +1,174 @@
+// view_test: the live view's content against independent references — the
+// display decimation against brute-force distances to the original meshes
+// (a real scene: config/scenes/small.yaml, fixed-seed samples), the strings
+// against attachment points composed by hand from the paper's layout and
+// their lengths against tension::string_lengths, the Foxglove messages
+// against hx's IDL decoder reading fastddsgen's serialization with the
+// schema text a bridge or a recording carries.
+#include <gtest/gtest.h>
+
+#include <fastrtps/rtps/common/SerializedPayload.h>
+
+#include <random>
+
+#include "hx/cdr_decoder.h"
+#include "hx/foxglovePubSubTypes.h"
+#include "hx/idl_text.h"
+#include "hx/view/view.h"
+
+namespace hx::view {
+namespace {
+
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               const Eigen::Vector3d& c) {
+  // Brute force: the closest of the plane projection (if inside) and the three edges.
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  double best = std::numeric_limits<double>::infinity();
+  if (n.norm() > 0.0) {
+    const Eigen::Vector3d u = n.normalized();
+    const Eigen::Vector3d q = p - u * u.dot(p - a);
+    const double w0 = (b - a).cross(q - a).dot(n), w1 = (c - b).cross(q - b).dot(n), w2 = (a - c).cross(q - c).dot(n);
+    if (w0 >= 0 && w1 >= 0 && w2 >= 0) best = (p - q).norm();
+  }
+  for (const auto& [s, e] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+    const Eigen::Vector3d d = e - s;
+    const double t = d.squaredNorm() > 0 ? std::clamp((p - s).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (p - (s + t * d)).norm());
+  }
+  return best;
+}
+
+TEST(DisplayMesh, ClusteredVerticesStayWithinACellOfTheOriginalSurface) {
+  const scene::SceneModel model = scene::load_scene(std::string(HX_SOURCE_DIR) + "/config/scenes/small.yaml");
+  const DecimatedScene decimated = decimate_scene(model, model.triangle_count() / 4);
+  ASSERT_FALSE(decimated.meshes.empty());
+  EXPECT_LE(decimated.triangles_out, model.triangle_count() / 4);
+  EXPECT_GT(decimated.triangles_out, 0u);
+  std::mt19937 rng(15);
+  for (const DisplayMesh& mesh : decimated.meshes) {
+    const double bound = mesh.cell_m * std::sqrt(3.0) + 1e-6;
+    const int id = model.collider_id(mesh.name);
+    ASSERT_GE(id, 0) << mesh.name;
+    const scene::Collider& original = model.colliders[static_cast<std::size_t>(id)];
+    ASSERT_EQ(mesh.indices.size() % 3, 0u);
+    for (const uint32_t i : mesh.indices) ASSERT_LT(i, mesh.vertices.size());
+    // Every display vertex (a sample of 50) is near the original surface.
+    std::uniform_int_distribution<std::size_t> pick(0, mesh.vertices.size() - 1);
+    for (int k = 0; k < 50; ++k) {
+      const Eigen::Vector3d v = mesh.vertices[pick(rng)].cast<double>();
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3i& t : original.triangles)
+        nearest = std::min(nearest, point_triangle_distance(v, original.world_vertices[t[0]].cast<double>(),
+                                                            original.world_vertices[t[1]].cast<double>(),
+                                                            original.world_vertices[t[2]].cast<double>()));
+      EXPECT_LE(nearest, bound) << mesh.name;
+    }
+    // Every original vertex (a sample of 50) has a display vertex within two cells.
+    std::uniform_int_distribution<std::size_t> pick_original(0, original.world_vertices.size() - 1);
+    for (int k = 0; k < 50; ++k) {
+      const Eigen::Vector3f v = original.world_vertices[pick_original(rng)];
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3f& d : mesh.vertices) nearest = std::min(nearest, static_cast<double>((d - v).norm()));
+      EXPECT_LE(nearest, 2.0 * bound) << mesh.name;
+    }
+  }
+}
+
+TEST(DisplayMesh, AFinerCellKeepsMoreAndACoarserFewer) {
+  const scene::SceneModel model = scene::load_scene(std::string(HX_SOURCE_DIR) + "/config/scenes/small.yaml");
+  std::size_t fine = 0, coarse = 0;
+  for (const scene::Collider& c : model.colliders) {
+    fine += cluster_vertices(c, 0.001).indices.size();
+    coarse += cluster_vertices(c, 0.02).indices.size();
+  }
+  EXPECT_GT(fine, coarse);
+  EXPECT_LE(fine / 3, model.triangle_count());
+}
+
+TEST(LiveView, StringsRunFromTheAnchorsToTheAttachmentsAndAreColouredByTension) {
+  const tension::Geometry g = tension::make_geometry(0.4, 0.35, 0.3, 1.0, 40.0, 0.03, 0.09);
+  tension::EffectorPose pose;
+  pose.position_m = Eigen::Vector3d(0.03, -0.05, -0.1);
+  pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.4).normalized()));
+  pose.grasp_radius_m = 0.07;
+  LiveInputs in;
+  in.geometry = &g;
+  in.effector = pose;
+  in.tension_n = std::array<double, 8>{1, 40, 20.5, 10, 30, 5, 35, 15};
+  const foxglove::SceneUpdate update = live_update(in, 1'700'000'000'123'456'789);
+  const foxglove::SceneEntity* strings = nullptr;
+  for (const auto& e : update.entities())
+    if (e.id() == "platform/strings") strings = &e;
+  ASSERT_NE(strings, nullptr);
+  EXPECT_EQ(strings->frame_id(), "platform");
+  EXPECT_EQ(strings->timestamp().sec(), 1'700'000'000u);
+  EXPECT_EQ(strings->timestamp().nsec(), 123'456'789u);
+  ASSERT_EQ(strings->lines().size(), 8u);
+  // By hand (geometry.h, the paper's Fig. 2): strings 1,2 at P + r k, 3,4 at
+  // P + r i, 5,6 at P - r k, 7,8 at P - r i (i, k: the effector's x, z axes).
+  const Eigen::Matrix3d r = pose.orientation.toRotationMatrix();
+  const Eigen::Vector3d by_hand[8] = {pose.position_m + 0.07 * r.col(2), pose.position_m + 0.07 * r.col(2),
+                                      pose.position_m + 0.07 * r.col(0), pose.position_m + 0.07 * r.col(0),
+                                      pose.position_m - 0.07 * r.col(2), pose.position_m - 0.07 * r.col(2),
+                                      pose.position_m - 0.07 * r.col(0), pose.position_m - 0.07 * r.col(0)};
+  const tension::StringArray lengths = tension::string_lengths(g, pose);
+  for (std::size_t i = 0; i < 8; ++i) {
+    const auto& pts = strings->lines()[i].points();
+    ASSERT_EQ(pts.size(), 2u);
+    const Eigen::Vector3d a(pts[0].x(), pts[0].y(), pts[0].z()), b(pts[1].x(), pts[1].y(), pts[1].z());
+    EXPECT_LT((a - g.frame_anchor[i]).norm(), 1e-12) << i;
+    EXPECT_LT((b - by_hand[i]).norm(), 1e-12) << i;
+    EXPECT_NEAR((b - a).norm(), lengths[i], 1e-12) << i;
+  }
+  const auto& tmin = strings->lines()[0].color();
+  const auto& tmax = strings->lines()[1].color();
+  const auto& mid = strings->lines()[2].color();
+  EXPECT_EQ(tmin.b(), 1.0);
+  EXPECT_EQ(tmin.r(), 0.0);
+  EXPECT_EQ(tmax.r(), 1.0);
+  EXPECT_EQ(tmax.b(), 0.0);
+  EXPECT_NEAR(mid.g(), 1.0, 1e-12);
+  const foxglove::base::Color bad = tension_color(std::nan(""), 1.0, 40.0);
+  EXPECT_EQ(bad.b(), 1.0) << "a non-finite tension is drawn as Tmin, not as garbage";
+}
+
+template <class PubSubType>
+std::vector<uint8_t> serialize(typename PubSubType::type& sample) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
+  EXPECT_TRUE(type.serialize(&sample, &payload));
+  return std::vector<uint8_t>(payload.data, payload.data + payload.length);
+}
+
+TEST(LiveView, TheMessagesDecodeWithTheSchemaTheyTravelWith) {
+  const scene::SceneModel model = scene::load_scene(std::string(HX_SOURCE_DIR) + "/config/scenes/small.yaml");
+  const DecimatedScene decimated = decimate_scene(model, 5000);
+  foxglove::SceneUpdate meshes = scene_update(decimated, model.materials, 42);
+  const std::string schema = self_contained_idl("foxglove::SceneUpdate");
+  ASSERT_FALSE(schema.empty());
+  const IdlTypes types = IdlTypes::parse(schema);  // on its own, as Foxglove gets it
+  const Value v = types.decode("foxglove::SceneUpdate", serialize<foxglove::SceneUpdatePubSubType>(meshes));
+  ASSERT_EQ(v.find("entities")->items.size(), decimated.meshes.size());
+  const Value& first = v.find("entities")->items[0];
+  EXPECT_EQ(first.find("frame_id")->text, "world");
+  const Value& tri = first.find("triangles")->items[0];
+  EXPECT_EQ(tri.find("points")->items.size(), decimated.meshes[0].vertices.size());
+  EXPECT_EQ(tri.find("indices")->items.size(), decimated.meshes[0].indices.size());
+  EXPECT_EQ(tri.find("points")->items[3].find("y")->real, static_cast<double>(decimated.meshes[0].vertices[3].y()));
+  EXPECT_EQ(v.find("deletions")->items[0].find("type")->text, "ALL");
+
+  Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
+  a.translation() << 0, 0, 0.25;
+  Eigen::Isometry3d b = Eigen::Isometry3d::Identity();
+  b.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  foxglove::FrameTransforms t = frame_transforms(a, b, Eigen::Isometry3d::Identity(), 7);
+  const IdlTypes ttypes = IdlTypes::parse(self_contained_idl("foxglove::FrameTransforms"));
+  const Value tv = ttypes.decode("foxglove::FrameTransforms", serialize<foxglove::FrameTransformsPubSubType>(t));
+  ASSERT_EQ(tv.find("transforms")->items.size(), 3u);
+  EXPECT_EQ(tv.find("transforms")->items[0].find("child_frame_id")->text, "platform");
+  EXPECT_EQ(tv.find("transforms")->items[0].find("translation.z")->real, 0.25);
+  EXPECT_NEAR(tv.find("transforms")->items[1].find("rotation.z")->real, std::sin(0.25), 1e-15);
+}
+
+}  // namespace
+}  // namespace hx::view
