@@ -25,6 +25,7 @@ void add_frames_command(CLI::App& app);
 void add_launch_command(CLI::App& app);
 void add_deploy_command(CLI::App& app);
 void add_record_command(CLI::App& app);
+void add_bridge_command(CLI::App& app);  // runs hx_bridge
 void add_info_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
 void add_replay_control_command(CLI::App& app);

@@ -1,5 +1,5 @@
 // hx — the command-line front end of an hx deployment.
-//   hx topics | echo TOPIC | status | launch FILE | deploy profiles|systemd LAB | record | info FILE | replay FILE
+//   hx topics | echo TOPIC | status | launch FILE | deploy profiles|systemd LAB | record | bridge | info FILE | replay FILE
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   hx::cli::add_launch_command(app);
   hx::cli::add_deploy_command(app);
   hx::cli::add_record_command(app);
+  hx::cli::add_bridge_command(app);
   hx::cli::add_info_command(app);
   hx::cli::add_replay_command(app);
   hx::cli::add_replay_control_command(app);

@@ -121,17 +121,25 @@ std::vector<EndpointInfo> DiscoveryMonitor::drain() {
 }
 
 RawReader::RawReader(Participant& participant, const std::string& topic, const std::string& type_name,
-                     bool reliable, bool transient_local, Wakeup* wakeup)
+                     bool reliable, bool transient_local, Wakeup* wakeup, int keep_last_depth)
     : participant_(participant), topic_(topic), events_(wakeup, nullptr) {
   dds::Topic& t = participant.topic(topic, dds::TypeSupport(new RawPubSubType(type_name)));
   dds::DataReaderQos qos = participant.subscriber().get_default_datareader_qos();
   qos.reliability().kind = reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
-  qos.resource_limits().max_samples = 100000;
+  if (keep_last_depth > 0) {
+    qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+    qos.history().depth = keep_last_depth;
+    qos.resource_limits().max_samples = keep_last_depth;
+    qos.resource_limits().max_samples_per_instance = keep_last_depth;
+    qos.resource_limits().allocated_samples = keep_last_depth;
+  } else {
+    qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
+    qos.resource_limits().max_samples = 100000;
+    qos.resource_limits().max_samples_per_instance = 100000;
+    qos.resource_limits().allocated_samples = 64;
+  }
   qos.resource_limits().max_instances = 1;
-  qos.resource_limits().max_samples_per_instance = 100000;
-  qos.resource_limits().allocated_samples = 64;
   qos.endpoint().history_memory_policy = rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   qos.data_sharing().off();
   reader_ = participant.subscriber().create_datareader(&t, qos, &events_, dds::StatusMask::all());
@@ -183,6 +191,18 @@ RawWriter::RawWriter(Participant& participant, const std::string& topic, const s
   if (offered.liveliness_lease_ns > 0) qos.liveliness().announcement_period = to_duration(offered.liveliness_lease_ns * 2 / 5);
   qos.ownership().kind = offered.exclusive_ownership ? dds::EXCLUSIVE_OWNERSHIP_QOS : dds::SHARED_OWNERSHIP_QOS;
   qos.ownership_strength().value = static_cast<uint32_t>(offered.ownership_strength);
+  qos.endpoint().history_memory_policy = rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  qos.data_sharing().off();
+  writer_ = participant.publisher().create_datawriter(&t, qos);
+  if (!writer_) throw DdsError("cannot create a raw writer on '" + topic + "' (" + type_name + ")");
+}
+
+RawWriter::RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
+                     const dds::DataWriterQos& profile_qos)
+    : participant_(participant) {
+  dds::Topic& t = participant.topic(topic, dds::TypeSupport(new RawPubSubType(type_name)));
+  dds::DataWriterQos qos = profile_qos;
+  // Raw payloads have no fixed size: no data sharing, buffers sized per sample.
   qos.endpoint().history_memory_policy = rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   qos.data_sharing().off();
   writer_ = participant.publisher().create_datawriter(&t, qos);

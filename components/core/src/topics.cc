@@ -88,6 +88,9 @@ const std::vector<Role>& roles() {
       {"demo_environment", "the platform's demo scene", {n(topics::kWrenchRequest.name), status},
        {n(topics::kCableEffector.name)}},
       {"recorder", "reads every topic, publishes only its status", {status}, {"hx/*"}},
+      // hx bridge (docs/bridge.md): Foxglove clients see every topic; its
+      // --allow-publish topics need an identity whose role grants them.
+      {"bridge", "hx bridge: reads every topic for Foxglove clients, publishes only its status", {status}, {"hx/*"}},
       // hx replay into a secure lab: every topic of the registry but the
       // devices' commands, which stay the solver's and the lookup's (replay
       // those with their identity, deliberately: --identity tension_solver).

@@ -76,10 +76,13 @@ class DiscoveryMonitor : public eprosima::fastdds::dds::DomainParticipantListene
 };
 
 /// A reader of raw payloads on any topic/type, with QoS chosen by the caller.
+/// keep_last_depth 0 keeps every sample until taken (the recorder); N > 0
+/// keeps the newest N, so that a reader that falls behind never holds a
+/// reliable writer back (hx bridge).
 class RawReader {
  public:
   RawReader(Participant& participant, const std::string& topic, const std::string& type_name,
-            bool reliable, bool transient_local, Wakeup* wakeup = nullptr);
+            bool reliable, bool transient_local, Wakeup* wakeup = nullptr, int keep_last_depth = 0);
   ~RawReader();
   RawReader(const RawReader&) = delete;
   RawReader& operator=(const RawReader&) = delete;
@@ -115,6 +118,9 @@ class RawWriter {
             bool transient_local, int history_depth = 1);
   RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
             const RawWriterQos& qos);
+  /// With the QoS of a profile (Participant::writer_qos): what a typed writer of the topic offers.
+  RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
+            const eprosima::fastdds::dds::DataWriterQos& qos);
   ~RawWriter();
   RawWriter(const RawWriter&) = delete;
   RawWriter& operator=(const RawWriter&) = delete;
