@@ -193,10 +193,14 @@ class Bridge {
 
   /// Closes every connection (WebSocket thread).
   void close_all() {
-    std::lock_guard<std::mutex> lock(clients_mutex_);
-    for (auto& [key, client] : clients_) {
+    std::vector<ConnectionHdl> open;
+    {
+      std::lock_guard<std::mutex> lock(clients_mutex_);
+      for (auto& [key, client] : clients_) open.push_back(client->hdl);
+    }
+    for (const ConnectionHdl& hdl : open) {  // without the lock: a failed close calls on_close at once
       websocketpp::lib::error_code ec;
-      server_.close(client->hdl, websocketpp::close::status::going_away, "hx_bridge stops", ec);
+      server_.close(hdl, websocketpp::close::status::going_away, "hx_bridge stops", ec);
     }
   }
 

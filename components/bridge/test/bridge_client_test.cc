@@ -133,9 +133,17 @@ TEST(BridgeClient, FoxgloveClientListsSubscribesDecodesAndMeasuresTheLiveLab) {
 
   // The bridge's ComponentStatus counts the slow client's drops and the refusals.
   const std::string status = run_capture("HX_DOMAIN=" + std::to_string(kDomain) + " " + binary_dir() + "/hx status --json");
-  const auto at = status.find("\"bridge\"");
-  ASSERT_NE(at, std::string::npos) << status;
-  std::printf("hx status: %s\n", status.substr(at, 400).c_str());
+  const nlohmann::json components = nlohmann::json::parse(status, nullptr, false);
+  const nlohmann::json* bridge_status = nullptr;
+  if (components.is_array())
+    for (const auto& c : components)
+      if (c.value("component", "") == "bridge") bridge_status = &c;
+  ASSERT_NE(bridge_status, nullptr) << status;
+  const nlohmann::json& values = (*bridge_status)["values"];
+  std::printf("hx status bridge: %s\n", values.dump().c_str());
+  EXPECT_GT(values.value("dropped", 0.0), 0.0) << status;
+  EXPECT_GE(values.value("publish_rejected", 0.0), 2.0) << status;  // the unlisted topic and the bad payload
+  EXPECT_GE(values.value("published", 0.0), 1.0) << status;
   const std::string bridge_log = read_file(dir + "/bridge.log");
   EXPECT_NE(bridge_log.find("messages dropped (slow client"), std::string::npos) << bridge_log;
 
