@@ -21,10 +21,12 @@
 // 8. GET / and a path outside the web root over HTTP.
 // Writes {checks..., errors: []} to --result; exit 1 on any error.
 import { readFileSync, writeFileSync } from "node:fs";
-import { FoxgloveClient } from "@foxglove/ws-protocol";
+import wsProtocol from "@foxglove/ws-protocol";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader, MessageWriter } from "@foxglove/omgidl-serialization";
 import WebSocket from "ws";
+
+const { FoxgloveClient } = wsProtocol;
 
 const args = process.argv.slice(2);
 const option = (name, fallback) => {
