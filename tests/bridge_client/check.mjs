@@ -194,7 +194,7 @@ async function main() {
     if (e.subscriptionId === bSubscription) bReceived++;
   });
   await sleep(300);
-  b.ws._socket.pause();
+  b.ws.pause(); // ws stops reading its socket (TCP backs up to the bridge)
   const bBeforePause = bReceived;
 
   // Full rate on client A while B does not read.
@@ -236,7 +236,7 @@ async function main() {
   // The paused client resumes: it kept its connection and is told of its drops.
   result.slow_client = { received_before_pause: bBeforePause };
   await sleep(1200);  // a figures tick of the bridge (1 s) notices the drops
-  b.ws._socket.resume();
+  b.ws.resume();
   const told = await waitFor(() => b.statuses.some((s) => s.id === "hx.dropped"), 8_000);
   const dropStatus = b.statuses.find((s) => s.id === "hx.dropped");
   result.slow_client.received_total = bReceived;

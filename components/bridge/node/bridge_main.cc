@@ -63,10 +63,12 @@ using ConnectionHdl = websocketpp::connection_hdl;
 
 // Bytes handed to a connection and not yet written to its socket, above
 // which queued messages wait (and the oldest are dropped) instead.
-constexpr std::size_t kMaxBufferedBytes = 256 * 1024;
-// The socket's kernel send buffer: small, so that a client that stops
-// reading is noticed within about a second at 1 kHz, not after megabytes.
-constexpr int kSocketSendBufferBytes = 64 * 1024;
+constexpr std::size_t kMaxBufferedBytes = 64 * 1024;
+// The socket's kernel send buffer (the kernel doubles it): small, so that a
+// client that stops reading is noticed within about a second at 1 kHz
+// (hx/cable/state: ~270 B a frame), not after the 4 MB that autotuning
+// gives a loopback socket (measured: 1.08 MB queued after 4 s paused).
+constexpr int kSocketSendBufferBytes = 32 * 1024;
 // Keep-last depth of the bridge's readers: never holds a writer back.
 constexpr int kReaderDepth = 16;
 
@@ -148,10 +150,16 @@ class Bridge {
     server_.set_close_handler([this](ConnectionHdl hdl) { on_close(hdl); });
     server_.set_message_handler([this](ConnectionHdl hdl, Server::message_ptr msg) { on_message(hdl, msg); });
     server_.set_http_handler([this](ConnectionHdl hdl) { on_http(hdl); });
-    server_.set_socket_init_handler([](ConnectionHdl, asio::ip::tcp::socket& socket) {
-      asio::error_code ec;
-      socket.set_option(asio::ip::tcp::no_delay(true), ec);
-      socket.set_option(asio::socket_base::send_buffer_size(kSocketSendBufferBytes), ec);
+    // After accept (the socket is open only then; websocketpp's socket_init
+    // handler runs before it): a small kernel send buffer, no Nagle delay.
+    server_.set_tcp_post_init_handler([this](ConnectionHdl hdl) {
+      websocketpp::lib::error_code ec;
+      Server::connection_ptr con = server_.get_con_from_hdl(hdl, ec);
+      if (ec) return;
+      asio::error_code option_ec;
+      con->get_raw_socket().set_option(asio::ip::tcp::no_delay(true), option_ec);
+      con->get_raw_socket().set_option(asio::socket_base::send_buffer_size(kSocketSendBufferBytes), option_ec);
+      if (option_ec) spdlog::warn("cannot set the send buffer of a connection: {}", option_ec.message());
     });
   }
 
