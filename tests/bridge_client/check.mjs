@@ -9,7 +9,8 @@
 // 2. prints "LISTED" (the driver then starts the node of --late);
 // 3. subscribes to hx/cable/state at full rate: decodes every message from
 //    the advertised schema (tensions finite, seq increasing) and measures the
-//    rate over 2.5 s, while a second client subscribed to the same topic has
+//    rate over 2.5 s (again, up to 3 windows, when the gateway itself
+//    published fewer than 950 Hz in the window: a stalled host), while a second client subscribed to the same topic has
 //    stopped reading (its socket paused);
 // 4. subscribes with the hx extension maxRateHz: 60 and measures that rate;
 // 5. waits for --late to be advertised (a topic that appeared after the
@@ -198,8 +199,16 @@ async function main() {
   const bBeforePause = bReceived;
 
   // Full rate on client A while B does not read.
+  // A window in which the gateway itself published fewer than 950 samples
+  // (a stalled host, not the bridge) is measured again, up to 3 windows;
+  // every window is reported.
   const full = a.client.subscribe(cable.id);
-  result.full_rate = await measureCableState(a, full, cable, 500, 2500);
+  result.full_rate_windows = [];
+  for (let attempt = 0; attempt < 3; attempt++) {
+    result.full_rate = await measureCableState(a, full, cable, attempt === 0 ? 500 : 0, 2500);
+    result.full_rate_windows.push(result.full_rate.rate_hz);
+    if (result.full_rate.rate_hz >= 950 || result.full_rate.writer_samples_in_window * 0.4 >= 950) break;
+  }
   a.client.unsubscribe(full);
   const r = result.full_rate;
   if (r.rate_hz < 950) fail(`full rate ${r.rate_hz.toFixed(1)} Hz < 950 Hz (writer: ${r.writer_samples_in_window} samples in the window)`);
