@@ -1,0 +1,281 @@
+// hx live view: the page hx bridge serves (docs/live_view.md).
+//
+// Connects to the bridge over the Foxglove WebSocket protocol (the page's own
+// host and port, or ?ws=ws://host:port/), subscribes to the topics below as
+// they are advertised, decodes each message's CDR with the channel's own
+// omgidl schema (@foxglove/omgidl-parser + @foxglove/omgidl-serialization),
+// and shows:
+//   - hx/view/scene, hx/view/live (foxglove.SceneUpdate) placed through
+//     hx/view/transforms (foxglove.FrameTransforms): the 3-D view;
+//   - hx/cable/state (hx::CableState, tension_n[8], at most 60 Hz) and
+//     hx/glove/state (hx::GloveState, fingers[5].bend): two strip charts;
+//   - hx/diagnostics/status (hx::ComponentStatus): the `hx status` table.
+// It depends on topics only, so it shows a live lab and `hx replay FILE` alike.
+// window.hxView holds counters for tests (tests/browser/live_view.mjs).
+
+import { parseIDL } from "@foxglove/omgidl-parser";
+import { MessageReader } from "@foxglove/omgidl-serialization";
+
+import { FoxgloveClient } from "./foxglove_client.js";
+import { SceneView } from "./scene_view.js";
+import { StatusTable } from "./status_table.js";
+import { StripChart } from "./strip_chart.js";
+
+const STRING_COLORS = ["#e6194b", "#f58231", "#ffe119", "#bfef45", "#3cb44b", "#42d4f4", "#4363d8", "#f032e6"];
+const FINGER_COLORS = ["#ff7f0e", "#2ca02c", "#1f77b4", "#9467bd", "#d62728"];
+const FINGER_NAMES = ["thumb", "index", "middle", "ring", "little"];
+const SCENE_MIN_INTERVAL_MS = 30; // the 3-D view draws at most ~33 times a second
+const STATUS_INTERVAL_MS = 500;
+
+const view = {
+  plotFrames: 0, // animation frames in which a plot was redrawn
+  sceneRenders: 0, // 3-D renders
+  sceneEntities: 0, // entities held now
+  statusRows: 0, // rows of the status table now
+  statusComponents: [], // their names
+  errors: 0, // errors reported on the page (each also on the console)
+  errorMessages: [],
+  messages: {}, // topic -> messages decoded
+  connected: false,
+  connections: 0,
+  channels: 0,
+  tensions: null, // the newest tension_n
+  bends: null, // the newest fingers[].bend
+  url: "",
+};
+window.hxView = view;
+
+function reportError(text) {
+  ++view.errors;
+  if (view.errorMessages.length < 20) view.errorMessages.push(text);
+  console.error(`hx view: ${text}`);
+  const box = document.getElementById("errors");
+  box.hidden = false;
+  box.textContent = view.errorMessages.join("\n");
+}
+window.addEventListener("error", (e) => reportError(`script error: ${e.message}`));
+window.addEventListener("unhandledrejection", (e) => reportError(`unhandled rejection: ${e.reason}`));
+
+function websocketUrl() {
+  const parameter = new URLSearchParams(location.search).get("ws");
+  if (parameter) return parameter;
+  if (location.protocol === "http:" || location.protocol === "https:")
+    return `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/`;
+  return "ws://127.0.0.1:8765/";
+}
+
+// ---- the panels ---------------------------------------------------------------
+
+let scene = null;
+try {
+  scene = new SceneView(document.getElementById("scene"));
+} catch (e) {
+  reportError(`3-D view unavailable (WebGL): ${e.message}`);
+}
+const tensionChart = new StripChart(document.getElementById("tensions"), {
+  title: "string tensions",
+  unit: "N",
+  labels: STRING_COLORS.map((_, i) => `T${i + 1}`),
+  colors: STRING_COLORS,
+  yMin: 0,
+  yMax: 10,
+});
+const bendChart = new StripChart(document.getElementById("bends"), {
+  title: "finger bends",
+  unit: "0 open .. 1 closed",
+  labels: FINGER_NAMES,
+  colors: FINGER_COLORS,
+  yMin: 0,
+  yMax: 1,
+  fixedY: true,
+});
+const statusTable = new StatusTable(document.querySelector("#status tbody"));
+
+function stampSeconds(header, receiveTimeNs) {
+  const ns = header && header.stamp_ns > 0n ? header.stamp_ns : receiveTimeNs;
+  return Number(ns) / 1e9;
+}
+
+// The topics the page shows: how to subscribe and what to do with a message.
+const TOPICS = {
+  "hx/cable/state": {
+    maxRateHz: 60,
+    handle(m, receiveTimeNs) {
+      const tensions = Array.from(m.tension_n);
+      tensionChart.push(stampSeconds(m.header, receiveTimeNs), tensions);
+      view.tensions = tensions;
+    },
+  },
+  "hx/glove/state": {
+    maxRateHz: 60,
+    handle(m, receiveTimeNs) {
+      const bends = m.fingers.map((f) => f.bend);
+      bendChart.push(stampSeconds(m.header, receiveTimeNs), bends);
+      view.bends = bends;
+    },
+  },
+  "hx/diagnostics/status": {
+    handle(m) {
+      statusTable.update(m);
+    },
+  },
+  "hx/view/scene": {
+    handle(m) {
+      scene?.applySceneUpdate(m);
+    },
+  },
+  "hx/view/live": {
+    handle(m) {
+      scene?.applySceneUpdate(m);
+    },
+  },
+  "hx/view/transforms": {
+    maxRateHz: 60,
+    handle(m) {
+      scene?.applyFrameTransforms(m);
+    },
+  },
+};
+
+// ---- the connection ---------------------------------------------------------------
+
+const subscriptions = new Map(); // subscription id -> { channel, topic, reader, failed }
+const subscriptionOfChannel = new Map(); // channel id -> subscription id
+const readerCache = new Map(); // schemaName + schema -> MessageReader
+
+function readerFor(channel) {
+  const key = `${channel.schemaName}\n${channel.schema}`;
+  let reader = readerCache.get(key);
+  if (!reader) {
+    reader = new MessageReader(channel.schemaName, parseIDL(channel.schema));
+    readerCache.set(key, reader);
+  }
+  return reader;
+}
+
+function setConnection(state, text) {
+  const element = document.getElementById("connection");
+  element.className = `connection ${state}`;
+  element.querySelector(".text").textContent = text;
+}
+
+function describeConnection() {
+  const shown = [...subscriptions.values()].map((s) => s.topic).length;
+  setConnection("connected", `${view.url} · ${view.channels} topics, ${shown} shown`);
+}
+
+view.url = websocketUrl();
+setConnection("connecting", `connecting to ${view.url}`);
+const client = new FoxgloveClient(view.url, {
+  onOpen() {
+    view.connected = true;
+    ++view.connections;
+    subscriptions.clear();
+    subscriptionOfChannel.clear();
+    scene?.clear();
+    view.channels = 0;
+    describeConnection();
+  },
+  onClose() {
+    if (view.connected) console.warn(`hx view: connection to ${view.url} lost; reconnecting`);
+    view.connected = false;
+    view.channels = 0;
+    subscriptions.clear();
+    subscriptionOfChannel.clear();
+    setConnection("disconnected", `no bridge at ${view.url} (retrying every second)`);
+  },
+  onServerInfo(info) {
+    document.getElementById("server").textContent = info.name ?? "";
+  },
+  onAdvertise(channel) {
+    view.channels = client.channels.size;
+    const topic = TOPICS[channel.topic];
+    if (topic && !subscriptionOfChannel.has(channel.id)) {
+      if (channel.encoding !== "cdr" || channel.schemaEncoding !== "omgidl") {
+        reportError(`${channel.topic}: encoding ${channel.encoding}/${channel.schemaEncoding}, expected cdr/omgidl`);
+      } else {
+        let reader;
+        try {
+          reader = readerFor(channel);
+        } catch (e) {
+          reportError(`${channel.topic}: schema ${channel.schemaName} does not parse: ${e.message}`);
+        }
+        if (reader) {
+          const id = client.subscribe(channel.id, { maxRateHz: topic.maxRateHz });
+          subscriptions.set(id, { channel, topic: channel.topic, reader, handler: topic.handle, failed: 0 });
+          subscriptionOfChannel.set(channel.id, id);
+        }
+      }
+    }
+    describeConnection();
+  },
+  onUnadvertise(channelId) {
+    view.channels = client.channels.size;
+    const id = subscriptionOfChannel.get(channelId);
+    if (id !== undefined) {
+      subscriptions.delete(id);
+      subscriptionOfChannel.delete(channelId);
+    }
+    describeConnection();
+  },
+  onStatus(status) {
+    const line = `bridge: ${status.message}`;
+    if (status.level >= 2) reportError(line);
+    else document.getElementById("server-status").textContent = line;
+  },
+  onMessage(subscriptionId, receiveTimeNs, payload) {
+    const subscription = subscriptions.get(subscriptionId);
+    if (!subscription) return; // unsubscribed meanwhile
+    let message;
+    try {
+      message = subscription.reader.readMessage(payload);
+    } catch (e) {
+      if (subscription.failed++ === 0) reportError(`${subscription.topic}: cannot decode: ${e.message}`);
+      return;
+    }
+    try {
+      subscription.handler(message, receiveTimeNs);
+    } catch (e) {
+      if (subscription.failed++ === 0) reportError(`${subscription.topic}: cannot show: ${e.message}`);
+      return;
+    }
+    view.messages[subscription.topic] = (view.messages[subscription.topic] ?? 0) + 1;
+  },
+  onProtocolError(text) {
+    reportError(text);
+  },
+});
+view.client = client;
+
+// ---- drawing ---------------------------------------------------------------------
+
+let lastSceneMs = -Infinity;
+let lastStatusMs = -Infinity;
+function animate(nowMs) {
+  const tensionsDrawn = tensionChart.draw();
+  const bendsDrawn = bendChart.draw();
+  if (tensionsDrawn || bendsDrawn) ++view.plotFrames;
+  if (scene && nowMs - lastSceneMs >= SCENE_MIN_INTERVAL_MS) {
+    try {
+      if (scene.render(performance.now())) {
+        lastSceneMs = nowMs;
+        ++view.sceneRenders;
+      }
+    } catch (e) {
+      reportError(`3-D view: ${e.message}`);
+      scene = null;
+    }
+    view.sceneEntities = scene ? scene.entityCount : 0;
+  }
+  if (nowMs - lastStatusMs >= STATUS_INTERVAL_MS) {
+    lastStatusMs = nowMs;
+    view.statusRows = statusTable.render();
+    view.statusComponents = statusTable.rows().map((r) => r.name);
+  }
+  requestAnimationFrame(animate);
+}
+requestAnimationFrame(animate);
+
+document.getElementById("fit").addEventListener("click", () => {
+  if (scene?.fitCamera()) scene.dirty = true;
+});
