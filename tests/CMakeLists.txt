@@ -112,6 +112,30 @@ if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_
   endif()
 endif()
 
+# The live view page (web/) in Debian's chromium, headless, driven by
+# puppeteer-core (tests/browser, npm, pinned), against the simulated lab and
+# hx bridge; domain 127. ctest -L browser; deploy/install-deps --tests installs
+# chromium and the npm packages. The screenshot: <build>/test-artifacts/live_view.png.
+if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
+  find_program(HX_NODE_EXECUTABLE node)
+  find_program(HX_CHROMIUM_EXECUTABLE chromium)
+  hx_add_test(live_view_test SOURCES browser/live_view_test.cc DEPS yaml-cpp LABELS browser TIMEOUT 240)
+  if(TARGET live_view_test)
+    target_include_directories(live_view_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(live_view_test PROPERTIES RUN_SERIAL TRUE)
+    set_property(TEST live_view_test APPEND PROPERTY ENVIRONMENT
+                 "HX_NODE=${HX_NODE_EXECUTABLE}" "HX_CHROMIUM=${HX_CHROMIUM_EXECUTABLE}")
+    add_dependencies(live_view_test hx hx_frames hx_scene_service hx_tension_solver hx_cable_gateway_node
+                     hx_lookup_service hx_dexmo_gateway_node)
+    # The bridge (components/bridge) and the view publisher, where this tree has them.
+    foreach(target hx_bridge hx_view)
+      if(TARGET ${target})
+        add_dependencies(live_view_test ${target})
+      endif()
+    endforeach()
+  endif()
+endif()
+
 # Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus
 # and regressions (ctest -L fuzz); bench/fuzz.sh builds them with libFuzzer.
 add_subdirectory(fuzz)
