@@ -265,7 +265,7 @@ export class SceneView {
     const center = box.getCenter(new THREE.Vector3());
     const size = box.getSize(new THREE.Vector3()).length();
     this.controls.target.copy(center);
-    this.camera.position.copy(center).add(new THREE.Vector3(0.8, -1.0, 0.7).normalize().multiplyScalar(Math.max(0.3, size * 0.9)));
+    this.camera.position.copy(center).add(new THREE.Vector3(0.8, -1.0, 0.7).normalize().multiplyScalar(Math.max(0.3, size * 1.6)));
     this.camera.near = Math.max(0.001, size / 1000);
     this.camera.far = Math.max(100, size * 20);
     this.camera.updateProjectionMatrix();
