@@ -14,7 +14,7 @@ hx_add_benchmark(mcap_bench SOURCES bench/mcap_bench.cc DEPS hx_mcap)
 
 # Compatibility with the official TypeScript libraries (@mcap/core,
 # @foxglove/omgidl-*): the C++ writer produces a file, tests/mcap_compat/check.mjs
-# reads and decodes it. Needs `deploy/install-deps` (npm install in tests/mcap_compat).
+# reads and decodes it. Needs `deploy/install-deps --tests` (npm install in tests/mcap_compat).
 if(HX_BUILD_TESTS)
   find_program(NODE node)
   get_filename_component(HX_MCAP_COMPAT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../tests/mcap_compat ABSOLUTE)

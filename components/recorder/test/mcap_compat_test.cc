@@ -104,7 +104,7 @@ TEST(McapCompat, TypeScriptReadersDecodeEveryMessage) {
   ASSERT_NE(compat_dir, nullptr) << "HX_MCAP_COMPAT_DIR not set (run through ctest)";
   struct stat info {};
   ASSERT_EQ(::stat((std::string(compat_dir) + "/node_modules/@mcap/core").c_str(), &info), 0)
-      << compat_dir << "/node_modules is missing: run deploy/install-deps "
+      << compat_dir << "/node_modules is missing: run deploy/install-deps --tests "
       << "(it runs npm install in tests/mcap_compat)";
 
   const std::string out_dir = ::testing::TempDir();
