@@ -28,6 +28,7 @@ const SCENE_MIN_INTERVAL_MS = 30; // the 3-D view draws at most ~33 times a seco
 const STATUS_INTERVAL_MS = 500;
 
 const view = {
+  animationFrames: 0, // animation frames of the drawing loop
   plotFrames: 0, // animation frames in which a plot was redrawn
   sceneRenders: 0, // 3-D renders
   sceneEntities: 0, // entities held now
@@ -252,6 +253,7 @@ view.client = client;
 let lastSceneMs = -Infinity;
 let lastStatusMs = -Infinity;
 function animate(nowMs) {
+  ++view.animationFrames;
   const tensionsDrawn = tensionChart.draw();
   const bendsDrawn = bendChart.draw();
   if (tensionsDrawn || bendsDrawn) ++view.plotFrames;
