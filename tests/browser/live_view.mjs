@@ -84,13 +84,13 @@ const browser = await puppeteer.launch({
     "--enable-unsafe-swiftshader",
     "--disable-gpu-compositing",
     "--disable-accelerated-2d-canvas",
-    "--window-size=1400,900",
+    "--window-size=1280,720",
     "--no-first-run",
     "--no-default-browser-check",
     "--disable-background-networking",
     "--disable-component-update",
   ],
-  defaultViewport: { width: 1400, height: 900 },
+  defaultViewport: { width: 1280, height: 720 },
   protocolTimeout: 60000,
 });
 try {
