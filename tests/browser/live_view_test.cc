@@ -1,6 +1,7 @@
 // The live view page (web/) in Debian's chromium, headless, against the
-// simulated lab: `hx launch config/deploy/sim_lab.yaml` on DDS domain 127,
-// hx_bridge on a free port serving web/ (and hx_view when it is built), then
+// simulated lab: `hx launch config/deploy/sim_lab.yaml` on DDS domain 127
+// (its nodes at normal scheduling), hx_bridge on a free port serving web/
+// and hx_view (the 3-D scene), then
 // tests/browser/live_view.mjs (puppeteer-core) checks that the page loads
 // with no console error, the 3-D canvas is drawn, the plots redraw at
 // >= 20 frames/s and the status table lists every node of sim_lab.yaml. The
@@ -81,18 +82,33 @@ TEST(LiveView, PageShowsTheSimulatedLabInHeadlessChromium) {
   const std::string dir = scratch_dir("live_view");
   const std::string artifacts = env_or("HX_BINARY_DIR", "/tmp") + "/test-artifacts";
   std::system(("mkdir -p '" + artifacts + "'").c_str());
-  const std::string lab_file = source + "/config/deploy/sim_lab.yaml";
+  // The simulated lab, its nodes at normal scheduling (--priority 0): their
+  // 1 kHz loops run SCHED_FIFO by default and take about 1.7 of this
+  // machine's 2 cores, which left the browser 4-19 frames/s; a lab runs its
+  // viewer on another machine or on cores the loops do not use.
+  const std::string lab_source = source + "/config/deploy/sim_lab.yaml";
+  YAML::Node lab_yaml = YAML::LoadFile(lab_source);
+  lab_yaml["working_directory"] = source;
+  for (YAML::Node node : lab_yaml["nodes"]) {
+    node["args"].push_back("--priority");
+    node["args"].push_back("0");
+  }
+  const std::string lab_file = dir + "/sim_lab.yaml";
+  {
+    YAML::Emitter emitted;
+    emitted << lab_yaml;
+    std::ofstream(lab_file) << emitted.c_str() << "\n";
+  }
   std::string components;
-  for (const std::string& name : lab_node_names(lab_file)) components += (components.empty() ? "" : ",") + name;
-  components += ",bridge";
+  for (const std::string& name : lab_node_names(lab_source)) components += (components.empty() ? "" : ",") + name;
+  components += ",bridge,view";
   const int port = free_port();
 
   ChildProcess lab("hx", {"launch", lab_file}, kDomain, dir + "/launch.log");
   ChildProcess bridge("hx_bridge", {"--port", std::to_string(port), "--web-root", source + "/web", "--log-level", "info"},
                       kDomain, dir + "/bridge.log");
-  const bool with_view = exists(binary_dir() + "/hx_view");
-  std::unique_ptr<ChildProcess> view;
-  if (with_view) view = std::make_unique<ChildProcess>("hx_view", std::vector<std::string>{"--log-level", "warn"}, kDomain, dir + "/view.log");
+  ASSERT_TRUE(exists(binary_dir() + "/hx_view")) << binary_dir() << "/hx_view not built";
+  ChildProcess view("hx_view", {"--log-level", "warn"}, kDomain, dir + "/view.log");
   ASSERT_TRUE(wait_until([&] { return port_open(port) || !bridge.running(); }, 30.0)) << read_file(dir + "/bridge.log");
   ASSERT_TRUE(bridge.running()) << read_file(dir + "/bridge.log");
 
@@ -103,7 +119,7 @@ TEST(LiveView, PageShowsTheSimulatedLabInHeadlessChromium) {
                                    "--screenshot", artifacts + "/live_view.png",
                                    "--result", dir + "/result.json",
                                    "--timeout-s", "150"};
-  if (with_view) args.push_back("--expect-scene");
+  args.push_back("--expect-scene");
   ChildProcess browser(node, args, kDomain, dir + "/browser.log");
   const int code = browser.wait(std::chrono::seconds(200));
   const std::string browser_log = read_file(dir + "/browser.log");
@@ -113,7 +129,7 @@ TEST(LiveView, PageShowsTheSimulatedLabInHeadlessChromium) {
 
   lab.signal(SIGINT);
   bridge.signal(SIGTERM);
-  if (view) view->signal(SIGTERM);
+  view.signal(SIGTERM);
   EXPECT_EQ(lab.wait(std::chrono::seconds(30)), 0) << read_file(dir + "/launch.log");
   bridge.wait(std::chrono::seconds(10));
   ASSERT_EQ(code, 0) << "live_view.mjs failed (exit " << code << ")\n" << browser_log << "\n--- bridge\n"

@@ -125,13 +125,16 @@ const TOPICS = {
       scene?.applySceneUpdate(m);
     },
   },
+  // 15 Hz for the eye: decoding a live update in the page costs far more
+  // than drawing a plot, and a starved page must keep its plots.
   "hx/view/live": {
+    maxRateHz: 15,
     handle(m) {
       scene?.applySceneUpdate(m);
     },
   },
   "hx/view/transforms": {
-    maxRateHz: 60,
+    maxRateHz: 15,
     handle(m) {
       scene?.applyFrameTransforms(m);
     },
@@ -251,15 +254,37 @@ view.client = client;
 // ---- drawing ---------------------------------------------------------------------
 
 let lastSceneMs = -Infinity;
+let sceneIntervalMs = SCENE_MIN_INTERVAL_MS;
 let lastStatusMs = -Infinity;
+// The 3-D view yields to the plots when drawing it is slow (software WebGL
+// on a loaded machine: 100-300 ms a frame, and the cost lands on the
+// frames after it): every half second, fewer than 30 page frames a second
+// doubles the 3-D view's interval (up to 4 s), more than 40 shortens it back
+// toward SCENE_MIN_INTERVAL_MS (a GPU draws it at that rate).
+let paceStartMs = -1;
+let paceFrames = 0;
+function pace(nowMs) {
+  if (paceStartMs < 0) paceStartMs = nowMs;
+  ++paceFrames;
+  if (nowMs - paceStartMs < 500) return;
+  const fps = (paceFrames * 1000) / (nowMs - paceStartMs);
+  if (fps < 30) sceneIntervalMs = Math.min(4000, sceneIntervalMs * 2);
+  else if (fps > 40) sceneIntervalMs = Math.max(SCENE_MIN_INTERVAL_MS, sceneIntervalMs / 1.5);
+  view.sceneIntervalMs = sceneIntervalMs;
+  paceStartMs = nowMs;
+  paceFrames = 0;
+}
+
 function animate(nowMs) {
   ++view.animationFrames;
+  pace(nowMs);
   const tensionsDrawn = tensionChart.draw();
   const bendsDrawn = bendChart.draw();
   if (tensionsDrawn || bendsDrawn) ++view.plotFrames;
-  if (scene && nowMs - lastSceneMs >= SCENE_MIN_INTERVAL_MS) {
+  if (scene && nowMs - lastSceneMs >= sceneIntervalMs) {
     try {
-      if (scene.render(performance.now())) {
+      const startMs = performance.now();
+      if (scene.render(startMs)) {
         lastSceneMs = nowMs;
         ++view.sceneRenders;
       }

@@ -33,7 +33,7 @@ const MAX_FRAME_DEPTH = 32;
 export class SceneView {
   constructor(canvas) {
     this.canvas = canvas;
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false });
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     this.renderer.setClearColor(BACKGROUND, 1);
     this.scene = new THREE.Scene();
@@ -64,6 +64,7 @@ export class SceneView {
     this.skipped = 0; // primitives not drawn (texts, models)
     this.unresolved = 0; // entities hidden in the last render: frame not connected to world
     this.renders = 0;
+    this.pendingUpdates = [];
     this.fitted = false;
     this.dirty = true;
   }
@@ -74,7 +75,27 @@ export class SceneView {
 
   // ---- input ---------------------------------------------------------------
 
-  applySceneUpdate(update, nowMs = performance.now()) {
+  // Updates are queued and applied when the view next draws: at 30 Hz a
+  // live topic replaces the same entities every time, and building each one
+  // (WebGL buffers) only to replace it before it is drawn kept software
+  // WebGL busy enough to starve the page (3 frames/s in the browser test).
+  applySceneUpdate(update) {
+    this.pendingUpdates.push(update);
+    this.dirty = true;
+  }
+
+  flushPendingUpdates(nowMs) {
+    const updates = this.pendingUpdates;
+    if (updates.length === 0) return;
+    this.pendingUpdates = [];
+    const lastBuild = new Map(); // entity id -> the last queued update that builds it
+    updates.forEach((u, k) => {
+      for (const e of u.entities ?? []) lastBuild.set(e.id, k);
+    });
+    updates.forEach((u, k) => this.applyNow(u, nowMs, (id) => lastBuild.get(id) === k));
+  }
+
+  applyNow(update, nowMs, builds) {
     for (const deletion of update.deletions ?? []) {
       if (deletion.type === DELETE_ALL) {
         for (const id of [...this.entities.keys()]) this.removeEntity(id);
@@ -83,6 +104,7 @@ export class SceneView {
       }
     }
     for (const entity of update.entities ?? []) {
+      if (!builds(entity.id)) continue; // replaced by a later queued update
       this.removeEntity(entity.id);
       const group = this.buildEntity(entity);
       group.matrixAutoUpdate = false;
@@ -275,6 +297,7 @@ export class SceneView {
 
   /// Draws when something changed; returns whether it drew.
   render(nowMs = performance.now()) {
+    this.flushPendingUpdates(nowMs);
     for (const [id, entry] of this.entities) if (entry.expiresMs <= nowMs) this.removeEntity(id);
     const width = this.canvas.clientWidth;
     const height = this.canvas.clientHeight;

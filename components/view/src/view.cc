@@ -154,24 +154,36 @@ foxglove::SceneUpdate scene_update(const DecimatedScene& scene, const std::vecto
   clear.timestamp(to_time(stamp_ns));
   clear.type(foxglove::ALL);
   update.deletions().push_back(clear);
-  for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
-    const DisplayMesh& m = scene.meshes[i];
-    foxglove::SceneEntity e = entity("scene/" + std::to_string(i), "world", stamp_ns);
-    foxglove::KeyValuePair name, material;
-    name.key("collider");
-    name.value(m.name);
-    material.key("material");
-    material.value(m.material_id >= 0 && static_cast<std::size_t>(m.material_id) < materials.size()
-                       ? materials[static_cast<std::size_t>(m.material_id)].name
-                       : std::to_string(m.material_id));
-    e.metadata().push_back(name);
-    e.metadata().push_back(material);
+  // One entity per material, its meshes in one triangle list: a viewer
+  // draws a handful of lists, not a thousand (software WebGL in a browser
+  // test drew 3 frames/s with one entity per collider).
+  std::vector<int> ids;
+  for (const DisplayMesh& m : scene.meshes)
+    if (std::find(ids.begin(), ids.end(), m.material_id) == ids.end()) ids.push_back(m.material_id);
+  std::sort(ids.begin(), ids.end());
+  for (const int id : ids) {
+    const std::string name = id >= 0 && static_cast<std::size_t>(id) < materials.size()
+                                 ? materials[static_cast<std::size_t>(id)].name
+                                 : std::to_string(id);
+    foxglove::SceneEntity e = entity("scene/" + name, "world", stamp_ns);
     foxglove::TriangleListPrimitive t;
     t.pose(identity_pose());
-    t.color(material_color(m.material_id));
-    t.points().reserve(m.vertices.size());
-    for (const Eigen::Vector3f& v : m.vertices) t.points().push_back(point(v.cast<double>()));
-    t.indices(m.indices);
+    t.color(material_color(id));
+    std::size_t colliders = 0;
+    for (const DisplayMesh& m : scene.meshes) {
+      if (m.material_id != id) continue;
+      ++colliders;
+      const auto base = static_cast<uint32_t>(t.points().size());
+      for (const Eigen::Vector3f& v : m.vertices) t.points().push_back(point(v.cast<double>()));
+      for (const uint32_t i : m.indices) t.indices().push_back(base + i);
+    }
+    foxglove::KeyValuePair material, count;
+    material.key("material");
+    material.value(name);
+    count.key("colliders");
+    count.value(std::to_string(colliders));
+    e.metadata().push_back(material);
+    e.metadata().push_back(count);
     e.triangles().push_back(std::move(t));
     update.entities().push_back(std::move(e));
   }

@@ -9,6 +9,7 @@
 
 #include <fastrtps/rtps/common/SerializedPayload.h>
 
+#include <map>
 #include <random>
 
 #include "hx/cdr_decoder.h"
@@ -148,13 +149,27 @@ TEST(LiveView, TheMessagesDecodeWithTheSchemaTheyTravelWith) {
   ASSERT_FALSE(schema.empty());
   const IdlTypes types = IdlTypes::parse(schema);  // on its own, as Foxglove gets it
   const Value v = types.decode("foxglove::SceneUpdate", serialize<foxglove::SceneUpdatePubSubType>(meshes));
-  ASSERT_EQ(v.find("entities")->items.size(), decimated.meshes.size());
-  const Value& first = v.find("entities")->items[0];
-  EXPECT_EQ(first.find("frame_id")->text, "world");
-  const Value& tri = first.find("triangles")->items[0];
-  EXPECT_EQ(tri.find("points")->items.size(), decimated.meshes[0].vertices.size());
-  EXPECT_EQ(tri.find("indices")->items.size(), decimated.meshes[0].indices.size());
-  EXPECT_EQ(tri.find("points")->items[3].find("y")->real, static_cast<double>(decimated.meshes[0].vertices[3].y()));
+  // One entity per material, holding every vertex and triangle of its colliders.
+  std::map<int, std::pair<std::size_t, std::size_t>> per_material;  // vertices, indices
+  for (const DisplayMesh& m : decimated.meshes) {
+    per_material[m.material_id].first += m.vertices.size();
+    per_material[m.material_id].second += m.indices.size();
+  }
+  ASSERT_EQ(v.find("entities")->items.size(), per_material.size());
+  std::size_t k = 0;
+  for (const auto& [id, counts] : per_material) {
+    const Value& e = v.find("entities")->items[k++];
+    EXPECT_EQ(e.find("frame_id")->text, "world");
+    EXPECT_EQ(e.find("id")->text, "scene/" + model.materials[static_cast<std::size_t>(id)].name);
+    const Value& tri = e.find("triangles")->items[0];
+    EXPECT_EQ(tri.find("points")->items.size(), counts.first);
+    EXPECT_EQ(tri.find("indices")->items.size(), counts.second);
+    for (const Value& i : tri.find("indices")->items) ASSERT_LT(i.unsigned_integer, counts.first);
+  }
+  const DisplayMesh& m0 = decimated.meshes[0];  // the first mesh of the lowest material id comes first
+  const Value& tri0 = v.find("entities")->items[0].find("triangles")->items[0];
+  if (m0.material_id == per_material.begin()->first)
+    EXPECT_EQ(tri0.find("points")->items[3].find("y")->real, static_cast<double>(m0.vertices[3].y()));
   EXPECT_EQ(v.find("deletions")->items[0].find("type")->text, "ALL");
 
   Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
