@@ -17,7 +17,8 @@
 //                                                    reader matches
 //   hx/view/live          foxglove::SceneUpdate control_slow  --rate (30 Hz): the platform's frame,
 //                                                    strings coloured by tension, the effector
-//                                                    circle, the hand's curves, hits, god objects
+//                                                    circle, the hand (a skeleton), its curves, hits,
+//                                                    god objects
 //   hx/view/transforms    foxglove::FrameTransforms control_slow  --rate: world -> platform ->
 //                                                    effector -> palm
 //   hx/diagnostics/status ComponentStatus 1 Hz: scene_triangles, display_triangles, display_relative_cell,
@@ -173,6 +174,7 @@ class ViewNode final : public hx::Component {
     const bool hits_match = hits_ && hits_->frame_seq() == curve_frames_->header().seq();
     for (std::size_t f = 0; f < out.size(); ++f) {
       const Eigen::Isometry3d world_from_curve = hx::to_isometry(curve_frames_->world_from_curve()[f]);
+      out[f].base_world = world_from_curve.translation();
       for (const hx::Vector3& p : tables_->curves()[f].points()) out[f].curve_world.push_back(world_from_curve * hx::to_eigen(p));
       out[f].fingertip_world = hx::to_eigen(curve_frames_->fingertip_world()[f]);
       if (hits_ && (hits_match || hits_->frame_seq() + 3 >= curve_frames_->header().seq())) {

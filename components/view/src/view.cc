@@ -254,6 +254,17 @@ foxglove::SceneUpdate live_update(const LiveInputs& in, int64_t stamp_ns) {
   }
 
   if (in.hand) {
+    foxglove::SceneEntity model = entity("hand/model", "world", stamp_ns);
+    foxglove::LinePrimitive palm = line(foxglove::LINE_LOOP, 0.004, rgba(0.95, 0.8, 0.65, 1.0));
+    foxglove::LinePrimitive fingers = line(foxglove::LINE_LIST, 0.004, rgba(0.95, 0.8, 0.65, 1.0));
+    for (const LiveInputs::Finger& f : *in.hand) {
+      palm.points().push_back(point(f.base_world));
+      fingers.points().push_back(point(f.base_world));
+      fingers.points().push_back(point(f.fingertip_world));
+    }
+    model.lines().push_back(std::move(palm));
+    model.lines().push_back(std::move(fingers));
+    update.entities().push_back(std::move(model));
     foxglove::SceneEntity curves = entity("hand/curves", "world", stamp_ns);
     foxglove::SceneEntity hits = entity("hand/hits", "world", stamp_ns);
     foxglove::SceneEntity proxies = entity("hand/god_objects", "world", stamp_ns);

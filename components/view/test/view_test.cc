@@ -133,6 +133,39 @@ TEST(LiveView, StringsRunFromTheAnchorsToTheAttachmentsAndAreColouredByTension) 
   EXPECT_EQ(bad.b(), 1.0) << "a non-finite tension is drawn as Tmin, not as garbage";
 }
 
+// The hand: a skeleton through the inputs' points, each curve as given, a
+// hit and a god object only where the scene gave one.
+TEST(LiveView, TheHandIsDrawnWhereTheLookupPlacedIt) {
+  const tension::Geometry g = tension::make_geometry(0.4, 0.35, 0.3, 1.0, 40.0, 0.03, 0.09);
+  LiveInputs in;
+  in.geometry = &g;
+  std::array<LiveInputs::Finger, kFingers> hand;
+  for (int f = 0; f < kFingers; ++f) {
+    auto& finger = hand[static_cast<std::size_t>(f)];
+    finger.base_world = Eigen::Vector3d(0.02 * f, 0.0, 0.1);
+    finger.fingertip_world = Eigen::Vector3d(0.02 * f, 0.08, 0.05);
+    finger.curve_world = {finger.fingertip_world, finger.fingertip_world + Eigen::Vector3d(0, -0.01, -0.02)};
+    if (f == 2) finger.hit_world = Eigen::Vector3d(0.04, 0.07, 0.0);
+  }
+  in.hand = hand;
+  const foxglove::SceneUpdate update = live_update(in, 5);
+  std::map<std::string, const foxglove::SceneEntity*> by_id;
+  for (const auto& e : update.entities()) by_id[e.id()] = &e;
+  ASSERT_TRUE(by_id.count("hand/model") && by_id.count("hand/curves") && by_id.count("hand/hits"));
+  EXPECT_FALSE(by_id.count("platform/strings")) << "no effector, no strings";
+  const auto& bones = by_id["hand/model"]->lines()[1].points();
+  ASSERT_EQ(bones.size(), 10u);
+  for (std::size_t f = 0; f < 5; ++f) {
+    EXPECT_EQ(bones[2 * f].x(), hand[f].base_world.x());
+    EXPECT_EQ(bones[2 * f + 1].y(), hand[f].fingertip_world.y());
+  }
+  EXPECT_EQ(by_id["hand/model"]->lines()[0].points().size(), 5u);  // the palm's loop
+  EXPECT_EQ(by_id["hand/curves"]->lines().size(), 5u);
+  ASSERT_EQ(by_id["hand/hits"]->spheres().size(), 1u);
+  EXPECT_EQ(by_id["hand/hits"]->spheres()[0].pose().position().x(), 0.04);
+  EXPECT_TRUE(by_id["hand/god_objects"]->spheres().empty());
+}
+
 template <class PubSubType>
 std::vector<uint8_t> serialize(typename PubSubType::type& sample) {
   PubSubType type;

@@ -70,6 +70,7 @@ struct LiveInputs {
   std::optional<std::array<double, tension::kStringCount>> tension_n;  ///< hx/cable/state
   /// The hand (hx/lookup/tables + hx/lookup/frames + hx/scene/curve_hits), world frame.
   struct Finger {
+    Eigen::Vector3d base_world = Eigen::Vector3d::Zero();  ///< the curve frame's origin (the finger's root)
     std::vector<Eigen::Vector3d> curve_world;  ///< the lookup curve's samples
     Eigen::Vector3d fingertip_world = Eigen::Vector3d::Zero();
     std::optional<Eigen::Vector3d> hit_world;
@@ -79,7 +80,9 @@ struct LiveInputs {
 };
 
 /// hx/view/live: entities "platform/frame", "platform/strings",
-/// "platform/effector", "hand/curves", "hand/hits", "hand/god_objects".
+/// "platform/effector", "hand/model" (a skeleton: the palm through the
+/// fingers' roots, each finger from its root to its fingertip),
+/// "hand/curves", "hand/hits", "hand/god_objects".
 foxglove::SceneUpdate live_update(const LiveInputs& inputs, int64_t stamp_ns);
 
 /// hx/view/transforms: world -> platform, platform -> effector (when known),
