@@ -122,7 +122,7 @@ const TOPICS = {
   },
   "hx/view/scene": {
     handle(m) {
-      scene?.applySceneUpdate(m);
+      scene?.applySceneUpdate(m, "hx/view/scene");
     },
   },
   // 15 Hz for the eye: decoding a live update in the page costs far more
@@ -130,7 +130,7 @@ const TOPICS = {
   "hx/view/live": {
     maxRateHz: 15,
     handle(m) {
-      scene?.applySceneUpdate(m);
+      scene?.applySceneUpdate(m, "hx/view/live");
     },
   },
   "hx/view/transforms": {

@@ -79,8 +79,10 @@ export class SceneView {
   // live topic replaces the same entities every time, and building each one
   // (WebGL buffers) only to replace it before it is drawn kept software
   // WebGL busy enough to starve the page (3 frames/s in the browser test).
-  applySceneUpdate(update) {
-    this.pendingUpdates.push(update);
+  // Entities are keyed by topic and id, as in Foxglove: a deletion of
+  // "all" removes the entities of its own topic only.
+  applySceneUpdate(update, topic = "") {
+    this.pendingUpdates.push({ update, topic });
     this.dirty = true;
   }
 
@@ -88,29 +90,31 @@ export class SceneView {
     const updates = this.pendingUpdates;
     if (updates.length === 0) return;
     this.pendingUpdates = [];
-    const lastBuild = new Map(); // entity id -> the last queued update that builds it
-    updates.forEach((u, k) => {
-      for (const e of u.entities ?? []) lastBuild.set(e.id, k);
+    const lastBuild = new Map(); // entity key -> the last queued update that builds it
+    updates.forEach(({ update, topic }, k) => {
+      for (const e of update.entities ?? []) lastBuild.set(entityKey(topic, e.id), k);
     });
-    updates.forEach((u, k) => this.applyNow(u, nowMs, (id) => lastBuild.get(id) === k));
+    updates.forEach(({ update, topic }, k) => this.applyNow(update, topic, nowMs, (key) => lastBuild.get(key) === k));
   }
 
-  applyNow(update, nowMs, builds) {
+  applyNow(update, topic, nowMs, builds) {
     for (const deletion of update.deletions ?? []) {
       if (deletion.type === DELETE_ALL) {
-        for (const id of [...this.entities.keys()]) this.removeEntity(id);
+        for (const [key, entry] of [...this.entities]) if (entry.topic === topic) this.removeEntity(key);
       } else if (deletion.type === DELETE_MATCHING_ID) {
-        this.removeEntity(deletion.id);
+        this.removeEntity(entityKey(topic, deletion.id));
       }
     }
     for (const entity of update.entities ?? []) {
-      if (!builds(entity.id)) continue; // replaced by a later queued update
-      this.removeEntity(entity.id);
+      const key = entityKey(topic, entity.id);
+      if (!builds(key)) continue; // replaced by a later queued update
+      this.removeEntity(key);
       const group = this.buildEntity(entity);
       group.matrixAutoUpdate = false;
       this.entitiesRoot.add(group);
       const lifetimeMs = Number(entity.lifetime?.sec ?? 0) * 1e3 + Number(entity.lifetime?.nsec ?? 0) / 1e6;
-      this.entities.set(entity.id, {
+      this.entities.set(key, {
+        topic,
         group,
         frameId: entity.frame_id || FIXED_FRAME,
         expiresMs: lifetimeMs > 0 ? nowMs + lifetimeMs : Infinity,
@@ -327,6 +331,10 @@ export class SceneView {
     ++this.renders;
     return true;
   }
+}
+
+function entityKey(topic, id) {
+  return `${topic}\u0000${id}`;
 }
 
 function setPose(object, pose) {
