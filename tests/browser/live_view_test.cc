@@ -6,10 +6,7 @@
 // with no console error, the 3-D canvas is drawn, the plots redraw at
 // >= 20 frames/s and the status table lists every node of sim_lab.yaml. The
 // screenshot goes to <build>/test-artifacts/live_view.png. ctest -L browser.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -21,35 +18,12 @@
 #include <vector>
 
 #include "support/child_process.h"
+#include "support/tcp_ports.h"
 
 namespace hx::test {
 namespace {
 
 constexpr int kDomain = 127;
-
-/// A TCP port on 127.0.0.1 that nobody listens on now (the kernel's choice).
-int free_port() {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr));
-  socklen_t len = sizeof(addr);
-  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  close(fd);
-  return ntohs(addr.sin_port);
-}
-
-bool port_open(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  const bool ok = connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
-  close(fd);
-  return ok;
-}
 
 /// $name, or `fallback` when unset, empty or a CMake NOTFOUND.
 std::string env_or(const char* name, const std::string& fallback) {

@@ -13,10 +13,7 @@
 //    (read back here with hx echo), an unlisted topic refused;
 //  - the static web root over HTTP, with no path out of it.
 // And: a port in use is a one-line error naming it, exit code non-zero.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -28,42 +25,12 @@
 
 #include "hx/idl_text.h"
 #include "support/child_process.h"
+#include "support/tcp_ports.h"
 
 namespace hx::test {
 namespace {
 
 constexpr int kDomain = 119;
-
-/// A TCP port nobody listens on now (the kernel's choice); `keep` leaves a
-/// socket listening on it, for the port-in-use case.
-int free_port(int* keep = nullptr) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr));
-  socklen_t len = sizeof(addr);
-  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  if (keep) {
-    listen(fd, 1);
-    *keep = fd;
-  } else {
-    close(fd);
-  }
-  return ntohs(addr.sin_port);
-}
-
-bool port_open(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  const bool ok = connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
-  close(fd);
-  return ok;
-}
 
 std::string node_binary() {
   const char* node = std::getenv("HX_NODE");
