@@ -129,12 +129,14 @@ const TOPICS = {
   // than drawing a plot, and a starved page must keep its plots.
   "hx/view/live": {
     maxRateHz: 15,
+    newestOnly: true,
     handle(m) {
       scene?.applySceneUpdate(m, "hx/view/live");
     },
   },
   "hx/view/transforms": {
     maxRateHz: 15,
+    newestOnly: true,
     handle(m) {
       scene?.applyFrameTransforms(m);
     },
@@ -206,7 +208,14 @@ const client = new FoxgloveClient(view.url, {
         }
         if (reader) {
           const id = client.subscribe(channel.id, { maxRateHz: topic.maxRateHz });
-          subscriptions.set(id, { channel, topic: channel.topic, reader, handler: topic.handle, failed: 0 });
+          subscriptions.set(id, {
+            channel,
+            topic: channel.topic,
+            reader,
+            handler: topic.handle,
+            newestOnly: topic.newestOnly === true,
+            failed: 0,
+          });
           subscriptionOfChannel.set(channel.id, id);
         }
       }
@@ -230,25 +239,46 @@ const client = new FoxgloveClient(view.url, {
   onMessage(subscriptionId, receiveTimeNs, payload) {
     const subscription = subscriptions.get(subscriptionId);
     if (!subscription) return; // unsubscribed meanwhile
-    let message;
-    try {
-      message = subscription.reader.readMessage(payload);
-    } catch (e) {
-      if (subscription.failed++ === 0) reportError(`${subscription.topic}: cannot decode: ${e.message}`);
+    if (subscription.newestOnly) {
+      // Decoded when the 3-D view next draws, the newest only: each update
+      // replaces the same entities, and decoding costs the page more than
+      // a plot (a paced 3-D view draws every few seconds on a slow machine).
+      newestPending.set(subscriptionId, { payload, receiveTimeNs });
+      view.messages[subscription.topic] = (view.messages[subscription.topic] ?? 0) + 1;
       return;
     }
-    try {
-      subscription.handler(message, receiveTimeNs);
-    } catch (e) {
-      if (subscription.failed++ === 0) reportError(`${subscription.topic}: cannot show: ${e.message}`);
-      return;
-    }
-    view.messages[subscription.topic] = (view.messages[subscription.topic] ?? 0) + 1;
+    handleMessage(subscription, receiveTimeNs, payload);
   },
   onProtocolError(text) {
     reportError(text);
   },
 });
+
+const newestPending = new Map(); // subscription id -> the newest payload of a newestOnly topic
+function takeNewestPending() {
+  for (const [id, { payload, receiveTimeNs }] of newestPending) {
+    const subscription = subscriptions.get(id);
+    if (subscription) handleMessage(subscription, receiveTimeNs, payload, false);
+  }
+  newestPending.clear();
+}
+
+function handleMessage(subscription, receiveTimeNs, payload, count = true) {
+  let message;
+  try {
+    message = subscription.reader.readMessage(payload);
+  } catch (e) {
+    if (subscription.failed++ === 0) reportError(`${subscription.topic}: cannot decode: ${e.message}`);
+    return;
+  }
+  try {
+    subscription.handler(message, receiveTimeNs);
+  } catch (e) {
+    if (subscription.failed++ === 0) reportError(`${subscription.topic}: cannot show: ${e.message}`);
+    return;
+  }
+  if (count) view.messages[subscription.topic] = (view.messages[subscription.topic] ?? 0) + 1;
+}
 view.client = client;
 
 // ---- drawing ---------------------------------------------------------------------
@@ -282,6 +312,7 @@ function animate(nowMs) {
   const bendsDrawn = bendChart.draw();
   if (tensionsDrawn || bendsDrawn) ++view.plotFrames;
   if (scene && nowMs - lastSceneMs >= sceneIntervalMs) {
+    takeNewestPending();
     try {
       const startMs = performance.now();
       if (scene.render(startMs)) {
