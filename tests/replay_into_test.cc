@@ -56,14 +56,14 @@ std::map<uint64_t, std::vector<double>> tensions_by_state(const std::string& fil
   return out;
 }
 
-// The lowest header.seq of `topic` in a file (0: none).
-uint64_t first_seq(const std::string& file, const std::string& topic) {
+// The lowest `field` (an unsigned integer, header.seq by default) of `topic` in a file (0: none).
+uint64_t first_seq(const std::string& file, const std::string& topic, const std::string& field = "header.seq") {
   static const IdlTypes types = IdlTypes::parse(all_idl());
   McapReader reader = McapReader::openFile(file);
   uint64_t first = 0;
   reader.readMessages(ReadOrder::kLogTime, [&](const MessageView& m) {
     if (m.channel->topic != topic || !m.schema) return true;
-    const uint64_t seq = types.decode(m.schema->name, m.data, m.size).find("header.seq")->unsigned_integer;
+    const uint64_t seq = types.decode(m.schema->name, m.data, m.size).find(field)->unsigned_integer;
     if (first == 0 || seq < first) first = seq;
     return true;
   });
@@ -120,6 +120,7 @@ struct ReplayInto {
   std::string dir, file, name, program;
   std::vector<std::string> args;
   std::string inputs_of, compare, record_to, record_topic;
+  std::string replay_args = "";  // more hx replay options
 };
 int replay_into_node(const ReplayInto& r, YAML::Node& report, std::string& output) {
   std::vector<std::string> args = {"--log-level", "warn"};
@@ -135,7 +136,7 @@ int replay_into_node(const ReplayInto& r, YAML::Node& report, std::string& outpu
   int code = -1;
   output = run_capture(hx_command(kReplayDomain, "replay " + r.file + " --inputs-of " + r.inputs_of + " --compare " +
                                                      r.compare + " --lockstep --wait-timeout 10 --compare-report " +
-                                                     json + " 2>&1"),
+                                                     json + " " + r.replay_args + " 2>&1"),
                        &code);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   if (recorder) {
@@ -157,11 +158,18 @@ class ReplayIntoSolver : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new std::string(scratch_dir("replay_into_solver"));
     lab_ = new std::string(*dir_ + "/lab.mcap");
-    // The file holds every state the solver saw.
+    // The file holds every state from the first.
     recorded_ = record_from_the_start(*dir_, *lab_,
                                       {"hx/cable/state", "hx/cable/wrench_request", "hx/cable/command", "hx/cable/effector"},
                                       {"hx_tension_solver", "hx_demo_environment"}, "hx_cable_gateway", 5000, {},
                                       "hx/cable/state");
+    // The solver may have matched the gateway's writer after its first
+    // states (discovery; 2 of 3 recordings on an idle machine, the first
+    // estimate answering state 9 and 55, CI saw 64): it never saw them, so
+    // the replay starts where its answers do.
+    first_answer_ = first_seq(*lab_, "hx/cable/effector", "cable_state_seq");
+    std::printf("the solver's first estimate answers state %llu%s\n", static_cast<unsigned long long>(first_answer_),
+                first_answer_ > 1 ? ": replayed with --from-first-answer" : "");
   }
   static void TearDownTestSuite() {
     delete lab_;
@@ -175,14 +183,17 @@ class ReplayIntoSolver : public ::testing::Test {
     std::vector<std::string> args = {"--wrench-budget-us", "100000", "--wrench-timeout-ms", "10000"};
     args.insert(args.end(), solver_args.begin(), solver_args.end());
     return replay_into_node({*dir_, *lab_, name, "hx_tension_solver", args, "tension_solver",
-                             "hx/cable/command hx/cable/effector", record_to, "hx/cable/command"},
+                             "hx/cable/command hx/cable/effector", record_to, "hx/cable/command",
+                             first_answer_ > 1 ? "--from-first-answer" : ""},
                             report, output);
   }
 
   static std::string* dir_;
   static std::string* lab_;
   static bool recorded_;
+  static uint64_t first_answer_;
 };
+uint64_t ReplayIntoSolver::first_answer_ = 1;
 std::string* ReplayIntoSolver::dir_ = nullptr;
 std::string* ReplayIntoSolver::lab_ = nullptr;
 bool ReplayIntoSolver::recorded_ = false;

@@ -76,6 +76,7 @@ struct ReplayOptions {
   bool lockstep = false;
   double answer_timeout_s = 1.0;
   double warmup_s = 0.0;
+  bool from_first_answer = false;
   std::string compare_report;
 };
 
@@ -176,7 +177,7 @@ struct ComponentReplay {
     }
   }
   uint64_t triggers_sent = 0, triggers_unanswered = 0, triggers_skipped = 0, guided_sent = 0, guided_answers = 0,
-           guided_missing = 0;
+           guided_missing = 0, leading_unanswered = 0;
   bool answering = false;  // a trigger with a recorded answer was sent
 
   /// Takes every output that arrived and compares it.
@@ -220,7 +221,7 @@ std::string exact_text(double v) {
 void report_comparison(const ComponentReplay& r, const ReplayOptions& o, std::ostream& json) {
   json << "{\"inputs_of\":\"" << o.inputs_of << "\",\"lockstep\":" << (o.lockstep ? "true" : "false")
        << ",\"triggers_sent\":" << r.triggers_sent << ",\"triggers_unanswered\":" << r.triggers_unanswered
-       << ",\"triggers_skipped\":" << r.triggers_skipped
+       << ",\"triggers_skipped\":" << r.triggers_skipped << ",\"triggers_before_first_answer\":" << r.leading_unanswered
        << ",\"topics\":[";
   bool first_topic = true;
   for (const auto& c : r.comparisons) {
@@ -547,6 +548,10 @@ int run_replay(const ReplayOptions& o) {
   }
   if (o.lockstep && o.compare.empty()) {
     std::cerr << "hx replay: --lockstep needs --compare TOPICS: the outputs that answer each input\n";
+    return 2;
+  }
+  if (o.from_first_answer && !o.lockstep) {
+    std::cerr << "hx replay: --from-first-answer needs --lockstep (it skips inputs by their recorded answers)\n";
     return 2;
   }
   if (!o.compare.empty() && o.loop) {
@@ -916,6 +921,13 @@ int run_replay(const ReplayOptions& o) {
           ++c.triggers_skipped;
           continue;
         }
+        // Before the first answered one they are sent: the original may have
+        // received them without answering (no pose yet, say). With
+        // --from-first-answer they are not: the original joined late.
+        if (!answered && !c.answering) {
+          ++c.leading_unanswered;
+          if (o.from_first_answer) continue;
+        }
         const recorder::PrefetchedMessage trigger = *m;  // m is invalid once more is read
         if (named > 0) {
           // The request it was solved for may be logged after it: read ahead to it.
@@ -1041,6 +1053,18 @@ int run_replay(const ReplayOptions& o) {
                                      : "");
     std::ostringstream json;
     report_comparison(*component, o, json);
+    uint64_t unrecorded = 0;
+    for (const auto& c : component->comparisons) unrecorded = std::max(unrecorded, c->unrecorded());
+    if (o.lockstep && o.from_first_answer && component->leading_unanswered > 0)
+      std::fprintf(stderr, "hx replay: --from-first-answer: the first %llu inputs of %s (no answer recorded) not sent\n",
+                   static_cast<unsigned long long>(component->leading_unanswered), component->trigger.c_str());
+    else if (o.lockstep && component->leading_unanswered > 0 && unrecorded > 0)
+      std::fprintf(stderr,
+                   "hx replay: the recording answers none of the first %llu inputs of %s, yet the component under "
+                   "test answered some of them: the original most likely joined late (it matched the writer after its "
+                   "first samples) and never saw them, so the histories differ from the start; replay with "
+                   "--from-first-answer (docs/recording.md)\n",
+                   static_cast<unsigned long long>(component->leading_unanswered), component->trigger.c_str());
     if (!o.compare_report.empty()) std::ofstream(o.compare_report) << json.str();
     bool differs = component->triggers_unanswered > 0 && o.lockstep;
     for (const auto& c : component->comparisons) differs = differs || c->mismatched() > 0;
@@ -1228,6 +1252,9 @@ void add_replay_command(CLI::App& app) {
                   "window of a recording lacks the original's history: filters, warm starts)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--from-first-answer", options->from_first_answer,
+                "In --lockstep, send no input before the first one the recording answers: the original joined the "
+                "lab late (it matched the inputs' writer after their first samples) and never saw them");
   cmd->add_option("--compare-report", options->compare_report, "Write the comparison's figures (JSON) to this file");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress line or summary");
   cmd->callback([options] { exit_code() = run_replay(*options); });
