@@ -26,6 +26,7 @@
 #include "hx/core/topic_io.h"
 #include "hx/glovePubSubTypes.h"
 #include "support/child_process.h"
+#include "support/deep_reader.h"
 
 namespace hx::test {
 namespace {
@@ -33,17 +34,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTmin = 1.0, kTmax = 30.0;  // config/cable/platform.yaml
-
-/// A deep, non-data-sharing reader history, so that every state is seen.
-template <class Qos>
-Qos deep(Qos qos) {
-  constexpr int kDepth = 8192;
-  qos.history().depth = kDepth;
-  qos.resource_limits().max_samples = kDepth;
-  qos.resource_limits().max_samples_per_instance = kDepth;
-  qos.data_sharing().off();
-  return qos;
-}
 
 hx::CableCommand good_cable_command() {
   hx::CableCommand c;
@@ -86,7 +76,7 @@ struct CableGatewayUnderTest {
       : gateway("hx_cable_gateway", {"--log-level", "warn"}, domain, dir + "/gateway.log"),
         participant(ParticipantOptions{domain, "", "hx_loopback", "bad_command_test"}),
         command_out(participant, "hx/cable/command", "control_fast", writer),
-        state_in(participant, "hx/cable/state", deep(participant.reader_qos("control_fast"))) {}
+        state_in(participant, "hx/cable/state", recording_qos(participant, "control_fast")) {}
   bool matched() {
     return wait_until([&] { return command_out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0);
   }
@@ -180,7 +170,7 @@ TEST(BadCommandTest, GloveGatewayRejectsNonFiniteCommandsAndUnknownDirections) {
   hx::Participant participant(ParticipantOptions{domain, "", "hx_loopback", "bad_command_test"});
   hx::Writer<hx::GloveCommandPubSubType> command_out(participant, "hx/glove/command", "control_slow", "third_party");
   hx::Reader<hx::GloveStatePubSubType> state_in(participant, "hx/glove/state",
-                                                deep(participant.reader_qos("control_slow")));
+                                                recording_qos(participant, "control_slow"));
   ASSERT_TRUE(wait_until([&] { return command_out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0))
       << read_file(dir + "/gateway.log");
   hx::GloveState state;
@@ -312,7 +302,7 @@ TEST(BadCommandTest, CableGatewaySurvivesSamplesThatDoNotDeserialize) {
   qos.liveliness_lease_ns = 50'000'000;
   hx::RawWriter out(participant, "hx/cable/command", "hx::CableCommand", qos);
   hx::Reader<hx::CableStatePubSubType> state_in(participant, "hx/cable/state",
-                                                deep(participant.reader_qos("control_fast")));
+                                                recording_qos(participant, "control_fast"));
   ASSERT_TRUE(wait_until([&] { return out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0))
       << read_file(dir + "/gateway.log");
   hx::CableCommand good = good_cable_command();

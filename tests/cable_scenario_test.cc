@@ -35,6 +35,7 @@
 #include "hx/core/topic_io.h"
 #include "hx/diagnosticsPubSubTypes.h"
 #include "support/child_process.h"
+#include "support/deep_reader.h"
 #include "support/secure_run.h"
 
 namespace hx::test {
@@ -56,19 +57,6 @@ struct CommandRecord {
   int64_t received_ns;
   hx::CableCommand command;
 };
-
-/// control_fast QoS with a deep reader history and no data-sharing: a keep-last-1
-/// data-sharing writer would overwrite samples while this process is descheduled;
-/// over the shared-memory transport they queue in the reader's history.
-eprosima::fastdds::dds::DataReaderQos recording_qos(Participant& p) {
-  constexpr int kDepth = 4096;
-  auto qos = p.reader_qos("control_fast");
-  qos.history().depth = kDepth;
-  qos.resource_limits().max_samples = kDepth;
-  qos.resource_limits().max_samples_per_instance = kDepth;
-  qos.data_sharing().off();
-  return qos;
-}
 
 /// Records hx/cable/sim_truth, hx/cable/state, hx/cable/command and the
 /// ComponentStatus of every node, in the test process.

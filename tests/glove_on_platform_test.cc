@@ -38,6 +38,7 @@
 #include "hx/lookupPubSubTypes.h"
 #include "hx/scenePubSubTypes.h"
 #include "support/child_process.h"
+#include "support/deep_reader.h"
 
 namespace hx::test {
 namespace {
@@ -107,9 +108,12 @@ Errors run(const std::string& dir, double prediction_ms, double seconds) {
   Participant participant(ParticipantOptions{kDomain, "", "hx_loopback", "glove_on_platform_test"});
   Writer<hx::GloveStatePubSubType> state_out(participant, "hx/glove/state", "control_slow", "test_glove");
   Wakeup wakeup;
-  Reader<hx::CableSimTruthPubSubType> truth_in(participant, "hx/cable/sim_truth", "control_fast", &wakeup);
-  Reader<hx::CurveFramesPubSubType> frames_in(participant, "hx/lookup/frames", "control_slow", &wakeup);
-  Reader<hx::GloveCommandPubSubType> commands_in(participant, "hx/glove/command", "control_slow", &wakeup);
+  Reader<hx::CableSimTruthPubSubType> truth_in(participant, "hx/cable/sim_truth",
+                                               recording_qos(participant, "control_fast"), &wakeup);
+  Reader<hx::CurveFramesPubSubType> frames_in(participant, "hx/lookup/frames",
+                                              recording_qos(participant, "control_slow"), &wakeup);
+  Reader<hx::GloveCommandPubSubType> commands_in(participant, "hx/glove/command",
+                                                 recording_qos(participant, "control_slow"), &wakeup);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ChildProcess gateway("hx_cable_gateway", {"--config", gateway_config, "--log-level", "warn"}, kDomain,
                        dir + "/gateway_" + tag + ".log");
@@ -128,9 +132,13 @@ Errors run(const std::string& dir, double prediction_ms, double seconds) {
   hx::CurveFrames f;
   hx::GloveCommand c;
   const int64_t settle_ns = hx::monotonic_ns() + 3'000'000'000;
+  // `seconds` of truth at 1 kHz, read for up to three times as long: a
+  // gateway this loaded machine slows publishes fewer (4,474 in 6 s seen).
   const int64_t end_ns = settle_ns + static_cast<int64_t>(seconds * 1e9);
+  const int64_t limit_ns = settle_ns + static_cast<int64_t>(3.0 * seconds * 1e9);
+  const std::size_t wanted = static_cast<std::size_t>(seconds * 1000.0);
   int64_t next_state_ns = 0;
-  while (hx::monotonic_ns() < end_ns) {
+  while (hx::monotonic_ns() < end_ns || (truth.size() < wanted && hx::monotonic_ns() < limit_ns)) {
     if (hx::monotonic_ns() >= next_state_ns) {
       state_out.write(state);
       next_state_ns = hx::monotonic_ns() + 10'000'000;  // 100 Hz
@@ -144,6 +152,7 @@ Errors run(const std::string& dir, double prediction_ms, double seconds) {
     while (commands_in.take_next(c))
       if (keep) commands.push_back({hx::realtime_ns(), c.frame_seq()});
   }
+  const double recorded_s = 1e-9 * static_cast<double>(hx::monotonic_ns() - settle_ns);
   for (ChildProcess* p : {&gateway, &lookup, &scene, &solver, &frames}) p->signal(SIGTERM);
 
   // The true fingertips: world_from_platform * platform_from_hand * effector_from_palm * tip in the palm.
@@ -181,9 +190,9 @@ Errors run(const std::string& dir, double prediction_ms, double seconds) {
     }
   }
   for (const Truth& x : truth) out.speed_max_mps = std::max(out.speed_max_mps, x.speed_mps);
-  std::printf("[glove_on_platform] pose_prediction_ms %.0f: %zu truth samples, %zu commands, %zu frames; hand up to "
-              "%.2f m/s\n",
-              prediction_ms, truth.size(), commands.size(), placed.size(), out.speed_max_mps);
+  std::printf("[glove_on_platform] pose_prediction_ms %.0f: %zu truth samples in %.1f s, %zu commands, %zu frames; "
+              "hand up to %.2f m/s\n",
+              prediction_ms, truth.size(), recorded_s, commands.size(), placed.size(), out.speed_max_mps);
   std::printf("[glove_on_platform]   fingertip error at the command's arrival: p50 %.2f mm, p95 %.2f mm, max %.2f mm\n",
               percentile(out.at_arrival_mm, 0.5), percentile(out.at_arrival_mm, 0.95),
               percentile(out.at_arrival_mm, 1.0));
@@ -259,12 +268,18 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
 
   Participant participant(ParticipantOptions{kLabDomain, "", "hx_loopback", "glove_on_platform_lab_test"});
   Wakeup wakeup;
-  Reader<hx::GloveStatePubSubType> glove_in(participant, "hx/glove/state", "control_slow", &wakeup);
-  Reader<hx::GloveCommandPubSubType> glove_commands_in(participant, "hx/glove/command", "control_slow", &wakeup);
-  Reader<hx::CableStatePubSubType> cable_in(participant, "hx/cable/state", "control_fast", &wakeup);
-  Reader<hx::CableCommandPubSubType> cable_commands_in(participant, "hx/cable/command", "control_fast", &wakeup);
-  Reader<hx::CableSimTruthPubSubType> truth_in(participant, "hx/cable/sim_truth", "control_fast", &wakeup);
-  Reader<hx::EffectorContactPubSubType> contact_in(participant, "hx/scene/effector_contact", "control_fast", &wakeup);
+  Reader<hx::GloveStatePubSubType> glove_in(participant, "hx/glove/state",
+                                            recording_qos(participant, "control_slow"), &wakeup);
+  Reader<hx::GloveCommandPubSubType> glove_commands_in(participant, "hx/glove/command",
+                                                       recording_qos(participant, "control_slow"), &wakeup);
+  Reader<hx::CableStatePubSubType> cable_in(participant, "hx/cable/state",
+                                            recording_qos(participant, "control_fast"), &wakeup);
+  Reader<hx::CableCommandPubSubType> cable_commands_in(participant, "hx/cable/command",
+                                                       recording_qos(participant, "control_fast"), &wakeup);
+  Reader<hx::CableSimTruthPubSubType> truth_in(participant, "hx/cable/sim_truth",
+                                               recording_qos(participant, "control_fast"), &wakeup);
+  Reader<hx::EffectorContactPubSubType> contact_in(participant, "hx/scene/effector_contact",
+                                                   recording_qos(participant, "control_fast"), &wakeup);
   ChildProcess launch("hx", {"launch", lab_file}, kLabDomain, dir + "/launch.log");
 
   std::vector<GloveSample> glove;
