@@ -141,6 +141,13 @@ class SceneService final : public hx::Component {
   struct Config {
     ServiceConfig service;
     std::shared_ptr<hx::scene::SceneModel> model;
+    // Built here, before the node takes its SCHED_FIFO priority: the BVH
+    // build (0.7 s of two threads for the paper-scale lab) at the solver's
+    // priority kept it off both cores, and the cable gateway saw no command
+    // for 529 ms while the scene started. Embree's worker threads start
+    // here too, under normal scheduling; queries run on the caller's thread.
+    std::shared_ptr<hx::scene::CurveScene> curve_scene;
+    std::shared_ptr<hx::scene::ContactScene> contact_scene;
     double load_seconds = 0.0;
   };
   static void add_options(CLI::App& app, Options& o) {
@@ -161,6 +168,8 @@ class SceneService final : public hx::Component {
                    pr.item.c_str());
     };
     c.model = std::make_shared<hx::scene::SceneModel>(hx::scene::load_scene(c.service.scene_file, progress));
+    c.curve_scene = std::make_shared<hx::scene::CurveScene>(*c.model);
+    c.contact_scene = std::make_shared<hx::scene::ContactScene>(*c.model, c.service.contact_region);
     c.load_seconds = (hx::monotonic_ns() - load_start) * 1e-9;
     return c;
   }
@@ -169,8 +178,8 @@ class SceneService final : public hx::Component {
       : Component(node),
         config_(config.service),
         model_(config.model),
-        curve_scene_(*model_),
-        contact_scene_(*model_, config.service.contact_region),
+        curve_scene_(config.curve_scene),
+        contact_scene_(config.contact_scene),
         glove_(add_strand()),
         platform_(add_strand()),
         hits_out_(output(hx::topics::kCurveHits)),
@@ -187,7 +196,7 @@ class SceneService final : public hx::Component {
     node.metric("triangles").store(static_cast<double>(model_->triangle_count()));
     spdlog::info("scene '{}' ready in {:.2f} s: {} triangles, {} colliders ({} near the workspace for contact)",
                  model_->name, config.load_seconds, model_->triangle_count(), model_->colliders.size(),
-                 contact_scene_.modelled_collider_count());
+                 contact_scene_->modelled_collider_count());
     publish_scene_info(node, info_out_, *model_, config.load_seconds);
     hx::InputOptions tables;
     tables.strand = &glove_;
@@ -223,14 +232,14 @@ class SceneService final : public hx::Component {
 
   void on_frames(const hx::CurveFrames& frames) {
     if (!curves_.valid) return;  // frames before tables: nothing to cast yet
-    const auto& materials = curve_scene_.model().materials;
+    const auto& materials = curve_scene_->model().materials;
     const int64_t start = hx::monotonic_ns();
     for (int f = 0; f < kFingerCount; ++f) {
       views_[f].local_points = curves_.points[f].data();
       views_[f].point_count = curves_.points[f].size();
       views_[f].world_from_curve = to_isometry(frames.world_from_curve()[f]);
     }
-    hx::scene::query_curves(curve_scene_, views_, workspace_, results_);
+    hx::scene::query_curves(*curve_scene_, views_, workspace_, results_);
     const int64_t query_ns = hx::monotonic_ns() - start;
     curve_latency_.record(query_ns);
     for (int f = 0; f < kFingerCount; ++f) {
@@ -242,7 +251,7 @@ class SceneService final : public hx::Component {
       // mode (when asked for: about 90 us a finger in contact).
       if (frames.proxies_wanted()) {
         const Eigen::Vector3d goal = to_eigen(frames.fingertip_world()[f]);
-        const Eigen::Vector3d proxy = hx::scene::update_god_object(contact_scene_, config_.fingertip_proxy, goal,
+        const Eigen::Vector3d proxy = hx::scene::update_god_object(*contact_scene_, config_.fingertip_proxy, goal,
                                                                    finger_workspace_, proxies_[f]);
         out.proxy_valid(proxies_[f].initialized);
         to_msg(proxy, out.proxy_point());
@@ -289,7 +298,7 @@ class SceneService final : public hx::Component {
     sample_.world_from_effector = *world_from_platform_ * to_isometry(effector.platform_from_effector());
     sample_.linear_velocity_m_per_s = world_r_platform * to_eigen(effector.linear_velocity());
     const hx::scene::Wrench7 w =
-        hx::scene::render_haptic_wrench(contact_scene_, config_.haptics, sample_, effector_workspace_, god_object_);
+        hx::scene::render_haptic_wrench(*contact_scene_, config_.haptics, sample_, effector_workspace_, god_object_);
     // Computed in the world, about the effector origin; sent in the
     // platform's frame, where the solver maps it onto the strings.
     wrench_.effector_seq(effector.header().seq());
@@ -301,7 +310,7 @@ class SceneService final : public hx::Component {
     haptic_latency_.record(hx::monotonic_ns() - start);
     if (received.receive_ns - last_contact_ns_ < config_.effector_contact_period_ns) return;
     last_contact_ns_ = received.receive_ns;
-    hx::scene::effector_contact(contact_scene_, config_.effector_shape, sample_.world_from_effector, 0.1,
+    hx::scene::effector_contact(*contact_scene_, config_.effector_shape, sample_.world_from_effector, 0.1,
                                 effector_workspace_, contact_);
     contact_sample_.effector_seq(effector.header().seq());
     contact_sample_.in_contact(contact_.in_contact);
@@ -316,8 +325,8 @@ class SceneService final : public hx::Component {
 
   const ServiceConfig config_;
   std::shared_ptr<const hx::scene::SceneModel> model_;
-  hx::scene::CurveScene curve_scene_;
-  hx::scene::ContactScene contact_scene_;
+  std::shared_ptr<const hx::scene::CurveScene> curve_scene_;
+  std::shared_ptr<const hx::scene::ContactScene> contact_scene_;
   hx::Strand& glove_;
   hx::Strand& platform_;
   hx::Output<hx::CurveHitsPubSubType>& hits_out_;
