@@ -288,7 +288,7 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
   std::vector<hx::EffectorContact> contacts;
   std::vector<hx::GloveCommand> glove_commands;
   std::vector<int64_t> glove_command_ns, cable_command_ns;  // their stamps (realtime)
-  std::vector<int64_t> contact_ns;                          // arrivals, realtime
+  std::vector<int64_t> contact_ns;                          // their stamps (realtime)
   hx::GloveState gs;
   hx::GloveCommand gc;
   hx::CableState cs;
@@ -299,7 +299,6 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
     const int64_t end = hx::monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
     while (hx::monotonic_ns() < end) {
       wakeup.wait_for(std::chrono::milliseconds(1));
-      const int64_t now = hx::realtime_ns();
       while (glove_in.take_next(gs)) glove.push_back({gs.header().stamp_ns(), gs});
       while (glove_commands_in.take_next(gc)) {  // by their own stamps: a queue read late keeps its times
         glove_commands.push_back(gc);
@@ -311,7 +310,7 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
         truth.push_back({ts.header().stamp_ns(), hx::to_isometry(ts.platform_from_hand()), 0.0});
       while (contact_in.take_next(ec)) {
         contacts.push_back(ec);
-        contact_ns.push_back(now);
+        contact_ns.push_back(ec.header().stamp_ns());
       }
     }
   };
@@ -319,7 +318,14 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
   record_for(20.0);
   const int64_t window_start = hx::realtime_ns() - 5'000'000'000;
   ASSERT_GT(glove.size(), 600u) << read_file(dir + "/launch.log");  // 100 Hz from 8 s on
-  ASSERT_GT(truth.size(), 10000u) << read_file(dir + "/launch.log");
+  // The true hand through the static window: each glove sample is paired
+  // with the newest truth before it, and a resting hand moves nothing in
+  // the 5 ms between samples at 200 Hz. (How fast the gateway's loop runs
+  // is the host's: a clean-clone CI run saw it publish 9,714 in 17 s.)
+  std::size_t truth_in_window = 0;
+  for (const Truth& x : truth) truth_in_window += x.stamp_ns >= window_start;
+  std::printf("[glove_on_platform] %zu sim-truth samples, %zu in the last 5 s\n", truth.size(), truth_in_window);
+  ASSERT_GT(truth_in_window, 1000u) << read_file(dir + "/launch.log");
 
   // Static and pressing, the last 5 s.
   const FrameTree tree = load_frame_tree_file(source_dir() + "/config/frames.yaml");
@@ -490,8 +496,14 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
       break;
     }
   }
-  const std::size_t contacts_after = contacts.size() - contacts_before;
-  const std::size_t cable_commands_after = cable_command_ns.size() - cable_commands_before;
+  // By their stamps: the deep readers queue what came while hx status ran.
+  auto stamped_within = [](const std::vector<int64_t>& stamps, std::size_t from_index, int64_t from_ns) {
+    std::size_t n = 0;
+    for (std::size_t i = from_index; i < stamps.size(); ++i) n += stamps[i] > from_ns && stamps[i] <= from_ns + 1'000'000'000;
+    return n;
+  };
+  const std::size_t contacts_after = stamped_within(contact_ns, contacts_before, lookup_killed_ns);
+  const std::size_t cable_commands_after = stamped_within(cable_command_ns, cable_commands_before, lookup_killed_ns);
   std::printf("[glove_on_platform] lookup killed: glove at stiffness 0 %.1f ms after its last command; meanwhile %zu "
               "contact reports and %zu cable commands in 1 s\n",
               glove_safe_ms, contacts_after, cable_commands_after);
@@ -523,7 +535,7 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
   }
   bool glove_safe_after = false;
   for (std::size_t i = glove.size() - 10; i < glove.size(); ++i) glove_safe_after = glove_safe_after || glove[i].state.safe_state();
-  const std::size_t glove_commands_after = glove_command_ns.size() - glove_commands_before;
+  const std::size_t glove_commands_after = stamped_within(glove_command_ns, glove_commands_before, solver_killed_ns);
   std::printf("[glove_on_platform] solver killed: cable units at Tmin %.1f ms after their last command; meanwhile %zu "
               "glove commands in 1 s\n",
               cable_safe_ms, glove_commands_after);

@@ -616,8 +616,11 @@ TEST_F(MultiHost, DiscoveryServersServeTheToolsAndAThirdPartyAndSurviveAKill) {
       << "hx status on the compute host does not see the lab; " << describe(from_compute);
   expect_every_topic(ws, dir, "workstation", kDomain);
   int code = -1;
+  // Up to 15 s for the writer (the default is 5: a clean-clone CI run on the
+  // loaded 2-core machine once saw none within 5 s through the servers,
+  // where the third-party client below matched in 1.5 s).
   std::string out = run_capture(on_host(ws, dir, "workstation",
-                                        binary_dir() + "/hx echo hx/cable/state -n 3 --json --domain " +
+                                        binary_dir() + "/hx echo hx/cable/state -n 3 --json --timeout 15 --domain " +
                                             std::to_string(kDomain) + " 2>&1"),
                                 &code);
   EXPECT_EQ(code, 0) << out;
