@@ -443,16 +443,15 @@ TEST_F(RecordLiveDemo, CutHoldsExactlyTheWindowAndTheHalvesMergeBackIntoTheOrigi
       hx_command(kDomain, "cut " + *file_ + " --start 2 --end 5.5 --topics hx/demo/signal -o " + cut + " 2>&1"), &code);
   ASSERT_EQ(code, 0) << out;
   const auto expected = window(2, 5.5, "hx/demo/signal");
-  // 3.5 s of the signal as the file holds it (its rate is this machine's:
-  // CI saw the 1 kHz writer keep 876 Hz), and never empty.
-  const auto signal = window(0, 1e6, "hx/demo/signal");
-  ASSERT_GT(signal.size(), 1000u);
-  const double signal_s = 1e-9 * static_cast<double>(signal.back().log_time_ns - signal.front().log_time_ns);
-  const double in_window = 3.5 * static_cast<double>(signal.size()) / signal_s;
-  std::printf("cut window: %zu of the signal's %zu messages over %.2f s (%.0f at its mean rate)\n", expected.size(),
-              signal.size(), signal_s, in_window);
-  EXPECT_GT(expected.size(), 1000u);
-  EXPECT_NEAR(static_cast<double>(expected.size()), in_window, 0.25 * in_window);
+  // The window spans its 3.5 s of the signal, whatever rate this machine
+  // kept (CI saw the 1 kHz writer at 876 Hz, and a run whose mean rate over
+  // the file was 13 % below its rate in the window), and is not empty.
+  ASSERT_GT(expected.size(), 1000u);
+  const double first_s = 1e-9 * static_cast<double>(expected.front().log_time_ns - t0);
+  const double last_s = 1e-9 * static_cast<double>(expected.back().log_time_ns - t0);
+  std::printf("cut window: %zu messages of the signal from %.3f s to %.3f s\n", expected.size(), first_s, last_s);
+  EXPECT_LT(first_s, 2.0 + 0.1);
+  EXPECT_GT(last_s, 5.5 - 0.1);
   EXPECT_TRUE(messages_in(cut) == expected) << messages_in(cut).size() << " vs " << expected.size();
 
   const std::string first = *dir_ + "/first.mcap", second = *dir_ + "/second.mcap", merged = *dir_ + "/merged.mcap";
