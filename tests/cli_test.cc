@@ -13,10 +13,6 @@
 namespace hx::test {
 namespace {
 
-std::string hx_command(int domain, const std::string& args) {
-  return "HX_DOMAIN=" + std::to_string(domain) + " " + binary_dir() + "/hx " + args;
-}
-
 class CliWithDemo : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

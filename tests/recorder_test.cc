@@ -37,10 +37,6 @@ using recorder::McapReader;
 using recorder::MessageView;
 using recorder::ReadOrder;
 
-std::string hx_command(int domain, const std::string& args) {
-  return "HX_DOMAIN=" + std::to_string(domain) + " " + binary_dir() + "/hx " + args;
-}
-
 struct WriterInFile {
   std::string topic;
   std::string type;

@@ -36,10 +36,6 @@ using recorder::ReadOrder;
 
 constexpr int kLabDomain = 88, kReplayDomain = 89;
 
-std::string hx_command(int domain, const std::string& args) {
-  return "HX_DOMAIN=" + std::to_string(domain) + " " + binary_dir() + "/hx " + args;
-}
-
 // The tensions of each command in a file, by the state it answers.
 std::map<uint64_t, std::vector<double>> tensions_by_state(const std::string& file) {
   static const IdlTypes types = IdlTypes::parse(all_idl());

@@ -20,10 +20,6 @@
 namespace hx::test {
 namespace {
 
-std::string hx_command(int domain, const std::string& args) {
-  return "HX_DOMAIN=" + std::to_string(domain) + " " + binary_dir() + "/hx " + args;
-}
-
 std::map<std::string, YAML::Node> status_by_name(int domain) {
   std::map<std::string, YAML::Node> out;
   int code = -1;

@@ -23,6 +23,11 @@ inline std::string binary_dir() {
   return std::string(dir ? dir : ".") + "/bin";
 }
 
+/// A shell command running the hx CLI on `domain` (HX_DOMAIN).
+inline std::string hx_command(int domain, const std::string& args) {
+  return "HX_DOMAIN=" + std::to_string(domain) + " " + binary_dir() + "/hx " + args;
+}
+
 inline std::string source_dir() {
   const char* dir = std::getenv("HX_SOURCE_DIR");
   return dir ? dir : ".";
