@@ -60,10 +60,7 @@ class FramesNode final : public hx::Component {
 
  private:
   void check_readers(int64_t now_ns) {
-    const int readers = out_.matched_readers();
-    if (readers > readers_) out_.write(message_);
-    readers_ = readers;
-    readers_metric_.store(readers, std::memory_order_relaxed);
+    readers_metric_.store(out_.write_again_for_new_readers(message_), std::memory_order_relaxed);
     check_.arm(now_ns + kReaderCheckNs);
   }
 
@@ -71,7 +68,6 @@ class FramesNode final : public hx::Component {
   hx::Timer& check_;
   std::atomic<double>& readers_metric_;
   hx::FrameTransforms message_;
-  int readers_ = 0;
 };
 
 }  // namespace

@@ -279,9 +279,7 @@ class LookupService final : public hx::Component {
   void on_state(const hx::GloveState& state, const hx::Received& received) {
     // Latched, and written again when a new reader matches: a late joiner's
     // transient-local delivery was seen to go missing once in ~10 launches.
-    const int readers = tables_out_.matched_readers();
-    if (readers > tables_readers_) tables_out_.write(tables_message_);
-    tables_readers_ = readers;
+    tables_out_.write_again_for_new_readers(tables_message_);
     if (!config_.every_state && !schedule_.due(received.receive_ns)) return;
     take_pose(received.receive_ns, state.header().stamp_ns());
     pose_metric_.store(pose_from_platform_ ? 1.0 : 0.0, std::memory_order_relaxed);
@@ -411,7 +409,6 @@ class LookupService final : public hx::Component {
   std::atomic<double>& pose_averaged_metric_;
   lookup::LookupTables tables_;
   hx::LookupTables tables_message_;
-  int tables_readers_ = 0;
   hand::HandData data_;
   hand::GloveParameters glove_;
   bool pose_from_platform_ = false;

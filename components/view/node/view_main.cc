@@ -187,10 +187,7 @@ class ViewNode final : public hx::Component {
   }
 
   void check_readers(int64_t now_ns) {
-    const int readers = scene_out_.matched_readers();
-    if (readers > readers_) scene_out_.write(scene_message_);
-    readers_ = readers;
-    readers_metric_.store(readers, std::memory_order_relaxed);
+    readers_metric_.store(scene_out_.write_again_for_new_readers(scene_message_), std::memory_order_relaxed);
     check_.arm(now_ns + kReaderCheckNs);
   }
 
@@ -209,7 +206,6 @@ class ViewNode final : public hx::Component {
   hx::Input<hx::FrameTransformsPubSubType>* tree_in_ = nullptr;
   foxglove::SceneUpdate scene_message_, live_;
   foxglove::FrameTransforms transforms_;
-  int readers_ = 0;
   // The newest inputs (the loop's thread only).
   hx::FrameTransforms tree_;
   hx::EffectorState effector_msg_;

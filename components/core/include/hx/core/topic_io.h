@@ -145,6 +145,15 @@ class Writer {
     }
     return writer_->write(&sample);
   }
+  /// For a latched topic: writes `sample` again when more readers matched
+  /// than at the last call (a late joiner's transient-local delivery was
+  /// seen to go missing once in ~10 launches). Returns the readers matched.
+  int write_again_for_new_readers(Data& sample) {
+    const int readers = matched_readers();
+    if (readers > readers_seen_) write(sample);
+    readers_seen_ = readers;
+    return readers;
+  }
   uint64_t last_seq() const { return seq_; }
   int matched_readers() const {
     eprosima::fastdds::dds::PublicationMatchedStatus status;
@@ -158,6 +167,7 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   eprosima::fastrtps::fixed_string<64> source_;
   uint64_t seq_ = 0;
+  int readers_seen_ = 0;  // write_again_for_new_readers
 };
 
 template <class PubSubType>
