@@ -32,6 +32,7 @@
 //                         engaged_fingers, unanswered_frames, pose_from_platform,
 //                         pose_rejected (estimates with a non-finite pose or velocity),
 //                         pose_averaged (estimates in the resting hand's mean, 1 moving),
+//                         pose_rest_restarts (estimates outside the band that started it again),
 //                         pose_age_p50_us / pose_age_p99_us (the placing estimate's
 //                         stamp → its frame's hits back)
 //
@@ -185,6 +186,7 @@ class LookupService final : public hx::Component {
         pose_metric_(node.metric("pose_from_platform")),
         pose_rejected_metric_(node.metric("pose_rejected")),
         pose_averaged_metric_(node.metric("pose_averaged")),
+        pose_restarts_metric_(node.metric("pose_rest_restarts")),
         data_(model_) {
     spdlog::info("lookup service: mode {}, hand {} ({}), config {}",
                  config_.lookup.inverse.mode == lookup::GoalMode::intersection ? "intersection" : "god_object",
@@ -251,6 +253,7 @@ class LookupService final : public hx::Component {
     // At rest, the mean of the estimates since it came to rest (their counts flip).
     Eigen::Isometry3d platform_from_effector = rest_filter_.filter(measured);
     pose_averaged_metric_.store(static_cast<double>(rest_filter_.averaged()), std::memory_order_relaxed);
+    pose_restarts_metric_.store(static_cast<double>(rest_filter_.restarts()), std::memory_order_relaxed);
     prediction_s_ = 0.0;
     if (config_.pose_prediction_s > 0.0) {
       // From the estimate's stamp to when the command is in effect; both
@@ -407,6 +410,7 @@ class LookupService final : public hx::Component {
   std::atomic<double>& pose_metric_;
   std::atomic<double>& pose_rejected_metric_;
   std::atomic<double>& pose_averaged_metric_;
+  std::atomic<double>& pose_restarts_metric_;
   lookup::LookupTables tables_;
   hx::LookupTables tables_message_;
   hand::HandData data_;
