@@ -262,6 +262,20 @@ TEST_F(ReplayIntoSolver, WithContinuityTheDiffReportsExactlyTheCommandsThatChang
   EXPECT_LE(peak_rise, 0.5 + 1e-6) << "the slack bounds what the option gives up";
 }
 
+// --from-first-answer skips inputs by their recorded answers: without
+// --lockstep there are none to go by, and hx replay says so before sending.
+TEST_F(ReplayIntoSolver, FromFirstAnswerWithoutLockstepIsRefused) {
+  ASSERT_TRUE(recorded_) << read_file(*dir_ + "/recorder.log");
+  int code = -1;
+  const std::string out = run_capture(
+      hx_command(kReplayDomain, "replay " + *lab_ + " --inputs-of tension_solver --compare hx/cable/command "
+                                "--from-first-answer 2>&1"),
+      &code);
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("--from-first-answer needs --lockstep"), std::string::npos) << out;
+  EXPECT_EQ(out.find("messages on"), std::string::npos) << "nothing is sent: " << out;
+}
+
 // The environment of the same recording: no guided input, the estimates are
 // the trigger and each request echoes one.
 TEST_F(ReplayIntoSolver, TheDemoEnvironmentAnswersEveryRecordedEstimateAlike) {
