@@ -48,7 +48,7 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_
                    hx_lookup_service hx_analytic_scene hx_dexmo_gateway_node)
 endif()
 if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
-  # Bad commands from a third-party writer into both gateways, domains 106-107.
+  # Bad commands from a third-party writer into both gateways, domains 106-109 and 120.
   hx_add_integration_test(bad_command_test SOURCES bad_command_test.cc DEPS hx_core)
   add_dependencies(bad_command_test hx_cable_gateway_node hx_dexmo_gateway_node)
 endif()

@@ -9,8 +9,11 @@
 //    unknown mode, alternating with good commands for 4 s;
 //  - glove: NaN / inf stiffness and target, an unknown direction;
 //  - cable: commands that answer no recent state, or an older state than a
-//    command already taken (a recorded one sent again), are dropped.
-// DDS domains 106-109.
+//    command already taken (a recorded one sent again), are dropped;
+//  - cable: a grasp stop at its force limit whose tension pattern jumps
+//    (0.1 -> 1e300 per N, clamped): the state reports what the inner loop
+//    set, never more than Tmax (issue 22: it once said 1005 N).
+// DDS domains 106-109 and 120.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -413,6 +416,52 @@ TEST(BadCommandTest, CableGatewayDropsCommandsThatAnswerNoRecentStateOrAnOlderOn
   ASSERT_TRUE(gateway.running()) << read_file(dir + "/gateway.log");
   gateway.signal(SIGTERM);
   EXPECT_EQ(gateway.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/gateway.log");
+}
+
+TEST(BadCommandTest, CableStateReportsWhatTheInnerLoopSetWhenAStopsPatternJumps) {
+  const std::string dir = scratch_dir("bad_command_pattern_jump");
+  CableGatewayUnderTest under_test(dir, 120, "third_party");
+  auto& command_out = under_test.command_out;
+  auto& state_in = under_test.state_in;
+  ASSERT_TRUE(under_test.matched()) << read_file(dir + "/gateway.log");
+  // The stop 25 mm inside, limited to 10 N (it sits at its limit), the
+  // pattern 0.1 per N; every 20th command the pattern is 1e300 per N. Each
+  // command answers the newest state, so that the gateway takes it.
+  hx::CableCommand c = good_cable_command();
+  hx::CableState state;
+  uint64_t newest = 0, states = 0, over_tmax = 0, jumps_sent = 0;
+  double highest_commanded = 0.0, highest_stop_force = 0.0;
+  const int64_t start = hx::monotonic_ns();
+  int64_t next = start;
+  for (int k = 0; k < 4000; ++k) {
+    next += 1'000'000;
+    const bool jump = k >= 300 && k % 20 == 0;
+    jumps_sent += jump;
+    for (int i = 0; i < 8; ++i) c.grasp_tension_per_n()[i] = jump ? 1e300 : 0.1;
+    c.cable_state_seq(newest);
+    command_out.write(c);
+    while (state_in.take_next(state)) {
+      newest = state.header().seq();
+      if (hx::monotonic_ns() - start < 300'000'000) continue;
+      ++states;
+      highest_stop_force = std::max(highest_stop_force, state.grasp_stop_force_n());
+      for (int i = 0; i < 8; ++i) {
+        highest_commanded = std::max(highest_commanded, state.commanded_n()[i]);
+        if (!(state.commanded_n()[i] <= kTmax + 1e-9)) ++over_tmax;
+      }
+    }
+    const int64_t wait = next - hx::monotonic_ns();
+    if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
+  }
+  std::printf("[bad command] pattern jumps: %llu sent; %llu states: commanded at most %.3f N (Tmax %.0f N), stop force "
+              "at most %.2f N; %llu values above Tmax\n",
+              static_cast<unsigned long long>(jumps_sent), static_cast<unsigned long long>(states), highest_commanded,
+              kTmax, highest_stop_force, static_cast<unsigned long long>(over_tmax));
+  ASSERT_GT(states, 1000u) << read_file(dir + "/gateway.log");
+  EXPECT_GT(highest_stop_force, 5.0) << "the stop must be engaged for the case to arise";
+  EXPECT_EQ(over_tmax, 0u);
+  under_test.gateway.signal(SIGTERM);
+  EXPECT_EQ(under_test.gateway.wait(std::chrono::seconds(5)), 0) << read_file(dir + "/gateway.log");
 }
 
 }  // namespace

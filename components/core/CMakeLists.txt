@@ -7,7 +7,7 @@ hx_add_library(hx_core_util
 # hx_core: the DDS runtime of every node (participant from config/dds, typed
 # and raw endpoints, ComponentStatus at 1 Hz, CLI options).
 hx_add_library(hx_core
-  SOURCES src/participant.cc src/raw.cc src/node.cc src/topics.cc src/component.cc src/security.cc
+  SOURCES src/participant.cc src/raw.cc src/node.cc src/topics.cc src/component.cc src/security.cc src/gateway_core.cc
   DEPS hx_core_util hx_idl fastrtps fastcdr tinyxml2::tinyxml2 CLI11::CLI11 Eigen3::Eigen OpenSSL::Crypto)
 target_compile_definitions(hx_core PRIVATE
   HX_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml")
@@ -17,6 +17,7 @@ hx_add_test(loop_test SOURCES test/loop_test.cc DEPS hx_core_util)
 hx_add_test(frames_tree_test SOURCES test/frames_tree_test.cc DEPS hx_core_util)
 hx_add_test(participant_test SOURCES test/participant_test.cc DEPS hx_core)
 hx_add_test(component_test SOURCES test/component_test.cc DEPS hx_core)
+hx_add_test(gateway_core_test SOURCES test/gateway_core_test.cc DEPS hx_core)
 hx_add_test(security_roles_test SOURCES test/security_roles_test.cc DEPS hx_core)
 
 # hx_frames: the one owner of the lab's static transforms (hx/frames/static).

@@ -12,13 +12,15 @@
 // units, write the guarded setpoint, publish the state. The driver runs the
 // inner hybrid position/force loop (sim: PID on tension + encoder feed-forward).
 //
-// Loop latency: each command names the state it answers (cable_state_seq).
-// The gateway times, for every command, its publication of that state to the
-// command's arrival (answer_latency_p50_us / _p99_us in ComponentStatus and
-// `hx status`), and counts the cycles that start without the answer to the
-// previous cycle's state (stale_cycles; stale_permille over the last second).
-// A command that answers none of the last 64 states, or a state older than
-// one a command already taken answered, is dropped (commands_out_of_order).
+// Loop latency and order: each command names the state it answers
+// (cable_state_seq). Which commands are taken (one of the last 64 states,
+// none older than one taken), the answer and haptic latencies
+// (answer_latency_*, haptic_latency_*), the stale cycles (stale_cycles,
+// stale_permille) and the counters' report are the gateway core's
+// (hx/core/gateway_core.h), shared with the glove gateway. The command
+// handler converts a taken command once, into the pending setpoint; the
+// cycle hands that to the guard. commanded_n in the state is what the
+// units' inner loops were set to (CableReading::commanded_tensions_n).
 //
 // gateway.clock: lockstep (sim driver): while commands flow, a cycle first
 // waits (up to lockstep_wait_ms) for the command answering the previous
@@ -28,7 +30,6 @@
 // the wall clock, as a real device.
 #include <spdlog/spdlog.h>
 
-#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
@@ -38,6 +39,7 @@
 #include "hx/cable_gateway/hand_trajectory.h"
 #include "hx/cable_gateway/sim_driver.h"
 #include "hx/core/component.h"
+#include "hx/core/gateway_core.h"
 #include "hx/core/msg_eigen.h"
 
 #ifndef HX_CONFIG_DIR
@@ -91,16 +93,9 @@ class CableGatewayNode final : public hx::Component {
   CableGatewayNode(hx::NodeRuntime& node, const Config& config)
       : Component(node),
         gateway_(make_driver(config), config.gateway.safety),
+        core_(hx::GatewayFigures::on(node, /*haptic_latency=*/true, /*stale_cycles=*/true)),
         state_out_(output(hx::topics::kCableState)),
-        latency_(node.histogram("answer_latency")),
-        haptic_latency_(node.histogram("haptic_latency")),
-        timeouts_(node.metric("timeouts")),
-        accepted_(node.metric("commands_accepted")),
-        out_of_order_(node.metric("commands_out_of_order")),
-        rejected_(node.metric("rejected")),
         driver_errors_(node.metric("driver_errors")),
-        stale_cycles_(node.metric("stale_cycles")),
-        stale_permille_(node.metric("stale_permille")),
         lockstep_(config.gateway.lockstep),
         lockstep_wait_ns_(config.gateway.lockstep_wait_ns),
         period_ns_(node.period_ns()),
@@ -124,80 +119,52 @@ class CableGatewayNode final : public hx::Component {
 
   void cycle(int64_t wall_now) override {
     const int64_t now = device_time(wall_now);
-    // What the command input left since the last cycle (held only for the copy).
-    bool have_command = false, commands_seen = false;
-    uint64_t answered_seq = 0;
-    int64_t state_published_ns = 0;
-    {
-      std::unique_lock<std::mutex> lock(default_strand().mutex());
-      if (lockstep_ && commands_seen_ && state_out_.last_seq() > 0 && !gateway_.safety_counters().timed_out) {
-        const uint64_t previous = state_out_.last_seq();
-        if (!answered_.wait_for(lock, std::chrono::nanoseconds(lockstep_wait_ns_),
-                                [&] { return answered_seq_ >= previous; }))
-          lockstep_waits_expired_.store(static_cast<double>(++lockstep_expired_total_), std::memory_order_relaxed);
-      }
-      have_command = mailbox_full_;
-      if (have_command) {
-        command_ = mailbox_;
-        const Published& p = published_[command_.cable_state_seq() % published_.size()];
-        state_published_ns = p.seq == command_.cable_state_seq() ? p.device_ns : 0;
-      }
-      mailbox_full_ = false;
-      answered_seq = answered_seq_;
-      commands_seen = commands_seen_;
-    }
-    if (have_command) {
-      gw::from_message(command_, setpoint_);
-      setpoint_.reference_stamp_ns = state_published_ns;  // the age of its position reference
-      gateway_.submit_command(setpoint_, now);
-    }
-    const gw::SafetyCounters& counters = gateway_.safety_counters();
-    // Did the previous cycle's state get its answer before this cycle?
-    if (state_out_.last_seq() > 0 && commands_seen && !counters.timed_out) {
-      ++window_cycles_;
-      if (answered_seq < state_out_.last_seq()) {
-        ++window_stale_;
-        stale_cycles_.store(static_cast<double>(++stale_cycles_total_), std::memory_order_relaxed);
-      }
-    }
-    if (wall_now - window_start_ns_ >= 1'000'000'000) {
-      stale_permille_.store(window_cycles_ ? 1000.0 * window_stale_ / window_cycles_ : 0.0, std::memory_order_relaxed);
-      window_cycles_ = window_stale_ = 0;
-      window_start_ns_ = wall_now;
-    }
-
+    take_command(now, wall_now);
     const gw::CycleResult result = gateway_.cycle(now, reading_);
     if (!result.ok()) driver_errors_.store(static_cast<double>(++driver_errors_total_), std::memory_order_relaxed);
-    const gw::CableSetpoint& applied = gateway_.last_setpoint();
-    for (int i = 0; i < gw::kStringCount; ++i) {
-      state_.length_m()[i] = reading_.lengths_m[i];
-      state_.tension_n()[i] = reading_.tensions_n[i];
-      // What the inner loop applies: the set point plus the local grasp stop.
-      state_.commanded_n()[i] = applied.tensions_n[i] + reading_.grasp_stop_force_n * applied.grasp_stop.tension_per_grasp_n[i];
-      state_.unit_status()[i] = static_cast<uint8_t>(reading_.unit_status[i]);
-    }
-    state_.grasp_stop_force_n(reading_.grasp_stop_force_n);
-    state_.mode(counters.timed_out ? hx::CABLE_SAFE
-                                   : (mode_ == gw::ControlMode::hybrid ? hx::CABLE_HYBRID : hx::CABLE_POSITION_ONLY));
-    state_.commands_accepted(counters.commands_accepted);
-    state_.commands_rejected(counters.commands_rejected_non_finite);
-    state_.commands_clamped(counters.values_clamped);
-    state_.command_timeouts(counters.timeouts);
-    // Its publication time, before the write: the answer may arrive before write() returns.
-    const uint64_t seq = state_out_.last_seq() + 1;
-    const int64_t published_ns = hx::monotonic_ns();
-    with(default_strand(), [&] { published_[seq % published_.size()] = {seq, published_ns, now}; });
     // realtime: stamped now; lockstep: on the simulation's clock.
     const int64_t stamp_ns = lockstep_ ? realtime_start_ns_ + (now - device_start_ns_) : 0;
-    state_out_.write(state_, stamp_ns);
-    timeouts_.store(static_cast<double>(counters.timeouts), std::memory_order_relaxed);
-    accepted_.store(static_cast<double>(counters.commands_accepted), std::memory_order_relaxed);
-    rejected_.store(static_cast<double>(counters.commands_rejected_non_finite), std::memory_order_relaxed);
+    publish_state(now, stamp_ns);
     if (truth_out_) publish_truth(stamp_ns);
     ++cycles_;
   }
 
  private:
+  /// Under the strand: (lockstep) wait for the answer to the previous state,
+  /// count the cycle stale when it has none, and hand the pending command to the guard.
+  void take_command(int64_t now, int64_t wall_now) {
+    std::unique_lock<std::mutex> lock(default_strand().mutex());
+    const uint64_t previous = state_out_.last_seq();
+    if (lockstep_ && core_.commands_seen() && previous > 0 && !gateway_.safety_counters().timed_out) {
+      if (!answered_.wait_for(lock, std::chrono::nanoseconds(lockstep_wait_ns_),
+                              [&] { return core_.newest_answered() >= previous; }))
+        lockstep_waits_expired_.store(static_cast<double>(++lockstep_expired_total_), std::memory_order_relaxed);
+    }
+    if (pending_full_) gateway_.submit_command(pending_, now);
+    pending_full_ = false;
+    core_.begin_cycle(wall_now, previous, core_.commands_seen() && !gateway_.safety_counters().timed_out);
+  }
+
+  /// The reading, what the units were set to, the mode and the counters, as hx/cable/state.
+  void publish_state(int64_t now, int64_t stamp_ns) {
+    const gw::SafetyCounters& counters = gateway_.safety_counters();
+    for (int i = 0; i < gw::kStringCount; ++i) {
+      state_.length_m()[i] = reading_.lengths_m[i];
+      state_.tension_n()[i] = reading_.tensions_n[i];
+      state_.commanded_n()[i] = reading_.commanded_tensions_n[i];
+      state_.unit_status()[i] = static_cast<uint8_t>(reading_.unit_status[i]);
+    }
+    state_.grasp_stop_force_n(reading_.grasp_stop_force_n);
+    state_.mode(counters.timed_out ? hx::CABLE_SAFE
+                                   : (mode_ == gw::ControlMode::hybrid ? hx::CABLE_HYBRID : hx::CABLE_POSITION_ONLY));
+    core_.report(counters, state_);
+    // Its publication time, before the write: the answer may arrive before write() returns.
+    const uint64_t seq = state_out_.last_seq() + 1;
+    const int64_t published_ns = hx::monotonic_ns();
+    with(default_strand(), [&] { core_.published(seq, published_ns, now); });
+    state_out_.write(state_, stamp_ns);
+  }
+
   static std::unique_ptr<gw::CableDriver> make_driver(const Config& config) {
     if (!config.trajectory_file.empty()) {
       const std::string dir = std::filesystem::path(config.trajectory_file).parent_path().string();
@@ -221,32 +188,17 @@ class CableGatewayNode final : public hx::Component {
     return device_start_ns_ + static_cast<int64_t>(cycles_) * period_ns_;
   }
 
-  /// In the middleware's thread: keep the newest command for the next cycle, time its answer.
-  /// A command that names the state it answers (cable_state_seq, as the
-  /// solver's do) must answer one of the last states published (64 cycles),
-  /// and none older than a command already taken: a sample reordered across
-  /// hosts, one left from before this gateway started, or a recorded one sent
-  /// again (docs/security.md, "Protection") is dropped and counted
-  /// (commands_out_of_order). A client that names no state (0) is taken.
+  /// In the middleware's thread: a command the gateway core takes becomes
+  /// the pending setpoint (the newest wins), its position reference dated by
+  /// the state it answers.
   void on_command(const hx::CableCommand& command, const hx::Received& received) {
-    const uint64_t seq = command.cable_state_seq();
-    const Published& p = published_[seq % published_.size()];
-    if (seq != 0 && (p.seq != seq || seq < newest_taken_seq_)) {
-      out_of_order_.store(static_cast<double>(++out_of_order_total_), std::memory_order_relaxed);
-      return;
-    }
-    if (seq != 0) newest_taken_seq_ = seq;
-    mailbox_ = command;
-    mailbox_full_ = true;
-    commands_seen_ = true;
-    if (seq != 0) {
-      latency_.record(received.receive_ns - p.ns);
-      if (command.wrench_fresh()) haptic_latency_.record(received.receive_ns - p.ns);  // carries the scene's wrench for it
-      if (seq > answered_seq_) {
-        answered_seq_ = seq;
-        if (lockstep_) answered_.notify_one();  // the cycle may be waiting for it
-      }
-    }
+    const uint64_t answered_before = core_.newest_answered();
+    int64_t state_device_ns = 0;
+    if (!core_.accept(command.cable_state_seq(), received.receive_ns, command.wrench_fresh(), &state_device_ns)) return;
+    gw::from_message(command, pending_);
+    pending_.reference_stamp_ns = state_device_ns;  // the age of its position reference
+    pending_full_ = true;
+    if (lockstep_ && core_.newest_answered() > answered_before) answered_.notify_one();  // the cycle may wait for it
   }
 
   void publish_truth(int64_t stamp_ns) {
@@ -264,32 +216,15 @@ class CableGatewayNode final : public hx::Component {
     truth_out_->write(truth_, stamp_ns);
   }
 
-  struct Published {
-    uint64_t seq = 0;
-    int64_t ns = 0;         // monotonic, when written (answer latency)
-    int64_t device_ns = 0;  // the cycle's time (the age of a command's position reference)
-  };
-
   gw::CableGateway gateway_;
   gw::ControlMode mode_ = gw::ControlMode::hybrid;
+  hx::GatewayCore core_;  // the strand's
   hx::Output<hx::CableStatePubSubType>& state_out_;
   hx::Output<hx::CableSimTruthPubSubType>* truth_out_ = nullptr;
-  hx::DurationHistogram& latency_;
-  hx::DurationHistogram& haptic_latency_;
-  std::atomic<double>& timeouts_;
-  std::atomic<double>& accepted_;
-  std::atomic<double>& out_of_order_;
-  std::atomic<double>& rejected_;
   std::atomic<double>& driver_errors_;
-  std::atomic<double>& stale_cycles_;
-  std::atomic<double>& stale_permille_;
   // The strand's (command input and cycle).
-  hx::CableCommand mailbox_;
-  bool mailbox_full_ = false;
-  bool commands_seen_ = false;
-  uint64_t answered_seq_ = 0;
-  uint64_t newest_taken_seq_ = 0, out_of_order_total_ = 0;
-  std::array<Published, 64> published_{};
+  gw::CableSetpoint pending_;
+  bool pending_full_ = false;
   std::condition_variable answered_;  // on_command -> a lockstep cycle waiting for its answer
   // Lockstep.
   const bool lockstep_;
@@ -299,13 +234,10 @@ class CableGatewayNode final : public hx::Component {
   uint64_t lockstep_expired_total_ = 0, cycles_ = 0;
   int64_t device_start_ns_ = 0, realtime_start_ns_ = 0;
   // The cycle's.
-  hx::CableCommand command_;
-  gw::CableSetpoint setpoint_;
   gw::CableReading reading_;
   hx::CableState state_;
   hx::CableSimTruth truth_;
-  uint64_t driver_errors_total_ = 0, stale_cycles_total_ = 0, window_cycles_ = 0, window_stale_ = 0;
-  int64_t window_start_ns_ = 0;
+  uint64_t driver_errors_total_ = 0;
 };
 
 }  // namespace

@@ -109,6 +109,7 @@ void InnerLoop::reset(const StringArray& encoder_lengths_m) {
   velocity_mps_.fill(0.0);
   acceleration_mps2_.fill(0.0);
   force_n_.fill(0.0);
+  tension_setpoint_n_.fill(0.0);
   saturated_.fill(false);
   previous_length_m_ = encoder_lengths_m;
   have_reference_ = false;
@@ -148,6 +149,7 @@ const StringArray& InnerLoop::update(const StringArray& measured_tensions_n, con
   bool any_bad_reading = false;
   for (int s = 0; s < kStringCount; ++s) {
     const double set = setpoint.tensions_n[s] + stop_force * setpoint.grasp_stop.tension_per_grasp_n[s];
+    tension_setpoint_n_[s] = set;
     double force = set;
     if (!reading_ok_[s]) {
       any_bad_reading = true;

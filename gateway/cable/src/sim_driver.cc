@@ -221,6 +221,7 @@ DriverStatus SimCableDriver::activate(std::int64_t) {
   setpoint_ = CableSetpoint{};
   setpoint_.tensions_n.fill(platform_.geometry.tension_min_n);
   setpoint_.lengths_m = diagnostics_.geometric_lengths_m;
+  commanded_tensions_n_ = setpoint_.tensions_n;
   return DriverStatus::ok;
 }
 
@@ -236,6 +237,7 @@ DriverStatus SimCableDriver::read(std::int64_t, CableReading& reading) {
   if (!configured_) return DriverStatus::not_configured;
   reading.stamp_ns = static_cast<std::int64_t>(std::llround(diagnostics_.sim_time_s * 1e9));
   reading.grasp_stop_force_n = diagnostics_.grasp_stop_force_n;
+  reading.commanded_tensions_n = commanded_tensions_n_;
   const double ea = params_.unit.string.axial_stiffness_n;
   const double slack_n = 0.5 * platform_.geometry.tension_min_n;
   for (int s = 0; s < kStringCount; ++s) {
@@ -266,6 +268,7 @@ DriverStatus SimCableDriver::write(std::int64_t, const CableSetpoint& setpoint) 
   const double dt_s = 1.0 / params_.physics_rate_hz;
   for (int inner = 0; inner < inner_steps_per_cycle_; ++inner) {
     diagnostics_.motor_forces_n = loop_->update(measured_tensions_n_, encoder_lengths_m_, setpoint_);
+    commanded_tensions_n_ = loop_->tension_setpoints_n();
     diagnostics_.grasp_stop_force_n = loop_->grasp_stop_force_n();
     diagnostics_.grasp_stop_radius_estimate_m = loop_->grasp_stop_radius_estimate_m();
     for (int sub = 0; sub < substeps_per_inner_; ++sub) physics_step(dt_s);

@@ -23,10 +23,13 @@
 //                         wearer_closing (0 until the platform's hand ended its reach) and
 //                         wearer_reach_mm
 //
-// Each cycle: driver.write(safety.output(now)) (stiffness 0 after
-// safety.command_timeout_ms without a command); driver.read → publish. The
-// sim device latches commands at sim.command_rate_hz (30 Hz). On exit every
-// finger is left without force.
+// Each cycle (GloveGateway): driver.read → publish what the device did over
+// the period just ended (its readings, the command it applied and whether
+// that was the safe one) → driver.write(safety output) (stiffness 0 after
+// safety.command_timeout_ms without a command). The sim device latches
+// commands at sim.command_rate_hz (30 Hz). Which commands are taken, their
+// answer latency and the counters' report are the gateway core's
+// (hx/core/gateway_core.h). On exit every finger is left without force.
 #include <spdlog/spdlog.h>
 
 #include <array>
@@ -35,11 +38,11 @@
 #include "glove_messages.h"
 #include "hx/cablePubSubTypes.h"
 #include "hx/core/component.h"
+#include "hx/core/gateway_core.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/dexmo_gateway/command_safety.h"
 #include "hx/dexmo_gateway/gateway_config.h"
-#include "hx/dexmo_gateway/glove_driver.h"
-#include "hx/dexmo_gateway/sim_glove.h"
+#include "hx/dexmo_gateway/glove_gateway.h"
 #include "hx/dexmo_gateway/sim_person.h"
 
 namespace {
@@ -72,53 +75,59 @@ class DexmoGatewayNode final : public hx::Component {
     node.rate_hz = o.rate_hz > 0.0 ? o.rate_hz : config.gateway.loop_rate_hz;
     spdlog::info("dexmo gateway: {} at {} Hz, command timeout {} ms, a_max {}", o.config_path, node.rate_hz,
                  config.gateway.safety.command_timeout_ns / 1'000'000, config.gateway.safety.max_stiffness);
-    if (o.hand_from_platform && dynamic_cast<gw::SimGlove*>(config.gateway.driver.get()) == nullptr)
-      throw std::runtime_error("--hand-from-platform needs the simulated glove (driver: sim in " + o.config_path + ")");
+    if (o.hand_from_platform && config.gateway.driver->sim_input() == nullptr)
+      throw hx::ConfigError("--hand-from-platform needs the simulated glove (driver: sim in " + o.config_path + ")");
     return config;
   }
 
   DexmoGatewayNode(hx::NodeRuntime& node, Config& config)
       : Component(node),
-        driver_(std::move(config.gateway.driver)),
-        safety_(config.gateway.safety),
+        gateway_(std::move(config.gateway.driver), config.gateway.safety),
+        core_(hx::GatewayFigures::on(node, /*haptic_latency=*/false, /*stale_cycles=*/false)),
         state_out_(output(hx::topics::kGloveState)),
-        latency_(node.histogram("answer_latency")),
-        accepted_(node.metric("commands_accepted")),
-        rejected_(node.metric("commands_rejected")),
-        clamped_(node.metric("commands_clamped")),
-        timeouts_(node.metric("command_timeouts")),
-        safe_(node.metric("safe_state")),
-        device_(node.metric("device_status")),
-        out_of_order_(node.metric("commands_out_of_order")) {
+        device_(node.metric("device_status")) {
     state_.side(config.gateway.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
-    const gw::DriverStatus started = driver_->activate(hx::monotonic_ns());
-    if (started != gw::DriverStatus::ok) throw std::runtime_error(std::string("driver activate failed: ") + hx::to_string(started));
+    const hx::ConfigureResult started = gateway_.configure(hx::monotonic_ns());
+    if (!started.ok) throw std::runtime_error(started.message);
+    applied_counters_ = gateway_.safety_counters();
     input(hx::topics::kGloveCommand, [this](const hx::GloveCommand& c, const hx::Received& r) { on_command(c, r); });
-    if (config.hand_from_platform) {
-      sim_ = dynamic_cast<gw::SimGlove*>(driver_.get());
-      sim_->set_user_closing(false);
-      closing_metric_ = &node.metric("wearer_closing");
-      reach_metric_ = &node.metric("wearer_reach_mm");
-      hx::InputOptions passive;  // 1 kHz, read by the 100 Hz loop
-      passive.passive = true;
-      truth_in_ = &input(hx::topics::kCableSimTruth, [](const hx::CableSimTruth&, const hx::Received&) {}, passive);
-      spdlog::info("dexmo gateway: the wearer is the platform's simulated person (hx/cable/sim_truth): the fingers "
-                   "close at the end of its hand's reach");
-    }
+    if (config.hand_from_platform) follow_the_platform(node);
   }
 
   bool periodic() const override { return true; }
 
   void cycle(int64_t now) override {
     if (truth_in_ != nullptr) follow_platform_hand();
-    with(default_strand(), [&] { output_ = safety_.output(now); });
-    const gw::DriverStatus wrote = driver_->write(now, output_);
-    const gw::DriverStatus read = driver_->read(now, reading_);
-    const bool ok = wrote == gw::DriverStatus::ok && read == gw::DriverStatus::ok;
-    if (ok == degraded_) {
-      degraded_ = !ok;
-      node().set_state(ok ? hx::NodeState::kRunning : hx::NodeState::kDegraded);
+    const gw::GloveCycleResult result = gateway_.cycle(now, reading_);
+    if (result.ok() == degraded_) {
+      degraded_ = !result.ok();
+      node().set_state(result.ok() ? hx::NodeState::kRunning : hx::NodeState::kDegraded);
     }
+    publish_state(result);
+    // The next state reports what this cycle wrote (its reading shows the device applying it).
+    applied_counters_ = gateway_.safety_counters();
+  }
+
+  /// Leave the device without force.
+  void deactivate() override {
+    gateway_.deactivate(hx::monotonic_ns());
+    const gw::SafetyCounters& c = gateway_.safety_counters();
+    spdlog::info("dexmo gateway: {} states, {} commands accepted, {} rejected, {} timeouts", state_out_.last_seq(),
+                 c.commands_accepted, c.commands_rejected_non_finite, c.timeouts);
+  }
+
+ private:
+  /// In the middleware's thread: every command the gateway core takes goes
+  /// through the safety as it arrives, timed against its glove state.
+  void on_command(const hx::GloveCommand& message, const hx::Received& received) {
+    if (!core_.accept(message.glove_state_seq(), received.receive_ns)) return;
+    gw::from_message(message, command_);
+    gateway_.submit_command(received.receive_ns, command_);
+  }
+
+  /// The device's readings over the period just ended, the command it applied
+  /// (the previous cycle's), and the safety's counters as of that command.
+  void publish_state(const gw::GloveCycleResult& result) {
     for (int f = 0; f < gw::kFingerCount; ++f) {
       const auto fs = static_cast<std::size_t>(f);
       hx::FingerSensors& finger = state_.fingers()[fs];
@@ -129,58 +138,26 @@ class DexmoGatewayNode final : public hx::Component {
     }
     state_.thumb_cmc_flexion(reading_.thumb_cmc_flex);
     state_.thumb_cmc_abduction(reading_.abduction[0]);
-    state_.device_status(ok ? 0u : static_cast<uint32_t>(read != gw::DriverStatus::ok ? read : wrote));
-    gw::SafetyCounters counters;
-    bool timed_out = false;
-    with(default_strand(), [&] {
-      counters = safety_.counters();
-      timed_out = safety_.timed_out();
-    });
-    state_.commands_accepted(counters.commands_accepted);
-    state_.commands_rejected(counters.commands_rejected_non_finite);
-    state_.commands_clamped(counters.values_clamped);
-    state_.command_timeouts(counters.timeouts);
-    state_.safe_state(timed_out);
+    state_.device_status(static_cast<uint32_t>(result.status()));
+    state_.safe_state(applied_counters_.timed_out);
+    core_.report(applied_counters_, state_);
+    device_.store(static_cast<double>(state_.device_status()), std::memory_order_relaxed);
     const uint64_t seq = state_out_.last_seq() + 1;
     const int64_t published_ns = hx::monotonic_ns();
-    with(default_strand(), [&] { published_[seq % published_.size()] = {seq, published_ns}; });
+    with(default_strand(), [&] { core_.published(seq, published_ns, published_ns); });
     state_out_.write(state_);
-
-    accepted_.store(static_cast<double>(counters.commands_accepted), std::memory_order_relaxed);
-    rejected_.store(static_cast<double>(counters.commands_rejected_non_finite), std::memory_order_relaxed);
-    clamped_.store(static_cast<double>(counters.values_clamped), std::memory_order_relaxed);
-    timeouts_.store(static_cast<double>(counters.timeouts), std::memory_order_relaxed);
-    safe_.store(timed_out ? 1.0 : 0.0, std::memory_order_relaxed);
-    device_.store(static_cast<double>(state_.device_status()), std::memory_order_relaxed);
   }
 
-  /// Leave the device without force.
-  void deactivate() override {
-    driver_->deactivate(hx::monotonic_ns());
-    spdlog::info("dexmo gateway: {} states, {} commands accepted, {} rejected, {} timeouts", state_out_.last_seq(),
-                 safety_.counters().commands_accepted, safety_.counters().commands_rejected_non_finite, safety_.counters().timeouts);
-  }
-
- private:
-  /// In the middleware's thread: every command through the safety, timed against its glove state.
-  /// A command that names the glove state it answers must answer one of the
-  /// last 64 states published (0.64 s at 100 Hz), none older than a command
-  /// already taken answered: otherwise (reordered, from before this gateway
-  /// started, or a recorded one sent again) it is dropped and counted
-  /// (commands_out_of_order). A client that names no state (0) is taken.
-  void on_command(const hx::GloveCommand& message, const hx::Received& received) {
-    const uint64_t seq = message.glove_state_seq();
-    const Published& p = published_[seq % published_.size()];
-    if (seq != 0 && (p.seq != seq || seq < newest_taken_seq_)) {
-      out_of_order_.store(static_cast<double>(++out_of_order_total_), std::memory_order_relaxed);
-      return;
-    }
-    gw::from_message(message, command_);
-    safety_.submit(received.receive_ns, command_);
-    if (seq != 0) {
-      newest_taken_seq_ = seq;
-      latency_.record(received.receive_ns - p.ns);
-    }
+  /// --hand-from-platform: the wearer waits for the platform's simulated hand.
+  void follow_the_platform(hx::NodeRuntime& node) {
+    gateway_.driver().sim_input()->wearer_closing = false;
+    closing_metric_ = &node.metric("wearer_closing");
+    reach_metric_ = &node.metric("wearer_reach_mm");
+    hx::InputOptions passive;  // 1 kHz, read by the 100 Hz loop
+    passive.passive = true;
+    truth_in_ = &input(hx::topics::kCableSimTruth, [](const hx::CableSimTruth&, const hx::Received&) {}, passive);
+    spdlog::info("dexmo gateway: the wearer is the platform's simulated person (hx/cable/sim_truth): the fingers "
+                 "close at the end of its hand's reach");
   }
 
   /// The platform's simulated hand (the newest hx/cable/sim_truth): the
@@ -193,33 +170,24 @@ class DexmoGatewayNode final : public hx::Component {
     const bool closing = person_.add(truth_.sim_time_s(), hand, speed);
     reach_metric_->store(person_.reach_m() * 1e3, std::memory_order_relaxed);
     if (!closing) return;
-    sim_->set_user_closing(true);
+    gateway_.driver().sim_input()->wearer_closing = true;
     closing_metric_->store(1.0, std::memory_order_relaxed);
     spdlog::info("dexmo gateway: the platform's hand ended its reach ({:.1f} mm) at [{:.4f}, {:.4f}, {:.4f}] m "
                  "(platform), sim time {:.2f} s: the wearer closes the fingers",
                  person_.reach_m() * 1e3, hand.x(), hand.y(), hand.z(), truth_.sim_time_s());
   }
 
-  struct Published {
-    uint64_t seq = 0;
-    int64_t ns = 0;
-  };
-
-  std::unique_ptr<gw::GloveDriver> driver_;
-  gw::CommandSafety safety_;  // the strand's
+  gw::GloveGateway gateway_;
+  hx::GatewayCore core_;  // the strand's
   hx::Output<hx::GloveStatePubSubType>& state_out_;
-  hx::DurationHistogram& latency_;
-  std::atomic<double>&accepted_, &rejected_, &clamped_, &timeouts_, &safe_, &device_;
-  std::atomic<double>& out_of_order_;
-  std::array<Published, 64> published_{};  // the strand's
-  uint64_t newest_taken_seq_ = 0, out_of_order_total_ = 0;  // the strand's
-  gw::GloveCommand command_;               // the strand's
-  gw::GloveCommand output_;
+  std::atomic<double>& device_;
+  gw::GloveCommand command_;  // the strand's
+  // The cycle's.
   gw::GloveReading reading_;
+  gw::SafetyCounters applied_counters_;
   hx::GloveState state_;
   bool degraded_ = false;
   // --hand-from-platform (the loop's thread only)
-  gw::SimGlove* sim_ = nullptr;
   hx::Input<hx::CableSimTruthPubSubType>* truth_in_ = nullptr;
   hx::CableSimTruth truth_;
   gw::ReachThenGrasp person_;

@@ -33,6 +33,7 @@ const GloveCommand& CommandSafety::output(std::int64_t now_ns) {
   const bool expired = !has_command_ || now_ns - last_accept_ns_ > config_.command_timeout_ns;
   if (expired && !timed_out_ && has_command_) ++counters_.timeouts;
   timed_out_ = expired;
+  counters_.timed_out = expired;
   output_ = accepted_;
   if (timed_out_) {
     for (FingerCommand& f : output_.fingers) f.stiffness = 0.0;

@@ -165,7 +165,7 @@ void SimGlove::step_finger(int f, double dt_s) {
   const FingerCommand& command = active_.fingers[fs];
   const SimUserConfig& user = config_.user[fs];
   const double range = config_.bar_range_rad;
-  const double goal = user_closing_ ? user.goal_bend : config_.initial_bend;
+  const double goal = sim_input_.wearer_closing ? user.goal_bend : config_.initial_bend;
   const double tau_user =
       std::clamp(user.gain_nm_per_rad * (goal - s.bend) * range, -user.max_torque_nm, user.max_torque_nm);
   const double stiffness = std::clamp(command.stiffness, 0.0, hand::kMaxStiffness);

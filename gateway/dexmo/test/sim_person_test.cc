@@ -45,12 +45,12 @@ TEST(ReachThenGrasp, AMotionBeforeTheRestTimeStartsTheRestAgain) {
 TEST(SimGlove, AWearerNotClosingHoldsTheFingersOpen) {
   SimGloveConfig c = load_sim_glove_config(load_config(hx_source_path("config/glove/sim.yaml")).child("sim"));
   SimGlove glove(c);
-  glove.set_user_closing(false);
+  glove.sim_input()->wearer_closing = false;
   ASSERT_EQ(glove.activate(0), DriverStatus::ok);
   GloveReading r;
   ASSERT_EQ(glove.read(1'000'000'000, r), DriverStatus::ok);
   for (int f = 0; f < kFingerCount; ++f) EXPECT_NEAR(glove.true_bend(f), c.initial_bend, 1e-9);
-  glove.set_user_closing(true);
+  glove.sim_input()->wearer_closing = true;
   ASSERT_EQ(glove.read(2'000'000'000, r), DriverStatus::ok);
   for (int f = 0; f < kFingerCount; ++f) EXPECT_GT(glove.true_bend(f), 0.5) << "closes once it is asked";
 }

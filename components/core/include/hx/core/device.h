@@ -11,8 +11,10 @@
 //   deactivate(now)        the device's safe output (cable: every string at
 //                          Tmin; glove: no stiffness), before the process exits
 // read/write return a status and never throw or allocate. What only a
-// simulation knows comes through ground_truth() (nullptr for hardware),
-// never through a dynamic_cast. A driver owns hardware: no copies.
+// simulation knows comes through ground_truth(), and what only a simulation
+// takes from the simulated world beside its commands (the glove's wearer
+// closing the hand) through sim_input(): both nullptr for hardware, never a
+// dynamic_cast. A driver owns hardware: no copies.
 #pragma once
 
 #include <cstdint>
@@ -35,12 +37,16 @@ struct ConfigureResult {
   std::string message;  // "file:line: key: ..." when !ok
 };
 
-template <class ReadingT, class CommandT, class TruthT>
+/// The sim_input() of a device whose simulation takes nothing from outside.
+struct NoSimInput {};
+
+template <class ReadingT, class CommandT, class TruthT, class SimInputT = NoSimInput>
 class DeviceDriver {
  public:
   using Reading = ReadingT;
   using Command = CommandT;
   using Truth = TruthT;
+  using SimInput = SimInputT;
 
   DeviceDriver() = default;
   DeviceDriver(const DeviceDriver&) = delete;
@@ -54,6 +60,9 @@ class DeviceDriver {
   virtual DriverStatus deactivate(std::int64_t now_ns) = 0;
   /// What only a simulation knows (tests, hx/cable/sim_truth); nullptr for hardware.
   virtual const Truth* ground_truth() const { return nullptr; }
+  /// What a simulation takes from the simulated world, read by its next
+  /// cycle (set from the gateway's loop thread); nullptr for hardware.
+  virtual SimInput* sim_input() { return nullptr; }
 };
 
 /// The safety counters of a gateway (in its state topic and ComponentStatus).

@@ -43,6 +43,11 @@ struct CableReading {
   std::array<UnitStatus, kStringCount> unit_status{};
   /// The grasp stop force the inner loop applied in the last period (N, >= 0).
   double grasp_stop_force_n = 0.0;
+  /// The tension each unit's inner loop was set to in the last period: the
+  /// setpoint's tension plus its share of the grasp stop force, as the units
+  /// themselves applied it (hx/cable/state's commanded_n). A driver reports
+  /// what its controllers used; the gateway never recomputes it.
+  StringArray commanded_tensions_n{};
 };
 
 /// A grasp stop closed by the inner loop itself (hx/tension/grasp_stop.h):

@@ -99,6 +99,10 @@ class InnerLoop {
   const StringArray& update(const StringArray& measured_tensions_n, const StringArray& encoder_lengths_m,
                             const CableSetpoint& setpoint);
   const std::array<bool, kStringCount>& saturated() const { return saturated_; }
+  /// The tension each string was set to in the last period: the setpoint's
+  /// tension plus the grasp stop's share (g d_i). What the loop regulated
+  /// towards, the value a state reports as commanded.
+  const StringArray& tension_setpoints_n() const { return tension_setpoint_n_; }
   const StringArray& velocity_estimate_mps() const { return velocity_mps_; }
   /// Grasp stop of the last period: force (N, >= 0) and estimated radius (m; 0 when inactive).
   double grasp_stop_force_n() const { return grasp_stop_force_n_; }
@@ -120,6 +124,7 @@ class InnerLoop {
   bool have_reference_ = false;
   ControlMode previous_mode_ = ControlMode::hybrid;
   StringArray force_n_{};
+  StringArray tension_setpoint_n_{};
   std::array<bool, kStringCount> saturated_{};
   std::array<bool, kStringCount> reading_ok_{};
   std::uint64_t non_finite_periods_ = 0;

@@ -111,6 +111,7 @@ class SimCableDriver final : public CableDriver {
   // Latest sensor sample.
   StringArray encoder_lengths_m_{}, measured_tensions_n_{}, sensor_readings_n_{};
   CableSetpoint setpoint_;
+  StringArray commanded_tensions_n_{};  // the inner loop's tension set points of the last period
   SimDiagnostics diagnostics_;
 };
 

@@ -25,10 +25,18 @@ struct GloveTruth {
   std::array<double, kFingerCount> device_torque_nm{};
 };
 
+/// What a simulated glove takes from the simulated world: whether its
+/// wearer closes the hand toward each finger's goal (true from the start) or
+/// holds the fingers open (the glove on the platform waits for the end of the
+/// hand's reach: sim_person.h).
+struct GloveSimInput {
+  bool wearer_closing = true;
+};
+
 /// A glove driver. activate() starts with every finger at stiffness 0;
 /// write() hands a command to the device (which may latch it at its own
 /// rate); deactivate() leaves every finger without force.
-using GloveDriver = hx::DeviceDriver<GloveReading, GloveCommand, GloveTruth>;
+using GloveDriver = hx::DeviceDriver<GloveReading, GloveCommand, GloveTruth, GloveSimInput>;
 
 /// Builds the driver named by `driver:` (only "sim" is built in) and
 /// configures it with its section. Throws hx::ConfigError (file:line) for a

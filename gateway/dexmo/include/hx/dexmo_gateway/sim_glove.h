@@ -63,12 +63,9 @@ class SimGlove final : public GloveDriver {
   /// Every finger without force, at once.
   DriverStatus deactivate(std::int64_t now_ns) override;
   const GloveTruth* ground_truth() const override { return &truth_; }
-
-  /// Whether the wearer closes toward user.goal_bend (true from the start)
-  /// or holds the fingers open at initial_bend (the glove on the platform
-  /// waits for the end of the hand's reach: sim_person.h).
-  void set_user_closing(bool closing) { user_closing_ = closing; }
-  bool user_closing() const { return user_closing_; }
+  /// Whether the wearer closes toward user.goal_bend or holds the fingers
+  /// open at initial_bend.
+  GloveSimInput* sim_input() override { return &sim_input_; }
 
   /// Ground truth for tests: the simulated (unquantized) bend of finger f.
   double true_bend(int finger) const { return state_[static_cast<std::size_t>(finger)].bend; }
@@ -96,7 +93,7 @@ class SimGlove final : public GloveDriver {
   GloveCommand active_{};
   GloveCommand pending_{};
   bool has_pending_ = false;
-  bool user_closing_ = true;
+  GloveSimInput sim_input_;
   SimGloveCounters counters_;
   GloveTruth truth_;
   std::mt19937 rng_;
