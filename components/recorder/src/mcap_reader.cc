@@ -300,8 +300,9 @@ struct McapReader::Impl {
     stats_ready = true;
   }
 
-  /// Fast path. Returns false (after a warning or error) if the summary is unusable.
-  bool readSummary() {
+  /// The Footer and the summary section's bytes (CRC checked); false (after a
+  /// warning or error) when there is no usable summary.
+  bool readFooterAndSummary(std::uint64_t& summary_start, std::vector<std::uint8_t>& summary) {
     const std::uint64_t size = source->size();
     if (size < header_end + kFooterRecordBytes + 8) {
       warning(size, "file too short for a Footer (not closed?); recovering by scanning records");
@@ -318,7 +319,7 @@ struct McapReader::Impl {
     Cursor footer(tail, kFooterRecordBytes);
     const std::uint8_t opcode = footer.u8();
     const std::uint64_t length = footer.u64();
-    const std::uint64_t summary_start = footer.u64();
+    summary_start = footer.u64();
     footer.u64();  // summary_offset_start: the groups are re-derived from the records
     const std::uint32_t summary_crc = footer.u32();
     if (opcode != kOpFooter || length != kFooterContentBytes) {
@@ -334,7 +335,6 @@ struct McapReader::Impl {
                                " is outside the file; scanning records");
       return false;
     }
-    std::vector<std::uint8_t> summary;
     readBytes(summary_start, footer_offset - summary_start, summary);
     if (summary_crc != 0 && options.validate_crcs) {
       std::uint32_t crc = crc32Update(kCrcInit, summary.data(), summary.size());
@@ -345,7 +345,36 @@ struct McapReader::Impl {
         return false;
       }
     }
+    return true;
+  }
 
+  /// A Statistics record's counts; false when malformed.
+  bool parseStatistics(Cursor& fields) {
+    statistics_message_count = fields.u64();
+    fields.u16();  // schema_count
+    fields.u32();  // channel_count
+    fields.u32();  // attachment_count
+    statistics_metadata_count = fields.u32();
+    statistics_chunk_count = fields.u32();
+    statistics_start_ns = fields.u64();
+    statistics_end_ns = fields.u64();
+    const std::uint32_t map_length = fields.u32();
+    const std::uint8_t* map = fields.skip(map_length);
+    if (!fields.ok()) return false;
+    Cursor entries(map, map_length);
+    while (entries.ok() && entries.remaining() > 0) {
+      const std::uint16_t channel_id = entries.u16();
+      const std::uint64_t count = entries.u64();
+      if (entries.ok()) statistics_channel_counts[channel_id] = count;
+    }
+    return entries.ok();
+  }
+
+  /// Fast path. Returns false (after a warning or error) if the summary is unusable.
+  bool readSummary() {
+    std::uint64_t summary_start = 0;
+    std::vector<std::uint8_t> summary;
+    if (!readFooterAndSummary(summary_start, summary)) return false;
     std::vector<Schema> new_schemas;
     std::vector<Channel> new_channels;
     std::vector<Block> new_blocks;
@@ -403,26 +432,7 @@ struct McapReader::Impl {
           break;
         }
         case kOpStatistics: {
-          statistics_message_count = fields.u64();
-          fields.u16();  // schema_count
-          fields.u32();  // channel_count
-          fields.u32();  // attachment_count
-          statistics_metadata_count = fields.u32();
-          statistics_chunk_count = fields.u32();
-          statistics_start_ns = fields.u64();
-          statistics_end_ns = fields.u64();
-          const std::uint32_t map_length = fields.u32();
-          const std::uint8_t* map = fields.skip(map_length);
-          parsed = fields.ok();
-          if (parsed) {
-            Cursor entries(map, map_length);
-            while (entries.ok() && entries.remaining() > 0) {
-              const std::uint16_t channel_id = entries.u16();
-              const std::uint64_t count = entries.u64();
-              if (entries.ok()) statistics_channel_counts[channel_id] = count;
-            }
-            parsed = entries.ok();
-          }
+          parsed = parseStatistics(fields);
           has_statistics = parsed;
           break;
         }
