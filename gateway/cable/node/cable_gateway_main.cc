@@ -105,6 +105,7 @@ class CableGatewayNode final : public hx::Component {
     if (!configured.ok) throw hx::ConfigError(configured.message);
     gateway_.set_mode(config.mode);
     mode_ = config.mode;
+    applied_counters_ = gateway_.safety_counters();
     // A simulated device also says what only it knows.
     if (gateway_.driver().ground_truth()) truth_out_ = &output(hx::topics::kCableSimTruth);
     input(hx::topics::kCableCommand, [this](const hx::CableCommand& c, const hx::Received& r) { on_command(c, r); });
@@ -145,9 +146,11 @@ class CableGatewayNode final : public hx::Component {
     core_.begin_cycle(wall_now, previous, core_.commands_seen() && !gateway_.safety_counters().timed_out);
   }
 
-  /// The reading, what the units were set to, the mode and the counters, as hx/cable/state.
+  /// What the units did over the period just read, as hx/cable/state: the
+  /// reading, what their loops were set to, and the guard's mode and
+  /// counters as of the setpoint they ran (the previous cycle's).
   void publish_state(int64_t now, int64_t stamp_ns) {
-    const gw::SafetyCounters& counters = gateway_.safety_counters();
+    const gw::SafetyCounters& counters = applied_counters_;
     for (int i = 0; i < gw::kStringCount; ++i) {
       state_.length_m()[i] = reading_.lengths_m[i];
       state_.tension_n()[i] = reading_.tensions_n[i];
@@ -163,6 +166,7 @@ class CableGatewayNode final : public hx::Component {
     const int64_t published_ns = hx::monotonic_ns();
     with(default_strand(), [&] { core_.published(seq, published_ns, now); });
     state_out_.write(state_, stamp_ns);
+    applied_counters_ = gateway_.safety_counters();  // what the next state's reading ran under
   }
 
   static std::unique_ptr<gw::CableDriver> make_driver(const Config& config) {
@@ -235,6 +239,7 @@ class CableGatewayNode final : public hx::Component {
   int64_t device_start_ns_ = 0, realtime_start_ns_ = 0;
   // The cycle's.
   gw::CableReading reading_;
+  gw::SafetyCounters applied_counters_;
   hx::CableState state_;
   hx::CableSimTruth truth_;
   uint64_t driver_errors_total_ = 0;
