@@ -257,45 +257,31 @@ std::map<std::string, YAML::Node> lab_status() {
   return by_name;
 }
 
-TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHandAndEachLoopFailsAlone) {
-  const std::string dir = scratch_dir("glove_on_platform_lab");
-  YAML::Node lab = YAML::LoadFile(source_dir() + "/config/deploy/glove_on_platform.yaml");
-  lab["working_directory"] = source_dir();
-  YAML::Emitter emitted;
-  emitted << lab;
-  const std::string lab_file = dir + "/glove_on_platform.yaml";
-  std::ofstream(lab_file) << emitted.c_str() << "\n";
+/// The lab file, started under hx launch, and everything it publishes that
+/// the checks read, by the writers' stamps.
+struct GloveOnPlatformLab {
+  explicit GloveOnPlatformLab(const std::string& scratch)
+      : dir(scratch),
+        participant(ParticipantOptions{kLabDomain, "", "hx_loopback", "glove_on_platform_lab_test"}),
+        glove_in(participant, "hx/glove/state", recording_qos(participant, "control_slow"), &wakeup),
+        glove_commands_in(participant, "hx/glove/command", recording_qos(participant, "control_slow"), &wakeup),
+        cable_in(participant, "hx/cable/state", recording_qos(participant, "control_fast"), &wakeup),
+        cable_commands_in(participant, "hx/cable/command", recording_qos(participant, "control_fast"), &wakeup),
+        truth_in(participant, "hx/cable/sim_truth", recording_qos(participant, "control_fast"), &wakeup),
+        contact_in(participant, "hx/scene/effector_contact", recording_qos(participant, "control_fast"), &wakeup),
+        launch("hx", {"launch", write_lab_file(scratch)}, kLabDomain, scratch + "/launch.log") {}
 
-  Participant participant(ParticipantOptions{kLabDomain, "", "hx_loopback", "glove_on_platform_lab_test"});
-  Wakeup wakeup;
-  Reader<hx::GloveStatePubSubType> glove_in(participant, "hx/glove/state",
-                                            recording_qos(participant, "control_slow"), &wakeup);
-  Reader<hx::GloveCommandPubSubType> glove_commands_in(participant, "hx/glove/command",
-                                                       recording_qos(participant, "control_slow"), &wakeup);
-  Reader<hx::CableStatePubSubType> cable_in(participant, "hx/cable/state",
-                                            recording_qos(participant, "control_fast"), &wakeup);
-  Reader<hx::CableCommandPubSubType> cable_commands_in(participant, "hx/cable/command",
-                                                       recording_qos(participant, "control_fast"), &wakeup);
-  Reader<hx::CableSimTruthPubSubType> truth_in(participant, "hx/cable/sim_truth",
-                                               recording_qos(participant, "control_fast"), &wakeup);
-  Reader<hx::EffectorContactPubSubType> contact_in(participant, "hx/scene/effector_contact",
-                                                   recording_qos(participant, "control_fast"), &wakeup);
-  ChildProcess launch("hx", {"launch", lab_file}, kLabDomain, dir + "/launch.log");
+  static std::string write_lab_file(const std::string& dir) {
+    YAML::Node lab = YAML::LoadFile(source_dir() + "/config/deploy/glove_on_platform.yaml");
+    lab["working_directory"] = source_dir();
+    YAML::Emitter emitted;
+    emitted << lab;
+    const std::string lab_file = dir + "/glove_on_platform.yaml";
+    std::ofstream(lab_file) << emitted.c_str() << "\n";
+    return lab_file;
+  }
 
-  std::vector<GloveSample> glove;
-  std::vector<CableSample> cable;
-  std::vector<Truth> truth;
-  std::vector<hx::EffectorContact> contacts;
-  std::vector<hx::GloveCommand> glove_commands;
-  std::vector<int64_t> glove_command_ns, cable_command_ns;  // their stamps (realtime)
-  std::vector<int64_t> contact_ns;                          // their stamps (realtime)
-  hx::GloveState gs;
-  hx::GloveCommand gc;
-  hx::CableState cs;
-  hx::CableCommand cc;
-  hx::CableSimTruth ts;
-  hx::EffectorContact ec;
-  auto record_for = [&](double seconds) {
+  void record_for(double seconds) {
     const int64_t end = hx::monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
     while (hx::monotonic_ns() < end) {
       wakeup.wait_for(std::chrono::milliseconds(1));
@@ -313,43 +299,75 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
         contact_ns.push_back(ec.header().stamp_ns());
       }
     }
-  };
-  // The hand is on the book by about 7 s; the wearer closes at the end of its reach.
-  record_for(20.0);
-  const int64_t window_start = hx::realtime_ns() - 5'000'000'000;
-  ASSERT_GT(glove.size(), 600u) << read_file(dir + "/launch.log");  // 100 Hz from 8 s on
-  // The true hand through the static window: each glove sample is paired
-  // with the newest truth before it, and a resting hand moves nothing in
-  // the 5 ms between samples at 200 Hz. (How fast the gateway's loop runs
-  // is the host's: a clean-clone CI run saw it publish 9,714 in 17 s.)
-  std::size_t truth_in_window = 0;
-  for (const Truth& x : truth) truth_in_window += x.stamp_ns >= window_start;
-  std::printf("[glove_on_platform] %zu sim-truth samples, %zu in the last 5 s\n", truth.size(), truth_in_window);
-  ASSERT_GT(truth_in_window, 1000u) << read_file(dir + "/launch.log");
+  }
+  std::string log() const { return read_file(dir + "/launch.log"); }
 
-  // Static and pressing, the last 5 s.
-  const FrameTree tree = load_frame_tree_file(source_dir() + "/config/frames.yaml");
-  const Eigen::Isometry3d world_from_platform = tree.get(frames::kWorld, frames::kPlatform);
-  const Eigen::Isometry3d effector_from_palm = tree.get(frames::kEffector, frames::kPalm);
-  const hand::HandModel model = hand::load_hand_model_file(source_dir() + "/config/hand/right.yaml");
-  hand::HandData data(model);
-  // Each fingertip two ways: from the bends the glove reports (12-bit
-  // sensors) and where the device holds it: a finger held by its constraint
-  // (reported within two counts of the target it applies) is at that
-  // target, which the sensor reads only to a count.
-  constexpr double kCount = 1.0 / 4096.0;
+  const std::string dir;
+  Participant participant;
+  Wakeup wakeup;
+  Reader<hx::GloveStatePubSubType> glove_in;
+  Reader<hx::GloveCommandPubSubType> glove_commands_in;
+  Reader<hx::CableStatePubSubType> cable_in;
+  Reader<hx::CableCommandPubSubType> cable_commands_in;
+  Reader<hx::CableSimTruthPubSubType> truth_in;
+  Reader<hx::EffectorContactPubSubType> contact_in;
+  ChildProcess launch;
+
+  std::vector<GloveSample> glove;
+  std::vector<CableSample> cable;
+  std::vector<Truth> truth;
+  std::vector<hx::EffectorContact> contacts;
+  std::vector<hx::GloveCommand> glove_commands;
+  std::vector<int64_t> glove_command_ns, cable_command_ns;  // their stamps (realtime)
+  std::vector<int64_t> contact_ns;                          // their stamps (realtime)
+
+ private:
+  hx::GloveState gs;
+  hx::GloveCommand gc;
+  hx::CableState cs;
+  hx::CableCommand cc;
+  hx::CableSimTruth ts;
+  hx::EffectorContact ec;
+};
+
+/// The lab's frames and the right hand model, as the lookup has them.
+struct LabFrames {
+  LabFrames() {
+    const FrameTree tree = load_frame_tree_file(source_dir() + "/config/frames.yaml");
+    world_from_platform = tree.get(frames::kWorld, frames::kPlatform);
+    effector_from_palm = tree.get(frames::kEffector, frames::kPalm);
+  }
+  Eigen::Isometry3d world_from_palm(const Truth& x) const {
+    return world_from_platform * x.platform_from_hand * effector_from_palm;
+  }
+  Eigen::Isometry3d world_from_platform, effector_from_palm;
+  hand::HandModel model = hand::load_hand_model_file(source_dir() + "/config/hand/right.yaml");
+};
+
+/// Each fingertip two ways: from the bends the glove reports (12-bit
+/// sensors) and where the device holds it: a finger held by its constraint
+/// (reported within two counts of the target it applies) is at that
+/// target, which the sensor reads only to a count. Heights over the book.
+struct FingertipsOverBook {
   std::array<double, kFingers> lo, hi, sum, held_lo, held_hi, count_mm;
-  lo.fill(1e9);
-  hi.fill(-1e9);
-  held_lo.fill(1e9);
-  held_hi.fill(-1e9);
-  sum.fill(0.0);
-  count_mm.fill(0.0);
-  std::size_t n = 0, ti = 0, off_book = 0, held = 0;
-  for (const GloveSample& g : glove) {
+  std::size_t n = 0, off_book = 0, held = 0;
+};
+
+FingertipsOverBook fingertips_over_book(const GloveOnPlatformLab& lab, const LabFrames& frames, int64_t window_start) {
+  constexpr double kCount = 1.0 / 4096.0;
+  FingertipsOverBook r;
+  r.lo.fill(1e9);
+  r.hi.fill(-1e9);
+  r.held_lo.fill(1e9);
+  r.held_hi.fill(-1e9);
+  r.sum.fill(0.0);
+  r.count_mm.fill(0.0);
+  hand::HandData data(frames.model);
+  std::size_t ti = 0;
+  for (const GloveSample& g : lab.glove) {
     if (g.stamp_ns < window_start) continue;
-    while (ti + 1 < truth.size() && truth[ti + 1].stamp_ns <= g.stamp_ns) ++ti;
-    const Eigen::Isometry3d world_from_palm = world_from_platform * truth[ti].platform_from_hand * effector_from_palm;
+    while (ti + 1 < lab.truth.size() && lab.truth[ti + 1].stamp_ns <= g.stamp_ns) ++ti;
+    const Eigen::Isometry3d world_from_palm = frames.world_from_palm(lab.truth[ti]);
     hand::GloveParameters p;
     for (int f = 0; f < kFingers; ++f) {
       const auto fs = static_cast<std::size_t>(f);
@@ -358,7 +376,7 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
     }
     p.abduction[0] = g.state.thumb_cmc_abduction();
     p.thumb_cmc_flex = g.state.thumb_cmc_flexion();
-    hand::forward_kinematics(model, world_from_palm, p, data);
+    hand::forward_kinematics(frames.model, world_from_palm, p, data);
     const std::array<Eigen::Vector3d, kFingers> sensed = data.fingertip_world;
     hand::GloveParameters at_target = p, one_count = p;
     for (int f = 0; f < kFingers; ++f) {
@@ -366,52 +384,44 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
       const double target = g.state.fingers()[fs].applied_target();
       const bool is_held = g.state.fingers()[fs].applied_stiffness() > 0.0 && std::fabs(p.bend[fs] - target) <= 2 * kCount;
       at_target.bend[fs] = is_held ? target : p.bend[fs];
-      held += is_held ? 1 : 0;
+      r.held += is_held ? 1 : 0;
       one_count.bend[fs] = p.bend[fs] + kCount;
     }
-    hand::forward_kinematics(model, world_from_palm, at_target, data);
+    hand::forward_kinematics(frames.model, world_from_palm, at_target, data);
     const std::array<Eigen::Vector3d, kFingers> at_hold = data.fingertip_world;
-    hand::forward_kinematics(model, world_from_palm, one_count, data);
+    hand::forward_kinematics(frames.model, world_from_palm, one_count, data);
     for (int f = 0; f < kFingers; ++f) {
       const auto fs = static_cast<std::size_t>(f);
-      count_mm[fs] = std::max(count_mm[fs], (data.fingertip_world[fs] - sensed[fs]).norm() * 1e3);
+      r.count_mm[fs] = std::max(r.count_mm[fs], (data.fingertip_world[fs] - sensed[fs]).norm() * 1e3);
       const double h = height_over_book(sensed[fs]), h_held = height_over_book(at_hold[fs]);
       if (std::isnan(h) || std::isnan(h_held)) {
-        ++off_book;
+        ++r.off_book;
         continue;
       }
-      lo[fs] = std::min(lo[fs], h);
-      hi[fs] = std::max(hi[fs], h);
-      held_lo[fs] = std::min(held_lo[fs], h_held);
-      held_hi[fs] = std::max(held_hi[fs], h_held);
-      sum[fs] += h;
+      r.lo[fs] = std::min(r.lo[fs], h);
+      r.hi[fs] = std::max(r.hi[fs], h);
+      r.held_lo[fs] = std::min(r.held_lo[fs], h_held);
+      r.held_hi[fs] = std::max(r.held_hi[fs], h_held);
+      r.sum[fs] += h;
     }
-    ++n;
+    ++r.n;
   }
-  ASSERT_GT(n, 300u);
-  double hand_lo = 1e9, hand_hi = -1e9;
-  for (const Truth& x : truth) {
-    if (x.stamp_ns < window_start) continue;
-    const double z = (world_from_platform * x.platform_from_hand * effector_from_palm).translation().z();
-    hand_lo = std::min(hand_lo, z);
-    hand_hi = std::max(hand_hi, z);
-  }
-  const double hand_p2p_mm = (hand_hi - hand_lo) * 1e3;
+  return r;
+}
 
-  // One simulated person: the wearer's fingers stay open while the
-  // platform's hand reaches down, and close once it is on the book (within
-  // 1 mm of where it rests).
-  const double rest_z = 0.5 * (hand_lo + hand_hi);
+/// One simulated person: the wearer's fingers stay open while the
+/// platform's hand reaches down, and close once it is on the book (within
+/// 1 mm of `rest_z`, where it rests).
+void check_one_person(const GloveOnPlatformLab& lab, const LabFrames& frames, double rest_z) {
   int64_t hand_down_ns = 0, first_bend_ns = 0;
-  for (const Truth& x : truth) {
-    const double z = (world_from_platform * x.platform_from_hand * effector_from_palm).translation().z();
-    if (std::fabs(z - rest_z) < 0.001) {
+  for (const Truth& x : lab.truth) {
+    if (std::fabs(frames.world_from_palm(x).translation().z() - rest_z) < 0.001) {
       hand_down_ns = x.stamp_ns;
       break;
     }
   }
   std::size_t open_while_reaching = 0;
-  for (const GloveSample& g : glove) {
+  for (const GloveSample& g : lab.glove) {
     double most = 0.0;
     for (const auto& finger : g.state.fingers()) most = std::max(most, finger.bend());
     if (most > 0.1) {
@@ -427,31 +437,49 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
   EXPECT_GT(open_while_reaching, 100u) << "the glove ran while the hand reached down, its fingers open (1 s or more)";
   EXPECT_GT(first_bend_ns, hand_down_ns) << "the fingers close only once the hand is on the book";
   EXPECT_LT(first_bend_ns - hand_down_ns, 1'500'000'000);
+}
+
+/// Static and pressing, the last 5 s: the fingertips at the book's
+/// surface and still, the fingers engaged, the platform in contact.
+void check_static_window(const GloveOnPlatformLab& lab, int64_t window_start) {
+  const LabFrames frames;
+  const FingertipsOverBook tips = fingertips_over_book(lab, frames, window_start);
+  ASSERT_GT(tips.n, 300u);
+  double hand_lo = 1e9, hand_hi = -1e9;
+  for (const Truth& x : lab.truth) {
+    if (x.stamp_ns < window_start) continue;
+    const double z = frames.world_from_palm(x).translation().z();
+    hand_lo = std::min(hand_lo, z);
+    hand_hi = std::max(hand_hi, z);
+  }
+  const double hand_p2p_mm = (hand_hi - hand_lo) * 1e3;
+  check_one_person(lab, frames, 0.5 * (hand_lo + hand_hi));
+  if (::testing::Test::HasFatalFailure()) return;
   std::printf("[glove_on_platform] the hand (wrist frame, true) on the book: height p2p %.4f mm over 5 s\n", hand_p2p_mm);
-  EXPECT_EQ(off_book, 0u) << "every fingertip is above the book";
+  EXPECT_EQ(tips.off_book, 0u) << "every fingertip is above the book";
   std::printf("[glove_on_platform] %.0f %% of the finger samples of the last 5 s held by their constraint\n",
-              100.0 * static_cast<double>(held) / static_cast<double>(n * kFingers));
-  EXPECT_GT(held, n * kFingers * 9 / 10) << "the fingers rest on the book, held";
+              100.0 * static_cast<double>(tips.held) / static_cast<double>(tips.n * kFingers));
+  EXPECT_GT(tips.held, tips.n * kFingers * 9 / 10) << "the fingers rest on the book, held";
   for (int f = 0; f < kFingers; ++f) {
     const auto fs = static_cast<std::size_t>(f);
-    const double mean_mm = sum[fs] / static_cast<double>(n) * 1e3, p2p_mm = (hi[fs] - lo[fs]) * 1e3;
-    const double held_p2p_mm = (held_hi[fs] - held_lo[fs]) * 1e3;
+    const double mean_mm = tips.sum[fs] / static_cast<double>(tips.n) * 1e3, p2p_mm = (tips.hi[fs] - tips.lo[fs]) * 1e3;
+    const double held_p2p_mm = (tips.held_hi[fs] - tips.held_lo[fs]) * 1e3;
     std::printf("[glove_on_platform] %-6s fingertip over the book: %+.3f mm (true hand, world); p2p over 5 s %.4f mm "
                 "where the device holds it, %.4f mm as its sensor reads it (one count: %.3f mm at the tip)\n",
-                hand::finger_name(f), mean_mm, held_p2p_mm, p2p_mm, count_mm[fs]);
+                hand::finger_name(f), mean_mm, held_p2p_mm, p2p_mm, tips.count_mm[fs]);
     EXPECT_LE(std::fabs(mean_mm), 0.5) << hand::finger_name(f);
     // No oscillation: the lookup places a resting hand by the mean of its
     // estimates (pose_rest_*), not each estimate's count flips.
     EXPECT_LE(held_p2p_mm, 0.1) << hand::finger_name(f);
-    EXPECT_LE(p2p_mm, 0.1 + 2.0 * count_mm[fs]) << hand::finger_name(f) << ": the sensor reads it to a count";
+    EXPECT_LE(p2p_mm, 0.1 + 2.0 * tips.count_mm[fs]) << hand::finger_name(f) << ": the sensor reads it to a count";
   }
   // The fingers hold their contact: every command of the last 5 s engages all five.
   std::size_t engaged_commands = 0, recent_commands = 0;
-  for (std::size_t i = 0; i < glove_commands.size(); ++i) {
-    if (glove_command_ns[i] < window_start) continue;
+  for (std::size_t i = 0; i < lab.glove_commands.size(); ++i) {
+    if (lab.glove_command_ns[i] < window_start) continue;
     ++recent_commands;
     bool all = true;
-    for (const auto& finger : glove_commands[i].fingers()) all = all && finger.enabled() && finger.stiffness() > 0.0;
+    for (const auto& finger : lab.glove_commands[i].fingers()) all = all && finger.enabled() && finger.stiffness() > 0.0;
     engaged_commands += all ? 1 : 0;
   }
   std::printf("[glove_on_platform] the fingers: %zu of %zu glove commands of the last 5 s engage all five\n",
@@ -460,11 +488,11 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
   EXPECT_EQ(engaged_commands, recent_commands);
   double penetration_max = 0.0;
   std::size_t in_contact = 0, recent = 0;
-  for (std::size_t i = 0; i < contacts.size(); ++i) {
-    if (contact_ns[i] < window_start) continue;
+  for (std::size_t i = 0; i < lab.contacts.size(); ++i) {
+    if (lab.contact_ns[i] < window_start) continue;
     ++recent;
-    in_contact += contacts[i].in_contact() ? 1 : 0;
-    penetration_max = std::max(penetration_max, contacts[i].penetration_m());
+    in_contact += lab.contacts[i].in_contact() ? 1 : 0;
+    penetration_max = std::max(penetration_max, lab.contacts[i].penetration_m());
   }
   std::printf("[glove_on_platform] the platform on the book: %zu of %zu contact reports in contact, penetration at "
               "most %.3f mm\n",
@@ -472,78 +500,107 @@ TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHand
   EXPECT_GT(recent, 300u);
   EXPECT_EQ(in_contact, recent);
   EXPECT_LE(penetration_max, 0.001);
+}
 
-  // Safety 1: kill -9 the lookup service. The glove goes safe within its
-  // 100 ms command timeout and a 10 ms period; the platform goes on.
+/// How many of `stamps` from `from_index` on lie in the second after
+/// `from_ns`. By their stamps: the deep readers queue what came while hx status ran.
+std::size_t stamped_within(const std::vector<int64_t>& stamps, std::size_t from_index, int64_t from_ns) {
+  std::size_t n = 0;
+  for (std::size_t i = from_index; i < stamps.size(); ++i) n += stamps[i] > from_ns && stamps[i] <= from_ns + 1'000'000'000;
+  return n;
+}
+
+/// Safety 1: kill -9 the lookup service. The glove goes safe within its
+/// 100 ms command timeout and a 10 ms period; the platform goes on.
+void kill_the_lookup(GloveOnPlatformLab& lab) {
   auto status = lab_status();
-  ASSERT_TRUE(status.count("lookup_service")) << read_file(dir + "/launch.log");
-  const std::size_t glove_before = glove.size(), contacts_before = contacts.size(),
-                    cable_commands_before = cable_command_ns.size();
-  record_for(0.2);  // what came while hx status listened
+  ASSERT_TRUE(status.count("lookup_service")) << lab.log();
+  const std::size_t glove_before = lab.glove.size(), contacts_before = lab.contacts.size(),
+                    cable_commands_before = lab.cable_command_ns.size();
+  lab.record_for(0.2);  // what came while hx status listened
   const int64_t lookup_killed_ns = hx::realtime_ns();
   kill(status["lookup_service"]["pid"].as<pid_t>(), SIGKILL);
-  record_for(1.0);
+  lab.record_for(1.0);
   // The last command of the killed lookup (the supervisor starts another after 0.1 s).
   int64_t last_glove_command = 0;
-  for (const int64_t t : glove_command_ns)
+  for (const int64_t t : lab.glove_command_ns)
     if (t <= lookup_killed_ns + 5'000'000) last_glove_command = t;
   double glove_safe_ms = std::nan("");
-  for (std::size_t i = glove_before; i < glove.size(); ++i) {
+  for (std::size_t i = glove_before; i < lab.glove.size(); ++i) {
     bool zero = true;
-    for (const auto& finger : glove[i].state.fingers()) zero = zero && finger.applied_stiffness() == 0.0;
-    if (zero && glove[i].stamp_ns > last_glove_command - 20'000'000) {
-      glove_safe_ms = (glove[i].stamp_ns - last_glove_command) * 1e-6;
+    for (const auto& finger : lab.glove[i].state.fingers()) zero = zero && finger.applied_stiffness() == 0.0;
+    if (zero && lab.glove[i].stamp_ns > last_glove_command - 20'000'000) {
+      glove_safe_ms = (lab.glove[i].stamp_ns - last_glove_command) * 1e-6;
       break;
     }
   }
-  // By their stamps: the deep readers queue what came while hx status ran.
-  auto stamped_within = [](const std::vector<int64_t>& stamps, std::size_t from_index, int64_t from_ns) {
-    std::size_t n = 0;
-    for (std::size_t i = from_index; i < stamps.size(); ++i) n += stamps[i] > from_ns && stamps[i] <= from_ns + 1'000'000'000;
-    return n;
-  };
-  const std::size_t contacts_after = stamped_within(contact_ns, contacts_before, lookup_killed_ns);
-  const std::size_t cable_commands_after = stamped_within(cable_command_ns, cable_commands_before, lookup_killed_ns);
+  const std::size_t contacts_after = stamped_within(lab.contact_ns, contacts_before, lookup_killed_ns);
+  const std::size_t cable_commands_after = stamped_within(lab.cable_command_ns, cable_commands_before, lookup_killed_ns);
   std::printf("[glove_on_platform] lookup killed: glove at stiffness 0 %.1f ms after its last command; meanwhile %zu "
               "contact reports and %zu cable commands in 1 s\n",
               glove_safe_ms, contacts_after, cable_commands_after);
   EXPECT_LE(glove_safe_ms, 100.0 + 10.0 + 15.0);
   EXPECT_GT(contacts_after, 50u) << "the platform goes on rendering the book";
   EXPECT_GT(cable_commands_after, 500u);
+}
 
-  // The supervisor restarts the lookup; then kill -9 the solver: the platform
-  // goes safe (Tmin), the glove goes on.
-  record_for(3.0);
-  status = lab_status();
-  ASSERT_TRUE(status.count("tension_solver")) << read_file(dir + "/launch.log");
-  const std::size_t cable_before = cable.size(), glove_commands_before = glove_command_ns.size();
-  record_for(0.2);
+/// Safety 2: kill -9 the solver: the platform goes safe (Tmin), the glove goes on.
+void kill_the_solver(GloveOnPlatformLab& lab) {
+  auto status = lab_status();
+  ASSERT_TRUE(status.count("tension_solver")) << lab.log();
+  const std::size_t cable_before = lab.cable.size(), glove_commands_before = lab.glove_command_ns.size();
+  lab.record_for(0.2);
   const int64_t solver_killed_ns = hx::realtime_ns();
   kill(status["tension_solver"]["pid"].as<pid_t>(), SIGKILL);
-  record_for(1.0);
+  lab.record_for(1.0);
   int64_t last_cable_command = 0;
-  for (const int64_t t : cable_command_ns)
+  for (const int64_t t : lab.cable_command_ns)
     if (t <= solver_killed_ns + 2'000'000) last_cable_command = t;
   double cable_safe_ms = std::nan("");
-  for (std::size_t i = cable_before; i < cable.size(); ++i) {
-    bool at_min = cable[i].stamp_ns > last_cable_command;
-    for (double t : cable[i].state.commanded_n()) at_min = at_min && std::fabs(t - 1.0) < 1e-6;
+  for (std::size_t i = cable_before; i < lab.cable.size(); ++i) {
+    bool at_min = lab.cable[i].stamp_ns > last_cable_command;
+    for (double t : lab.cable[i].state.commanded_n()) at_min = at_min && std::fabs(t - 1.0) < 1e-6;
     if (at_min) {
-      cable_safe_ms = (cable[i].stamp_ns - last_cable_command) * 1e-6;
+      cable_safe_ms = (lab.cable[i].stamp_ns - last_cable_command) * 1e-6;
       break;
     }
   }
   bool glove_safe_after = false;
-  for (std::size_t i = glove.size() - 10; i < glove.size(); ++i) glove_safe_after = glove_safe_after || glove[i].state.safe_state();
-  const std::size_t glove_commands_after = stamped_within(glove_command_ns, glove_commands_before, solver_killed_ns);
+  for (std::size_t i = lab.glove.size() - 10; i < lab.glove.size(); ++i)
+    glove_safe_after = glove_safe_after || lab.glove[i].state.safe_state();
+  const std::size_t glove_commands_after = stamped_within(lab.glove_command_ns, glove_commands_before, solver_killed_ns);
   std::printf("[glove_on_platform] solver killed: cable units at Tmin %.1f ms after their last command; meanwhile %zu "
               "glove commands in 1 s\n",
               cable_safe_ms, glove_commands_after);
   EXPECT_LE(cable_safe_ms, 5.0 + 7.0 + 5.0) << "command timeout 5 ms + 7 ms ramp";
   EXPECT_GT(glove_commands_after, 20u) << "the glove goes on";
   EXPECT_FALSE(glove_safe_after);
-  launch.signal(SIGINT);
-  EXPECT_EQ(launch.wait(std::chrono::seconds(20)), 0) << read_file(dir + "/launch.log");
+}
+
+TEST(GloveOnPlatform, OnTheBookTheFingersStopAtItsSurfaceThePlatformHoldsTheHandAndEachLoopFailsAlone) {
+  GloveOnPlatformLab lab(scratch_dir("glove_on_platform_lab"));
+  // The hand is on the book by about 7 s; the wearer closes at the end of its reach.
+  lab.record_for(20.0);
+  const int64_t window_start = hx::realtime_ns() - 5'000'000'000;
+  ASSERT_GT(lab.glove.size(), 600u) << lab.log();  // 100 Hz from 8 s on
+  // The true hand through the static window: each glove sample is paired
+  // with the newest truth before it, and a resting hand moves nothing in
+  // the 5 ms between samples at 200 Hz. (How fast the gateway's loop runs
+  // is the host's: a clean-clone CI run saw it publish 9,714 in 17 s.)
+  std::size_t truth_in_window = 0;
+  for (const Truth& x : lab.truth) truth_in_window += x.stamp_ns >= window_start;
+  std::printf("[glove_on_platform] %zu sim-truth samples, %zu in the last 5 s\n", lab.truth.size(), truth_in_window);
+  ASSERT_GT(truth_in_window, 1000u) << lab.log();
+  check_static_window(lab, window_start);
+  if (HasFatalFailure()) return;
+  kill_the_lookup(lab);
+  if (HasFatalFailure()) return;
+  // The supervisor restarts the lookup; then the solver.
+  lab.record_for(3.0);
+  kill_the_solver(lab);
+  if (HasFatalFailure()) return;
+  lab.launch.signal(SIGINT);
+  EXPECT_EQ(lab.launch.wait(std::chrono::seconds(20)), 0) << lab.log();
 }
 
 }  // namespace

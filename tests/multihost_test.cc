@@ -314,6 +314,12 @@ bool all_running(const std::map<std::string, YAML::Node>& s) {
          value_of(s.at("cable_gateway"), "answer_latency_p50_us") > 0;
 }
 
+struct Crash {
+  std::string component;
+  int64_t killed_ns;
+  std::string restarted_ms;
+};
+
 class MultiHost : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -343,6 +349,8 @@ class MultiHost : public ::testing::Test {
     for (auto& [host, p] : launchers_) p->signal(SIGINT);
     for (auto& [host, p] : launchers_) EXPECT_EQ(p->wait(std::chrono::seconds(20)), 0) << read_file(dir + "/" + host + ".log");
   }
+  /// Crashes: each compute component in turn, kill -9 (defined below).
+  void crash_each_compute_component(pid_t ws, const std::string& dir, int domain, std::vector<Crash>& crashes);
   std::unique_ptr<NetLab> net_;
   std::map<std::string, std::unique_ptr<ChildProcess>> launchers_;
 };
@@ -373,111 +381,17 @@ void expect_every_topic(pid_t launcher, const std::string& dir, const std::strin
   EXPECT_TRUE(missing.empty()) << "hx topics on " << host << " misses " << names << "\n" << out;
 }
 
-TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
-  constexpr int kDomain = 130;
-  const std::string dir = scratch_dir("multihost_simple");
-  const std::string lab = write_lab(dir, "  mode: simple\n");
-  start(dir, lab, kDomain);
-  const pid_t ws = pid_of("workstation");
+/// Crashes: each compute component in turn, kill -9; each restarted
+/// within 1 s, the loops resuming by themselves.
+void MultiHost::crash_each_compute_component(pid_t ws, const std::string& dir, int domain, std::vector<Crash>& crashes) {
   std::map<std::string, YAML::Node> s;
-  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s))
-      << describe(s) << "\n" << read_file(dir + "/compute.log") << read_file(dir + "/devices.log") << read_file(dir + "/workstation.log");
-  for (const char* c : {"cable_gateway", "dexmo_gateway"}) EXPECT_EQ(s[c]["host"].as<std::string>(), "devices");
-  for (const char* c : {"frames", "scene_service", "tension_solver", "lookup_service"})
-    EXPECT_EQ(s[c]["host"].as<std::string>(), "compute");
-  EXPECT_EQ(s["recorder"]["host"].as<std::string>(), "workstation");
-
-  // Loop latency across hosts: the gateways time state k -> the command
-  // answering k on their own clock (1 s windows of hx status).
-  std::map<std::string, std::vector<double>> latency;
-  for (int i = 0; i < 6; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(700));
-    const auto now = status_on(ws, dir, "workstation", kDomain);
-    if (!now.count("cable_gateway") || !now.count("dexmo_gateway")) continue;
-    // A non-finite value (hx status writes "nan") is left out of the medians.
-    auto keep = [&](const std::string& name, double value) {
-      if (std::isfinite(value)) latency[name].push_back(value);
-    };
-    for (const char* v : {"answer_latency_p50_us", "answer_latency_p99_us", "haptic_latency_p50_us",
-                          "haptic_latency_p99_us", "stale_permille"})
-      keep(std::string("cable ") + v, value_of(now.at("cable_gateway"), v));
-    for (const char* v : {"answer_latency_p50_us", "answer_latency_p99_us"})
-      keep(std::string("glove ") + v, value_of(now.at("dexmo_gateway"), v));
-  }
-  for (const auto& [name, values] : latency)
-    std::printf("[multihost] across hosts, %s: median of %zu windows %.0f (max %.0f)\n", name.c_str(), values.size(),
-                median(values), values.empty() ? NAN : *std::max_element(values.begin(), values.end()));
-
-  // Third parties on the workstation: the tools, and a plain Fast DDS client
-  // that knows only the host addresses.
-  expect_every_topic(ws, dir, "workstation", kDomain);
-  int code = -1;
-  std::string out = run_capture(on_host(ws, dir, "workstation",
-                                        binary_dir() + "/hx echo hx/cable/command -n 3 --json --domain " +
-                                            std::to_string(kDomain) + " 2>&1"),
-                                &code);
-  EXPECT_EQ(code, 0) << out;
-  EXPECT_NE(out.find("\"source\":\"tension_solver\""), std::string::npos) << out;
-  out = run_capture(on_host(ws, dir, "workstation",
-                            binary_dir() + "/hx echo hx/glove/state -n 3 --json --domain " + std::to_string(kDomain) +
-                                " 2>&1"),
-                    &code);
-  EXPECT_EQ(code, 0) << out;
-  out = run_capture("nsenter -t " + std::to_string(ws) + " -n env -u FASTRTPS_DEFAULT_PROFILES_FILE " + binary_dir() +
-                        "/hx_peer_client --domain " + std::to_string(kDomain) +
-                        " --peers 10.88.0.11,10.88.0.12,10.88.0.13 --seconds 4 2>&1",
-                    &code);
-  EXPECT_EQ(code, 0) << out;
-  std::printf("[multihost] third party on the workstation (simple discovery): %s", out.c_str());
-
-  // The recorder killed: restarted, into a new file; the first is kept.
-  const std::string recordings = dir + "/recordings";
-  {
-    const auto before = status_on(ws, dir, "workstation", kDomain);
-    ASSERT_TRUE(before.count("recorder"));
-    ASSERT_EQ(kill(before.at("recorder")["pid"].as<pid_t>(), SIGKILL), 0);
-    EXPECT_TRUE(wait_until(
-        [&] {
-          std::size_t files = 0;
-          for (const auto& e : std::filesystem::directory_iterator(recordings)) files += e.path().extension() == ".mcap";
-          return files == 2;
-        },
-        10.0))
-        << "the restarted recorder writes a second file next to the first";
-  }
-
-  // Partition: devices <-> compute, 5 s.
-  std::map<std::string, pid_t> pids;
-  // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
-  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
-  for (const std::string& c : kComponents) pids[c] = s[c]["pid"].as<pid_t>();
-  const int64_t cut_ns = realtime_ns();
-  net_->cut("devices", "compute", true);
-  std::this_thread::sleep_for(std::chrono::seconds(5));
-  net_->cut("devices", "compute", false);
-  const int64_t healed_ns = realtime_ns();
-  std::this_thread::sleep_for(std::chrono::seconds(4));
-  // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
-  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
-  for (const std::string& c : kComponents) {
-    ASSERT_TRUE(s.count(c)) << c << " is gone after the partition";
-    EXPECT_EQ(s[c]["pid"].as<pid_t>(), pids[c]) << c << " was restarted by the partition";
-  }
-
-  // Crashes: each compute component in turn.
-  struct Crash {
-    std::string component;
-    int64_t killed_ns;
-    std::string restarted_ms;
-  };
-  std::vector<Crash> crashes;
   for (const char* c : {"tension_solver", "scene_service", "lookup_service"}) {
     // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
-    ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
+    ASSERT_TRUE(wait_for_lab(dir, "workstation", domain, s)) << describe(s);
     ASSERT_TRUE(s.count(c));
     const pid_t pid = s[c]["pid"].as<pid_t>();
-    const double accepted_cable = accepted_on(ws, dir, "workstation", kDomain, "hx/cable/state");
-    const double accepted_glove = accepted_on(ws, dir, "workstation", kDomain, "hx/glove/state");
+    const double accepted_cable = accepted_on(ws, dir, "workstation", domain, "hx/cable/state");
+    const double accepted_glove = accepted_on(ws, dir, "workstation", domain, "hx/glove/state");
     ASSERT_GT(accepted_cable, 0);
     ASSERT_GT(accepted_glove, 0);
     const int64_t killed_ns = realtime_ns();
@@ -499,39 +413,89 @@ TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
     // The loops resume by themselves, the gateways the same processes.
     EXPECT_TRUE(wait_until(
         [&] {
-          return accepted_on(ws, dir, "workstation", kDomain, "hx/cable/state") > accepted_cable + 2000 &&
-                 accepted_on(ws, dir, "workstation", kDomain, "hx/glove/state") > accepted_glove + 30;
+          return accepted_on(ws, dir, "workstation", domain, "hx/cable/state") > accepted_cable + 2000 &&
+                 accepted_on(ws, dir, "workstation", domain, "hx/glove/state") > accepted_glove + 30;
         },
         30.0))
         << "the loops did not resume after " << c << " was killed";
     crashes.push_back({c, killed_ns, restarted_ms});
   }
-  // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
-  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
-  EXPECT_EQ(s["cable_gateway"]["pid"].as<pid_t>(), pids["cable_gateway"]);
-  EXPECT_EQ(s["dexmo_gateway"]["pid"].as<pid_t>(), pids["dexmo_gateway"]);
-  for (const char* c : {"tension_solver", "scene_service", "lookup_service"}) EXPECT_EQ(value_of(s[c], "restarts"), 1.0);
-  EXPECT_EQ(value_of(s["recorder"], "restarts"), 1.0);
-  stop_all(dir);
+}
 
-  // Who lost and regained its peers during the partition (the nodes' logs).
-  for (const char* host : {"devices", "compute"}) {
-    std::istringstream log(read_file(dir + "/" + host + ".log"));
-    int lines = 0;
-    for (std::string line; std::getline(log, line);)
-      if ((line.find("no sample for") != std::string::npos || line.find("samples again") != std::string::npos ||
-           line.find("lost") != std::string::npos) &&
-          lines++ < 40)
-        std::printf("[multihost] %s: %s\n", host, line.c_str());
+/// Loop latency across hosts: the gateways time state k -> the command
+/// answering k on their own clock (1 s windows of hx status), printed.
+void report_latencies(pid_t ws, const std::string& dir, int domain) {
+  std::map<std::string, std::vector<double>> latency;
+  for (int i = 0; i < 6; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    const auto now = status_on(ws, dir, "workstation", domain);
+    if (!now.count("cable_gateway") || !now.count("dexmo_gateway")) continue;
+    // A non-finite value (hx status writes "nan") is left out of the medians.
+    auto keep = [&](const std::string& name, double value) {
+      if (std::isfinite(value)) latency[name].push_back(value);
+    };
+    for (const char* v : {"answer_latency_p50_us", "answer_latency_p99_us", "haptic_latency_p50_us",
+                          "haptic_latency_p99_us", "stale_permille"})
+      keep(std::string("cable ") + v, value_of(now.at("cable_gateway"), v));
+    for (const char* v : {"answer_latency_p50_us", "answer_latency_p99_us"})
+      keep(std::string("glove ") + v, value_of(now.at("dexmo_gateway"), v));
   }
+  for (const auto& [name, values] : latency)
+    std::printf("[multihost] across hosts, %s: median of %zu windows %.0f (max %.0f)\n", name.c_str(), values.size(),
+                median(values), values.empty() ? NAN : *std::max_element(values.begin(), values.end()));
+}
 
-  // The second recording: the partition and the crashes.
+/// Third parties on the workstation: the tools, and a plain Fast DDS client
+/// that knows only the host addresses.
+void check_third_parties(pid_t ws, const std::string& dir, int domain) {
+  expect_every_topic(ws, dir, "workstation", domain);
+  int code = -1;
+  std::string out = run_capture(on_host(ws, dir, "workstation",
+                                        binary_dir() + "/hx echo hx/cable/command -n 3 --json --domain " +
+                                            std::to_string(domain) + " 2>&1"),
+                                &code);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("\"source\":\"tension_solver\""), std::string::npos) << out;
+  out = run_capture(on_host(ws, dir, "workstation",
+                            binary_dir() + "/hx echo hx/glove/state -n 3 --json --domain " + std::to_string(domain) +
+                                " 2>&1"),
+                    &code);
+  EXPECT_EQ(code, 0) << out;
+  out = run_capture("nsenter -t " + std::to_string(ws) + " -n env -u FASTRTPS_DEFAULT_PROFILES_FILE " + binary_dir() +
+                        "/hx_peer_client --domain " + std::to_string(domain) +
+                        " --peers 10.88.0.11,10.88.0.12,10.88.0.13 --seconds 4 2>&1",
+                    &code);
+  EXPECT_EQ(code, 0) << out;
+  std::printf("[multihost] third party on the workstation (simple discovery): %s", out.c_str());
+}
+
+/// The recorder killed: restarted, into a new file; the first is kept.
+void kill_the_recorder(pid_t ws, const std::string& dir, int domain, const std::string& recordings) {
+  const auto before = status_on(ws, dir, "workstation", domain);
+  ASSERT_TRUE(before.count("recorder"));
+  ASSERT_EQ(kill(before.at("recorder")["pid"].as<pid_t>(), SIGKILL), 0);
+  EXPECT_TRUE(wait_until(
+      [&] {
+        std::size_t files = 0;
+        for (const auto& e : std::filesystem::directory_iterator(recordings)) files += e.path().extension() == ".mcap";
+        return files == 2;
+      },
+      10.0))
+      << "the restarted recorder writes a second file next to the first";
+}
+
+/// The workstation's second recording (the partition and the crashes):
+/// its silences, the safety bounds over every state, and the outages' times
+/// from the gateways' own stamps.
+void check_second_recording(const std::string& recordings, int64_t cut_ns, int64_t healed_ns,
+                            const std::vector<Crash>& crashes) {
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(recordings))
     if (e.path().extension() == ".mcap") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   ASSERT_EQ(files.size(), 2u);
-  out = run_capture(binary_dir() + "/hx info " + files[1] + " 2>&1", &code);
+  int code = -1;
+  std::string out = run_capture(binary_dir() + "/hx info " + files[1] + " 2>&1", &code);
   EXPECT_EQ(code, 0) << out;
   std::printf("[multihost] hx info of the workstation's recording:\n%s", out.c_str());
   out = run_capture(binary_dir() + "/hx info --json " + files[1] + " 2>&1", &code);
@@ -599,6 +563,67 @@ TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
     report("kill -9 " + c.component, "cable gateway", outage(rec.cable, c.killed_ns, c.killed_ns + 5'000'000'000));
     report("kill -9 " + c.component, "dexmo gateway", outage(rec.glove, c.killed_ns, c.killed_ns + 5'000'000'000));
   }
+}
+
+TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
+  constexpr int kDomain = 130;
+  const std::string dir = scratch_dir("multihost_simple");
+  const std::string lab = write_lab(dir, "  mode: simple\n");
+  start(dir, lab, kDomain);
+  const pid_t ws = pid_of("workstation");
+  std::map<std::string, YAML::Node> s;
+  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s))
+      << describe(s) << "\n" << read_file(dir + "/compute.log") << read_file(dir + "/devices.log") << read_file(dir + "/workstation.log");
+  for (const char* c : {"cable_gateway", "dexmo_gateway"}) EXPECT_EQ(s[c]["host"].as<std::string>(), "devices");
+  for (const char* c : {"frames", "scene_service", "tension_solver", "lookup_service"})
+    EXPECT_EQ(s[c]["host"].as<std::string>(), "compute");
+  EXPECT_EQ(s["recorder"]["host"].as<std::string>(), "workstation");
+  report_latencies(ws, dir, kDomain);
+  check_third_parties(ws, dir, kDomain);
+  const std::string recordings = dir + "/recordings";
+  kill_the_recorder(ws, dir, kDomain, recordings);
+  if (HasFatalFailure()) return;
+  // Partition: devices <-> compute, 5 s.
+  std::map<std::string, pid_t> pids;
+  // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
+  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
+  for (const std::string& c : kComponents) pids[c] = s[c]["pid"].as<pid_t>();
+  const int64_t cut_ns = realtime_ns();
+  net_->cut("devices", "compute", true);
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  net_->cut("devices", "compute", false);
+  const int64_t healed_ns = realtime_ns();
+  std::this_thread::sleep_for(std::chrono::seconds(4));
+  // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
+  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
+  for (const std::string& c : kComponents) {
+    ASSERT_TRUE(s.count(c)) << c << " is gone after the partition";
+    EXPECT_EQ(s[c]["pid"].as<pid_t>(), pids[c]) << c << " was restarted by the partition";
+  }
+
+  std::vector<Crash> crashes;
+  crash_each_compute_component(ws, dir, kDomain, crashes);
+  if (HasFatalFailure()) return;
+  // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
+  ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
+  EXPECT_EQ(s["cable_gateway"]["pid"].as<pid_t>(), pids["cable_gateway"]);
+  EXPECT_EQ(s["dexmo_gateway"]["pid"].as<pid_t>(), pids["dexmo_gateway"]);
+  for (const char* c : {"tension_solver", "scene_service", "lookup_service"}) EXPECT_EQ(value_of(s[c], "restarts"), 1.0);
+  EXPECT_EQ(value_of(s["recorder"], "restarts"), 1.0);
+  stop_all(dir);
+
+  // Who lost and regained its peers during the partition (the nodes' logs).
+  for (const char* host : {"devices", "compute"}) {
+    std::istringstream log(read_file(dir + "/" + host + ".log"));
+    int lines = 0;
+    for (std::string line; std::getline(log, line);)
+      if ((line.find("no sample for") != std::string::npos || line.find("samples again") != std::string::npos ||
+           line.find("lost") != std::string::npos) &&
+          lines++ < 40)
+        std::printf("[multihost] %s: %s\n", host, line.c_str());
+  }
+
+  check_second_recording(recordings, cut_ns, healed_ns, crashes);
 }
 
 TEST_F(MultiHost, DiscoveryServersServeTheToolsAndAThirdPartyAndSurviveAKill) {
