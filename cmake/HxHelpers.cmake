@@ -16,6 +16,15 @@ function(hx_add_library name)
   hx_warnings(${name})
 endfunction()
 
+# Every test and benchmark binary links hx_stderr_default_logger (the
+# default spdlog logger on stderr: components/core/src/stderr_default_logger.cc),
+# an object library compiled once, not once per binary (it was 69 of the
+# build's 240 compilations).
+function(hx_add_stderr_default_logger)
+  add_library(hx_stderr_default_logger OBJECT ${PROJECT_SOURCE_DIR}/components/core/src/stderr_default_logger.cc)
+  target_link_libraries(hx_stderr_default_logger PRIVATE spdlog::spdlog)
+endfunction()
+
 # hx_add_test(NAME SOURCES a_test.cc DEPS lib [LABELS unit] [TIMEOUT s])
 # A GoogleTest executable registered with ctest (one ctest entry per binary,
 # so that each test target runs in one process).
@@ -24,8 +33,8 @@ function(hx_add_test name)
     return()
   endif()
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/components/core/src/stderr_default_logger.cc)
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main spdlog::spdlog)
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main spdlog::spdlog hx_stderr_default_logger)
   hx_warnings(${name})
   add_test(NAME ${name} COMMAND ${name})
   if(NOT ARG_TIMEOUT)
@@ -46,8 +55,8 @@ function(hx_add_benchmark name)
     return()
   endif()
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;ARGS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/components/core/src/stderr_default_logger.cc)
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark spdlog::spdlog)
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark spdlog::spdlog hx_stderr_default_logger)
   hx_warnings(${name})
   if(HX_BUILD_TESTS)
     add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0.01 ${ARG_ARGS})
