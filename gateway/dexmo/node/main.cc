@@ -23,11 +23,11 @@
 //                         wearer_closing (0 until the platform's hand ended its reach) and
 //                         wearer_reach_mm
 //
-// Each cycle (GloveGateway): driver.read → publish what the device did over
-// the period just ended (its readings, the command it applied and whether
-// that was the safe one) → driver.write(safety output) (stiffness 0 after
-// safety.command_timeout_ms without a command). The sim device latches
-// commands at sim.command_rate_hz (30 Hz). Which commands are taken, their
+// Each cycle (GloveGateway): driver.write(safety output) (stiffness 0 after
+// safety.command_timeout_ms without a command) → driver.read → publish the
+// readings, the command the device reports it applies and the safety's
+// state. The sim device latches commands at sim.command_rate_hz (30 Hz) and
+// applies a release at once. Which commands are taken, their
 // answer latency and the counters' report are the gateway core's
 // (hx/core/gateway_core.h). On exit every finger is left without force.
 #include <spdlog/spdlog.h>
@@ -89,7 +89,6 @@ class DexmoGatewayNode final : public hx::Component {
     state_.side(config.gateway.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
     const hx::ConfigureResult started = gateway_.configure(hx::monotonic_ns());
     if (!started.ok) throw std::runtime_error(started.message);
-    applied_counters_ = gateway_.safety_counters();
     input(hx::topics::kGloveCommand, [this](const hx::GloveCommand& c, const hx::Received& r) { on_command(c, r); });
     if (config.hand_from_platform) follow_the_platform(node);
   }
@@ -104,8 +103,6 @@ class DexmoGatewayNode final : public hx::Component {
       node().set_state(result.ok() ? hx::NodeState::kRunning : hx::NodeState::kDegraded);
     }
     publish_state(result);
-    // The next state reports what this cycle wrote (its reading shows the device applying it).
-    applied_counters_ = gateway_.safety_counters();
   }
 
   /// Leave the device without force.
@@ -125,8 +122,7 @@ class DexmoGatewayNode final : public hx::Component {
     gateway_.submit_command(received.receive_ns, command_);
   }
 
-  /// The device's readings over the period just ended, the command it applied
-  /// (the previous cycle's), and the safety's counters as of that command.
+  /// The device's readings, the command it applies, and the safety's counters.
   void publish_state(const gw::GloveCycleResult& result) {
     for (int f = 0; f < gw::kFingerCount; ++f) {
       const auto fs = static_cast<std::size_t>(f);
@@ -139,8 +135,9 @@ class DexmoGatewayNode final : public hx::Component {
     state_.thumb_cmc_flexion(reading_.thumb_cmc_flex);
     state_.thumb_cmc_abduction(reading_.abduction[0]);
     state_.device_status(static_cast<uint32_t>(result.status()));
-    state_.safe_state(applied_counters_.timed_out);
-    core_.report(applied_counters_, state_);
+    const gw::SafetyCounters& counters = gateway_.safety_counters();
+    state_.safe_state(counters.timed_out);
+    core_.report(counters, state_);
     device_.store(static_cast<double>(state_.device_status()), std::memory_order_relaxed);
     const uint64_t seq = state_out_.last_seq() + 1;
     const int64_t published_ns = hx::monotonic_ns();
@@ -184,7 +181,6 @@ class DexmoGatewayNode final : public hx::Component {
   gw::GloveCommand command_;  // the strand's
   // The cycle's.
   gw::GloveReading reading_;
-  gw::SafetyCounters applied_counters_;
   hx::GloveState state_;
   bool degraded_ = false;
   // --hand-from-platform (the loop's thread only)

@@ -24,13 +24,13 @@ bool GloveGateway::submit_command(std::int64_t now_ns, const GloveCommand& comma
 
 GloveCycleResult GloveGateway::cycle(std::int64_t now_ns, GloveReading& reading) {
   GloveCycleResult result;
-  result.read_status = driver_->read(now_ns, reading);
   {
     std::lock_guard<std::mutex> lock(safety_mutex_);
     output_ = safety_.output(now_ns);
     counters_ = safety_.counters();
   }
   result.write_status = driver_->write(now_ns, output_);
+  result.read_status = driver_->read(now_ns, reading);
   return result;
 }
 

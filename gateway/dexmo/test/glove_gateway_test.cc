@@ -1,8 +1,9 @@
 // The glove gateway's core (glove_gateway.h), on the simulated glove: each
-// cycle reads the device, then writes the guarded command; a command is
-// applied from the cycle after it was submitted; the safety's timeout
-// releases every finger; a rejected command is counted and the last good one
-// kept; the wearer is reached through sim_input(), not a cast.
+// cycle writes the guarded command, then reads the device, so a state shows
+// the device's account of the command just written (a release at once, a
+// force command from the device's next latch); the safety's timeout releases
+// every finger in the same cycle's state; a rejected command is counted and
+// the last good one kept; the wearer is reached through sim_input(), not a cast.
 #include "hx/dexmo_gateway/glove_gateway.h"
 
 #include <gtest/gtest.h>
@@ -30,7 +31,7 @@ GloveCommand hold_at(double gamma, double stiffness) {
   return c;
 }
 
-TEST(GloveGateway, ReadsThenWritesSoAStateShowsTheCommandOfThePreviousCycle) {
+TEST(GloveGateway, WritesThenReadsSoAStateShowsTheDeviceTakingTheCommandJustWritten) {
   GloveGateway gateway(sim_glove(), SafetyConfig{100 * kMs, 1.5});
   ASSERT_TRUE(gateway.configure(0).ok);
   EXPECT_TRUE(gateway.safety_counters().timed_out) << "no command yet: the safe output";
@@ -39,11 +40,11 @@ TEST(GloveGateway, ReadsThenWritesSoAStateShowsTheCommandOfThePreviousCycle) {
   EXPECT_EQ(reading.applied_stiffness[1], 0.0);
   ASSERT_TRUE(gateway.submit_command(15 * kMs, hold_at(0.3, 1.0)));
   ASSERT_TRUE(gateway.cycle(20 * kMs, reading).ok());
-  EXPECT_EQ(reading.applied_stiffness[1], 0.0) << "read before this cycle's write";
   EXPECT_EQ(gateway.last_command().fingers[1].stiffness, 1.0);
   EXPECT_FALSE(gateway.safety_counters().timed_out);
+  EXPECT_EQ(reading.applied_stiffness[1], 0.0) << "written, waiting for the device's next command latch";
   ASSERT_TRUE(gateway.cycle(30 * kMs, reading).ok());
-  EXPECT_EQ(reading.applied_stiffness[1], 1.0) << "the previous cycle's command, as the device applied it";
+  EXPECT_EQ(reading.applied_stiffness[1], 1.0) << "latched by the device, as it reports it";
   EXPECT_EQ(reading.applied_target[1], 0.3);
   EXPECT_EQ(gateway.safety_counters().commands_accepted, 1u);
 }
@@ -65,8 +66,8 @@ TEST(GloveGateway, TimesOutToNoStiffnessAndKeepsTheLastGoodCommandOverARejectedO
   EXPECT_TRUE(gateway.safety_counters().timed_out);
   EXPECT_EQ(gateway.safety_counters().timeouts, 1u);
   for (const FingerCommand& f : gateway.last_command().fingers) EXPECT_EQ(f.stiffness, 0.0);
-  ASSERT_TRUE(gateway.cycle(120 * kMs, reading).ok());
-  for (int f = 0; f < kFingerCount; ++f) EXPECT_EQ(reading.applied_stiffness[f], 0.0) << "finger " << f;
+  for (int f = 0; f < kFingerCount; ++f)
+    EXPECT_EQ(reading.applied_stiffness[f], 0.0) << "finger " << f << ": released in the state of the cycle that timed out";
 }
 
 TEST(GloveGateway, CommandsFromAnotherThreadDuringCyclesAreEachCounted) {

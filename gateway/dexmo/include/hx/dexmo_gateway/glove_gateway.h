@@ -1,14 +1,21 @@
 // The glove gateway's library core, shaped like the cable's CableGateway:
 // one driver behind the command safety, in the device lifecycle
-// (configure → activate → read → guard → write → deactivate; hx/core/device.h).
+// (configure → activate → guard → write → read → deactivate; hx/core/device.h).
 // The node (node/main.cc, DDS) calls submit_command() for every
 // hx/glove/command sample as it arrives (on the middleware's thread) and
 // cycle() at the device rate, publishing the reading as hx/glove/state.
 //
-// Each cycle reads the device first, then writes the guarded command: the
-// state published is what the device did over the period just ended, and
-// the command written is the newest accepted one (stiffness 0 everywhere once
-// no command was accepted for safety.command_timeout_ms).
+// Each cycle writes the guarded command (the newest accepted one; stiffness
+// 0 everywhere once none was accepted for safety.command_timeout_ms), then
+// reads the device. The glove takes a command and reports what it applies
+// (GloveReading::applied_*; the Dexmo latches force commands at its own
+// rate and applies a release at once, like its torque-off), so the state
+// read after the write is the device's own account of the command just
+// written: a safe state shows in the same state. (Reading first would report
+// every command, and the safe state, one device period late: the glove's
+// reported safe state came 119.6 ms after the last command instead of
+// 109.6 ms in glove_on_platform_test, whose bound is 125 ms.) The cable
+// gateway reads first: its state reports the period its units just ran.
 #pragma once
 
 #include <cstdint>
@@ -45,8 +52,8 @@ class GloveGateway {
   /// May run on another thread than cycle(): the safety is locked for its
   /// own bounded work only, never across the driver's read or write.
   bool submit_command(std::int64_t now_ns, const GloveCommand& command);
-  /// One cycle: read the device into `reading`, then write the guarded
-  /// command. Never throws, never allocates.
+  /// One cycle: write the guarded command, then read the device into
+  /// `reading`. Never throws, never allocates.
   GloveCycleResult cycle(std::int64_t now_ns, GloveReading& reading);
 
   /// The safety's counters as of the last cycle (timed_out: in the safe state).
