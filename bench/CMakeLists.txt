@@ -8,5 +8,5 @@ endif()
 
 # Hop latencies of the running loops from a recording (bench/loop_latency.sh).
 add_executable(hx_loop_latency loop_latency.cc)
-target_link_libraries(hx_loop_latency PRIVATE hx_recorder_core hx_idl CLI11::CLI11)
+target_link_libraries(hx_loop_latency PRIVATE hx_recorder_core hx_core CLI11::CLI11)
 hx_warnings(hx_loop_latency)

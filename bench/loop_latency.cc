@@ -8,25 +8,31 @@
 //               (wrench_fresh: the haptic chain)
 //             effector k → the environment's wrench answering it (effector_seq)
 //   glove     state k → the command answering it (glove_state_seq)
-// and how many states were answered at all. Prints a table (or --json).
+// and how many states were answered at all. Which output answers which input,
+// and by which field, is the topic registry's (hx/core/topic_registry.h).
+// Prints a table (or --json).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
-#include "hx/cablePubSubTypes.h"
-#include "hx/glovePubSubTypes.h"
+#include "hx/core/topics.h"
 #include "hx/recorder/mcap_reader.h"
+#include "hx/recorder/recording.h"
 
 namespace {
 
+namespace topics = hx::topics;
+using hx::recorder::MessageView;
+
 template <class PubSubType>
-bool decode(const hx::recorder::MessageView& m, typename PubSubType::type& out) {
+bool decode(const MessageView& m, typename PubSubType::type& out) {
   static PubSubType type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.size));
   std::copy(m.data, m.data + m.size, payload.data);
@@ -51,6 +57,110 @@ double percentile(std::vector<double>& v, double q) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * v.size())) - 1)];
 }
 
+// An output answering an input by its seq echo (the topic registry's hx::SeqEcho).
+struct Answer {
+  uint64_t time;  // log time
+  uint64_t echo;  // the input's header.seq
+};
+
+// The recording's messages, by what answers what.
+class Hops {
+ public:
+  explicit Hops(uint64_t skip_ns) : skip_ns_(skip_ns) {}
+
+  bool add(const MessageView& m) {
+    if (first_ns_ == 0) first_ns_ = m.log_time_ns;
+    if (m.log_time_ns < first_ns_ + skip_ns_) return true;
+    const std::string& topic = m.channel->topic;
+    uint64_t seq = 0, echo = 0;
+    if (hx::recorder::read_header_seq(m.data, m.size, seq) && answered_.count(topic)) {
+      logged_[topic][seq] = m.log_time_ns;
+      if (topic == topics::kCableState.name) state_times_.emplace_back(m.log_time_ns, seq);
+    }
+    const hx::TopicInfo* info = hx::find_topic(topic);
+    if (!info || !info->answers.answers_an_input() ||
+        !hx::recorder::read_echo_seq(m.data, m.size, info->answers.word_after_header, echo))
+      return true;
+    if (topic == topics::kCableCommand.name) {
+      if (decode<hx::CableCommandPubSubType>(m, command_)) commands_.push_back({{m.log_time_ns, echo}, command_.wrench_fresh()});
+    } else if (Hop* hop = topic == topics::kWrenchRequest.name ? &wrench
+                          : topic == topics::kGloveCommand.name ? &glove
+                                                                : nullptr) {
+      // As it came: an input logged after its answer is not counted.
+      const auto& inputs = logged_[std::string(info->answers.input_topic)];
+      auto it = inputs.find(echo);
+      if (it != inputs.end()) hop->us.push_back((m.log_time_ns - it->second) * 1e-3);
+    }
+    return true;
+  }
+
+  /// The hops of the platform's commands (once every message is in).
+  std::vector<Hop*> finish() {
+    answer.of = haptic.of = state_times_.size();
+    wrench.of = logged_[std::string(topics::kCableEffector.name)].size();
+    const auto& state_time = logged_[std::string(topics::kCableState.name)];
+    std::size_t next_state = 0;
+    for (const Command& c : commands_) {
+      auto it = state_time.find(c.answer.echo);
+      if (it == state_time.end()) continue;
+      const double us = (c.answer.time - it->second) * 1e-3;
+      answer.us.push_back(us);
+      if (c.fresh) haptic.us.push_back(us);
+      while (next_state < state_times_.size() && state_times_[next_state].first <= c.answer.time) ++next_state;
+      if (next_state < state_times_.size()) taken.us.push_back((state_times_[next_state].first - c.answer.time) * 1e-3);
+    }
+    taken.of = commands_.size();
+    return {&answer, &taken, &haptic, &wrench, &glove};
+  }
+
+ private:
+  struct Command {
+    Answer answer;
+    bool fresh;
+  };
+  // The inputs some output answers (the registry says which).
+  static std::set<std::string> answered_inputs() {
+    std::set<std::string> out;
+    for (const hx::TopicInfo& t : hx::topic_registry())
+      if (t.answers.answers_an_input()) out.emplace(t.answers.input_topic);
+    return out;
+  }
+
+  Hop answer{"cable state k -> command answering k"}, taken{"that command -> the gateway cycle taking it"},
+      haptic{"cable state k -> command with the scene's wrench for k"}, wrench{"effector k -> wrench answering k"},
+      glove{"glove state k -> command answering k"};
+  const uint64_t skip_ns_;
+  uint64_t first_ns_ = 0;
+  const std::set<std::string> answered_ = answered_inputs();
+  std::map<std::string, std::unordered_map<uint64_t, uint64_t>> logged_;  // input topic -> header.seq -> log time
+  std::vector<std::pair<uint64_t, uint64_t>> state_times_;                // cable states (log time, seq), in order
+  std::vector<Command> commands_;
+  hx::CableCommand command_;
+};
+
+void print_json(const std::vector<Hop*>& hops) {
+  std::printf("{");
+  for (std::size_t i = 0; i < hops.size(); ++i) {
+    Hop& h = *hops[i];
+    const std::size_t n = h.us.size();
+    std::printf("%s\"%s\":{\"count\":%zu,\"p50_us\":%.1f,\"p90_us\":%.1f,\"p99_us\":%.1f}", i ? "," : "",
+                h.name.c_str(), n, percentile(h.us, 0.5), percentile(h.us, 0.9), percentile(h.us, 0.99));
+  }
+  std::printf("}\n");
+}
+
+void print_table(const std::vector<Hop*>& hops, const std::string& file, double skip_s) {
+  std::printf("%s (reception times at the recorder; first %.0f s left out)\n", file.c_str(), skip_s);
+  std::printf("| hop | count | p50 | p90 | p99 |\n|---|---|---|---|---|\n");
+  for (Hop* h : hops) {
+    const std::size_t n = h->us.size();
+    const double p50 = percentile(h->us, 0.5), p90 = percentile(h->us, 0.9), p99 = percentile(h->us, 0.99);
+    std::printf("| %s | %zu", h->name.c_str(), n);
+    if (h->of > 0) std::printf(" of %llu", static_cast<unsigned long long>(h->of));
+    std::printf(" | %.0f us | %.0f us | %.0f us |\n", p50, p90, p99);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -65,78 +175,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   hx::recorder::McapReader reader = hx::recorder::McapReader::openFile(file);
-  std::unordered_map<uint64_t, uint64_t> state_time, effector_time, glove_state_time;
-  std::vector<std::pair<uint64_t, uint64_t>> state_times;  // (log time, seq), in order
-  struct CommandSeen {
-    uint64_t time, state_seq;
-    bool fresh;
-  };
-  std::vector<CommandSeen> commands;
-  Hop answer{"cable state k -> command answering k"}, taken{"that command -> the gateway cycle taking it"},
-      haptic{"cable state k -> command with the scene's wrench for k"}, wrench{"effector k -> wrench answering k"},
-      glove{"glove state k -> command answering k"};
-  hx::CableState state;
-  hx::CableCommand command;
-  hx::EffectorState effector;
-  hx::WrenchRequest request;
-  hx::GloveState glove_state;
-  hx::GloveCommand glove_command;
-  uint64_t first_ns = 0;
-  reader.readMessages(hx::recorder::ReadOrder::kLogTime, [&](const hx::recorder::MessageView& m) {
-    if (first_ns == 0) first_ns = m.log_time_ns;
-    if (m.log_time_ns < first_ns + static_cast<uint64_t>(skip_s * 1e9)) return true;
-    const std::string& topic = m.channel->topic;
-    if (topic == "hx/cable/state" && decode<hx::CableStatePubSubType>(m, state)) {
-      state_time[state.header().seq()] = m.log_time_ns;
-      state_times.emplace_back(m.log_time_ns, state.header().seq());
-    } else if (topic == "hx/cable/command" && decode<hx::CableCommandPubSubType>(m, command)) {
-      commands.push_back({m.log_time_ns, command.cable_state_seq(), command.wrench_fresh()});
-    } else if (topic == "hx/cable/effector" && decode<hx::EffectorStatePubSubType>(m, effector)) {
-      effector_time[effector.header().seq()] = m.log_time_ns;
-    } else if (topic == "hx/cable/wrench_request" && decode<hx::WrenchRequestPubSubType>(m, request)) {
-      auto it = effector_time.find(request.effector_seq());
-      if (it != effector_time.end()) wrench.us.push_back((m.log_time_ns - it->second) * 1e-3);
-    } else if (topic == "hx/glove/state" && decode<hx::GloveStatePubSubType>(m, glove_state)) {
-      glove_state_time[glove_state.header().seq()] = m.log_time_ns;
-    } else if (topic == "hx/glove/command" && decode<hx::GloveCommandPubSubType>(m, glove_command)) {
-      auto it = glove_state_time.find(glove_command.glove_state_seq());
-      if (it != glove_state_time.end()) glove.us.push_back((m.log_time_ns - it->second) * 1e-3);
-    }
-    return true;
-  });
-  answer.of = haptic.of = state_times.size();
-  wrench.of = effector_time.size();
-  std::size_t next_state = 0;
-  for (const CommandSeen& c : commands) {
-    auto it = state_time.find(c.state_seq);
-    if (it == state_time.end()) continue;
-    const double us = (c.time - it->second) * 1e-3;
-    answer.us.push_back(us);
-    if (c.fresh) haptic.us.push_back(us);
-    while (next_state < state_times.size() && state_times[next_state].first <= c.time) ++next_state;
-    if (next_state < state_times.size()) taken.us.push_back((state_times[next_state].first - c.time) * 1e-3);
-  }
-  taken.of = commands.size();
-  std::vector<Hop*> hops = {&answer, &taken, &haptic, &wrench, &glove};
-  if (json) {
-    std::printf("{");
-    for (std::size_t i = 0; i < hops.size(); ++i) {
-      Hop& h = *hops[i];
-      const std::size_t n = h.us.size();
-      std::printf("%s\"%s\":{\"count\":%zu,\"p50_us\":%.1f,\"p90_us\":%.1f,\"p99_us\":%.1f}", i ? "," : "",
-                  h.name.c_str(), n, percentile(h.us, 0.5), percentile(h.us, 0.9), percentile(h.us, 0.99));
-    }
-    std::printf("}\n");
-    return 0;
-  }
-  std::printf("%s (reception times at the recorder; first %.0f s left out)\n", file.c_str(), skip_s);
-  std::printf("| hop | count | p50 | p90 | p99 |\n|---|---|---|---|---|\n");
-  for (Hop* h : hops) {
-    const std::size_t n = h->us.size();
-    const double p50 = percentile(h->us, 0.5), p90 = percentile(h->us, 0.9), p99 = percentile(h->us, 0.99);
-    std::printf("| %s | %zu", h->name.c_str(), n);
-    if (h->of > 0) std::printf(" of %llu", static_cast<unsigned long long>(h->of));
-    std::printf(" | %.0f us | %.0f us | %.0f us |\n", p50, p90, p99);
-  }
+  Hops hops(static_cast<uint64_t>(skip_s * 1e9));
+  reader.readMessages(hx::recorder::ReadOrder::kLogTime, [&](const MessageView& m) { return hops.add(m); });
+  if (json)
+    print_json(hops.finish());
+  else
+    print_table(hops.finish(), file, skip_s);
   return 0;
 }

@@ -29,11 +29,14 @@ endif()
 # hx_recorder_core: the DDS-free recorder logic (samples -> MCAP schemas, channels
 # and messages; QoS in channel metadata; per-writer seq gaps) and the replay
 # schedule. The node below and `hx replay` wire it to DDS.
+# It reads the topic registry (what each output answers: hx/core/topic_registry.h,
+# no DDS header) from hx_core.
 hx_add_library(hx_recorder_core
   SOURCES src/recording.cc src/replay.cc src/rewrite.cc src/compare.cc
-  DEPS hx_mcap hx_idl_text)
+  DEPS hx_mcap hx_idl_text hx_core_util
+  PRIVATE_DEPS hx_core)
 
-hx_add_test(recording_test SOURCES test/recording_test.cc DEPS hx_recorder_core hx_idl)
+hx_add_test(recording_test SOURCES test/recording_test.cc DEPS hx_recorder_core hx_core hx_idl)
 hx_add_test(replay_schedule_test SOURCES test/replay_schedule_test.cc DEPS hx_recorder_core)
 hx_add_test(compare_test SOURCES test/compare_test.cc DEPS hx_recorder_core hx_idl)
 hx_add_benchmark(recorder_bench SOURCES bench/recorder_bench.cc DEPS hx_recorder_core)

@@ -9,23 +9,29 @@ const std::vector<TopicInfo>& topic_registry() {
       {topics::kGloveState.name, "hx::GloveState", topics::kGloveState.qos_profile, "dexmo_gateway",
        "glove sensors (bend, abduction), what the device applies, safety counters"},
       {topics::kGloveCommand.name, "hx::GloveCommand", topics::kGloveCommand.qos_profile, "lookup_service",
-       "per finger target and stiffness, answering a CurveFrames / GloveState"},
+       "per finger target and stiffness, answering a CurveFrames / GloveState",
+       {topics::kGloveState.name, "glove_state_seq", 2}},
       {topics::kLookupTables.name, "hx::LookupTables", topics::kLookupTables.qos_profile, "lookup_service",
        "the sampled fingertip curves (latched)"},
       {topics::kCurveFrames.name, "hx::CurveFrames", topics::kCurveFrames.qos_profile, "lookup_service",
-       "where each finger's curve lies in the world, per glove state"},
+       "where each finger's curve lies in the world, per glove state",
+       {topics::kGloveState.name, "glove_state_seq", 1}},
       {topics::kCurveHits.name, "hx::CurveHits", topics::kCurveHits.qos_profile, "scene_service",
-       "first hit along each curve and the fingertip god objects, answering a CurveFrames"},
+       "first hit along each curve and the fingertip god objects, answering a CurveFrames",
+       {topics::kCurveFrames.name, "frame_seq", 0}},
       {topics::kSceneInfo.name, "hx::SceneInfo", topics::kSceneInfo.qos_profile, "scene_service",
        "the loaded scene: meshes, bounds, materials (latched)"},
       {topics::kCableState.name, "hx::CableState", topics::kCableState.qos_profile, "cable_gateway",
        "string lengths and tensions, what the inner loop applies, safety counters (1 kHz)"},
       {topics::kCableEffector.name, "hx::EffectorState", topics::kCableEffector.qos_profile, "tension_solver",
-       "effector pose, grasp radius and rates from the string lengths, answering a CableState"},
+       "effector pose, grasp radius and rates from the string lengths, answering a CableState",
+       {topics::kCableState.name, "cable_state_seq", 0}},
       {topics::kWrenchRequest.name, "hx::WrenchRequest", topics::kWrenchRequest.qos_profile,
-       "scene_service / demo_environment", "the wrench and grasp stop to render, answering an EffectorState"},
+       "scene_service / demo_environment", "the wrench and grasp stop to render, answering an EffectorState",
+       {topics::kCableEffector.name, "effector_seq", 0}},
       {topics::kCableCommand.name, "hx::CableCommand", topics::kCableCommand.qos_profile, "tension_solver",
-       "string tensions and the grasp model, answering a CableState"},
+       "string tensions and the grasp model, answering a CableState",
+       {topics::kCableState.name, "cable_state_seq", 0}},
       {topics::kEffectorContact.name, "hx::EffectorContact", topics::kEffectorContact.qos_profile, "scene_service",
        "the effector's contact with the scene"},
       {topics::kCableSimTruth.name, "hx::CableSimTruth", topics::kCableSimTruth.qos_profile, "cable_gateway (sim)",
@@ -138,6 +144,13 @@ namespace hx {
 const TopicInfo* find_topic(std::string_view name) {
   for (const TopicInfo& t : topic_registry())
     if (t.name == name) return &t;
+  return nullptr;
+}
+
+const TopicInfo* find_answering_type(std::string_view type_name) {
+  if (type_name.substr(0, 2) == "::") type_name.remove_prefix(2);
+  for (const TopicInfo& t : topic_registry())
+    if (t.type_name == type_name && t.answers.answers_an_input()) return &t;
   return nullptr;
 }
 

@@ -8,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "hx/core/topic_registry.h"
+
 namespace hx::recorder {
 
 namespace {
@@ -68,36 +70,26 @@ ToleranceRule parse_tolerance_rule(const std::string& text) {
 }
 
 std::optional<OutputContract> output_contract(const std::string& type_name) {
-  const std::string type = type_name.rfind("::", 0) == 0 ? type_name.substr(2) : type_name;
+  // What it answers, from the registry (hx/core/topic_registry.h).
+  const TopicInfo* answering = find_answering_type(type_name);
+  if (!answering) return std::nullopt;
+  const std::string type(answering->type_name);
   OutputContract c;
+  c.echo_field = std::string(answering->answers.field);
+  c.echoed_topic = std::string(answering->answers.input_topic);
+  c.echo_word = answering->answers.word_after_header;
+  // What the type's own bookkeeping makes differ in a replay.
   if (type == "hx::CableCommand") {
-    c.echo_field = "cable_state_seq";
-    c.echoed_topic = "hx/cable/state";
     // Whether the wrench answered this very state's effector: the replayed
     // environment's requests echo the original solver's effector seqs.
     c.rules.push_back({"wrench_fresh", 0.0, true});
-  } else if (type == "hx::EffectorState") {
-    c.echo_field = "cable_state_seq";
-    c.echoed_topic = "hx/cable/state";
   } else if (type == "hx::GloveCommand") {
-    c.echo_field = "glove_state_seq";
-    c.echoed_topic = "hx/glove/state";
     // The component's own frame numbering and clock.
     c.rules.push_back({"frame_seq", 0.0, true});
     c.rules.push_back({"frame_stamp_ns", 0.0, true});
-  } else if (type == "hx::CurveFrames") {
-    c.echo_field = "glove_state_seq";
-    c.echoed_topic = "hx/glove/state";
   } else if (type == "hx::CurveHits") {
-    c.echo_field = "frame_seq";
-    c.echoed_topic = "hx/lookup/frames";
     c.rules.push_back({"frame_stamp_ns", 0.0, true});
     c.rules.push_back({"query_ns", 0.0, true});  // time spent in the query
-  } else if (type == "hx::WrenchRequest") {
-    c.echo_field = "effector_seq";
-    c.echoed_topic = "hx/cable/effector";
-  } else {
-    return std::nullopt;
   }
   c.rules.insert(c.rules.begin(), {"header.*", 0.0, true});
   return c;

@@ -104,6 +104,42 @@ bool read_header_seq(const uint8_t* data, std::size_t size, uint64_t& seq) {
   return true;
 }
 
+namespace {
+
+// Where the echo field is in plain CDR (body offsets after the 4-byte
+// encapsulation): header.seq 0, header.stamp_ns 8, header.source's length
+// 16 and its characters (NUL included) from 20; then the 8-byte fields, the
+// first aligned to 8. 0 when the sample is too short or not plain CDR.
+std::size_t echo_offset(const uint8_t* data, std::size_t size, std::size_t word_after_header, bool& little) {
+  if (size < 24 || data[0] != 0x00 || data[1] > 0x01) return 0;
+  little = data[1] == 0x01;
+  uint32_t length = 0;
+  for (int i = 0; i < 4; ++i) length |= uint32_t{data[4 + 16 + (little ? i : 3 - i)]} << (8 * i);
+  const std::size_t first = (std::size_t{20} + length + 7) / 8 * 8;
+  const std::size_t offset = 4 + first + 8 * word_after_header;
+  return length <= size && offset + 8 <= size ? offset : 0;
+}
+
+}  // namespace
+
+bool read_echo_seq(const uint8_t* data, std::size_t size, std::size_t word_after_header, uint64_t& seq) {
+  bool little = true;
+  const std::size_t offset = echo_offset(data, size, word_after_header, little);
+  if (offset == 0) return false;
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= uint64_t{data[offset + (little ? i : 7 - i)]} << (8 * i);
+  seq = v;
+  return true;
+}
+
+bool write_echo_seq(uint8_t* data, std::size_t size, std::size_t word_after_header, uint64_t seq) {
+  bool little = true;
+  const std::size_t offset = echo_offset(data, size, word_after_header, little);
+  if (offset == 0) return false;
+  for (int i = 0; i < 8; ++i) data[offset + (little ? i : 7 - i)] = static_cast<uint8_t>(seq >> (8 * i));
+  return true;
+}
+
 void SeqStatistics::add(uint64_t seq) {
   if (received++ == 0) {
     first_seq = last_seq = seq;

@@ -11,9 +11,14 @@
 #include <random>
 #include <set>
 
+#include "hx/cablePubSubTypes.h"
 #include "hx/cdr_decoder.h"
+#include "hx/core/topic_registry.h"
 #include "hx/demoPubSubTypes.h"
 #include "hx/diagnosticsPubSubTypes.h"
+#include "hx/glovePubSubTypes.h"
+#include "hx/lookupPubSubTypes.h"
+#include "hx/scenePubSubTypes.h"
 #include "hx/idl_text.h"
 #include "hx/recorder/mcap_reader.h"
 #include "hx/recorder/recording.h"
@@ -52,6 +57,100 @@ WriterDescription signal_writer(const std::string& guid) {
 const MemorySink& memory(RecordingSession& session) {
   return dynamic_cast<const MemorySink&>(session.mcap().sink());
 }
+
+// A sample of an answering type as Fast DDS writes it, with header.source of
+// `source` and every unsigned 8-byte field after the header set: the echo
+// field to `echo`, the others to neighbours of it (so a wrong offset reads
+// a wrong value).
+std::vector<uint8_t> answer_bytes(const std::string& type, const std::string& source, uint64_t echo) {
+  auto fill = [&](auto& m) {
+    m.header().seq(0x0101010101010101ull);
+    m.header().stamp_ns(0x0202020202020202ll);
+    m.header().source(source);
+  };
+  if (type == "hx::CableCommand") {
+    hx::CableCommand m;
+    fill(m);
+    m.cable_state_seq(echo);
+    m.cable_state_stamp_ns(static_cast<int64_t>(echo + 1));
+    m.wrench_seq(echo + 2);
+    return serialize<hx::CableCommandPubSubType>(m);
+  }
+  if (type == "hx::EffectorState") {
+    hx::EffectorState m;
+    fill(m);
+    m.cable_state_seq(echo);
+    return serialize<hx::EffectorStatePubSubType>(m);
+  }
+  if (type == "hx::WrenchRequest") {
+    hx::WrenchRequest m;
+    fill(m);
+    m.effector_seq(echo);
+    return serialize<hx::WrenchRequestPubSubType>(m);
+  }
+  if (type == "hx::GloveCommand") {
+    hx::GloveCommand m;
+    fill(m);
+    m.frame_seq(echo + 1);
+    m.frame_stamp_ns(static_cast<int64_t>(echo + 2));
+    m.glove_state_seq(echo);
+    return serialize<hx::GloveCommandPubSubType>(m);
+  }
+  if (type == "hx::CurveFrames") {
+    hx::CurveFrames m;
+    fill(m);
+    m.model_version(echo + 1);
+    m.glove_state_seq(echo);
+    return serialize<hx::CurveFramesPubSubType>(m);
+  }
+  if (type == "hx::CurveHits") {
+    hx::CurveHits m;
+    fill(m);
+    m.frame_seq(echo);
+    m.frame_stamp_ns(static_cast<int64_t>(echo + 1));
+    m.query_ns(static_cast<int64_t>(echo + 2));
+    return serialize<hx::CurveHitsPubSubType>(m);
+  }
+  ADD_FAILURE() << "no sample for " << type << ": add it here";
+  return {};
+}
+
+TEST(SeqEcho, EveryRegistryEntryNamesAFieldReadAndWrittenInPlaceAsFastDdsLaysItOut) {
+  const IdlTypes types = IdlTypes::parse(all_idl());
+  std::size_t answering = 0;
+  for (const TopicInfo& t : topic_registry()) {
+    if (!t.answers.answers_an_input()) continue;
+    ++answering;
+    const std::string type(t.type_name), field(t.answers.field);
+    EXPECT_NE(find_topic(t.answers.input_topic), nullptr) << t.name << " answers a topic outside the registry";
+    EXPECT_EQ(find_answering_type("::" + type), &t);
+    for (std::size_t length = 0; length <= 12; ++length) {  // every alignment of the fields after the header
+      const uint64_t echo = 0x1122334455667700ull + length;
+      std::vector<uint8_t> bytes = answer_bytes(type, std::string(length, 's'), echo);
+      uint64_t read = 0;
+      ASSERT_TRUE(read_echo_seq(bytes.data(), bytes.size(), t.answers.word_after_header, read)) << t.name;
+      EXPECT_EQ(read, echo) << t.name << " with a source of " << length;
+      ASSERT_TRUE(write_echo_seq(bytes.data(), bytes.size(), t.answers.word_after_header, 77));
+      const Value v = types.decode(type, bytes.data(), bytes.size());
+      ASSERT_NE(v.find(field), nullptr) << t.name << ": no field " << field;
+      EXPECT_EQ(v.find(field)->unsigned_integer, 77u) << t.name;
+      EXPECT_EQ(v.find("header.seq")->unsigned_integer, 0x0101010101010101ull);
+    }
+  }
+  EXPECT_EQ(answering, 6u);  // commands, effector, frames, hits, wrench
+  EXPECT_EQ(find_answering_type("hx::CableState"), nullptr);
+}
+
+TEST(SeqEcho, TooShortOrNotPlainCdrIsRefused) {
+  std::vector<uint8_t> bytes = answer_bytes("hx::WrenchRequest", "env", 5);
+  uint64_t seq = 0;
+  EXPECT_FALSE(read_echo_seq(bytes.data(), 30, 0, seq));
+  EXPECT_FALSE(read_echo_seq(bytes.data(), bytes.size(), 1000, seq));
+  bytes[1] = 0x02;  // not plain CDR
+  EXPECT_FALSE(read_echo_seq(bytes.data(), bytes.size(), 0, seq));
+  EXPECT_FALSE(write_echo_seq(bytes.data(), bytes.size(), 0, 1));
+}
+
 
 TEST(ChannelMetadata, RoundTripsRandomWriters) {
   std::mt19937 rng(11);

@@ -1,7 +1,8 @@
 // The topic registry: the name, type and QoS profile of every topic of the
 // hx contract, in one place. Components declare their ports from it
 // (hx/core/component.h), the CLI and the recorder look topics up in it, and
-// a test checks README.md's topic table against it.
+// a test checks README.md's topic table against it. The type-erased entries
+// (TopicInfo, with what each topic answers) are in hx/core/topic_registry.h.
 //
 //   hx::Output<hx::topics::CableCommand> out = output(hx::topics::kCableCommand);
 #pragma once
@@ -17,6 +18,7 @@
 #include "hx/lookupPubSubTypes.h"
 #include "hx/replayPubSubTypes.h"
 #include "hx/scenePubSubTypes.h"
+#include "hx/core/topic_registry.h"
 
 namespace hx {
 
@@ -57,19 +59,5 @@ inline constexpr TopicSpec<ComponentStatusPubSubType> kStatus{"hx/diagnostics/st
 inline constexpr TopicSpec<ReplayControlPubSubType> kReplayControl{"hx/replay/control", "diagnostics"};
 inline constexpr TopicSpec<ReplayStatePubSubType> kReplayState{"hx/replay/state", "diagnostics"};
 }  // namespace topics
-
-/// A registry entry without its C++ type (for the CLI, the recorder and docs).
-struct TopicInfo {
-  std::string_view name;
-  std::string_view type_name;    // as on the wire: "hx::CableState"
-  std::string_view qos_profile;
-  std::string_view writers;      // which component writes it
-  std::string_view summary;      // one line
-};
-
-/// Every topic of the contract, in the order of README.md's table.
-const std::vector<TopicInfo>& topic_registry();
-/// The entry of `name`, or nullptr for a topic outside the contract.
-const TopicInfo* find_topic(std::string_view name);
 
 }  // namespace hx

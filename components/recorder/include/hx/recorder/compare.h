@@ -44,13 +44,15 @@ struct ToleranceRule {
 ToleranceRule parse_tolerance_rule(const std::string& text);
 
 /// What an output of `type` echoes and the rules it is compared by unless told
-/// otherwise: header.* ignored (the component's own seq, clock and name), reals
+/// otherwise (what it echoes is the topic registry's hx::SeqEcho,
+/// hx/core/topic_registry.h): header.* ignored (the component's own seq, clock and name), reals
 /// within 1e-9, integers, booleans and text exact, plus what the type's own
 /// bookkeeping makes differ in a replay (docs/recording.md). nullopt when
 /// the type echoes no input (it cannot be matched).
 struct OutputContract {
   std::string echo_field;  ///< "cable_state_seq"
   std::string echoed_topic;  ///< the input whose header.seq it echoes
+  std::size_t echo_word = 0;  ///< hx::SeqEcho::word_after_header (read_echo_seq())
   std::vector<ToleranceRule> rules;
 };
 std::optional<OutputContract> output_contract(const std::string& type_name);

@@ -76,6 +76,15 @@ std::string schema_name_of(const std::string& dds_type);
 /// encapsulation is not plain CDR (0x0000 / 0x0001).
 bool read_header_seq(const uint8_t* data, std::size_t size, uint64_t& seq);
 
+/// The input seq an hx answer echoes (hx::SeqEcho of the registry,
+/// hx/core/topic_registry.h): the `word_after_header`-th 8-byte field after
+/// the SampleHeader, found past the header's source string, without
+/// decoding. False as read_header_seq(), or when the sample is too short.
+bool read_echo_seq(const uint8_t* data, std::size_t size, std::size_t word_after_header, uint64_t& seq);
+/// Sets that field in place (replay into a component: a held input made the
+/// answer to the component's own output). False as read_echo_seq().
+bool write_echo_seq(uint8_t* data, std::size_t size, std::size_t word_after_header, uint64_t seq);
+
 /// Gaps in a writer's header.seq (+1 per sample, from 1).
 struct SeqStatistics {
   uint64_t received = 0;
