@@ -41,9 +41,25 @@ hx_add_test(replay_schedule_test SOURCES test/replay_schedule_test.cc DEPS hx_re
 hx_add_test(compare_test SOURCES test/compare_test.cc DEPS hx_recorder_core hx_idl)
 hx_add_benchmark(recorder_bench SOURCES bench/recorder_bench.cc DEPS hx_recorder_core)
 
+# hx_replay: the replay engine of `hx replay` (docs/recording.md): what is
+# sent and compared (replay_setup), the player (timed republishing, pause,
+# step, seek), the lockstep driver (replay into a component under test), the
+# recorded writer's QoS both ways (recorded_qos, also the recorder's), and
+# their DDS endpoints and controls. The player and the lockstep driver reach
+# DDS only through ReplaySink / ComponentOutputs, so their tests need none.
+hx_add_library(hx_replay
+  SOURCES src/recorded_qos.cc src/replay_setup.cc src/player.cc src/lockstep.cc src/replay_controls.cc
+          src/replay_endpoints.cc
+  DEPS hx_recorder_core hx_core)
+
+hx_add_test(recorded_qos_test SOURCES test/recorded_qos_test.cc DEPS hx_replay)
+hx_add_test(replay_setup_test SOURCES test/replay_setup_test.cc DEPS hx_replay)
+hx_add_test(player_test SOURCES test/player_test.cc DEPS hx_replay)
+hx_add_test(lockstep_test SOURCES test/lockstep_test.cc DEPS hx_replay)
+
 # hx_recorder: the node (DDS discovery, raw readers, ComponentStatus).
 add_executable(hx_recorder node/recorder_main.cc)
-target_link_libraries(hx_recorder PRIVATE hx_recorder_core hx_core)
+target_link_libraries(hx_recorder PRIVATE hx_replay hx_recorder_core hx_core)
 hx_warnings(hx_recorder)
 
 # The machine's timing floor for `hx replay` (bench/replay_timing.sh).

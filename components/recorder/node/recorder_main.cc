@@ -37,6 +37,7 @@
 #include "hx/core/raw.h"
 #include "hx/core/stop.h"
 #include "hx/recorder/mcap_writer.h"
+#include "hx/recorder/recorded_qos.h"
 #include "hx/recorder/recording.h"
 #include "hx/recorder/replay.h"
 
@@ -87,29 +88,6 @@ std::string default_file_name(const std::string& dir) {
 
 std::string prefix_of(const rtps::GUID_t& guid) {
   return hx::guid_to_string(guid).substr(0, 24);
-}
-
-const char* liveliness_name(dds::LivelinessQosPolicyKind kind) {
-  switch (kind) {
-    case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS: return "manual_by_participant";
-    case dds::MANUAL_BY_TOPIC_LIVELINESS_QOS: return "manual_by_topic";
-    default: return "automatic";
-  }
-}
-
-WriterDescription describe(const hx::EndpointInfo& e) {
-  WriterDescription w;
-  w.topic = e.topic;
-  w.type = e.type;
-  w.guid = e.guid;
-  w.reliable = e.reliable;
-  w.transient_local = e.transient_local;
-  w.deadline_ns = e.deadline_ns;
-  w.liveliness = liveliness_name(e.liveliness);
-  w.liveliness_lease_ns = e.liveliness_lease_ns;
-  w.exclusive_ownership = e.exclusive_ownership;
-  w.ownership_strength = e.ownership_strength;
-  return w;
 }
 
 int64_t to_ns(const rtps::Time_t& t) {
@@ -199,7 +177,7 @@ class Recorder {
     for (const hx::EndpointInfo& e : monitor_.drain()) {
       if (!e.is_writer || e.participant_guid_prefix == own_prefix_ || !selected(e.topic)) continue;
       if (!e.alive) continue;  // its channel stays; a restarted writer has a new GUID
-      known_writers_[e.guid] = describe(e);
+      known_writers_[e.guid] = hx::recorder::describe(e);  // its QoS: hx/recorder/recorded_qos.h
       TopicReader* reader = reader_for(e.topic, e.type, e.reliable, e.transient_local);
       if (!reader) continue;
       const WriterDescription& w = known_writers_[e.guid];
