@@ -1,22 +1,12 @@
-// The hx command: subcommands in the manner of the ros2 CLI.
+// The hx command: subcommands in the manner of the ros2 CLI (registered by
+// main.cc; what they share is in cli_support.h).
 #pragma once
 
 #include <CLI/CLI.hpp>
 
-#include <string>
-
-#include "hx/core/participant.h"
+#include "cli_support.h"
 
 namespace hx::cli {
-
-/// Options every subcommand that joins the domain shares.
-struct DomainOptions {
-  int domain_id = 0;
-  std::string profiles_file;
-  std::string participant_profile;  // empty: hx_lab_observer, hx_lab or hx_loopback, the first in the file
-  ParticipantOptions participant(const std::string& name) const;
-};
-void add_domain_options(CLI::App& app, DomainOptions& options);
 
 void add_topics_command(CLI::App& app);
 void add_echo_command(CLI::App& app);
@@ -32,14 +22,8 @@ void add_replay_control_command(CLI::App& app);
 void add_security_command(CLI::App& app);
 void add_rewrite_commands(CLI::App& app);  // recover, cut, merge
 
-/// The directory of the running hx executable (where its sibling nodes are).
-std::string executable_directory();
-
 /// Prints the ComponentStatus table seen within `timeout_s`; returns the
 /// number of components (used by `hx status` and `hx launch --status-every`).
 int print_status_table(const DomainOptions& domain, double timeout_s, bool json, bool quiet_if_none);
-
-/// Exit code of a subcommand (CLI11 callbacks cannot return one).
-int& exit_code();
 
 }  // namespace hx::cli

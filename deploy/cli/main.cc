@@ -1,54 +1,11 @@
 // hx — the command-line front end of an hx deployment.
 //   hx topics | echo TOPIC | status | launch FILE | deploy profiles|systemd LAB | record | bridge | info FILE | replay FILE
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
-#include <climits>
-
-#include <cstdlib>
 #include <iostream>
 
 #include "cli.h"
-#include "hx/core/security.h"
 #include "hx/core/stop.h"
-
-namespace hx::cli {
-
-int& exit_code() {
-  static int code = 0;
-  return code;
-}
-
-ParticipantOptions DomainOptions::participant(const std::string& name) const {
-  ParticipantOptions o;
-  o.domain_id = domain_id;
-  o.profiles_file = profiles_file;
-  o.participant_profile = participant_profile;
-  o.observer = true;  // the tools watch every topic
-  o.name = name;
-  return o;
-}
-
-void add_domain_options(CLI::App& app, DomainOptions& options) {
-  if (const char* domain = std::getenv("HX_DOMAIN"); domain && *domain) options.domain_id = std::atoi(domain);
-  app.add_option("--domain", options.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
-  app.add_option("--dds-profiles", options.profiles_file,
-                 "Fast DDS XML profiles file (default: $HX_DDS_PROFILES or " + default_profiles_file() + ")");
-  app.add_option("--dds-participant", options.participant_profile,
-                 "Participant profile in that file (default: hx_lab when the file is generated from a lab file, "
-                 "else hx_loopback)");
-  security::add_security_options(app, "observer");
-}
-
-std::string executable_directory() {
-  char path[PATH_MAX] = {0};
-  const ssize_t n = readlink("/proc/self/exe", path, sizeof(path) - 1);
-  if (n <= 0) return ".";
-  const std::string s(path, static_cast<std::size_t>(n));
-  return s.substr(0, s.rfind('/'));
-}
-
-}  // namespace hx::cli
 
 int main(int argc, char** argv) {
   CLI::App app{

@@ -24,15 +24,6 @@ const char* state_name(uint8_t s) {
   return s < 5 ? names[s] : "unknown";
 }
 
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) out += c;
-  }
-  return out;
-}
-
 /// A JSON number, or for a non-finite value the string "nan" / "inf" /
 /// "-inf" as hx echo --json writes it (JSON has no NaN).
 std::string json_number(double v, const char* format = "%.6g") {
