@@ -159,4 +159,10 @@ ConfigNode load_config(const std::string& path) {
   return parse_config(text.str(), path);
 }
 
+std::string resolve_relative_to(const std::string& config_file, const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  const std::size_t slash = config_file.rfind('/');
+  return slash == std::string::npos ? path : config_file.substr(0, slash + 1) + path;
+}
+
 }  // namespace hx

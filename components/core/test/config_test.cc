@@ -60,4 +60,15 @@ TEST(Config, VectorsAndDefaults) {
 }
 
 }  // namespace
+TEST(Config, PathsResolveRelativeToTheConfigFilesDirectory) {
+  EXPECT_EQ(hx::resolve_relative_to("config/cable/gateway.yaml", "platform.yaml"), "config/cable/platform.yaml");
+  EXPECT_EQ(hx::resolve_relative_to("config/scenes/service.yaml", "../hand/right.yaml"),
+            "config/scenes/../hand/right.yaml");
+  EXPECT_EQ(hx::resolve_relative_to("/etc/hx/lab.yaml", "nodes"), "/etc/hx/nodes");
+  EXPECT_EQ(hx::resolve_relative_to("lab.yaml", "nodes"), "nodes");  // the file's directory is the current one
+  EXPECT_EQ(hx::resolve_relative_to("config/lab.yaml", "/abs/x.bvh"), "/abs/x.bvh");
+  EXPECT_EQ(hx::resolve_relative_to("config/lab.yaml", ""), "");
+  EXPECT_EQ(hx::resolve_relative_to("/lab.yaml", "x"), "/x");
+}
+
 }  // namespace hx

@@ -92,17 +92,12 @@ struct ServiceConfig {
   Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
 };
 
-std::string directory_of(const std::string& path) {
-  const auto slash = path.rfind('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
 ServiceConfig load_service_config(const std::string& path) {
   const hx::ConfigNode root = hx::load_config(path);
   ServiceConfig c;
   c.lookup = lookup::load_lookup_service_config(root);  // checks every key
   const std::string model = root.get<std::string>("hand_model");
-  c.hand_model_path = model.rfind('/', 0) == 0 ? model : directory_of(path) + "/" + model;
+  c.hand_model_path = hx::resolve_relative_to(path, model);
   const std::string side = root.get_or<std::string>("side", "right");
   if (side == "left") c.side = hand::Side::left;
   else if (side != "right") root.child("side").fail("expected 'right' or 'left', got '" + side + "'");

@@ -54,12 +54,6 @@ struct ServiceConfig {
   int64_t effector_contact_period_ns = 10'000'000;  // hx/scene/effector_contact: a report, not a loop
 };
 
-std::string resolve_relative(const std::string& base_file, const std::string& path) {
-  if (path.empty() || path[0] == '/') return path;
-  const std::size_t slash = base_file.rfind('/');
-  return slash == std::string::npos ? path : base_file.substr(0, slash + 1) + path;
-}
-
 ServiceConfig load_service_config(const std::string& file, const std::string& scene_override) {
   const hx::ConfigNode root = hx::load_config(file);
   if (root.has("world_from_platform_translation_m"))
@@ -72,7 +66,7 @@ ServiceConfig load_service_config(const std::string& file, const std::string& sc
   root.expect_only_keys({"scene", "contact_region_m", "fingertip_proxy", "haptics", "effector",
                          "effector_contact_rate_hz"});
   ServiceConfig c;
-  c.scene_file = scene_override.empty() ? resolve_relative(file, root.get<std::string>("scene")) : scene_override;
+  c.scene_file = scene_override.empty() ? hx::resolve_relative_to(file, root.get<std::string>("scene")) : scene_override;
   const hx::ConfigNode region = root.child("contact_region_m");
   region.expect_only_keys({"min", "max"});
   const std::vector<double> lo = region.get_vector("min", 3);

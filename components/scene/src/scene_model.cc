@@ -208,8 +208,7 @@ SceneModel load_scene(const std::string& yaml_path, const LoadProgressCallback& 
   model.name = root.get_or<std::string>("name", std::filesystem::path(yaml_path).stem().string());
   std::filesystem::path mesh_root = yaml_dir;
   if (root.has("mesh_root")) {
-    const std::filesystem::path r = root.get<std::string>("mesh_root");
-    mesh_root = r.is_absolute() ? r : yaml_dir / r;
+    mesh_root = std::filesystem::absolute(resolve_relative_to(yaml_path, root.get<std::string>("mesh_root")));
   }
 
   // Materials.

@@ -38,12 +38,6 @@ namespace {
 namespace view = hx::view;
 constexpr int64_t kReaderCheckNs = 200'000'000;
 
-std::string resolve(const std::string& base_file, const std::string& path) {
-  if (path.empty() || path[0] == '/') return path;
-  const auto slash = base_file.rfind('/');
-  return (slash == std::string::npos ? std::string(".") : base_file.substr(0, slash)) + "/" + path;
-}
-
 class ViewNode final : public hx::Component {
  public:
   struct Options {
@@ -74,7 +68,7 @@ class ViewNode final : public hx::Component {
     Config c;
     c.geometry = hx::tension::load_geometry_file(o.platform);
     std::string scene = o.scene;
-    if (scene.empty()) scene = resolve(o.service_config, hx::load_config(o.service_config).get<std::string>("scene"));
+    if (scene.empty()) scene = hx::resolve_relative_to(o.service_config, hx::load_config(o.service_config).get<std::string>("scene"));
     int64_t last_print = 0;
     auto progress = [&](const hx::scene::LoadProgress& pr) {
       const int64_t now = hx::monotonic_ns();

@@ -133,10 +133,7 @@ Deployment load_deployment(const std::string& file, const std::string& binary_di
   std::string& working_directory = deployment.working_directory;
   working_directory = root.get_or<std::string>("working_directory", ".");
   if (working_directory.empty()) root.child("working_directory").fail("empty directory");
-  if (working_directory[0] != '/') {
-    const std::size_t slash = file.rfind('/');
-    working_directory = (slash == std::string::npos ? std::string(".") : file.substr(0, slash)) + "/" + working_directory;
-  }
+  working_directory = resolve_relative_to(file, working_directory);
   if (access(working_directory.c_str(), X_OK) != 0)
     root.child("working_directory").fail("no directory '" + working_directory + "'");
   load_hosts(root, deployment);

@@ -1,7 +1,6 @@
 #include "hx/cable_gateway/cable_gateway.h"
 
 #include <algorithm>
-#include <filesystem>
 
 #include "hx/cable_gateway/sim_driver.h"
 
@@ -18,10 +17,7 @@ GatewayConfig load_gateway_config(const std::string& path) {
   const hx::ConfigNode root = hx::load_config(path);
   const hx::ConfigNode gateway = root.child("gateway");
   gateway.expect_only_keys({"platform", "driver", "cycle_rate_hz", "clock", "lockstep_wait_ms", "safety"});
-  std::string platform_path = gateway.get<std::string>("platform");
-  if (!platform_path.empty() && platform_path[0] != '/') {
-    platform_path = (std::filesystem::path(path).parent_path() / platform_path).string();
-  }
+  const std::string platform_path = hx::resolve_relative_to(path, gateway.get<std::string>("platform"));
   const hx::ConfigNode platform_node = hx::load_config(platform_path);
   Platform platform = load_platform(platform_node);
   const std::string driver_name = gateway.get<std::string>("driver");

@@ -88,4 +88,10 @@ ConfigNode load_config(const std::string& path);
 /// Parses YAML text; `name` stands for the file in messages.
 ConfigNode parse_config(const std::string& text, const std::string& name);
 
+/// A path named in `config_file`, relative to that file's directory: `path`
+/// itself when it is empty or absolute, or when `config_file` names no
+/// directory; otherwise "DIR/path" ("config/cable/gateway.yaml", "platform.yaml"
+/// -> "config/cable/platform.yaml"). No file is touched.
+std::string resolve_relative_to(const std::string& config_file, const std::string& path);
+
 }  // namespace hx
