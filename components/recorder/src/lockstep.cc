@@ -48,10 +48,10 @@ const PrefetchedMessage* ComponentReplay::next_read_past() {
 }
 
 void ComponentReplay::before_timed_send(const PrefetchedMessage& m) {
-  uint64_t seq = 0;
-  if (m.log_time_ns < options_.warmup_end_log_ns && topic_of(m) == setup_.trigger)
-    for (const auto& comparison : setup_.comparisons)
-      comparison->exclude(read_header_seq(m.bytes.data(), m.bytes.size(), seq) ? seq : 0);
+  if (m.log_time_ns >= options_.warmup_end_log_ns || topic_of(m) != setup_.trigger) return;
+  uint64_t seq = 0;  // 0 when unreadable
+  read_header_seq(m.bytes.data(), m.bytes.size(), seq);
+  for (const auto& comparison : setup_.comparisons) comparison->exclude(seq);
 }
 
 bool ComponentReplay::sends_trigger(uint64_t seq) {
@@ -123,8 +123,8 @@ void ComponentReplay::lockstep(const PrefetchedMessage& m, const ReadAhead& read
     send(m);
     return;
   }
-  uint64_t seq = 0;
-  if (!read_header_seq(m.bytes.data(), m.bytes.size(), seq)) seq = 0;
+  uint64_t seq = 0;  // 0 when unreadable
+  read_header_seq(m.bytes.data(), m.bytes.size(), seq);
   if (m.log_time_ns < options_.warmup_end_log_ns)
     for (const auto& comparison : setup_.comparisons) comparison->exclude(seq);
   // The request the recorded answer names (0: none recorded, or free space).
