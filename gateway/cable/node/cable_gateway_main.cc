@@ -32,7 +32,6 @@
 
 #include <chrono>
 #include <condition_variable>
-#include <filesystem>
 
 #include "cable_messages.h"
 #include "hx/cable_gateway/cable_gateway.h"
@@ -63,7 +62,8 @@ class CableGatewayNode final : public hx::Component {
     gw::GatewayConfig gateway;
     gw::ControlMode mode;
     std::string config_file;
-    std::string trajectory_file;
+    /// --trajectory: the simulated hand's, loaded (and its errors said) in configure().
+    std::unique_ptr<gw::HandTrajectory> trajectory;
   };
   static void add_options(CLI::App& app, Options& o) {
     app.add_option("--config", o.config_file, "Gateway configuration (YAML)")->capture_default_str();
@@ -78,19 +78,18 @@ class CableGatewayNode final : public hx::Component {
   static Config configure(const Options& o, hx::NodeOptions& node) {
     Config c{gw::load_gateway_config(o.config_file),
              o.mode == "position_only" ? gw::ControlMode::position_only : gw::ControlMode::hybrid, o.config_file,
-             o.trajectory_file};
-    if (!c.trajectory_file.empty()) {
+             nullptr};
+    if (!o.trajectory_file.empty()) {
       if (c.gateway.driver_name != "sim")
-        throw hx::ConfigError("--trajectory " + c.trajectory_file + ": only the sim driver has a simulated hand (" +
+        throw hx::ConfigError("--trajectory " + o.trajectory_file + ": only the sim driver has a simulated hand (" +
                               o.config_file + " names driver '" + c.gateway.driver_name + "')");
-      const std::string dir = std::filesystem::path(c.trajectory_file).parent_path().string();
-      gw::load_hand_trajectory(hx::load_config(c.trajectory_file), dir.empty() ? "." : dir);  // errors now, named
+      c.trajectory = gw::load_hand_trajectory(hx::load_config(o.trajectory_file));
     }
     node.rate_hz = c.gateway.cycle_rate_hz;
     return c;
   }
 
-  CableGatewayNode(hx::NodeRuntime& node, const Config& config)
+  CableGatewayNode(hx::NodeRuntime& node, Config& config)
       : Component(node),
         gateway_(make_driver(config), config.gateway.safety),
         core_(hx::GatewayFigures::on(node, /*haptic_latency=*/true, /*stale_cycles=*/true)),
@@ -169,12 +168,9 @@ class CableGatewayNode final : public hx::Component {
     applied_counters_ = gateway_.safety_counters();  // what the next state's reading ran under
   }
 
-  static std::unique_ptr<gw::CableDriver> make_driver(const Config& config) {
-    if (!config.trajectory_file.empty()) {
-      const std::string dir = std::filesystem::path(config.trajectory_file).parent_path().string();
-      return std::make_unique<gw::SimCableDriver>(
-          config.gateway.platform, gw::load_hand_trajectory(hx::load_config(config.trajectory_file), dir.empty() ? "." : dir));
-    }
+  static std::unique_ptr<gw::CableDriver> make_driver(Config& config) {
+    if (config.trajectory)
+      return std::make_unique<gw::SimCableDriver>(config.gateway.platform, std::move(config.trajectory));
     std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.gateway.driver_name, config.gateway.platform);
     if (!driver)
       throw hx::ConfigError(config.config_file + ": unknown driver '" + config.gateway.driver_name + "' (known: sim)");

@@ -150,7 +150,7 @@ tension::EffectorPose pose_from(const hx::ConfigNode& node) {
 
 }  // namespace
 
-std::unique_ptr<HandTrajectory> load_hand_trajectory(const hx::ConfigNode& node, const std::string& base_dir) {
+std::unique_ptr<HandTrajectory> load_hand_trajectory(const hx::ConfigNode& node) {
   const std::string type = node.get<std::string>("type");
   if (type == "constant") {
     node.expect_only_keys({"type", "position_m", "grasp_radius_m"});
@@ -180,8 +180,7 @@ std::unique_ptr<HandTrajectory> load_hand_trajectory(const hx::ConfigNode& node,
   if (type == "bvh") {
     node.expect_only_keys({"type", "file", "joint", "first_frame", "metres_per_unit", "centre_m", "fit_half_extent_m",
                            "rotation_scale", "grasp_radius_m", "smoothing_frames"});
-    std::string file = node.get<std::string>("file");
-    if (!file.empty() && file[0] != '/') file = base_dir + "/" + file;
+    const std::string file = hx::resolve_relative_to(node.file(), node.get<std::string>("file"));
     BvhMapping mapping;
     mapping.joint_name = node.get_or<std::string>("joint", mapping.joint_name);
     mapping.first_frame = node.get_in_range_or<int>("first_frame", 0, 1 << 30, mapping.first_frame);

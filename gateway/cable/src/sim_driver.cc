@@ -65,8 +65,7 @@ ConfigureResult SimCableDriver::configure(const hx::ConfigNode& driver_config) {
     const SimParams params = load_sim_params(driver_config, platform_);
     if (!trajectory_) {
       const hx::ConfigNode hand = driver_config.child("hand");
-      const std::string base_dir = std::filesystem::path(driver_config.file()).parent_path().string();
-      trajectory_ = load_hand_trajectory(hand.child("trajectory"), base_dir.empty() ? "." : base_dir);
+      trajectory_ = load_hand_trajectory(hand.child("trajectory"));
     }
     return configure(params);
   } catch (const std::exception& e) {

@@ -67,10 +67,10 @@ TEST(HandTrajectoryTest, GraspThenMoveTranslatesAfterClosing) {  // p0 + move * 
 }
 
 TEST(HandTrajectoryTest, LoaderBuildsEachTypeAndNamesBadKeys) {  // config/cable/gateway.yaml trajectory section
-  auto constant = load_hand_trajectory(hx::parse_config("type: constant\nposition_m: [0.1, 0, 0]\n", "t.yaml"), ".");
+  auto constant = load_hand_trajectory(hx::parse_config("type: constant\nposition_m: [0.1, 0, 0]\n", "t.yaml"));
   EXPECT_NEAR(constant->sample(1.0).pose.position_m.x(), 0.1, 1e-12);
   auto sinusoid = load_hand_trajectory(
-      hx::parse_config("type: sinusoid\namplitude_m: [0, 0.05, 0]\nfrequency_hz: 1\n", "t.yaml"), ".");
+      hx::parse_config("type: sinusoid\namplitude_m: [0, 0.05, 0]\nfrequency_hz: 1\n", "t.yaml"));
   EXPECT_NEAR(sinusoid->sample(0.25).pose.position_m.y(), 0.05, 1e-12);
   auto grasp_move = load_hand_trajectory(
       hx::parse_config("type: grasp_closing\nposition_m: [0, 0, -0.05]\nclosed_radius_m: 0.04\nrate_mps: 0.05\n"
@@ -80,13 +80,13 @@ TEST(HandTrajectoryTest, LoaderBuildsEachTypeAndNamesBadKeys) {  // config/cable
   EXPECT_NEAR(grasp_move->sample(1.2).pose.position_m.x(), 0.02, 1e-12);
   EXPECT_NEAR(grasp_move->sample(1.2).pose.grasp_radius_m, 0.040, 1e-12);
   try {
-    load_hand_trajectory(hx::parse_config("type: spiral\n", "t.yaml"), ".");
+    load_hand_trajectory(hx::parse_config("type: spiral\n", "t.yaml"));
     FAIL();
   } catch (const hx::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("t.yaml:1"), std::string::npos) << e.what();
   }
   try {
-    load_hand_trajectory(hx::parse_config("type: bvh\nfile: /nonexistent.bvh\n", "t.yaml"), ".");
+    load_hand_trajectory(hx::parse_config("type: bvh\nfile: /nonexistent.bvh\n", "t.yaml"));
     FAIL();
   } catch (const hx::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("t.yaml:2"), std::string::npos) << e.what();

@@ -168,8 +168,8 @@ class BvhHandTrajectory final : public HandTrajectory {
 };
 
 /// Reads a `trajectory` section: {type: constant|sinusoid|bvh, ...}; see
-/// config/cable/gateway.yaml. Relative BVH paths are resolved against
-/// `base_dir`. Throws hx::ConfigError naming file:line.
-std::unique_ptr<HandTrajectory> load_hand_trajectory(const hx::ConfigNode& node, const std::string& base_dir);
+/// config/cable/gateway.yaml. A relative BVH path is the file's that holds
+/// the section (hx::resolve_relative_to). Throws hx::ConfigError naming file:line.
+std::unique_ptr<HandTrajectory> load_hand_trajectory(const hx::ConfigNode& node);
 
 }  // namespace hx::cable_gateway
