@@ -1,7 +1,7 @@
 # hx_core_util: configuration, logging, clocks, loops, statistics and stop
 # signals. No DDS: the pure algorithm libraries may link it.
 hx_add_library(hx_core_util
-  SOURCES src/config.cc src/histogram.cc src/loop.cc src/stop.cc src/logging.cc src/device.cc src/frames.cc
+  SOURCES src/config.cc src/histogram.cc src/loop.cc src/stop.cc src/logging.cc src/device.cc src/frames.cc src/metrics.cc
   DEPS yaml-cpp spdlog::spdlog Threads::Threads Eigen3::Eigen)
 
 # hx_core: the DDS runtime of every node (participant from config/dds, typed
@@ -14,6 +14,7 @@ target_compile_definitions(hx_core PRIVATE
 
 hx_add_test(config_test SOURCES test/config_test.cc DEPS hx_core_util)
 hx_add_test(loop_test SOURCES test/loop_test.cc DEPS hx_core_util)
+hx_add_test(metrics_test SOURCES test/metrics_test.cc DEPS hx_core_util)
 hx_add_test(frames_tree_test SOURCES test/frames_tree_test.cc DEPS hx_core_util)
 hx_add_test(participant_test SOURCES test/participant_test.cc DEPS hx_core)
 hx_add_test(component_test SOURCES test/component_test.cc DEPS hx_core)

@@ -136,7 +136,7 @@ NodeRuntime::NodeRuntime(const NodeOptions& options) : options_(options) {
   status_->window_start_ns = monotonic_ns();
   // Started again by hx launch's supervisor: how often (hx status shows it).
   if (const char* restarts = std::getenv("HX_RESTARTS"); restarts && std::atoi(restarts) > 0)
-    metric("restarts").store(std::atoi(restarts));
+    counter("restarts").set(static_cast<uint64_t>(std::atoi(restarts)));
   publish_status(static_cast<uint8_t>(NodeState::kStarting));
   status_thread_ = std::thread([this] { status_thread_main(); });
   spdlog::info("{} started on domain {} ({}), pid {}", options_.name, options_.domain_id,
@@ -172,11 +172,17 @@ DurationHistogram& NodeRuntime::histogram(const std::string& name) {
   return histograms_.back().second;
 }
 
-std::atomic<double>& NodeRuntime::metric(const std::string& name) {
+Counter& NodeRuntime::counter(const std::string& name) {
   std::lock_guard<std::mutex> lock(status_mutex_);
-  metrics_.emplace_back(std::piecewise_construct, std::forward_as_tuple(name), std::forward_as_tuple(0.0));
-  return metrics_.back().second;
+  return metrics_.counter(name);
 }
+
+Gauge& NodeRuntime::gauge(const std::string& name) {
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  return metrics_.gauge(name);
+}
+
+std::atomic<double>& NodeRuntime::metric(const std::string& name) { return gauge(name).value_; }
 
 void NodeRuntime::status_thread_main() {
   const int64_t start_ns = monotonic_ns();
@@ -243,7 +249,7 @@ void NodeRuntime::publish_status(uint8_t state) {
       s.histogram_before[i] = snap;
       ++i;
     }
-    for (auto& [name, value] : metrics_) add(name, value.load());
+    metrics_.for_each(add);
   }
   s.writer.write(out);
 }

@@ -22,6 +22,7 @@
 
 #include "hx/core/histogram.h"
 #include "hx/core/loop.h"
+#include "hx/core/metrics.h"
 #include "hx/core/participant.h"
 
 namespace hx {
@@ -77,7 +78,12 @@ class NodeRuntime {
 
   /// A histogram published as <name>_p50_us / <name>_p99_us. Create at start-up.
   DurationHistogram& histogram(const std::string& name);
-  /// A figure published under `name`. Create at start-up; set with store().
+  /// A count of events published under `name` (hx/core/metrics.h). Create at start-up.
+  Counter& counter(const std::string& name);
+  /// The latest value of a quantity published under `name`. Create at start-up.
+  Gauge& gauge(const std::string& name);
+  /// A gauge's atomic, set with store(): only for the nodes not yet on
+  /// counter() / gauge() (the two gateway mains); to be removed with them.
   std::atomic<double>& metric(const std::string& name);
 
  private:
@@ -93,7 +99,7 @@ class NodeRuntime {
   std::mutex status_mutex_;  // guards the fields below (never taken in loops)
   std::string last_error_;
   std::deque<std::pair<std::string, DurationHistogram>> histograms_;
-  std::deque<std::pair<std::string, std::atomic<double>>> metrics_;
+  MetricSet metrics_;
 
   struct StatusPublisher;
   std::unique_ptr<StatusPublisher> status_;
