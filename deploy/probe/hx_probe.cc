@@ -120,8 +120,7 @@ int run_filter_per_sample(hx::NodeRuntime& node, const ProbeOptions& o) {
   hx::Signal in, out;
   double filtered = 0.0;
   std::array<double, 8> filtered_values{};
-  uint64_t received = 0;
-  std::atomic<double>& received_metric = node.metric("received");
+  hx::Counter& received = node.counter("received");
   node.set_state(hx::NodeState::kRunning);
   while (!node.stop_requested()) {
     wakeup.wait_for(std::chrono::milliseconds(20));
@@ -133,9 +132,8 @@ int run_filter_per_sample(hx::NodeRuntime& node, const ProbeOptions& o) {
         out.values()[i] = filtered_values[i];
       }
       writer.write(out);
-      ++received;
+      received.increment();
     }
-    received_metric.store(static_cast<double>(received));
   }
   return 0;
 }
@@ -147,16 +145,14 @@ int run_filter(hx::NodeRuntime& node, const ProbeOptions& o) {
   hx::Writer<hx::SignalPubSubType> writer(p, o.out_topic, "control_slow", node.name());
   hx::Signal in, out;
   double filtered = 0.0;
-  uint64_t received = 0;
-  std::atomic<double>& received_metric = node.metric("received");
+  hx::Counter& received = node.counter("received");
   hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
   node.set_state(hx::NodeState::kRunning);
   while (loop.wait_next(node.stop_flag())) {
     while (reader.take_next(in)) {
       filtered += 0.05 * (in.value() - filtered);
-      ++received;
+      received.increment();
     }
-    received_metric.store(static_cast<double>(received));
     out.value(filtered);
     writer.write(out);
   }

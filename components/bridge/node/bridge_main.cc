@@ -174,13 +174,13 @@ class Bridge {
     p.name = node.name() + "_rx";
     participant_ = std::make_unique<hx::Participant>(p, &monitor_);
     own_prefix_ = hx::guid_to_string(participant_->dds().guid()).substr(0, 24);
-    clients_metric_ = &node.metric("clients");
-    channels_metric_ = &node.metric("channels");
-    subscriptions_metric_ = &node.metric("subscriptions");
-    sent_metric_ = &node.metric("sent");
-    dropped_metric_ = &node.metric("dropped");
-    published_metric_ = &node.metric("published");
-    rejected_metric_ = &node.metric("publish_rejected");
+    clients_metric_ = &node.gauge("clients");
+    channels_metric_ = &node.gauge("channels");
+    subscriptions_metric_ = &node.gauge("subscriptions");
+    sent_metric_ = &node.counter("sent");
+    dropped_metric_ = &node.counter("dropped");
+    published_metric_ = &node.counter("published");
+    rejected_metric_ = &node.counter("publish_rejected");
   }
 
   /// The node thread: discovery, samples, figures; until a stop is requested.
@@ -370,14 +370,14 @@ class Bridge {
         }
       }
     }
-    dropped_metric_->store(static_cast<double>(dropped + dropped_closed_.load()));
-    clients_metric_->store(static_cast<double>(clients));
-    subscriptions_metric_->store(static_cast<double>(subscriptions));
-    sent_metric_->store(static_cast<double>(sent_.load()));
-    published_metric_->store(static_cast<double>(published_.load()));
-    rejected_metric_->store(static_cast<double>(rejected_.load()));
+    dropped_metric_->set(dropped + dropped_closed_.load());
+    clients_metric_->set(static_cast<double>(clients));
+    subscriptions_metric_->set(static_cast<double>(subscriptions));
+    sent_metric_->set(sent_.load());
+    published_metric_->set(published_.load());
+    rejected_metric_->set(rejected_.load());
     std::lock_guard<std::mutex> lock(channels_mutex_);
-    channels_metric_->store(static_cast<double>(channels_.advertised().size()));
+    channels_metric_->set(static_cast<double>(channels_.advertised().size()));
   }
 
   // ---- WebSocket thread ----------------------------------------------------
@@ -646,13 +646,14 @@ class Bridge {
   uint64_t client_count_ = 0;
 
   std::atomic<uint64_t> sent_{0}, published_{0}, rejected_{0}, dropped_closed_{0};
-  std::atomic<double>* clients_metric_ = nullptr;
-  std::atomic<double>* channels_metric_ = nullptr;
-  std::atomic<double>* subscriptions_metric_ = nullptr;
-  std::atomic<double>* sent_metric_ = nullptr;
-  std::atomic<double>* dropped_metric_ = nullptr;
-  std::atomic<double>* published_metric_ = nullptr;
-  std::atomic<double>* rejected_metric_ = nullptr;
+  // ComponentStatus figures, copied each second (made in start_dds).
+  hx::Gauge* clients_metric_ = nullptr;
+  hx::Gauge* channels_metric_ = nullptr;
+  hx::Gauge* subscriptions_metric_ = nullptr;
+  hx::Counter* sent_metric_ = nullptr;
+  hx::Counter* dropped_metric_ = nullptr;
+  hx::Counter* published_metric_ = nullptr;
+  hx::Counter* rejected_metric_ = nullptr;
 };
 
 void schedule_flush(asio::steady_timer& timer, Bridge& bridge) {

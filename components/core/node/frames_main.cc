@@ -44,9 +44,9 @@ class FramesNode final : public hx::Component {
       : Component(node),
         out_(output(hx::topics::kFramesStatic)),
         check_(timer([this](int64_t now_ns) { check_readers(now_ns); })),
-        readers_metric_(node.metric("readers")) {
+        readers_metric_(node.gauge("readers")) {
     hx::to_message(config.tree, message_);
-    node.metric("transforms").store(static_cast<double>(config.tree.transforms().size()));
+    node.gauge("transforms").set(static_cast<double>(config.tree.transforms().size()));
     for (const hx::FrameLink& t : config.tree.transforms()) {
       const Eigen::Vector3d p = t.parent_from_child.translation();
       const Eigen::Vector3d rpy = hx::rpy_deg(t.parent_from_child.linear());
@@ -60,13 +60,13 @@ class FramesNode final : public hx::Component {
 
  private:
   void check_readers(int64_t now_ns) {
-    readers_metric_.store(out_.write_again_for_new_readers(message_), std::memory_order_relaxed);
+    readers_metric_.set(out_.write_again_for_new_readers(message_));
     check_.arm(now_ns + kReaderCheckNs);
   }
 
   hx::Output<hx::FrameTransformsPubSubType>& out_;
   hx::Timer& check_;
-  std::atomic<double>& readers_metric_;
+  hx::Gauge& readers_metric_;
   hx::FrameTransforms message_;
 };
 

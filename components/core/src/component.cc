@@ -91,8 +91,7 @@ class ComponentTimers {
         const int64_t t_now = monotonic_ns();
         if (t_now - w->last_feed_ns_.load(std::memory_order_acquire) < w->timeout_ns_) continue;  // fed meanwhile
         w->expired_.store(true, std::memory_order_release);
-        const uint64_t count = w->timeouts_.fetch_add(1, std::memory_order_relaxed) + 1;
-        w->metric_.store(static_cast<double>(count), std::memory_order_relaxed);
+        w->timeouts_.increment();
         w->on_timeout_(t_now);
       }
       lock.lock();
@@ -145,9 +144,9 @@ Timer& Component::timer(std::function<void(int64_t)> on_expiry, Strand* strand) 
 Watchdog& Component::watchdog(const std::string& name, int64_t timeout_ns, std::function<void(int64_t)> on_timeout,
                               Strand* strand) {
   if (!timers_) timers_ = std::make_unique<ComponentTimers>();
-  std::atomic<double>& metric = node_.metric(name + "_timeouts");
+  Counter& timeouts = node_.counter(name + "_timeouts");
   return timers_->add(std::unique_ptr<Watchdog>(
-      new Watchdog(*this, strand ? *strand : strand_, timeout_ns, std::move(on_timeout), metric)));
+      new Watchdog(*this, strand ? *strand : strand_, timeout_ns, std::move(on_timeout), timeouts)));
 }
 
 }  // namespace hx

@@ -37,11 +37,11 @@ class DemoEnvironmentNode final : public hx::Component {
         model_(model),
         data_(hx::demo_env::make_demo_environment_data(model_)),
         wrench_out_(output(hx::topics::kWrenchRequest)),
-        grasped_(node.metric("grasped")),
-        contact_(node.metric("wall_contact")),
-        object_x_(node.metric("object_x_m")),  // where the cylinder is (it follows the hand while grasped)
-        object_y_(node.metric("object_y_m")),
-        object_z_(node.metric("object_z_m")) {
+        grasped_(node.gauge("grasped")),
+        contact_(node.gauge("wall_contact")),
+        object_x_(node.gauge("object_x_m")),  // where the cylinder is (it follows the hand while grasped)
+        object_y_(node.gauge("object_y_m")),
+        object_z_(node.gauge("object_z_m")) {
     hx::InputOptions trigger;
     trigger.counts_as_cycle = true;
     input(hx::topics::kCableEffector, [this](const hx::EffectorState& e, const hx::Received&) { on_effector(e); },
@@ -72,18 +72,18 @@ class DemoEnvironmentNode final : public hx::Component {
     stop.integral_n_per_m_s(w.grasp_stop.integral_n_per_m_s);
     stop.force_limit_n(w.grasp_stop.force_limit_n);
     wrench_out_.write(out_, in.header().stamp_ns());
-    grasped_.store(w.grasped ? 1.0 : 0.0, std::memory_order_relaxed);
-    contact_.store(w.wall_contact ? 1.0 : 0.0, std::memory_order_relaxed);
+    grasped_.set(w.grasped ? 1.0 : 0.0);
+    contact_.set(w.wall_contact ? 1.0 : 0.0);
     const Eigen::Vector3d object = data_.world_from_object.translation();
-    object_x_.store(object.x(), std::memory_order_relaxed);
-    object_y_.store(object.y(), std::memory_order_relaxed);
-    object_z_.store(object.z(), std::memory_order_relaxed);
+    object_x_.set(object.x());
+    object_y_.set(object.y());
+    object_z_.set(object.z());
   }
 
   const hx::demo_env::DemoEnvironmentModel model_;
   hx::demo_env::DemoEnvironmentData data_;
   hx::Output<hx::WrenchRequestPubSubType>& wrench_out_;
-  std::atomic<double>&grasped_, &contact_, &object_x_, &object_y_, &object_z_;
+  hx::Gauge &grasped_, &contact_, &object_x_, &object_y_, &object_z_;
   hx::demo_env::EffectorState effector_;
   hx::WrenchRequest out_;
 };

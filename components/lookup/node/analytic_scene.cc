@@ -112,9 +112,9 @@ class AnalyticSceneNode final : public hx::Component {
         delay_timer_(timer([this](int64_t) { send_held(); })),
         info_out_(output(hx::topics::kSceneInfo)),
         query_time_(node.histogram("query")),
-        answered_metric_(node.metric("frames_answered")),
-        stale_metric_(node.metric("frames_for_other_tables")),
-        no_tables_metric_(node.metric("frames_without_tables")) {
+        answered_metric_(node.counter("frames_answered")),
+        stale_metric_(node.counter("frames_for_other_tables")),
+        no_tables_metric_(node.counter("frames_without_tables")) {
     spdlog::info("analytic scene '{}': {} boxes, {} half-spaces, {} materials", scene_.name, scene_.world.boxes.size(),
                  scene_.world.half_spaces.size(), scene_.materials.size());
     hx::SceneInfo info;
@@ -143,11 +143,11 @@ class AnalyticSceneNode final : public hx::Component {
   void on_frames(const hx::CurveFrames& frames, const hx::Received& received) {
     send_held();
     if (!tables_) {
-      no_tables_metric_.store(static_cast<double>(++without_tables_), std::memory_order_relaxed);
+      no_tables_metric_.increment();
       return;  // nothing to cast yet
     }
     if (frames.model_version() != tables_->version) {
-      stale_metric_.store(static_cast<double>(++other_tables_), std::memory_order_relaxed);
+      stale_metric_.increment();
       return;
     }
     const int64_t start = hx::monotonic_ns();
@@ -185,7 +185,7 @@ class AnalyticSceneNode final : public hx::Component {
       return;
     }
     hits_out_.write(out_);
-    answered_metric_.store(static_cast<double>(++answered_), std::memory_order_relaxed);
+    answered_metric_.increment();
   }
 
   void send_held() {
@@ -193,7 +193,7 @@ class AnalyticSceneNode final : public hx::Component {
     held_ = false;
     delay_timer_.cancel();
     hits_out_.write(out_);
-    answered_metric_.store(static_cast<double>(++answered_), std::memory_order_relaxed);
+    answered_metric_.increment();
   }
 
   const lookup::AnalyticScene scene_;
@@ -203,14 +203,13 @@ class AnalyticSceneNode final : public hx::Component {
   hx::Timer& delay_timer_;
   hx::Output<hx::SceneInfoPubSubType>& info_out_;
   hx::DurationHistogram& query_time_;
-  std::atomic<double>& answered_metric_;
-  std::atomic<double>& stale_metric_;
-  std::atomic<double>& no_tables_metric_;
+  hx::Counter& answered_metric_;
+  hx::Counter& stale_metric_;
+  hx::Counter& no_tables_metric_;
   std::optional<lookup::LookupTables> tables_;
   hx::CurveHits out_;
   lookup::CurveFrames world_from_curve_;
   lookup::CurveHits hits_;
-  uint64_t answered_ = 0, other_tables_ = 0, without_tables_ = 0;
   bool held_ = false;
 };
 

@@ -179,14 +179,14 @@ class LookupService final : public hx::Component {
                      static_cast<int>(std::lround(config.service.rest_window_s * config.service.command_rate_hz))),
         latency_(node.histogram("latency")),
         pose_age_(node.histogram("pose_age")),
-        hits_rate_metric_(node.metric("curve_hits_per_s")),
-        finger_hits_metric_(node.metric("finger_hits_per_s")),
-        engaged_metric_(node.metric("engaged_fingers")),
-        unanswered_metric_(node.metric("unanswered_frames")),
-        pose_metric_(node.metric("pose_from_platform")),
-        pose_rejected_metric_(node.metric("pose_rejected")),
-        pose_averaged_metric_(node.metric("pose_averaged")),
-        pose_restarts_metric_(node.metric("pose_rest_restarts")),
+        hits_rate_metric_(node.gauge("curve_hits_per_s")),
+        finger_hits_metric_(node.gauge("finger_hits_per_s")),
+        engaged_metric_(node.gauge("engaged_fingers")),
+        unanswered_metric_(node.counter("unanswered_frames")),
+        pose_metric_(node.gauge("pose_from_platform")),
+        pose_rejected_metric_(node.counter("pose_rejected")),
+        pose_averaged_metric_(node.gauge("pose_averaged")),
+        pose_restarts_metric_(node.counter("pose_rest_restarts")),
         data_(model_) {
     spdlog::info("lookup service: mode {}, hand {} ({}), config {}",
                  config_.lookup.inverse.mode == lookup::GoalMode::intersection ? "intersection" : "god_object",
@@ -247,13 +247,13 @@ class LookupService final : public hx::Component {
     if (!effector_in_->take_newest(effector_) || effector_.status() != hx::KINEMATICS_OK) return;
     const Eigen::Isometry3d measured = hx::to_isometry(effector_.platform_from_effector());
     if (!measured.matrix().allFinite()) {
-      pose_rejected_metric_.store(static_cast<double>(++pose_rejected_), std::memory_order_relaxed);
+      pose_rejected_metric_.increment();
       return;
     }
     // At rest, the mean of the estimates since it came to rest (their counts flip).
     Eigen::Isometry3d platform_from_effector = rest_filter_.filter(measured);
-    pose_averaged_metric_.store(static_cast<double>(rest_filter_.averaged()), std::memory_order_relaxed);
-    pose_restarts_metric_.store(static_cast<double>(rest_filter_.restarts()), std::memory_order_relaxed);
+    pose_averaged_metric_.set(rest_filter_.averaged());
+    pose_restarts_metric_.set(rest_filter_.restarts());
     prediction_s_ = 0.0;
     if (config_.pose_prediction_s > 0.0) {
       // From the estimate's stamp to when the command is in effect; both
@@ -268,7 +268,7 @@ class LookupService final : public hx::Component {
     const Eigen::Isometry3d world_from_palm =
         platform_frames_->world_from_platform * platform_from_effector * platform_frames_->effector_from_palm;
     if (!world_from_palm.matrix().allFinite()) {  // a non-finite pose or velocity: not a place for the hand
-      pose_rejected_metric_.store(static_cast<double>(++pose_rejected_), std::memory_order_relaxed);
+      pose_rejected_metric_.increment();
       return;
     }
     world_from_palm_topic_ = world_from_palm;
@@ -285,7 +285,7 @@ class LookupService final : public hx::Component {
     tables_out_.write_again_for_new_readers(tables_message_);
     if (!config_.every_state && !schedule_.due(received.receive_ns)) return;
     take_pose(received.receive_ns, state.header().stamp_ns());
-    pose_metric_.store(pose_from_platform_ ? 1.0 : 0.0, std::memory_order_relaxed);
+    pose_metric_.set(pose_from_platform_ ? 1.0 : 0.0);
     for (int f = 0; f < kFingers; ++f) {
       const auto fs = static_cast<std::size_t>(f);
       glove_.bend[fs] = state.fingers()[fs].bend();
@@ -353,11 +353,11 @@ class LookupService final : public hx::Component {
     latency_.record(command_.header().stamp_ns() - answered->stamp_ns);
     if (answered->effector_stamp_ns != 0) pose_age_.record(command_.header().stamp_ns() - answered->effector_stamp_ns);
     window_finger_hits_ += static_cast<uint64_t>(engaged);
-    engaged_metric_.store(engaged, std::memory_order_relaxed);
+    engaged_metric_.set(engaged);
     const int64_t window_ns = received.receive_ns - window_start_ns_;
     if (window_ns >= 1'000'000'000) {
-      hits_rate_metric_.store(window_hits_ * 1e9 / static_cast<double>(window_ns), std::memory_order_relaxed);
-      finger_hits_metric_.store(window_finger_hits_ * 1e9 / static_cast<double>(window_ns), std::memory_order_relaxed);
+      hits_rate_metric_.set(window_hits_ * 1e9 / static_cast<double>(window_ns));
+      finger_hits_metric_.set(window_finger_hits_ * 1e9 / static_cast<double>(window_ns));
       window_hits_ = window_finger_hits_ = 0;
       window_start_ns_ = received.receive_ns;
     }
@@ -374,8 +374,8 @@ class LookupService final : public hx::Component {
       out.enabled(false);
     }
     publish_command(*frame);
-    unanswered_metric_.store(static_cast<double>(++unanswered_), std::memory_order_relaxed);
-    engaged_metric_.store(0.0, std::memory_order_relaxed);
+    unanswered_metric_.increment();
+    engaged_metric_.set(0.0);
   }
 
   void publish_command(const PublishedFrame& frame) {
@@ -403,14 +403,14 @@ class LookupService final : public hx::Component {
   std::optional<PlatformFrames> platform_frames_;  // hx/frames/static
   hx::DurationHistogram& latency_;
   hx::DurationHistogram& pose_age_;
-  std::atomic<double>& hits_rate_metric_;
-  std::atomic<double>& finger_hits_metric_;
-  std::atomic<double>& engaged_metric_;
-  std::atomic<double>& unanswered_metric_;
-  std::atomic<double>& pose_metric_;
-  std::atomic<double>& pose_rejected_metric_;
-  std::atomic<double>& pose_averaged_metric_;
-  std::atomic<double>& pose_restarts_metric_;
+  hx::Gauge& hits_rate_metric_;
+  hx::Gauge& finger_hits_metric_;
+  hx::Gauge& engaged_metric_;
+  hx::Counter& unanswered_metric_;
+  hx::Gauge& pose_metric_;
+  hx::Counter& pose_rejected_metric_;
+  hx::Gauge& pose_averaged_metric_;
+  hx::Counter& pose_restarts_metric_;
   lookup::LookupTables tables_;
   hx::LookupTables tables_message_;
   hand::HandData data_;
@@ -419,7 +419,6 @@ class LookupService final : public hx::Component {
   uint64_t effector_seq_ = 0;
   int64_t effector_stamp_ns_ = 0;
   double prediction_s_ = 0.0;
-  uint64_t pose_rejected_ = 0;
   Eigen::Isometry3d world_from_palm_topic_ = Eigen::Isometry3d::Identity();
   lookup::FrameHistory history_;
   lookup::CurveHits hits_;
@@ -428,7 +427,7 @@ class LookupService final : public hx::Component {
   lookup::MaterialTable unused_materials_;  // stiffness comes from the scene (CurveHit.stiffness)
   hx::CurveFrames frames_;
   hx::GloveCommand command_;
-  uint64_t unanswered_ = 0, window_hits_ = 0, window_finger_hits_ = 0;
+  uint64_t window_hits_ = 0, window_finger_hits_ = 0;
   int64_t window_start_ns_ = 0;
 };
 

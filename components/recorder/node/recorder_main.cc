@@ -131,7 +131,16 @@ struct TopicReader {
 class Recorder {
  public:
   Recorder(hx::NodeRuntime& node, const RecorderOptions& options, RecordingSession& session)
-      : node_(node), options_(options), session_(session) {
+      : node_(node),
+        options_(options),
+        session_(session),
+        messages_(node.counter("messages")),
+        mbytes_(node.gauge("mbytes")),
+        topics_(node.gauge("topics")),
+        channels_(node.gauge("channels")),
+        dropped_(node.counter("dropped")),
+        seq_missing_(node.counter("seq_missing")),
+        in_file_(node.gauge("in_file")) {
     hx::ParticipantOptions p;
     p.domain_id = node.options().domain_id;
     p.profiles_file = node.options().profiles_file;
@@ -142,13 +151,6 @@ class Recorder {
     // discovery event (the node runtime's participant has none).
     participant_ = std::make_unique<hx::Participant>(p, &monitor_);
     own_prefix_ = prefix_of(participant_->dds().guid());
-    messages_ = &node.metric("messages");
-    mbytes_ = &node.metric("mbytes");
-    topics_ = &node.metric("topics");
-    channels_ = &node.metric("channels");
-    dropped_ = &node.metric("dropped");
-    seq_missing_ = &node.metric("seq_missing");
-    in_file_ = &node.metric("in_file");
   }
 
   ~Recorder() {
@@ -330,15 +332,15 @@ class Recorder {
 
   void publish_metrics() {
     const auto& s = session_.statistics();
-    messages_->store(static_cast<double>(s.messages));
-    mbytes_->store(static_cast<double>(s.file_bytes) * 1e-6);
-    topics_->store(s.topics);
-    channels_->store(s.channels);
-    dropped_->store(static_cast<double>(dropped()));
+    messages_.set(s.messages);
+    mbytes_.set(static_cast<double>(s.file_bytes) * 1e-6);
+    topics_.set(s.topics);
+    channels_.set(s.channels);
+    dropped_.set(dropped());
     uint64_t missing = 0;
     for (const auto& w : session_.writers()) missing += w.seq.missing;
-    seq_missing_->store(static_cast<double>(missing));
-    in_file_->store(static_cast<double>(s.messages_in_file));
+    seq_missing_.set(missing);
+    in_file_.set(static_cast<double>(s.messages_in_file));
   }
 
   void print_progress(bool final_line) {
@@ -365,13 +367,13 @@ class Recorder {
   std::set<std::string> failed_topics_;
   hx::RawSample sample_;
   dds::SampleInfo info_;
-  std::atomic<double>* messages_;
-  std::atomic<double>* mbytes_;
-  std::atomic<double>* topics_;
-  std::atomic<double>* channels_;
-  std::atomic<double>* dropped_;
-  std::atomic<double>* seq_missing_;
-  std::atomic<double>* in_file_;
+  hx::Counter& messages_;
+  hx::Gauge& mbytes_;
+  hx::Gauge& topics_;
+  hx::Gauge& channels_;
+  hx::Counter& dropped_;
+  hx::Counter& seq_missing_;
+  hx::Gauge& in_file_;
   int64_t file_started_ns_ = hx::monotonic_ns();
 };
 

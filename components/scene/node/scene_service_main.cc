@@ -189,11 +189,11 @@ class SceneService final : public hx::Component {
         curve_latency_(node.histogram("curve_query")),
         proxy_latency_(node.histogram("finger_proxies")),
         haptic_latency_(node.histogram("haptics")),
-        answered_metric_(node.metric("frames_answered")),
-        without_frames_metric_(node.metric("effector_without_frames")),
+        answered_metric_(node.counter("frames_answered")),
+        without_frames_metric_(node.counter("effector_without_frames")),
         workspace_(256) {
-    node.metric("load_s").store(config.load_seconds);
-    node.metric("triangles").store(static_cast<double>(model_->triangle_count()));
+    node.gauge("load_s").set(config.load_seconds);
+    node.gauge("triangles").set(static_cast<double>(model_->triangle_count()));
     spdlog::info("scene '{}' ready in {:.2f} s: {} triangles, {} colliders ({} near the workspace for contact)",
                  model_->name, config.load_seconds, model_->triangle_count(), model_->colliders.size(),
                  contact_scene_->modelled_collider_count());
@@ -266,7 +266,7 @@ class SceneService final : public hx::Component {
     hits_.frame_stamp_ns(frames.header().stamp_ns());
     hits_.query_ns(query_ns);
     hits_out_.write(hits_);
-    answered_metric_.store(static_cast<double>(++frames_answered_), std::memory_order_relaxed);
+    answered_metric_.increment();
   }
 
   // ---- the platform strand
@@ -290,7 +290,7 @@ class SceneService final : public hx::Component {
   void on_effector(const hx::EffectorState& effector, const hx::Received& received) {
     if (effector.status() != hx::KINEMATICS_OK) return;
     if (!world_from_platform_) {
-      without_frames_metric_.store(static_cast<double>(++without_frames_), std::memory_order_relaxed);
+      without_frames_metric_.increment();
       return;  // no world_from_platform yet: nothing to place the effector in the scene with
     }
     const int64_t start = hx::monotonic_ns();
@@ -336,8 +336,8 @@ class SceneService final : public hx::Component {
   hx::DurationHistogram& curve_latency_;
   hx::DurationHistogram& proxy_latency_;
   hx::DurationHistogram& haptic_latency_;
-  std::atomic<double>& answered_metric_;
-  std::atomic<double>& without_frames_metric_;
+  hx::Counter& answered_metric_;
+  hx::Counter& without_frames_metric_;
   // The glove strand's.
   CurveSet curves_;
   hx::scene::CurveQueryWorkspace workspace_;
@@ -346,7 +346,6 @@ class SceneService final : public hx::Component {
   std::array<hx::scene::CurveView, kFingerCount> views_{};
   std::array<hx::scene::CurveHit, kFingerCount> results_{};
   hx::CurveHits hits_;
-  uint64_t frames_answered_ = 0;
   // The platform strand's.
   hx::scene::ContactWorkspace effector_workspace_;
   hx::scene::GodObject god_object_;
@@ -356,7 +355,6 @@ class SceneService final : public hx::Component {
   hx::EffectorContact contact_sample_;
   int64_t last_contact_ns_ = 0;
   std::optional<Eigen::Isometry3d> world_from_platform_;  // hx/frames/static
-  uint64_t without_frames_ = 0;
 };
 
 }  // namespace

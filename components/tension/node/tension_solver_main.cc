@@ -101,12 +101,12 @@ class TensionSolver final : public hx::Component {
         })),
         work_(node.histogram("cycle_work")),
         wrench_wait_(node.histogram("wrench_wait")),
-        fk_failures_(node.metric("fk_failures")),
-        infeasible_(node.metric("infeasible")),
-        residual_(node.metric("fk_residual_um")),
-        remote_stops_(node.metric("grasp_stop_remote_cycles")),
-        rejected_(node.metric("wrench_requests_rejected")),
-        stale_(node.metric("wrench_stale")) {
+        fk_failures_(node.counter("fk_failures")),
+        infeasible_(node.counter("infeasible")),
+        residual_(node.gauge("fk_residual_um")),
+        remote_stops_(node.counter("grasp_stop_remote_cycles")),
+        rejected_(node.counter("wrench_requests_rejected")),
+        stale_(node.counter("wrench_stale")) {
     hx::InputOptions trigger;
     trigger.counts_as_cycle = true;
     input(hx::topics::kCableState, [this](const hx::CableState& s, const hx::Received& r) { on_state(s, r); }, trigger);
@@ -123,13 +123,13 @@ class TensionSolver final : public hx::Component {
     if (pending_.waiting) {  // a budget longer than the gateway's period: the older state is not answered
       pending_.waiting = false;
       budget_.cancel();
-      stale_.store(static_cast<double>(++stale_answers_), std::memory_order_relaxed);
+      stale_.increment();
     }
     ht::StringArray lengths;
     for (int i = 0; i < ht::kStringCount; ++i) lengths[i] = state.length_m()[i];
     const ht::EffectorEstimate& e = ht::estimate_effector(model_, data_, lengths, state.header().stamp_ns());
-    fk_failures_.store(static_cast<double>(data_.kinematics_failures), std::memory_order_relaxed);
-    residual_.store(e.rms_residual_m * 1e6, std::memory_order_relaxed);
+    fk_failures_.set(data_.kinematics_failures);
+    residual_.set(e.rms_residual_m * 1e6);
     if (!e.valid) return;  // no pose yet: nothing to command (the gateway holds Tmin)
     pending_ = Pending{true, state.header().seq(), state.header().stamp_ns(), effector_out_.last_seq() + 1,
                        received.receive_ns};
@@ -152,7 +152,7 @@ class TensionSolver final : public hx::Component {
   void on_wrench(const hx::WrenchRequest& message, const hx::Received& received) {
     ht::from_message(message, received_request_);
     if (!ht::check_wrench_request(received_request_, model_.request_limits, request_).accepted) {
-      rejected_.store(static_cast<double>(++requests_rejected_), std::memory_order_relaxed);
+      rejected_.increment();
       return;
     }
     wrench_watchdog_.feed(received.receive_ns);
@@ -169,7 +169,7 @@ class TensionSolver final : public hx::Component {
     pending_.waiting = false;
     budget_.cancel();
     const int64_t start = hx::monotonic_ns();
-    if (!fresh && environment_live_) stale_.store(static_cast<double>(++stale_answers_), std::memory_order_relaxed);
+    if (!fresh && environment_live_) stale_.increment();
     const ht::TensionAnswer a = ht::solve_tensions(model_, data_, request_);
     for (int i = 0; i < ht::kStringCount; ++i) {
       command_.tension_n()[i] = a.tension_n[i];
@@ -194,8 +194,8 @@ class TensionSolver final : public hx::Component {
     command_.wrench_scale(a.distribution.wrench_scale);
     command_out_.write(command_);
     work_.record(hx::monotonic_ns() - start);
-    infeasible_.store(static_cast<double>(data_.infeasible), std::memory_order_relaxed);
-    remote_stops_.store(static_cast<double>(data_.remote_grasp_stops), std::memory_order_relaxed);
+    infeasible_.set(data_.infeasible);
+    remote_stops_.set(data_.remote_grasp_stops);
   }
 
   /// The state waiting for its wrench.
@@ -217,16 +217,16 @@ class TensionSolver final : public hx::Component {
   hx::Watchdog& wrench_watchdog_;
   hx::DurationHistogram& work_;
   hx::DurationHistogram& wrench_wait_;
-  std::atomic<double>& fk_failures_;
-  std::atomic<double>& infeasible_;
-  std::atomic<double>& residual_;
-  std::atomic<double>& remote_stops_;
-  std::atomic<double>& rejected_;
-  std::atomic<double>& stale_;
+  hx::Counter& fk_failures_;
+  hx::Counter& infeasible_;
+  hx::Gauge& residual_;
+  hx::Counter& remote_stops_;
+  hx::Counter& rejected_;
+  hx::Counter& stale_;
   bool environment_live_ = false;
   Pending pending_;
   ht::WrenchRequest received_request_, request_;
-  uint64_t request_seq_ = 0, requests_rejected_ = 0, stale_answers_ = 0;
+  uint64_t request_seq_ = 0;
   hx::EffectorState effector_;
   hx::CableCommand command_;
 };

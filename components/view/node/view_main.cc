@@ -98,11 +98,11 @@ class ViewNode final : public hx::Component {
         live_out_(output(hx::topics::kViewLive)),
         transforms_out_(output(hx::topics::kViewTransforms)),
         check_(timer([this](int64_t now_ns) { check_readers(now_ns); })),
-        readers_metric_(node.metric("scene_readers")),
-        live_metric_(node.metric("live_updates")) {
-    node.metric("scene_triangles").store(static_cast<double>(config.scene.triangles_in));
-    node.metric("display_triangles").store(static_cast<double>(config.scene.triangles_out));
-    node.metric("display_relative_cell").store(config.scene.relative_cell);
+        readers_metric_(node.gauge("scene_readers")),
+        live_metric_(node.counter("live_updates")) {
+    node.gauge("scene_triangles").set(static_cast<double>(config.scene.triangles_in));
+    node.gauge("display_triangles").set(static_cast<double>(config.scene.triangles_out));
+    node.gauge("display_relative_cell").set(config.scene.relative_cell);
     scene_message_ = view::scene_update(config.scene, config.materials, hx::realtime_ns());
     scene_out_.write(scene_message_);
     hx::InputOptions passive;
@@ -133,7 +133,7 @@ class ViewNode final : public hx::Component {
                                                    : std::nullopt,
                                          effector_from_palm_, now);
     transforms_out_.write(transforms_);
-    live_metric_.store(static_cast<double>(live_out_.last_seq()), std::memory_order_relaxed);
+    live_metric_.set(live_out_.last_seq());
   }
 
  private:
@@ -187,7 +187,7 @@ class ViewNode final : public hx::Component {
   }
 
   void check_readers(int64_t now_ns) {
-    readers_metric_.store(scene_out_.write_again_for_new_readers(scene_message_), std::memory_order_relaxed);
+    readers_metric_.set(scene_out_.write_again_for_new_readers(scene_message_));
     check_.arm(now_ns + kReaderCheckNs);
   }
 
@@ -196,8 +196,8 @@ class ViewNode final : public hx::Component {
   hx::Output<foxglove::SceneUpdatePubSubType>& live_out_;
   hx::Output<foxglove::FrameTransformsPubSubType>& transforms_out_;
   hx::Timer& check_;
-  std::atomic<double>& readers_metric_;
-  std::atomic<double>& live_metric_;
+  hx::Gauge& readers_metric_;
+  hx::Counter& live_metric_;
   hx::Input<hx::EffectorStatePubSubType>* effector_in_ = nullptr;
   hx::Input<hx::CableStatePubSubType>* cable_in_ = nullptr;
   hx::Input<hx::CurveFramesPubSubType>* curve_frames_in_ = nullptr;

@@ -117,23 +117,22 @@ class Watchdog {
   /// An input arrived at `now_ns` (an atomic store; re-arms after an expiry).
   void feed(int64_t now_ns);
   bool expired() const { return expired_.load(std::memory_order_relaxed); }
-  uint64_t timeouts() const { return timeouts_.load(std::memory_order_relaxed); }
+  uint64_t timeouts() const { return timeouts_.value(); }
   int64_t timeout_ns() const { return timeout_ns_; }
 
  private:
   friend class Component;
   friend class ComponentTimers;
   Watchdog(Component& owner, Strand& strand, int64_t timeout_ns, std::function<void(int64_t)> on_timeout,
-           std::atomic<double>& metric)
-      : owner_(owner), strand_(strand), timeout_ns_(timeout_ns), on_timeout_(std::move(on_timeout)), metric_(metric) {}
+           Counter& timeouts)
+      : owner_(owner), strand_(strand), timeout_ns_(timeout_ns), on_timeout_(std::move(on_timeout)), timeouts_(timeouts) {}
   Component& owner_;
   Strand& strand_;
   int64_t timeout_ns_;
   std::function<void(int64_t)> on_timeout_;
-  std::atomic<double>& metric_;
+  Counter& timeouts_;  // published as <name>_timeouts
   std::atomic<int64_t> last_feed_ns_{0};  // 0: never fed (not armed)
   std::atomic<bool> expired_{false};
-  std::atomic<uint64_t> timeouts_{0};
   bool armed_ = false;  // fed at least once (touched by feeders only: one strand)
 };
 
