@@ -2,17 +2,19 @@
 # signals. No DDS: the pure algorithm libraries may link it.
 hx_add_library(hx_core_util
   SOURCES src/config.cc src/histogram.cc src/loop.cc src/stop.cc src/logging.cc src/device.cc src/frames.cc src/metrics.cc
+      src/config_path.cc
   DEPS yaml-cpp spdlog::spdlog Threads::Threads Eigen3::Eigen)
+# The one build-time path of the tree: its config/ (hx/core/config_path.h).
+target_compile_definitions(hx_core_util PRIVATE HX_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # hx_core: the DDS runtime of every node (participant from config/dds, typed
 # and raw endpoints, ComponentStatus at 1 Hz, CLI options).
 hx_add_library(hx_core
   SOURCES src/participant.cc src/raw.cc src/node.cc src/topics.cc src/component.cc src/security.cc
   DEPS hx_core_util hx_idl fastrtps fastcdr tinyxml2::tinyxml2 CLI11::CLI11 Eigen3::Eigen OpenSSL::Crypto)
-target_compile_definitions(hx_core PRIVATE
-  HX_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml")
 
 hx_add_test(config_test SOURCES test/config_test.cc DEPS hx_core_util)
+hx_add_test(config_path_test SOURCES test/config_path_test.cc DEPS hx_core_util)
 hx_add_test(loop_test SOURCES test/loop_test.cc DEPS hx_core_util)
 hx_add_test(metrics_test SOURCES test/metrics_test.cc DEPS hx_core_util)
 hx_add_test(frames_tree_test SOURCES test/frames_tree_test.cc DEPS hx_core_util)
@@ -23,5 +25,4 @@ hx_add_test(security_roles_test SOURCES test/security_roles_test.cc DEPS hx_core
 # hx_frames: the one owner of the lab's static transforms (hx/frames/static).
 add_executable(hx_frames node/frames_main.cc)
 target_link_libraries(hx_frames PRIVATE hx_core)
-target_compile_definitions(hx_frames PRIVATE HX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hx_warnings(hx_frames)

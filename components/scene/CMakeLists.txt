@@ -26,5 +26,4 @@ endif()
 # The service node (DDS).
 add_executable(hx_scene_service node/scene_service_main.cc)
 target_link_libraries(hx_scene_service PRIVATE hx_scene hx_core)
-target_compile_definitions(hx_scene_service PRIVATE HX_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 hx_warnings(hx_scene_service)

@@ -51,5 +51,4 @@ target_include_directories(hx_tension_messages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 hx_warnings(hx_tension_messages)
 add_executable(hx_tension_solver node/tension_solver_main.cc)
 target_link_libraries(hx_tension_solver PRIVATE hx_tension_messages hx_core)
-target_compile_definitions(hx_tension_solver PRIVATE HX_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 hx_warnings(hx_tension_solver)

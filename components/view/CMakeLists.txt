@@ -11,5 +11,4 @@ endif()
 
 add_executable(hx_view node/view_main.cc)
 target_link_libraries(hx_view PRIVATE hx_view_core hx_core)
-target_compile_definitions(hx_view PRIVATE HX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hx_warnings(hx_view)

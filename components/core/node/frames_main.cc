@@ -17,6 +17,7 @@
 #include <string>
 
 #include "hx/core/component.h"
+#include "hx/core/config_path.h"
 #include "hx/core/frame_messages.h"
 
 namespace {
@@ -26,7 +27,7 @@ constexpr int64_t kReaderCheckNs = 200'000'000;
 class FramesNode final : public hx::Component {
  public:
   struct Options {
-    std::string config_path = std::string(HX_SOURCE_DIR) + "/config/frames.yaml";
+    std::string config_path = hx::default_config_path("frames.yaml");
   };
   struct Config {
     hx::FrameTree tree;

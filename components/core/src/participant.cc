@@ -12,11 +12,8 @@
 #include <memory>
 #include <mutex>
 
+#include "hx/core/config_path.h"
 #include "hx/core/security.h"
-
-#ifndef HX_DEFAULT_PROFILES_FILE
-#define HX_DEFAULT_PROFILES_FILE "config/dds/hx_profiles.xml"
-#endif
 
 namespace hx {
 
@@ -64,7 +61,7 @@ void load_profiles_once(const std::string& file) {
 
 std::string default_profiles_file() {
   if (const char* env = std::getenv("HX_DDS_PROFILES"); env && *env) return env;
-  return HX_DEFAULT_PROFILES_FILE;
+  return default_config_path("dds/hx_profiles.xml");
 }
 
 std::vector<std::string> participant_profiles_in(const std::string& file) {

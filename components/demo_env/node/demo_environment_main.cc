@@ -10,19 +10,16 @@
 #include <spdlog/spdlog.h>
 
 #include "hx/core/component.h"
+#include "hx/core/config_path.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/demo_env/demo_environment.h"
-
-#ifndef HX_CONFIG_DIR
-#define HX_CONFIG_DIR "config"
-#endif
 
 namespace {
 
 class DemoEnvironmentNode final : public hx::Component {
  public:
   struct Options {
-    std::string config_file = std::string(HX_CONFIG_DIR) + "/cable/demo_env.yaml";
+    std::string config_file = hx::default_config_path("cable/demo_env.yaml");
   };
   using Config = hx::demo_env::DemoEnvironmentModel;
   static void add_options(CLI::App& app, Options& o) {

@@ -31,6 +31,7 @@
 #include <string>
 
 #include "hx/core/component.h"
+#include "hx/core/config_path.h"
 #include "hx/lookup/analytic_world.h"
 #include "hx/hand/curve_hit_messages.h"
 #include "lookup_messages.h"
@@ -74,7 +75,7 @@ void fill_info(const lookup::AnalyticScene& scene, const std::string& path, doub
 class AnalyticSceneNode final : public hx::Component {
  public:
   struct Options {
-    std::string scene_path = std::string(HX_SOURCE_DIR) + "/config/scenes/analytic_book.yaml";
+    std::string scene_path = hx::default_config_path("scenes/analytic_book.yaml");
     double contact_margin_m = 0.0;
     double answer_delay_ms = 0.0;
   };

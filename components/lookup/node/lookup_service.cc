@@ -57,6 +57,7 @@
 #include <string>
 
 #include "hx/core/component.h"
+#include "hx/core/config_path.h"
 #include "hx/core/frame_messages.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/hand/forward_kinematics.h"
@@ -125,7 +126,7 @@ ServiceConfig load_service_config(const std::string& path) {
 class LookupService final : public hx::Component {
  public:
   struct Options {
-    std::string config_path = std::string(HX_SOURCE_DIR) + "/config/glove/lookup.yaml";
+    std::string config_path = hx::default_config_path("glove/lookup.yaml");
     std::string mode;
     bool every_state = false;
     double answer_timeout_ms = 0.0;  // 0: the config's

@@ -30,16 +30,13 @@
 #include <vector>
 
 #include "hx/core/component.h"
+#include "hx/core/config_path.h"
 #include "hx/core/frame_messages.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/scene/contact.h"
 #include "hx/scene/curve_query.h"
 #include "hx/scene/scene_model.h"
 #include "hx/hand/curve_hit_messages.h"
-
-#ifndef HX_CONFIG_DIR
-#define HX_CONFIG_DIR "config"
-#endif
 
 namespace {
 
@@ -135,7 +132,7 @@ void publish_scene_info(hx::NodeRuntime&, hx::Writer<hx::SceneInfoPubSubType>& w
 class SceneService final : public hx::Component {
  public:
   struct Options {
-    std::string config_file = std::string(HX_CONFIG_DIR) + "/scenes/service.yaml";
+    std::string config_file = hx::default_config_path("scenes/service.yaml");
     std::string scene_override;
   };
   struct Config {

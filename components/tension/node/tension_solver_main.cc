@@ -20,13 +20,10 @@
 #include <spdlog/spdlog.h>
 
 #include "hx/core/component.h"
+#include "hx/core/config_path.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/tension/platform_solver.h"
 #include "tension_messages.h"
-
-#ifndef HX_CONFIG_DIR
-#define HX_CONFIG_DIR "config"
-#endif
 
 namespace {
 
@@ -46,7 +43,7 @@ uint8_t to_idl(ht::ForwardKinematicsStatus s) {
 class TensionSolver final : public hx::Component {
  public:
   struct Options {
-    std::string platform_file = std::string(HX_CONFIG_DIR) + "/cable/platform.yaml";
+    std::string platform_file = hx::default_config_path("cable/platform.yaml");
     double wrench_timeout_ms = 20.0;
     double wrench_budget_us = 500.0;
     double velocity_filter_hz = 50.0;

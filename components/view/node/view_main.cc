@@ -29,6 +29,7 @@
 #include <string>
 
 #include "hx/core/component.h"
+#include "hx/core/config_path.h"
 #include "hx/core/frame_messages.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/view/view.h"
@@ -47,9 +48,9 @@ std::string resolve(const std::string& base_file, const std::string& path) {
 class ViewNode final : public hx::Component {
  public:
   struct Options {
-    std::string service_config = std::string(HX_SOURCE_DIR) + "/config/scenes/service.yaml";
+    std::string service_config = hx::default_config_path("scenes/service.yaml");
     std::string scene;
-    std::string platform = std::string(HX_SOURCE_DIR) + "/config/cable/platform.yaml";
+    std::string platform = hx::default_config_path("cable/platform.yaml");
     std::size_t max_triangles = 60000;
   };
   struct Config {

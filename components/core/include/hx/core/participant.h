@@ -33,7 +33,7 @@ class DdsError : public std::runtime_error {
 
 struct ParticipantOptions {
   int domain_id = 0;
-  /// Empty: $HX_DDS_PROFILES, else the profiles file of this source tree.
+  /// Empty: default_profiles_file().
   std::string profiles_file;
   /// Empty: the file's profile for this role (choose_participant_profile).
   std::string participant_profile;
@@ -44,7 +44,8 @@ struct ParticipantOptions {
   bool observer = false;
 };
 
-/// The profiles file used when none is given.
+/// The profiles file used when none is given: $HX_DDS_PROFILES, else
+/// dds/hx_profiles.xml of the configuration directory (hx/core/config_path.h).
 std::string default_profiles_file();
 
 /// The participant profiles a Fast DDS XML file defines, in file order.
