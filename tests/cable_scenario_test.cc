@@ -33,6 +33,7 @@
 #include "hx/core/node.h"
 #include "hx/core/participant.h"
 #include "hx/core/topic_io.h"
+#include "hx/core/topics.h"
 #include "hx/diagnosticsPubSubTypes.h"
 #include "support/child_process.h"
 #include "support/deep_reader.h"
@@ -67,7 +68,7 @@ class PlatformRecorder {
         truth_in_(participant_, "hx/cable/sim_truth", recording_qos(participant_), &wakeup_),
         state_in_(participant_, "hx/cable/state", recording_qos(participant_), &wakeup_),
         command_in_(participant_, "hx/cable/command", recording_qos(participant_), &wakeup_),
-        status_in_(participant_, kStatusTopic, "diagnostics") {
+        status_in_(participant_, std::string(topics::kStatus.name), std::string(topics::kStatus.qos_profile)) {
     truths.reserve(16384);
     states.reserve(16384);
     commands.reserve(16384);

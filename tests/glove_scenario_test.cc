@@ -23,6 +23,7 @@
 #include "hx/core/msg_eigen.h"
 #include "hx/core/participant.h"
 #include "hx/core/topic_io.h"
+#include "hx/core/topics.h"
 #include "hx/core/node.h"
 #include "hx/diagnosticsPubSubTypes.h"
 #include "hx/glovePubSubTypes.h"
@@ -58,7 +59,7 @@ class GloveRecorder {
       : participant_(ParticipantOptions{domain, "", "hx_loopback", "glove_scenario_test"}),
         states_in_(participant_, "hx/glove/state", "control_slow", &wakeup_),
         commands_in_(participant_, "hx/glove/command", "control_slow", &wakeup_),
-        status_in_(participant_, kStatusTopic, "diagnostics") {
+        status_in_(participant_, std::string(topics::kStatus.name), std::string(topics::kStatus.qos_profile)) {
     states.reserve(4096);
     commands.reserve(2048);
   }

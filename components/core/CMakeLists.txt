@@ -10,7 +10,7 @@ target_compile_definitions(hx_core_util PRIVATE HX_SOURCE_CONFIG_DIR="${PROJECT_
 # hx_core: the DDS runtime of every node (participant from config/dds, typed
 # and raw endpoints, ComponentStatus at 1 Hz, CLI options).
 hx_add_library(hx_core
-  SOURCES src/participant.cc src/raw.cc src/node.cc src/topics.cc src/component.cc src/security.cc
+  SOURCES src/participant.cc src/domain.cc src/raw.cc src/observer.cc src/node.cc src/topics.cc src/component.cc src/security.cc
   DEPS hx_core_util hx_idl fastrtps fastcdr tinyxml2::tinyxml2 CLI11::CLI11 Eigen3::Eigen OpenSSL::Crypto)
 
 hx_add_test(config_test SOURCES test/config_test.cc DEPS hx_core_util)
@@ -20,6 +20,7 @@ hx_add_test(metrics_test SOURCES test/metrics_test.cc DEPS hx_core_util)
 hx_add_test(frames_tree_test SOURCES test/frames_tree_test.cc DEPS hx_core_util)
 hx_add_test(participant_test SOURCES test/participant_test.cc DEPS hx_core)
 hx_add_test(component_test SOURCES test/component_test.cc DEPS hx_core)
+hx_add_test(observer_test SOURCES test/observer_test.cc DEPS hx_core)
 hx_add_test(security_roles_test SOURCES test/security_roles_test.cc DEPS hx_core)
 
 # hx_frames: the one owner of the lab's static transforms (hx/frames/static).

@@ -5,18 +5,21 @@
 
 #include <string>
 
-#include "hx/core/participant.h"
+#include "hx/core/domain.h"
 
 namespace hx::cli {
 
-/// Options every subcommand that joins the domain shares.
-struct DomainOptions {
-  int domain_id = 0;
-  std::string profiles_file;
-  std::string participant_profile;  // empty: hx_lab_observer, hx_lab or hx_loopback, the first in the file
-  ParticipantOptions participant(const std::string& name) const;
+/// Options every subcommand that joins the domain shares (hx/core/domain.h).
+/// The tools are observers: they watch every topic, and a secure tool's
+/// identity is "observer" unless --identity names another.
+struct DomainOptions : hx::DomainOptions {
+  ParticipantOptions participant(const std::string& name) const {
+    return participant_options(*this, name, ParticipantRole::kObserver);
+  }
 };
-void add_domain_options(CLI::App& app, DomainOptions& options);
+inline void add_domain_options(CLI::App& app, DomainOptions& options) {
+  hx::add_domain_options(app, options, "observer");
+}
 
 void add_topics_command(CLI::App& app);
 void add_echo_command(CLI::App& app);

@@ -13,6 +13,7 @@
 #include "hx/core/node.h"
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
+#include "hx/core/topics.h"
 #include "hx/diagnosticsPubSubTypes.h"
 
 namespace hx::cli {
@@ -54,7 +55,7 @@ struct StatusOptions {
 int print_status_table(const DomainOptions& domain, double timeout_s, bool json, bool quiet_if_none) {
   Participant participant(domain.participant("hx_status"));
   Wakeup wakeup;
-  Reader<hx::ComponentStatusPubSubType> reader(participant, kStatusTopic, "diagnostics", &wakeup);
+  Reader<hx::ComponentStatusPubSubType> reader(participant, std::string(topics::kStatus.name), std::string(topics::kStatus.qos_profile), &wakeup);
   // Latest status per component instance (name, host, pid).
   std::map<std::tuple<std::string, std::string, uint32_t>, hx::ComponentStatus> latest;
   hx::ComponentStatus s;

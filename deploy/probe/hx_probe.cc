@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <thread>
 #include <vector>
 
@@ -343,6 +344,41 @@ int run_ping(hx::NodeRuntime& node, const ProbeOptions& o) {
   return rtt_us.empty() ? 1 : 0;
 }
 
+using ProbeMode = int (*)(hx::NodeRuntime&, const ProbeOptions&);
+
+/// The subcommands and what each runs; every one takes the node options.
+std::map<const CLI::App*, ProbeMode> add_probe_commands(CLI::App& app, ProbeOptions& o, hx::NodeOptions& node_options) {
+  auto add = [&](const char* name, const char* description) {
+    CLI::App* cmd = app.add_subcommand(name, description);
+    hx::add_node_options(*cmd, node_options);
+    cmd->add_option("--profile", o.profile, "Endpoint QoS profile")->capture_default_str();
+    cmd->add_flag("--no-data-sharing", o.no_data_sharing, "Turn data-sharing off (transport only)");
+    cmd->add_option("--wake", o.wake,
+                    "ping/pong: answer inside on_data_available (listener), after a WaitSet wake-up (waitset), or "
+                    "after a condition variable the listener signals (thread)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"listener", "waitset", "thread"}));
+    return cmd;
+  };
+  CLI::App* publish = add("publish", "Write hx::Signal at --rate");
+  publish->add_option("--topic", o.topic, "Topic")->capture_default_str();
+  publish->add_option("--count", o.count, "Stop writing after this many samples (0: never)");
+  publish->add_option("--wait-readers", o.wait_readers, "Start writing once this many readers matched (10 s at most)");
+  publish->add_option("--hold", o.hold_s, "After --count, stay matched this many seconds without writing");
+  CLI::App* filter = add("filter", "Low-pass hx::Signal from --in to --out at --rate");
+  filter->add_option("--in", o.in_topic, "Input topic")->capture_default_str();
+  filter->add_option("--out", o.out_topic, "Output topic")->capture_default_str();
+  filter->add_flag("--per-sample", o.per_sample, "One output per input (deterministic given the inputs)");
+  CLI::App* subscribe = add("subscribe", "Count hx::Signal samples, gaps, rate and deadline misses");
+  subscribe->add_option("--topic", o.topic, "Topic")->capture_default_str();
+  subscribe->add_option("--report", o.report, "Write the JSON report to this file at exit");
+  CLI::App* pong = add("pong", "Echo hx/bench/ping to hx/bench/pong");
+  CLI::App* ping = add("ping", "Ping at --rate, report round-trip percentiles");
+  ping->add_option("--count", o.count, "Stop after this many pings (0: use --duration)");
+  ping->add_option("--report", o.report, "Write the JSON report to this file at exit");
+  return {{publish, run_publish}, {filter, run_filter}, {subscribe, run_subscribe}, {pong, run_pong}, {ping, run_ping}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -352,51 +388,13 @@ int main(int argc, char** argv) {
   hx::NodeOptions node_options;
   node_options.name = "hx_probe";
   node_options.rate_hz = 1000.0;
-  auto add_common = [&](CLI::App* cmd) {
-    hx::add_node_options(*cmd, node_options);
-    cmd->add_option("--profile", o.profile, "Endpoint QoS profile")->capture_default_str();
-    cmd->add_flag("--no-data-sharing", o.no_data_sharing, "Turn data-sharing off (transport only)");
-    cmd->add_option("--wake", o.wake,
-                    "ping/pong: answer inside on_data_available (listener), after a WaitSet wake-up (waitset), or "
-                    "after a condition variable the listener signals (thread)")
-        ->capture_default_str()
-        ->check(CLI::IsMember({"listener", "waitset", "thread"}));
-  };
-  CLI::App* publish = app.add_subcommand("publish", "Write hx::Signal at --rate");
-  add_common(publish);
-  publish->add_option("--topic", o.topic, "Topic")->capture_default_str();
-  publish->add_option("--count", o.count, "Stop writing after this many samples (0: never)");
-  publish->add_option("--wait-readers", o.wait_readers, "Start writing once this many readers matched (10 s at most)");
-  publish->add_option("--hold", o.hold_s, "After --count, stay matched this many seconds without writing");
-  CLI::App* filter = app.add_subcommand("filter", "Low-pass hx::Signal from --in to --out at --rate");
-  add_common(filter);
-  filter->add_option("--in", o.in_topic, "Input topic")->capture_default_str();
-  filter->add_option("--out", o.out_topic, "Output topic")->capture_default_str();
-  filter->add_flag("--per-sample", o.per_sample, "One output per input (deterministic given the inputs)");
-  CLI::App* subscribe = app.add_subcommand("subscribe", "Count hx::Signal samples, gaps, rate and deadline misses");
-  add_common(subscribe);
-  subscribe->add_option("--topic", o.topic, "Topic")->capture_default_str();
-  subscribe->add_option("--report", o.report, "Write the JSON report to this file at exit");
-  CLI::App* pong = app.add_subcommand("pong", "Echo hx/bench/ping to hx/bench/pong");
-  add_common(pong);
-  CLI::App* ping = app.add_subcommand("ping", "Ping at --rate, report round-trip percentiles");
-  add_common(ping);
-  ping->add_option("--count", o.count, "Stop after this many pings (0: use --duration)");
-  ping->add_option("--report", o.report, "Write the JSON report to this file at exit");
+  const std::map<const CLI::App*, ProbeMode> modes = add_probe_commands(app, o, node_options);
   CLI11_PARSE(app, argc, argv);
-  int code = 0;
-  try {
-    CLI::App* chosen = app.get_subcommands().front();
+  // Exit codes as every node's (run_node_main): 2 a configuration error, 1 another.
+  hx::run_node_main("hx_probe", [&]() -> int {
+    const CLI::App* chosen = app.get_subcommands().front();
     if (node_options.name == "hx_probe") node_options.name = "probe_" + chosen->get_name();
     hx::NodeRuntime node(node_options);
-    if (chosen == publish) code = run_publish(node, o);
-    else if (chosen == filter) code = run_filter(node, o);
-    else if (chosen == subscribe) code = run_subscribe(node, o);
-    else if (chosen == pong) code = run_pong(node, o);
-    else code = run_ping(node, o);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hx_probe: %s\n", e.what());
-    code = 2;
-  }
-  hx::exit_process(code);
+    return modes.at(chosen)(node, o);
+  });
 }

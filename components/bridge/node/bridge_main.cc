@@ -48,7 +48,7 @@
 #include "hx/bridge/static_files.h"
 #include "hx/core/clock.h"
 #include "hx/core/node.h"
-#include "hx/core/raw.h"
+#include "hx/core/observer.h"
 #include "hx/core/topics.h"
 #include "hx/cdr_decoder.h"
 #include "hx/idl_text.h"
@@ -56,7 +56,6 @@
 
 namespace {
 
-namespace dds = eprosima::fastdds::dds;
 namespace bridge = hx::bridge;
 using Server = websocketpp::server<websocketpp::config::asio>;
 using ConnectionHdl = websocketpp::connection_hdl;
@@ -111,18 +110,6 @@ struct Client {
   int64_t last_drop_log_ns = 0;
 };
 
-struct TopicReader {
-  std::string topic;
-  std::string type;
-  uint32_t channel_id = 0;
-  bool transient_local = false;
-  std::unique_ptr<hx::RawReader> reader;
-};
-
-int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
-  return int64_t{t.seconds()} * 1'000'000'000 + t.nanosec();
-}
-
 std::vector<std::string> split_commas(const std::vector<std::string>& items) {
   std::vector<std::string> out;
   for (const std::string& item : items) {
@@ -163,17 +150,10 @@ class Bridge {
     });
   }
 
-  /// Joins the domain; `node` publishes the status.
+  /// Joins the domain as an observer (hx/core/observer.h); `node` publishes the status.
   void start_dds(hx::NodeRuntime& node) {
     node_ = &node;
-    hx::ParticipantOptions p;
-    p.domain_id = node.options().domain_id;
-    p.profiles_file = node.options().profiles_file;
-    p.participant_profile = node.options().participant_profile;
-    p.observer = true;
-    p.name = node.name() + "_rx";
-    participant_ = std::make_unique<hx::Participant>(p, &monitor_);
-    own_prefix_ = hx::guid_to_string(participant_->dds().guid()).substr(0, 24);
+    observer_ = std::make_unique<hx::Observer>(node.options().domain, node.name() + "_rx", kReaderDepth);
     clients_metric_ = &node.gauge("clients");
     channels_metric_ = &node.gauge("channels");
     subscriptions_metric_ = &node.gauge("subscriptions");
@@ -188,7 +168,7 @@ class Bridge {
     node_->set_state(hx::NodeState::kRunning);
     int64_t next_figures_ns = hx::monotonic_ns() + 1'000'000'000;
     while (!node_->stop_requested()) {
-      wakeup_.wait_for(std::chrono::milliseconds(20));
+      observer_->wait_for(std::chrono::milliseconds(20));
       apply_discovery();
       drain();
       if (hx::monotonic_ns() >= next_figures_ns) {
@@ -214,9 +194,8 @@ class Bridge {
 
   /// After the WebSocket thread has ended: DDS entities before the participant.
   void stop_dds() {
-    readers_.clear();
     publish_writers_.clear();
-    participant_.reset();
+    observer_.reset();
   }
 
   /// Every 5 ms on the WebSocket thread: clients whose queue waits for room.
@@ -233,8 +212,7 @@ class Bridge {
   // ---- node thread -------------------------------------------------------
 
   void apply_discovery() {
-    for (const hx::EndpointInfo& e : monitor_.drain()) {
-      if (!e.is_writer || e.participant_guid_prefix == own_prefix_) continue;
+    for (const hx::EndpointInfo& e : observer_->writer_events()) {
       bridge::ChannelTable::Result r;
       {
         std::lock_guard<std::mutex> lock(channels_mutex_);
@@ -256,21 +234,17 @@ class Bridge {
     }
   }
 
+  // One reader per channel, with its first writer's reliability and durability.
   void advertise(const bridge::Channel& channel, const hx::EndpointInfo& writer) {
-    auto r = std::make_unique<TopicReader>();
-    r->topic = channel.topic;
-    r->type = writer.type;
-    r->channel_id = channel.id;
-    r->transient_local = writer.transient_local;
     try {
-      r->reader = std::make_unique<hx::RawReader>(*participant_, writer.topic, writer.type, writer.reliable,
-                                                  writer.transient_local, &wakeup_, kReaderDepth);
+      const hx::ObservedReader& reader =
+          observer_->open(writer.topic, writer.type, writer.reliable, writer.transient_local);
+      channel_of_reader_[reader.id] = channel.id;
     } catch (const std::exception& e) {
       node_->report_error("cannot read '" + writer.topic + "' (" + writer.type + "): " + e.what());
       return;
     }
     spdlog::info("advertising {} ({}) as channel {}", channel.topic, channel.schema_name, channel.id);
-    readers_.push_back(std::move(r));
     asio::post(io_, [this, channel] {
       std::lock_guard<std::mutex> lock(clients_mutex_);
       for (auto& [key, client] : clients_) send_advertise(*client, {channel});
@@ -279,11 +253,9 @@ class Bridge {
 
   void unadvertise(const bridge::Channel& channel) {
     spdlog::info("unadvertising {} (channel {}): its last writer is gone", channel.topic, channel.id);
-    for (auto it = readers_.begin(); it != readers_.end(); ++it)
-      if ((*it)->channel_id == channel.id) {
-        readers_.erase(it);
-        break;
-      }
+    observer_->close(channel.topic);
+    for (auto it = channel_of_reader_.begin(); it != channel_of_reader_.end();)
+      it = it->second == channel.id ? channel_of_reader_.erase(it) : std::next(it);
     {
       std::lock_guard<std::mutex> lock(latched_mutex_);
       latched_.erase(channel.id);
@@ -303,19 +275,18 @@ class Bridge {
   }
 
   void drain() {
-    for (auto& r : readers_) {
-      while (r->reader->take_next(sample_, info_)) {
-        int64_t receive_ns = to_ns(info_.reception_timestamp);
-        if (receive_ns <= 0) receive_ns = hx::realtime_ns();
-        if (r->transient_local) {
-          std::lock_guard<std::mutex> lock(latched_mutex_);
-          auto& latched = latched_[r->channel_id];
-          latched.first.assign(sample_.bytes.begin(), sample_.bytes.end());
-          latched.second = static_cast<uint64_t>(receive_ns);
-        }
-        dispatch(r->channel_id, sample_.bytes, static_cast<uint64_t>(receive_ns));
+    observer_->take([this](const hx::ObservedReader& reader, const hx::ObservedSample& s) {
+      const uint32_t channel_id = channel_of_reader_.at(reader.id);
+      const auto receive_ns = static_cast<uint64_t>(s.receive_ns);
+      if (reader.transient_local) {
+        std::lock_guard<std::mutex> lock(latched_mutex_);
+        auto& latched = latched_[channel_id];
+        latched.first.assign(s.payload.bytes.begin(), s.payload.bytes.end());
+        latched.second = receive_ns;
       }
-    }
+      dispatch(channel_id, s.payload.bytes, receive_ns);
+      return true;
+    });
   }
 
   // Bounded work per sample and subscriber: a rate check and a copy into a
@@ -418,7 +389,7 @@ class Bridge {
       info.capabilities.push_back("clientPublish");
       info.supported_encodings.push_back("cdr");
     }
-    info.metadata = {{"hx.domain", std::to_string(node_ ? node_->options().domain_id : 0)},
+    info.metadata = {{"hx.domain", std::to_string(node_ ? node_->options().domain.domain_id : 0)},
                      {"hx.maxRateHz", "subscriptions accept maxRateHz (docs/bridge.md)"}};
     info.session_id = std::to_string(session_id_);
     send_text(*client, bridge::server_info_json(info));
@@ -557,8 +528,8 @@ class Bridge {
       if (!publish_writers_.count(c.topic)) {
         try {
           publish_writers_[c.topic] = std::make_unique<hx::RawWriter>(
-              *participant_, c.topic, std::string(allowed->second->type_name),
-              participant_->writer_qos(std::string(allowed->second->qos_profile)));
+              observer_->participant(), c.topic, std::string(allowed->second->type_name),
+              observer_->participant().writer_qos(std::string(allowed->second->qos_profile)));
         } catch (const std::exception& e) {
           rejected_.fetch_add(1);
           send_text(client, bridge::status_json(2, std::string("hx bridge: cannot write ") + c.topic + ": " + e.what()));
@@ -626,16 +597,11 @@ class Bridge {
   std::unique_ptr<hx::IdlTypes> idl_types_;
   const int64_t session_id_ = hx::realtime_ns();
 
-  hx::DiscoveryMonitor monitor_;
-  std::unique_ptr<hx::Participant> participant_;
-  std::string own_prefix_;
-  hx::Wakeup wakeup_;
-  std::vector<std::unique_ptr<TopicReader>> readers_;      // node thread
+  std::unique_ptr<hx::Observer> observer_;
+  std::map<uint32_t, uint32_t> channel_of_reader_;         // ObservedReader::id -> channel id; node thread
   std::set<std::string> unadvertisable_;                   // node thread
   std::map<std::string, std::unique_ptr<hx::RawWriter>> publish_writers_;  // WebSocket thread
-  hx::RawSample sample_;
   hx::RawSample publish_sample_;
-  dds::SampleInfo info_;
 
   std::mutex channels_mutex_;
   bridge::ChannelTable channels_;

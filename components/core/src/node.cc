@@ -14,16 +14,16 @@
 #include "hx/core/clock.h"
 #include "hx/core/config.h"
 #include "hx/core/logging.h"
-#include "hx/core/security.h"
 #include "hx/core/stop.h"
 #include "hx/core/topic_io.h"
+#include "hx/core/topics.h"
 #include "hx/diagnosticsPubSubTypes.h"
 
 namespace hx {
 
 struct NodeRuntime::StatusPublisher {
   explicit StatusPublisher(Participant& participant, const std::string& source)
-      : writer(participant, kStatusTopic, "diagnostics", source) {}
+      : writer(participant, std::string(topics::kStatus.name), std::string(topics::kStatus.qos_profile), source) {}
   Writer<hx::ComponentStatusPubSubType> writer;
   hx::ComponentStatus sample;
   DurationHistogram::Snapshot jitter_before, jitter_now;
@@ -33,21 +33,14 @@ struct NodeRuntime::StatusPublisher {
 };
 
 void add_node_options(CLI::App& app, NodeOptions& options) {
-  // A deployment (hx launch) passes its domain and profiles through the environment.
-  if (const char* domain = std::getenv("HX_DOMAIN"); domain && *domain) options.domain_id = std::atoi(domain);
   // A deployment-wide override of the nodes' default priority (0: normal scheduling everywhere).
   if (const char* priority = std::getenv("HX_PRIORITY"); priority && *priority) options.priority = std::atoi(priority);
   app.add_option("--name", options.name, "Component instance name (in ComponentStatus and sample headers)")
       ->capture_default_str();
   if (options.rate_hz > 0.0)
     app.add_option("--rate", options.rate_hz, "Loop rate in Hz")->capture_default_str()->check(CLI::Range(0.1, 20000.0));
-  app.add_option("--domain", options.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
-  security::add_security_options(app, "this node's name");
-  app.add_option("--dds-profiles", options.profiles_file,
-                 "Fast DDS XML profiles file (default: $HX_DDS_PROFILES or " + default_profiles_file() + ")");
-  app.add_option("--dds-participant", options.participant_profile,
-                 "Participant profile in that file (default: hx_lab when the file is generated from a lab file, "
-                 "else hx_loopback)");
+  // A deployment (hx launch) passes its domain and profiles through the environment.
+  add_domain_options(app, options.domain, "this node's name");
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error or off")->capture_default_str();
   app.add_option("--duration", options.duration_s, "Stop after this many seconds (0: run until SIGINT/SIGTERM)")
       ->capture_default_str()
@@ -126,12 +119,7 @@ NodeRuntime::NodeRuntime(const NodeOptions& options) : options_(options) {
   setup_logging(options_.name, options_.log_level);
   install_stop_handler();
   use_realtime_priority(options_.name, options_.priority);
-  ParticipantOptions dds;
-  dds.domain_id = options_.domain_id;
-  dds.profiles_file = options_.profiles_file;
-  dds.participant_profile = options_.participant_profile;
-  dds.name = options_.name;
-  participant_ = std::make_unique<Participant>(dds);
+  participant_ = std::make_unique<Participant>(participant_options(options_.domain, options_.name, ParticipantRole::kNode));
   status_ = std::make_unique<StatusPublisher>(*participant_, options_.name);
   status_->window_start_ns = monotonic_ns();
   // Started again by hx launch's supervisor: how often (hx status shows it).
@@ -139,7 +127,7 @@ NodeRuntime::NodeRuntime(const NodeOptions& options) : options_(options) {
     counter("restarts").set(static_cast<uint64_t>(std::atoi(restarts)));
   publish_status(static_cast<uint8_t>(NodeState::kStarting));
   status_thread_ = std::thread([this] { status_thread_main(); });
-  spdlog::info("{} started on domain {} ({}), pid {}", options_.name, options_.domain_id,
+  spdlog::info("{} started on domain {} ({}), pid {}", options_.name, options_.domain.domain_id,
                participant_->options().participant_profile, getpid());
 }
 

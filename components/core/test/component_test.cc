@@ -25,7 +25,7 @@ constexpr int64_t kMs = 1'000'000;
 NodeOptions options(int domain) {
   NodeOptions o;
   o.name = "component_test";
-  o.domain_id = domain;
+  o.domain.domain_id = domain;
   o.log_level = "warn";
   return o;
 }

@@ -33,8 +33,9 @@
 #include <vector>
 
 #include "hx/core/clock.h"
+#include "hx/core/config.h"
 #include "hx/core/node.h"
-#include "hx/core/raw.h"
+#include "hx/core/observer.h"
 #include "hx/core/stop.h"
 #include "hx/recorder/mcap_writer.h"
 #include "hx/recorder/recording.h"
@@ -59,6 +60,8 @@ struct RecorderOptions {
   uint64_t split_size_bytes = 0;  // 0: one file
   double split_duration_s = 0.0;  // 0: one file
   std::string split_stem;         // files are STEM-0001.mcap, STEM-0002.mcap, ...
+  bool all = false;               // --all: overrides --topics
+  double split_size_mb = 0.0;     // --split-size
   hx::recorder::McapWriterOptions mcap;
   hx::recorder::KeyValueMap metadata;  // "hx.recording", in every file
 };
@@ -85,10 +88,6 @@ std::string default_file_name(const std::string& dir) {
   return path;
 }
 
-std::string prefix_of(const rtps::GUID_t& guid) {
-  return hx::guid_to_string(guid).substr(0, 24);
-}
-
 const char* liveliness_name(dds::LivelinessQosPolicyKind kind) {
   switch (kind) {
     case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS: return "manual_by_participant";
@@ -112,58 +111,29 @@ WriterDescription describe(const hx::EndpointInfo& e) {
   return w;
 }
 
-int64_t to_ns(const rtps::Time_t& t) {
-  return int64_t{t.seconds()} * 1'000'000'000 + t.nanosec();
-}
-
-// One DDS reader: every writer of `topic` with this reliability and durability.
-struct TopicReader {
-  std::string topic;
-  std::string type;
-  bool reliable = false;
-  bool transient_local = false;
-  std::unique_ptr<hx::RawReader> reader;
-  // Writers this reader records (a best-effort reader also matches reliable
-  // writers; those belong to the reliable reader).
-  std::vector<std::pair<rtps::GUID_t, RecordingSession::WriterId>> writers;
-};
-
 class Recorder {
  public:
   Recorder(hx::NodeRuntime& node, const RecorderOptions& options, RecordingSession& session)
       : node_(node),
         options_(options),
         session_(session),
+        // A participant of its own (hx/core/observer.h): every writer of the
+        // domain, with the recorder's identity when secure.
+        observer_(node.options().domain, node.name() + "_rx"),
         messages_(node.counter("messages")),
         mbytes_(node.gauge("mbytes")),
         topics_(node.gauge("topics")),
         channels_(node.gauge("channels")),
         dropped_(node.counter("dropped")),
         seq_missing_(node.counter("seq_missing")),
-        in_file_(node.gauge("in_file")) {
-    hx::ParticipantOptions p;
-    p.domain_id = node.options().domain_id;
-    p.profiles_file = node.options().profiles_file;
-    p.participant_profile = node.options().participant_profile;
-    p.observer = true;  // every topic of the lab, also with a discovery server
-    p.name = node.name() + "_rx";
-    // A participant of its own, so that the listener is there from the first
-    // discovery event (the node runtime's participant has none).
-    participant_ = std::make_unique<hx::Participant>(p, &monitor_);
-    own_prefix_ = prefix_of(participant_->dds().guid());
-  }
-
-  ~Recorder() {
-    readers_.clear();  // readers before the participant
-    participant_.reset();
-  }
+        in_file_(node.gauge("in_file")) {}
 
   void run() {
     node_.set_state(hx::NodeState::kRunning);
     int64_t next_progress_ns = hx::monotonic_ns() + 1'000'000'000;
     uint32_t chunks_logged = 0;
     while (!node_.stop_requested()) {
-      wakeup_.wait_for(std::chrono::milliseconds(20));
+      observer_.wait_for(std::chrono::milliseconds(20));
       apply_discovery();
       drain();
       if (split_due()) rotate();
@@ -185,11 +155,7 @@ class Recorder {
     if (options_.progress) print_progress(true);
   }
 
-  uint64_t dropped() const {
-    uint64_t lost = 0;
-    for (const auto& r : readers_) lost += r->reader->samples_lost();
-    return lost;
-  }
+  uint64_t dropped() const { return observer_.samples_lost(); }
 
  private:
   bool selected(const std::string& topic) const {
@@ -198,11 +164,11 @@ class Recorder {
   }
 
   void apply_discovery() {
-    for (const hx::EndpointInfo& e : monitor_.drain()) {
-      if (!e.is_writer || e.participant_guid_prefix == own_prefix_ || !selected(e.topic)) continue;
+    for (const hx::EndpointInfo& e : observer_.writer_events()) {
+      if (!selected(e.topic)) continue;
       if (!e.alive) continue;  // its channel stays; a restarted writer has a new GUID
       known_writers_[e.guid] = describe(e);
-      TopicReader* reader = reader_for(e.topic, e.type, e.reliable, e.transient_local);
+      const hx::ObservedReader* reader = reader_for(e.topic, e.type, e.reliable, e.transient_local);
       if (!reader) continue;
       const WriterDescription& w = known_writers_[e.guid];
       // The channel is created now, before any sample (also when no sample comes).
@@ -210,34 +176,32 @@ class Recorder {
     }
   }
 
-  TopicReader* reader_for(const std::string& topic, const std::string& type, bool reliable, bool transient_local) {
-    for (auto& r : readers_)
-      if (r->topic == topic && r->reliable == reliable && r->transient_local == transient_local) return r.get();
-    auto r = std::make_unique<TopicReader>();
-    r->topic = topic;
-    r->type = type;
-    r->reliable = reliable;
-    r->transient_local = transient_local;
+  // The observer's reader of (topic, reliability, durability): every writer
+  // with that QoS. nullptr when DDS refuses it (reported once).
+  const hx::ObservedReader* reader_for(const std::string& topic, const std::string& type, bool reliable,
+                                       bool transient_local) {
+    const std::size_t readers_before = observer_.reader_count();
     try {
-      r->reader = std::make_unique<hx::RawReader>(*participant_, topic, type, reliable, transient_local, &wakeup_);
+      const hx::ObservedReader& reader = observer_.open(topic, type, reliable, transient_local);
+      if (observer_.reader_count() > readers_before)
+        spdlog::info("recording {} ({}, {}, {})", topic, type, reliable ? "reliable" : "best effort",
+                     transient_local ? "transient local" : "volatile");
+      return &reader;
     } catch (const std::exception& e) {
       // E.g. a second type on the same topic name.
       if (failed_topics_.insert(topic + "|" + type).second)
         node_.report_error("cannot record '" + topic + "' (" + type + "): " + e.what());
       return nullptr;
     }
-    spdlog::info("recording {} ({}, {}, {})", topic, type, reliable ? "reliable" : "best effort",
-                 transient_local ? "transient local" : "volatile");
-    readers_.push_back(std::move(r));
-    return readers_.back().get();
   }
 
-  RecordingSession::WriterId attach(TopicReader& reader, const WriterDescription& w) {
+  RecordingSession::WriterId attach(const hx::ObservedReader& reader, const WriterDescription& w) {
     const RecordingSession::WriterId id = session_.add_writer(w);
     rtps::GUID_t guid = guid_from_string(w.guid);
-    for (auto& [g, existing] : reader.writers)
+    auto& writers = writers_of_reader_[reader.id];
+    for (auto& [g, existing] : writers)
       if (g == guid) return existing;
-    reader.writers.emplace_back(guid, id);
+    writers.emplace_back(guid, id);
     return id;
   }
 
@@ -256,8 +220,8 @@ class Recorder {
   }
 
   // The channel of the sample's writer; -1 when another reader records it.
-  int64_t writer_of(TopicReader& reader, const rtps::GUID_t& guid) {
-    for (const auto& [g, id] : reader.writers)
+  int64_t writer_of(const hx::ObservedReader& reader, const rtps::GUID_t& guid) {
+    for (const auto& [g, id] : writers_of_reader_[reader.id])
       if (g == guid) return id == kOtherReader ? -1 : int64_t{id};
     const std::string text = hx::guid_to_string(guid);
     auto it = known_writers_.find(text);
@@ -267,7 +231,7 @@ class Recorder {
     }
     if (it != known_writers_.end() && it->second.topic == reader.topic) {
       if (it->second.reliable != reader.reliable || it->second.transient_local != reader.transient_local) {
-        reader.writers.emplace_back(guid, kOtherReader);
+        writers_of_reader_[reader.id].emplace_back(guid, kOtherReader);
         return -1;
       }
       return attach(reader, it->second);
@@ -284,24 +248,20 @@ class Recorder {
   }
 
   void drain() {
-    for (std::size_t i = 0; i < readers_.size(); ++i) {
-      TopicReader& r = *readers_[i];
-      while (r.reader->take_next(sample_, info_)) {
-        const int64_t id = writer_of(r, info_.sample_identity.writer_guid());
-        if (id < 0) continue;
-        int64_t reception_ns = to_ns(info_.reception_timestamp);
-        if (reception_ns <= 0) reception_ns = hx::realtime_ns();
-        try {
-          session_.record(static_cast<RecordingSession::WriterId>(id), sample_.bytes.data(), sample_.bytes.size(),
-                          reception_ns, to_ns(info_.source_timestamp));
-        } catch (const std::exception& e) {
-          node_.report_error(std::string("cannot write the recording: ") + e.what());
-          node_.set_state(hx::NodeState::kFailed);
-          hx::request_stop();
-          return;
-        }
+    observer_.take([this](const hx::ObservedReader& reader, const hx::ObservedSample& s) {
+      const int64_t id = writer_of(reader, s.writer);
+      if (id < 0) return true;
+      try {
+        session_.record(static_cast<RecordingSession::WriterId>(id), s.payload.bytes.data(), s.payload.bytes.size(),
+                        s.receive_ns, s.source_ns);
+      } catch (const std::exception& e) {
+        node_.report_error(std::string("cannot write the recording: ") + e.what());
+        node_.set_state(hx::NodeState::kFailed);
+        hx::request_stop();
+        return false;
       }
-    }
+      return true;
+    });
   }
 
   // Split recordings: a new file once this one holds --split-size bytes or
@@ -358,15 +318,12 @@ class Recorder {
   hx::NodeRuntime& node_;
   const RecorderOptions& options_;
   RecordingSession& session_;
-  hx::DiscoveryMonitor monitor_;
-  std::unique_ptr<hx::Participant> participant_;
-  std::string own_prefix_;
-  hx::Wakeup wakeup_;
-  std::vector<std::unique_ptr<TopicReader>> readers_;
+  hx::Observer observer_;
+  // Per reader (ObservedReader::id): the writers it records (a best-effort
+  // reader also matches reliable writers; those belong to the reliable reader).
+  std::map<uint32_t, std::vector<std::pair<rtps::GUID_t, RecordingSession::WriterId>>> writers_of_reader_;
   std::map<std::string, WriterDescription> known_writers_;
   std::set<std::string> failed_topics_;
-  hx::RawSample sample_;
-  dds::SampleInfo info_;
   hx::Counter& messages_;
   hx::Gauge& mbytes_;
   hx::Gauge& topics_;
@@ -377,8 +334,113 @@ class Recorder {
   int64_t file_started_ns_ = hx::monotonic_ns();
 };
 
+void add_recorder_options(CLI::App& app, RecorderOptions& o) {
+  app.add_option("-o,--output", o.output, "MCAP file (default: hx-YYYYmmdd-HHMMSS.mcap in --output-dir)");
+  app.add_option("--output-dir", o.output_dir, "Directory of the default file name, created if missing (default: current directory)");
+  app.add_option("--topics", o.topics, "Topics to record (names or shell globs; default: all)");
+  app.add_flag("--all", o.all, "Record every topic (the default; overrides --topics)");
+  app.add_option("--exclude", o.exclude, "Topics not to record (names or shell globs)");
+  app.add_option("--compression", o.compression, "Chunk compression: zstd, lz4 or none")->capture_default_str();
+  app.add_option("--chunk-size", o.chunk_size_bytes, "Uncompressed bytes that close a chunk")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1024}, std::size_t{256} << 20));
+  app.add_option("--flush-interval", o.flush_interval_s, "Seconds between chunk flushes (at most this much is lost on a crash)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 60.0));
+  app.add_flag("--progress", o.progress, "A progress line on stderr every second");
+  app.add_option("--split-size", o.split_size_mb,
+                 "Start a new file once this one holds this many MB (files NAME-0001.mcap, -0002, ...; 0: one file)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--split-duration", o.split_duration_s, "Start a new file every this many seconds (0: one file)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+/// What the options ask for, before DDS starts: the file names (and their
+/// directories, made here) and the recording options. A bad value throws
+/// ConfigError.
+hx::recorder::RecordingOptions configure(RecorderOptions& o) {
+  if (o.all) o.topics.clear();
+  o.split_size_bytes = static_cast<uint64_t>(o.split_size_mb * 1e6);
+  hx::recorder::RecordingOptions recording;
+  const auto compression = hx::recorder::parseCompression(o.compression);
+  if (!compression) throw hx::ConfigError("--compression: expected zstd, lz4 or none, got '" + o.compression + "'");
+  recording.mcap.compression = *compression;
+  recording.mcap.chunk_size_bytes = o.chunk_size_bytes;
+  recording.flush_interval_ns = static_cast<int64_t>(o.flush_interval_s * 1e9);
+  if (!o.output_dir.empty()) std::filesystem::create_directories(o.output_dir);
+  if (o.output.empty()) o.output = default_file_name(o.output_dir);
+  if (o.split_size_bytes > 0 || o.split_duration_s > 0) {
+    o.split_stem = o.output.size() > 5 && o.output.substr(o.output.size() - 5) == ".mcap"
+                       ? o.output.substr(0, o.output.size() - 5)
+                       : o.output;
+    o.output = part_name(o.split_stem, 1);
+  }
+  o.mcap = recording.mcap;
+  if (const auto parent = std::filesystem::path(o.output).parent_path(); !parent.empty())
+    std::filesystem::create_directories(parent);  // -o DIR/NAME.mcap: DIR is made as --output-dir is
+  return recording;
+}
+
+/// The "hx.recording" metadata of every file of this recording.
+hx::recorder::KeyValueMap recording_metadata(const hx::NodeRuntime& node, const RecorderOptions& o) {
+  char host[256] = {0};
+  gethostname(host, sizeof(host) - 1);
+  std::string patterns;
+  for (const auto& t : o.topics) patterns += (patterns.empty() ? "" : " ") + t;
+  return {{"recorder", node.name()},
+          {"host", host},
+          {"pid", std::to_string(getpid())},
+          {"domain_id", std::to_string(node.options().domain.domain_id)},
+          {"start_time_ns", std::to_string(hx::realtime_ns())},
+          {"topics", patterns.empty() ? "*" : patterns}};
+}
+
+void print_summary(const RecorderOptions& o, const RecordingSession& session, uint64_t dropped) {
+  const auto& s = session.statistics();
+  spdlog::info("wrote {}: {} messages on {} topics ({} writers), {:.2f} MB, {} dropped by DDS", o.output, s.messages,
+               s.topics, s.channels, s.file_bytes * 1e-6, dropped);
+  if (session.files() > 1)
+    std::fprintf(stderr, "hx_recorder: wrote %u files %s to %s: %llu messages on %u topics\n", session.files(),
+                 part_name(o.split_stem, 1).c_str(), part_name(o.split_stem, session.files()).c_str(),
+                 static_cast<unsigned long long>(s.messages), s.topics);
+  else
+    std::fprintf(stderr, "hx_recorder: wrote %s: %llu messages on %u topics, %.2f MB\n", o.output.c_str(),
+                 static_cast<unsigned long long>(s.messages), s.topics, s.file_bytes * 1e-6);
+}
+
+/// Records until SIGINT, SIGTERM or --duration.
+int record(const hx::NodeOptions& node_options, RecorderOptions& o) {
+  const hx::recorder::RecordingOptions recording = configure(o);
+  hx::NodeRuntime node(node_options);
+  RecordingSession session(hx::recorder::McapWriter::openFile(o.output, recording.mcap), recording);
+  o.metadata = recording_metadata(node, o);
+  hx::recorder::KeyValueMap first = o.metadata;
+  if (!o.split_stem.empty()) first["part"] = "1";
+  session.mcap().addMetadata("hx.recording", first);
+  spdlog::info("recording to {} ({}, chunks of {} bytes, flushed every {} s)", o.output, o.compression,
+               o.chunk_size_bytes, o.flush_interval_s);
+  Recorder recorder(node, o, session);  // destroyed first: its readers before the file and the node
+  recorder.run();
+  session.close();
+  print_summary(o, session, recorder.dropped());
+  return 0;
+}
+
+// Keep what the recording path frees (chunk and compression buffers of a
+// few MiB, the middleware's sample buffers): by default glibc returns
+// blocks above a dynamic threshold to the system and takes them again on
+// the next chunk, so the resident size swung by ~2 MB in a soak and each
+// swing cost page faults in the path that takes the samples.
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+}
+
 }  // namespace
 
+// Exit codes (run_node_main): 0 recorded; 2 a bad option value (e.g.
+// --compression), before DDS starts; 1 cannot record (the output file or
+// directory, DDS); 3 the shutdown overran its budget (NodeRuntime).
 int main(int argc, char** argv) {
   CLI::App app{"hx_recorder: records every topic of the domain (any type, raw CDR) into an MCAP file"};
   hx::NodeOptions node_options;
@@ -390,92 +452,8 @@ int main(int argc, char** argv) {
   node_options.priority = 0;
   RecorderOptions o;
   hx::add_node_options(app, node_options);
-  app.add_option("-o,--output", o.output, "MCAP file (default: hx-YYYYmmdd-HHMMSS.mcap in --output-dir)");
-  app.add_option("--output-dir", o.output_dir, "Directory of the default file name, created if missing (default: current directory)");
-  app.add_option("--topics", o.topics, "Topics to record (names or shell globs; default: all)");
-  bool all = false;
-  app.add_flag("--all", all, "Record every topic (the default; overrides --topics)");
-  app.add_option("--exclude", o.exclude, "Topics not to record (names or shell globs)");
-  app.add_option("--compression", o.compression, "Chunk compression: zstd, lz4 or none")->capture_default_str();
-  app.add_option("--chunk-size", o.chunk_size_bytes, "Uncompressed bytes that close a chunk")
-      ->capture_default_str()
-      ->check(CLI::Range(std::size_t{1024}, std::size_t{256} << 20));
-  app.add_option("--flush-interval", o.flush_interval_s, "Seconds between chunk flushes (at most this much is lost on a crash)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.01, 60.0));
-  app.add_flag("--progress", o.progress, "A progress line on stderr every second");
-  double split_size_mb = 0.0;
-  app.add_option("--split-size", split_size_mb,
-                 "Start a new file once this one holds this many MB (files NAME-0001.mcap, -0002, ...; 0: one file)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--split-duration", o.split_duration_s, "Start a new file every this many seconds (0: one file)")
-      ->check(CLI::NonNegativeNumber);
+  add_recorder_options(app, o);
   CLI11_PARSE(app, argc, argv);
-  if (all) o.topics.clear();
-  // Keep what the recording path frees (chunk and compression buffers of a
-  // few MiB, the middleware's sample buffers): by default glibc returns
-  // blocks above a dynamic threshold to the system and takes them again on
-  // the next chunk, so the resident size swung by ~2 MB in a soak and each
-  // swing cost page faults in the path that takes the samples.
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 64 << 20);
-  o.split_size_bytes = static_cast<uint64_t>(split_size_mb * 1e6);
-
-  int code = 0;
-  try {
-    hx::recorder::RecordingOptions recording;
-    const auto compression = hx::recorder::parseCompression(o.compression);
-    if (!compression) throw std::invalid_argument("--compression: expected zstd, lz4 or none, got '" + o.compression + "'");
-    recording.mcap.compression = *compression;
-    recording.mcap.chunk_size_bytes = o.chunk_size_bytes;
-    recording.flush_interval_ns = static_cast<int64_t>(o.flush_interval_s * 1e9);
-    if (!o.output_dir.empty()) std::filesystem::create_directories(o.output_dir);
-    if (o.output.empty()) o.output = default_file_name(o.output_dir);
-    if (o.split_size_bytes > 0 || o.split_duration_s > 0) {
-      o.split_stem = o.output.size() > 5 && o.output.substr(o.output.size() - 5) == ".mcap"
-                         ? o.output.substr(0, o.output.size() - 5)
-                         : o.output;
-      o.output = part_name(o.split_stem, 1);
-    }
-    o.mcap = recording.mcap;
-    if (const auto parent = std::filesystem::path(o.output).parent_path(); !parent.empty())
-      std::filesystem::create_directories(parent);  // -o DIR/NAME.mcap: DIR is made as --output-dir is
-
-    hx::NodeRuntime node(node_options);
-    RecordingSession session(hx::recorder::McapWriter::openFile(o.output, recording.mcap), recording);
-    char host[256] = {0};
-    gethostname(host, sizeof(host) - 1);
-    std::string patterns;
-    for (const auto& t : o.topics) patterns += (patterns.empty() ? "" : " ") + t;
-    o.metadata = {{"recorder", node.name()},
-                  {"host", host},
-                  {"pid", std::to_string(getpid())},
-                  {"domain_id", std::to_string(node_options.domain_id)},
-                  {"start_time_ns", std::to_string(hx::realtime_ns())},
-                  {"topics", patterns.empty() ? "*" : patterns}};
-    hx::recorder::KeyValueMap first = o.metadata;
-    if (!o.split_stem.empty()) first["part"] = "1";
-    session.mcap().addMetadata("hx.recording", first);
-    spdlog::info("recording to {} ({}, chunks of {} bytes, flushed every {} s)", o.output, o.compression,
-                 o.chunk_size_bytes, o.flush_interval_s);
-    {
-      Recorder recorder(node, o, session);
-      recorder.run();
-      session.close();
-      const auto& s = session.statistics();
-      spdlog::info("wrote {}: {} messages on {} topics ({} writers), {:.2f} MB, {} dropped by DDS", o.output,
-                   s.messages, s.topics, s.channels, s.file_bytes * 1e-6, recorder.dropped());
-      if (session.files() > 1)
-        std::fprintf(stderr, "hx_recorder: wrote %u files %s to %s: %llu messages on %u topics\n", session.files(),
-                     part_name(o.split_stem, 1).c_str(), part_name(o.split_stem, session.files()).c_str(),
-                     static_cast<unsigned long long>(s.messages), s.topics);
-      else
-        std::fprintf(stderr, "hx_recorder: wrote %s: %llu messages on %u topics, %.2f MB\n", o.output.c_str(),
-                     static_cast<unsigned long long>(s.messages), s.topics, s.file_bytes * 1e-6);
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hx_recorder: %s\n", e.what());
-    code = 2;
-  }
-  hx::exit_process(code);
+  keep_freed_memory();
+  hx::run_node_main("hx_recorder", [&] { return record(node_options, o); });
 }

@@ -20,6 +20,7 @@
 #include <string>
 #include <thread>
 
+#include "hx/core/domain.h"
 #include "hx/core/histogram.h"
 #include "hx/core/loop.h"
 #include "hx/core/metrics.h"
@@ -27,14 +28,10 @@
 
 namespace hx {
 
-inline constexpr const char* kStatusTopic = "hx/diagnostics/status";
-
 struct NodeOptions {
   std::string name;             // component instance, e.g. "tension_solver"
   double rate_hz = 0.0;         // target loop rate; 0 for event-driven nodes
-  int domain_id = 0;
-  std::string profiles_file;    // empty: default_profiles_file()
-  std::string participant_profile;  // empty: choose_participant_profile (hx_lab, else hx_loopback)
+  DomainOptions domain;         // where it joins (hx/core/domain.h)
   std::string log_level = "info";
   double duration_s = 0.0;      // stop after this long; 0: until SIGINT/SIGTERM
   /// SCHED_FIFO priority of the node's threads (the main thread's, inherited
@@ -42,7 +39,7 @@ struct NodeOptions {
   int priority = 0;
 };
 
-/// --name, --domain, --dds-profiles, --dds-participant, --log-level, --duration,
+/// --name, the domain options (add_domain_options), --log-level, --duration,
 /// --priority (and --rate when the node has a fixed rate).
 void add_node_options(CLI::App& app, NodeOptions& options);
 
