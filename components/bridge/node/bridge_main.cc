@@ -631,18 +631,7 @@ void schedule_flush(asio::steady_timer& timer, Bridge& bridge) {
   });
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{
-      "hx_bridge: the live DDS domain as a Foxglove WebSocket server (foxglove.websocket.v1): every topic as a "
-      "cdr channel with its omgidl schema; in Foxglove: Open connection -> Foxglove WebSocket -> "
-      "ws://127.0.0.1:8765 (docs/bridge.md)"};
-  hx::NodeOptions node_options;
-  node_options.name = "bridge";
-  node_options.priority = 0;  // a viewer's server: never ahead of the loops
-  BridgeOptions o;
-  hx::add_node_options(app, node_options);
+void add_bridge_options(CLI::App& app, BridgeOptions& o) {
   app.add_option("--address", o.address, "Address to listen on (0.0.0.0: every interface)")->capture_default_str();
   app.add_option("--port", o.port, "TCP port of the WebSocket server and the web page")->capture_default_str();
   app.add_option("--max-rate", o.max_rates,
@@ -658,52 +647,73 @@ int main(int argc, char** argv) {
   app.add_option("--web-root", o.web_root,
                  "Directory served over HTTP on the same port (GET / is index.html; default: $HX_WEB_ROOT, else "
                  "the repository's web/ folder when present)");
+}
+
+/// The WebSocket server listening on --address:--port, before DDS starts.
+void listen(Server& server, const BridgeOptions& o) {
+  asio::error_code ec;
+  const asio::ip::address address = asio::ip::make_address(o.address, ec);
+  if (ec) throw std::invalid_argument("--address: '" + o.address + "' is not an IP address");
+  server.listen(asio::ip::tcp::endpoint(address, o.port), ec);
+  if (ec)
+    throw std::runtime_error("cannot listen on " + o.address + ":" + std::to_string(o.port) + ": " + ec.message() +
+                             (ec == asio::error::address_in_use ? " (another server has port " + std::to_string(o.port) +
+                                                                      "; choose another with --port)"
+                                                                : ""));
+  server.start_accept(ec);
+  if (ec) throw std::runtime_error("cannot accept on port " + std::to_string(o.port) + ": " + ec.message());
+}
+
+/// Serves until SIGINT, SIGTERM or --duration; then closes every connection.
+int serve(const hx::NodeOptions& node_options, const BridgeOptions& o) {
+  for (const std::string& text : o.max_rates) bridge::parse_max_rate(text);  // a bad one exits before DDS starts
+  asio::io_context io;
+  Server server;
+  server.clear_access_channels(websocketpp::log::alevel::all);
+  server.clear_error_channels(websocketpp::log::elevel::all);
+  server.init_asio(&io);
+  server.set_reuse_addr(true);
+  Bridge bridge(o, server, io);
+  listen(server, o);
+  hx::NodeRuntime node(node_options);
+  bridge.start_dds(node);
+  asio::steady_timer flush_timer(io);
+  schedule_flush(flush_timer, bridge);
+  std::thread websocket_thread([&io] { io.run(); });
+  spdlog::info("serving ws://{}:{} (foxglove.websocket.v1){}{}", o.address, o.port,
+               o.web_root.empty() ? "" : ", http://" + o.address + ":" + std::to_string(o.port) + "/ from " + o.web_root,
+               o.allow_publish.empty() ? ", read-only" : "");
+  bridge.run();
+  node.set_state(hx::NodeState::kStopping);
+  asio::post(io, [&] {
+    flush_timer.cancel();
+    asio::error_code stop_ec;
+    server.stop_listening(stop_ec);
+    bridge.close_all();
+  });
+  // Closing handshakes get a moment; then the loop ends whatever is left.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+  while (!io.stopped() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  io.stop();
+  websocket_thread.join();
+  bridge.stop_dds();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "hx_bridge: the live DDS domain as a Foxglove WebSocket server (foxglove.websocket.v1): every topic as a "
+      "cdr channel with its omgidl schema; in Foxglove: Open connection -> Foxglove WebSocket -> "
+      "ws://127.0.0.1:8765 (docs/bridge.md)"};
+  hx::NodeOptions node_options;
+  node_options.name = "bridge";
+  node_options.priority = 0;  // a viewer's server: never ahead of the loops
+  BridgeOptions o;
+  hx::add_node_options(app, node_options);
+  add_bridge_options(app, o);
   CLI11_PARSE(app, argc, argv);
   if (o.web_root.empty()) o.web_root = bridge::default_web_root(HX_SOURCE_DIR);
-
-  hx::run_node_main("hx_bridge", [&]() -> int {
-    for (const std::string& text : o.max_rates) bridge::parse_max_rate(text);  // a bad one exits before DDS starts
-    asio::io_context io;
-    Server server;
-    server.clear_access_channels(websocketpp::log::alevel::all);
-    server.clear_error_channels(websocketpp::log::elevel::all);
-    server.init_asio(&io);
-    server.set_reuse_addr(true);
-    Bridge bridge(o, server, io);
-    asio::error_code ec;
-    const asio::ip::address address = asio::ip::make_address(o.address, ec);
-    if (ec) throw std::invalid_argument("--address: '" + o.address + "' is not an IP address");
-    server.listen(asio::ip::tcp::endpoint(address, o.port), ec);
-    if (ec)
-      throw std::runtime_error("cannot listen on " + o.address + ":" + std::to_string(o.port) + ": " + ec.message() +
-                               (ec == asio::error::address_in_use ? " (another server has port " + std::to_string(o.port) +
-                                                                        "; choose another with --port)"
-                                                                  : ""));
-    server.start_accept(ec);
-    if (ec) throw std::runtime_error("cannot accept on port " + std::to_string(o.port) + ": " + ec.message());
-
-    hx::NodeRuntime node(node_options);
-    bridge.start_dds(node);
-    asio::steady_timer flush_timer(io);
-    schedule_flush(flush_timer, bridge);
-    std::thread websocket_thread([&io] { io.run(); });
-    spdlog::info("serving ws://{}:{} (foxglove.websocket.v1){}{}", o.address, o.port,
-                 o.web_root.empty() ? "" : ", http://" + o.address + ":" + std::to_string(o.port) + "/ from " + o.web_root,
-                 o.allow_publish.empty() ? ", read-only" : "");
-    bridge.run();
-    node.set_state(hx::NodeState::kStopping);
-    asio::post(io, [&] {
-      flush_timer.cancel();
-      asio::error_code stop_ec;
-      server.stop_listening(stop_ec);
-      bridge.close_all();
-    });
-    // Closing handshakes get a moment; then the loop ends whatever is left.
-    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
-    while (!io.stopped() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    io.stop();
-    websocket_thread.join();
-    bridge.stop_dds();
-    return 0;
-  });
+  hx::run_node_main("hx_bridge", [&] { return serve(node_options, o); });
 }
