@@ -20,6 +20,7 @@ hx_add_test(metrics_test SOURCES test/metrics_test.cc DEPS hx_core_util)
 hx_add_test(frames_tree_test SOURCES test/frames_tree_test.cc DEPS hx_core_util)
 hx_add_test(participant_test SOURCES test/participant_test.cc DEPS hx_core)
 hx_add_test(component_test SOURCES test/component_test.cc DEPS hx_core)
+hx_add_test(domain_test SOURCES test/domain_test.cc DEPS hx_core)
 hx_add_test(observer_test SOURCES test/observer_test.cc DEPS hx_core)
 hx_add_test(security_roles_test SOURCES test/security_roles_test.cc DEPS hx_core)
 

@@ -56,20 +56,6 @@ RawSample payload(uint8_t value) {
   return RawSample{{0x00, 0x01, 0x00, 0x00, value, 0, 0, 0}};
 }
 
-TEST(ParticipantOptionsOf, CarryTheDomainTheNameAndTheRole) {
-  DomainOptions d;
-  d.domain_id = 7;
-  d.profiles_file = "/lab/profiles.xml";
-  d.participant_profile = "hx_lab";
-  const ParticipantOptions node = participant_options(d, "tension_solver", ParticipantRole::kNode);
-  EXPECT_EQ(node.domain_id, 7);
-  EXPECT_EQ(node.profiles_file, "/lab/profiles.xml");
-  EXPECT_EQ(node.participant_profile, "hx_lab");
-  EXPECT_EQ(node.name, "tension_solver");
-  EXPECT_FALSE(node.observer);
-  EXPECT_TRUE(participant_options(d, "recorder_rx", ParticipantRole::kObserver).observer);
-}
-
 TEST(Observer, SeesOtherWritersNotItsOwnAndTakesTheirSamples) {
   Observer observer(test_domain(), "observer_test_rx");
   Participant other(participant_options(test_domain(), "observer_test_writer", ParticipantRole::kNode));
