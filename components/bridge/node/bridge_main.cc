@@ -48,7 +48,7 @@
 #include "hx/bridge/static_files.h"
 #include "hx/core/clock.h"
 #include "hx/core/node.h"
-#include "hx/core/raw.h"
+#include "hx/core/observer.h"
 #include "hx/core/topics.h"
 #include "hx/cdr_decoder.h"
 #include "hx/idl_text.h"
@@ -56,7 +56,6 @@
 
 namespace {
 
-namespace dds = eprosima::fastdds::dds;
 namespace bridge = hx::bridge;
 using Server = websocketpp::server<websocketpp::config::asio>;
 using ConnectionHdl = websocketpp::connection_hdl;
@@ -111,18 +110,6 @@ struct Client {
   int64_t last_drop_log_ns = 0;
 };
 
-struct TopicReader {
-  std::string topic;
-  std::string type;
-  uint32_t channel_id = 0;
-  bool transient_local = false;
-  std::unique_ptr<hx::RawReader> reader;
-};
-
-int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
-  return int64_t{t.seconds()} * 1'000'000'000 + t.nanosec();
-}
-
 std::vector<std::string> split_commas(const std::vector<std::string>& items) {
   std::vector<std::string> out;
   for (const std::string& item : items) {
@@ -163,24 +150,17 @@ class Bridge {
     });
   }
 
-  /// Joins the domain; `node` publishes the status.
+  /// Joins the domain as an observer (hx/core/observer.h); `node` publishes the status.
   void start_dds(hx::NodeRuntime& node) {
     node_ = &node;
-    hx::ParticipantOptions p;
-    p.domain_id = node.options().domain_id;
-    p.profiles_file = node.options().profiles_file;
-    p.participant_profile = node.options().participant_profile;
-    p.observer = true;
-    p.name = node.name() + "_rx";
-    participant_ = std::make_unique<hx::Participant>(p, &monitor_);
-    own_prefix_ = hx::guid_to_string(participant_->dds().guid()).substr(0, 24);
-    clients_metric_ = &node.metric("clients");
-    channels_metric_ = &node.metric("channels");
-    subscriptions_metric_ = &node.metric("subscriptions");
-    sent_metric_ = &node.metric("sent");
-    dropped_metric_ = &node.metric("dropped");
-    published_metric_ = &node.metric("published");
-    rejected_metric_ = &node.metric("publish_rejected");
+    observer_ = std::make_unique<hx::Observer>(node.options().domain, node.name() + "_rx", kReaderDepth);
+    clients_metric_ = &node.gauge("clients");
+    channels_metric_ = &node.gauge("channels");
+    subscriptions_metric_ = &node.gauge("subscriptions");
+    sent_metric_ = &node.counter("sent");
+    dropped_metric_ = &node.counter("dropped");
+    published_metric_ = &node.counter("published");
+    rejected_metric_ = &node.counter("publish_rejected");
   }
 
   /// The node thread: discovery, samples, figures; until a stop is requested.
@@ -188,7 +168,7 @@ class Bridge {
     node_->set_state(hx::NodeState::kRunning);
     int64_t next_figures_ns = hx::monotonic_ns() + 1'000'000'000;
     while (!node_->stop_requested()) {
-      wakeup_.wait_for(std::chrono::milliseconds(20));
+      observer_->wait_for(std::chrono::milliseconds(20));
       apply_discovery();
       drain();
       if (hx::monotonic_ns() >= next_figures_ns) {
@@ -214,9 +194,8 @@ class Bridge {
 
   /// After the WebSocket thread has ended: DDS entities before the participant.
   void stop_dds() {
-    readers_.clear();
     publish_writers_.clear();
-    participant_.reset();
+    observer_.reset();
   }
 
   /// Every 5 ms on the WebSocket thread: clients whose queue waits for room.
@@ -233,8 +212,7 @@ class Bridge {
   // ---- node thread -------------------------------------------------------
 
   void apply_discovery() {
-    for (const hx::EndpointInfo& e : monitor_.drain()) {
-      if (!e.is_writer || e.participant_guid_prefix == own_prefix_) continue;
+    for (const hx::EndpointInfo& e : observer_->writer_events()) {
       bridge::ChannelTable::Result r;
       {
         std::lock_guard<std::mutex> lock(channels_mutex_);
@@ -256,21 +234,17 @@ class Bridge {
     }
   }
 
+  // One reader per channel, with its first writer's reliability and durability.
   void advertise(const bridge::Channel& channel, const hx::EndpointInfo& writer) {
-    auto r = std::make_unique<TopicReader>();
-    r->topic = channel.topic;
-    r->type = writer.type;
-    r->channel_id = channel.id;
-    r->transient_local = writer.transient_local;
     try {
-      r->reader = std::make_unique<hx::RawReader>(*participant_, writer.topic, writer.type, writer.reliable,
-                                                  writer.transient_local, &wakeup_, kReaderDepth);
+      const hx::ObservedReader& reader =
+          observer_->open(writer.topic, writer.type, writer.reliable, writer.transient_local);
+      channel_of_reader_[reader.id] = channel.id;
     } catch (const std::exception& e) {
       node_->report_error("cannot read '" + writer.topic + "' (" + writer.type + "): " + e.what());
       return;
     }
     spdlog::info("advertising {} ({}) as channel {}", channel.topic, channel.schema_name, channel.id);
-    readers_.push_back(std::move(r));
     asio::post(io_, [this, channel] {
       std::lock_guard<std::mutex> lock(clients_mutex_);
       for (auto& [key, client] : clients_) send_advertise(*client, {channel});
@@ -279,11 +253,9 @@ class Bridge {
 
   void unadvertise(const bridge::Channel& channel) {
     spdlog::info("unadvertising {} (channel {}): its last writer is gone", channel.topic, channel.id);
-    for (auto it = readers_.begin(); it != readers_.end(); ++it)
-      if ((*it)->channel_id == channel.id) {
-        readers_.erase(it);
-        break;
-      }
+    observer_->close(channel.topic);
+    for (auto it = channel_of_reader_.begin(); it != channel_of_reader_.end();)
+      it = it->second == channel.id ? channel_of_reader_.erase(it) : std::next(it);
     {
       std::lock_guard<std::mutex> lock(latched_mutex_);
       latched_.erase(channel.id);
@@ -303,19 +275,18 @@ class Bridge {
   }
 
   void drain() {
-    for (auto& r : readers_) {
-      while (r->reader->take_next(sample_, info_)) {
-        int64_t receive_ns = to_ns(info_.reception_timestamp);
-        if (receive_ns <= 0) receive_ns = hx::realtime_ns();
-        if (r->transient_local) {
-          std::lock_guard<std::mutex> lock(latched_mutex_);
-          auto& latched = latched_[r->channel_id];
-          latched.first.assign(sample_.bytes.begin(), sample_.bytes.end());
-          latched.second = static_cast<uint64_t>(receive_ns);
-        }
-        dispatch(r->channel_id, sample_.bytes, static_cast<uint64_t>(receive_ns));
+    observer_->take([this](const hx::ObservedReader& reader, const hx::ObservedSample& s) {
+      const uint32_t channel_id = channel_of_reader_.at(reader.id);
+      const auto receive_ns = static_cast<uint64_t>(s.receive_ns);
+      if (reader.transient_local) {
+        std::lock_guard<std::mutex> lock(latched_mutex_);
+        auto& latched = latched_[channel_id];
+        latched.first.assign(s.payload.bytes.begin(), s.payload.bytes.end());
+        latched.second = receive_ns;
       }
-    }
+      dispatch(channel_id, s.payload.bytes, receive_ns);
+      return true;
+    });
   }
 
   // Bounded work per sample and subscriber: a rate check and a copy into a
@@ -370,14 +341,14 @@ class Bridge {
         }
       }
     }
-    dropped_metric_->store(static_cast<double>(dropped + dropped_closed_.load()));
-    clients_metric_->store(static_cast<double>(clients));
-    subscriptions_metric_->store(static_cast<double>(subscriptions));
-    sent_metric_->store(static_cast<double>(sent_.load()));
-    published_metric_->store(static_cast<double>(published_.load()));
-    rejected_metric_->store(static_cast<double>(rejected_.load()));
+    dropped_metric_->set(dropped + dropped_closed_.load());
+    clients_metric_->set(static_cast<double>(clients));
+    subscriptions_metric_->set(static_cast<double>(subscriptions));
+    sent_metric_->set(sent_.load());
+    published_metric_->set(published_.load());
+    rejected_metric_->set(rejected_.load());
     std::lock_guard<std::mutex> lock(channels_mutex_);
-    channels_metric_->store(static_cast<double>(channels_.advertised().size()));
+    channels_metric_->set(static_cast<double>(channels_.advertised().size()));
   }
 
   // ---- WebSocket thread ----------------------------------------------------
@@ -418,7 +389,7 @@ class Bridge {
       info.capabilities.push_back("clientPublish");
       info.supported_encodings.push_back("cdr");
     }
-    info.metadata = {{"hx.domain", std::to_string(node_ ? node_->options().domain_id : 0)},
+    info.metadata = {{"hx.domain", std::to_string(node_ ? node_->options().domain.domain_id : 0)},
                      {"hx.maxRateHz", "subscriptions accept maxRateHz (docs/bridge.md)"}};
     info.session_id = std::to_string(session_id_);
     send_text(*client, bridge::server_info_json(info));
@@ -557,8 +528,8 @@ class Bridge {
       if (!publish_writers_.count(c.topic)) {
         try {
           publish_writers_[c.topic] = std::make_unique<hx::RawWriter>(
-              *participant_, c.topic, std::string(allowed->second->type_name),
-              participant_->writer_qos(std::string(allowed->second->qos_profile)));
+              observer_->participant(), c.topic, std::string(allowed->second->type_name),
+              observer_->participant().writer_qos(std::string(allowed->second->qos_profile)));
         } catch (const std::exception& e) {
           rejected_.fetch_add(1);
           send_text(client, bridge::status_json(2, std::string("hx bridge: cannot write ") + c.topic + ": " + e.what()));
@@ -626,16 +597,11 @@ class Bridge {
   std::unique_ptr<hx::IdlTypes> idl_types_;
   const int64_t session_id_ = hx::realtime_ns();
 
-  hx::DiscoveryMonitor monitor_;
-  std::unique_ptr<hx::Participant> participant_;
-  std::string own_prefix_;
-  hx::Wakeup wakeup_;
-  std::vector<std::unique_ptr<TopicReader>> readers_;      // node thread
+  std::unique_ptr<hx::Observer> observer_;
+  std::map<uint32_t, uint32_t> channel_of_reader_;         // ObservedReader::id -> channel id; node thread
   std::set<std::string> unadvertisable_;                   // node thread
   std::map<std::string, std::unique_ptr<hx::RawWriter>> publish_writers_;  // WebSocket thread
-  hx::RawSample sample_;
   hx::RawSample publish_sample_;
-  dds::SampleInfo info_;
 
   std::mutex channels_mutex_;
   bridge::ChannelTable channels_;
@@ -646,13 +612,14 @@ class Bridge {
   uint64_t client_count_ = 0;
 
   std::atomic<uint64_t> sent_{0}, published_{0}, rejected_{0}, dropped_closed_{0};
-  std::atomic<double>* clients_metric_ = nullptr;
-  std::atomic<double>* channels_metric_ = nullptr;
-  std::atomic<double>* subscriptions_metric_ = nullptr;
-  std::atomic<double>* sent_metric_ = nullptr;
-  std::atomic<double>* dropped_metric_ = nullptr;
-  std::atomic<double>* published_metric_ = nullptr;
-  std::atomic<double>* rejected_metric_ = nullptr;
+  // ComponentStatus figures, copied each second (made in start_dds).
+  hx::Gauge* clients_metric_ = nullptr;
+  hx::Gauge* channels_metric_ = nullptr;
+  hx::Gauge* subscriptions_metric_ = nullptr;
+  hx::Counter* sent_metric_ = nullptr;
+  hx::Counter* dropped_metric_ = nullptr;
+  hx::Counter* published_metric_ = nullptr;
+  hx::Counter* rejected_metric_ = nullptr;
 };
 
 void schedule_flush(asio::steady_timer& timer, Bridge& bridge) {
@@ -664,18 +631,7 @@ void schedule_flush(asio::steady_timer& timer, Bridge& bridge) {
   });
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{
-      "hx_bridge: the live DDS domain as a Foxglove WebSocket server (foxglove.websocket.v1): every topic as a "
-      "cdr channel with its omgidl schema; in Foxglove: Open connection -> Foxglove WebSocket -> "
-      "ws://127.0.0.1:8765 (docs/bridge.md)"};
-  hx::NodeOptions node_options;
-  node_options.name = "bridge";
-  node_options.priority = 0;  // a viewer's server: never ahead of the loops
-  BridgeOptions o;
-  hx::add_node_options(app, node_options);
+void add_bridge_options(CLI::App& app, BridgeOptions& o) {
   app.add_option("--address", o.address, "Address to listen on (0.0.0.0: every interface)")->capture_default_str();
   app.add_option("--port", o.port, "TCP port of the WebSocket server and the web page")->capture_default_str();
   app.add_option("--max-rate", o.max_rates,
@@ -691,52 +647,73 @@ int main(int argc, char** argv) {
   app.add_option("--web-root", o.web_root,
                  "Directory served over HTTP on the same port (GET / is index.html; default: $HX_WEB_ROOT, else "
                  "the repository's web/ folder when present)");
+}
+
+/// The WebSocket server listening on --address:--port, before DDS starts.
+void listen(Server& server, const BridgeOptions& o) {
+  asio::error_code ec;
+  const asio::ip::address address = asio::ip::make_address(o.address, ec);
+  if (ec) throw std::invalid_argument("--address: '" + o.address + "' is not an IP address");
+  server.listen(asio::ip::tcp::endpoint(address, o.port), ec);
+  if (ec)
+    throw std::runtime_error("cannot listen on " + o.address + ":" + std::to_string(o.port) + ": " + ec.message() +
+                             (ec == asio::error::address_in_use ? " (another server has port " + std::to_string(o.port) +
+                                                                      "; choose another with --port)"
+                                                                : ""));
+  server.start_accept(ec);
+  if (ec) throw std::runtime_error("cannot accept on port " + std::to_string(o.port) + ": " + ec.message());
+}
+
+/// Serves until SIGINT, SIGTERM or --duration; then closes every connection.
+int serve(const hx::NodeOptions& node_options, const BridgeOptions& o) {
+  for (const std::string& text : o.max_rates) bridge::parse_max_rate(text);  // a bad one exits before DDS starts
+  asio::io_context io;
+  Server server;
+  server.clear_access_channels(websocketpp::log::alevel::all);
+  server.clear_error_channels(websocketpp::log::elevel::all);
+  server.init_asio(&io);
+  server.set_reuse_addr(true);
+  Bridge bridge(o, server, io);
+  listen(server, o);
+  hx::NodeRuntime node(node_options);
+  bridge.start_dds(node);
+  asio::steady_timer flush_timer(io);
+  schedule_flush(flush_timer, bridge);
+  std::thread websocket_thread([&io] { io.run(); });
+  spdlog::info("serving ws://{}:{} (foxglove.websocket.v1){}{}", o.address, o.port,
+               o.web_root.empty() ? "" : ", http://" + o.address + ":" + std::to_string(o.port) + "/ from " + o.web_root,
+               o.allow_publish.empty() ? ", read-only" : "");
+  bridge.run();
+  node.set_state(hx::NodeState::kStopping);
+  asio::post(io, [&] {
+    flush_timer.cancel();
+    asio::error_code stop_ec;
+    server.stop_listening(stop_ec);
+    bridge.close_all();
+  });
+  // Closing handshakes get a moment; then the loop ends whatever is left.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+  while (!io.stopped() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  io.stop();
+  websocket_thread.join();
+  bridge.stop_dds();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "hx_bridge: the live DDS domain as a Foxglove WebSocket server (foxglove.websocket.v1): every topic as a "
+      "cdr channel with its omgidl schema; in Foxglove: Open connection -> Foxglove WebSocket -> "
+      "ws://127.0.0.1:8765 (docs/bridge.md)"};
+  hx::NodeOptions node_options;
+  node_options.name = "bridge";
+  node_options.priority = 0;  // a viewer's server: never ahead of the loops
+  BridgeOptions o;
+  hx::add_node_options(app, node_options);
+  add_bridge_options(app, o);
   CLI11_PARSE(app, argc, argv);
   if (o.web_root.empty()) o.web_root = bridge::default_web_root(HX_SOURCE_DIR);
-
-  hx::run_node_main("hx_bridge", [&]() -> int {
-    for (const std::string& text : o.max_rates) bridge::parse_max_rate(text);  // a bad one exits before DDS starts
-    asio::io_context io;
-    Server server;
-    server.clear_access_channels(websocketpp::log::alevel::all);
-    server.clear_error_channels(websocketpp::log::elevel::all);
-    server.init_asio(&io);
-    server.set_reuse_addr(true);
-    Bridge bridge(o, server, io);
-    asio::error_code ec;
-    const asio::ip::address address = asio::ip::make_address(o.address, ec);
-    if (ec) throw std::invalid_argument("--address: '" + o.address + "' is not an IP address");
-    server.listen(asio::ip::tcp::endpoint(address, o.port), ec);
-    if (ec)
-      throw std::runtime_error("cannot listen on " + o.address + ":" + std::to_string(o.port) + ": " + ec.message() +
-                               (ec == asio::error::address_in_use ? " (another server has port " + std::to_string(o.port) +
-                                                                        "; choose another with --port)"
-                                                                  : ""));
-    server.start_accept(ec);
-    if (ec) throw std::runtime_error("cannot accept on port " + std::to_string(o.port) + ": " + ec.message());
-
-    hx::NodeRuntime node(node_options);
-    bridge.start_dds(node);
-    asio::steady_timer flush_timer(io);
-    schedule_flush(flush_timer, bridge);
-    std::thread websocket_thread([&io] { io.run(); });
-    spdlog::info("serving ws://{}:{} (foxglove.websocket.v1){}{}", o.address, o.port,
-                 o.web_root.empty() ? "" : ", http://" + o.address + ":" + std::to_string(o.port) + "/ from " + o.web_root,
-                 o.allow_publish.empty() ? ", read-only" : "");
-    bridge.run();
-    node.set_state(hx::NodeState::kStopping);
-    asio::post(io, [&] {
-      flush_timer.cancel();
-      asio::error_code stop_ec;
-      server.stop_listening(stop_ec);
-      bridge.close_all();
-    });
-    // Closing handshakes get a moment; then the loop ends whatever is left.
-    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
-    while (!io.stopped() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    io.stop();
-    websocket_thread.join();
-    bridge.stop_dds();
-    return 0;
-  });
+  hx::run_node_main("hx_bridge", [&] { return serve(node_options, o); });
 }

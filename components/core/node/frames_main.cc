@@ -17,6 +17,7 @@
 #include <string>
 
 #include "hx/core/component.h"
+#include "hx/core/config_path.h"
 #include "hx/core/frame_messages.h"
 
 namespace {
@@ -26,7 +27,7 @@ constexpr int64_t kReaderCheckNs = 200'000'000;
 class FramesNode final : public hx::Component {
  public:
   struct Options {
-    std::string config_path = std::string(HX_SOURCE_DIR) + "/config/frames.yaml";
+    std::string config_path = hx::default_config_path("frames.yaml");
   };
   struct Config {
     hx::FrameTree tree;
@@ -44,9 +45,9 @@ class FramesNode final : public hx::Component {
       : Component(node),
         out_(output(hx::topics::kFramesStatic)),
         check_(timer([this](int64_t now_ns) { check_readers(now_ns); })),
-        readers_metric_(node.metric("readers")) {
+        readers_metric_(node.gauge("readers")) {
     hx::to_message(config.tree, message_);
-    node.metric("transforms").store(static_cast<double>(config.tree.transforms().size()));
+    node.gauge("transforms").set(static_cast<double>(config.tree.transforms().size()));
     for (const hx::FrameLink& t : config.tree.transforms()) {
       const Eigen::Vector3d p = t.parent_from_child.translation();
       const Eigen::Vector3d rpy = hx::rpy_deg(t.parent_from_child.linear());
@@ -60,13 +61,13 @@ class FramesNode final : public hx::Component {
 
  private:
   void check_readers(int64_t now_ns) {
-    readers_metric_.store(out_.write_again_for_new_readers(message_), std::memory_order_relaxed);
+    readers_metric_.set(out_.write_again_for_new_readers(message_));
     check_.arm(now_ns + kReaderCheckNs);
   }
 
   hx::Output<hx::FrameTransformsPubSubType>& out_;
   hx::Timer& check_;
-  std::atomic<double>& readers_metric_;
+  hx::Gauge& readers_metric_;
   hx::FrameTransforms message_;
 };
 

@@ -17,14 +17,14 @@ AnsweredStates::Verdict AnsweredStates::take(std::uint64_t state_seq, const Publ
 GatewayFigures GatewayFigures::on(NodeRuntime& node, bool haptic_latency, bool stale_cycles) {
   return {node.histogram("answer_latency"),
           haptic_latency ? &node.histogram("haptic_latency") : nullptr,
-          node.metric("commands_out_of_order"),
-          stale_cycles ? &node.metric("stale_cycles") : nullptr,
-          stale_cycles ? &node.metric("stale_permille") : nullptr,
-          node.metric("commands_accepted"),
-          node.metric("commands_rejected"),
-          node.metric("commands_clamped"),
-          node.metric("command_timeouts"),
-          node.metric("safe_state")};
+          node.counter("commands_out_of_order"),
+          stale_cycles ? &node.counter("stale_cycles") : nullptr,
+          stale_cycles ? &node.gauge("stale_permille") : nullptr,
+          node.counter("commands_accepted"),
+          node.counter("commands_rejected"),
+          node.counter("commands_clamped"),
+          node.counter("command_timeouts"),
+          node.gauge("safe_state")};
 }
 
 bool GatewayCore::accept(std::uint64_t state_seq, std::int64_t receive_ns, bool carries_haptic,
@@ -33,7 +33,7 @@ bool GatewayCore::accept(std::uint64_t state_seq, std::int64_t receive_ns, bool 
   const AnsweredStates::Verdict verdict = states_.take(state_seq, &answered);
   if (state_device_ns) *state_device_ns = 0;
   if (verdict == AnsweredStates::Verdict::out_of_order) {
-    figures_.commands_out_of_order.store(static_cast<double>(++out_of_order_total_), std::memory_order_relaxed);
+    figures_.commands_out_of_order.increment();
     return false;
   }
   commands_seen_ = true;
@@ -51,23 +51,23 @@ void GatewayCore::begin_cycle(std::int64_t wall_now_ns, std::uint64_t last_publi
     ++window_cycles_;
     if (states_.newest_answered() < last_published_seq) {
       ++window_stale_;
-      figures_.stale_cycles->store(static_cast<double>(++stale_cycles_total_), std::memory_order_relaxed);
+      figures_.stale_cycles->increment();
     }
   }
   if (wall_now_ns - window_start_ns_ >= 1'000'000'000) {
-    figures_.stale_permille->store(window_cycles_ ? 1000.0 * static_cast<double>(window_stale_) / static_cast<double>(window_cycles_) : 0.0,
-                           std::memory_order_relaxed);
+    figures_.stale_permille->set(
+        window_cycles_ ? 1000.0 * static_cast<double>(window_stale_) / static_cast<double>(window_cycles_) : 0.0);
     window_cycles_ = window_stale_ = 0;
     window_start_ns_ = wall_now_ns;
   }
 }
 
 void GatewayCore::report_status(const DeviceCounters& counters) {
-  figures_.commands_accepted.store(static_cast<double>(counters.commands_accepted), std::memory_order_relaxed);
-  figures_.commands_rejected.store(static_cast<double>(counters.commands_rejected_non_finite), std::memory_order_relaxed);
-  figures_.commands_clamped.store(static_cast<double>(counters.values_clamped), std::memory_order_relaxed);
-  figures_.command_timeouts.store(static_cast<double>(counters.timeouts), std::memory_order_relaxed);
-  figures_.safe_state.store(counters.timed_out ? 1.0 : 0.0, std::memory_order_relaxed);
+  figures_.commands_accepted.set(counters.commands_accepted);
+  figures_.commands_rejected.set(counters.commands_rejected_non_finite);
+  figures_.commands_clamped.set(counters.values_clamped);
+  figures_.command_timeouts.set(counters.timeouts);
+  figures_.safe_state.set(counters.timed_out ? 1.0 : 0.0);
 }
 
 }  // namespace hx

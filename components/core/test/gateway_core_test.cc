@@ -64,8 +64,8 @@ TEST(AnsweredStatesTest, MatchesABruteForceRuleOnRandomSequences) {
 /// A gateway's figures, held by the test instead of a NodeRuntime.
 struct Figures {
   DurationHistogram answer_latency, haptic_latency;
-  std::atomic<double> out_of_order{0}, stale_cycles{0}, stale_permille{0}, accepted{0}, rejected{0}, clamped{0},
-      timeouts{0}, safe_state{0};
+  Counter out_of_order, stale_cycles, accepted, rejected, clamped, timeouts;
+  Gauge stale_permille, safe_state;
   GatewayFigures bind() {
     return {answer_latency, &haptic_latency, out_of_order, &stale_cycles, &stale_permille,
             accepted,       rejected,        clamped,      timeouts,      safe_state};
@@ -78,14 +78,14 @@ TEST(GatewayCoreTest, TimesTakenCommandsAndCountsDropsStaleCyclesAndCounters) {
   core.published(1, 1'000'000, 50);
   EXPECT_FALSE(core.commands_seen());
   core.begin_cycle(2'000'000'000, 1, /*loop_closed=*/false);  // nobody closes the loop yet: not stale
-  EXPECT_EQ(figures.stale_cycles.load(), 0.0);
+  EXPECT_EQ(figures.stale_cycles.value(), 0.0);
 
   int64_t device_ns = -1;
   EXPECT_TRUE(core.accept(1, 1'250'000, /*carries_haptic=*/true, &device_ns));
   EXPECT_EQ(device_ns, 50);
   EXPECT_TRUE(core.commands_seen());
   EXPECT_FALSE(core.accept(7, 1'300'000)) << "state 7 was never published";
-  EXPECT_EQ(figures.out_of_order.load(), 1.0);
+  EXPECT_EQ(figures.out_of_order.value(), 1.0);
 
   DurationHistogram::Snapshot empty, now;
   figures.answer_latency.snapshot(now);
@@ -96,11 +96,11 @@ TEST(GatewayCoreTest, TimesTakenCommandsAndCountsDropsStaleCyclesAndCounters) {
 
   core.published(2, 2'000'000, 60);
   core.begin_cycle(2'500'000'000, 2, /*loop_closed=*/true);  // state 2 has no answer
-  EXPECT_EQ(figures.stale_cycles.load(), 1.0);
+  EXPECT_EQ(figures.stale_cycles.value(), 1.0);
   EXPECT_TRUE(core.accept(2, 2'100'000));
   core.begin_cycle(3'600'000'000, 2, /*loop_closed=*/true);  // answered; closes the window
-  EXPECT_EQ(figures.stale_cycles.load(), 1.0);
-  EXPECT_EQ(figures.stale_permille.load(), 500.0) << "1 stale of the 2 cycles in the window";
+  EXPECT_EQ(figures.stale_cycles.value(), 1.0);
+  EXPECT_EQ(figures.stale_permille.value(), 500.0) << "1 stale of the 2 cycles in the window";
 
   DeviceCounters counters;
   counters.commands_accepted = 5;
@@ -120,11 +120,11 @@ TEST(GatewayCoreTest, TimesTakenCommandsAndCountsDropsStaleCyclesAndCounters) {
   EXPECT_EQ(state.r, 2u);
   EXPECT_EQ(state.c, 3u);
   EXPECT_EQ(state.t, 1u);
-  EXPECT_EQ(figures.accepted.load(), 5.0);
-  EXPECT_EQ(figures.rejected.load(), 2.0);
-  EXPECT_EQ(figures.clamped.load(), 3.0);
-  EXPECT_EQ(figures.timeouts.load(), 1.0);
-  EXPECT_EQ(figures.safe_state.load(), 1.0);
+  EXPECT_EQ(figures.accepted.value(), 5.0);
+  EXPECT_EQ(figures.rejected.value(), 2.0);
+  EXPECT_EQ(figures.clamped.value(), 3.0);
+  EXPECT_EQ(figures.timeouts.value(), 1.0);
+  EXPECT_EQ(figures.safe_state.value(), 1.0);
 }
 
 }  // namespace

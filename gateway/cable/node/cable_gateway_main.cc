@@ -38,12 +38,9 @@
 #include "hx/cable_gateway/hand_trajectory.h"
 #include "hx/cable_gateway/sim_driver.h"
 #include "hx/core/component.h"
+#include "hx/core/config_path.h"
 #include "hx/core/gateway_core.h"
 #include "hx/core/msg_eigen.h"
-
-#ifndef HX_CONFIG_DIR
-#define HX_CONFIG_DIR "config"
-#endif
 
 namespace {
 
@@ -54,7 +51,7 @@ void to_pose(const hx::tension::EffectorPose& in, hx::Pose& out) { hx::to_msg(in
 class CableGatewayNode final : public hx::Component {
  public:
   struct Options {
-    std::string config_file = std::string(HX_CONFIG_DIR) + "/cable/gateway.yaml";
+    std::string config_file = hx::default_config_path("cable/gateway.yaml");
     std::string mode = "hybrid";
     std::string trajectory_file;
   };
@@ -94,11 +91,11 @@ class CableGatewayNode final : public hx::Component {
         gateway_(make_driver(config), config.gateway.safety),
         core_(hx::GatewayFigures::on(node, /*haptic_latency=*/true, /*stale_cycles=*/true)),
         state_out_(output(hx::topics::kCableState)),
-        driver_errors_(node.metric("driver_errors")),
+        driver_errors_(node.counter("driver_errors")),
         lockstep_(config.gateway.lockstep),
         lockstep_wait_ns_(config.gateway.lockstep_wait_ns),
         period_ns_(node.period_ns()),
-        lockstep_waits_expired_(node.metric("lockstep_waits_expired")) {
+        lockstep_waits_expired_(node.counter("lockstep_waits_expired")) {
     const gw::ConfigureResult configured =
         gateway_.configure(config.gateway.driver_section, hx::monotonic_ns());
     if (!configured.ok) throw hx::ConfigError(configured.message);
@@ -121,7 +118,7 @@ class CableGatewayNode final : public hx::Component {
     const int64_t now = device_time(wall_now);
     take_command(now, wall_now);
     const gw::CycleResult result = gateway_.cycle(now, reading_);
-    if (!result.ok()) driver_errors_.store(static_cast<double>(++driver_errors_total_), std::memory_order_relaxed);
+    if (!result.ok()) driver_errors_.increment();
     // realtime: stamped now; lockstep: on the simulation's clock.
     const int64_t stamp_ns = lockstep_ ? realtime_start_ns_ + (now - device_start_ns_) : 0;
     publish_state(now, stamp_ns);
@@ -138,7 +135,7 @@ class CableGatewayNode final : public hx::Component {
     if (lockstep_ && core_.commands_seen() && previous > 0 && !gateway_.safety_counters().timed_out) {
       if (!answered_.wait_for(lock, std::chrono::nanoseconds(lockstep_wait_ns_),
                               [&] { return core_.newest_answered() >= previous; }))
-        lockstep_waits_expired_.store(static_cast<double>(++lockstep_expired_total_), std::memory_order_relaxed);
+        lockstep_waits_expired_.increment();
     }
     if (pending_full_) gateway_.submit_command(pending_, now);
     pending_full_ = false;
@@ -221,7 +218,7 @@ class CableGatewayNode final : public hx::Component {
   hx::GatewayCore core_;  // the strand's
   hx::Output<hx::CableStatePubSubType>& state_out_;
   hx::Output<hx::CableSimTruthPubSubType>* truth_out_ = nullptr;
-  std::atomic<double>& driver_errors_;
+  hx::Counter& driver_errors_;
   // The strand's (command input and cycle).
   gw::CableSetpoint pending_;
   bool pending_full_ = false;
@@ -230,15 +227,14 @@ class CableGatewayNode final : public hx::Component {
   const bool lockstep_;
   const int64_t lockstep_wait_ns_;
   const int64_t period_ns_;
-  std::atomic<double>& lockstep_waits_expired_;
-  uint64_t lockstep_expired_total_ = 0, cycles_ = 0;
+  hx::Counter& lockstep_waits_expired_;
+  uint64_t cycles_ = 0;
   int64_t device_start_ns_ = 0, realtime_start_ns_ = 0;
   // The cycle's.
   gw::CableReading reading_;
   gw::SafetyCounters applied_counters_;
   hx::CableState state_;
   hx::CableSimTruth truth_;
-  uint64_t driver_errors_total_ = 0;
 };
 
 }  // namespace

@@ -75,8 +75,7 @@ TEST(HandTrajectoryTest, LoaderBuildsEachTypeAndNamesBadKeys) {  // config/cable
   auto grasp_move = load_hand_trajectory(
       hx::parse_config("type: grasp_closing\nposition_m: [0, 0, -0.05]\nclosed_radius_m: 0.04\nrate_mps: 0.05\n"
                        "move_m: [0.05, 0, 0]\nmove_speed_mps: 0.1\nmove_start_s: 1.0\n",
-                       "t.yaml"),
-      ".");
+                       "t.yaml"));
   EXPECT_NEAR(grasp_move->sample(1.2).pose.position_m.x(), 0.02, 1e-12);
   EXPECT_NEAR(grasp_move->sample(1.2).pose.grasp_radius_m, 0.040, 1e-12);
   try {

@@ -38,6 +38,7 @@
 #include "glove_messages.h"
 #include "hx/cablePubSubTypes.h"
 #include "hx/core/component.h"
+#include "hx/core/config_path.h"
 #include "hx/core/gateway_core.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/dexmo_gateway/command_safety.h"
@@ -52,7 +53,7 @@ namespace gw = hx::dexmo_gateway;
 class DexmoGatewayNode final : public hx::Component {
  public:
   struct Options {
-    std::string config_path = std::string(HX_SOURCE_DIR) + "/config/glove/sim.yaml";
+    std::string config_path = hx::default_config_path("glove/sim.yaml");
     double rate_hz = 0.0;
     bool hand_from_platform = false;
   };
@@ -85,7 +86,7 @@ class DexmoGatewayNode final : public hx::Component {
         gateway_(std::move(config.gateway.driver), config.gateway.safety),
         core_(hx::GatewayFigures::on(node, /*haptic_latency=*/false, /*stale_cycles=*/false)),
         state_out_(output(hx::topics::kGloveState)),
-        device_(node.metric("device_status")) {
+        device_(node.gauge("device_status")) {
     state_.side(config.gateway.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
     const hx::ConfigureResult started = gateway_.configure(hx::monotonic_ns());
     if (!started.ok) throw std::runtime_error(started.message);
@@ -138,7 +139,7 @@ class DexmoGatewayNode final : public hx::Component {
     const gw::SafetyCounters& counters = gateway_.safety_counters();
     state_.safe_state(counters.timed_out);
     core_.report(counters, state_);
-    device_.store(static_cast<double>(state_.device_status()), std::memory_order_relaxed);
+    device_.set(static_cast<double>(state_.device_status()));
     const uint64_t seq = state_out_.last_seq() + 1;
     const int64_t published_ns = hx::monotonic_ns();
     with(default_strand(), [&] { core_.published(seq, published_ns, published_ns); });
@@ -148,8 +149,8 @@ class DexmoGatewayNode final : public hx::Component {
   /// --hand-from-platform: the wearer waits for the platform's simulated hand.
   void follow_the_platform(hx::NodeRuntime& node) {
     gateway_.driver().sim_input()->wearer_closing = false;
-    closing_metric_ = &node.metric("wearer_closing");
-    reach_metric_ = &node.metric("wearer_reach_mm");
+    closing_metric_ = &node.gauge("wearer_closing");
+    reach_metric_ = &node.gauge("wearer_reach_mm");
     hx::InputOptions passive;  // 1 kHz, read by the 100 Hz loop
     passive.passive = true;
     truth_in_ = &input(hx::topics::kCableSimTruth, [](const hx::CableSimTruth&, const hx::Received&) {}, passive);
@@ -165,10 +166,10 @@ class DexmoGatewayNode final : public hx::Component {
     const double speed = hx::to_eigen(truth_.hand_velocity()).norm();
     if (!hand.allFinite() || !std::isfinite(truth_.sim_time_s())) return;
     const bool closing = person_.add(truth_.sim_time_s(), hand, speed);
-    reach_metric_->store(person_.reach_m() * 1e3, std::memory_order_relaxed);
+    reach_metric_->set(person_.reach_m() * 1e3);
     if (!closing) return;
     gateway_.driver().sim_input()->wearer_closing = true;
-    closing_metric_->store(1.0, std::memory_order_relaxed);
+    closing_metric_->set(1.0);
     spdlog::info("dexmo gateway: the platform's hand ended its reach ({:.1f} mm) at [{:.4f}, {:.4f}, {:.4f}] m "
                  "(platform), sim time {:.2f} s: the wearer closes the fingers",
                  person_.reach_m() * 1e3, hand.x(), hand.y(), hand.z(), truth_.sim_time_s());
@@ -177,7 +178,7 @@ class DexmoGatewayNode final : public hx::Component {
   gw::GloveGateway gateway_;
   hx::GatewayCore core_;  // the strand's
   hx::Output<hx::GloveStatePubSubType>& state_out_;
-  std::atomic<double>& device_;
+  hx::Gauge& device_;
   gw::GloveCommand command_;  // the strand's
   // The cycle's.
   gw::GloveReading reading_;
@@ -187,8 +188,8 @@ class DexmoGatewayNode final : public hx::Component {
   hx::Input<hx::CableSimTruthPubSubType>* truth_in_ = nullptr;
   hx::CableSimTruth truth_;
   gw::ReachThenGrasp person_;
-  std::atomic<double>* closing_metric_ = nullptr;
-  std::atomic<double>* reach_metric_ = nullptr;
+  hx::Gauge* closing_metric_ = nullptr;
+  hx::Gauge* reach_metric_ = nullptr;
 };
 
 }  // namespace

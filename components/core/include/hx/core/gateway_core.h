@@ -23,11 +23,11 @@
 #pragma once
 
 #include <array>
-#include <atomic>
 #include <cstdint>
 
 #include "hx/core/device.h"
 #include "hx/core/histogram.h"
+#include "hx/core/metrics.h"
 
 namespace hx {
 
@@ -73,16 +73,16 @@ struct GatewayFigures {
   /// haptic_latency_*: the commands that say they carry the scene's answer
   /// to the state they name (the cable's wrench_fresh); nullptr: not timed.
   DurationHistogram* haptic_latency;
-  std::atomic<double>& commands_out_of_order;
+  Counter& commands_out_of_order;
   /// stale_cycles / stale_permille: for a loop that answers every state (the
   /// cable's; the glove's lookup answers some of them); nullptr: not counted.
-  std::atomic<double>* stale_cycles;
-  std::atomic<double>* stale_permille;
-  std::atomic<double>& commands_accepted;
-  std::atomic<double>& commands_rejected;
-  std::atomic<double>& commands_clamped;
-  std::atomic<double>& command_timeouts;
-  std::atomic<double>& safe_state;
+  Counter* stale_cycles;
+  Gauge* stale_permille;
+  Counter& commands_accepted;
+  Counter& commands_rejected;
+  Counter& commands_clamped;
+  Counter& command_timeouts;
+  Gauge& safe_state;
 
   /// The figures on a node's status, created once at start-up.
   static GatewayFigures on(NodeRuntime& node, bool haptic_latency, bool stale_cycles);
@@ -130,7 +130,6 @@ class GatewayCore {
   AnsweredStates states_;
   bool commands_seen_ = false;
   GatewayFigures figures_;
-  std::uint64_t out_of_order_total_ = 0, stale_cycles_total_ = 0;
   std::uint64_t window_cycles_ = 0, window_stale_ = 0;
   std::int64_t window_start_ns_ = 0;
 };

@@ -20,20 +20,18 @@
 #include <string>
 #include <thread>
 
+#include "hx/core/domain.h"
 #include "hx/core/histogram.h"
 #include "hx/core/loop.h"
+#include "hx/core/metrics.h"
 #include "hx/core/participant.h"
 
 namespace hx {
 
-inline constexpr const char* kStatusTopic = "hx/diagnostics/status";
-
 struct NodeOptions {
   std::string name;             // component instance, e.g. "tension_solver"
   double rate_hz = 0.0;         // target loop rate; 0 for event-driven nodes
-  int domain_id = 0;
-  std::string profiles_file;    // empty: default_profiles_file()
-  std::string participant_profile;  // empty: choose_participant_profile (hx_lab, else hx_loopback)
+  DomainOptions domain;         // where it joins (hx/core/domain.h)
   std::string log_level = "info";
   double duration_s = 0.0;      // stop after this long; 0: until SIGINT/SIGTERM
   /// SCHED_FIFO priority of the node's threads (the main thread's, inherited
@@ -41,7 +39,7 @@ struct NodeOptions {
   int priority = 0;
 };
 
-/// --name, --domain, --dds-profiles, --dds-participant, --log-level, --duration,
+/// --name, the domain options (add_domain_options), --log-level, --duration,
 /// --priority (and --rate when the node has a fixed rate).
 void add_node_options(CLI::App& app, NodeOptions& options);
 
@@ -77,8 +75,10 @@ class NodeRuntime {
 
   /// A histogram published as <name>_p50_us / <name>_p99_us. Create at start-up.
   DurationHistogram& histogram(const std::string& name);
-  /// A figure published under `name`. Create at start-up; set with store().
-  std::atomic<double>& metric(const std::string& name);
+  /// A count of events published under `name` (hx/core/metrics.h). Create at start-up.
+  Counter& counter(const std::string& name);
+  /// The latest value of a quantity published under `name`. Create at start-up.
+  Gauge& gauge(const std::string& name);
 
  private:
   void status_thread_main();
@@ -93,7 +93,7 @@ class NodeRuntime {
   std::mutex status_mutex_;  // guards the fields below (never taken in loops)
   std::string last_error_;
   std::deque<std::pair<std::string, DurationHistogram>> histograms_;
-  std::deque<std::pair<std::string, std::atomic<double>>> metrics_;
+  MetricSet metrics_;
 
   struct StatusPublisher;
   std::unique_ptr<StatusPublisher> status_;
