@@ -2,7 +2,7 @@
 # (intersection / god-object), materials and force maps, an analytic
 # in-process WorldQuery. No DDS; the nodes in node/ wire it to topics.
 hx_add_library(hx_lookup
-  SOURCES src/lookup_table.cc src/inverse_mapping.cc src/analytic_world.cc src/force_rendering.cc
+  SOURCES src/lookup_table.cc src/inverse_mapping.cc src/analytic_world.cc src/force_rendering.cc src/service_config.cc
   DEPS hx_hand hx_core_util Eigen3::Eigen)
 
 foreach(unit lookup_table inverse_mapping analytic_world force_rendering frame_loop)
@@ -12,6 +12,12 @@ foreach(unit lookup_table inverse_mapping analytic_world force_rendering frame_l
     target_compile_definitions(${unit}_test PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()
+# The service file (hx/lookup/service_config.h).
+hx_add_test(lookup_service_config_test SOURCES test/service_config_test.cc DEPS hx_lookup)
+if(TARGET lookup_service_config_test)
+  target_include_directories(lookup_service_config_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hand/test)
+  target_compile_definitions(lookup_service_config_test PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+endif()
 
 hx_add_benchmark(lookup_bench SOURCES bench/lookup_bench.cc DEPS hx_lookup)
 if(TARGET lookup_bench)

@@ -1,10 +1,11 @@
 // Fuzz target: the lookup service's configuration (config/glove/lookup.yaml)
 // and the hand model it names (config/hand/right.yaml), loaded as
-// components/lookup/node/lookup_service.cc loads them at start
-// (load_service_config, then hand::load_hand_model_file and mirrored() for a
-// left hand), then what the service builds from them: the lookup tables
-// (rebuild_if_changed; for at most 1024 samples per finger, to keep
-// executions short) and the forward kinematics at the fixed hand pose.
+// hx_lookup_service loads them at start, with the same functions
+// (hx/lookup/service_config.h: load_service_config, then
+// load_service_hand_model, mirrored for a left hand), then what the service
+// builds from them: the lookup tables (rebuild_if_changed; for at most 1024
+// samples per finger, to keep executions short) and the forward kinematics
+// at the fixed hand pose.
 //
 // Input: the service file's text, optionally followed by a line
 // "#---- hand model" and the hand model's text (without it, the hand model
@@ -20,53 +21,17 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "hx/core/config.h"
 #include "hx/hand/forward_kinematics.h"
 #include "hx/hand/hand_model.h"
-#include "hx/lookup/analytic_world.h"
 #include "hx/lookup/inverse_mapping.h"
 #include "hx/lookup/lookup_table.h"
+#include "hx/lookup/service_config.h"
 
 namespace lookup = hx::lookup;
 namespace hand = hx::hand;
 using hx::fuzz::within;
 
 namespace {
-
-// The node's ServiceConfig and load_service_config
-// (components/lookup/node/lookup_service.cc), step for step.
-struct ServiceConfig {
-  lookup::LookupServiceConfig lookup;
-  std::string hand_model_path;
-  hand::Side side = hand::Side::right;
-  double command_rate_hz = 30.0;
-  int max_answer_age_frames = 3;
-  int64_t pose_timeout_ns = 200'000'000;
-  bool use_platform_pose = true;
-  Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
-};
-
-std::string directory_of(const std::string& path) {
-  const auto slash = path.rfind('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
-ServiceConfig load_service_config(const std::string& path) {
-  const hx::ConfigNode root = hx::load_config(path);
-  ServiceConfig c;
-  c.lookup = lookup::load_lookup_service_config(root);
-  const std::string model = root.get<std::string>("hand_model");
-  c.hand_model_path = model.rfind('/', 0) == 0 ? model : directory_of(path) + "/" + model;
-  const std::string side = root.get_or<std::string>("side", "right");
-  if (side == "left") c.side = hand::Side::left;
-  else if (side != "right") root.child("side").fail("expected 'right' or 'left', got '" + side + "'");
-  c.command_rate_hz = root.get_in_range_or<double>("command_rate_hz", 1.0, 200.0, 30.0);
-  c.max_answer_age_frames = root.get_in_range_or<int>("max_answer_age_frames", 1, 100, 3);
-  c.pose_timeout_ns = static_cast<int64_t>(root.get_in_range_or<double>("pose_timeout_ms", 1.0, 1e5, 200.0) * 1e6);
-  c.use_platform_pose = root.get_or<bool>("use_platform_pose", true);
-  c.fixed_world_from_palm = lookup::load_pose(root.child("fixed_hand_pose"));
-  return c;
-}
 
 std::string& default_hand_model() {
   static std::string text;
@@ -87,12 +52,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   hx::fuzz::write_file(dir + "/glove/lookup.yaml", input.first);
   hx::fuzz::write_file(dir + "/hand/right.yaml", input.found ? input.second : default_hand_model());
   try {
-    const ServiceConfig config = load_service_config(dir + "/glove/lookup.yaml");
+    const lookup::ServiceConfig config = lookup::load_service_config(dir + "/glove/lookup.yaml");
     HX_FUZZ_CHECK(within(config.command_rate_hz, 1.0, 200.0) && config.pose_timeout_ns > 0);
+    HX_FUZZ_CHECK(config.answer_timeout_ns > 0 && config.max_answer_age_frames >= 1);
     HX_FUZZ_CHECK(config.lookup.lookup.samples >= 2);
     HX_FUZZ_CHECK(config.fixed_world_from_palm.matrix().allFinite());
-    const hand::HandModel right = hand::load_hand_model_file(config.hand_model_path);
-    const hand::HandModel model = config.side == hand::Side::left ? hand::mirrored(right) : right;
+    HX_FUZZ_CHECK(within(config.pose_prediction_s, 0.0, 0.2));
+    HX_FUZZ_CHECK(within(config.prediction_noise_mps, 0.0, 10.0) && within(config.prediction_noise_rad_s, 0.0, 100.0));
+    HX_FUZZ_CHECK(within(config.rest_band_m, 0.0, 0.01) && within(config.rest_band_rad, 0.0, 0.1));
+    HX_FUZZ_CHECK(within(config.rest_window_s, 0.0, 2.0));
+    const hand::HandModel model = lookup::load_service_hand_model(config);
     HX_FUZZ_CHECK(within(model.hand_length_m(), 0.10, 0.30));
     for (int f = 0; f < hand::kFingerCount; ++f) {
       HX_FUZZ_CHECK(std::isfinite(model.finger_length_m(f)) && model.finger_length_m(f) >= 0.0);

@@ -63,6 +63,7 @@
 #include "hx/lookup/analytic_world.h"
 #include "hx/lookup/frame_loop.h"
 #include "hx/lookup/inverse_mapping.h"
+#include "hx/lookup/service_config.h"
 #include "hx/hand/curve_hit_messages.h"
 #include "lookup_messages.h"
 
@@ -73,54 +74,7 @@ namespace hand = hx::hand;
 namespace lookup = hx::lookup;
 constexpr int kFingers = hand::kFingerCount;
 
-struct ServiceConfig {
-  lookup::LookupServiceConfig lookup;
-  std::string hand_model_path;
-  hand::Side side = hand::Side::right;
-  double command_rate_hz = 30.0;
-  int max_answer_age_frames = 3;
-  int64_t answer_timeout_ns = 16'666'667;  // half a frame period
-  bool every_state = false;                // no rate limit (--every-state)
-  int64_t pose_timeout_ns = 200'000'000;
-  bool use_platform_pose = true;
-  double pose_prediction_s = 0.0;  // 0: the estimate as it is
-  double prediction_noise_mps = 0.05;
-  double prediction_noise_rad_s = 0.5;
-  double rest_band_m = 0.0003;  // pose_rest_*: lookup::PoseRestFilter
-  double rest_band_rad = 0.003;
-  double rest_window_s = 1.0;
-  Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
-};
-
-std::string directory_of(const std::string& path) {
-  const auto slash = path.rfind('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
-ServiceConfig load_service_config(const std::string& path) {
-  const hx::ConfigNode root = hx::load_config(path);
-  ServiceConfig c;
-  c.lookup = lookup::load_lookup_service_config(root);  // checks every key
-  const std::string model = root.get<std::string>("hand_model");
-  c.hand_model_path = model.rfind('/', 0) == 0 ? model : directory_of(path) + "/" + model;
-  const std::string side = root.get_or<std::string>("side", "right");
-  if (side == "left") c.side = hand::Side::left;
-  else if (side != "right") root.child("side").fail("expected 'right' or 'left', got '" + side + "'");
-  c.command_rate_hz = root.get_in_range_or<double>("command_rate_hz", 1.0, 200.0, 30.0);
-  c.max_answer_age_frames = root.get_in_range_or<int>("max_answer_age_frames", 1, 100, 3);
-  c.answer_timeout_ns = static_cast<int64_t>(
-      root.get_in_range_or<double>("answer_timeout_ms", 1.0, 1000.0, 500.0 / c.command_rate_hz) * 1e6);
-  c.pose_timeout_ns = static_cast<int64_t>(root.get_in_range_or<double>("pose_timeout_ms", 1.0, 1e5, 200.0) * 1e6);
-  c.use_platform_pose = root.get_or<bool>("use_platform_pose", true);
-  c.pose_prediction_s = root.get_in_range_or<double>("pose_prediction_ms", 0.0, 200.0, 0.0) * 1e-3;
-  c.prediction_noise_mps = root.get_in_range_or<double>("pose_prediction_noise_mps", 0.0, 10.0, 0.05);
-  c.prediction_noise_rad_s = root.get_in_range_or<double>("pose_prediction_noise_rad_s", 0.0, 100.0, 0.5);
-  c.rest_band_m = root.get_in_range_or<double>("pose_rest_band_mm", 0.0, 10.0, 0.3) * 1e-3;
-  c.rest_band_rad = root.get_in_range_or<double>("pose_rest_band_mrad", 0.0, 100.0, 3.0) * 1e-3;
-  c.rest_window_s = root.get_in_range_or<double>("pose_rest_window_ms", 0.0, 2000.0, 1000.0) * 1e-3;
-  c.fixed_world_from_palm = lookup::load_pose(root.child("fixed_hand_pose"));
-  return c;
-}
+using lookup::ServiceConfig;
 
 class LookupService final : public hx::Component {
  public:
@@ -151,15 +105,14 @@ class LookupService final : public hx::Component {
                  "(the glove worn on the platform: config/deploy/glove_on_platform.yaml)");
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
-    ServiceConfig config = load_service_config(o.config_path);
+    ServiceConfig config = lookup::load_service_config(o.config_path);
     if (o.mode == "intersection") config.lookup.inverse.mode = lookup::GoalMode::intersection;
     if (o.mode == "god_object") config.lookup.inverse.mode = lookup::GoalMode::god_object;
     config.every_state = o.every_state;
     if (o.answer_timeout_ms > 0) config.answer_timeout_ns = static_cast<int64_t>(o.answer_timeout_ms * 1e6);
     if (o.platform_pose) config.use_platform_pose = true;
-    const hand::HandModel right = hand::load_hand_model_file(config.hand_model_path);
     node.rate_hz = config.command_rate_hz;  // shown as the target rate; not a loop
-    return Config{config, config.side == hand::Side::left ? hand::mirrored(right) : right, o.config_path};
+    return Config{config, lookup::load_service_hand_model(config), o.config_path};
   }
 
   LookupService(hx::NodeRuntime& node, const Config& config)
