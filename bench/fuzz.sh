@@ -32,7 +32,7 @@ fi
 build=${HX_FUZZ_BUILD_DIR:-$root/build-fuzz}
 jobs=${HX_FUZZ_JOBS:-2}
 all_targets=(cdr_decoder mcap_reader platform_yaml cable_gateway_yaml glove_gateway_yaml lookup_yaml scene_yaml
-             deployment_yaml mesh_import cable_command glove_command wrench_request)
+             scene_service_yaml deployment_yaml mesh_import cable_command glove_command wrench_request)
 targets=("$@")
 [[ ${#targets[@]} -eq 0 ]] && targets=("${all_targets[@]}")
 for t in "${targets[@]}"; do

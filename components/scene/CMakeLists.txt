@@ -2,12 +2,13 @@
 #   scene_model  — scene YAML + assimp import (one collider per mesh instance)
 #   curve_query  — Embree BVH, first hit of each finger's lookup curve
 #   contact      — FCL: god-object proxy, effector contact, haptic wrench
+#   service_config — the service's file (config/scenes/service.yaml)
 find_package(embree 3 REQUIRED)
 find_package(fcl REQUIRED)
 find_package(assimp REQUIRED)
 
 hx_add_library(hx_scene
-  SOURCES src/scene_model.cc src/isolated_import.cc src/curve_query.cc src/contact.cc
+  SOURCES src/scene_model.cc src/isolated_import.cc src/curve_query.cc src/contact.cc src/service_config.cc
   DEPS hx_core_util hx_hand Eigen3::Eigen embree fcl spdlog::spdlog
   PRIVATE_DEPS assimp::assimp)
 
@@ -15,6 +16,7 @@ hx_add_test(scene_model_test SOURCES test/scene_model_test.cc DEPS hx_scene)
 hx_add_test(curve_query_test SOURCES test/curve_query_test.cc DEPS hx_scene)
 hx_add_test(contact_test SOURCES test/contact_test.cc DEPS hx_scene)
 hx_add_test(isolated_import_test SOURCES test/isolated_import_test.cc DEPS hx_scene)
+hx_add_test(scene_service_config_test SOURCES test/service_config_test.cc DEPS hx_scene)
 
 if(HX_BUILD_BENCHMARKS)
   # Bullet is only the comparison baseline of the benchmark.

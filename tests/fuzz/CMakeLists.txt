@@ -8,6 +8,7 @@
 #   glove_gateway_yaml   config/glove/sim.yaml                  hx_dexmo_gateway
 #   lookup_yaml          config/glove/lookup.yaml + hand model  hx_lookup
 #   scene_yaml           config/scenes/*.yaml (load_scene)      hx_scene
+#   scene_service_yaml   config/scenes/service.yaml             hx_scene
 #   deployment_yaml      config/deploy/*.yaml (hx launch)       hx_launch
 #   mesh_import          assimp import of a scene mesh          hx_scene
 #   cable_command        hx/cable/command -> guard -> loop      hx_cable_messages
@@ -27,7 +28,7 @@ option(HX_FUZZ "Build the fuzz targets as libFuzzer binaries (clang; see bench/f
 
 set(HX_FUZZ_TARGETS
   cdr_decoder mcap_reader
-  platform_yaml cable_gateway_yaml glove_gateway_yaml lookup_yaml scene_yaml deployment_yaml
+  platform_yaml cable_gateway_yaml glove_gateway_yaml lookup_yaml scene_yaml scene_service_yaml deployment_yaml
   mesh_import
   cable_command glove_command wrench_request)
 set(HX_FUZZ_DEPS_cdr_decoder hx_idl_text)
@@ -37,6 +38,7 @@ set(HX_FUZZ_DEPS_cable_gateway_yaml hx_cable_gateway)
 set(HX_FUZZ_DEPS_glove_gateway_yaml hx_dexmo_gateway)
 set(HX_FUZZ_DEPS_lookup_yaml hx_lookup)
 set(HX_FUZZ_DEPS_scene_yaml hx_scene)
+set(HX_FUZZ_DEPS_scene_service_yaml hx_scene)
 set(HX_FUZZ_DEPS_deployment_yaml hx_launch)
 set(HX_FUZZ_DEPS_mesh_import hx_scene)
 set(HX_FUZZ_DEPS_cable_command hx_cable_messages)

@@ -35,6 +35,7 @@
 #include "hx/scene/contact.h"
 #include "hx/scene/curve_query.h"
 #include "hx/scene/scene_model.h"
+#include "hx/scene/service_config.h"
 #include "hx/hand/curve_hit_messages.h"
 
 #ifndef HX_CONFIG_DIR
@@ -45,59 +46,7 @@ namespace {
 
 using hx::scene::kFingerCount;
 
-struct ServiceConfig {
-  std::string scene_file;
-  Eigen::AlignedBox3d contact_region;  // world: FCL models only for colliders meeting it
-  hx::scene::GodObjectOptions fingertip_proxy;
-  hx::scene::HapticParameters haptics;
-  hx::scene::EffectorShape effector_shape;
-  int64_t effector_contact_period_ns = 10'000'000;  // hx/scene/effector_contact: a report, not a loop
-};
-
-std::string resolve_relative(const std::string& base_file, const std::string& path) {
-  if (path.empty() || path[0] == '/') return path;
-  const std::size_t slash = base_file.rfind('/');
-  return slash == std::string::npos ? path : base_file.substr(0, slash + 1) + path;
-}
-
-ServiceConfig load_service_config(const std::string& file, const std::string& scene_override) {
-  const hx::ConfigNode root = hx::load_config(file);
-  if (root.has("world_from_platform_translation_m"))
-    root.child("world_from_platform_translation_m")
-        .fail("world_from_platform is set in config/frames.yaml now, published by hx_frames on hx/frames/static "
-              "(docs/frames.md); remove it here");
-  if (root.has("reachable_half_extent_m"))
-    root.child("reachable_half_extent_m")
-        .fail("replaced by contact_region_m: {min: [x, y, z], max: [x, y, z]} (the world box where contact is modelled)");
-  root.expect_only_keys({"scene", "contact_region_m", "fingertip_proxy", "haptics", "effector",
-                         "effector_contact_rate_hz"});
-  ServiceConfig c;
-  c.scene_file = scene_override.empty() ? resolve_relative(file, root.get<std::string>("scene")) : scene_override;
-  const hx::ConfigNode region = root.child("contact_region_m");
-  region.expect_only_keys({"min", "max"});
-  const std::vector<double> lo = region.get_vector("min", 3);
-  const std::vector<double> hi = region.get_vector("max", 3);
-  for (int i = 0; i < 3; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    if (!std::isfinite(lo[k]) || !std::isfinite(hi[k]) || !(lo[k] < hi[k]))
-      region.child("max").fail("expected finite min < max on every axis, got min " + std::to_string(lo[k]) +
-                               ", max " + std::to_string(hi[k]));
-  }
-  c.contact_region = Eigen::AlignedBox3d(Eigen::Vector3d(lo[0], lo[1], lo[2]), Eigen::Vector3d(hi[0], hi[1], hi[2]));
-  const hx::ConfigNode proxy = root.child("fingertip_proxy");
-  proxy.expect_only_keys({"radius_m"});
-  c.fingertip_proxy.radius_m = proxy.get_in_range<double>("radius_m", 0.001, 0.05);
-  const hx::ConfigNode haptics = root.child("haptics");
-  haptics.expect_only_keys({"proxy_radius_m", "stiffness_n_per_m_per_a", "damping_n_s_per_m", "force_limit_n"});
-  c.haptics.proxy.radius_m = haptics.get_in_range<double>("proxy_radius_m", 0.001, 0.2);
-  c.haptics.stiffness_n_per_m_per_a = haptics.get_in_range<double>("stiffness_n_per_m_per_a", 0.0, 1e5);
-  c.haptics.damping_n_s_per_m = haptics.get_in_range<double>("damping_n_s_per_m", 0.0, 1e3);
-  c.haptics.force_limit_n = haptics.get_in_range<double>("force_limit_n", 0.0, 200.0);
-  c.effector_shape.radius_m = c.haptics.proxy.radius_m;
-  c.effector_contact_period_ns =
-      static_cast<int64_t>(1e9 / root.get_in_range_or<double>("effector_contact_rate_hz", 1.0, 1000.0, 100.0));
-  return c;
-}
+using hx::scene::ServiceConfig;
 
 using hx::to_eigen;
 using hx::to_isometry;
@@ -156,7 +105,7 @@ class SceneService final : public hx::Component {
   }
   static Config configure(const Options& o, hx::NodeOptions&) {
     Config c;
-    c.service = load_service_config(o.config_file, o.scene_override);
+    c.service = hx::scene::load_service_config(o.config_file, o.scene_override);
     // Load with progress on stderr (a line per stage step, one per 0.2 s at most).
     const int64_t load_start = hx::monotonic_ns();
     int64_t last_print = 0;

@@ -31,18 +31,13 @@
 #include "hx/core/component.h"
 #include "hx/core/frame_messages.h"
 #include "hx/core/msg_eigen.h"
+#include "hx/scene/service_config.h"
 #include "hx/view/view.h"
 
 namespace {
 
 namespace view = hx::view;
 constexpr int64_t kReaderCheckNs = 200'000'000;
-
-std::string resolve(const std::string& base_file, const std::string& path) {
-  if (path.empty() || path[0] == '/') return path;
-  const auto slash = base_file.rfind('/');
-  return (slash == std::string::npos ? std::string(".") : base_file.substr(0, slash)) + "/" + path;
-}
 
 class ViewNode final : public hx::Component {
  public:
@@ -74,7 +69,7 @@ class ViewNode final : public hx::Component {
     Config c;
     c.geometry = hx::tension::load_geometry_file(o.platform);
     std::string scene = o.scene;
-    if (scene.empty()) scene = resolve(o.service_config, hx::load_config(o.service_config).get<std::string>("scene"));
+    if (scene.empty()) scene = hx::scene::load_service_config(o.service_config).scene_file;  // as the service reads it
     int64_t last_print = 0;
     auto progress = [&](const hx::scene::LoadProgress& pr) {
       const int64_t now = hx::monotonic_ns();
