@@ -35,7 +35,7 @@ namespace {
 constexpr std::int64_t kMs = 1'000'000;
 
 // The project's gateway file, parsed once: each execution builds a fresh
-// driver from it (make_glove_driver, as parse_gateway_config does).
+// driver from it (make_glove_driver, as load_gateway_config does).
 struct Setup {
   std::optional<hx::ConfigNode> root;
   gw::SafetyConfig safety;
@@ -69,9 +69,7 @@ void check_output(const gw::GloveCommand& out, double max_stiffness) {
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   Setup& s = setup();
   s.root = hx::load_config(hx::fuzz::source_dir() + "/config/glove/sim.yaml");
-  s.safety = gw::parse_gateway_config(hx::fuzz::read_file(hx::fuzz::source_dir() + "/config/glove/sim.yaml"),
-                                      "config/glove/sim.yaml")
-                 .safety;
+  s.safety = gw::load_gateway_config(hx::fuzz::source_dir() + "/config/glove/sim.yaml").safety;
   return 0;
 }
 

@@ -1,8 +1,9 @@
 // Fuzz target: the glove gateway's file (config/glove/sim.yaml) as the node
-// reads it: hx::dexmo_gateway::parse_gateway_config(text, name), which also
-// builds the driver from its section, then what the node does next: the
-// driver started, a few loop cycles (read, command safety, write) with a
-// command at the limits. Input: the YAML text.
+// reads it: hx::dexmo_gateway::load_gateway_config(path), the function the
+// node calls, which also builds the driver from its section, then what the
+// node does next: the driver started, a few loop cycles (read, command
+// safety, write) with a command at the limits. Input: the YAML text, written
+// to a scratch directory as glove/sim.yaml.
 //
 // A bad file ends in an exception (hx::ConfigError; std::exception from
 // yaml-cpp's conversions); an accepted one must give a driver whose
@@ -18,9 +19,10 @@ namespace gw = hx::dexmo_gateway;
 using hx::fuzz::within;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::string path = hx::fuzz::scratch_dir() + "/glove/sim.yaml";
+  hx::fuzz::write_file(path, data, size);
   try {
-    gw::GatewayConfig config = gw::parse_gateway_config(text, "sim.yaml");
+    gw::GatewayConfig config = gw::load_gateway_config(path);
     HX_FUZZ_CHECK(config.driver != nullptr);
     HX_FUZZ_CHECK(within(config.loop_rate_hz, 1.0, 10000.0));
     HX_FUZZ_CHECK(config.safety.command_timeout_ns > 0);

@@ -4,9 +4,8 @@
 
 namespace hx::dexmo_gateway {
 
-namespace {
-
-GatewayConfig from_root(const ConfigNode& root) {
+GatewayConfig load_gateway_config(const std::string& path) {
+  const ConfigNode root = load_config(path);
   root.expect_only_keys({"driver", "side", "loop_rate_hz", "safety", "sim"});
   GatewayConfig c;
   const std::string side = root.get_or<std::string>("side", "right");
@@ -16,14 +15,6 @@ GatewayConfig from_root(const ConfigNode& root) {
   if (auto safety = root.optional_child("safety")) c.safety = load_safety_config(*safety);
   c.driver = make_glove_driver(root);
   return c;
-}
-
-}  // namespace
-
-GatewayConfig load_gateway_config(const std::string& path) { return from_root(load_config(path)); }
-
-GatewayConfig parse_gateway_config(const std::string& text, const std::string& name) {
-  return from_root(parse_config(text, name));
 }
 
 }  // namespace hx::dexmo_gateway

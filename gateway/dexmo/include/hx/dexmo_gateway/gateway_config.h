@@ -19,9 +19,8 @@ struct GatewayConfig {
 };
 
 /// Reads a gateway file: `driver`, `side`, `loop_rate_hz`, `safety` and the
-/// driver's own section. Throws hx::ConfigError naming file:line:key.
+/// driver's own section. Throws hx::ConfigError naming file:line:key. The
+/// node and tests/fuzz/fuzz_glove_gateway_yaml.cc both call it.
 GatewayConfig load_gateway_config(const std::string& path);
-/// The same from YAML text (`name` is used in the messages).
-GatewayConfig parse_gateway_config(const std::string& text, const std::string& name);
 
 }  // namespace hx::dexmo_gateway
