@@ -3,16 +3,19 @@
 // rest is the serialized sample as Fast DDS hands it to the type on
 // reception (encapsulation first): hx::CableCommandPubSubType::deserialize
 // on a SerializedPayload_t, then from_message (gateway/cable/node/
-// cable_messages.h), CommandGuard::submit (the validation unit) and
-// CommandGuard::update, then InnerLoop::update for a few cycles; the
-// project's own limits and gains (config/cable/gateway.yaml and
-// platform.yaml, the sim driver's controller).
+// cable_messages.h), then the gateway itself (hx::cable_gateway::
+// CableGateway: submit_command, the validation unit inside CommandGuard, and
+// cycle(), which reads the device, updates the guard, sets the mode and the
+// reference's age and writes the setpoint) over a stand-in device that runs
+// the product's InnerLoop on the units (the sim driver's loop parameters,
+// unit_inner_loop_params) with readings the scenario chooses; the project's
+// own limits and gains (config/cable/gateway.yaml and platform.yaml).
 //
-// Scenario byte: bit 0 the inner loop's mode (hybrid / position_only, as
-// the gateway's --mode; a command's own mode is only checked), bit 1 a good
-// command before the fuzzed one (else the guard starts from the measured
-// tensions only), bit 2 a run past the command timeout into the safe ramp,
-// bits 3-4 non-finite readings on some periods.
+// Scenario byte: bit 0 the gateway's mode (hybrid / position_only, as its
+// --mode; a command's own mode is only checked), bit 1 a good command
+// before the fuzzed one (else the guard starts from the measured tensions
+// only), bit 2 a run past the command timeout into the safe ramp, bits 3-4
+// non-finite readings on some periods.
 //
 // Invariants after every cycle (as gateway/cable/test/command_property_test.cc):
 // the setpoint's tensions finite in [Tmin, Tmax], lengths in [0, diagonal],
@@ -33,6 +36,7 @@
 #include "hx/cable_gateway/command_guard.h"
 #include "hx/cable_gateway/inner_loop.h"
 #include "hx/cable_gateway/sim_driver.h"
+#include "hx/core/config.h"
 #include "hx/cablePubSubTypes.h"
 
 namespace gw = hx::cable_gateway;
@@ -45,6 +49,7 @@ constexpr std::int64_t kMs = 1'000'000;
 struct Setup {
   gw::SafetyParams safety;
   gw::InnerLoopParams loop;
+  hx::ConfigNode device_section = hx::parse_config("{}", "device");  // the stand-in device has no settings
 };
 
 const Setup& setup() {
@@ -53,11 +58,7 @@ const Setup& setup() {
     const gw::GatewayConfig config = gw::load_gateway_config(hx::fuzz::source_dir() + "/config/cable/gateway.yaml");
     out.safety = config.safety;
     // The loop the sim driver runs on its units (SimCableDriver::configure).
-    const gw::SimParams sim = gw::load_sim_params(config.driver_section, config.platform);
-    out.loop = sim.controller;
-    out.loop.max_force_n = sim.unit.motor.max_force_n;
-    out.loop.axial_stiffness_n = sim.unit.string.axial_stiffness_n;
-    out.loop.stretch_compensation = sim.stretch_compensation;
+    out.loop = gw::unit_inner_loop_params(gw::load_sim_params(config.driver_section, config.platform));
     return out;
   }();
   return s;
@@ -90,6 +91,54 @@ bool same(const gw::CableSetpoint& a, const gw::CableSetpoint& b) {
          x.radius_per_length == y.radius_per_length && x.tension_per_grasp_n == y.tension_per_grasp_n;
 }
 
+// The stand-in device: what a unit measures is what the last setpoint
+// asked for (NaN on the scenario's faulty periods), the strings creeping out
+// by 0.1 mm per period; each write runs the product's inner loop on that
+// and checks what it drives the motors with.
+class LoopDevice final : public gw::CableDriver {
+ public:
+  LoopDevice(const gw::InnerLoopParams& params, std::uint8_t scenario) : params_(params), loop_(params), scenario_(scenario) {}
+  hx::ConfigureResult configure(const hx::ConfigNode&) override { return {true, ""}; }
+  hx::DriverStatus activate(std::int64_t) override {
+    tensions_.fill(2.0);
+    lengths_.fill(0.8);
+    loop_.reset(lengths_);
+    return hx::DriverStatus::ok;
+  }
+  hx::DriverStatus read(std::int64_t now_ns, gw::CableReading& reading) override {
+    reading.stamp_ns = now_ns;
+    reading.tensions_n = tensions_;
+    reading.lengths_m = lengths_;
+    return hx::DriverStatus::ok;
+  }
+  hx::DriverStatus write(std::int64_t, const gw::CableSetpoint& out) override {
+    ++period_;
+    const int every = (scenario_ >> 3) & 3;
+    const bool faulty = every != 0 && period_ % (1 + every) == 0;
+    for (int i = 0; i < gw::kStringCount; ++i) {
+      tensions_[i] = faulty && i == period_ % gw::kStringCount ? std::numeric_limits<double>::quiet_NaN()
+                                                               : out.tensions_n[i];
+      lengths_[i] = 0.8 + 1e-4 * period_;
+    }
+    const gw::StringArray& force = loop_.update(tensions_, lengths_, out);
+    for (int i = 0; i < gw::kStringCount; ++i) {
+      HX_FUZZ_CHECK(within(force[i], params_.min_force_n, params_.max_force_n));
+      HX_FUZZ_CHECK(std::isfinite(loop_.velocity_estimate_mps()[i]));
+    }
+    HX_FUZZ_CHECK(within(loop_.grasp_stop_force_n(), 0.0, std::max(0.0, out.grasp_stop.force_limit_n)));
+    HX_FUZZ_CHECK(std::isfinite(loop_.grasp_stop_radius_estimate_m()));
+    return hx::DriverStatus::ok;
+  }
+  hx::DriverStatus deactivate(std::int64_t) override { return hx::DriverStatus::ok; }
+
+ private:
+  const gw::InnerLoopParams params_;
+  gw::InnerLoop loop_;
+  const std::uint8_t scenario_;
+  gw::StringArray tensions_{}, lengths_{};
+  int period_ = 0;
+};
+
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
@@ -114,34 +163,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gw::CableSetpoint command;
   gw::from_message(message, command);
 
-  gw::CommandGuard guard(s.safety);
-  gw::InnerLoop loop(s.loop);
-  gw::StringArray tensions{}, lengths{};
-  tensions.fill(2.0);
-  lengths.fill(0.8);
-  guard.reset(tensions, 0);
-  loop.reset(lengths);
-  const gw::ControlMode loop_mode = (scenario & 1) ? gw::ControlMode::position_only : gw::ControlMode::hybrid;
-  int period = 0;
+  gw::CableGateway gateway(std::make_unique<LoopDevice>(s.loop, scenario), s.safety);
+  gateway.set_mode((scenario & 1) ? gw::ControlMode::position_only : gw::ControlMode::hybrid);
+  HX_FUZZ_CHECK(gateway.configure(s.device_section, 0).ok);
+  gw::CableReading reading;
   auto cycle = [&](std::int64_t now) {
-    gw::CableSetpoint out = guard.update(now);
-    HX_FUZZ_CHECK(setpoint_within(out, limits));
-    out.mode = loop_mode;  // CableGateway::cycle: the gateway's mode runs the units
-    ++period;
-    const bool faulty = ((scenario >> 3) & 3) != 0 && period % (1 + ((scenario >> 3) & 3)) == 0;
-    for (int i = 0; i < gw::kStringCount; ++i) {
-      tensions[i] = faulty && i == period % gw::kStringCount ? std::numeric_limits<double>::quiet_NaN()
-                                                              : out.tensions_n[i];
-      lengths[i] = 0.8 + 1e-4 * period;
-    }
-    const gw::StringArray& force = loop.update(tensions, lengths, out);
-    for (int i = 0; i < gw::kStringCount; ++i) {
-      HX_FUZZ_CHECK(within(force[i], s.loop.min_force_n, s.loop.max_force_n));
-      HX_FUZZ_CHECK(std::isfinite(loop.velocity_estimate_mps()[i]));
-    }
-    HX_FUZZ_CHECK(within(loop.grasp_stop_force_n(), 0.0, std::max(0.0, out.grasp_stop.force_limit_n)));
-    HX_FUZZ_CHECK(std::isfinite(loop.grasp_stop_radius_estimate_m()));
+    gateway.cycle(now, reading);
+    HX_FUZZ_CHECK(setpoint_within(gateway.last_setpoint(), limits));
   };
+  // The guard's output at `now` without changing the gateway's guard.
+  auto guard_output = [&](std::int64_t now) { return gw::CommandGuard(gateway.guard()).update(now); };
 
   std::int64_t now = 0;
   if (scenario & 2) {
@@ -149,20 +180,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     good.tensions_n.fill(5.0);
     good.lengths_m.fill(0.8);
     now += kMs;
-    HX_FUZZ_CHECK(guard.submit(good, now));
+    HX_FUZZ_CHECK(gateway.submit_command(good, now));
     for (int k = 0; k < 3; ++k) cycle(now += kMs);
   }
   // The command arrives every cycle, as the solver sends it (a single one
   // would time out after command_timeout_ms).
-  gw::CommandGuard without = guard;  // the same guard, never given the fuzzed command
+  gw::CommandGuard without = gateway.guard();  // the same guard, never given the fuzzed command
   bool accepted = false;
   for (int k = 0; k < 12; ++k) {  // the slew limit reaches any target in 10
     now += kMs;
-    accepted = guard.submit(command, now);
+    accepted = gateway.submit_command(command, now);
     if (!accepted) {
       // A rejected command changes nothing: the output is what it would have been.
-      HX_FUZZ_CHECK(guard.last_check().rejected_field != nullptr);
-      HX_FUZZ_CHECK(same(gw::CommandGuard(guard).update(now), without.update(now)));
+      HX_FUZZ_CHECK(gateway.guard().last_check().rejected_field != nullptr);
+      HX_FUZZ_CHECK(same(guard_output(now), without.update(now)));
     }
     cycle(now);
   }
@@ -170,14 +201,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // The output is the clamped command exactly.
     gw::CableSetpoint expected;
     HX_FUZZ_CHECK(gw::check_cable_command(command, limits, expected).accepted);
-    HX_FUZZ_CHECK(same(guard.update(now), expected));
+    HX_FUZZ_CHECK(same(guard_output(now), expected));
   }
   if (scenario & 4) {
     // Silence past the timeout: the ramp to Tmin, then held.
     const std::int64_t end = now + s.safety.command_timeout_ns + s.safety.safe_ramp_ns + 3 * kMs;
     while (now < end) cycle(now += kMs);
-    const gw::CableSetpoint& safe = guard.update(now);
-    HX_FUZZ_CHECK(guard.counters().timed_out);
+    const gw::CableSetpoint& safe = gateway.last_setpoint();
+    HX_FUZZ_CHECK(gateway.safety_counters().timed_out);
     for (double t : safe.tensions_n) HX_FUZZ_CHECK(t == limits.tension_min_n);
     HX_FUZZ_CHECK(!safe.grasp_stop.active);
   }

@@ -75,6 +75,15 @@ ConfigureResult SimCableDriver::configure(const hx::ConfigNode& driver_config) {
   }
 }
 
+InnerLoopParams unit_inner_loop_params(const SimParams& params) {
+  // The inner loop runs on this unit's sensors: same motor limit, string and length convention.
+  InnerLoopParams loop = params.controller;
+  loop.max_force_n = params.unit.motor.max_force_n;
+  loop.axial_stiffness_n = params.unit.string.axial_stiffness_n;
+  loop.stretch_compensation = params.stretch_compensation;
+  return loop;
+}
+
 ConfigureResult SimCableDriver::configure(const SimParams& params) {
   const Platform& platform = platform_;
   configured_ = false;
@@ -84,10 +93,7 @@ ConfigureResult SimCableDriver::configure(const SimParams& params) {
     return {false, "sim driver: physics_rate_hz / controller.rate_hz / cycle_rate_hz must be integer multiples"};
   }
   params_ = params;
-  // The inner loop runs on this unit's sensors: same motor limit, string and length convention.
-  params_.controller.max_force_n = params.unit.motor.max_force_n;
-  params_.controller.axial_stiffness_n = params.unit.string.axial_stiffness_n;
-  params_.controller.stretch_compensation = params.stretch_compensation;
+  params_.controller = unit_inner_loop_params(params);
   inner_steps_per_cycle_ = static_cast<int>(std::round(params.controller.rate_hz / params.cycle_rate_hz));
   substeps_per_inner_ = static_cast<int>(std::round(params.physics_rate_hz / params.controller.rate_hz));
   rng_.seed(params.seed);

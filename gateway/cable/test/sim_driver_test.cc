@@ -263,6 +263,21 @@ TEST(SimDriverTest, RepoConfigRunsThroughGateway) {  // config/cable/gateway.yam
   EXPECT_TRUE(tension::pose_inside_frame(config.platform.geometry, gateway.driver().ground_truth()->hand_pose));
 }
 
+TEST(SimDriverTest, TheUnitsLoopTakesTheirMotorStringAndStretchCompensation) {  // unit_inner_loop_params
+  const GatewayConfig config = load_gateway_config(source_dir() + "/config/cable/gateway.yaml");
+  SimParams sim = load_sim_params(config.driver_section, config.platform);
+  sim.unit.motor.max_force_n = 31.5;
+  sim.unit.string.axial_stiffness_n = 12345.0;
+  sim.stretch_compensation = !sim.stretch_compensation;
+  const InnerLoopParams loop = unit_inner_loop_params(sim);
+  EXPECT_EQ(loop.max_force_n, 31.5);
+  EXPECT_EQ(loop.axial_stiffness_n, 12345.0);
+  EXPECT_EQ(loop.stretch_compensation, sim.stretch_compensation);
+  // The rest is the controller section as it was read.
+  EXPECT_EQ(loop.rate_hz, sim.controller.rate_hz);
+  EXPECT_EQ(loop.min_force_n, sim.controller.min_force_n);
+}
+
 // gateway.clock: realtime by default; lockstep parsed; a bad value names file:line and the value.
 TEST(SimDriverTest, GatewayClockIsRealtimeUnlessLockstepAndABadOneIsNamed) {
   const std::string repo = source_dir() + "/config/cable/gateway.yaml";

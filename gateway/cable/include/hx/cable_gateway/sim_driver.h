@@ -117,4 +117,9 @@ class SimCableDriver final : public CableDriver {
 /// Reads a sim driver section (see config/cable/gateway.yaml).
 SimParams load_sim_params(const hx::ConfigNode& node, const Platform& platform);
 
+/// The inner loop the sim driver runs on its units: the section's
+/// controller with the units' motor limit, string stiffness and stretch
+/// compensation (it runs on their sensors).
+InnerLoopParams unit_inner_loop_params(const SimParams& params);
+
 }  // namespace hx::cable_gateway
