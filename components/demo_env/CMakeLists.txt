@@ -8,6 +8,6 @@ hx_add_test(demo_environment_test SOURCES test/demo_environment_test.cc DEPS hx_
 
 # The demo environment node (DDS).
 add_executable(hx_demo_environment node/demo_environment_main.cc)
-target_link_libraries(hx_demo_environment PRIVATE hx_demo_env hx_core)
+target_link_libraries(hx_demo_environment PRIVATE hx_demo_env hx_tension_messages hx_core)
 target_compile_definitions(hx_demo_environment PRIVATE HX_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 hx_warnings(hx_demo_environment)

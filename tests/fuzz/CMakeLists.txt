@@ -11,9 +11,9 @@
 #   scene_service_yaml   config/scenes/service.yaml             hx_scene
 #   deployment_yaml      config/deploy/*.yaml (hx launch)       hx_launch
 #   mesh_import          assimp import of a scene mesh          hx_scene
-#   cable_command        hx/cable/command -> guard -> loop      hx_cable_messages
+#   cable_command        hx/cable/command -> CableGateway -> loop hx_cable_messages
 #   glove_command        hx/glove/command -> command safety     hx_glove_messages
-#   wrench_request       hx/cable/wrench_request -> tensions    hx_tension_messages
+#   wrench_request       hx/cable/wrench_request -> tensions    hx_tension_messages, hx_cable_messages
 #
 # Normal build (gcc): each fuzz_<target> is linked with replay_main.cc and a
 # ctest fuzz_<target> (LABELS fuzz) replays tests/fuzz/corpus/<target> and
@@ -43,7 +43,7 @@ set(HX_FUZZ_DEPS_deployment_yaml hx_launch)
 set(HX_FUZZ_DEPS_mesh_import hx_scene)
 set(HX_FUZZ_DEPS_cable_command hx_cable_messages)
 set(HX_FUZZ_DEPS_glove_command hx_glove_messages)
-set(HX_FUZZ_DEPS_wrench_request hx_tension_messages hx_cable_gateway)
+set(HX_FUZZ_DEPS_wrench_request hx_tension_messages hx_cable_messages)
 
 if(HX_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

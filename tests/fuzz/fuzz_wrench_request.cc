@@ -6,9 +6,11 @@
 // hx::WrenchRequestPubSubType::deserialize on a SerializedPayload_t, then
 // from_message (components/tension/node/tension_messages.h),
 // hx::tension::check_wrench_request (the validation unit), then the
-// solver's cycle at that pose (components/tension/node/tension_solver_main.cc:
-// grasp stop terms, the 7x8 or 6x8 distribute_tension, the command it
-// sends); the project's platform (config/cable/platform.yaml).
+// solver's answer at that pose (hx::tension::solve_tensions, as
+// components/tension/node/tension_solver_main.cc calls it: grasp stop terms,
+// the 7x8 or 6x8 distribute_tension) and the command the node sends
+// (to_message), taken as the cable gateway takes it (from_message); the
+// project's platform (config/cable/platform.yaml).
 //
 // Invariants: an accepted request is finite and within its limits; the
 // tensions are finite in [Tmin, Tmax] (within 1 uN) with a wrench scale in [0, 1]; the
@@ -22,10 +24,9 @@
 #include "fuzz_support.h"
 #include "hx/core/safe_type.h"
 #include "hx/cable_gateway/command_validation.h"
+#include "cable_messages.h"
 #include "hx/cablePubSubTypes.h"
-#include "hx/tension/grasp_stop.h"
-#include "hx/tension/structure_matrix.h"
-#include "hx/tension/tension_distribution.h"
+#include "hx/tension/platform_solver.h"
 #include "hx/tension/wrench_request.h"
 #include "tension_messages.h"
 
@@ -43,8 +44,7 @@ constexpr double kTensionSlackN = 1e-9;
 
 struct Setup {
   ht::Geometry geometry;
-  ht::WrenchRequestLimits request_limits;
-  ht::TensionDistributionModel model;
+  ht::PlatformSolverModel solver;  // the solver's defaults (no --continuity)
   gw::CableCommandLimits command_limits;
   ht::EffectorPose poses[4];
 };
@@ -53,8 +53,7 @@ const Setup& setup() {
   static const Setup s = [] {
     Setup out;
     out.geometry = ht::load_geometry_file(hx::fuzz::source_dir() + "/config/cable/platform.yaml");
-    out.request_limits = ht::wrench_request_limits(out.geometry);
-    out.model = ht::make_tension_distribution_model(out.geometry);
+    out.solver = ht::make_platform_solver_model(out.geometry);
     out.command_limits = gw::cable_command_limits(out.geometry);
     out.poses[0].grasp_radius_m = 0.06;
     out.poses[1].position_m = Eigen::Vector3d(0.1, -0.05, 0.08);
@@ -90,8 +89,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   ht::WrenchRequest received;
   ht::from_message(message, received);
   ht::WrenchRequest request;  // zero: free space, as before any request
-  if (ht::check_wrench_request(received, s.request_limits, request).accepted) {
-    const ht::WrenchRequestLimits& l = s.request_limits;
+  if (ht::check_wrench_request(received, s.solver.request_limits, request).accepted) {
+    const ht::WrenchRequestLimits& l = s.solver.request_limits;
     for (int i = 0; i < 3; ++i) HX_FUZZ_CHECK(within(request.wrench[i], -l.force_max_n, l.force_max_n));
     for (int i = 3; i < 6; ++i) HX_FUZZ_CHECK(within(request.wrench[i], -l.moment_max_nm, l.moment_max_nm));
     HX_FUZZ_CHECK(within(request.wrench[6], 0.0, l.grasp_force_max_n));
@@ -105,38 +104,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     HX_FUZZ_CHECK(request.wrench.isZero(0.0) && !request.grasp_stop.active);  // untouched
   }
 
-  // The solver's cycle (tension_solver_main.cc) at this pose, at rest.
-  const ht::GraspStopParams& stop = request.grasp_stop;
-  const ht::StructureMatrix7 k7 = ht::structure_matrix_with_grasp(s.geometry, pose);
-  ht::Wrench7 wanted = request.wrench;
-  bool wanted_grasp = request.grasp_enabled;
-  ht::GraspStopTerms stop_terms;
-  ht::GraspStopData stop_data;
-  if (stop.active) {
-    stop_terms = ht::grasp_stop_terms(k7, stop_data);
-    if (!stop_terms.valid) {
-      constexpr double kRemoteStopStiffnessMax = 2000.0;
-      const double penetration = stop.radius_m - pose.grasp_radius_m;
-      const double g = std::min(stop.stiffness_n_per_m, kRemoteStopStiffnessMax) * penetration;
-      wanted[6] = penetration > 0.0 ? std::clamp(g, 0.0, stop.force_limit_n) : 0.0;
-      wanted_grasp = true;
-    }
-  }
-  ht::TensionDistributionData td_data;
-  ht::TensionResult result;
-  const bool use_grasp_row = wanted_grasp && wanted[6] > 0.0;
-  if (use_grasp_row) result = ht::distribute_tension(s.model, td_data, k7, wanted);
-  if (!use_grasp_row || result.status == ht::TensionStatus::kNoTautSolution) {
-    const ht::StructureMatrix6 k6 = k7.topRows<6>();
-    result = ht::distribute_tension(s.model, td_data, k6, wanted.head<6>());
-  }
+  // The solver's answer at this pose, at rest (ht::solve_tensions, as
+  // tension_solver_main.cc calls it once the pose is estimated).
+  ht::PlatformSolverData solver;
+  solver.estimate.valid = true;
+  solver.estimate.pose = pose;
+  const ht::TensionAnswer answer = ht::solve_tensions(s.solver, solver, request);
+  const ht::TensionResult& result = answer.distribution;
   HX_FUZZ_CHECK(result.status != ht::TensionStatus::kNonFiniteInput);
   HX_FUZZ_CHECK(within(result.wrench_scale, 0.0, 1.0));
   for (int i = 0; i < ht::kStringCount; ++i) {
     if (!within(result.tension_n[i], s.geometry.tension_min_n - kTensionSlackN, s.geometry.tension_max_n + kTensionSlackN)) {
-      std::fprintf(stderr, "status %s, scale %.17g, %s row, wanted", ht::to_string(result.status), result.wrench_scale,
-                   use_grasp_row ? "7x8" : "6x8");
-      for (int k = 0; k < 7; ++k) std::fprintf(stderr, " %.17g", wanted[k]);
+      std::fprintf(stderr, "status %s, scale %.17g, grasp stop %s, request", ht::to_string(result.status),
+                   result.wrench_scale, answer.grasp_stop_remote ? "rendered by the solver" : "in the gateway");
+      for (int k = 0; k < 7; ++k) std::fprintf(stderr, " %.17g", request.wrench[k]);
       std::fprintf(stderr, "\ntensions");
       for (int k = 0; k < ht::kStringCount; ++k) std::fprintf(stderr, " %.17g", result.tension_n[k]);
       std::fprintf(stderr, "\n");
@@ -144,19 +125,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     HX_FUZZ_CHECK(within(result.tension_n[i], s.geometry.tension_min_n - kTensionSlackN, s.geometry.tension_max_n + kTensionSlackN));
   }
 
-  // The command it sends, through the gateway's validation unit.
+  // The command it sends (the node's to_message), as the gateway takes it
+  // (from_message), through the gateway's validation unit.
+  hx::CableCommand sent;
+  ht::to_message(answer, sent);
   gw::CableSetpoint command;
-  const ht::StringArray lengths = ht::string_lengths(s.geometry, pose);
-  for (int i = 0; i < ht::kStringCount; ++i) {
-    command.tensions_n[i] = result.tension_n[i];
-    command.lengths_m[i] = lengths[i];
-    command.grasp_stop.radius_per_length[i] = stop_terms.radius_per_length[i];
-    command.grasp_stop.tension_per_grasp_n[i] = stop_terms.tension_per_grasp_n[i];
-  }
-  command.mode = gw::ControlMode::hybrid;
-  static_cast<ht::GraspStopParams&>(command.grasp_stop) = stop;
-  command.grasp_stop.active = stop.active && stop_terms.valid;
-  command.grasp_stop.reference_radius_m = pose.grasp_radius_m;
+  gw::from_message(sent, command);
   gw::CableSetpoint checked;
   const hx::CheckResult verdict = gw::check_cable_command(command, s.command_limits, checked);
   if (!verdict.accepted) std::fprintf(stderr, "rejected field: %s\n", verdict.rejected_field);

@@ -12,6 +12,7 @@
 #include "hx/core/component.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/demo_env/demo_environment.h"
+#include "tension_messages.h"
 
 #ifndef HX_CONFIG_DIR
 #define HX_CONFIG_DIR "config"
@@ -64,13 +65,7 @@ class DemoEnvironmentNode final : public hx::Component {
     hx::to_msg(w.moment_nm, out_.moment_nm());
     out_.grasp_force_n(w.grasp_force_n);
     out_.grasp_enabled(true);
-    hx::CableGraspStop& stop = out_.grasp_stop();
-    stop.active(w.grasp_stop.active);
-    stop.radius_m(w.grasp_stop.radius_m);
-    stop.stiffness_n_per_m(w.grasp_stop.stiffness_n_per_m);
-    stop.damping_n_s_per_m(w.grasp_stop.damping_n_s_per_m);
-    stop.integral_n_per_m_s(w.grasp_stop.integral_n_per_m_s);
-    stop.force_limit_n(w.grasp_stop.force_limit_n);
+    hx::tension::to_message(w.grasp_stop, out_.grasp_stop());
     wrench_out_.write(out_, in.header().stamp_ns());
     grasped_.store(w.grasped ? 1.0 : 0.0, std::memory_order_relaxed);
     contact_.store(w.wall_contact ? 1.0 : 0.0, std::memory_order_relaxed);

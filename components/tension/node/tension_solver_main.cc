@@ -170,28 +170,11 @@ class TensionSolver final : public hx::Component {
     budget_.cancel();
     const int64_t start = hx::monotonic_ns();
     if (!fresh && environment_live_) stale_.store(static_cast<double>(++stale_answers_), std::memory_order_relaxed);
-    const ht::TensionAnswer a = ht::solve_tensions(model_, data_, request_);
-    for (int i = 0; i < ht::kStringCount; ++i) {
-      command_.tension_n()[i] = a.tension_n[i];
-      command_.length_m()[i] = a.reference_length_m[i];
-      command_.grasp_radius_per_length()[i] = a.grasp_terms.radius_per_length[i];
-      command_.grasp_tension_per_n()[i] = a.grasp_terms.tension_per_grasp_n[i];
-    }
+    ht::to_message(ht::solve_tensions(model_, data_, request_), command_);
     command_.cable_state_seq(pending_.state_seq);
     command_.cable_state_stamp_ns(pending_.state_stamp_ns);
     command_.wrench_seq(environment_live_ ? request_seq_ : 0);
     command_.wrench_fresh(fresh);
-    command_.mode(hx::CABLE_HYBRID);
-    hx::CableGraspStop& stop = command_.grasp_stop();
-    stop.active(a.grasp_stop.active);
-    stop.radius_m(a.grasp_stop.radius_m);
-    stop.stiffness_n_per_m(a.grasp_stop.stiffness_n_per_m);
-    stop.damping_n_s_per_m(a.grasp_stop.damping_n_s_per_m);
-    stop.integral_n_per_m_s(a.grasp_stop.integral_n_per_m_s);
-    stop.force_limit_n(a.grasp_stop.force_limit_n);
-    command_.grasp_reference_radius_m(a.grasp_reference_radius_m);
-    command_.feasible(a.distribution.status == ht::TensionStatus::kOptimal);
-    command_.wrench_scale(a.distribution.wrench_scale);
     command_out_.write(command_);
     work_.record(hx::monotonic_ns() - start);
     infeasible_.store(static_cast<double>(data_.infeasible), std::memory_order_relaxed);
