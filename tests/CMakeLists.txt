@@ -89,6 +89,14 @@ hx_add_secure_scenario(cable_scenario_secure_test cable_scenario_test
   "CableScenario.Wall*:CableScenario.Grasp*")
 hx_add_secure_scenario(glove_scenario_secure_test glove_scenario_test "GloveScenario.Intersection*")
 
+if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node AND TARGET hx_view
+   AND TARGET hx_demo_environment)
+  # Roles and ports: every node's --list-ports against its security role (both ways), domain 119.
+  hx_add_integration_test(ports_test SOURCES ports_test.cc DEPS hx_core)
+  add_dependencies(ports_test hx_cable_gateway_node hx_dexmo_gateway_node hx_tension_solver hx_lookup_service
+                   hx_frames hx_scene_service hx_analytic_scene hx_view hx_demo_environment)
+endif()
+
 # hx deploy: systemd units checked by systemd-analyze, lab file errors.
 hx_add_integration_test(deploy_test SOURCES deploy_test.cc)
 add_dependencies(deploy_test hx)

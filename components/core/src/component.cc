@@ -1,6 +1,10 @@
 #include "hx/core/component.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+#include "hx/core/security.h"
 
 namespace hx {
 
@@ -125,7 +129,9 @@ void Watchdog::feed(int64_t now_ns) {
   }
 }
 
-Component::Component(NodeRuntime& node) : node_(node) {}
+Component::Component(NodeRuntime& node) : node_(node) {
+  ports_.push_back({std::string(topics::kStatus.name), true});  // NodeRuntime publishes it
+}
 
 Component::~Component() { shutdown(); }
 
@@ -148,6 +154,32 @@ Watchdog& Component::watchdog(const std::string& name, int64_t timeout_ns, std::
   std::atomic<double>& metric = node_.metric(name + "_timeouts");
   return timers_->add(std::unique_ptr<Watchdog>(
       new Watchdog(*this, strand ? *strand : strand_, timeout_ns, std::move(on_timeout), metric)));
+}
+
+std::vector<std::string> ungranted_ports(const std::string& role, const std::vector<DeclaredPort>& ports) {
+  const security::Role* grants = security::find_role(role);
+  if (!grants) throw std::invalid_argument("no security role '" + role + "' (components/core/src/topics.cc)");
+  std::vector<std::string> out;
+  for (const DeclaredPort& p : ports) {
+    const bool granted = p.writes ? security::may_publish(*grants, p.topic) : security::may_subscribe(*grants, p.topic);
+    if (!granted) out.push_back((p.writes ? "writes " : "reads ") + p.topic);
+  }
+  return out;
+}
+
+void check_ports_granted(const std::string& role, const std::vector<DeclaredPort>& ports) {
+  const std::vector<std::string> ungranted = ungranted_ports(role, ports);
+  if (ungranted.empty()) return;
+  std::string list;
+  for (const std::string& p : ungranted) list += (list.empty() ? "" : ", ") + p;
+  throw std::logic_error("the component " + list + ", which its security role '" + role +
+                         "' does not grant: declare the port and the grant together (components/core/src/topics.cc)");
+}
+
+void print_ports(const std::string& role, const std::vector<DeclaredPort>& ports) {
+  std::printf("role %s\n", role.c_str());
+  for (const DeclaredPort& p : ports) std::printf("%s %s\n", p.writes ? "writes" : "reads", p.topic.c_str());
+  std::fflush(stdout);
 }
 
 }  // namespace hx

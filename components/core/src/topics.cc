@@ -131,6 +131,12 @@ const Role* find_role(std::string_view name) {
   return nullptr;
 }
 
+bool is_tool_role(std::string_view name) {
+  for (const char* tool : {"recorder", "bridge", "replay", "operator", "probe", "observer"})
+    if (name == tool) return true;
+  return false;
+}
+
 }  // namespace hx::security
 
 namespace hx {

@@ -2,7 +2,8 @@
 // inputs call their handlers in order and one at a time per strand, timers
 // fire once at (never before) their deadline and can be re-armed or
 // cancelled, watchdogs fire once per silence and re-arm when fed, nothing
-// runs after shutdown(), and the topic registry agrees with the types.
+// runs after shutdown(), every port is recorded and checked against its
+// role, and the topic registry agrees with the types.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,6 +11,8 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -205,6 +208,40 @@ TEST(Component, WatchdogFiresOncePerSilenceAndRearmsWhenFed) {
     EXPECT_FALSE(probe.state_watchdog.expired());
   }
   ASSERT_TRUE(wait_until([&] { return probe.state_watchdog.timeouts() == 2; }));
+}
+
+TEST(Component, RecordsEveryDeclaredPortAfterItsStatus) {
+  NodeRuntime node(options(46));
+  Probe probe(node);
+  const std::vector<DeclaredPort>& ports = probe.ports();
+  ASSERT_EQ(ports.size(), 3u);
+  EXPECT_EQ(ports[0].topic, "hx/diagnostics/status");
+  EXPECT_TRUE(ports[0].writes);
+  EXPECT_EQ(ports[1].topic, "hx/cable/state");
+  EXPECT_FALSE(ports[1].writes);
+  EXPECT_EQ(ports[2].topic, "hx/cable/command");
+  EXPECT_FALSE(ports[2].writes);
+}
+
+TEST(Component, PortsItsRoleDoesNotGrantAreNamedAndRefused) {
+  const std::vector<DeclaredPort> gateway = {
+      {"hx/diagnostics/status", true}, {"hx/cable/state", true}, {"hx/cable/command", false}};
+  EXPECT_TRUE(ungranted_ports("cable_gateway", gateway).empty());
+  EXPECT_NO_THROW(check_ports_granted("cable_gateway", gateway));
+  // The same ports under the solver's role: it may not write the state nor read the command.
+  EXPECT_EQ(ungranted_ports("tension_solver", gateway),
+            (std::vector<std::string>{"writes hx/cable/state", "reads hx/cable/command"}));
+  try {
+    check_ports_granted("tension_solver", gateway);
+    FAIL() << "accepted";
+  } catch (const std::logic_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("writes hx/cable/state, reads hx/cable/command"), std::string::npos) << what;
+    EXPECT_NE(what.find("'tension_solver'"), std::string::npos) << what;
+  }
+  EXPECT_THROW(ungranted_ports("no_such_role", gateway), std::invalid_argument);
+  // Patterns grant too: the recorder reads every hx topic.
+  EXPECT_TRUE(ungranted_ports("recorder", {{"hx/diagnostics/status", true}, {"hx/glove/state", false}}).empty());
 }
 
 TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "hx/core/security.h"
 #include "hx/core/topics.h"
@@ -64,6 +66,39 @@ TEST(SecurityRoles, EveryTopicAComponentReadsHasAWriterRole) {
       EXPECT_FALSE(publishers_of(topic, replay_writes).empty())
           << r.name << " reads " << topic << ", which nobody may write";
     }
+}
+
+/// The component roles a registry entry's `writers` names: "scene_service /
+/// demo_environment", "cable_gateway (sim)", "every component"; the tools'
+/// own words ("hx replay", "a viewer") name none.
+std::set<std::string> component_writers_named(const TopicInfo& topic, const std::set<std::string>& components) {
+  const std::string writers(topic.writers);
+  if (writers == "every component") return components;
+  std::set<std::string> named;
+  std::size_t start = 0;
+  while (start <= writers.size()) {
+    const std::size_t slash = std::min(writers.find(" / ", start), writers.size());
+    std::string item = writers.substr(start, slash - start);
+    item = item.substr(0, item.find(" ("));  // "cable_gateway (sim)"
+    if (components.count(item)) named.insert(item);
+    start = slash + 3;
+  }
+  return named;
+}
+
+TEST(SecurityRoles, TheRegistrysWritersAreTheComponentRolesGrantedToPublish) {
+  std::set<std::string> components;
+  for (const Role& r : roles())
+    if (!is_tool_role(r.name)) components.insert(r.name);
+  ASSERT_EQ(components.count("tension_solver"), 1u);
+  for (const TopicInfo& t : topic_registry()) {
+    std::set<std::string> granted;
+    for (const std::string& c : components) {
+      const std::vector<std::string>& p = find_role(c)->publishes;
+      if (std::find(p.begin(), p.end(), std::string(t.name)) != p.end()) granted.insert(c);
+    }
+    EXPECT_EQ(component_writers_named(t, components), granted) << t.name << ": writers '" << t.writers << "'";
+  }
 }
 
 TEST(SecurityRoles, TheGovernanceSignsOrEncryptsTheTopicsAndAdmitsNoStranger) {

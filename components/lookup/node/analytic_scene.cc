@@ -223,5 +223,5 @@ int main(int argc, char** argv) {
        "hx_analytic_scene: TEST/DEMO STAND-IN for the scene service. Answers hx/lookup/frames with\n"
        "hx/scene/curve_hits cast against an analytic world (boxes, half-spaces) from YAML. Example:\n"
        "  hx_analytic_scene --scene config/scenes/analytic_book.yaml",
-       0.0, hx::kControlPriority});
+       0.0, hx::kControlPriority, "scene_service"});  // stands in for the scene service, under its grants
 }

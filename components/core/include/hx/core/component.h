@@ -39,6 +39,17 @@
 // per silence longer than its timeout: the component then publishes its
 // safe output. Its timeouts are counted and published as <name>_timeouts.
 //
+// Ports and roles. Every input() and output() is recorded (ports()), with
+// hx/diagnostics/status, which every component writes. run_component checks
+// them against the security role of the program (ComponentProgram::role,
+// hx::security::roles() in topics.cc) once the component is constructed,
+// before it is set running: a port the role does not grant ends the process
+// (exit 1), naming it, at every start of every node, so that a component and
+// its grants cannot drift apart unnoticed (else only a secure lab fails).
+// `--list-ports` prints the ports and exits after constructing the
+// component (tests/ports_test.cc checks the reverse: that a role grants no
+// port its component never declares).
+//
 // Shutdown. run_component calls shutdown() before the component is
 // destroyed: from then on no handler, timer or cycle runs, so a handler
 // never sees a half-destroyed component. A component must not read a topic
@@ -60,6 +71,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "hx/core/clock.h"
@@ -285,6 +297,12 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
 template <class PubSubType>
 using Output = Writer<PubSubType>;
 
+/// A port a component declared: its topic, and whether it writes or reads it.
+struct DeclaredPort {
+  std::string topic;
+  bool writes = false;
+};
+
 class ComponentTimers;
 
 class Component {
@@ -307,6 +325,8 @@ class Component {
   NodeRuntime& node() { return node_; }
   const std::string& name() const { return node_.name(); }
   Strand& default_strand() { return strand_; }
+  /// Every port declared so far, in order (hx/diagnostics/status first).
+  const std::vector<DeclaredPort>& ports() const { return ports_; }
 
  protected:
   template <class PubSubType>
@@ -317,12 +337,14 @@ class Component {
                                                     node_.loop_statistics(), node_.input_deadline_sink());
     Input<PubSubType>& ref = *port;
     inputs_.push_back(std::move(port));
+    ports_.push_back({std::string(topic.name), false});
     return ref;
   }
   template <class PubSubType>
   Output<PubSubType>& output(const TopicSpec<PubSubType>& topic) {
     outputs_.push_back(std::make_shared<Output<PubSubType>>(node_.participant(), std::string(topic.name),
                                                             std::string(topic.qos_profile), node_.name()));
+    ports_.push_back({std::string(topic.name), true});
     return *std::static_pointer_cast<Output<PubSubType>>(outputs_.back());
   }
   /// A timer whose expiry runs `on_expiry(now_ns)` under `strand` (default: the component's).
@@ -350,18 +372,38 @@ class Component {
   std::atomic<bool> open_{true};
   std::vector<std::unique_ptr<InputBase>> inputs_;
   std::vector<std::shared_ptr<void>> outputs_;
+  std::vector<DeclaredPort> ports_;
   std::unique_ptr<ComponentTimers> timers_;
 };
 
 /// What run_component needs to know of a component's program.
 struct ComponentProgram {
+  ComponentProgram(std::string name_, std::string description_, double rate_hz_ = 0.0, int priority_ = 0,
+                   std::string role_ = "")
+      : name(std::move(name_)),
+        description(std::move(description_)),
+        rate_hz(rate_hz_),
+        priority(priority_),
+        role(std::move(role_)) {}
   std::string name;          // default instance name, e.g. "tension_solver"
   std::string description;   // the --help text
   double rate_hz = 0.0;      // periodic components: the default cycle rate
   /// Default SCHED_FIFO priority (--priority): the control loops' components
   /// run above everything else on the machine when permitted. 0: normal.
   int priority = 0;
+  /// The security role whose grants its ports must be (hx::security::roles());
+  /// empty: the role named as the program (a stand-in names the role it stands in for).
+  std::string role;
 };
+
+/// The declared ports that `role` does not grant, one line each ("writes
+/// hx/x/y"). Throws std::invalid_argument for an unknown role.
+std::vector<std::string> ungranted_ports(const std::string& role, const std::vector<DeclaredPort>& ports);
+/// Throws std::logic_error naming every declared port `role` does not grant
+/// (a component and its role written apart: components/core/src/topics.cc).
+void check_ports_granted(const std::string& role, const std::vector<DeclaredPort>& ports);
+/// `--list-ports`: "role NAME", then "writes TOPIC" / "reads TOPIC" per port, on stdout.
+void print_ports(const std::string& role, const std::vector<DeclaredPort>& ports);
 
 /// Default priorities: devices above the components that answer them.
 inline constexpr int kDevicePriority = 30;
@@ -387,12 +429,23 @@ int run_component(int argc, char** argv, const ComponentProgram& program) {
   add_node_options(app, node_options);
   typename C::Options options;
   C::add_options(app, options);
+  bool list_ports = false;
+  app.add_flag("--list-ports", list_ports,
+               "Print the topics this component writes and reads (after reading its configuration), then exit");
   CLI11_PARSE(app, argc, argv);
+  const std::string role = program.role.empty() ? program.name : program.role;
   const std::string program_name = "hx_" + program.name;
   run_node_main(program_name.c_str(), [&]() -> int {
     typename C::Config config = C::configure(options, node_options);
     NodeRuntime node(node_options);
     C component(node, config);
+    check_ports_granted(role, component.ports());
+    if (list_ports) {
+      print_ports(role, component.ports());
+      component.shutdown();
+      component.deactivate();
+      return 0;
+    }
     node.set_state(NodeState::kRunning);
     if (component.periodic()) {
       FixedRateLoop loop(node.period_ns(), node.loop_statistics());

@@ -32,6 +32,10 @@ struct Role {
 const std::vector<Role>& roles();
 /// nullptr when unknown.
 const Role* find_role(std::string_view name);
+/// The roles of the hx tools (recorder, bridge, replay, operator, probe,
+/// observer), which read and write by topic name; every other role is a
+/// component's, whose grants are its hx::Component ports (tests/ports_test.cc).
+bool is_tool_role(std::string_view name);
 /// Whether `role` grants publishing `topic` (its names are fnmatch patterns).
 bool may_publish(const Role& role, const std::string& topic);
 /// Whether `role` grants reading `topic`.
