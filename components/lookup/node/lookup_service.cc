@@ -60,7 +60,6 @@
 #include "hx/core/frame_messages.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/hand/forward_kinematics.h"
-#include "hx/lookup/analytic_world.h"
 #include "hx/lookup/frame_loop.h"
 #include "hx/lookup/inverse_mapping.h"
 #include "hx/lookup/service_config.h"
