@@ -32,6 +32,7 @@
 #include "hx/core/config_path.h"
 #include "hx/core/frame_messages.h"
 #include "hx/core/msg_eigen.h"
+#include "hx/scene/service_config.h"
 #include "hx/view/view.h"
 
 namespace {
@@ -69,7 +70,7 @@ class ViewNode final : public hx::Component {
     Config c;
     c.geometry = hx::tension::load_geometry_file(o.platform);
     std::string scene = o.scene;
-    if (scene.empty()) scene = hx::resolve_relative_to(o.service_config, hx::load_config(o.service_config).get<std::string>("scene"));
+    if (scene.empty()) scene = hx::scene::load_service_config(o.service_config).scene_file;  // as the service reads it
     int64_t last_print = 0;
     auto progress = [&](const hx::scene::LoadProgress& pr) {
       const int64_t now = hx::monotonic_ns();
