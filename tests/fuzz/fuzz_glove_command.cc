@@ -3,9 +3,10 @@
 // first; bit 1: a run past the command timeout afterwards), the rest is the
 // serialized sample as Fast DDS hands it to the type on reception:
 // hx::GloveCommandPubSubType::deserialize on a SerializedPayload_t, then
-// from_message (gateway/dexmo/node/glove_messages.h), CommandSafety::submit
-// (the validation unit) and output(), written to the project's simulated
-// glove (config/glove/sim.yaml) and read back.
+// from_message (gateway/dexmo/node/glove_messages.h) and the product's
+// GloveGateway (its CommandSafety: the validation unit; each cycle the
+// guarded command written to the project's simulated glove,
+// config/glove/sim.yaml, and read back).
 //
 // Invariants (as gateway/dexmo/test/command_property_test.cc): every
 // output target in [0, 1], stiffness in [0, a_max], a known direction; a
@@ -21,10 +22,10 @@
 #include "fuzz_support.h"
 #include "hx/core/safe_type.h"
 #include "glove_messages.h"
-#include "hx/dexmo_gateway/command_safety.h"
 #include "hx/core/config.h"
 #include "hx/dexmo_gateway/gateway_config.h"
 #include "hx/dexmo_gateway/glove_driver.h"
+#include "hx/dexmo_gateway/glove_gateway.h"
 #include "hx/glovePubSubTypes.h"
 
 namespace gw = hx::dexmo_gateway;
@@ -85,18 +86,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gw::GloveCommand command;
   gw::from_message(message, command);
 
-  gw::GatewayConfig config;
-  config.safety = setup().safety;
-  config.driver = gw::make_glove_driver(*setup().root);
-  const double a_max = config.safety.max_stiffness;
-  gw::CommandSafety safety(config.safety);
-  HX_FUZZ_CHECK(config.driver->activate(0) == gw::DriverStatus::ok);
+  const gw::SafetyConfig& safety = setup().safety;
+  const double a_max = safety.max_stiffness;
+  gw::GloveGateway gateway(gw::make_glove_driver(*setup().root), safety);
+  HX_FUZZ_CHECK(gateway.configure(0).ok);
   std::int64_t now = 0;
-  auto send = [&](const gw::GloveCommand& out) {
-    check_output(out, a_max);
-    config.driver->write(now, out);
+  // One gateway cycle at `now`: the guarded command within its limits, and
+  // what the glove reports applying too.
+  auto cycle = [&] {
     gw::GloveReading reading;
-    if (config.driver->read(now, reading) == gw::DriverStatus::ok) {
+    const gw::GloveCycleResult result = gateway.cycle(now, reading);
+    check_output(gateway.last_command(), a_max);
+    if (result.read_status == gw::DriverStatus::ok) {
       for (int f = 0; f < gw::kFingerCount; ++f) {
         HX_FUZZ_CHECK(within(reading.applied_target[f], 0.0, 1.0));
         HX_FUZZ_CHECK(within(reading.applied_stiffness[f], 0.0, a_max));
@@ -108,32 +109,30 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     gw::GloveCommand good;
     for (gw::FingerCommand& f : good.fingers) f = gw::FingerCommand{0.5, 1.0, gw::ConstraintDirection::dorsal, true};
     now += 10 * kMs;
-    HX_FUZZ_CHECK(safety.submit(now, good));
-    send(safety.output(now));
+    HX_FUZZ_CHECK(gateway.submit_command(now, good));
+    cycle();
   }
-  const gw::GloveCommand before = safety.output(now);
+  const gw::GloveCommand before = gateway.last_command();
   now += 10 * kMs;
-  if (safety.submit(now, command)) {
+  if (gateway.submit_command(now, command)) {
+    cycle();
     gw::GloveCommand expected;
     HX_FUZZ_CHECK(gw::check_glove_command(command, gw::GloveCommandLimits{a_max}, expected).accepted);
-    HX_FUZZ_CHECK(same(safety.output(now), expected));
+    HX_FUZZ_CHECK(same(gateway.last_command(), expected));
   } else {
-    HX_FUZZ_CHECK(safety.last_check().rejected_field != nullptr);
-    gw::GloveCommand kept = before;
-    if (!(scenario & 1))
-      for (gw::FingerCommand& f : kept.fingers) f.stiffness = 0.0;  // no command yet: stiffness 0
-    HX_FUZZ_CHECK(same(safety.output(now), kept));
+    HX_FUZZ_CHECK(gateway.last_check().rejected_field != nullptr);
+    cycle();
+    HX_FUZZ_CHECK(same(gateway.last_command(), before));  // before any command: stiffness 0 (the safe output)
   }
   for (int k = 0; k < 3; ++k) {
     now += 10 * kMs;
-    send(safety.output(now));
+    cycle();
   }
   if (scenario & 2) {
-    now += config.safety.command_timeout_ns + 10 * kMs;
-    const gw::GloveCommand& out = safety.output(now);
-    HX_FUZZ_CHECK(safety.timed_out());
-    for (const gw::FingerCommand& f : out.fingers) HX_FUZZ_CHECK(f.stiffness == 0.0);
-    send(out);
+    now += safety.command_timeout_ns + 10 * kMs;
+    cycle();
+    HX_FUZZ_CHECK(gateway.safety_counters().timed_out);
+    for (const gw::FingerCommand& f : gateway.last_command().fingers) HX_FUZZ_CHECK(f.stiffness == 0.0);
   }
   return 0;
 }

@@ -52,6 +52,9 @@ class GloveGateway {
   /// May run on another thread than cycle(): the safety is locked for its
   /// own bounded work only, never across the driver's read or write.
   bool submit_command(std::int64_t now_ns, const GloveCommand& command);
+  /// Why the last command was rejected or clamped (the field); call from
+  /// the thread that submits.
+  const CheckResult& last_check() const { return safety_.last_check(); }
   /// One cycle: write the guarded command, then read the device into
   /// `reading`. Never throws, never allocates.
   GloveCycleResult cycle(std::int64_t now_ns, GloveReading& reading);
