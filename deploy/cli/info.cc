@@ -179,6 +179,90 @@ int run_info_directory(const InfoOptions& o) {
   return all_ok ? 0 : 1;
 }
 
+/// The recording's channels grouped by topic, with the recorder's per-writer
+/// sequence and silence figures (its hx.recorder.writers metadata).
+std::map<std::string, TopicInfo> collect_topics(McapReader& reader, const recorder::McapSummary& summary,
+                                                const std::vector<recorder::Metadata>& metadata) {
+  std::map<std::string, TopicInfo> topics;
+  std::map<uint16_t, std::string> topic_of_channel;
+  for (const recorder::ChannelSummary& c : summary.channels) {
+    TopicInfo& t = topics[c.topic];
+    topic_of_channel[c.channel_id] = c.topic;
+    const recorder::Channel* channel = reader.channel(c.channel_id);
+    std::string type = c.schema_name;
+    if (channel) {
+      auto it = channel->metadata.find(recorder::metadata_key::kType);
+      if (it != channel->metadata.end()) type = recorder::schema_name_of(it->second);
+      auto guid = channel->metadata.find(recorder::metadata_key::kWriterGuid);
+      t.writers.insert(guid != channel->metadata.end() ? guid->second : std::to_string(c.channel_id));
+      auto rel = channel->metadata.find(recorder::metadata_key::kReliability);
+      auto dur = channel->metadata.find(recorder::metadata_key::kDurability);
+      if (rel != channel->metadata.end() && dur != channel->metadata.end() && t.qos.empty())
+        t.qos = rel->second + "," + dur->second;
+    }
+    if (t.type.empty()) t.type = type.empty() ? "(" + c.message_encoding + ", no schema)" : type;
+    if (c.message_count > 0) {
+      t.first_ns = t.messages == 0 ? c.first_log_time_ns : std::min(t.first_ns, c.first_log_time_ns);
+      t.last_ns = std::max(t.last_ns, c.last_log_time_ns);
+    }
+    t.messages += c.message_count;
+  }
+  for (const recorder::Metadata& m : metadata) {
+    if (m.name != "hx.recorder.writers") continue;
+    for (const auto& [key, text] : m.metadata) {
+      if (key.rfind("channel ", 0) != 0) continue;
+      const auto id = static_cast<uint16_t>(std::strtoul(key.c_str() + 8, nullptr, 10));
+      auto it = topic_of_channel.find(id);
+      if (it == topic_of_channel.end()) continue;
+      TopicInfo& t = topics[it->second];
+      bool found = false;
+      t.seq_gaps += field_of(text, "gaps", found);
+      t.seq_missing += field_of(text, "missing", found);
+      t.seq_known = t.seq_known || found;
+      bool silence_found = false;
+      t.silences += field_of(text, "silences", silence_found);
+      t.longest_silence_ms = std::max(t.longest_silence_ms, field_of(text, "longest_silence_ms", silence_found));
+      t.silences_known = t.silences_known || silence_found;
+    }
+  }
+  return topics;
+}
+
+/// `hx info --json`: one line.
+std::string info_json(const std::string& file, long long size_bytes, McapReader& reader,
+                      const recorder::McapSummary& summary, const std::map<std::string, TopicInfo>& topics,
+                      const std::string& compressions, double duration_s) {
+  const bool ok = reader.ok() && reader.isIndexed();
+  const std::vector<McapDiagnostic>& diagnostics = reader.diagnostics();
+  std::ostringstream out;
+  out << "{\"file\":\"" << json_escape(file) << "\",\"size_bytes\":" << size_bytes << ",\"ok\":" << (ok ? "true" : "false")
+      << ",\"indexed\":" << (reader.isIndexed() ? "true" : "false")
+      << (reader.isIndexed() ? "" : ",\"hint\":\"hx recover FILE -o FIXED.mcap\"") << ",\"profile\":\"" << json_escape(summary.profile)
+      << "\",\"messages\":" << summary.message_count << ",\"chunks\":" << summary.chunk_count
+      << ",\"duration_s\":" << duration_s << ",\"start_ns\":" << summary.message_start_time_ns
+      << ",\"end_ns\":" << summary.message_end_time_ns << ",\"compression\":\"" << compressions << "\",\"topics\":[";
+  bool first = true;
+  for (const auto& [name, t] : topics) {
+    out << (first ? "" : ",") << "{\"topic\":\"" << json_escape(name) << "\",\"type\":\"" << json_escape(t.type)
+        << "\",\"writers\":" << t.writers.size() << ",\"messages\":" << t.messages << ",\"rate_hz\":" << rate_hz(t)
+        << ",\"qos\":\"" << t.qos << "\"";
+    if (t.seq_known) out << ",\"seq_gaps\":" << t.seq_gaps << ",\"seq_missing\":" << t.seq_missing;
+    if (t.silences_known) out << ",\"silences\":" << t.silences << ",\"longest_silence_ms\":" << t.longest_silence_ms;
+    out << "}";
+    first = false;
+  }
+  out << "],\"diagnostics\":[";
+  first = true;
+  for (const McapDiagnostic& d : diagnostics) {
+    out << (first ? "" : ",") << "{\"severity\":\""
+        << (d.severity == McapDiagnostic::Severity::kError ? "error" : "warning") << "\",\"offset\":" << d.offset
+        << ",\"message\":\"" << json_escape(d.message) << "\"}";
+    first = false;
+  }
+  out << "]}\n";
+  return out.str();
+}
+
 int run_info(const InfoOptions& o) {
   struct stat st {};
   if (stat(o.file.c_str(), &st) != 0) {
@@ -201,50 +285,8 @@ int run_info(const InfoOptions& o) {
   }
   const recorder::McapSummary summary = reader->summary();
 
-  // Channels grouped by topic.
-  std::map<std::string, TopicInfo> topics;
-  std::map<uint16_t, std::string> topic_of_channel;
-  for (const recorder::ChannelSummary& c : summary.channels) {
-    TopicInfo& t = topics[c.topic];
-    topic_of_channel[c.channel_id] = c.topic;
-    const recorder::Channel* channel = reader->channel(c.channel_id);
-    std::string type = c.schema_name;
-    if (channel) {
-      auto it = channel->metadata.find(recorder::metadata_key::kType);
-      if (it != channel->metadata.end()) type = recorder::schema_name_of(it->second);
-      auto guid = channel->metadata.find(recorder::metadata_key::kWriterGuid);
-      t.writers.insert(guid != channel->metadata.end() ? guid->second : std::to_string(c.channel_id));
-      auto rel = channel->metadata.find(recorder::metadata_key::kReliability);
-      auto dur = channel->metadata.find(recorder::metadata_key::kDurability);
-      if (rel != channel->metadata.end() && dur != channel->metadata.end() && t.qos.empty())
-        t.qos = rel->second + "," + dur->second;
-    }
-    if (t.type.empty()) t.type = type.empty() ? "(" + c.message_encoding + ", no schema)" : type;
-    if (c.message_count > 0) {
-      t.first_ns = t.messages == 0 ? c.first_log_time_ns : std::min(t.first_ns, c.first_log_time_ns);
-      t.last_ns = std::max(t.last_ns, c.last_log_time_ns);
-    }
-    t.messages += c.message_count;
-  }
-  std::vector<recorder::Metadata> metadata = reader->readMetadata();
-  for (const recorder::Metadata& m : metadata) {
-    if (m.name != "hx.recorder.writers") continue;
-    for (const auto& [key, text] : m.metadata) {
-      if (key.rfind("channel ", 0) != 0) continue;
-      const auto id = static_cast<uint16_t>(std::strtoul(key.c_str() + 8, nullptr, 10));
-      auto it = topic_of_channel.find(id);
-      if (it == topic_of_channel.end()) continue;
-      TopicInfo& t = topics[it->second];
-      bool found = false;
-      t.seq_gaps += field_of(text, "gaps", found);
-      t.seq_missing += field_of(text, "missing", found);
-      t.seq_known = t.seq_known || found;
-      bool silence_found = false;
-      t.silences += field_of(text, "silences", silence_found);
-      t.longest_silence_ms = std::max(t.longest_silence_ms, field_of(text, "longest_silence_ms", silence_found));
-      t.silences_known = t.silences_known || silence_found;
-    }
-  }
+  const std::vector<recorder::Metadata> metadata = reader->readMetadata();
+  const std::map<std::string, TopicInfo> topics = collect_topics(*reader, summary, metadata);
   std::string compressions;
   for (const std::string& c : summary.compressions) compressions += (compressions.empty() ? "" : ", ") + (c.empty() ? std::string("none") : c);
   const double duration_s = summary.message_end_time_ns > summary.message_start_time_ns
@@ -256,33 +298,7 @@ int run_info(const InfoOptions& o) {
                                     : "damaged (see diagnostics)";
 
   if (o.json) {
-    std::ostringstream out;
-    out << "{\"file\":\"" << json_escape(o.file) << "\",\"size_bytes\":" << st.st_size << ",\"ok\":" << (ok ? "true" : "false")
-        << ",\"indexed\":" << (reader->isIndexed() ? "true" : "false")
-        << (reader->isIndexed() ? "" : ",\"hint\":\"hx recover FILE -o FIXED.mcap\"") << ",\"profile\":\"" << json_escape(summary.profile)
-        << "\",\"messages\":" << summary.message_count << ",\"chunks\":" << summary.chunk_count
-        << ",\"duration_s\":" << duration_s << ",\"start_ns\":" << summary.message_start_time_ns
-        << ",\"end_ns\":" << summary.message_end_time_ns << ",\"compression\":\"" << compressions << "\",\"topics\":[";
-    bool first = true;
-    for (const auto& [name, t] : topics) {
-      out << (first ? "" : ",") << "{\"topic\":\"" << json_escape(name) << "\",\"type\":\"" << json_escape(t.type)
-          << "\",\"writers\":" << t.writers.size() << ",\"messages\":" << t.messages << ",\"rate_hz\":" << rate_hz(t)
-          << ",\"qos\":\"" << t.qos << "\"";
-      if (t.seq_known) out << ",\"seq_gaps\":" << t.seq_gaps << ",\"seq_missing\":" << t.seq_missing;
-      if (t.silences_known) out << ",\"silences\":" << t.silences << ",\"longest_silence_ms\":" << t.longest_silence_ms;
-      out << "}";
-      first = false;
-    }
-    out << "],\"diagnostics\":[";
-    first = true;
-    for (const McapDiagnostic& d : diagnostics) {
-      out << (first ? "" : ",") << "{\"severity\":\""
-          << (d.severity == McapDiagnostic::Severity::kError ? "error" : "warning") << "\",\"offset\":" << d.offset
-          << ",\"message\":\"" << json_escape(d.message) << "\"}";
-      first = false;
-    }
-    out << "]}\n";
-    std::cout << out.str();
+    std::cout << info_json(o.file, st.st_size, *reader, summary, topics, compressions, duration_s);
     return ok ? 0 : 1;
   }
 

@@ -38,13 +38,9 @@ void report_crash(int signal_number) {
   ::raise(signal_number);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  for (int s : {SIGILL, SIGSEGV, SIGBUS, SIGABRT, SIGFPE}) ::signal(s, report_crash);
-  if (LLVMFuzzerInitialize) LLVMFuzzerInitialize(&argc, &argv);
-  bool verbose = false;
-  std::vector<std::filesystem::path> inputs;
+/// The inputs named on the command line (a directory: every file in it,
+/// sorted); libFuzzer's flags are ignored. False when one names nothing.
+bool collect_inputs(int argc, char** argv, std::vector<std::filesystem::path>& inputs, bool& verbose) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "-v" || arg == "--verbose") {
@@ -64,23 +60,37 @@ int main(int argc, char** argv) {
       inputs.push_back(path);
     } else {
       std::fprintf(stderr, "%s: no file or directory '%s'\n", argv[0], arg.c_str());
-      return 2;
+      return false;
     }
   }
+  return true;
+}
+
+/// Runs the target on one input; its size in bytes.
+std::size_t replay(const std::filesystem::path& path, bool verbose) {
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<char> content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (verbose) std::fprintf(stderr, "replaying %s (%zu bytes)\n", path.c_str(), content.size());
+  // A copy of exactly the input's size, as libFuzzer passes it (ASan, when
+  // enabled, then catches a read one past the end).
+  std::vector<std::uint8_t> data(content.begin(), content.end());
+  current_input = path.c_str();
+  LLVMFuzzerTestOneInput(data.empty() ? nullptr : data.data(), data.size());
+  current_input = nullptr;
+  return data.size();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int s : {SIGILL, SIGSEGV, SIGBUS, SIGABRT, SIGFPE}) ::signal(s, report_crash);
+  if (LLVMFuzzerInitialize) LLVMFuzzerInitialize(&argc, &argv);
+  bool verbose = false;
+  std::vector<std::filesystem::path> inputs;
+  if (!collect_inputs(argc, argv, inputs, verbose)) return 2;
   const auto start = std::chrono::steady_clock::now();
   std::size_t bytes = 0;
-  for (const auto& path : inputs) {
-    std::ifstream in(path, std::ios::binary);
-    const std::vector<char> content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (verbose) std::fprintf(stderr, "replaying %s (%zu bytes)\n", path.c_str(), content.size());
-    // A copy of exactly the input's size, as libFuzzer passes it (ASan, when
-    // enabled, then catches a read one past the end).
-    std::vector<std::uint8_t> data(content.begin(), content.end());
-    current_input = path.c_str();
-    LLVMFuzzerTestOneInput(data.empty() ? nullptr : data.data(), data.size());
-    bytes += data.size();
-  }
-  current_input = nullptr;
+  for (const auto& path : inputs) bytes += replay(path, verbose);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("%s: %zu inputs (%zu bytes) replayed in %.2f s, no crash\n", argv[0], inputs.size(), bytes, seconds);
   return 0;
