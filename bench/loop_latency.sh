@@ -2,7 +2,7 @@
 # The loops' latencies in the running simulated lab, with the recorder on:
 #   1. the components' own figures (hx status near the end of the run:
 #      cable_gateway answer_latency / haptic_latency / stale_permille /
-#      timeouts, dexmo_gateway answer_latency, ...);
+#      command_timeouts, dexmo_gateway answer_latency, ...);
 #   2. the hop latencies seen by the recorder, by the seq echoes (hx_loop_latency);
 #   3. the same-run anchor: Cyclone DDS's ddsperf ping-pong at 1 kHz on
 #      loopback (Debian cyclonedds-tools, a benchmark-only dependency), when installed.
