@@ -7,8 +7,14 @@
 #   and the transports, answering in the listener:
 #     shared-memory transport (hx_loopback, data-sharing off)
 #     UDP loopback (hx_udp_loopback, data-sharing off)
-#   and, in the same run, the machine's anchor: Cyclone DDS's ddsperf
-#   ping-pong on loopback at 1 kHz (Debian cyclonedds-tools, benchmark only).
+#   and, in the same run, the machine's anchors:
+#     the bare Fast DDS 2.9 pair that answers inside on_data_available,
+#       data-sharing, best effort, keep-last 1 (../shared/dds/anchor, built
+#       into BUILD_DIR/anchor; domain 91): the floor hx_probe is compared with;
+#     Cyclone DDS's ddsperf ping-pong on loopback at 1 kHz (Debian
+#       cyclonedds-tools, benchmark only).
+#   The Fast DDS pair runs for cases of 5 s or more (not in the 1 s smoke
+#   test: it builds a program and uses a fixed domain).
 # Usage: bench/dds_latency.sh [BUILD_DIR] [SECONDS_PER_CASE]
 set -euo pipefail
 build="${1:-build}"
@@ -31,6 +37,18 @@ run_case hx_loopback waitset ""
 run_case hx_loopback thread ""
 run_case hx_loopback listener --no-data-sharing
 run_case hx_udp_loopback listener --no-data-sharing
+anchor_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/../shared/dds/anchor"
+if [ "$seconds" -ge 5 ] && [ -x "$anchor_dir/build.sh" ] && command -v fastddsgen >/dev/null 2>&1; then
+  [ -x "$build/anchor/pingpong" ] || "$anchor_dir/build.sh" "$build/anchor" >/dev/null
+  echo "# anchor: the bare Fast DDS pair, data-sharing, answering in on_data_available (../shared/dds/anchor)"
+  "$build/anchor/pingpong" pong ds $((seconds + 4)) >/dev/null &
+  pong=$!
+  sleep 1
+  "$build/anchor/pingpong" ping ds "$seconds"
+  wait $pong 2>/dev/null || true
+else
+  echo "# anchor: the bare Fast DDS pair not run (cases under 5 s, or no ../shared/dds/anchor or fastddsgen)"
+fi
 if command -v ddsperf >/dev/null 2>&1; then
   config="$(mktemp /tmp/hx-cyclone.XXXXXX.xml)"
   cat >"$config" <<'XML'
