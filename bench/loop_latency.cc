@@ -63,8 +63,14 @@ struct Answer {
   uint64_t echo;  // the input's header.seq
 };
 
-// The recording's messages, by what answers what.
+// The recording's messages, by what answers what: those of the default
+// devices (the glove "right", the platform "a").
 class Hops {
+  const std::string kState = topics::kCableState.of({});
+  const std::string kCommand = topics::kCableCommand.of({});
+  const std::string kWrench = topics::kWrenchRequest.of({});
+  const std::string kGloveCommand = topics::kGloveCommand.of({});
+
  public:
   explicit Hops(uint64_t skip_ns) : skip_ns_(skip_ns) {}
 
@@ -75,19 +81,19 @@ class Hops {
     uint64_t seq = 0, echo = 0;
     if (hx::recorder::read_header_seq(m.data, m.size, seq) && answered_.count(topic)) {
       logged_[topic][seq] = m.log_time_ns;
-      if (topic == topics::kCableState.name) state_times_.emplace_back(m.log_time_ns, seq);
+      if (topic == kState) state_times_.emplace_back(m.log_time_ns, seq);
     }
     const hx::TopicInfo* info = hx::find_topic(topic);
     if (!info || !info->answers.answers_an_input() ||
         !hx::recorder::read_echo_seq(m.data, m.size, info->answers.word_after_header, echo))
       return true;
-    if (topic == topics::kCableCommand.name) {
+    if (topic == kCommand) {
       if (decode<hx::CableCommandPubSubType>(m, command_)) commands_.push_back({{m.log_time_ns, echo}, command_.wrench_fresh()});
-    } else if (Hop* hop = topic == topics::kWrenchRequest.name ? &wrench
-                          : topic == topics::kGloveCommand.name ? &glove
+    } else if (Hop* hop = topic == kWrench ? &wrench
+                          : topic == kGloveCommand ? &glove
                                                                 : nullptr) {
       // As it came: an input logged after its answer is not counted.
-      const auto& inputs = logged_[std::string(info->answers.input_topic)];
+      const auto& inputs = logged_[hx::answered_topic(*info, topic)];
       auto it = inputs.find(echo);
       if (it != inputs.end()) hop->us.push_back((m.log_time_ns - it->second) * 1e-3);
     }
@@ -97,8 +103,8 @@ class Hops {
   /// The hops of the platform's commands (once every message is in).
   std::vector<Hop*> finish() {
     answer.of = haptic.of = state_times_.size();
-    wrench.of = logged_[std::string(topics::kCableEffector.name)].size();
-    const auto& state_time = logged_[std::string(topics::kCableState.name)];
+    wrench.of = logged_[topics::kCableEffector.of({})].size();
+    const auto& state_time = logged_[kState];
     std::size_t next_state = 0;
     for (const Command& c : commands_) {
       auto it = state_time.find(c.answer.echo);
@@ -122,7 +128,7 @@ class Hops {
   static std::set<std::string> answered_inputs() {
     std::set<std::string> out;
     for (const hx::TopicInfo& t : hx::topic_registry())
-      if (t.answers.answers_an_input()) out.emplace(t.answers.input_topic);
+      if (t.answers.answers_an_input()) out.emplace(hx::topic_for(t.answers.input_topic, {}));
     return out;
   }
 

@@ -78,8 +78,8 @@ struct CableGatewayUnderTest {
   CableGatewayUnderTest(const std::string& dir, int domain, const std::string& writer)
       : gateway("hx_cable_gateway", {"--log-level", "warn"}, domain, dir + "/gateway.log"),
         participant(ParticipantOptions{domain, "", "hx_loopback", "bad_command_test"}),
-        command_out(participant, "hx/cable/command", "control_fast", writer),
-        state_in(participant, "hx/cable/state", recording_qos(participant, "control_fast")) {}
+        command_out(participant, "hx/cable/a/command", "control_fast", writer),
+        state_in(participant, "hx/cable/a/state", recording_qos(participant, "control_fast")) {}
   bool matched() {
     return wait_until([&] { return command_out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0);
   }
@@ -171,8 +171,8 @@ TEST(BadCommandTest, GloveGatewayRejectsNonFiniteCommandsAndUnknownDirections) {
   const int domain = 107;
   ChildProcess gateway("hx_dexmo_gateway", {"--log-level", "warn"}, domain, dir + "/gateway.log");
   hx::Participant participant(ParticipantOptions{domain, "", "hx_loopback", "bad_command_test"});
-  hx::Writer<hx::GloveCommandPubSubType> command_out(participant, "hx/glove/command", "control_slow", "third_party");
-  hx::Reader<hx::GloveStatePubSubType> state_in(participant, "hx/glove/state",
+  hx::Writer<hx::GloveCommandPubSubType> command_out(participant, "hx/glove/right/command", "control_slow", "third_party");
+  hx::Reader<hx::GloveStatePubSubType> state_in(participant, "hx/glove/right/state",
                                                 recording_qos(participant, "control_slow"));
   ASSERT_TRUE(wait_until([&] { return command_out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0))
       << read_file(dir + "/gateway.log");
@@ -303,8 +303,8 @@ TEST(BadCommandTest, CableGatewaySurvivesSamplesThatDoNotDeserialize) {
   hx::RawWriterQos qos;  // the control_fast contract: best effort, deadline <= 2 ms, lease <= 50 ms
   qos.deadline_ns = 1'000'000;
   qos.liveliness_lease_ns = 50'000'000;
-  hx::RawWriter out(participant, "hx/cable/command", "hx::CableCommand", qos);
-  hx::Reader<hx::CableStatePubSubType> state_in(participant, "hx/cable/state",
+  hx::RawWriter out(participant, "hx/cable/a/command", "hx::CableCommand", qos);
+  hx::Reader<hx::CableStatePubSubType> state_in(participant, "hx/cable/a/state",
                                                 recording_qos(participant, "control_fast"));
   ASSERT_TRUE(wait_until([&] { return out.matched_readers() > 0 && state_in.matched_writers() > 0; }, 15.0))
       << read_file(dir + "/gateway.log");

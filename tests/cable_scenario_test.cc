@@ -3,8 +3,8 @@
 // (+ hx_demo_environment), the simulated user's hand driven by a scripted
 // trajectory written into a copy of config/cable/gateway.yaml, on the
 // gateway's lockstep clock (write_gateway_config says why). The figures come
-// from what only the simulation knows (hx/cable/sim_truth: the net string force
-// on the hand, the hand pose and radius) and from the gateway's hx/cable/state.
+// from what only the simulation knows (hx/cable/a/sim_truth: the net string force
+// on the hand, the hand pose and radius) and from the gateway's hx/cable/a/state.
 //  - free space: hand moving at up to 1 m/s, zero-wrench optimum tensions:
 //    felt force < 1 N with the hybrid loop; position-only control beside it;
 //  - wall: radius locked at 85 mm, hand pushing 10 N into the +x wall of the
@@ -59,15 +59,15 @@ struct CommandRecord {
   hx::CableCommand command;
 };
 
-/// Records hx/cable/sim_truth, hx/cable/state, hx/cable/command and the
+/// Records hx/cable/a/sim_truth, hx/cable/a/state, hx/cable/a/command and the
 /// ComponentStatus of every node, in the test process.
 class PlatformRecorder {
  public:
   explicit PlatformRecorder(int domain)
       : participant_(ParticipantOptions{domain, "", "hx_loopback", "cable_scenario_test"}),
-        truth_in_(participant_, "hx/cable/sim_truth", recording_qos(participant_), &wakeup_),
-        state_in_(participant_, "hx/cable/state", recording_qos(participant_), &wakeup_),
-        command_in_(participant_, "hx/cable/command", recording_qos(participant_), &wakeup_),
+        truth_in_(participant_, "hx/cable/a/sim_truth", recording_qos(participant_), &wakeup_),
+        state_in_(participant_, "hx/cable/a/state", recording_qos(participant_), &wakeup_),
+        command_in_(participant_, "hx/cable/a/command", recording_qos(participant_), &wakeup_),
         status_in_(participant_, std::string(topics::kStatus.name), std::string(topics::kStatus.qos_profile)) {
     truths.reserve(16384);
     states.reserve(16384);

@@ -63,11 +63,11 @@ class Lab {
  public:
   Lab()
       : participant_(ParticipantOptions{kDomain, "", "hx_loopback", "frames_test"}),
-        state_out_(participant_, "hx/glove/state", "control_slow", "test_gateway"),
-        effector_out_(participant_, "hx/cable/effector", "control_fast", "test_solver"),
-        frames_in_(participant_, "hx/lookup/frames", "control_slow", &wakeup_),
-        contact_in_(participant_, "hx/scene/effector_contact", "control_fast", &wakeup_),
-        wrench_in_(participant_, "hx/cable/wrench_request", "control_fast", &wakeup_) {
+        state_out_(participant_, "hx/glove/right/state", "control_slow", "test_gateway"),
+        effector_out_(participant_, "hx/cable/a/effector", "control_fast", "test_solver"),
+        frames_in_(participant_, "hx/lookup/right/frames", "control_slow", &wakeup_),
+        contact_in_(participant_, "hx/scene/a/effector_contact", "control_fast", &wakeup_),
+        wrench_in_(participant_, "hx/cable/a/wrench_request", "control_fast", &wakeup_) {
     for (auto& finger : state_.fingers()) {
       finger.bend(0.3);
       finger.abduction(0.5);

@@ -2,14 +2,14 @@
 // domain 117, real processes: hx_frames (config/frames.yaml), the simulated
 // cable gateway whose hand moves along x at up to 0.3 m/s (a 0.95 Hz, 50 mm
 // sinusoid, 60 mm above the book), the tension solver, hx_analytic_scene and
-// the lookup service placing the hand from hx/cable/effector. The test plays
+// the lookup service placing the hand from hx/cable/a/effector. The test plays
 // the glove: it sends glove states (fingers at bend 0.3) and takes each
-// hx/glove/command as a device does, in effect from its arrival until the
+// hx/glove/right/command as a device does, in effect from its arrival until the
 // next one.
 //
 // The figure: where the lookup placed each fingertip (CurveFrames.fingertip_world
 // of the frame the command answers) against where the simulated hand's
-// fingertip truly is (hx/cable/sim_truth, through the same frame tree and
+// fingertip truly is (hx/cable/a/sim_truth, through the same frame tree and
 // the hand model), at the command's arrival and over the time it is in
 // effect, without prediction and with pose_prediction_ms (the effector's
 // velocities carry the pose to the middle of that time). Two runs of the
@@ -106,13 +106,13 @@ Errors run(const std::string& dir, double prediction_ms, double seconds) {
   ChildProcess lookup("hx_lookup_service", {"--config", lookup_config, "--log-level", "warn"}, kDomain,
                       dir + "/lookup_" + tag + ".log");
   Participant participant(ParticipantOptions{kDomain, "", "hx_loopback", "glove_on_platform_test"});
-  Writer<hx::GloveStatePubSubType> state_out(participant, "hx/glove/state", "control_slow", "test_glove");
+  Writer<hx::GloveStatePubSubType> state_out(participant, "hx/glove/right/state", "control_slow", "test_glove");
   Wakeup wakeup;
-  Reader<hx::CableSimTruthPubSubType> truth_in(participant, "hx/cable/sim_truth",
+  Reader<hx::CableSimTruthPubSubType> truth_in(participant, "hx/cable/a/sim_truth",
                                                recording_qos(participant, "control_fast"), &wakeup);
-  Reader<hx::CurveFramesPubSubType> frames_in(participant, "hx/lookup/frames",
+  Reader<hx::CurveFramesPubSubType> frames_in(participant, "hx/lookup/right/frames",
                                               recording_qos(participant, "control_slow"), &wakeup);
-  Reader<hx::GloveCommandPubSubType> commands_in(participant, "hx/glove/command",
+  Reader<hx::GloveCommandPubSubType> commands_in(participant, "hx/glove/right/command",
                                                  recording_qos(participant, "control_slow"), &wakeup);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ChildProcess gateway("hx_cable_gateway", {"--config", gateway_config, "--log-level", "warn"}, kDomain,
@@ -223,7 +223,7 @@ TEST(GloveOnPlatform, PosePredictionBringsTheMovingFingertipsCloserToTheTrueHand
 // the book; they hold their contact
 // (every finger engaged) and stop at its surface: each fingertip's height
 // over the scene file's book (top at z = 0, 0.24 x 0.17 m turned 10 deg),
-// from the true hand (hx/cable/sim_truth) and the bends the glove reports,
+// from the true hand (hx/cable/a/sim_truth) and the bends the glove reports,
 // within 0.5 mm, peak-to-peak <= 0.1 mm over 5 s; then each loop is
 // killed in turn (safety).
 
@@ -263,12 +263,12 @@ struct GloveOnPlatformLab {
   explicit GloveOnPlatformLab(const std::string& scratch)
       : dir(scratch),
         participant(ParticipantOptions{kLabDomain, "", "hx_loopback", "glove_on_platform_lab_test"}),
-        glove_in(participant, "hx/glove/state", recording_qos(participant, "control_slow"), &wakeup),
-        glove_commands_in(participant, "hx/glove/command", recording_qos(participant, "control_slow"), &wakeup),
-        cable_in(participant, "hx/cable/state", recording_qos(participant, "control_fast"), &wakeup),
-        cable_commands_in(participant, "hx/cable/command", recording_qos(participant, "control_fast"), &wakeup),
-        truth_in(participant, "hx/cable/sim_truth", recording_qos(participant, "control_fast"), &wakeup),
-        contact_in(participant, "hx/scene/effector_contact", recording_qos(participant, "control_fast"), &wakeup),
+        glove_in(participant, "hx/glove/right/state", recording_qos(participant, "control_slow"), &wakeup),
+        glove_commands_in(participant, "hx/glove/right/command", recording_qos(participant, "control_slow"), &wakeup),
+        cable_in(participant, "hx/cable/a/state", recording_qos(participant, "control_fast"), &wakeup),
+        cable_commands_in(participant, "hx/cable/a/command", recording_qos(participant, "control_fast"), &wakeup),
+        truth_in(participant, "hx/cable/a/sim_truth", recording_qos(participant, "control_fast"), &wakeup),
+        contact_in(participant, "hx/scene/a/effector_contact", recording_qos(participant, "control_fast"), &wakeup),
         launch("hx", {"launch", write_lab_file(scratch)}, kLabDomain, scratch + "/launch.log") {}
 
   static std::string write_lab_file(const std::string& dir) {

@@ -3,7 +3,7 @@
 // simulated hand closing on a book-sized box (config/scenes/analytic_book.yaml).
 //  - grasp, intersection mode: every finger stops within 1 mm of the surface and
 //    stays still over the last 5 s of a 10 s recording (checked from the
-//    hx/glove/state stream against the hand model + the analytic world here);
+//    hx/glove/right/state stream against the hand model + the analytic world here);
 //  - grasp, god-object mode beside it: measured and printed (seed 000 VII-A found
 //    intersection mode more stable);
 //  - latency: frame → command from the command's frame_seq / frame_stamp_ns echo, printed only
@@ -52,13 +52,13 @@ struct CommandRecord {
   hx::GloveCommand command;
 };
 
-/// Records hx/glove/state and hx/glove/command in the test process.
+/// Records hx/glove/right/state and hx/glove/right/command in the test process.
 class GloveRecorder {
  public:
   explicit GloveRecorder(int domain)
       : participant_(ParticipantOptions{domain, "", "hx_loopback", "glove_scenario_test"}),
-        states_in_(participant_, "hx/glove/state", "control_slow", &wakeup_),
-        commands_in_(participant_, "hx/glove/command", "control_slow", &wakeup_),
+        states_in_(participant_, "hx/glove/right/state", "control_slow", &wakeup_),
+        commands_in_(participant_, "hx/glove/right/command", "control_slow", &wakeup_),
         status_in_(participant_, std::string(topics::kStatus.name), std::string(topics::kStatus.qos_profile)) {
     states.reserve(4096);
     commands.reserve(2048);

@@ -214,12 +214,12 @@ Recording read_recording(const std::string& file, double tmin_n) {
   CableState cable;
   GloveState glove;
   reader.readMessages(recorder::ReadOrder::kLogTime, [&](const recorder::MessageView& m) {
-    if (m.channel->topic == "hx/cable/state" && decode<CableStatePubSubType>(m, cable)) {
+    if (m.channel->topic == "hx/cable/a/state" && decode<CableStatePubSubType>(m, cable)) {
       bool at_min = true;
       for (double t : cable.commanded_n()) at_min = at_min && t <= tmin_n + 1e-9;
       r.cable.push_back({cable.header().stamp_ns(), cable.header().seq(), cable.commands_accepted(),
                          cable.command_timeouts(), at_min});
-    } else if (m.channel->topic == "hx/glove/state" && decode<GloveStatePubSubType>(m, glove)) {
+    } else if (m.channel->topic == "hx/glove/right/state" && decode<GloveStatePubSubType>(m, glove)) {
       r.glove.push_back({glove.header().stamp_ns(), glove.header().seq(), glove.commands_accepted(),
                          glove.command_timeouts(), glove.safe_state()});
     }
@@ -301,9 +301,9 @@ Outage outage(const std::vector<DeviceState>& states, int64_t from_ns, int64_t u
 // ------------------------------------------------------------------ tests
 
 const std::vector<std::string> kLabTopics = {
-    "hx/cable/command",  "hx/cable/effector", "hx/cable/sim_truth", "hx/cable/state",         "hx/cable/wrench_request",
-    "hx/diagnostics/status", "hx/glove/command", "hx/glove/state", "hx/frames/static",     "hx/lookup/frames",
-    "hx/lookup/tables",  "hx/scene/curve_hits", "hx/scene/effector_contact", "hx/scene/info"};
+    "hx/cable/a/command",  "hx/cable/a/effector", "hx/cable/a/sim_truth", "hx/cable/a/state",         "hx/cable/a/wrench_request",
+    "hx/diagnostics/status", "hx/glove/right/command", "hx/glove/right/state", "hx/frames/static",     "hx/lookup/right/frames",
+    "hx/lookup/right/tables",  "hx/scene/right/curve_hits", "hx/scene/a/effector_contact", "hx/scene/info"};
 const std::vector<std::string> kComponents = {"frames",        "scene_service", "tension_solver", "lookup_service",
                                               "cable_gateway", "dexmo_gateway", "recorder"};
 
@@ -390,8 +390,8 @@ void MultiHost::crash_each_compute_component(pid_t ws, const std::string& dir, i
     ASSERT_TRUE(wait_for_lab(dir, "workstation", domain, s)) << describe(s);
     ASSERT_TRUE(s.count(c));
     const pid_t pid = s[c]["pid"].as<pid_t>();
-    const double accepted_cable = accepted_on(ws, dir, "workstation", domain, "hx/cable/state");
-    const double accepted_glove = accepted_on(ws, dir, "workstation", domain, "hx/glove/state");
+    const double accepted_cable = accepted_on(ws, dir, "workstation", domain, "hx/cable/a/state");
+    const double accepted_glove = accepted_on(ws, dir, "workstation", domain, "hx/glove/right/state");
     ASSERT_GT(accepted_cable, 0);
     ASSERT_GT(accepted_glove, 0);
     const int64_t killed_ns = realtime_ns();
@@ -413,8 +413,8 @@ void MultiHost::crash_each_compute_component(pid_t ws, const std::string& dir, i
     // The loops resume by themselves, the gateways the same processes.
     EXPECT_TRUE(wait_until(
         [&] {
-          return accepted_on(ws, dir, "workstation", domain, "hx/cable/state") > accepted_cable + 2000 &&
-                 accepted_on(ws, dir, "workstation", domain, "hx/glove/state") > accepted_glove + 30;
+          return accepted_on(ws, dir, "workstation", domain, "hx/cable/a/state") > accepted_cable + 2000 &&
+                 accepted_on(ws, dir, "workstation", domain, "hx/glove/right/state") > accepted_glove + 30;
         },
         30.0))
         << "the loops did not resume after " << c << " was killed";
@@ -451,13 +451,13 @@ void check_third_parties(pid_t ws, const std::string& dir, int domain) {
   expect_every_topic(ws, dir, "workstation", domain);
   int code = -1;
   std::string out = run_capture(on_host(ws, dir, "workstation",
-                                        binary_dir() + "/hx echo hx/cable/command -n 3 --json --domain " +
+                                        binary_dir() + "/hx echo hx/cable/a/command -n 3 --json --domain " +
                                             std::to_string(domain) + " 2>&1"),
                                 &code);
   EXPECT_EQ(code, 0) << out;
   EXPECT_NE(out.find("\"source\":\"tension_solver\""), std::string::npos) << out;
   out = run_capture(on_host(ws, dir, "workstation",
-                            binary_dir() + "/hx echo hx/glove/state -n 3 --json --domain " + std::to_string(domain) +
+                            binary_dir() + "/hx echo hx/glove/right/state -n 3 --json --domain " + std::to_string(domain) +
                                 " 2>&1"),
                     &code);
   EXPECT_EQ(code, 0) << out;
@@ -504,13 +504,13 @@ void check_second_recording(const std::string& recordings, int64_t cut_ns, int64
   for (const YAML::Node& t : info["topics"]) topics[t["topic"].as<std::string>()] = t;
   // Compute's 1 kHz command stream stopped (no states came in) for the cut,
   // and the recorder says so: silences, one at least ~5 s long.
-  ASSERT_TRUE(topics.count("hx/cable/command")) << out;
-  EXPECT_GE(topics["hx/cable/command"]["silences"].as<int>(), 1) << out;
-  EXPECT_GE(topics["hx/cable/command"]["longest_silence_ms"].as<int>(), 4500) << out;
+  ASSERT_TRUE(topics.count("hx/cable/a/command")) << out;
+  EXPECT_GE(topics["hx/cable/a/command"]["silences"].as<int>(), 1) << out;
+  EXPECT_GE(topics["hx/cable/a/command"]["longest_silence_ms"].as<int>(), 4500) << out;
   // The devices' streams went on: the workstation saw them throughout (a
   // stall of this shared host may still show as a shorter silence).
-  EXPECT_LT(topics["hx/cable/state"]["longest_silence_ms"].as<int>(), 4500) << out;
-  EXPECT_LT(topics["hx/glove/state"]["longest_silence_ms"].as<int>(), 4500) << out;
+  EXPECT_LT(topics["hx/cable/a/state"]["longest_silence_ms"].as<int>(), 4500) << out;
+  EXPECT_LT(topics["hx/glove/right/state"]["longest_silence_ms"].as<int>(), 4500) << out;
   const std::string first = run_capture(binary_dir() + "/hx info " + files[0] + " 2>&1", &code);
   EXPECT_NE(first.find("recovered"), std::string::npos) << "the killed recorder's file is kept and readable\n" << first;
 
@@ -645,7 +645,7 @@ TEST_F(MultiHost, DiscoveryServersServeTheToolsAndAThirdPartyAndSurviveAKill) {
   // loaded 2-core machine once saw none within 5 s through the servers,
   // where the third-party client below matched in 1.5 s).
   std::string out = run_capture(on_host(ws, dir, "workstation",
-                                        binary_dir() + "/hx echo hx/cable/state -n 3 --json --timeout 15 --domain " +
+                                        binary_dir() + "/hx echo hx/cable/a/state -n 3 --json --timeout 15 --domain " +
                                             std::to_string(kDomain) + " 2>&1"),
                                 &code);
   EXPECT_EQ(code, 0) << out;
@@ -658,7 +658,7 @@ TEST_F(MultiHost, DiscoveryServersServeTheToolsAndAThirdPartyAndSurviveAKill) {
 
   // A discovery server killed: restarted (restart: always); the matched
   // loops never needed it.
-  const double accepted = accepted_on(ws, dir, "workstation", kDomain, "hx/cable/state");
+  const double accepted = accepted_on(ws, dir, "workstation", kDomain, "hx/cable/a/state");
   ASSERT_GT(accepted, 0);
   const std::string server = run_capture("pgrep -f '^fast-discovery-server -i 0 -l 10.88.0.12'");
   ASSERT_FALSE(server.empty()) << "no discovery server 0 running";
@@ -674,7 +674,7 @@ TEST_F(MultiHost, DiscoveryServersServeTheToolsAndAThirdPartyAndSurviveAKill) {
       << log;
   if (m.size() > 1) std::printf("[multihost] kill -9 discovery_server_0: restarted %s ms after it ended\n", m[1].str().c_str());
   EXPECT_TRUE(wait_until(
-      [&] { return accepted_on(ws, dir, "workstation", kDomain, "hx/cable/state") > accepted + 3000; },
+      [&] { return accepted_on(ws, dir, "workstation", kDomain, "hx/cable/a/state") > accepted + 3000; },
       20.0));
   // A tool that joins now still finds the lab.
   expect_every_topic(pid_of("compute"), dir, "compute", kDomain);

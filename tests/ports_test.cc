@@ -39,9 +39,9 @@ struct NodeRun {
 std::vector<NodeRun> node_runs() {
   const std::string scene = source_dir() + "/config/scenes/small.yaml";
   return {
-      {"hx_cable_gateway", "cable_gateway", {}},  // the sim driver: hx/cable/sim_truth too
+      {"hx_cable_gateway", "cable_gateway", {}},  // the sim driver: hx/cable/a/sim_truth too
       {"hx_dexmo_gateway", "dexmo_gateway", {}},
-      {"hx_dexmo_gateway", "dexmo_gateway", {"--hand-from-platform"}},  // reads hx/cable/sim_truth
+      {"hx_dexmo_gateway", "dexmo_gateway", {"--hand-from-platform"}},  // reads hx/cable/a/sim_truth
       {"hx_tension_solver", "tension_solver", {}},
       {"hx_lookup_service", "lookup_service", {}},
       {"hx_frames", "frames", {}},

@@ -42,7 +42,7 @@ std::map<uint64_t, std::vector<double>> tensions_by_state(const std::string& fil
   McapReader reader = McapReader::openFile(file);
   std::map<uint64_t, std::vector<double>> out;
   reader.readMessages(ReadOrder::kLogTime, [&](const MessageView& m) {
-    if (m.channel->topic != "hx/cable/command") return true;
+    if (m.channel->topic != "hx/cable/a/command") return true;
     const Value v = types.decode("hx::CableCommand", m.data, m.size);
     std::vector<double> t;
     for (const Value& x : v.find("tension_n")->items) t.push_back(x.real);
@@ -156,14 +156,14 @@ class ReplayIntoSolver : public ::testing::Test {
     lab_ = new std::string(*dir_ + "/lab.mcap");
     // The file holds every state from the first.
     recorded_ = record_from_the_start(*dir_, *lab_,
-                                      {"hx/cable/state", "hx/cable/wrench_request", "hx/cable/command", "hx/cable/effector"},
+                                      {"hx/cable/a/state", "hx/cable/a/wrench_request", "hx/cable/a/command", "hx/cable/a/effector"},
                                       {"hx_tension_solver", "hx_demo_environment"}, "hx_cable_gateway", 5000, {},
-                                      "hx/cable/state");
+                                      "hx/cable/a/state");
     // The solver may have matched the gateway's writer after its first
     // states (discovery; 2 of 3 recordings on an idle machine, the first
     // estimate answering state 9 and 55, CI saw 64): it never saw them, so
     // the replay starts where its answers do.
-    first_answer_ = first_seq(*lab_, "hx/cable/effector", "cable_state_seq");
+    first_answer_ = first_seq(*lab_, "hx/cable/a/effector", "cable_state_seq");
     std::printf("the solver's first estimate answers state %llu%s\n", static_cast<unsigned long long>(first_answer_),
                 first_answer_ > 1 ? ": replayed with --from-first-answer" : "");
   }
@@ -179,7 +179,7 @@ class ReplayIntoSolver : public ::testing::Test {
     std::vector<std::string> args = {"--wrench-budget-us", "100000", "--wrench-timeout-ms", "10000"};
     args.insert(args.end(), solver_args.begin(), solver_args.end());
     return replay_into_node({*dir_, *lab_, name, "hx_tension_solver", args, "tension_solver",
-                             "hx/cable/command hx/cable/effector", record_to, "hx/cable/command",
+                             "hx/cable/a/command hx/cable/a/effector", record_to, "hx/cable/a/command",
                              first_answer_ > 1 ? "--from-first-answer" : ""},
                             report, output);
   }
@@ -202,7 +202,7 @@ TEST_F(ReplayIntoSolver, TheSameBuildGivesEveryCommandAndEstimateWithinOneNanone
   std::printf("%s", output.c_str());
   EXPECT_EQ(code, 0) << output;
   EXPECT_EQ(report["triggers_unanswered"].as<uint64_t>(), 0u);
-  for (const char* name : {"hx/cable/command", "hx/cable/effector"}) {
+  for (const char* name : {"hx/cable/a/command", "hx/cable/a/effector"}) {
     const YAML::Node t = topic_of(report, name);
     ASSERT_TRUE(t) << name;
     EXPECT_GT(t["recorded"].as<uint64_t>(), 3000u) << name;  // 5 s at 1 kHz, on a loaded machine too
@@ -210,7 +210,7 @@ TEST_F(ReplayIntoSolver, TheSameBuildGivesEveryCommandAndEstimateWithinOneNanone
     EXPECT_EQ(t["mismatched"].as<uint64_t>(), 0u) << name;
     EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u) << name;
   }
-  const YAML::Node worst = topic_of(report, "hx/cable/command")["worst"];
+  const YAML::Node worst = topic_of(report, "hx/cable/a/command")["worst"];
   for (int i = 0; i < 8; ++i)
     EXPECT_LE(worst["tension_n[" + std::to_string(i) + "]"].as<double>(), 1e-9) << "tension_n[" << i << "]";
 }
@@ -225,7 +225,7 @@ TEST_F(ReplayIntoSolver, WithContinuityTheDiffReportsExactlyTheCommandsThatChang
   EXPECT_EQ(code, 1) << "past the tolerance: " << output;
   EXPECT_NE(output.find("first mismatch"), std::string::npos) << output;
   // The estimates do not depend on the option.
-  EXPECT_EQ(topic_of(report, "hx/cable/effector")["mismatched"].as<uint64_t>(), 0u);
+  EXPECT_EQ(topic_of(report, "hx/cable/a/effector")["mismatched"].as<uint64_t>(), 0u);
 
   // The test's own count, from the two files.
   const auto recorded = tensions_by_state(*lab_);
@@ -243,7 +243,7 @@ TEST_F(ReplayIntoSolver, WithContinuityTheDiffReportsExactlyTheCommandsThatChang
     peak_rise = std::max(peak_rise, *std::max_element(it->second.begin(), it->second.end()) -
                                         *std::max_element(t.begin(), t.end()));
   }
-  const YAML::Node command = topic_of(report, "hx/cable/command");
+  const YAML::Node command = topic_of(report, "hx/cable/a/command");
   std::printf("continuity: %lu of %lu commands changed, largest change %.3f N, peak tension rise at most %.3f N\n",
               changed, compared, worst, peak_rise);
   // The test's recorder may lose a best-effort sample under load: what it
@@ -268,7 +268,7 @@ TEST_F(ReplayIntoSolver, FromFirstAnswerWithoutLockstepIsRefused) {
   ASSERT_TRUE(recorded_) << read_file(*dir_ + "/recorder.log");
   int code = -1;
   const std::string out = run_capture(
-      hx_command(kReplayDomain, "replay " + *lab_ + " --inputs-of tension_solver --compare hx/cable/command "
+      hx_command(kReplayDomain, "replay " + *lab_ + " --inputs-of tension_solver --compare hx/cable/a/command "
                                 "--from-first-answer 2>&1"),
       &code);
   EXPECT_EQ(code, 2) << out;
@@ -283,11 +283,11 @@ TEST_F(ReplayIntoSolver, TheDemoEnvironmentAnswersEveryRecordedEstimateAlike) {
   YAML::Node report;
   std::string output;
   const int code = replay_into_node(
-      {*dir_, *lab_, "environment", "hx_demo_environment", {}, "demo_environment", "hx/cable/wrench_request", "", ""},
+      {*dir_, *lab_, "environment", "hx_demo_environment", {}, "demo_environment", "hx/cable/a/wrench_request", "", ""},
       report, output);
   std::printf("%s", output.c_str());
   EXPECT_EQ(code, 0) << output;
-  const YAML::Node t = topic_of(report, "hx/cable/wrench_request");
+  const YAML::Node t = topic_of(report, "hx/cable/a/wrench_request");
   EXPECT_GT(t["recorded"].as<uint64_t>(), 3000u);
   EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>());
   EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u);
@@ -301,7 +301,7 @@ class ReplayIntoLookup : public ::testing::Test {
     lab_ = new std::string(*dir_ + "/glove.mcap");
     // The simulated wearer closes the hand in the 6 s.
     recorded_ = record_from_the_start(
-        *dir_, *lab_, {"hx/glove/state", "hx/scene/curve_hits", "hx/frames/static", "hx/glove/command", "hx/lookup/frames"},
+        *dir_, *lab_, {"hx/glove/right/state", "hx/scene/right/curve_hits", "hx/frames/static", "hx/glove/right/command", "hx/lookup/right/frames"},
         {"hx_analytic_scene", "hx_lookup_service"}, "hx_dexmo_gateway", 6000);
   }
   static void TearDownTestSuite() {
@@ -313,7 +313,7 @@ class ReplayIntoLookup : public ::testing::Test {
     std::vector<std::string> args = {"--every-state", "--answer-timeout-ms", "250"};
     args.insert(args.end(), lookup_args.begin(), lookup_args.end());
     return replay_into_node({*dir_, *lab_, name, "hx_lookup_service", args, "lookup_service",
-                             "hx/glove/command hx/lookup/frames", "", ""},
+                             "hx/glove/right/command hx/lookup/right/frames", "", ""},
                             report, output);
   }
   static std::string* dir_;
@@ -331,7 +331,7 @@ TEST_F(ReplayIntoLookup, TheSameBuildGivesEveryCommandAndFrame) {
   const int code = replay_into({}, "same", report, output);
   std::printf("%s", output.c_str());
   EXPECT_EQ(code, 0) << output;
-  for (const char* name : {"hx/glove/command", "hx/lookup/frames"}) {
+  for (const char* name : {"hx/glove/right/command", "hx/lookup/right/frames"}) {
     const YAML::Node t = topic_of(report, name);
     ASSERT_TRUE(t) << name;
     EXPECT_GT(t["recorded"].as<uint64_t>(), 120u) << name;  // 6 s at 30 Hz
@@ -352,19 +352,19 @@ TEST(ReplayIntoLookupLate, AnOriginalAnsweredLateIsComparedByItsLastAnswer) {
   const std::string dir = scratch_dir("replay_into_lookup_late");
   const std::string lab = dir + "/glove_late.mcap";
   ASSERT_TRUE(record_from_the_start(dir, lab,
-                                    {"hx/glove/state", "hx/scene/curve_hits", "hx/frames/static", "hx/glove/command",
-                                     "hx/lookup/frames"},
+                                    {"hx/glove/right/state", "hx/scene/right/curve_hits", "hx/frames/static", "hx/glove/right/command",
+                                     "hx/lookup/right/frames"},
                                     {"hx_analytic_scene", "hx_lookup_service"}, "hx_dexmo_gateway", 3000,
                                     {{"hx_analytic_scene", {"--answer-delay-ms", "25"}}}))
       << read_file(dir + "/recorder.log");
   YAML::Node report;
   std::string output;
   const int code = replay_into_node({dir, lab, "late", "hx_lookup_service", {"--every-state", "--answer-timeout-ms", "250"},
-                                     "lookup_service", "hx/glove/command hx/lookup/frames", "", ""},
+                                     "lookup_service", "hx/glove/right/command hx/lookup/right/frames", "", ""},
                                     report, output);
   std::printf("%s", output.c_str());
   EXPECT_EQ(code, 0) << output;
-  const YAML::Node t = topic_of(report, "hx/glove/command");
+  const YAML::Node t = topic_of(report, "hx/glove/right/command");
   ASSERT_TRUE(t);
   EXPECT_GT(t["recorded"].as<uint64_t>(), 60u);  // 3 s at 30 Hz
   EXPECT_GE(t["recorded_repeats"].as<uint64_t>(), t["recorded"].as<uint64_t>() - 2)
@@ -391,7 +391,7 @@ TEST_F(ReplayIntoLookup, ExactRefinementMovesTargetsWithinTheirSegmentAndLeavesT
   const int code = replay_into({"--config", refined}, "refined", report, output);
   std::printf("%s", output.c_str());
   EXPECT_EQ(code, 1) << output;
-  const YAML::Node commands = topic_of(report, "hx/glove/command");
+  const YAML::Node commands = topic_of(report, "hx/glove/right/command");
   EXPECT_GT(commands["mismatched"].as<uint64_t>(), 0u);
   EXPECT_EQ(commands["unanswered"].as<uint64_t>(), 0u);
   // Only the targets move, and by less than one segment of the 128-sample curve.
@@ -403,7 +403,7 @@ TEST_F(ReplayIntoLookup, ExactRefinementMovesTargetsWithinTheirSegmentAndLeavesT
       EXPECT_EQ(field.second.as<double>(), 0.0) << path;
     }
   }
-  const YAML::Node frames = topic_of(report, "hx/lookup/frames");
+  const YAML::Node frames = topic_of(report, "hx/lookup/right/frames");
   EXPECT_EQ(frames["mismatched"].as<uint64_t>(), 0u);
   EXPECT_EQ(frames["matched"].as<uint64_t>(), frames["recorded"].as<uint64_t>());
 }

@@ -1,8 +1,8 @@
 // DDS Security (issue 13) with real processes on the loopback profile:
 // `hx security init/add` makes a lab's CAs and identities; the cable gateway
 // and the tension solver run secure; then
-//  - an authenticated observer reads hx/cable/state (the loop runs: commands
-//    accepted) and is refused hx/cable/command, for reading and for writing;
+//  - an authenticated observer reads hx/cable/a/state (the loop runs: commands
+//    accepted) and is refused hx/cable/a/command, for reading and for writing;
 //  - a participant without security, or with a certificate of another CA,
 //    reads nothing, and its commands never reach the gateway;
 //  - an expired certificate or a missing identity stops the process at once
@@ -67,11 +67,11 @@ const Labs& labs() {
   return l;
 }
 
-/// commands_accepted of the newest of `samples` hx/cable/state samples read
+/// commands_accepted of the newest of `samples` hx/cable/a/state samples read
 /// with `security_args` ("" = no security); -1 when none was read.
 long accepted_seen(int domain, const std::string& security_args, int samples = 3, double timeout_s = 8.0) {
   int code = -1;
-  const std::string out = run_capture(hx_command("echo hx/cable/state -n " + std::to_string(samples) +
+  const std::string out = run_capture(hx_command("echo hx/cable/a/state -n " + std::to_string(samples) +
                                                  " --json --timeout " + std::to_string(timeout_s) + " --domain " +
                                                  std::to_string(domain) + " " + security_args),
                                       &code);
@@ -131,7 +131,7 @@ bool flood_commands(int domain, const std::string& dir, const std::string& ident
   Env env(dir, identity);
   try {
     Participant p(ParticipantOptions{domain, "", "hx_loopback", "intruder"});
-    Writer<hx::CableCommandPubSubType> w(p, "hx/cable/command", "control_fast", "intruder");
+    Writer<hx::CableCommandPubSubType> w(p, "hx/cable/a/command", "control_fast", "intruder");
     hx::CableCommand c;
     for (int i = 0; i < 8; ++i) c.tension_n()[i] = 20.0;
     c.mode(hx::CABLE_HYBRID);
@@ -164,15 +164,15 @@ TEST(Security, TheSecureLoopRunsAndOnlyGrantedParticipantsTakePart) {
 
   // It may not read the commands ...
   int code = -1;
-  std::string out = run_capture(hx_command("echo hx/cable/command -n 1 --timeout 4 --domain " + std::to_string(domain) +
+  std::string out = run_capture(hx_command("echo hx/cable/a/command -n 1 --timeout 4 --domain " + std::to_string(domain) +
                                            " --security " + l.lab),
                                 &code);
-  EXPECT_NE(code, 0) << "the observer read hx/cable/command\n" << out;
-  std::printf("[security] observer reading hx/cable/command: exit %d: %s", code, out.c_str());
+  EXPECT_NE(code, 0) << "the observer read hx/cable/a/command\n" << out;
+  std::printf("[security] observer reading hx/cable/a/command: exit %d: %s", code, out.c_str());
 
   // ... nor write them: refused at creation, or never accepted.
   const bool created = flood_commands(domain, l.lab, "observer");
-  std::printf("[security] observer's writer of hx/cable/command %s\n", created ? "created (samples must be dropped)"
+  std::printf("[security] observer's writer of hx/cable/a/command %s\n", created ? "created (samples must be dropped)"
                                                                                : "refused at creation");
   ASSERT_TRUE(gateway.running()) << read_file(dir + "/gateway.log");
   ASSERT_TRUE(solver.running()) << read_file(dir + "/solver.log");
@@ -182,7 +182,7 @@ TEST(Security, TheSecureLoopRunsAndOnlyGrantedParticipantsTakePart) {
   solver.signal(SIGKILL);
   EXPECT_EQ(solver.wait(std::chrono::seconds(2)), 128 + SIGKILL);
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  out = run_capture(hx_command("echo hx/cable/state -n 1 --json --timeout 8 --domain " + std::to_string(domain) +
+  out = run_capture(hx_command("echo hx/cable/a/state -n 1 --json --timeout 8 --domain " + std::to_string(domain) +
                                " --security " + l.lab),
                     &code);
   const std::size_t from = std::min(out.find("\"commanded_n\""), out.size());
@@ -214,13 +214,13 @@ TEST(Security, WithoutSecurityOrWithAnotherCaNothingIsReadAndNoCommandArrives) {
   std::printf("[security] hx topics without security: %s[security] hx topics as the lab's observer: %.300s\n",
               outsider.c_str(), insider.c_str());
   EXPECT_EQ(outsider.find("hx/"), std::string::npos) << "a participant without security discovered: " << outsider;
-  EXPECT_NE(insider.find("hx/cable/state"), std::string::npos) << insider;
-  EXPECT_EQ(accepted_seen(domain, "", 1, 4.0), -1) << "a participant without security read hx/cable/state";
+  EXPECT_NE(insider.find("hx/cable/a/state"), std::string::npos) << insider;
+  EXPECT_EQ(accepted_seen(domain, "", 1, 4.0), -1) << "a participant without security read hx/cable/a/state";
   EXPECT_EQ(accepted_seen(domain, "--security " + l.other, 1, 4.0), -1)
-      << "a participant with another CA's certificate read hx/cable/state";
+      << "a participant with another CA's certificate read hx/cable/a/state";
 
   EXPECT_TRUE(flood_commands(domain, "", ""));  // nothing refuses it locally: the gateway does
-  // Another lab's solver: granted hx/cable/command by its own CA, so its
+  // Another lab's solver: granted hx/cable/a/command by its own CA, so its
   // writer exists; it never authenticates with this lab.
   EXPECT_TRUE(flood_commands(domain, l.other, "tension_solver"));
   flood_commands(domain, l.lab, "observer");
@@ -254,7 +254,7 @@ TEST(Security, AnExpiredCertificateOrAMissingIdentityStopsTheProcessNamingTheFil
   std::filesystem::copy_file(l.lab + "/identities/observer/permissions.p7s", expired + "/permissions.p7s",
                              std::filesystem::copy_options::overwrite_existing);
 
-  out = run_capture(hx_command("echo hx/cable/state -n 1 --timeout 2 --domain 142 --security " + l.lab +
+  out = run_capture(hx_command("echo hx/cable/a/state -n 1 --timeout 2 --domain 142 --security " + l.lab +
                                " --identity expired"),
                     &code);
   std::printf("[security] expired certificate: exit %d: %s", code, out.c_str());
@@ -305,24 +305,24 @@ TEST(Security, TheRecorderRecordsTheSecureLoopAndReplayNeedsThePublishingGrants)
   }
   std::string info;
   std::map<std::string, long> counts = messages_per_topic(file, &info);
-  std::printf("[security] the recorder's file: hx/cable/state %ld, hx/cable/command %ld, hx/cable/effector %ld, "
+  std::printf("[security] the recorder's file: hx/cable/a/state %ld, hx/cable/a/command %ld, hx/cable/a/effector %ld, "
               "hx/diagnostics/status %ld messages\n",
-              counts["hx/cable/state"], counts["hx/cable/command"], counts["hx/cable/effector"],
+              counts["hx/cable/a/state"], counts["hx/cable/a/command"], counts["hx/cable/a/effector"],
               counts["hx/diagnostics/status"]);
   // Every topic of the loop, the commands included (its grant reads them all).
-  EXPECT_GT(counts["hx/cable/state"], 1000) << info << read_file(dir + "/recorder.log");
-  EXPECT_GT(counts["hx/cable/command"], 500) << info;
-  EXPECT_GT(counts["hx/cable/effector"], 500) << info;
+  EXPECT_GT(counts["hx/cable/a/state"], 1000) << info << read_file(dir + "/recorder.log");
+  EXPECT_GT(counts["hx/cable/a/command"], 500) << info;
+  EXPECT_GT(counts["hx/cable/a/effector"], 500) << info;
   EXPECT_GT(counts["hx/diagnostics/status"], 2) << info;
   EXPECT_EQ(read_file(dir + "/recorder.log").find("cannot record"), std::string::npos) << read_file(dir + "/recorder.log");
 
   // Replay as the observer: no grant to publish, said before anything is sent.
   int code = -1;
   const std::string replay = "replay " + file + " --wait-readers 0 --domain 145 --security " + l.lab;
-  std::string out = run_capture(hx_command(replay + " --topics hx/cable/state"), &code);
+  std::string out = run_capture(hx_command(replay + " --topics hx/cable/a/state"), &code);
   std::printf("[security] replay as the observer: exit %d: %s", code, out.c_str());
   EXPECT_EQ(code, 2) << out;
-  EXPECT_NE(out.find("identity 'observer' in " + l.lab + " (role observer) may not publish hx/cable/state"),
+  EXPECT_NE(out.find("identity 'observer' in " + l.lab + " (role observer) may not publish hx/cable/a/state"),
             std::string::npos)
       << out;
   EXPECT_NE(out.find("--identity replay"), std::string::npos) << out;
@@ -330,13 +330,13 @@ TEST(Security, TheRecorderRecordsTheSecureLoopAndReplayNeedsThePublishingGrants)
   out = run_capture(hx_command(replay + " --identity replay"), &code);
   std::printf("[security] replay of everything as 'replay': exit %d: %s", code, out.c_str());
   EXPECT_EQ(code, 2) << out;
-  EXPECT_NE(out.find("may not publish hx/cable/command"), std::string::npos) << out;
-  EXPECT_EQ(out.find("hx/cable/state"), std::string::npos) << out;
+  EXPECT_NE(out.find("may not publish hx/cable/a/command"), std::string::npos) << out;
+  EXPECT_EQ(out.find("hx/cable/a/state"), std::string::npos) << out;
 
   // With the grant, the replayed states reach an authenticated observer.
-  ChildProcess echo("hx", {"echo", "hx/cable/state", "-n", "20", "--timeout", "30", "--security", l.lab}, 145,
+  ChildProcess echo("hx", {"echo", "hx/cable/a/state", "-n", "20", "--timeout", "30", "--security", l.lab}, 145,
                     dir + "/echo.log");
-  out = run_capture(hx_command("replay " + file + " --topics hx/cable/state --identity replay --wait-readers 1 "
+  out = run_capture(hx_command("replay " + file + " --topics hx/cable/a/state --identity replay --wait-readers 1 "
                                "--wait-timeout 20 --quiet --domain 145 --security " + l.lab),
                     &code);
   EXPECT_EQ(code, 0) << out;

@@ -91,9 +91,9 @@ TEST(Supervisor, KilledSceneServiceIsRestartedWhileTheGatewaysGoOnAndTheLoopsRes
       15.0))
       << "the glove loop did not resume";
   int code = -1;
-  const std::string hits = run_capture(hx_command(kDomain, "echo hx/scene/curve_hits -n 3 --json 2>&1"), &code);
+  const std::string hits = run_capture(hx_command(kDomain, "echo hx/scene/right/curve_hits -n 3 --json 2>&1"), &code);
   EXPECT_EQ(code, 0) << hits;
-  const std::string contact = run_capture(hx_command(kDomain, "echo hx/scene/effector_contact -n 3 --json 2>&1"), &code);
+  const std::string contact = run_capture(hx_command(kDomain, "echo hx/scene/a/effector_contact -n 3 --json 2>&1"), &code);
   EXPECT_EQ(code, 0) << contact;
   EXPECT_NE(contact.find("\"source\":\"scene_service\""), std::string::npos) << contact;
 

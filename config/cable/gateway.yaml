@@ -4,7 +4,7 @@
 gateway:
   platform: platform.yaml        # relative to this file
   driver: sim
-  cycle_rate_hz: 1000            # hx/cable/state rate (paper: > 1 kHz)
+  cycle_rate_hz: 1000            # hx/cable/{platform}/state rate (paper: > 1 kHz)
   clock: realtime                # realtime | lockstep (sim only: waits for each state's answer,
   lockstep_wait_ms: 100          #   at most this long; gateway/cable/README.md)
   safety:                        # Tmin / Tmax come from platform.yaml

@@ -12,7 +12,7 @@
 # the mean of its estimates), so the fingers stop at the book's surface in
 # world coordinates. One simulated person: the glove's wearer is the
 # platform's simulated hand (hx_dexmo_gateway --hand-from-platform reads
-# hx/cable/sim_truth) and closes the fingers at the end of its reach, once
+# hx/cable/{platform}/sim_truth) and closes the fingers at the end of its reach, once
 # the hand rests on the book (about 4.4 s after the cable gateway starts).
 name: glove_on_platform
 working_directory: ../..
@@ -35,6 +35,6 @@ nodes:
     args: [--name, cable_gateway, --trajectory, config/cable/trajectories/reach_book.yaml]
     start_delay_s: 3.0
   - name: dexmo_gateway                      # one simulated person: the wearer closes the fingers at the
-    command: hx_dexmo_gateway                #   end of the platform hand's reach (hx/cable/sim_truth)
+    command: hx_dexmo_gateway                #   end of the platform hand's reach (hx/cable/{platform}/sim_truth)
     args: [--name, dexmo_gateway, --hand-from-platform]
     start_delay_s: 1.0                       # any time: it waits for the hand

@@ -18,7 +18,7 @@ side: right                     # right | left (left = right mirrored in x)
 command_rate_hz: 30             # frames and commands (seed 000 VII-C: 30 Hz)
 max_answer_age_frames: 3        # curve hits older than this many frames: stiffness 0
 answer_timeout_ms: 16.7         # no hits for the newest frame this long after it: a command with stiffness 0
-pose_timeout_ms: 200            # no valid platform pose (hx/cable/effector + hx/frames/static) for longer -> fixed_hand_pose
+pose_timeout_ms: 200            # no valid platform pose (hx/cable/{platform}/effector + hx/frames/static) for longer -> fixed_hand_pose
 pose_prediction_ms: 17          # carry the platform pose this far past the glove state (latency + half a command period: docs/frames.md)
 pose_prediction_noise_mps: 0.05   # velocities well below these are the estimate's noise: not carried into the pose
 pose_prediction_noise_rad_s: 0.5

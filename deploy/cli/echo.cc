@@ -97,7 +97,7 @@ void add_echo_command(CLI::App& app) {
   auto options = std::make_shared<EchoOptions>();
   CLI::App* cmd = app.add_subcommand("echo", "Print the samples of a topic (any hx type) as YAML or JSON lines");
   add_domain_options(*cmd, options->domain);
-  cmd->add_option("topic", options->topic, "Topic name, e.g. hx/cable/state")->required();
+  cmd->add_option("topic", options->topic, "Topic name, e.g. hx/cable/a/state (the platform \"a\")")->required();
   cmd->add_option("-n,--count", options->count, "Stop after this many samples (0: until Ctrl-C)")->capture_default_str();
   cmd->add_option("--timeout", options->timeout_s, "Seconds to wait for a writer and its first sample")
       ->capture_default_str();

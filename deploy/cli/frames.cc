@@ -113,7 +113,7 @@ int run_frames(const FramesOptions& o) {
   std::printf("frames:");
   for (const std::string& f : tree.frames()) std::printf(" %s", f.c_str());
   std::printf("\n");
-  std::printf("moving: platform_from_effector (hx/cable/effector, the platform's forward kinematics)\n");
+  std::printf("moving: platform_from_effector (hx/cable/{platform}/effector, the platform's forward kinematics)\n");
   return 0;
 }
 

@@ -38,7 +38,7 @@ if(TARGET hx_demo_env)
   target_compile_definitions(safe_state_test PRIVATE HX_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 endif()
 
-# hx/cable/command <-> library types (node side: links the IDL types).
+# hx/cable/{platform}/command <-> library types (node side: links the IDL types).
 add_library(hx_cable_messages STATIC node/cable_messages.cc)
 target_link_libraries(hx_cable_messages PUBLIC hx_cable_gateway hx_idl)
 target_include_directories(hx_cable_messages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)

@@ -7,7 +7,7 @@
 //
 // 1. lists the advertised topics (omgidl schema, cdr encoding);
 // 2. prints "LISTED" (the driver then starts the node of --late);
-// 3. subscribes to hx/cable/state at full rate: decodes every message from
+// 3. subscribes to hx/cable/a/state at full rate: decodes every message from
 //    the advertised schema (tensions finite, seq increasing) and measures the
 //    rate over 2.5 s (again, up to 3 windows, when the gateway itself
 //    published fewer than 950 Hz in the window: a stalled host), while a second client subscribed to the same topic has
@@ -170,8 +170,8 @@ async function main() {
   await a.opened;
   result.server = a.serverInfo.name;
   result.capabilities = a.serverInfo.capabilities;
-  if (!(await waitFor(() => a.byTopic.has("hx/cable/state") && a.byTopic.has("hx/cable/effector"), 20_000)))
-    fail(`hx/cable/state and hx/cable/effector not advertised; got ${[...a.byTopic.keys()].join(", ")}`);
+  if (!(await waitFor(() => a.byTopic.has("hx/cable/a/state") && a.byTopic.has("hx/cable/a/effector"), 20_000)))
+    fail(`hx/cable/a/state and hx/cable/a/effector not advertised; got ${[...a.byTopic.keys()].join(", ")}`);
   result.topics = [...a.byTopic.keys()].sort();
   for (const c of a.channels.values()) {
     try {
@@ -182,14 +182,14 @@ async function main() {
   }
   if (lateTopic && a.byTopic.has(lateTopic)) fail(`${lateTopic} is advertised before its node started`);
   console.log("LISTED");
-  const cable = a.byTopic.get("hx/cable/state");
+  const cable = a.byTopic.get("hx/cable/a/state");
   if (!cable) return;
 
   // The slow client: subscribed, then stops reading.
   const b = connect("client B");
   await b.opened;
-  await waitFor(() => b.byTopic.has("hx/cable/state"), 5_000);
-  const bSubscription = b.client.subscribe(b.byTopic.get("hx/cable/state").id);
+  await waitFor(() => b.byTopic.has("hx/cable/a/state"), 5_000);
+  const bSubscription = b.client.subscribe(b.byTopic.get("hx/cable/a/state").id);
   let bReceived = 0;
   b.client.on("message", (e) => {
     if (e.subscriptionId === bSubscription) bReceived++;
@@ -266,10 +266,10 @@ async function checkPublish(a) {
   }
   const statusCount = () => a.statuses.filter((s) => s.level === 2).length;
   const before = statusCount();
-  a.client.advertise({ topic: "hx/cable/command", encoding: "cdr", schemaName: "hx::CableCommand" });
+  a.client.advertise({ topic: "hx/cable/a/command", encoding: "cdr", schemaName: "hx::CableCommand" });
   await waitFor(() => statusCount() > before, 3_000);
-  publish.unlisted_refused = a.statuses.slice(before).some((s) => s.level === 2 && s.message.includes("hx/cable/command"));
-  if (!publish.unlisted_refused) fail("advertising hx/cable/command (not in --allow-publish) was not refused");
+  publish.unlisted_refused = a.statuses.slice(before).some((s) => s.level === 2 && s.message.includes("hx/cable/a/command"));
+  if (!publish.unlisted_refused) fail("advertising hx/cable/a/command (not in --allow-publish) was not refused");
 
   const channel = a.client.advertise({ topic: publishTopic, encoding: "cdr", schemaName: publishType });
   await sleep(300);

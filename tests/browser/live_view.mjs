@@ -10,7 +10,7 @@
 // It checks, and fails (exit 1, one line per failure) unless:
 //  1. the page loads and runs with no console error, no page error, no failed
 //     request and no HTTP error;
-//  2. it connects, and hx/cable/state and hx/glove/state arrive decoded
+//  2. it connects, and hx/cable/a/state and hx/glove/right/state arrive decoded
 //     (8 finite tensions, 5 bends in [0, 1]);
 //  3. the plots redraw at >= --min-fps frames/s over --measure-s seconds
 //     (window.hxView.plotFrames against the page's own clock; the best of
@@ -112,7 +112,7 @@ try {
 
   // 2. Connected, and the two device states decoded.
   if (await waitInPage(page, "the connection to the bridge", () => window.hxView?.connected, 30000)) log("connected");
-  const states = await waitInPage(page, "hx/cable/state and hx/glove/state", () => {
+  const states = await waitInPage(page, "hx/cable/a/state and hx/glove/right/state", () => {
     const v = window.hxView;
     return v.tensions && v.bends ? { tensions: v.tensions, bends: v.bends } : null;
   });
@@ -150,8 +150,8 @@ try {
       const t0 = performance.now();
       const a0 = v.animationFrames;
       const f0 = v.plotFrames;
-      const m0 = v.messages["hx/cable/state"] ?? 0;
-      const g0 = v.messages["hx/glove/state"] ?? 0;
+      const m0 = v.messages["hx/cable/a/state"] ?? 0;
+      const g0 = v.messages["hx/glove/right/state"] ?? 0;
       const r0 = v.sceneRenders;
       await new Promise((r) => setTimeout(r, seconds * 1000));
       const s = (performance.now() - t0) / 1000;
@@ -159,15 +159,15 @@ try {
         seconds: s,
         plot_fps: (v.plotFrames - f0) / s,
         animation_fps: (v.animationFrames - a0) / s,
-        cable_state_hz: ((v.messages["hx/cable/state"] ?? 0) - m0) / s,
-        glove_state_hz: ((v.messages["hx/glove/state"] ?? 0) - g0) / s,
+        cable_state_hz: ((v.messages["hx/cable/a/state"] ?? 0) - m0) / s,
+        glove_state_hz: ((v.messages["hx/glove/right/state"] ?? 0) - g0) / s,
         scene_renders_per_s: (v.sceneRenders - r0) / s,
       };
     }, measureS);
     result.windows.push(measured);
     log(`plots ${measured.plot_fps.toFixed(1)} frames/s over ${measured.seconds.toFixed(2)} s ` +
-        `(animation frames ${measured.animation_fps.toFixed(1)}/s); hx/cable/state ${measured.cable_state_hz.toFixed(1)} Hz ` +
-        `(maxRateHz 60), hx/glove/state ${measured.glove_state_hz.toFixed(1)} Hz, 3-D renders ${measured.scene_renders_per_s.toFixed(1)}/s`);
+        `(animation frames ${measured.animation_fps.toFixed(1)}/s); hx/cable/a/state ${measured.cable_state_hz.toFixed(1)} Hz ` +
+        `(maxRateHz 60), hx/glove/right/state ${measured.glove_state_hz.toFixed(1)} Hz, 3-D renders ${measured.scene_renders_per_s.toFixed(1)}/s`);
     if (measured.plot_fps >= minFps) break;
   }
   Object.assign(result, result.windows.reduce((best, w) => (w.plot_fps > best.plot_fps ? w : best)));

@@ -11,9 +11,9 @@
 #   scene_service_yaml   config/scenes/service.yaml             hx_scene
 #   deployment_yaml      config/deploy/*.yaml (hx launch)       hx_launch
 #   mesh_import          assimp import of a scene mesh          hx_scene
-#   cable_command        hx/cable/command -> CableGateway -> loop hx_cable_messages
-#   glove_command        hx/glove/command -> command safety     hx_glove_messages
-#   wrench_request       hx/cable/wrench_request -> tensions    hx_tension_messages, hx_cable_messages
+#   cable_command        hx/cable/a/command -> CableGateway -> loop hx_cable_messages
+#   glove_command        hx/glove/right/command -> command safety     hx_glove_messages
+#   wrench_request       hx/cable/a/wrench_request -> tensions    hx_tension_messages, hx_cable_messages
 #
 # Normal build (gcc): each fuzz_<target> is linked with replay_main.cc and a
 # ctest fuzz_<target> (LABELS fuzz) replays tests/fuzz/corpus/<target> and

@@ -1,4 +1,4 @@
-// Fuzz target: hx/cable/command from the wire to the actuating units, as the
+// Fuzz target: hx/cable/a/command from the wire to the actuating units, as the
 // cable gateway node runs it. Input: byte 0 is the scenario (below), the
 // rest is the serialized sample as Fast DDS hands it to the type on
 // reception (encapsulation first): hx::CableCommandPubSubType::deserialize

@@ -1,4 +1,4 @@
-// Fuzz target: hx/glove/command from the wire to the glove, as the glove
+// Fuzz target: hx/glove/right/command from the wire to the glove, as the glove
 // gateway node runs it. Input: byte 0 is the scenario (bit 0: a good command
 // first; bit 1: a run past the command timeout afterwards), the rest is the
 // serialized sample as Fast DDS hands it to the type on reception:

@@ -1,4 +1,4 @@
-// Fuzz target: hx/cable/wrench_request from the wire to the tensions, as the
+// Fuzz target: hx/cable/a/wrench_request from the wire to the tensions, as the
 // tension solver node runs it. Input: byte 0 picks one of four fixed poses
 // of the effector (modulo 4: the centre, off centre, turned, and near the
 // frame where the grasp stop has no tension pattern), the rest is the

@@ -1,6 +1,6 @@
 // hx_peer_client — a third-party Fast DDS subscriber that knows nothing of
 // hx but the lab file's addresses: no hx library, no XML profile, Fast DDS's
-// own UDPv4 transport. It subscribes to hx/cable/state (idl/hx) for a while
+// own UDPv4 transport. It subscribes to hx/cable/a/state (idl/hx) for a while
 // and prints how many samples it got from which writer host.
 //
 //   hx_peer_client --peers 10.88.0.11,10.88.0.12,10.88.0.13 [--seconds 5]
@@ -104,7 +104,7 @@ fdds::DomainParticipantQos participant_qos(const Options& o) {
 fdds::DataReader* cable_state_reader(fdds::DomainParticipant* participant) {
   fdds::TypeSupport type(new hx::CableStatePubSubType());
   type.register_type(participant);
-  fdds::Topic* topic = participant->create_topic("hx/cable/state", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* topic = participant->create_topic("hx/cable/a/state", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
   rq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;  // the writer's (control_fast)
@@ -127,7 +127,7 @@ double wait_for_writer(fdds::DataReader* reader) {
          seconds_since(created) < 15.0)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   if (matched.current_count == 0) {
-    std::printf("peer_client: no writer of hx/cable/state matched in %.1f s\n", seconds_since(created));
+    std::printf("peer_client: no writer of hx/cable/a/state matched in %.1f s\n", seconds_since(created));
     return -1.0;
   }
   return seconds_since(created);
@@ -153,7 +153,7 @@ unsigned long long count_samples(fdds::DataReader* reader, double seconds, doubl
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  std::printf("peer_client: matched after %.2f s; %llu samples of hx/cable/state from '%s' (seq %llu..%llu), first after "
+  std::printf("peer_client: matched after %.2f s; %llu samples of hx/cable/a/state from '%s' (seq %llu..%llu), first after "
               "%.2f s\n",
               matched_s, received, source.c_str(), first_seq, last_seq, first_s);
   return received;

@@ -7,8 +7,8 @@
 // and shows:
 //   - hx/view/scene, hx/view/live (foxglove.SceneUpdate) placed through
 //     hx/view/transforms (foxglove.FrameTransforms): the 3-D view;
-//   - hx/cable/state (hx::CableState, tension_n[8], at most 60 Hz) and
-//     hx/glove/state (hx::GloveState, fingers[5].bend): two strip charts;
+//   - hx/cable/a/state (hx::CableState, tension_n[8], at most 60 Hz) and
+//     hx/glove/right/state (hx::GloveState, fingers[5].bend): two strip charts;
 //   - hx/diagnostics/status (hx::ComponentStatus): the `hx status` table.
 // It depends on topics only, so it shows a live lab and `hx replay FILE` alike.
 // window.hxView holds counters for tests (tests/browser/live_view.mjs).
@@ -99,7 +99,7 @@ function stampSeconds(header, receiveTimeNs) {
 
 // The topics the page shows: how to subscribe and what to do with a message.
 const TOPICS = {
-  "hx/cable/state": {
+  "hx/cable/a/state": {
     maxRateHz: 60,
     handle(m, receiveTimeNs) {
       const tensions = Array.from(m.tension_n);
@@ -107,7 +107,7 @@ const TOPICS = {
       view.tensions = tensions;
     },
   },
-  "hx/glove/state": {
+  "hx/glove/right/state": {
     maxRateHz: 60,
     handle(m, receiveTimeNs) {
       const bends = m.fingers.map((f) => f.bend);

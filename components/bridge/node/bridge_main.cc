@@ -65,7 +65,7 @@ using ConnectionHdl = websocketpp::connection_hdl;
 constexpr std::size_t kMaxBufferedBytes = 64 * 1024;
 // The socket's kernel send buffer (the kernel doubles it): small, so that a
 // client that stops reading is noticed within about a second at 1 kHz
-// (hx/cable/state: ~270 B a frame), not after the 4 MB that autotuning
+// (hx/cable/{platform}/state: ~270 B a frame), not after the 4 MB that autotuning
 // gives a loopback socket (measured: 1.08 MB queued after 4 s paused).
 constexpr int kSocketSendBufferBytes = 32 * 1024;
 // Keep-last depth of the bridge's readers: never holds a writer back.

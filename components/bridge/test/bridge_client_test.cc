@@ -3,7 +3,7 @@
 // hx_tension_solver run the platform loop, hx_bridge serves it, and
 // tests/bridge_client/check.mjs (@foxglove/ws-protocol,
 // @foxglove/omgidl-serialization) lists, subscribes, decodes and measures:
-//  - hx/cable/state at >= 950 Hz without downsampling, 60 Hz +- 10 % with
+//  - hx/cable/a/state at >= 950 Hz without downsampling, 60 Hz +- 10 % with
 //    maxRateHz 60, seq increasing and tensions finite;
 //  - hx/frames/static (hx_frames started after the client listed the
 //    topics) advertised as it appears, its latched sample delivered;
@@ -90,7 +90,7 @@ TEST(BridgeClient, FoxgloveClientListsSubscribesDecodesAndMeasuresTheLiveLab) {
   EXPECT_GE(result["full_rate"]["rate_hz"].get<double>(), 950.0);
   EXPECT_NEAR(result["limited_rate"]["rate_hz"].get<double>(), 60.0, 6.0);
   EXPECT_TRUE(result["late"]["decoded"].get<bool>());
-  for (const char* topic : {"hx/cable/state", "hx/cable/effector", "hx/diagnostics/status"})
+  for (const char* topic : {"hx/cable/a/state", "hx/cable/a/effector", "hx/diagnostics/status"})
     EXPECT_NE(std::find(result["topics"].begin(), result["topics"].end(), topic), result["topics"].end()) << topic;
 
   ASSERT_EQ(echo_code, 0) << echoed;

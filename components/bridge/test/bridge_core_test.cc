@@ -104,14 +104,14 @@ TEST(Protocol, MessageDataFrameIsOpcodeIdTimeLittleEndianThenPayload) {
 }
 
 TEST(Protocol, AdvertiseCarriesCdrAndTheOmgidlSchema) {
-  const auto channel = make_channel(3, "hx/cable/state", "hx::CableState");
+  const auto channel = make_channel(3, "hx/cable/a/state", "hx::CableState");
   ASSERT_TRUE(channel);
   const json j = json::parse(advertise_json({*channel}));
   EXPECT_EQ(j["op"], "advertise");
   ASSERT_EQ(j["channels"].size(), 1u);
   const json& c = j["channels"][0];
   EXPECT_EQ(c["id"], 3);
-  EXPECT_EQ(c["topic"], "hx/cable/state");
+  EXPECT_EQ(c["topic"], "hx/cable/a/state");
   EXPECT_EQ(c["encoding"], "cdr");
   EXPECT_EQ(c["schemaEncoding"], "omgidl");
   EXPECT_EQ(c["schemaName"], "hx::CableState");
@@ -190,18 +190,18 @@ TEST(Protocol, ClientDataFrame) {
 }
 
 TEST(Protocol, MaxRateOption) {
-  EXPECT_EQ(parse_max_rate("hx/cable/state=60"), (std::pair<std::string, double>{"hx/cable/state", 60.0}));
-  EXPECT_THROW(parse_max_rate("hx/cable/state"), std::invalid_argument);
-  EXPECT_THROW(parse_max_rate("hx/cable/state=0"), std::invalid_argument);
-  EXPECT_THROW(parse_max_rate("hx/cable/state=fast"), std::invalid_argument);
+  EXPECT_EQ(parse_max_rate("hx/cable/a/state=60"), (std::pair<std::string, double>{"hx/cable/a/state", 60.0}));
+  EXPECT_THROW(parse_max_rate("hx/cable/a/state"), std::invalid_argument);
+  EXPECT_THROW(parse_max_rate("hx/cable/a/state=0"), std::invalid_argument);
+  EXPECT_THROW(parse_max_rate("hx/cable/a/state=fast"), std::invalid_argument);
   EXPECT_THROW(parse_max_rate("=60"), std::invalid_argument);
 }
 
 TEST(ChannelTable, AdvertisedWithTheFirstWriterUnadvertisedAfterTheLast) {
   ChannelTable table;
-  const auto a = table.add_writer("hx/cable/state", "hx::CableState", "w1");
+  const auto a = table.add_writer("hx/cable/a/state", "hx::CableState", "w1");
   ASSERT_EQ(a.change, ChannelTable::Change::kAdvertised);
-  EXPECT_EQ(table.add_writer("hx/cable/state", "hx::CableState", "w2").change, ChannelTable::Change::kNone);
+  EXPECT_EQ(table.add_writer("hx/cable/a/state", "hx::CableState", "w2").change, ChannelTable::Change::kNone);
   EXPECT_EQ(table.advertised().size(), 1u);
   EXPECT_EQ(table.remove_writer("w1").change, ChannelTable::Change::kNone);
   const auto gone = table.remove_writer("w2");
@@ -210,12 +210,12 @@ TEST(ChannelTable, AdvertisedWithTheFirstWriterUnadvertisedAfterTheLast) {
   EXPECT_TRUE(table.advertised().empty());
   EXPECT_EQ(table.find(a.channel.id), nullptr);
   // Back with the same type: the same id.
-  const auto again = table.add_writer("hx/cable/state", "hx::CableState", "w3");
+  const auto again = table.add_writer("hx/cable/a/state", "hx::CableState", "w3");
   EXPECT_EQ(again.change, ChannelTable::Change::kAdvertised);
   EXPECT_EQ(again.channel.id, a.channel.id);
   // Another topic: another id; a second type while the first has writers: refused.
-  EXPECT_NE(table.add_writer("hx/cable/effector", "hx::EffectorState", "w4").channel.id, a.channel.id);
-  EXPECT_EQ(table.add_writer("hx/cable/state", "hx::EffectorState", "w5").change, ChannelTable::Change::kTypeConflict);
+  EXPECT_NE(table.add_writer("hx/cable/a/effector", "hx::EffectorState", "w4").channel.id, a.channel.id);
+  EXPECT_EQ(table.add_writer("hx/cable/a/state", "hx::EffectorState", "w5").change, ChannelTable::Change::kTypeConflict);
   EXPECT_EQ(table.add_writer("hx/x", "not::Hx", "w6").change, ChannelTable::Change::kNoSchema);
   EXPECT_EQ(table.remove_writer("unknown").change, ChannelTable::Change::kNone);
 }

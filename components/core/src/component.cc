@@ -142,6 +142,11 @@ void Component::shutdown() {
 
 Strand& Component::add_strand() { return strands_.emplace_back(); }
 
+WriterWatch Component::writer_watch() {
+  if (!second_writer_samples_) second_writer_samples_ = &node_.counter("second_writer_samples");
+  return {[this](const std::string& message) { node_.report_error(message); }, second_writer_samples_};
+}
+
 Timer& Component::timer(std::function<void(int64_t)> on_expiry, Strand* strand) {
   if (!timers_) timers_ = std::make_unique<ComponentTimers>();
   return timers_->add(std::unique_ptr<Timer>(new Timer(*this, strand ? *strand : strand_, std::move(on_expiry))));

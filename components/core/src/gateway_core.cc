@@ -24,7 +24,8 @@ GatewayFigures GatewayFigures::on(NodeRuntime& node, bool haptic_latency, bool s
           node.counter("commands_rejected"),
           node.counter("commands_clamped"),
           node.counter("command_timeouts"),
-          node.gauge("safe_state")};
+          node.gauge("safe_state"),
+          node.counter("commands_for_another_device")};
 }
 
 bool GatewayCore::accept(std::uint64_t state_seq, std::int64_t receive_ns, bool carries_haptic,

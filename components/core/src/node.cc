@@ -41,6 +41,18 @@ void add_node_options(CLI::App& app, NodeOptions& options) {
     app.add_option("--rate", options.rate_hz, "Loop rate in Hz")->capture_default_str()->check(CLI::Range(0.1, 20000.0));
   // A deployment (hx launch) passes its domain and profiles through the environment.
   add_domain_options(app, options.domain, "this node's name");
+  const auto device_name = [](const std::string& name) { return device_name_error(name); };
+  if (options.serves & kServesGlove)
+    app.add_option("--glove", options.devices.glove,
+                   "The glove this component serves: its topics are hx/glove/NAME/... (docs/architecture.md)")
+        ->capture_default_str()
+        ->check(device_name, "NAME");
+  if (options.serves & kServesPlatform)
+    app.add_option("--platform", options.devices.platform,
+                   "The string platform this component serves: its topics are hx/cable/NAME/... "
+                   "(docs/architecture.md)")
+        ->capture_default_str()
+        ->check(device_name, "NAME");
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error or off")->capture_default_str();
   app.add_option("--duration", options.duration_s, "Stop after this many seconds (0: run until SIGINT/SIGTERM)")
       ->capture_default_str()
@@ -50,6 +62,15 @@ void add_node_options(CLI::App& app, NodeOptions& options) {
                  "limit); 0: normal scheduling")
       ->capture_default_str()
       ->check(CLI::Range(0, 98));
+}
+
+void name_after_device(const CLI::App& app, NodeOptions& options) {
+  if (app.count("--name") > 0) return;
+  if ((options.serves & kServesGlove) && options.devices.glove != DeviceNames::kDefaultGlove)
+    options.name += "_" + options.devices.glove;
+  else if (!(options.serves & kServesGlove) && (options.serves & kServesPlatform) &&
+           options.devices.platform != DeviceNames::kDefaultPlatform)
+    options.name += "_" + options.devices.platform;
 }
 
 namespace {

@@ -1,4 +1,5 @@
 #include "hx/core/security.h"
+#include "hx/core/topic_registry.h"
 
 #include <openssl/bio.h>
 #include <openssl/evp.h>
@@ -128,17 +129,20 @@ std::string identity_for(const std::string& name, bool observer) {
   return observer ? "observer" : name;
 }
 
-bool may_publish(const Role& role, const std::string& topic) {
-  for (const std::string& pattern : role.publishes)
-    if (fnmatch(pattern.c_str(), topic.c_str(), 0) == 0) return true;
+namespace {
+// Whether one of `grants` covers `topic`; a registry pattern
+// (hx/glove/{glove}/state) is covered when every instance of it is.
+bool granted_by(const std::vector<std::string>& grants, const std::string& topic) {
+  const std::string name = is_topic_pattern(topic) ? topic_for(topic, DeviceNames{"*", "*"}) : topic;
+  for (const std::string& pattern : grants)
+    if (fnmatch(pattern.c_str(), name.c_str(), 0) == 0) return true;
   return false;
 }
+}  // namespace
 
-bool may_subscribe(const Role& role, const std::string& topic) {
-  for (const std::string& pattern : role.subscribes)
-    if (fnmatch(pattern.c_str(), topic.c_str(), 0) == 0) return true;
-  return false;
-}
+bool may_publish(const Role& role, const std::string& topic) { return granted_by(role.publishes, topic); }
+
+bool may_subscribe(const Role& role, const std::string& topic) { return granted_by(role.subscribes, topic); }
 
 std::string refusal(const std::string& identity, const std::vector<std::string>& topics, bool publish) {
   const char* dir = std::getenv("HX_SECURITY_DIR");

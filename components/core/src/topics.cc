@@ -1,5 +1,7 @@
 #include "hx/core/topics.h"
 
+#include <algorithm>
+
 #include "hx/core/security.h"
 
 namespace hx {
@@ -62,23 +64,28 @@ namespace hx::security {
 // registry above: what each component publishes and reads. Every component
 // publishes hx/diagnostics/status; a tool reads as an observer.
 namespace {
+// The grant of every instance of a registry topic: hx/glove/*/state.
+std::string every_instance(std::string_view name) { return topic_for(name, DeviceNames{"*", "*"}); }
 // What hx replay reads: every topic (--compare) and the controls, but not its own state.
 std::vector<std::string> replay_reads() {
   std::vector<std::string> out;
   for (const TopicInfo& t : topic_registry())
-    if (t.name != topics::kReplayState.name) out.emplace_back(t.name);
+    if (t.name != topics::kReplayState.name) out.push_back(every_instance(t.name));
   return out;
 }
 std::vector<std::string> replayable() {
   std::vector<std::string> out;
   for (const TopicInfo& t : topic_registry())
-    if (t.name != topics::kCableCommand.name && t.name != topics::kGloveCommand.name) out.emplace_back(t.name);
+    if (t.name != topics::kCableCommand.name && t.name != topics::kGloveCommand.name)
+      out.push_back(every_instance(t.name));
   return out;
 }
 }  // namespace
 
 const std::vector<Role>& roles() {
-  const auto n = [](std::string_view name) { return std::string(name); };
+  // A device's topics are granted for every instance here (hx/glove/*/state);
+  // an identity of one instance gets that instance's (hx security add --glove).
+  const auto n = every_instance;
   const std::string status = n(topics::kStatus.name);
   static const std::vector<Role> all = {
       {"cable_gateway", "the string platform's gateway",
@@ -147,10 +154,81 @@ bool is_tool_role(std::string_view name) {
 
 namespace hx {
 
+namespace {
+constexpr std::string_view kGlovePlaceholder = "{glove}";
+constexpr std::string_view kPlatformPlaceholder = "{platform}";
+}  // namespace
+
+std::string device_name_error(std::string_view name) {
+  if (name.empty()) return "a device name cannot be empty";
+  if (name.size() > 32) return "a device name has at most 32 characters";
+  if (name[0] < 'a' || name[0] > 'z') return "a device name starts with a lower-case letter";
+  for (const char c : name)
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'))
+      return std::string("a device name has only a-z, 0-9 and _ (not '") + c + "')";
+  return "";
+}
+
+bool is_topic_pattern(std::string_view name) {
+  return name.find(kGlovePlaceholder) != std::string_view::npos ||
+         name.find(kPlatformPlaceholder) != std::string_view::npos;
+}
+
+std::string topic_for(std::string_view pattern, const DeviceNames& devices) {
+  std::string out;
+  out.reserve(pattern.size() + 16);
+  for (std::size_t i = 0; i < pattern.size();) {
+    if (pattern.compare(i, kGlovePlaceholder.size(), kGlovePlaceholder) == 0) {
+      out += devices.glove;
+      i += kGlovePlaceholder.size();
+    } else if (pattern.compare(i, kPlatformPlaceholder.size(), kPlatformPlaceholder) == 0) {
+      out += devices.platform;
+      i += kPlatformPlaceholder.size();
+    } else {
+      out += pattern[i++];
+    }
+  }
+  return out;
+}
+
+bool topic_matches(std::string_view pattern, std::string_view name, DeviceNames* devices) {
+  DeviceNames found;
+  std::size_t i = 0;  // in pattern
+  std::size_t j = 0;  // in name
+  while (i < pattern.size()) {
+    const bool glove = pattern.compare(i, kGlovePlaceholder.size(), kGlovePlaceholder) == 0;
+    const bool platform = !glove && pattern.compare(i, kPlatformPlaceholder.size(), kPlatformPlaceholder) == 0;
+    if (!glove && !platform) {
+      if (j >= name.size() || name[j] != pattern[i]) return false;
+      ++i;
+      ++j;
+      continue;
+    }
+    const std::size_t end = std::min(name.find('/', j), name.size());
+    const std::string_view segment = name.substr(j, end - j);
+    if (!device_name_error(segment).empty()) return false;
+    (glove ? found.glove : found.platform) = std::string(segment);
+    i += (glove ? kGlovePlaceholder : kPlatformPlaceholder).size();
+    j = end;
+  }
+  if (j != name.size()) return false;
+  if (devices) *devices = std::move(found);
+  return true;
+}
+
 const TopicInfo* find_topic(std::string_view name) {
   for (const TopicInfo& t : topic_registry())
     if (t.name == name) return &t;
+  for (const TopicInfo& t : topic_registry())
+    if (is_topic_pattern(t.name) && topic_matches(t.name, name)) return &t;
   return nullptr;
+}
+
+std::string answered_topic(const TopicInfo& info, std::string_view name) {
+  if (!info.answers.answers_an_input()) return "";
+  DeviceNames devices;
+  if (!topic_matches(info.name, name, &devices)) return std::string(info.answers.input_topic);
+  return topic_for(info.answers.input_topic, devices);
 }
 
 const TopicInfo* find_answering_type(std::string_view type_name) {

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <thread>
 #include <vector>
+#include <random>
 
 #include "hx/core/component.h"
 #include "hx/core/topics.h"
@@ -84,8 +85,8 @@ class Probe : public Component {
 struct Sender {
   explicit Sender(int domain)
       : participant(ParticipantOptions{domain, "", "hx_loopback", "sender"}),
-        state_out(participant, "hx/cable/state", reliable_keep_all(participant), "sender"),
-        command_out(participant, "hx/cable/command", reliable_keep_all(participant), "sender") {}
+        state_out(participant, "hx/cable/a/state", reliable_keep_all(participant), "sender"),
+        command_out(participant, "hx/cable/a/command", reliable_keep_all(participant), "sender") {}
   static eprosima::fastdds::dds::DataWriterQos reliable_keep_all(Participant& p) {
     auto qos = p.writer_qos("control_slow");
     qos.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
@@ -217,31 +218,131 @@ TEST(Component, RecordsEveryDeclaredPortAfterItsStatus) {
   ASSERT_EQ(ports.size(), 3u);
   EXPECT_EQ(ports[0].topic, "hx/diagnostics/status");
   EXPECT_TRUE(ports[0].writes);
-  EXPECT_EQ(ports[1].topic, "hx/cable/state");
+  EXPECT_EQ(ports[1].topic, "hx/cable/a/state");
   EXPECT_FALSE(ports[1].writes);
-  EXPECT_EQ(ports[2].topic, "hx/cable/command");
+  EXPECT_EQ(ports[2].topic, "hx/cable/a/command");
   EXPECT_FALSE(ports[2].writes);
 }
 
 TEST(Component, PortsItsRoleDoesNotGrantAreNamedAndRefused) {
   const std::vector<DeclaredPort> gateway = {
-      {"hx/diagnostics/status", true}, {"hx/cable/state", true}, {"hx/cable/command", false}};
+      {"hx/diagnostics/status", true}, {"hx/cable/a/state", true}, {"hx/cable/a/command", false}};
   EXPECT_TRUE(ungranted_ports("cable_gateway", gateway).empty());
   EXPECT_NO_THROW(check_ports_granted("cable_gateway", gateway));
   // The same ports under the solver's role: it may not write the state nor read the command.
   EXPECT_EQ(ungranted_ports("tension_solver", gateway),
-            (std::vector<std::string>{"writes hx/cable/state", "reads hx/cable/command"}));
+            (std::vector<std::string>{"writes hx/cable/a/state", "reads hx/cable/a/command"}));
   try {
     check_ports_granted("tension_solver", gateway);
     FAIL() << "accepted";
   } catch (const std::logic_error& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("writes hx/cable/state, reads hx/cable/command"), std::string::npos) << what;
+    EXPECT_NE(what.find("writes hx/cable/a/state, reads hx/cable/a/command"), std::string::npos) << what;
     EXPECT_NE(what.find("'tension_solver'"), std::string::npos) << what;
   }
   EXPECT_THROW(ungranted_ports("no_such_role", gateway), std::invalid_argument);
   // Patterns grant too: the recorder reads every hx topic.
-  EXPECT_TRUE(ungranted_ports("recorder", {{"hx/diagnostics/status", true}, {"hx/glove/state", false}}).empty());
+  EXPECT_TRUE(ungranted_ports("recorder", {{"hx/diagnostics/status", true}, {"hx/glove/right/state", false}}).empty());
+}
+
+/// One reader of a device's topic (one-writer by default) and of a
+/// world-wide one (any number of writers).
+class Follower : public Component {
+ public:
+  explicit Follower(NodeRuntime& node) : Component(node) {
+    InputOptions in_order;
+    reliable.emplace(node.participant().reader_qos("control_slow"));
+    reliable->history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
+    in_order.qos = reliable;
+    state_in = &input(topics::kCableState, [this](const CableState& s, const Received&) {
+      sources.push_back(s.header().source().to_string());
+    }, in_order);
+  }
+  std::optional<eprosima::fastdds::dds::DataReaderQos> reliable;
+  Input<CableStatePubSubType>* state_in = nullptr;
+  std::vector<std::string> sources;  // guarded by the strand
+};
+
+TEST(Component, ADevicesTopicFollowsOneWriterAndNamesASecondOne) {
+  NodeOptions o = options(47);
+  NodeRuntime node(o);
+  Follower follower(node);
+  Sender first(47);
+  ASSERT_TRUE(wait_until([&] { return follower.state_in->matched_writers() == 1; }));
+  CableState state;
+  for (int k = 0; k < 5; ++k) first.state_out.write(state);
+  ASSERT_TRUE(wait_until([&] { return follower.state_in->received() == 5; }));
+  // A second writer of hx/cable/a/state while the first one sends: dropped, counted, named.
+  Participant other_participant(ParticipantOptions{47, "", "hx_loopback", "second"});
+  Writer<CableStatePubSubType> second(other_participant, "hx/cable/a/state", Sender::reliable_keep_all(other_participant),
+                                      "second_gateway");
+  ASSERT_TRUE(wait_until([&] { return second.matched_readers() == 1; }));
+  for (int k = 0; k < 20; ++k) {
+    second.write(state);
+    first.state_out.write(state);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_TRUE(wait_until([&] { return follower.state_in->received() == 25; }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the second's samples are in too
+  EXPECT_EQ(follower.state_in->received(), 25u);
+  // The first writer goes silent: after WriterPolicy::kTakeoverNs the second is followed.
+  std::this_thread::sleep_for(std::chrono::nanoseconds(WriterPolicy::kTakeoverNs + 50 * kMs));
+  for (int k = 0; k < 3; ++k) second.write(state);
+  ASSERT_TRUE(wait_until([&] { return follower.state_in->received() == 28; }));
+  follower.shutdown();
+  ASSERT_EQ(follower.sources.size(), 28u);
+  for (std::size_t i = 0; i < 25; ++i) EXPECT_EQ(follower.sources[i], "sender") << i;
+  for (std::size_t i = 25; i < 28; ++i) EXPECT_EQ(follower.sources[i], "second_gateway") << i;
+}
+
+TEST(TopicNames, ADevicesTopicIsItsPatternWithTheDevicesName) {
+  EXPECT_EQ(topics::kGloveState.of({}), "hx/glove/right/state");
+  EXPECT_EQ(topics::kCableCommand.of({}), "hx/cable/a/command");
+  EXPECT_EQ(topics::kCurveHits.of(DeviceNames{"left", "b"}), "hx/scene/left/curve_hits");
+  EXPECT_EQ(topics::kEffectorContact.of(DeviceNames{"left", "b"}), "hx/scene/b/effector_contact");
+  EXPECT_EQ(topics::kSceneInfo.of(DeviceNames{"left", "b"}), "hx/scene/info");
+  EXPECT_TRUE(topics::kGloveState.per_device());
+  EXPECT_FALSE(topics::kStatus.per_device());
+  EXPECT_EQ(find_topic("hx/glove/left/state"), find_topic(topics::kGloveState.name));
+  EXPECT_EQ(find_topic("hx/glove/left/state/x"), nullptr);
+  EXPECT_EQ(find_topic("hx/glove/Left/state"), nullptr);  // not a device name
+  EXPECT_EQ(find_topic("hx/glove//state"), nullptr);
+  EXPECT_EQ(answered_topic(*find_topic("hx/cable/b/command"), "hx/cable/b/command"), "hx/cable/b/state");
+  EXPECT_EQ(answered_topic(*find_topic("hx/scene/left/curve_hits"), "hx/scene/left/curve_hits"),
+            "hx/lookup/left/frames");
+  EXPECT_EQ(answered_topic(*find_topic("hx/scene/info"), "hx/scene/info"), "");
+  EXPECT_EQ(device_name_error("left_glove2"), "");
+  for (const char* bad : {"", "Left", "2nd", "a/b", "a*", "a-b", "abcdefghijklmnopqrstuvwxyz0123456"})
+    EXPECT_NE(device_name_error(bad), "") << bad;
+}
+
+TEST(TopicNames, EveryInstanceOfEveryPatternIsFoundAsItAndNamesItsDevices) {
+  std::mt19937 rng(23);
+  const std::string letters = "abcdefghijklmnopqrstuvwxyz0123456789_";
+  const auto random_name = [&] {
+    std::string n(1, static_cast<char>('a' + rng() % 26));
+    const std::size_t more = rng() % 20;
+    for (std::size_t i = 0; i < more; ++i) n += letters[rng() % letters.size()];
+    return n;
+  };
+  for (int trial = 0; trial < 2000; ++trial) {
+    const DeviceNames devices{random_name(), random_name()};
+    for (const TopicInfo& t : topic_registry()) {
+      const std::string name = topic_for(t.name, devices);
+      EXPECT_EQ(find_topic(name), &t) << name;
+      DeviceNames found;
+      ASSERT_TRUE(topic_matches(t.name, name, &found)) << name;
+      if (t.name.find("{glove}") != std::string_view::npos) {
+        EXPECT_EQ(found.glove, devices.glove) << name;
+      }
+      if (t.name.find("{platform}") != std::string_view::npos) {
+        EXPECT_EQ(found.platform, devices.platform) << name;
+      }
+      if (t.answers.answers_an_input()) {
+        EXPECT_EQ(answered_topic(t, name), topic_for(t.answers.input_topic, devices));
+      }
+    }
+  }
 }
 
 TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {

@@ -64,11 +64,11 @@ TEST(AnsweredStatesTest, MatchesABruteForceRuleOnRandomSequences) {
 /// A gateway's figures, held by the test instead of a NodeRuntime.
 struct Figures {
   DurationHistogram answer_latency, haptic_latency;
-  Counter out_of_order, stale_cycles, accepted, rejected, clamped, timeouts;
+  Counter out_of_order, stale_cycles, accepted, rejected, clamped, timeouts, for_another_device;
   Gauge stale_permille, safe_state;
   GatewayFigures bind() {
-    return {answer_latency, &haptic_latency, out_of_order, &stale_cycles, &stale_permille,
-            accepted,       rejected,        clamped,      timeouts,      safe_state};
+    return {answer_latency, &haptic_latency, out_of_order, &stale_cycles, &stale_permille, accepted,
+            rejected,       clamped,         timeouts,     safe_state,    for_another_device};
   }
 };
 
@@ -125,6 +125,17 @@ TEST(GatewayCoreTest, TimesTakenCommandsAndCountsDropsStaleCyclesAndCounters) {
   EXPECT_EQ(figures.clamped.value(), 3.0);
   EXPECT_EQ(figures.timeouts.value(), 1.0);
   EXPECT_EQ(figures.safe_state.value(), 1.0);
+}
+
+TEST(GatewayCoreTest, RefusesAndCountsACommandForAnotherDevice) {
+  Figures f;
+  GatewayCore core(f.bind());
+  core.published(1, 100, 100);
+  EXPECT_FALSE(core.meant_for_this_device(false));
+  EXPECT_FALSE(core.meant_for_this_device(false));
+  EXPECT_TRUE(core.meant_for_this_device(true));
+  EXPECT_EQ(f.for_another_device.value(), 2u);
+  EXPECT_TRUE(core.accept(1, 150));  // its own state's command is still taken
 }
 
 }  // namespace

@@ -23,13 +23,13 @@ std::set<std::string> publishers_of(const std::string& topic, bool with_replay) 
 
 TEST(SecurityRoles, OnlyTheSolverCommandsTheStringsAndOnlyTheLookupTheGlove) {
   // Replay included: nobody else, ever.
-  EXPECT_EQ(publishers_of("hx/cable/command", true), std::set<std::string>{"tension_solver"});
-  EXPECT_EQ(publishers_of("hx/glove/command", true), std::set<std::string>{"lookup_service"});
+  EXPECT_EQ(publishers_of("hx/cable/a/command", true), std::set<std::string>{"tension_solver"});
+  EXPECT_EQ(publishers_of("hx/glove/right/command", true), std::set<std::string>{"lookup_service"});
 }
 
 TEST(SecurityRoles, OnlyTheGatewaysPublishTheDeviceStatesBesidesAReplay) {
-  EXPECT_EQ(publishers_of("hx/cable/state", false), std::set<std::string>{"cable_gateway"});
-  EXPECT_EQ(publishers_of("hx/glove/state", false), std::set<std::string>{"dexmo_gateway"});
+  EXPECT_EQ(publishers_of("hx/cable/a/state", false), std::set<std::string>{"cable_gateway"});
+  EXPECT_EQ(publishers_of("hx/glove/right/state", false), std::set<std::string>{"dexmo_gateway"});
 }
 
 TEST(SecurityRoles, EveryComponentPublishesItsStatusAndTheObserverWritesNothing) {
@@ -40,7 +40,7 @@ TEST(SecurityRoles, EveryComponentPublishesItsStatusAndTheObserverWritesNothing)
   const Role* observer = find_role("observer");
   ASSERT_NE(observer, nullptr);
   EXPECT_TRUE(observer->publishes.empty());
-  for (const char* secret : {"hx/cable/command", "hx/glove/command"})
+  for (const char* secret : {"hx/cable/a/command", "hx/glove/right/command"})
     EXPECT_EQ(std::count(observer->subscribes.begin(), observer->subscribes.end(), secret), 0) << secret;
 }
 
@@ -49,7 +49,7 @@ TEST(SecurityRoles, ReplayMayPublishEveryRegisteredTopicButTheCommands) {
   ASSERT_NE(replay, nullptr);
   for (const TopicInfo& t : topic_registry()) {
     const std::string name(t.name);
-    const bool command = name == "hx/cable/command" || name == "hx/glove/command";
+    const bool command = name == "hx/cable/{platform}/command" || name == "hx/glove/{glove}/command";
     EXPECT_EQ(may_publish(*replay, name), !command) << name;
     // hx replay --compare reads the outputs of the component under test (and
     // its controls), but not its own position.
@@ -95,7 +95,8 @@ TEST(SecurityRoles, TheRegistrysWritersAreTheComponentRolesGrantedToPublish) {
     std::set<std::string> granted;
     for (const std::string& c : components) {
       const std::vector<std::string>& p = find_role(c)->publishes;
-      if (std::find(p.begin(), p.end(), std::string(t.name)) != p.end()) granted.insert(c);
+      // A device's topic is granted for every instance (hx/glove/*/state).
+      if (std::find(p.begin(), p.end(), topic_for(t.name, DeviceNames{"*", "*"})) != p.end()) granted.insert(c);
     }
     EXPECT_EQ(component_writers_named(t, components), granted) << t.name << ": writers '" << t.writers << "'";
   }
@@ -125,7 +126,7 @@ TEST(SecurityRoles, ThePermissionsListExactlyTheRolesTopics) {
   EXPECT_NE(xml.find("<subject_name>CN=tension_solver,O=hx lab</subject_name>"), std::string::npos);
   EXPECT_NE(xml.find("<default>DENY</default>"), std::string::npos);
   for (const std::string& t : solver->publishes) EXPECT_NE(xml.find("<topic>" + t + "</topic>"), std::string::npos) << t;
-  EXPECT_EQ(xml.find("<topic>hx/glove/command</topic>"), std::string::npos);
+  EXPECT_EQ(xml.find("<topic>hx/glove/right/command</topic>"), std::string::npos);
 }
 
 }  // namespace

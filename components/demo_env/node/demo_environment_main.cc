@@ -1,7 +1,7 @@
 // hx_demo_environment — the paper's section-6 scene, behind the wrench topic.
 //
 // Reads                                   Writes
-//   hx/cable/effector  control_fast 1 kHz   hx/cable/wrench_request  control_fast, one per effector (echoes its seq)
+//   hx/cable/{platform}/effector  control_fast 1 kHz   hx/cable/{platform}/wrench_request  control_fast, one per effector (echoes its seq)
 //                                           hx/diagnostics/status    1 Hz
 //
 // A cube frame of walls 300 mm apart (god-object proxy, spring-damper) and a
@@ -87,6 +87,6 @@ int main(int argc, char** argv) {
       argc, argv,
       {"demo_environment",
        "hx_demo_environment: walls 300 mm apart and a 60 mm cylinder (seed 001, sec. 6) for the platform.\n"
-       "Answers every hx/cable/effector with an hx/cable/wrench_request echoing its seq.",
-       0.0, hx::kControlPriority});
+       "Answers every hx/cable/{platform}/effector with an hx/cable/{platform}/wrench_request echoing its seq.",
+       0.0, hx::kControlPriority, "", hx::kServesPlatform});
 }

@@ -4,10 +4,10 @@
 // The real scene service replaces it behind the same topics.
 //
 // Reads
-//   hx/lookup/tables      LookupTables latched       (tables must arrive before any frame is answered)
-//   hx/lookup/frames      CurveFrames  control_slow  30 Hz; each is answered inside its arrival
+//   hx/lookup/{glove}/tables      LookupTables latched       (tables must arrive before any frame is answered)
+//   hx/lookup/{glove}/frames      CurveFrames  control_slow  30 Hz; each is answered inside its arrival
 // Writes
-//   hx/scene/curve_hits   CurveHits    control_slow  one per frame: echoes frame_seq / frame_stamp_ns,
+//   hx/scene/{glove}/curve_hits   CurveHits    control_slow  one per frame: echoes frame_seq / frame_stamp_ns,
 //                                                    query_ns; per finger the first hit along the curve
 //                                                    (segment, fraction, point, normal, material_id,
 //                                                    stiffness) and the god-object proxy
@@ -220,8 +220,8 @@ int main(int argc, char** argv) {
   return hx::run_component<AnalyticSceneNode>(
       argc, argv,
       {"analytic_scene",
-       "hx_analytic_scene: TEST/DEMO STAND-IN for the scene service. Answers hx/lookup/frames with\n"
-       "hx/scene/curve_hits cast against an analytic world (boxes, half-spaces) from YAML. Example:\n"
+       "hx_analytic_scene: TEST/DEMO STAND-IN for the scene service. Answers hx/lookup/{glove}/frames with\n"
+       "hx/scene/{glove}/curve_hits cast against an analytic world (boxes, half-spaces) from YAML. Example:\n"
        "  hx_analytic_scene --scene config/scenes/analytic_book.yaml",
-       0.0, hx::kControlPriority, "scene_service"});  // stands in for the scene service, under its grants
+       0.0, hx::kControlPriority, "scene_service", hx::kServesGlove});  // stands in for the scene service, under its grants
 }

@@ -16,7 +16,7 @@ void to_message(const LookupTables& tables, const std::array<Eigen::Isometry3d, 
         curve.vertex_count() * curve.attribute_count > 1024) {
       throw std::invalid_argument("lookup tables: " + std::to_string(curve.vertex_count()) + " samples x " +
                                   std::to_string(curve.attribute_count) +
-                                  " attributes exceed hx/lookup/tables (256 points, 4 attributes, 1024 values)");
+                                  " attributes exceed hx/lookup/{glove}/tables (256 points, 4 attributes, 1024 values)");
     }
     hx::LookupCurve& c = out.curves()[fs];
     c.points().clear();
@@ -45,7 +45,7 @@ LookupTables from_message(const hx::LookupTables& message) {
     const std::size_t n = c.points().size();
     const std::size_t k = c.attribute_names().size();
     if (n < 2 || k == 0 || c.attribute_values().size() != n * k) {
-      throw std::invalid_argument("hx/lookup/tables: finger " + std::to_string(f) + " has " + std::to_string(n) +
+      throw std::invalid_argument("hx/lookup/{glove}/tables: finger " + std::to_string(f) + " has " + std::to_string(n) +
                                   " points, " + std::to_string(k) + " attributes and " +
                                   std::to_string(c.attribute_values().size()) + " values");
     }

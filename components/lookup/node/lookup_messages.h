@@ -1,5 +1,5 @@
 // Conversions between the lookup library's types and the hx/lookup/* and
-// hx/scene/curve_hits topic types (node side only: the library has no DDS).
+// hx/scene/{glove}/curve_hits topic types (node side only: the library has no DDS).
 // Geometry (Pose, Vector3) converts with hx/core/msg_eigen.h.
 #pragma once
 

@@ -5,7 +5,7 @@
 //
 // The hand pose (docs/frames.md): world_from_palm = world_from_platform *
 // platform_from_effector * effector_from_palm, the static two from
-// hx/frames/static (hx_frames), the moving one the newest hx/cable/effector.
+// hx/frames/static (hx_frames), the moving one the newest hx/cable/{platform}/effector.
 // pose_prediction_ms > 0: platform_from_effector is first carried forward
 // with the estimate's linear and angular velocity from its stamp to the
 // glove state's stamp plus pose_prediction_ms (when the command the frame
@@ -15,17 +15,17 @@
 // stops on a surface do not follow the estimate's count flips.
 //
 // Reads
-//   hx/glove/state        GloveState   control_slow  100 Hz (gateway)
-//   hx/cable/effector     EffectorState control_fast (passive, 1 kHz: the newest is read
+//   hx/glove/{glove}/state        GloveState   control_slow  100 Hz (gateway)
+//   hx/cable/{platform}/effector     EffectorState control_fast (passive, 1 kHz: the newest is read
 //                                                    per frame; without a valid one, or
 //                                                    without the frames below, for
 //                                                    pose_timeout_ms: fixed_hand_pose)
 //   hx/frames/static      FrameTransforms latched    world_from_platform, effector_from_palm
-//   hx/scene/curve_hits   CurveHits    control_slow  30 Hz, echoes frame_seq
+//   hx/scene/{glove}/curve_hits   CurveHits    control_slow  30 Hz, echoes frame_seq
 // Writes
-//   hx/lookup/tables      LookupTables latched       at start-up, again when a new reader matches
-//   hx/lookup/frames      CurveFrames  control_slow  30 Hz (command_rate_hz)
-//   hx/glove/command      GloveCommand control_slow  30 Hz, one per frame, carrying the
+//   hx/lookup/{glove}/tables      LookupTables latched       at start-up, again when a new reader matches
+//   hx/lookup/{glove}/frames      CurveFrames  control_slow  30 Hz (command_rate_hz)
+//   hx/glove/{glove}/command      GloveCommand control_slow  30 Hz, one per frame, carrying the
 //                                                    frame_seq / frame_stamp_ns it answers
 //   hx/diagnostics/status ComponentStatus 1 Hz: latency_p50_us / latency_p99_us
 //                         (frame stamp → command), curve_hits_per_s, finger_hits_per_s,
@@ -173,7 +173,7 @@ class LookupService final : public hx::Component {
     for (int f = 0; f < kFingers; ++f) radius[static_cast<std::size_t>(f)] = hand::power_grasp_radius_m(model_, grasp, f);
     lookup::to_message(tables_, palm_from_curve, radius, tables_message_);
     tables_out_.write(tables_message_);
-    spdlog::info("published hx/lookup/tables: version {:016x}, {} samples per finger", tables_.version,
+    spdlog::info("published hx/lookup/{glove}/tables: version {:016x}, {} samples per finger", tables_.version,
                  tables_.options.samples);
   }
 
@@ -237,6 +237,8 @@ class LookupService final : public hx::Component {
     // transient-local delivery was seen to go missing once in ~10 launches.
     tables_out_.write_again_for_new_readers(tables_message_);
     if (!config_.every_state && !schedule_.due(received.receive_ns)) return;
+    // The commands name the glove's writer (one is followed: one-writer input).
+    state_sample_ = received.sample;
     take_pose(received.receive_ns, state.header().stamp_ns());
     pose_metric_.set(pose_from_platform_ ? 1.0 : 0.0);
     for (int f = 0; f < kFingers; ++f) {
@@ -335,10 +337,11 @@ class LookupService final : public hx::Component {
     command_.frame_seq(frame.seq);
     command_.frame_stamp_ns(frame.stamp_ns);
     command_.glove_state_seq(frame.glove_state_seq);
-    command_out_.write(command_);
+    command_out_.write_answering(command_, state_sample_);
   }
 
   const ServiceConfig config_;
+  eprosima::fastrtps::rtps::SampleIdentity state_sample_;  // of the newest glove state framed
   const hand::HandModel model_;
   lookup::FrameSchedule schedule_;
   hx::Output<hx::LookupTablesPubSubType>& tables_out_;
@@ -390,9 +393,9 @@ int main(int argc, char** argv) {
   return hx::run_component<LookupService>(
       argc, argv,
       {"lookup_service",
-       "hx_lookup_service: glove inverse mapping. Publishes hx/lookup/tables (latched), hx/lookup/frames from\n"
-       "hx/glove/state (at most command_rate_hz), hx/glove/command as hx/scene/curve_hits answer them;\n"
-       "hx/cable/effector with hx/frames/static (or the config's fixed_hand_pose) places the hand. Example:\n"
+       "hx_lookup_service: glove inverse mapping. Publishes hx/lookup/{glove}/tables (latched), hx/lookup/{glove}/frames from\n"
+       "hx/glove/{glove}/state (at most command_rate_hz), hx/glove/{glove}/command as hx/scene/{glove}/curve_hits answer them;\n"
+       "hx/cable/{platform}/effector with hx/frames/static (or the config's fixed_hand_pose) places the hand. Example:\n"
        "  hx_lookup_service --config config/glove/lookup.yaml --mode god_object",
-       0.0, hx::kControlPriority});
+       0.0, hx::kControlPriority, "", hx::kServesGlove | hx::kServesPlatform});
 }

@@ -128,7 +128,7 @@ double MaterialTable::stiffness(int material_id) const {
 LookupServiceConfig load_lookup_service_config(const ConfigNode& root) {
   if (root.has("use_hand_pose_topic"))
     root.child("use_hand_pose_topic")
-        .fail("renamed use_platform_pose: the hand is placed by hx/cable/effector and hx/frames/static "
+        .fail("renamed use_platform_pose: the hand is placed by hx/cable/{platform}/effector and hx/frames/static "
               "(docs/frames.md)");
   // hand_model, side, fixed_hand_pose, command_rate_hz, pose_timeout_ms and
   // max_answer_age_frames are the service node's (components/lookup/node).

@@ -69,7 +69,7 @@ void writeMessages(benchmark::State& state, std::size_t message_bytes, Compressi
   if (to_file) sink = std::make_unique<hx::recorder::FileSink>(path);
   McapWriter writer(std::move(sink), options);
   const std::uint16_t schema = writer.addSchema("hx::Sample", "omgidl", std::string("module hx {};"));
-  const std::uint16_t channel = writer.addChannel("hx/cable/state", "cdr", schema);
+  const std::uint16_t channel = writer.addChannel("hx/cable/a/state", "cdr", schema);
   std::uint64_t time_ns = 1'000'000'000;
   std::uint32_t sequence = 0;
   for (auto _ : state) {

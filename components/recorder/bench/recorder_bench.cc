@@ -55,7 +55,7 @@ void BM_RecorderPath(benchmark::State& state, std::size_t size) {
   RecordingSession session(
       std::make_unique<hx::recorder::McapWriter>(std::make_unique<CountingSink>(), options.mcap), options);
   hx::recorder::WriterDescription w;
-  w.topic = "hx/cable/state";
+  w.topic = "hx/cable/a/state";
   w.type = "hx::Signal";
   w.guid = "0102030405060708090a0b0c|00000103";
   const auto id = session.add_writer(w);

@@ -15,6 +15,20 @@ const SeqEcho& GuidedInput::echo() const {
   return info ? info->answers : none;
 }
 
+std::string GuidedInput::ack_topic() const {
+  const TopicInfo* info = find_topic(topic);
+  return info ? answered_topic(*info, topic) : std::string();
+}
+
+GuidedInput GuidedInput::for_guide(const std::string& guide) const {
+  DeviceNames devices;
+  GuidedInput out = *this;
+  if (!topic_matches(guide_topic, guide, &devices)) return out;
+  out.topic = topic_for(topic, devices);
+  out.guide_topic = guide;
+  return out;
+}
+
 const std::vector<GuidedInput>& guided_inputs() {
   const auto n = [](std::string_view name) { return std::string(name); };
   static const std::vector<GuidedInput> all = {
@@ -114,7 +128,7 @@ void ComponentReplay::send_answer(uint64_t seq, double named, const Send& send) 
 }
 
 void ComponentReplay::lockstep(const PrefetchedMessage& m, const ReadAhead& read_ahead, const Send& send) {
-  const GuidedInput* guided = setup_.guided;
+  const GuidedInput* guided = setup_.guided.get();
   if (guided && topic_of(m) == guided->topic) {
     hold(m);
     return;

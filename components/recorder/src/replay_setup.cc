@@ -77,15 +77,19 @@ std::string schema_of(const McapSummary& summary, const std::string& topic) {
 void find_guided_input(ComparisonSetup& setup, const std::map<std::string, OutputComparison*>& by_topic,
                        const ReplaySelection& o) {
   if (!o.lockstep) return;
-  for (const GuidedInput& g : guided_inputs()) {
-    if (g.node != node_role_name(o.inputs_of) || !by_topic.count(g.guide_topic)) continue;
-    const std::string ack_topic = g.ack_topic();
-    if (!by_topic.count(ack_topic))
-      throw ReplaySetupError(2, "--lockstep into " + g.node + ": compare " + ack_topic + " too (" + g.topic +
-                                    " answers it)");
-    setup.guided = &g;
-    setup.guide = by_topic.at(g.guide_topic);
-    setup.ack = by_topic.at(ack_topic);
+  for (const GuidedInput& pattern : guided_inputs()) {
+    if (pattern.node != node_role_name(o.inputs_of)) continue;
+    for (const auto& [topic, comparison] : by_topic) {
+      if (!topic_matches(pattern.guide_topic, topic)) continue;
+      const GuidedInput g = pattern.for_guide(topic);
+      const std::string ack_topic = g.ack_topic();
+      if (!by_topic.count(ack_topic))
+        throw ReplaySetupError(2, "--lockstep into " + g.node + ": compare " + ack_topic + " too (" + g.topic +
+                                      " answers it)");
+      setup.guided = std::make_shared<const GuidedInput>(g);
+      setup.guide = comparison;
+      setup.ack = by_topic.at(ack_topic);
+    }
   }
 }
 
@@ -175,7 +179,9 @@ std::unique_ptr<ComparisonSetup> set_up_comparison(McapReader& reader, const Mca
     }
     setup->types_by_comparison.push_back(type);
     by_topic[topic] = setup->comparisons.back().get();
-    const std::string trigger = output_contract(type)->echoed_topic;
+    const TopicInfo* info = find_topic(topic);  // the input of this very instance
+    const std::string trigger = info && info->answers.answers_an_input() ? answered_topic(*info, topic)
+                                                                         : output_contract(type)->echoed_topic;
     if (!setup->trigger.empty() && trigger != setup->trigger)
       throw ReplaySetupError(2, "--compare " + topic + " answers " + trigger + ", the others " + setup->trigger +
                                     ": compare the outputs of one input at a time");

@@ -53,7 +53,7 @@ const IdlTypes& types() {
 }
 
 TEST(OutputComparison, MatchesByTheEchoedSeqAndIgnoresTheHeader) {
-  OutputComparison c(types(), "hx/cable/command", "hx::CableCommand", {});
+  OutputComparison c(types(), "hx/cable/a/command", "hx::CableCommand", {});
   for (uint64_t k = 1; k <= 3; ++k) {
     auto recorded = command(k, 10.0);
     const auto bytes = serialize(recorded);
@@ -79,7 +79,7 @@ TEST(OutputComparison, MatchesByTheEchoedSeqAndIgnoresTheHeader) {
 }
 
 TEST(OutputComparison, RealsWithinOneNanoIntegersExactAndTheFirstMismatchNamed) {
-  OutputComparison c(types(), "hx/cable/command", "hx::CableCommand", {});
+  OutputComparison c(types(), "hx/cable/a/command", "hx::CableCommand", {});
   for (uint64_t k = 1; k <= 4; ++k) {
     auto recorded = command(k, 10.0);
     const auto bytes = serialize(recorded);
@@ -110,7 +110,7 @@ TEST(OutputComparison, RealsWithinOneNanoIntegersExactAndTheFirstMismatchNamed) 
 }
 
 TEST(OutputComparison, GivenRulesWidenTolerancesButNeverBringTheHeaderBack) {
-  OutputComparison c(types(), "hx/cable/command", "hx::CableCommand",
+  OutputComparison c(types(), "hx/cable/a/command", "hx::CableCommand",
                      {parse_tolerance_rule("*=1e-6"), parse_tolerance_rule("wrench_seq=ignore")});
   auto recorded = command(1, 10.0);
   auto bytes = serialize(recorded);
@@ -128,7 +128,7 @@ TEST(OutputComparison, GivenRulesWidenTolerancesButNeverBringTheHeaderBack) {
 // component under test, given the hits at once, answers with the second;
 // the last answer on each side is the one compared.
 TEST(OutputComparison, EachSidesLastAnswerToAnInputIsTheOneCompared) {
-  OutputComparison c(types(), "hx/glove/command", "hx::GloveCommand", {});
+  OutputComparison c(types(), "hx/glove/right/command", "hx::GloveCommand", {});
   for (auto m : {glove_command(445, false), glove_command(446, true), glove_command(446, false),
                  glove_command(447, true)}) {
     const auto bytes = serialize(m);

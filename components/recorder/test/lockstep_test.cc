@@ -25,10 +25,10 @@ using test::TestRecording;
 // command for k rendering that request. `answered(k)`: whether the
 // recording holds the estimate and command for state k.
 void record_solver(TestRecording& r, const std::function<bool(uint64_t)>& answered) {
-  const auto state = r.writer("hx/cable/state", "hx::CableState", false);
-  const auto eff = r.writer("hx/cable/effector", "hx::EffectorState", false);
-  const auto request = r.writer("hx/cable/wrench_request", "hx::WrenchRequest", false);
-  const auto command = r.writer("hx/cable/command", "hx::CableCommand", false);
+  const auto state = r.writer("hx/cable/a/state", "hx::CableState", false);
+  const auto eff = r.writer("hx/cable/a/effector", "hx::EffectorState", false);
+  const auto request = r.writer("hx/cable/a/wrench_request", "hx::WrenchRequest", false);
+  const auto command = r.writer("hx/cable/a/command", "hx::CableCommand", false);
   for (uint64_t k = 1; k <= 10; ++k) {
     const uint64_t t = 1'000'000'000 + k * 1'000'000;
     r.add(state, t, test::cable_state(k));
@@ -54,7 +54,7 @@ class FakeSolver final : public ReplaySink, public ComponentOutputs {
     uint64_t seq = 0;
     read_header_seq(m.bytes.data(), m.bytes.size(), seq);
     hx::WrenchRequest request;
-    if (m.channel_id == 1) {  // the first writer: hx/cable/state
+    if (m.channel_id == 1) {  // the first writer: hx/cable/a/state
       states.push_back(seq);
       if (answers) {
         out_.push_back({1, test::effector(500 + seq, seq)});
@@ -90,7 +90,7 @@ LockstepRun run_lockstep(TestRecording& r, FakeSolver& solver, bool from_first_a
   ReplaySelection s;
   s.file = r.path();
   s.inputs_of = "tension_solver";
-  s.compare = {"hx/cable/command", "hx/cable/effector"};
+  s.compare = {"hx/cable/a/command", "hx/cable/a/effector"};
   s.lockstep = true;
   s.from_first_answer = from_first_answer;
   std::ostringstream log;

@@ -91,8 +91,8 @@ class RecordingSink final : public ReplaySink {
 
 // Two topics: 20 states 5 ms apart, 10 commands 10 ms apart (logged 1 ms after a state).
 void record_two_topics(TestRecording& r) {
-  const auto state = r.writer("hx/cable/state", "hx::CableState", false);
-  const auto command = r.writer("hx/cable/command", "hx::CableCommand", false);
+  const auto state = r.writer("hx/cable/a/state", "hx::CableState", false);
+  const auto command = r.writer("hx/cable/a/command", "hx::CableCommand", false);
   for (uint64_t k = 0; k < 20; ++k) {
     r.add(state, 1'000'000'000 + k * 5'000'000, test::cable_state(k + 1));
     if (k % 2 == 0) r.add(command, 1'001'000'000 + k * 5'000'000, test::cable_command(k + 1, k + 1, 1.0));
@@ -125,8 +125,11 @@ TEST(Player, EveryMessageOnceInLogTimeOrderNoEarlierThanItsDeadline) {
   EXPECT_EQ(result.errors.count(), 30u);
   // Deadlines are absolute, (log time - first) / rate after the first one,
   // and no message goes before its own: measured from the first send (late
-  // by at most the worst error), message i goes no earlier than that.
-  const double first_late_ns = static_cast<double>(result.errors.max_abs_ns());
+  // by at most the worst error), message i goes no earlier than that. The
+  // sink stamps a send inside the write, after the player read its clock
+  // against the deadline: the first stamp is late by the worst write time more.
+  const double first_late_ns =
+      static_cast<double>(result.errors.max_abs_ns()) + static_cast<double>(result.write_times.max_abs_ns());
   for (std::size_t i = 1; i < sink.sent.size(); ++i) {
     EXPECT_GE(sink.sent[i].log_time_ns, sink.sent[i - 1].log_time_ns);
     const double due_ns = static_cast<double>(sink.sent[i].log_time_ns - sink.sent[0].log_time_ns) / 4.0;

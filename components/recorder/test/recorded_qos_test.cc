@@ -13,7 +13,7 @@ namespace dds = eprosima::fastdds::dds;
 
 EndpointInfo endpoint(bool reliable, bool transient_local, dds::LivelinessQosPolicyKind liveliness) {
   EndpointInfo e;
-  e.topic = "hx/cable/state";
+  e.topic = "hx/cable/a/state";
   e.type = "hx::CableState";
   e.guid = "0102030405060708090a0b0c|000001c1";
   e.reliable = reliable;
@@ -36,7 +36,7 @@ TEST(RecordedQos, LivelinessKindsMapToTheirNamesAndBack) {
 
 TEST(RecordedQos, DescribeKeepsEveryAnnouncedField) {
   const WriterDescription w = describe(endpoint(true, false, dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS));
-  EXPECT_EQ(w.topic, "hx/cable/state");
+  EXPECT_EQ(w.topic, "hx/cable/a/state");
   EXPECT_EQ(w.type, "hx::CableState");
   EXPECT_EQ(w.guid, "0102030405060708090a0b0c|000001c1");
   EXPECT_TRUE(w.reliable);

@@ -100,8 +100,8 @@ TEST(TopicSelected, NamesAndGlobs) {
   EXPECT_TRUE(topic_selected("hx/demo/signal", {"hx/demo/signal"}));
   EXPECT_FALSE(topic_selected("hx/demo/signal", {"hx/demo/filtered"}));
   EXPECT_TRUE(topic_selected("hx/demo/signal", {"hx/cable/*", "hx/demo/*"}));
-  EXPECT_TRUE(topic_selected("hx/cable/state", {"hx/cable/st?te"}));
-  EXPECT_FALSE(topic_selected("hx/glove/state", {"hx/cable/*"}));
+  EXPECT_TRUE(topic_selected("hx/cable/a/state", {"hx/cable/a/st?te"}));
+  EXPECT_FALSE(topic_selected("hx/glove/right/state", {"hx/cable/*"}));
   EXPECT_TRUE(topic_selected("hx/a[1]", {"hx/a[1]"}));  // exact name wins over glob syntax
 }
 

@@ -18,10 +18,10 @@ using test::TestRecording;
 // 10 cable states 1 ms apart from t = 1 s, the solver's effector and
 // command for each, a wrench request for each effector, a replay control.
 void record_platform(TestRecording& r) {
-  const auto state = r.writer("hx/cable/state", "hx::CableState", false);
-  const auto eff = r.writer("hx/cable/effector", "hx::EffectorState", false);
-  const auto request = r.writer("hx/cable/wrench_request", "hx::WrenchRequest", false);
-  const auto command = r.writer("hx/cable/command", "hx::CableCommand", false);
+  const auto state = r.writer("hx/cable/a/state", "hx::CableState", false);
+  const auto eff = r.writer("hx/cable/a/effector", "hx::EffectorState", false);
+  const auto request = r.writer("hx/cable/a/wrench_request", "hx::WrenchRequest", false);
+  const auto command = r.writer("hx/cable/a/command", "hx::CableCommand", false);
   const auto control = r.writer("hx/replay/control", "hx::ReplayState");
   for (uint64_t k = 1; k <= 10; ++k) {
     const uint64_t t = 1'000'000'000 + k * 1'000'000;
@@ -58,8 +58,8 @@ TEST(PlanReplay, EveryChannelButTheReplaysOwnControlsAndTheWindowFromTheFile) {
   std::ostringstream log;
   McapReader& reader = r.read();
   const ReplayPlan plan = plan_replay(reader, reader.summary(), selection(r.path()), log);
-  EXPECT_EQ(plan.topics(), (std::vector<std::string>{"hx/cable/state", "hx/cable/effector", "hx/cable/wrench_request",
-                                                     "hx/cable/command"}));
+  EXPECT_EQ(plan.topics(), (std::vector<std::string>{"hx/cable/a/state", "hx/cable/a/effector", "hx/cable/a/wrench_request",
+                                                     "hx/cable/a/command"}));
   EXPECT_EQ(plan.channel_count, 4u);
   EXPECT_EQ(plan.total_messages, 40u);
   EXPECT_EQ(plan.first_ns, 1'001'000'000u);
@@ -67,7 +67,7 @@ TEST(PlanReplay, EveryChannelButTheReplaysOwnControlsAndTheWindowFromTheFile) {
   EXPECT_EQ(plan.start_log_ns, plan.first_ns);
   EXPECT_EQ(plan.end_log_ns, plan.last_ns);
   EXPECT_NEAR(plan.fastest_period_s, 0.001, 1e-12);  // every topic: 1 ms
-  EXPECT_TRUE(plan.writers[1].topic == "hx/cable/state" && !plan.writers[1].reliable);  // channel ids from 1
+  EXPECT_TRUE(plan.writers[1].topic == "hx/cable/a/state" && !plan.writers[1].reliable);  // channel ids from 1
   EXPECT_TRUE(log.str().empty()) << log.str();
 }
 
@@ -81,7 +81,7 @@ TEST(PlanReplay, InputsOfAComponentAreWhatItsRoleReadsAndTheWindowIsCut) {
   std::ostringstream log;
   McapReader& reader = r.read();
   const ReplayPlan plan = plan_replay(reader, reader.summary(), s, log);
-  EXPECT_EQ(plan.topics(), (std::vector<std::string>{"hx/cable/state", "hx/cable/wrench_request"}));
+  EXPECT_EQ(plan.topics(), (std::vector<std::string>{"hx/cable/a/state", "hx/cable/a/wrench_request"}));
   EXPECT_EQ(plan.start_log_ns, 1'003'000'000u);
   EXPECT_EQ(plan.end_log_ns, 1'006'000'000u);
 }
@@ -90,11 +90,11 @@ TEST(PlanReplay, ComparedOutputsAreNeverReplayed) {
   TestRecording r;
   record_platform(r);
   ReplaySelection s = selection(r.path());
-  s.compare = {"hx/cable/command"};
+  s.compare = {"hx/cable/a/command"};
   std::ostringstream log;
   McapReader& reader = r.read();
   const ReplayPlan plan = plan_replay(reader, reader.summary(), s, log);
-  EXPECT_EQ(plan.topics(), (std::vector<std::string>{"hx/cable/state", "hx/cable/effector", "hx/cable/wrench_request"}));
+  EXPECT_EQ(plan.topics(), (std::vector<std::string>{"hx/cable/a/state", "hx/cable/a/effector", "hx/cable/a/wrench_request"}));
 }
 
 TEST(PlanReplay, ContradictingOptionsAreRefusedWithExitTwoAndTheirReason) {
@@ -109,14 +109,14 @@ TEST(PlanReplay, ContradictingOptionsAreRefusedWithExitTwoAndTheirReason) {
   EXPECT_EQ(refusal(r, s).first, 2);
   EXPECT_NE(refusal(r, s).second.find("--from-first-answer needs --lockstep"), std::string::npos);
   s = selection(r.path());
-  s.compare = {"hx/cable/command"};
+  s.compare = {"hx/cable/a/command"};
   s.loop = true;
   EXPECT_EQ(refusal(r, s), std::make_pair(2, std::string("--compare and --loop: a comparison is one pass")));
   s = selection(r.path());
-  s.compare = {"hx/cable/command"};
+  s.compare = {"hx/cable/a/command"};
   s.topics = {"hx/cable/*"};
   EXPECT_EQ(refusal(r, s),
-            std::make_pair(2, std::string("hx/cable/command is both replayed (--topics) and compared (--compare)")));
+            std::make_pair(2, std::string("hx/cable/a/command is both replayed (--topics) and compared (--compare)")));
   s = selection(r.path());
   s.inputs_of = "recorder";
   EXPECT_EQ(refusal(r, s).first, 2);
@@ -146,21 +146,21 @@ TEST(SetUpComparison, TheTriggerIsTheInputTheComparedOutputsAnswerAndTheRecorded
   record_platform(r);
   ReplaySelection s = selection(r.path());
   s.inputs_of = "tension_solver";
-  s.compare = {"hx/cable/command", "hx/cable/effector"};
+  s.compare = {"hx/cable/a/command", "hx/cable/a/effector"};
   s.lockstep = true;
   std::ostringstream log;
   McapReader& reader = r.read();
   const ReplayPlan plan = plan_replay(reader, reader.summary(), s, log);
   const auto setup = set_up_comparison(reader, reader.summary(), plan, s);
   ASSERT_TRUE(setup);
-  EXPECT_EQ(setup->trigger, "hx/cable/state");
+  EXPECT_EQ(setup->trigger, "hx/cable/a/state");
   ASSERT_EQ(setup->comparisons.size(), 2u);
   EXPECT_EQ(setup->types_by_comparison, (std::vector<std::string>{"hx::CableCommand", "hx::EffectorState"}));
   EXPECT_EQ(setup->comparisons[0]->recorded(), 10u);
   EXPECT_TRUE(setup->comparisons[0]->has_recorded(4));
   ASSERT_NE(setup->guided, nullptr);
-  EXPECT_EQ(setup->guided->topic, "hx/cable/wrench_request");
-  EXPECT_EQ(setup->guided->ack_topic(), "hx/cable/effector");
+  EXPECT_EQ(setup->guided->topic, "hx/cable/a/wrench_request");
+  EXPECT_EQ(setup->guided->ack_topic(), "hx/cable/a/effector");
   EXPECT_EQ(setup->guide, setup->comparisons[0].get());
   EXPECT_EQ(setup->ack, setup->comparisons[1].get());
 }
@@ -178,27 +178,27 @@ TEST(SetUpComparison, RefusalsNameTheTopic) {
   TestRecording r;
   record_platform(r);
   ReplaySelection s = selection(r.path());
-  s.compare = {"hx/glove/command"};
-  EXPECT_EQ(refusal(r, s), std::make_pair(2, "--compare hx/glove/command: not in " + r.path() +
+  s.compare = {"hx/glove/right/command"};
+  EXPECT_EQ(refusal(r, s), std::make_pair(2, "--compare hx/glove/right/command: not in " + r.path() +
                                                  " (or recorded without a schema)"));
-  s.compare = {"hx/cable/command", "hx/cable/wrench_request"};
+  s.compare = {"hx/cable/a/command", "hx/cable/a/wrench_request"};
   EXPECT_EQ(refusal(r, s).first, 2);
-  EXPECT_NE(refusal(r, s).second.find("answers hx/cable/effector, the others hx/cable/state"), std::string::npos);
-  s.compare = {"hx/cable/command"};
+  EXPECT_NE(refusal(r, s).second.find("answers hx/cable/a/effector, the others hx/cable/a/state"), std::string::npos);
+  s.compare = {"hx/cable/a/command"};
   s.tolerances = {"tension_n"};
   EXPECT_EQ(refusal(r, s).first, 2);
   EXPECT_EQ(refusal(r, s).second.rfind("--tolerance ", 0), 0u);
   // --lockstep into the solver: its effector must be compared too (the wrench answers it).
   s = selection(r.path());
   s.inputs_of = "tension_solver";
-  s.compare = {"hx/cable/command"};
+  s.compare = {"hx/cable/a/command"};
   s.lockstep = true;
-  EXPECT_EQ(refusal(r, s), std::make_pair(2, std::string("--lockstep into tension_solver: compare hx/cable/effector "
-                                                         "too (hx/cable/wrench_request answers it)")));
+  EXPECT_EQ(refusal(r, s), std::make_pair(2, std::string("--lockstep into tension_solver: compare hx/cable/a/effector "
+                                                         "too (hx/cable/a/wrench_request answers it)")));
   // --lockstep needs the trigger replayed.
   s = selection(r.path());
-  s.topics = {"hx/cable/wrench_request"};
-  s.compare = {"hx/cable/command"};
+  s.topics = {"hx/cable/a/wrench_request"};
+  s.compare = {"hx/cable/a/command"};
   s.lockstep = true;
   EXPECT_EQ(refusal(r, s).first, 2);
   EXPECT_NE(refusal(r, s).second.find("which is not replayed"), std::string::npos);

@@ -1,10 +1,10 @@
 // hx_scene_service — the scene collision service.
 //
 // Reads                                   Writes
-//   hx/lookup/tables   latched              hx/scene/info            latched, once loaded
-//   hx/lookup/frames   control_slow, 30 Hz  hx/scene/curve_hits      control_slow, per frame
-//   hx/cable/effector  control_fast, 1 kHz  hx/cable/wrench_request  control_fast, per effector (echoes its seq)
-//   hx/frames/static   latched              hx/scene/effector_contact control_fast, effector_contact_rate_hz (100 Hz)
+//   hx/lookup/{glove}/tables   latched              hx/scene/info            latched, once loaded
+//   hx/lookup/{glove}/frames   control_slow, 30 Hz  hx/scene/{glove}/curve_hits      control_slow, per frame
+//   hx/cable/{platform}/effector  control_fast, 1 kHz  hx/cable/{platform}/wrench_request  control_fast, per effector (echoes its seq)
+//   hx/frames/static   latched              hx/scene/{platform}/effector_contact control_fast, effector_contact_rate_hz (100 Hz)
 //                                           hx/diagnostics/status    1 Hz
 //
 // Driven by its inputs, in two strands so that neither loop waits for the
@@ -310,7 +310,7 @@ int main(int argc, char** argv) {
       argc, argv,
       {"scene_service",
        "hx_scene_service: Embree curve queries for the glove, FCL haptics for the platform, each answered\n"
-       "as its input arrives (hx/lookup/frames -> hx/scene/curve_hits, hx/cable/effector ->\n"
-       "hx/cable/wrench_request).",
-       0.0, hx::kControlPriority});
+       "as its input arrives (hx/lookup/{glove}/frames -> hx/scene/{glove}/curve_hits, hx/cable/{platform}/effector ->\n"
+       "hx/cable/{platform}/wrench_request).",
+       0.0, hx::kControlPriority, "", hx::kServesGlove | hx::kServesPlatform});
 }

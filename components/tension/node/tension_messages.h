@@ -11,13 +11,13 @@
 
 namespace hx::tension {
 
-/// Every field of hx/cable/wrench_request the solver uses, copied as it came.
+/// Every field of hx/cable/{platform}/wrench_request the solver uses, copied as it came.
 void from_message(const hx::WrenchRequest& message, WrenchRequest& out);
 
-/// A grasp stop as hx/cable/command and hx/cable/wrench_request carry it.
+/// A grasp stop as hx/cable/{platform}/command and hx/cable/{platform}/wrench_request carry it.
 void to_message(const GraspStopParams& stop, hx::CableGraspStop& out);
 
-/// What hx/cable/command carries of an answer: tensions, reference lengths,
+/// What hx/cable/{platform}/command carries of an answer: tensions, reference lengths,
 /// the grasp stop and its terms, feasibility, mode hybrid. The fields that
 /// say which state and wrench it answers are the node's to set.
 void to_message(const TensionAnswer& answer, hx::CableCommand& out);

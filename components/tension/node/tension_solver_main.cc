@@ -2,11 +2,11 @@
 // by the cable states (it owns no clock).
 //
 // Reads                                        Writes
-//   hx/cable/state           control_fast 1 kHz  hx/cable/effector  per state (echoes cable_state_seq)
-//   hx/cable/wrench_request  control_fast 1 kHz  hx/cable/command   per state (echoes cable_state_seq)
+//   hx/cable/{platform}/state           control_fast 1 kHz  hx/cable/{platform}/effector  per state (echoes cable_state_seq)
+//   hx/cable/{platform}/wrench_request  control_fast 1 kHz  hx/cable/{platform}/command   per state (echoes cable_state_seq)
 //                                                hx/diagnostics/status 1 Hz
 //
-// State k arrives → forward kinematics → hx/cable/effector for k. The
+// State k arrives → forward kinematics → hx/cable/{platform}/effector for k. The
 // environment (the scene service or the demo environment) answers that
 // effector with a wrench request echoing its seq; the command for state k
 // is solved for that wrench as soon as it arrives ("fresh"). If it has not
@@ -56,7 +56,7 @@ class TensionSolver final : public hx::Component {
     int64_t wrench_budget_ns;
   };
   static void add_options(CLI::App& app, Options& o) {
-    app.add_option("--platform", o.platform_file, "Platform geometry and limits (YAML)")->capture_default_str();
+    app.add_option("--platform-config", o.platform_file, "Platform geometry and limits (YAML)")->capture_default_str();
     app.add_option("--wrench-timeout-ms", o.wrench_timeout_ms,
                    "Free space (zero wrench) when no request arrived for this long")
         ->capture_default_str()
@@ -129,7 +129,7 @@ class TensionSolver final : public hx::Component {
     residual_.set(e.rms_residual_m * 1e6);
     if (!e.valid) return;  // no pose yet: nothing to command (the gateway holds Tmin)
     pending_ = Pending{true, state.header().seq(), state.header().stamp_ns(), effector_out_.last_seq() + 1,
-                       received.receive_ns};
+                       received.receive_ns, received.sample};
     // Free space: nothing to wait for, so the command goes first (the
     // gateway is waiting for it), the estimates after.
     const bool wait_for_wrench = environment_live_ && budget_ns_ > 0;
@@ -172,7 +172,7 @@ class TensionSolver final : public hx::Component {
     command_.cable_state_stamp_ns(pending_.state_stamp_ns);
     command_.wrench_seq(environment_live_ ? request_seq_ : 0);
     command_.wrench_fresh(fresh);
-    command_out_.write(command_);
+    command_out_.write_answering(command_, pending_.state_sample);
     work_.record(hx::monotonic_ns() - start);
     infeasible_.set(data_.infeasible);
     remote_stops_.set(data_.remote_grasp_stops);
@@ -185,6 +185,7 @@ class TensionSolver final : public hx::Component {
     int64_t state_stamp_ns = 0;
     uint64_t effector_seq = 0;
     int64_t receive_ns = 0;
+    eprosima::fastrtps::rtps::SampleIdentity state_sample;  // the command names it: one gateway takes it
   };
 
   const ht::PlatformSolverModel model_;
@@ -218,7 +219,7 @@ int main(int argc, char** argv) {
       argc, argv,
       {"tension_solver",
        "hx_tension_solver: forward kinematics and optimal tension distribution of the 8-string platform.\n"
-       "Answers every hx/cable/state with hx/cable/effector and, once the environment's wrench for that\n"
-       "state arrives (or --wrench-budget-us passes), hx/cable/command.",
-       0.0, hx::kControlPriority});
+       "Answers every hx/cable/{platform}/state with hx/cable/{platform}/effector and, once the environment's wrench for that\n"
+       "state arrives (or --wrench-budget-us passes), hx/cable/{platform}/command.",
+       0.0, hx::kControlPriority, "", hx::kServesPlatform});
 }

@@ -6,11 +6,11 @@
 //
 // Reads
 //   hx/frames/static      FrameTransforms latched    world_from_platform, effector_from_palm
-//   hx/cable/effector     EffectorState control_fast (passive) the effector pose and circle
-//   hx/cable/state        CableState   control_fast  (passive) the 8 tensions
-//   hx/lookup/tables      LookupTables latched       the fingers' curves (curve frame)
-//   hx/lookup/frames      CurveFrames  control_slow  (passive) where each curve lies in the world
-//   hx/scene/curve_hits   CurveHits    control_slow  (passive) hit points, god objects
+//   hx/cable/{platform}/effector     EffectorState control_fast (passive) the effector pose and circle
+//   hx/cable/{platform}/state        CableState   control_fast  (passive) the 8 tensions
+//   hx/lookup/{glove}/tables      LookupTables latched       the fingers' curves (curve frame)
+//   hx/lookup/{glove}/frames      CurveFrames  control_slow  (passive) where each curve lies in the world
+//   hx/scene/{glove}/curve_hits   CurveHits    control_slow  (passive) hit points, god objects
 // Writes
 //   hx/view/scene         foxglove::SceneUpdate latched  the scene's meshes, decimated for display
 //                                                    (--max-triangles), once; again when a new
@@ -59,7 +59,7 @@ class ViewNode final : public hx::Component {
                    "service loads)");
     app.add_option("--service-config", o.service_config, "The scene service's configuration, for its scene file")
         ->capture_default_str();
-    app.add_option("--platform", o.platform, "The platform's geometry (frame, tension limits)")->capture_default_str();
+    app.add_option("--platform-config", o.platform, "The platform's geometry (frame, tension limits), YAML")->capture_default_str();
     app.add_option("--max-triangles", o.max_triangles,
                    "Display budget of hx/view/scene: the scene is decimated (vertex clustering) to at most this")
         ->capture_default_str()
@@ -231,5 +231,5 @@ int main(int argc, char** argv) {
        "frames on hx/view/transforms, at --rate (30 Hz). Open them in Foxglove's 3D panel through\n"
        "hx bridge, or on the bridge's page. Example:\n"
        "  hx_view --scene config/scenes/paper_scale.yaml",
-       30.0, 0});
+       30.0, 0, "", hx::kServesGlove | hx::kServesPlatform});
 }

@@ -2,8 +2,8 @@
 // gateway: it owns the platform's clock (cycle_rate_hz, 1 kHz).
 //
 // Reads                                  Writes
-//   hx/cable/command  control_fast, 1 kHz  hx/cable/state      control_fast, every cycle
-//                                          hx/cable/sim_truth  control_fast, every cycle (sim driver only)
+//   hx/cable/{platform}/command  control_fast, 1 kHz  hx/cable/{platform}/state      control_fast, every cycle
+//                                          hx/cable/{platform}/sim_truth  control_fast, every cycle (sim driver only)
 //                                          hx/diagnostics/status 1 Hz
 //
 // Each cycle: take the newest command (through the safety guard: every
@@ -142,7 +142,7 @@ class CableGatewayNode final : public hx::Component {
     core_.begin_cycle(wall_now, previous, core_.commands_seen() && !gateway_.safety_counters().timed_out);
   }
 
-  /// What the units did over the period just read, as hx/cable/state: the
+  /// What the units did over the period just read, as hx/cable/{platform}/state: the
   /// reading, what their loops were set to, and the guard's mode and
   /// counters as of the setpoint they ran (the previous cycle's).
   void publish_state(int64_t now, int64_t stamp_ns) {
@@ -191,7 +191,9 @@ class CableGatewayNode final : public hx::Component {
   void on_command(const hx::CableCommand& command, const hx::Received& received) {
     const uint64_t answered_before = core_.newest_answered();
     int64_t state_device_ns = 0;
-    if (!core_.accept(command.cable_state_seq(), received.receive_ns, command.wrench_fresh(), &state_device_ns)) return;
+    if (!core_.meant_for_this_device(hx::answers_writer(received, state_out_)) ||
+        !core_.accept(command.cable_state_seq(), received.receive_ns, command.wrench_fresh(), &state_device_ns))
+      return;
     gw::from_message(command, pending_);
     pending_.reference_stamp_ns = state_device_ns;  // the age of its position reference
     pending_full_ = true;
@@ -244,6 +246,6 @@ int main(int argc, char** argv) {
       argc, argv,
       {"cable_gateway",
        "hx_cable_gateway: the 8 cable units (driver 'sim': physical simulation with a mocap-driven hand).\n"
-       "Publishes hx/cable/state every cycle and applies hx/cable/command through the safety guard.",
-       1000.0, hx::kDevicePriority});
+       "Publishes hx/cable/{platform}/state every cycle and applies hx/cable/{platform}/command through the safety guard.",
+       1000.0, hx::kDevicePriority, "", hx::kServesPlatform});
 }

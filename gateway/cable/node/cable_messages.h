@@ -1,4 +1,4 @@
-// Conversions between the cable gateway library's types and hx/cable/command
+// Conversions between the cable gateway library's types and hx/cable/{platform}/command
 // (node side only: the library has no DDS). A plain field copy: every field
 // is then checked once, by the command family's validation unit
 // (hx/cable_gateway/command_validation.h), inside CommandGuard::submit.
@@ -9,7 +9,7 @@
 
 namespace hx::cable_gateway {
 
-/// Every field of hx/cable/command the gateway uses, copied as it came
+/// Every field of hx/cable/{platform}/command the gateway uses, copied as it came
 /// (the mode octet is copied raw, so that an unknown value is rejected by
 /// the check rather than mapped to a known one). Never allocates.
 void from_message(const hx::CableCommand& message, CableSetpoint& out);

@@ -1,5 +1,5 @@
 // Property test of the cable command path (issue 11): whatever arrives on
-// hx/cable/command, what the actuating units receive is finite and within
+// hx/cable/a/command, what the actuating units receive is finite and within
 // its limits, and a good command always clears what bad ones left.
 //
 // 1.2 million random commands (fixed seed) go through the gateway's path

@@ -1,4 +1,4 @@
-// Conversions between the glove gateway library's types and hx/glove/command
+// Conversions between the glove gateway library's types and hx/glove/{glove}/command
 // (node side only: the library has no DDS). A plain field copy: every field
 // is then checked once, by check_glove_command
 // (hx/dexmo_gateway/command_validation.h), inside CommandSafety::submit.
@@ -9,7 +9,7 @@
 
 namespace hx::dexmo_gateway {
 
-/// Every field of hx/glove/command, copied as it came (the direction octet
+/// Every field of hx/glove/{glove}/command, copied as it came (the direction octet
 /// raw, so that an unknown value is rejected by the check rather than mapped
 /// to a known one).
 void from_message(const hx::GloveCommand& message, GloveCommand& out);

@@ -4,16 +4,16 @@
 // it owns the glove's clock (loop_rate_hz).
 //
 // Reads
-//   hx/glove/command      GloveCommand control_slow  30 Hz (lookup service); every sample is
+//   hx/glove/{glove}/command      GloveCommand control_slow  30 Hz (lookup service); every sample is
 //                                                    submitted to CommandSafety as it arrives
 //                                                    (every field checked: γ → [0, 1], a → [0, a_max],
 //                                                    non-finite or unknown direction rejected)
-//   hx/cable/sim_truth    CableSimTruth control_fast (--hand-from-platform only, passive, the
+//   hx/cable/{platform}/sim_truth    CableSimTruth control_fast (--hand-from-platform only, passive, the
 //                                                    newest read each cycle): the platform's simulated
 //                                                    hand is the wearer's; the wearer closes the fingers
 //                                                    at the end of its reach (sim_person.h)
 // Writes
-//   hx/glove/state        GloveState   control_slow  loop_rate_hz (sim: 100 Hz): readings, the
+//   hx/glove/{glove}/state        GloveState   control_slow  loop_rate_hz (sim: 100 Hz): readings, the
 //                                                    target/stiffness the device applies now, the
 //                                                    safety counters and safe_state
 //   hx/diagnostics/status ComponentStatus 1 Hz: commands_accepted, commands_rejected,
@@ -68,7 +68,7 @@ class DexmoGatewayNode final : public hx::Component {
         ->check(CLI::Range(1.0, 10000.0));
     app.add_flag("--hand-from-platform", o.hand_from_platform,
                  "The simulated wearer is the platform's simulated person (driver: sim, glove on the platform): "
-                 "the fingers stay open until the hand the cable gateway simulates (hx/cable/sim_truth) has ended "
+                 "the fingers stay open until the hand the cable gateway simulates (hx/cable/{platform}/sim_truth) has ended "
                  "its reach (moved 10 mm, then below 5 mm/s for 0.3 s), then close (docs/frames.md)");
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
@@ -118,7 +118,9 @@ class DexmoGatewayNode final : public hx::Component {
   /// In the middleware's thread: every command the gateway core takes goes
   /// through the safety as it arrives, timed against its glove state.
   void on_command(const hx::GloveCommand& message, const hx::Received& received) {
-    if (!core_.accept(message.glove_state_seq(), received.receive_ns)) return;
+    if (!core_.meant_for_this_device(hx::answers_writer(received, state_out_)) ||
+        !core_.accept(message.glove_state_seq(), received.receive_ns))
+      return;
     gw::from_message(message, command_);
     gateway_.submit_command(received.receive_ns, command_);
   }
@@ -154,11 +156,11 @@ class DexmoGatewayNode final : public hx::Component {
     hx::InputOptions passive;  // 1 kHz, read by the 100 Hz loop
     passive.passive = true;
     truth_in_ = &input(hx::topics::kCableSimTruth, [](const hx::CableSimTruth&, const hx::Received&) {}, passive);
-    spdlog::info("dexmo gateway: the wearer is the platform's simulated person (hx/cable/sim_truth): the fingers "
+    spdlog::info("dexmo gateway: the wearer is the platform's simulated person (hx/cable/{platform}/sim_truth): the fingers "
                  "close at the end of its hand's reach");
   }
 
-  /// The platform's simulated hand (the newest hx/cable/sim_truth): the
+  /// The platform's simulated hand (the newest hx/cable/{platform}/sim_truth): the
   /// wearer closes the fingers at the end of its reach.
   void follow_platform_hand() {
     if (person_.closing() || !truth_in_->take_newest(truth_)) return;
@@ -198,11 +200,11 @@ int main(int argc, char** argv) {
   return hx::run_component<DexmoGatewayNode>(
       argc, argv,
       {"dexmo_gateway",
-       "hx_dexmo_gateway: Dexmo glove gateway. Publishes hx/glove/state at the device rate and applies\n"
-       "hx/glove/command through the command safety (clamping, non-finite rejection, 100 ms timeout).\n"
+       "hx_dexmo_gateway: Dexmo glove gateway. Publishes hx/glove/{glove}/state at the device rate and applies\n"
+       "hx/glove/{glove}/command through the command safety (clamping, non-finite rejection, 100 ms timeout).\n"
        "Example (simulated glove and wearer):\n"
        "  hx_dexmo_gateway --config config/glove/sim.yaml\n"
        "The glove on the platform, one simulated person (config/deploy/glove_on_platform.yaml):\n"
        "  hx_dexmo_gateway --hand-from-platform",
-       0.0, hx::kDevicePriority});
+       0.0, hx::kDevicePriority, "", hx::kServesGlove | hx::kServesPlatform});
 }

@@ -1,5 +1,5 @@
 // Property test of the glove command path (issue 11): whatever arrives on
-// hx/glove/command, what the glove driver receives is finite and within
+// hx/glove/right/command, what the glove driver receives is finite and within
 // its limits (target γ in [0, 1], stiffness a in [0, a_max], a known
 // direction), and a good command always clears what bad ones left.
 // 1.2 million random commands (fixed seed): every field of every finger

@@ -4,7 +4,7 @@
 gateway:
   platform: platform.yaml        # relative to this file
   driver: sim
-  cycle_rate_hz: 1000            # hx/cable/state rate (paper: > 1 kHz)
+  cycle_rate_hz: 1000            # hx/cable/a/state rate (paper: > 1 kHz)
   safety:                        # Tmin / Tmax come from platform.yaml
     slew_rate_n_per_s: 3000      # full range (1 -> 30 N) in < 10 ms
     command_timeout_ms: 5        # then ramp to Tmin (minimum taut tension)

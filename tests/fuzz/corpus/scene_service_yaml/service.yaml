@@ -15,4 +15,4 @@ haptics:                                 # platform: god object + spring-damper
   stiffness_n_per_m_per_a: 1000          # spring = this x the material's stiffness a
   damping_n_s_per_m: 5
   force_limit_n: 30                      # the hand's maximum continuous force (seed 001)
-effector_contact_rate_hz: 100            # hx/scene/effector_contact (a report): at most this often
+effector_contact_rate_hz: 100            # hx/scene/a/effector_contact (a report): at most this often

@@ -85,9 +85,27 @@
 namespace hx {
 
 /// When a sample reached the component (CLOCK_MONOTONIC, taken first thing
-/// in on_data_available).
+/// in on_data_available), and which sample of another writer it answers
+/// (set by Writer::write_answering; unknown for a writer that names none).
 struct Received {
   int64_t receive_ns = 0;
+  eprosima::fastrtps::rtps::SampleIdentity sample = eprosima::fastrtps::rtps::SampleIdentity::unknown();  // its own
+  eprosima::fastrtps::rtps::SampleIdentity answers = eprosima::fastrtps::rtps::SampleIdentity::unknown();
+};
+
+/// Whether a sample answers one of `writer`'s (or names none: a replay, a
+/// third-party client).
+template <class PubSubType>
+bool answers_writer(const Received& received, const Writer<PubSubType>& writer) {
+  return received.answers == eprosima::fastrtps::rtps::SampleIdentity::unknown() ||
+         received.answers.writer_guid() == writer.guid();
+}
+
+/// What a one-writer input does about a second writer (InputOptions::one_writer).
+struct WriterPolicy {
+  /// The writer an input follows may hand over to another after this long
+  /// without a sample (a component restarted by its supervisor).
+  static constexpr int64_t kTakeoverNs = 250'000'000;
 };
 
 /// Serialises the handlers, timers and cycle that share a component's state.
@@ -158,6 +176,21 @@ struct InputOptions {
   /// at all); the component reads the newest sample when it needs it
   /// (Input::take_newest), e.g. a 1 kHz pose read by a 30 Hz loop.
   bool passive = false;
+  /// A device topic of other devices than the component's own (the scene
+  /// service serves every glove): default, NodeOptions::devices.
+  const DeviceNames* devices = nullptr;
+  /// Only one writer's samples are taken (default: for a device's topics,
+  /// which have one writer each). A second writer sending while the first
+  /// does is an error: named in the log and hx status (last_error), its
+  /// samples dropped and counted (second_writer_samples). The first may hand
+  /// over after WriterPolicy::kTakeoverNs of silence (a restarted writer).
+  std::optional<bool> one_writer;
+};
+
+/// What an input tells its component of a second writer (one_writer inputs).
+struct WriterWatch {
+  std::function<void(const std::string&)> report;  // NodeRuntime::report_error
+  Counter* dropped = nullptr;                       // second_writer_samples
 };
 
 class InputBase {
@@ -174,10 +207,12 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   using Data = typename PubSubType::type;
   using Handler = std::function<void(const Data&, const Received&)>;
 
-  Input(Participant& participant, const TopicSpec<PubSubType>& topic, Handler handler, const InputOptions& options,
-        Strand& strand, const std::atomic<bool>& open, LoopStatistics& statistics, std::atomic<uint64_t>* deadline_sink)
+  Input(Participant& participant, const std::string& topic, std::string_view qos_profile, Handler handler,
+        const InputOptions& options, Strand& strand, const std::atomic<bool>& open, LoopStatistics& statistics,
+        std::atomic<uint64_t>* deadline_sink, WriterWatch watch = {})
       : participant_(participant),
-        topic_(topic.name),
+        topic_(topic),
+        watch_(std::move(watch)),
         handler_(std::move(handler)),
         strand_(strand),
         open_(open),
@@ -186,9 +221,9 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
         cycles_(options.counts_as_cycle ? &statistics.cycles : nullptr),
         deadline_sink_(deadline_sink) {
     namespace dds = eprosima::fastdds::dds;
-    const std::string name(topic.name);
+    const std::string& name = topic_;
     dds::Topic& t = participant.topic(name, dds::TypeSupport(new SafeType<PubSubType>()));  // a bad sample is dropped
-    const dds::DataReaderQos qos = options.qos ? *options.qos : participant.reader_qos(std::string(topic.qos_profile));
+    const dds::DataReaderQos qos = options.qos ? *options.qos : participant.reader_qos(std::string(qos_profile));
     // A passive port listens for matches and deadlines only: data never wakes it.
     dds::StatusMask mask = dds::StatusMask::all();
     if (passive_) mask >> dds::StatusMask::data_available() >> dds::StatusMask::data_on_readers();
@@ -214,8 +249,9 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   bool take_newest(Data& out) {
     bool any = false;
     eprosima::fastdds::dds::SampleInfo info;
+    const int64_t now_ns = monotonic_ns();
     while (reader_ && reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+      if (!info.valid_data || !from_followed_writer(info, now_ns)) continue;
       received_.fetch_add(1, std::memory_order_relaxed);
       out = scratch_;
       any = true;
@@ -227,15 +263,17 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   uint64_t deadline_missed() const { return deadline_missed_.load(std::memory_order_relaxed); }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-    const Received received{monotonic_ns()};
+    Received received{monotonic_ns()};
     note_sample(received.receive_ns);
     std::lock_guard<std::mutex> lock(strand_.mutex());
     if (!open_.load(std::memory_order_acquire)) return;
     eprosima::fastdds::dds::SampleInfo info;
     bool have = false;
     while (reader->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+      if (!info.valid_data || !from_followed_writer(info, received.receive_ns)) continue;
       received_.fetch_add(1, std::memory_order_relaxed);
+      received.sample = info.sample_identity;
+      received.answers = info.related_sample_identity;
       if (newest_only_) {
         have = true;
         continue;
@@ -269,6 +307,36 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
     if (silent_.exchange(false))
       spdlog::info("{}: samples again after {:.0f} ms of silence", topic_, 1e-6 * static_cast<double>(now_ns - last));
   }
+  /// One-writer inputs: whether `info`'s writer is the one followed (the
+  /// first to send, or one taking over after its silence). Under the strand.
+  bool from_followed_writer(const eprosima::fastdds::dds::SampleInfo& info, int64_t now_ns) {
+    if (!one_writer_) return true;
+    if (!following_ || info.publication_handle == followed_ ||
+        now_ns - followed_last_ns_ > WriterPolicy::kTakeoverNs) {
+      if (following_ && info.publication_handle != followed_)
+        spdlog::info("{}: now taking the samples of {} (the writer followed was silent for {:.0f} ms)", topic_,
+                     source_of(scratch_), 1e-6 * static_cast<double>(now_ns - followed_last_ns_));
+      following_ = true;
+      followed_ = info.publication_handle;
+      followed_last_ns_ = now_ns;
+      followed_source_ = source_of(scratch_);
+      return true;
+    }
+    if (watch_.dropped) watch_.dropped->increment();
+    if (!second_writer_reported_) {
+      second_writer_reported_ = true;
+      if (watch_.report)
+        watch_.report(topic_ + " has a second writer, " + source_of(scratch_) + ", beside " + followed_source_ +
+                      ": its samples are dropped (counted in second_writer_samples). Two devices or components "
+                      "with one instance name? Give each its own --glove / --platform");
+    }
+    return false;
+  }
+  static std::string source_of(const Data& sample) {
+    if constexpr (detail::has_header<Data>::value) return "'" + sample.header().source().to_string() + "'";
+    return "another writer";
+  }
+
   void call(const Received& received) {
     if (cycles_) cycles_->fetch_add(1, std::memory_order_relaxed);
     handler_(scratch_, received);
@@ -276,6 +344,13 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
 
   Participant& participant_;
   const std::string topic_;
+  const WriterWatch watch_;
+  const bool one_writer_ = static_cast<bool>(watch_.report);
+  bool following_ = false;  // the fields below: under the strand
+  eprosima::fastdds::dds::InstanceHandle_t followed_;
+  int64_t followed_last_ns_ = 0;
+  std::string followed_source_;
+  bool second_writer_reported_ = false;
   Handler handler_;
   Strand& strand_;
   const std::atomic<bool>& open_;
@@ -328,24 +403,36 @@ class Component {
   const std::vector<DeclaredPort>& ports() const { return ports_; }
 
  protected:
+  /// A reader of `topic`: a device topic is that of the component's devices
+  /// (NodeOptions::devices), or of options.devices.
   template <class PubSubType>
   Input<PubSubType>& input(const TopicSpec<PubSubType>& topic, typename Input<PubSubType>::Handler handler,
                            const InputOptions& options = {}) {
-    auto port = std::make_unique<Input<PubSubType>>(node_.participant(), topic, std::move(handler), options,
-                                                    options.strand ? *options.strand : strand_, open_,
-                                                    node_.loop_statistics(), node_.input_deadline_sink());
+    const std::string name = topic.of(options.devices ? *options.devices : devices());
+    WriterWatch watch;
+    if (options.one_writer.value_or(topic.per_device())) watch = writer_watch();
+    auto port = std::make_unique<Input<PubSubType>>(node_.participant(), name, topic.qos_profile, std::move(handler),
+                                                    options, options.strand ? *options.strand : strand_, open_,
+                                                    node_.loop_statistics(), node_.input_deadline_sink(), watch);
     Input<PubSubType>& ref = *port;
     inputs_.push_back(std::move(port));
-    ports_.push_back({std::string(topic.name), false});
+    ports_.push_back({name, false});
     return ref;
   }
+  /// A writer of `topic`: a device topic is that of the component's devices,
+  /// or of `devices`.
   template <class PubSubType>
-  Output<PubSubType>& output(const TopicSpec<PubSubType>& topic) {
-    outputs_.push_back(std::make_shared<Output<PubSubType>>(node_.participant(), std::string(topic.name),
-                                                            std::string(topic.qos_profile), node_.name()));
-    ports_.push_back({std::string(topic.name), true});
+  Output<PubSubType>& output(const TopicSpec<PubSubType>& topic, const DeviceNames* devices = nullptr) {
+    const std::string name = topic.of(devices ? *devices : this->devices());
+    outputs_.push_back(std::make_shared<Output<PubSubType>>(node_.participant(), name, std::string(topic.qos_profile),
+                                                            node_.name()));
+    ports_.push_back({name, true});
     return *std::static_pointer_cast<Output<PubSubType>>(outputs_.back());
   }
+  /// The devices the component serves (--glove, --platform).
+  const DeviceNames& devices() const { return node_.options().devices; }
+  /// What a one-writer input reports a second writer to.
+  WriterWatch writer_watch();
   /// A timer whose expiry runs `on_expiry(now_ns)` under `strand` (default: the component's).
   Timer& timer(std::function<void(int64_t)> on_expiry, Strand* strand = nullptr);
   /// A watchdog published as <name>_timeouts; `on_timeout(now_ns)` runs under `strand`.
@@ -373,17 +460,19 @@ class Component {
   std::vector<std::shared_ptr<void>> outputs_;
   std::vector<DeclaredPort> ports_;
   std::unique_ptr<ComponentTimers> timers_;
+  Counter* second_writer_samples_ = nullptr;  // created with the first one-writer input
 };
 
 /// What run_component needs to know of a component's program.
 struct ComponentProgram {
   ComponentProgram(std::string name_, std::string description_, double rate_hz_ = 0.0, int priority_ = 0,
-                   std::string role_ = "")
+                   std::string role_ = "", unsigned serves_ = kServesNoDevice)
       : name(std::move(name_)),
         description(std::move(description_)),
         rate_hz(rate_hz_),
         priority(priority_),
-        role(std::move(role_)) {}
+        role(std::move(role_)),
+        serves(serves_) {}
   std::string name;          // default instance name, e.g. "tension_solver"
   std::string description;   // the --help text
   double rate_hz = 0.0;      // periodic components: the default cycle rate
@@ -393,6 +482,9 @@ struct ComponentProgram {
   /// The security role whose grants its ports must be (hx::security::roles());
   /// empty: the role named as the program (a stand-in names the role it stands in for).
   std::string role;
+  /// The devices it serves (ServesDevice flags): --glove / --platform name
+  /// them, and its device topics are theirs.
+  unsigned serves = kServesNoDevice;
 };
 
 /// The declared ports that `role` does not grant, one line each ("writes
@@ -425,6 +517,7 @@ int run_component(int argc, char** argv, const ComponentProgram& program) {
   node_options.name = program.name;
   node_options.rate_hz = program.rate_hz;
   node_options.priority = program.priority;
+  node_options.serves = program.serves;
   add_node_options(app, node_options);
   typename C::Options options;
   C::add_options(app, options);
@@ -432,6 +525,7 @@ int run_component(int argc, char** argv, const ComponentProgram& program) {
   app.add_flag("--list-ports", list_ports,
                "Print the topics this component writes and reads (after reading its configuration), then exit");
   CLI11_PARSE(app, argc, argv);
+  name_after_device(app, node_options);
   const std::string role = program.role.empty() ? program.name : program.role;
   const std::string program_name = "hx_" + program.name;
   run_node_main(program_name.c_str(), [&]() -> int {

@@ -58,7 +58,7 @@ class DeviceDriver {
   virtual DriverStatus read(std::int64_t now_ns, Reading& reading) = 0;
   virtual DriverStatus write(std::int64_t now_ns, const Command& command) = 0;
   virtual DriverStatus deactivate(std::int64_t now_ns) = 0;
-  /// What only a simulation knows (tests, hx/cable/sim_truth); nullptr for hardware.
+  /// What only a simulation knows (tests, hx/cable/{platform}/sim_truth); nullptr for hardware.
   virtual const Truth* ground_truth() const { return nullptr; }
   /// What a simulation takes from the simulated world, read by its next
   /// cycle (set from the gateway's loop thread); nullptr for hardware.

@@ -83,6 +83,8 @@ struct GatewayFigures {
   Counter& commands_clamped;
   Counter& command_timeouts;
   Gauge& safe_state;
+  /// Commands answering another device's state (two gateways of one name).
+  Counter& commands_for_another_device;
 
   /// The figures on a node's status, created once at start-up.
   static GatewayFigures on(NodeRuntime& node, bool haptic_latency, bool stale_cycles);
@@ -101,6 +103,13 @@ class GatewayCore {
   /// names none).
   bool accept(std::uint64_t state_seq, std::int64_t receive_ns, bool carries_haptic = false,
               std::int64_t* state_device_ns = nullptr);
+  /// Before accept(): false, counted, for a command that says it answers a
+  /// state of another writer than this gateway's (hx::answers_writer): a
+  /// second device of the same name, whose states number alike.
+  bool meant_for_this_device(bool answers_this_device) {
+    if (!answers_this_device) figures_.commands_for_another_device.increment();
+    return answers_this_device;
+  }
   /// A command has been taken since the start (the loop is closed by someone).
   bool commands_seen() const { return commands_seen_; }
   std::uint64_t newest_answered() const { return states_.newest_answered(); }

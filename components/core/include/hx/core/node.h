@@ -25,11 +25,18 @@
 #include "hx/core/loop.h"
 #include "hx/core/metrics.h"
 #include "hx/core/participant.h"
+#include "hx/core/topic_registry.h"
 
 namespace hx {
 
+/// Which devices a component serves (NodeOptions::serves): it takes --glove
+/// and/or --platform, the instance names its topics are named from.
+enum ServesDevice : unsigned { kServesNoDevice = 0, kServesGlove = 1, kServesPlatform = 2 };
+
 struct NodeOptions {
   std::string name;             // component instance, e.g. "tension_solver"
+  unsigned serves = kServesNoDevice;  // ServesDevice flags: adds --glove / --platform
+  DeviceNames devices;          // the glove and platform it serves (hx/core/topic_registry.h)
   double rate_hz = 0.0;         // target loop rate; 0 for event-driven nodes
   DomainOptions domain;         // where it joins (hx/core/domain.h)
   std::string log_level = "info";
@@ -40,8 +47,13 @@ struct NodeOptions {
 };
 
 /// --name, the domain options (add_domain_options), --log-level, --duration,
-/// --priority (and --rate when the node has a fixed rate).
+/// --priority (and --rate when the node has a fixed rate, --glove /
+/// --platform when it serves a device).
 void add_node_options(CLI::App& app, NodeOptions& options);
+/// After parsing: a component of a device that is not the default one, not
+/// given a --name, is named after it ("dexmo_gateway" serving the glove
+/// "left": "dexmo_gateway_left"), so that two instances never share a name.
+void name_after_device(const CLI::App& app, NodeOptions& options);
 
 /// Runs a node's body and ends the process (hx::exit_process) with its exit
 /// code: a configuration error prints "program: file:line: ..." and exits 2,

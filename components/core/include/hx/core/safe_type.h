@@ -8,7 +8,7 @@
 // on the topic) makes Cdr::read_encapsulation throw BadParamException, which
 // Fast DDS 2.9 does not catch either (eProsima/Fast-DDS-Gen#168): it left
 // DataReader::take_next_sample and stopped the node that took it (found by
-// tests/fuzz/fuzz_cable_command; one such sample on hx/cable/command stopped
+// tests/fuzz/fuzz_cable_command; one such sample on hx/cable/{platform}/command stopped
 // hx_cable_gateway). Returning false instead is what Fast DDS expects of a
 // sample that does not deserialize: it drops the sample and goes on with
 // the next one.

@@ -1,10 +1,10 @@
 // Typed DDS writer and reader wrappers (RAII).
 //
-//   hx::Writer<hx::CableStatePubSubType> out(participant, "hx/cable/state", "control_fast", "cable_gw");
+//   hx::Writer<hx::CableStatePubSubType> out(participant, "hx/cable/{platform}/state", "control_fast", "cable_gw");
 //   out.write(sample);            // fills header.seq, header.stamp_ns, header.source
 //
 //   hx::Wakeup wakeup;            // optional: lets the node thread sleep until data
-//   hx::Reader<hx::CableCommandPubSubType> in(participant, "hx/cable/command", "control_fast", &wakeup);
+//   hx::Reader<hx::CableCommandPubSubType> in(participant, "hx/cable/{platform}/command", "control_fast", &wakeup);
 //   if (in.take_latest(command)) { ... }
 //
 // Middleware threads do no work: the reader's listener only counts events and
@@ -145,6 +145,23 @@ class Writer {
     }
     return writer_->write(&sample);
   }
+  /// As write(), naming the sample it answers (`answered`, the input's
+  /// Received::sample): the reader of the answer sees it as
+  /// Received::answers, and a gateway refuses a command answering another
+  /// writer's state (GatewayCore::meant_for_this_device).
+  bool write_answering(Data& sample, const eprosima::fastrtps::rtps::SampleIdentity& answered, int64_t stamp_ns = 0) {
+    ++seq_;
+    if constexpr (detail::has_header<Data>::value) {
+      sample.header().seq(seq_);
+      sample.header().stamp_ns(stamp_ns != 0 ? stamp_ns : realtime_ns());
+      sample.header().source(source_);
+    }
+    eprosima::fastrtps::rtps::WriteParams params;
+    params.related_sample_identity(answered);
+    return writer_->write(&sample, params);
+  }
+  /// Its DDS identity (what an answer's Received::answers names).
+  eprosima::fastrtps::rtps::GUID_t guid() const { return writer_->guid(); }
   /// For a latched topic: writes `sample` again when more readers matched
   /// than at the last call (a late joiner's transient-local delivery was
   /// seen to go missing once in ~10 launches). Returns the readers matched.

@@ -4,16 +4,46 @@
 // recorder's comparison) read it too. The typed TopicSpecs are in
 // hx/core/topics.h.
 //
-//   const TopicInfo* t = find_topic("hx/cable/command");
-//   t->answers.input_topic  // "hx/cable/state": a command answers a cable state,
+//
+// Devices are instances (docs/architecture.md, "Devices are instances"). A
+// topic that serves one device is a pattern with the device's name as its
+// third path segment: hx/glove/{glove}/state is hx/glove/left/state for the
+// glove named "left". The world-wide topics (the scene's info, the frames,
+// diagnostics, the view, replay) have no placeholder.
+//
+//   const TopicInfo* t = find_topic("hx/cable/a/command");  // the pattern hx/cable/{platform}/command
+//   t->answers.input_topic  // "hx/cable/{platform}/state": a command answers a cable state,
 //   t->answers.field        // by its cable_state_seq
+//   answered_topic(*t, "hx/cable/a/command")  // "hx/cable/a/state"
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <string_view>
 #include <vector>
 
 namespace hx {
+
+/// The instance names of the devices a component serves: its glove and its
+/// platform. Unset names take the defaults, so a lab of one glove and one
+/// platform names neither.
+struct DeviceNames {
+  static constexpr std::string_view kDefaultGlove = "right";
+  static constexpr std::string_view kDefaultPlatform = "a";
+  std::string glove{kDefaultGlove};
+  std::string platform{kDefaultPlatform};
+};
+
+/// Empty when `name` may name a device (1 to 32 of a-z, 0-9 and _, starting
+/// with a letter), else why not.
+std::string device_name_error(std::string_view name);
+/// Whether `name` is a pattern (has a {glove} or {platform} placeholder).
+bool is_topic_pattern(std::string_view name);
+/// `pattern` with {glove} and {platform} replaced by the devices' names.
+std::string topic_for(std::string_view pattern, const DeviceNames& devices);
+/// Whether `name` is an instance of `pattern` (each placeholder one path
+/// segment that is a valid device name); fills `devices` with what it names.
+bool topic_matches(std::string_view pattern, std::string_view name, DeviceNames* devices = nullptr);
 
 /// Which input a topic's samples answer, and by which field: the answer
 /// carries the input sample's header.seq (docs/architecture.md, "Answers
@@ -36,13 +66,18 @@ struct TopicInfo {
   std::string_view qos_profile;
   std::string_view writers;      // which component writes it
   std::string_view summary;      // one line
-  SeqEcho answers = {};          // the input it answers (CableCommand: hx/cable/state by cable_state_seq)
+  SeqEcho answers = {};          // the input it answers (CableCommand: hx/cable/{platform}/state by cable_state_seq)
 };
 
 /// Every topic of the contract, in the order of README.md's table.
 const std::vector<TopicInfo>& topic_registry();
-/// The entry of `name`, or nullptr for a topic outside the contract.
+/// The entry of `name` (a topic, or a pattern of the registry), or nullptr
+/// for a topic outside the contract.
 const TopicInfo* find_topic(std::string_view name);
+/// The topic that `name`'s samples answer: `info.answers.input_topic` for
+/// the devices `name` names ("hx/cable/a/command" -> "hx/cable/a/state");
+/// empty when it answers none.
+std::string answered_topic(const TopicInfo& info, std::string_view name);
 /// The entry of the first topic of type `type_name` ("hx::CableCommand", a
 /// leading "::" ignored) that answers an input, or nullptr when no topic of
 /// that type answers one.

@@ -22,30 +22,35 @@
 
 namespace hx {
 
-/// A topic of the contract: its name and QoS profile, typed by its PubSubType.
+/// A topic of the contract: its name (a pattern for a device's topic:
+/// hx/core/topic_registry.h) and QoS profile, typed by its PubSubType.
 template <class PubSubTypeT>
 struct TopicSpec {
   using PubSubType = PubSubTypeT;
   using Data = typename PubSubTypeT::type;
   std::string_view name;
   std::string_view qos_profile;  // config/dds/hx_profiles.xml
+  /// The topic of these devices ("hx/glove/left/state"); a world-wide topic's own name.
+  std::string of(const DeviceNames& devices) const { return topic_for(name, devices); }
+  /// Whether it serves one device (its name is a pattern).
+  bool per_device() const { return is_topic_pattern(name); }
 };
 
 namespace topics {
 // Glove loop (seed 000).
-inline constexpr TopicSpec<GloveStatePubSubType> kGloveState{"hx/glove/state", "control_slow"};
-inline constexpr TopicSpec<GloveCommandPubSubType> kGloveCommand{"hx/glove/command", "control_slow"};
-inline constexpr TopicSpec<LookupTablesPubSubType> kLookupTables{"hx/lookup/tables", "latched"};
-inline constexpr TopicSpec<CurveFramesPubSubType> kCurveFrames{"hx/lookup/frames", "control_slow"};
-inline constexpr TopicSpec<CurveHitsPubSubType> kCurveHits{"hx/scene/curve_hits", "control_slow"};
+inline constexpr TopicSpec<GloveStatePubSubType> kGloveState{"hx/glove/{glove}/state", "control_slow"};
+inline constexpr TopicSpec<GloveCommandPubSubType> kGloveCommand{"hx/glove/{glove}/command", "control_slow"};
+inline constexpr TopicSpec<LookupTablesPubSubType> kLookupTables{"hx/lookup/{glove}/tables", "latched"};
+inline constexpr TopicSpec<CurveFramesPubSubType> kCurveFrames{"hx/lookup/{glove}/frames", "control_slow"};
+inline constexpr TopicSpec<CurveHitsPubSubType> kCurveHits{"hx/scene/{glove}/curve_hits", "control_slow"};
 inline constexpr TopicSpec<SceneInfoPubSubType> kSceneInfo{"hx/scene/info", "latched"};
 // Platform loop (seed 001).
-inline constexpr TopicSpec<CableStatePubSubType> kCableState{"hx/cable/state", "control_fast"};
-inline constexpr TopicSpec<EffectorStatePubSubType> kCableEffector{"hx/cable/effector", "control_fast"};
-inline constexpr TopicSpec<WrenchRequestPubSubType> kWrenchRequest{"hx/cable/wrench_request", "control_fast"};
-inline constexpr TopicSpec<CableCommandPubSubType> kCableCommand{"hx/cable/command", "control_fast"};
-inline constexpr TopicSpec<EffectorContactPubSubType> kEffectorContact{"hx/scene/effector_contact", "control_fast"};
-inline constexpr TopicSpec<CableSimTruthPubSubType> kCableSimTruth{"hx/cable/sim_truth", "control_fast"};
+inline constexpr TopicSpec<CableStatePubSubType> kCableState{"hx/cable/{platform}/state", "control_fast"};
+inline constexpr TopicSpec<EffectorStatePubSubType> kCableEffector{"hx/cable/{platform}/effector", "control_fast"};
+inline constexpr TopicSpec<WrenchRequestPubSubType> kWrenchRequest{"hx/cable/{platform}/wrench_request", "control_fast"};
+inline constexpr TopicSpec<CableCommandPubSubType> kCableCommand{"hx/cable/{platform}/command", "control_fast"};
+inline constexpr TopicSpec<EffectorContactPubSubType> kEffectorContact{"hx/scene/{platform}/effector_contact", "control_fast"};
+inline constexpr TopicSpec<CableSimTruthPubSubType> kCableSimTruth{"hx/cable/{platform}/sim_truth", "control_fast"};
 // The lab's static frame tree (docs/frames.md), from hx_frames.
 inline constexpr TopicSpec<FrameTransformsPubSubType> kFramesStatic{"hx/frames/static", "latched"};
 // The live view (hx_view, docs/live_view.md): Foxglove's own schemas.

@@ -2,7 +2,7 @@
 // Fig. 11): the hand is a sphere whose radius is the effector's grasp
 // radius, inside a cubic frame it cannot leave, with a graspable cylinder.
 // Pure: given the effector state, computes the requested wrench (force,
-// moment, grasp force: the 7 values of hx/cable/wrench_request).
+// moment, grasp force: the 7 values of hx/cable/{platform}/wrench_request).
 //
 // Walls. The frame is the box |x - c_x| <= h_x (and y, z), walls 300 mm
 // apart (paper: "the distance between these sides is 300 mm"; the frame is
@@ -86,7 +86,7 @@ struct DemoEnvironmentData {
 /// The scene at rest: cylinder at its initial place, no proxy yet.
 DemoEnvironmentData make_demo_environment_data(const DemoEnvironmentModel& model);
 
-/// hx/cable/effector: world_from_effector, grasp radius and their rates.
+/// hx/cable/{platform}/effector: world_from_effector, grasp radius and their rates.
 struct EffectorState {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
@@ -96,7 +96,7 @@ struct EffectorState {
   int64_t stamp_ns = 0;  // acquisition time of the state it was estimated from
 };
 
-/// hx/cable/wrench_request: what the platform should apply to the hand.
+/// hx/cable/{platform}/wrench_request: what the platform should apply to the hand.
 struct WrenchRequest {
   Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
   Eigen::Vector3d moment_nm = Eigen::Vector3d::Zero();

@@ -6,7 +6,7 @@
 // numeric field within a tolerance (docs/recording.md, "Replay into a
 // component").
 //
-//   OutputComparison c(types, "hx/cable/command", "hx::CableCommand", {});
+//   OutputComparison c(types, "hx/cable/{platform}/command", "hx::CableCommand", {});
 //   c.add_recorded(bytes);   // every recorded output, first
 //   c.add_replayed(bytes);   // every output of the component under test
 //   c.matched(), c.worst(), c.first_mismatch()

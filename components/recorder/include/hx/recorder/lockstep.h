@@ -43,8 +43,8 @@ namespace hx::recorder {
 /// component's outputs.
 struct GuidedInput {
   std::string node;         ///< the component: tension_solver
-  std::string topic;        ///< the input held back: hx/cable/wrench_request
-  std::string guide_topic;  ///< the compared output that names it: hx/cable/command
+  std::string topic;        ///< the input held back: hx/cable/{platform}/wrench_request
+  std::string guide_topic;  ///< the compared output that names it: hx/cable/{platform}/command
   std::string guide_field;  ///< by: wrench_seq
   std::string fresh_field;  ///< whether it answered the trigger's own ack: wrench_fresh (empty: always)
   /// What guide_field names in a held sample: its header.seq (false), or the
@@ -53,8 +53,10 @@ struct GuidedInput {
 
   /// What `topic` answers and by which field (the topic registry's).
   const SeqEcho& echo() const;
-  /// The output it answers: hx/cable/effector.
-  std::string ack_topic() const { return std::string(echo().input_topic); }
+  /// The output it answers: hx/cable/a/effector for hx/cable/a/wrench_request.
+  std::string ack_topic() const;
+  /// This input of the instance whose output `guide` is (hx/cable/a/command).
+  GuidedInput for_guide(const std::string& guide) const;
 };
 /// The solver's wrench requests and the lookup's curve hits.
 const std::vector<GuidedInput>& guided_inputs();

@@ -13,6 +13,7 @@
 // throws ReplaySetupError with the message and exit code hx replay gives.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -82,7 +83,9 @@ struct ComparisonSetup {
   std::vector<std::unique_ptr<OutputComparison>> comparisons;  ///< by --compare topic
   std::vector<std::string> types_by_comparison;                ///< their DDS types (for the readers)
   std::string trigger;                 ///< the input the outputs answer (header.seq they echo)
-  const GuidedInput* guided = nullptr;  ///< --lockstep: the input held back, if the component has one
+  /// --lockstep: the input held back, if the component has one, named for
+  /// the instance compared (hx/cable/a/wrench_request).
+  std::shared_ptr<const GuidedInput> guided;
   OutputComparison* guide = nullptr;   ///< the compared output that names it
   OutputComparison* ack = nullptr;     ///< the compared output it answers
 };

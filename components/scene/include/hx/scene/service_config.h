@@ -21,7 +21,7 @@ struct ServiceConfig {
   GodObjectOptions fingertip_proxy;
   HapticParameters haptics;
   EffectorShape effector_shape;
-  int64_t effector_contact_period_ns = 10'000'000;  // hx/scene/effector_contact: a report, not a loop
+  int64_t effector_contact_period_ns = 10'000'000;  // hx/scene/{platform}/effector_contact: a report, not a loop
 };
 
 /// Reads a scene service file; `scene_override` (the node's --scene), when

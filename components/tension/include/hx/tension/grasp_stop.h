@@ -30,8 +30,8 @@
 namespace hx::tension {
 
 /// Where a held object stops the fingers, and how hard: what the
-/// environment asks for (hx/cable/wrench_request) and the solver passes on
-/// to the gateway (hx/cable/command). One type for every layer.
+/// environment asks for (hx/cable/{platform}/wrench_request) and the solver passes on
+/// to the gateway (hx/cable/{platform}/command). One type for every layer.
 struct GraspStopParams {
   bool active = false;
   double radius_m = 0.0;                 // R: the object's surface

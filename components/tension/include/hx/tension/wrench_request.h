@@ -1,4 +1,4 @@
-// What the environment asks the platform to render (hx/cable/wrench_request)
+// What the environment asks the platform to render (hx/cable/{platform}/wrench_request)
 // as the tension solver uses it, and its validation unit.
 //
 // Every field is checked before the solver uses it (check_wrench_request):

@@ -66,9 +66,9 @@ foxglove::base::Color tension_color(double tension_n, double tension_min_n, doub
 /// What hx/view/live shows; absent parts are left out.
 struct LiveInputs {
   const tension::Geometry* geometry = nullptr;                 ///< the platform's frame (required)
-  std::optional<tension::EffectorPose> effector;              ///< platform frame (hx/cable/effector)
-  std::optional<std::array<double, tension::kStringCount>> tension_n;  ///< hx/cable/state
-  /// The hand (hx/lookup/tables + hx/lookup/frames + hx/scene/curve_hits), world frame.
+  std::optional<tension::EffectorPose> effector;              ///< platform frame (hx/cable/{platform}/effector)
+  std::optional<std::array<double, tension::kStringCount>> tension_n;  ///< hx/cable/{platform}/state
+  /// The hand (hx/lookup/{glove}/tables + hx/lookup/{glove}/frames + hx/scene/{glove}/curve_hits), world frame.
   struct Finger {
     Eigen::Vector3d base_world = Eigen::Vector3d::Zero();  ///< the curve frame's origin (the finger's root)
     std::vector<Eigen::Vector3d> curve_world;  ///< the lookup curve's samples

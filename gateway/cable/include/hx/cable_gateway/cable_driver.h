@@ -45,7 +45,7 @@ struct CableReading {
   double grasp_stop_force_n = 0.0;
   /// The tension each unit's inner loop was set to in the last period: the
   /// setpoint's tension plus its share of the grasp stop force, as the units
-  /// themselves applied it (hx/cable/state's commanded_n). A driver reports
+  /// themselves applied it (hx/cable/{platform}/state's commanded_n). A driver reports
   /// what its controllers used; the gateway never recomputes it.
   StringArray commanded_tensions_n{};
 };
@@ -88,7 +88,7 @@ struct Platform {
 Platform load_platform(const hx::ConfigNode& node);
 
 /// Everything a simulation knows and a real device would not (the sim
-/// driver's ground_truth(); hx/cable/sim_truth).
+/// driver's ground_truth(); hx/cable/{platform}/sim_truth).
 struct SimDiagnostics {
   double sim_time_s = 0.0;
   tension::EffectorPose hand_pose;

@@ -1,7 +1,7 @@
 // The cable gateway's library core: one driver behind the safety guard.
-// The node (main.cc, DDS) calls submit_command() when an hx/cable/command
+// The node (main.cc, DDS) calls submit_command() when an hx/cable/{platform}/command
 // sample arrives (on its own thread, see conventions.md 9) and cycle() at
-// cycle_rate_hz, publishing the reading as hx/cable/state.
+// cycle_rate_hz, publishing the reading as hx/cable/{platform}/state.
 #pragma once
 
 #include <cstdint>

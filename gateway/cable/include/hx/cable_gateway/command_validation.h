@@ -14,7 +14,7 @@
 //     tension_per_grasp_n[8]     reject       [0, tension_per_grasp_max]
 //   grasp_stop (inactive)        reject       -- (comes out all zero)
 //
-// The fields of hx/cable/command the gateway does not read (wrench_seq,
+// The fields of hx/cable/{platform}/command the gateway does not read (wrench_seq,
 // feasible, wrench_scale: the solver's diagnostics) never reach a device.
 #pragma once
 

@@ -2,8 +2,8 @@
 // one driver behind the command safety, in the device lifecycle
 // (configure → activate → guard → write → read → deactivate; hx/core/device.h).
 // The node (node/main.cc, DDS) calls submit_command() for every
-// hx/glove/command sample as it arrives (on the middleware's thread) and
-// cycle() at the device rate, publishing the reading as hx/glove/state.
+// hx/glove/{glove}/command sample as it arrives (on the middleware's thread) and
+// cycle() at the device rate, publishing the reading as hx/glove/{glove}/state.
 //
 // Each cycle writes the guarded command (the newest accepted one; stiffness
 // 0 everywhere once none was accepted for safety.command_timeout_ms), then

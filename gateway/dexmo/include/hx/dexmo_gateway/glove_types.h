@@ -1,5 +1,5 @@
 // Glove state and command as the gateway library sees them (the node converts
-// them to/from hx/glove/state and hx/glove/command).
+// them to/from hx/glove/{glove}/state and hx/glove/{glove}/command).
 #pragma once
 
 #include <array>

@@ -6,7 +6,7 @@
 // `reach_m` from where it was first seen and then stayed below
 // `rest_speed_mps` for `rest_time_s`. The intent then holds (the fingers
 // stay closed while the hand slides along the object). DDS-free: the node
-// feeds it hx/cable/sim_truth (the sim clock, the hand's pose and velocity).
+// feeds it hx/cable/{platform}/sim_truth (the sim clock, the hand's pose and velocity).
 #pragma once
 
 #include <Eigen/Core>
