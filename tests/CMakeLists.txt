@@ -52,6 +52,11 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
   hx_add_integration_test(bad_command_test SOURCES bad_command_test.cc DEPS hx_core)
   add_dependencies(bad_command_test hx_cable_gateway_node hx_dexmo_gateway_node)
 endif()
+if(TARGET hx_analytic_scene AND TARGET hx_lookup_service AND TARGET hx_dexmo_gateway_node)
+  # Devices are instances: two gloves of two names, and a second of one name, domains 125-126.
+  hx_add_integration_test(instances_test SOURCES instances_test.cc DEPS hx_core)
+  add_dependencies(instances_test hx_analytic_scene hx_lookup_service hx_dexmo_gateway_node)
+endif()
 if(TARGET hx_scene_service AND TARGET hx_lookup_service AND TARGET hx_cable_gateway_node)
   # hx launch's supervisor: restarts, giving up, stop_on_exit, a killed supervisor, domains 110-114.
   hx_add_integration_test(supervisor_test SOURCES supervisor_test.cc DEPS yaml-cpp)

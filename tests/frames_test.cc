@@ -55,8 +55,8 @@ Eigen::Isometry3d pose(double x, double y, double z, double roll_deg, double pit
 
 std::string frames_yaml(const std::string& world_from_platform, const std::string& effector_from_palm) {
   return "transforms:\n"
-         "  - {parent: world, child: platform, " + world_from_platform + "}\n"
-         "  - {parent: effector, child: palm, " + effector_from_palm + "}\n";
+         "  - {parent: world, child: platform_a, " + world_from_platform + "}\n"
+         "  - {parent: effector_a, child: palm_right, " + effector_from_palm + "}\n";
 }
 
 class Lab {
@@ -210,7 +210,7 @@ TEST(Frames, APlatformPointLandsAtTheSameWorldPointInTheSceneAndTheLookup) {
     const Eigen::Vector3d e = platform_from_effector.translation();
     int code = -1;
     const std::string out = run_capture("HX_DOMAIN=" + std::to_string(kDomain) + " " + binary_dir() +
-                                            "/hx frames --json --from platform --to world --point " +
+                                            "/hx frames --json --from platform_a --to world --point " +
                                             std::to_string(e.x()) + " " + std::to_string(e.y()) + " " +
                                             std::to_string(e.z()),
                                         &code);

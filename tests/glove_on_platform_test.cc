@@ -157,8 +157,8 @@ Errors run(const std::string& dir, double prediction_ms, double seconds) {
 
   // The true fingertips: world_from_platform * platform_from_hand * effector_from_palm * tip in the palm.
   const FrameTree tree = load_frame_tree_file(source_dir() + "/config/frames.yaml");
-  const Eigen::Isometry3d world_from_platform = tree.get(frames::kWorld, frames::kPlatform);
-  const Eigen::Isometry3d effector_from_palm = tree.get(frames::kEffector, frames::kPalm);
+  const Eigen::Isometry3d world_from_platform = tree.get(frames::kWorld, frames::platform({}));
+  const Eigen::Isometry3d effector_from_palm = tree.get(frames::effector({}), frames::palm({}));
   const hand::HandModel model = hand::load_hand_model_file(source_dir() + "/config/hand/right.yaml");
   hand::GloveParameters glove;
   for (int k = 0; k < kFingers; ++k) {
@@ -334,8 +334,8 @@ struct GloveOnPlatformLab {
 struct LabFrames {
   LabFrames() {
     const FrameTree tree = load_frame_tree_file(source_dir() + "/config/frames.yaml");
-    world_from_platform = tree.get(frames::kWorld, frames::kPlatform);
-    effector_from_palm = tree.get(frames::kEffector, frames::kPalm);
+    world_from_platform = tree.get(frames::kWorld, frames::platform({}));
+    effector_from_palm = tree.get(frames::effector({}), frames::palm({}));
   }
   Eigen::Isometry3d world_from_palm(const Truth& x) const {
     return world_from_platform * x.platform_from_hand * effector_from_palm;

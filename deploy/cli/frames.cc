@@ -26,7 +26,7 @@ struct FramesOptions {
   double timeout_s = 3.0;
   std::string config;
   std::vector<double> point;
-  std::string from = frames::kPlatform;
+  std::string from = frames::platform({});  // platform_a
   std::string to = frames::kWorld;
   bool json = false;
 };
@@ -113,7 +113,7 @@ int run_frames(const FramesOptions& o) {
   std::printf("frames:");
   for (const std::string& f : tree.frames()) std::printf(" %s", f.c_str());
   std::printf("\n");
-  std::printf("moving: platform_from_effector (hx/cable/{platform}/effector, the platform's forward kinematics)\n");
+  std::printf("moving: platform_<p>_from_effector_<p> (hx/cable/<p>/effector, platform p's forward kinematics)\n");
   return 0;
 }
 

@@ -30,7 +30,11 @@ struct NodeRuntime::StatusPublisher {
   std::deque<DurationHistogram::Snapshot> histogram_before;
   uint64_t cycles_before = 0;
   int64_t window_start_ns = 0;
+  bool overflow_reported = false;
 };
+
+// The bound of ComponentStatus.values (idl/hx/diagnostics.idl).
+constexpr std::size_t kMaxStatusValues = 32;
 
 void add_node_options(CLI::App& app, NodeOptions& options) {
   // A deployment-wide override of the nodes' default priority (0: normal scheduling everywhere).
@@ -241,7 +245,14 @@ void NodeRuntime::publish_status(uint8_t state) {
     out.last_error(last_error_.substr(0, 255));
     out.values().clear();
     auto add = [&](const std::string& name, double value) {
-      if (out.values().size() >= 16) return;
+      if (out.values().size() >= kMaxStatusValues) {
+        if (!s.overflow_reported) {  // said once: a figure never silently goes missing
+          s.overflow_reported = true;
+          spdlog::error("status: more than {} figures; '{}' and those after it are not published", kMaxStatusValues,
+                        name);
+        }
+        return;
+      }
       hx::NamedValue v;
       v.name(name.substr(0, 32));
       v.value(value);

@@ -161,7 +161,8 @@ constexpr std::string_view kPlatformPlaceholder = "{platform}";
 
 std::string device_name_error(std::string_view name) {
   if (name.empty()) return "a device name cannot be empty";
-  if (name.size() > 32) return "a device name has at most 32 characters";
+  // Its frames (platform_<name>, effector_<name>) have at most 31 characters.
+  if (name.size() > 20) return "a device name has at most 20 characters";
   if (name[0] < 'a' || name[0] > 'z') return "a device name starts with a lower-case letter";
   for (const char c : name)
     if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'))

@@ -268,7 +268,7 @@ TEST(Component, ADevicesTopicFollowsOneWriterAndNamesASecondOne) {
   NodeRuntime node(o);
   Follower follower(node);
   Sender first(47);
-  ASSERT_TRUE(wait_until([&] { return follower.state_in->matched_writers() == 1; }));
+  ASSERT_TRUE(wait_until([&] { return follower.state_in->matched_writers() == 1 && first.state_out.matched_readers() == 1; }));
   CableState state;
   for (int k = 0; k < 5; ++k) first.state_out.write(state);
   ASSERT_TRUE(wait_until([&] { return follower.state_in->received() == 5; }));
@@ -312,7 +312,7 @@ TEST(TopicNames, ADevicesTopicIsItsPatternWithTheDevicesName) {
             "hx/lookup/left/frames");
   EXPECT_EQ(answered_topic(*find_topic("hx/scene/info"), "hx/scene/info"), "");
   EXPECT_EQ(device_name_error("left_glove2"), "");
-  for (const char* bad : {"", "Left", "2nd", "a/b", "a*", "a-b", "abcdefghijklmnopqrstuvwxyz0123456"})
+  for (const char* bad : {"", "Left", "2nd", "a/b", "a*", "a-b", "abcdefghijklmnopqrstu"})
     EXPECT_NE(device_name_error(bad), "") << bad;
 }
 
@@ -321,7 +321,7 @@ TEST(TopicNames, EveryInstanceOfEveryPatternIsFoundAsItAndNamesItsDevices) {
   const std::string letters = "abcdefghijklmnopqrstuvwxyz0123456789_";
   const auto random_name = [&] {
     std::string n(1, static_cast<char>('a' + rng() % 26));
-    const std::size_t more = rng() % 20;
+    const std::size_t more = rng() % 20;  // up to 20 characters
     for (std::size_t i = 0; i < more; ++i) n += letters[rng() % letters.size()];
     return n;
   };

@@ -181,8 +181,8 @@ class LookupService final : public hx::Component {
   void on_frame_tree(const hx::FrameTransforms& message) {
     try {
       const hx::FrameTree tree = hx::from_message(message);
-      platform_frames_ = PlatformFrames{tree.get(hx::frames::kWorld, hx::frames::kPlatform),
-                                        tree.get(hx::frames::kEffector, hx::frames::kPalm)};
+      platform_frames_ = PlatformFrames{tree.get(hx::frames::kWorld, hx::frames::platform(devices())),
+                                        tree.get(hx::frames::effector(devices()), hx::frames::palm(devices()))};
       const Eigen::Vector3d p = platform_frames_->world_from_platform.translation();
       const Eigen::Vector3d m = platform_frames_->effector_from_palm.translation();
       spdlog::info("frames from {}: world_from_platform [{:.4f}, {:.4f}, {:.4f}] m, effector_from_palm "

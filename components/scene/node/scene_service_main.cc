@@ -219,7 +219,7 @@ class SceneService final : public hx::Component {
   void on_frame_tree(const hx::FrameTransforms& message) {  // latched, on change: may allocate and log
     try {
       const hx::FrameTree tree = hx::from_message(message);
-      const Eigen::Isometry3d world_from_platform = tree.get(hx::frames::kWorld, hx::frames::kPlatform);
+      const Eigen::Isometry3d world_from_platform = tree.get(hx::frames::kWorld, hx::frames::platform(devices()));
       const Eigen::Vector3d p = world_from_platform.translation();
       spdlog::info("frames from {}: world_from_platform position [{:.4f}, {:.4f}, {:.4f}] m",
                    message.header().source().to_string(), p.x(), p.y(), p.z());

@@ -137,8 +137,8 @@ class ViewNode final : public hx::Component {
     if (tree_in_->take_newest(tree_)) {
       try {
         const hx::FrameTree tree = hx::from_message(tree_);
-        world_from_platform_ = tree.get(hx::frames::kWorld, hx::frames::kPlatform);
-        effector_from_palm_ = tree.get(hx::frames::kEffector, hx::frames::kPalm);
+        world_from_platform_ = tree.get(hx::frames::kWorld, hx::frames::platform(devices()));
+        effector_from_palm_ = tree.get(hx::frames::effector(devices()), hx::frames::palm(devices()));
       } catch (const std::exception& e) {
         node().report_error(std::string("hx/frames/static: ") + e.what());
       }

@@ -2,15 +2,17 @@
 // frames, from one owner (hx_frames, config/frames.yaml) on the latched topic
 // hx/frames/static, applied the same way by every consumer.
 //
-//   world     the scene's frame, z up (meshes, curve hits, god objects)
-//   platform  the string platform's frame, origin at its centre; the
-//             effector pose (EffectorState.platform_from_effector) is in it
-//   effector  the exoskeleton's effector, moving (platform_from_effector)
-//   palm      the glove's hand model root (the wrist frame of hand/right.yaml),
-//             mounted on the effector
+// A branch per device (docs/frames.md), named after it:
+//
+//   world          the scene's frame, z up (meshes, curve hits, god objects)
+//   platform_<p>   platform p's frame, origin at its centre; its effector's
+//                  pose (EffectorState.platform_from_effector) is in it
+//   effector_<p>   platform p's effector, moving (platform_from_effector)
+//   palm_<g>       glove g's hand model root (the wrist frame of
+//                  hand/right.yaml), mounted on an effector
 //
 //   hx::FrameTree tree = hx::load_frame_tree_file("config/frames.yaml");
-//   Eigen::Isometry3d world_from_platform = tree.get("world", "platform");
+//   Eigen::Isometry3d world_from_platform = tree.get(hx::frames::kWorld, hx::frames::platform({}));  // platform_a
 //
 // A transform is named target_from_source: it maps a point given in the
 // source frame to the same point in the target frame.
@@ -23,14 +25,16 @@
 #include <vector>
 
 #include "hx/core/config.h"
+#include "hx/core/topic_registry.h"
 
 namespace hx {
 
 namespace frames {
 inline constexpr const char* kWorld = "world";
-inline constexpr const char* kPlatform = "platform";
-inline constexpr const char* kEffector = "effector";
-inline constexpr const char* kPalm = "palm";
+/// The frames of the devices `d` names: platform_a, effector_a, palm_right.
+inline std::string platform(const DeviceNames& d) { return "platform_" + d.platform; }
+inline std::string effector(const DeviceNames& d) { return "effector_" + d.platform; }
+inline std::string palm(const DeviceNames& d) { return "palm_" + d.glove; }
 }  // namespace frames
 
 struct FrameLink {

@@ -49,7 +49,8 @@ class Gauge {
 };
 
 /// The named counters and gauges of one node, in the order they were made
-/// (ComponentStatus carries at most 16 values: the first ones). Making one
+/// (ComponentStatus carries at most 32 values: the first ones, and the node
+/// logs an error naming the first it leaves out). Making one
 /// is not thread-safe (the owner serialises it); reading and updating are.
 class MetricSet {
  public:

@@ -34,7 +34,7 @@ struct DeviceNames {
   std::string platform{kDefaultPlatform};
 };
 
-/// Empty when `name` may name a device (1 to 32 of a-z, 0-9 and _, starting
+/// Empty when `name` may name a device (1 to 20 of a-z, 0-9 and _, starting
 /// with a letter), else why not.
 std::string device_name_error(std::string_view name);
 /// Whether `name` is a pattern (has a {glove} or {platform} placeholder).
