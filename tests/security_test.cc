@@ -56,7 +56,9 @@ const Labs& labs() {
           "security add " + x.lab + " scene_service --role scene_service",
           "security add " + x.lab + " lookup_service --role lookup_service",
           "security add " + x.lab + " frames --role frames",
-          "security add " + x.lab + " dexmo_gateway --role dexmo_gateway", "security init " + x.other,
+          "security add " + x.lab + " dexmo_gateway --role dexmo_gateway",
+          // The solver of platform a alone (issue 23: grants per instance).
+          "security add " + x.lab + " tension_solver_a --role tension_solver --platform a", "security init " + x.other,
           "security add " + x.other + " observer --role observer",
           "security add " + x.other + " tension_solver --role tension_solver"}) {
       const std::string out = run_capture(hx_command(args), &code);
@@ -125,13 +127,14 @@ struct Env {
   }
 };
 
-/// Writes 500 ordinary-looking commands at ~1 kHz on `domain`; false when
-/// the writer could not even be created (refused by the permissions).
-bool flood_commands(int domain, const std::string& dir, const std::string& identity) {
+/// Writes 500 ordinary-looking commands at ~1 kHz on `domain` (on `topic`);
+/// false when the writer could not even be created (refused by the permissions).
+bool flood_commands(int domain, const std::string& dir, const std::string& identity,
+                    const std::string& topic = "hx/cable/a/command") {
   Env env(dir, identity);
   try {
     Participant p(ParticipantOptions{domain, "", "hx_loopback", "intruder"});
-    Writer<hx::CableCommandPubSubType> w(p, "hx/cable/a/command", "control_fast", "intruder");
+    Writer<hx::CableCommandPubSubType> w(p, topic, "control_fast", "intruder");
     hx::CableCommand c;
     for (int i = 0; i < 8; ++i) c.tension_n()[i] = 20.0;
     c.mode(hx::CABLE_HYBRID);
@@ -191,6 +194,27 @@ TEST(Security, TheSecureLoopRunsAndOnlyGrantedParticipantsTakePart) {
   EXPECT_NE(out.find("\"mode\":2,"), std::string::npos) << "not CABLE_SAFE: " << out;
   EXPECT_NE(out.find("\"commanded_n\":[1,1,1,1,1,1,1,1]"), std::string::npos) << "not at Tmin (1 N): " << out;
   EXPECT_TRUE(gateway.running()) << read_file(dir + "/gateway.log");
+}
+
+// Grants per instance: the identity of platform a's solver may write
+// hx/cable/a/command and nothing of platform b (the permissions name a's
+// topics, not hx/cable/*/...), and the solver run with it for platform b
+// stops, naming the topic.
+TEST(Security, OnePlatformsSolverMayCommandItsOwnPlatformAndNoOther) {
+  const Labs& l = labs();
+  const int domain = 143;
+  const std::string permissions = read_file(l.lab + "/identities/tension_solver_a/permissions.xml");
+  EXPECT_NE(permissions.find("<topic>hx/cable/a/command</topic>"), std::string::npos) << permissions;
+  EXPECT_EQ(permissions.find("hx/cable/*/"), std::string::npos) << permissions;
+  EXPECT_TRUE(flood_commands(domain, l.lab, "tension_solver_a", "hx/cable/a/command"));
+  EXPECT_FALSE(flood_commands(domain, l.lab, "tension_solver_a", "hx/cable/b/command"));
+  int code = 0;
+  const std::string out = run_capture("HX_DOMAIN=" + std::to_string(domain) + " HX_SECURITY_DIR=" + l.lab +
+                                          " HX_SECURITY_IDENTITY=tension_solver_a " + binary_dir() +
+                                          "/hx_tension_solver --platform b --duration 5 2>&1",
+                                      &code);
+  EXPECT_NE(code, 0) << out;
+  EXPECT_NE(out.find("hx/cable/b/"), std::string::npos) << out;
 }
 
 TEST(Security, WithoutSecurityOrWithAnotherCaNothingIsReadAndNoCommandArrives) {

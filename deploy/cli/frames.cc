@@ -109,7 +109,7 @@ int run_frames(const FramesOptions& o) {
   }
   std::printf("%s: %zu transforms\n", source.c_str(), tree.transforms().size());
   for (const FrameLink& t : tree.transforms())
-    std::printf("  %-28s %s\n", (t.parent + "_from_" + t.child).c_str(), pose_text(t.parent_from_child, false).c_str());
+    std::printf("  %-40s %s\n", (t.parent + "_from_" + t.child).c_str(), pose_text(t.parent_from_child, false).c_str());
   std::printf("frames:");
   for (const std::string& f : tree.frames()) std::printf(" %s", f.c_str());
   std::printf("\n");

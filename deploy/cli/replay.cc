@@ -458,6 +458,17 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--inputs-of", options->selection.inputs_of,
                   "Replay only what this component reads (e.g. tension_solver, lookup_service), to feed one under test")
       ->excludes("--topics");
+  const auto device_name = [](const std::string& name) { return device_name_error(name); };
+  cmd->add_option("--glove", options->selection.glove,
+                  "With --inputs-of: the inputs of this glove's component only (hx/glove/NAME/...; default: every "
+                  "glove's)")
+      ->needs("--inputs-of")
+      ->check(device_name, "NAME");
+  cmd->add_option("--platform", options->selection.platform,
+                  "With --inputs-of: the inputs of this platform's component only (hx/cable/NAME/...; default: every "
+                  "platform's)")
+      ->needs("--inputs-of")
+      ->check(device_name, "NAME");
   cmd->add_option("--compare", options->selection.compare,
                   "Read these topics from the component under test and match each output to the recorded one for "
                   "the same input (by the seq it echoes); exit 1 past the tolerance");

@@ -1,6 +1,7 @@
 // hx security: the certificates and signed documents of a secure lab.
 //   hx security init DIR [--days N]                     two CAs + the signed governance
-//   hx security add DIR NAME --role ROLE [--days N]     an identity and its signed permissions
+//   hx security add DIR NAME --role ROLE [--glove G] [--platform P] [--days N]
+//                                                       an identity and its signed permissions (of one device)
 //   hx security roles                                   what each role may publish and read
 // Uses the openssl program (Debian: openssl). See docs/security.md.
 #include <sys/stat.h>
@@ -21,6 +22,7 @@
 
 #include "cli.h"
 #include "hx/core/security.h"
+#include "hx/core/topic_registry.h"
 
 namespace hx::cli {
 
@@ -30,6 +32,7 @@ namespace fs = std::filesystem;
 
 struct SecurityOptions {
   std::string dir, name, role;
+  std::string glove, platform;  // the devices its grants name (empty: every instance)
   int days = 0;
   bool replace = false;
   std::string protection = "encrypt";
@@ -159,11 +162,14 @@ int run_add(const SecurityOptions& o) {
   std::string subject = openssl({"x509", "-in", own + "/cert.pem", "-noout", "-subject", "-nameopt", "RFC2253"}, own);
   subject = subject.substr(subject.find('=') + 1);
   while (!subject.empty() && (subject.back() == '\n' || subject.back() == '\r')) subject.pop_back();
+  const security::Role granted = security::for_devices(*role, o.glove, o.platform);
   write_file(own + "/permissions.xml",
-             security::permissions_xml(o.name, subject, *role, iso_time(-3600), iso_time(int64_t(o.days) * 86400)));
+             security::permissions_xml(o.name, subject, granted, iso_time(-3600), iso_time(int64_t(o.days) * 86400)));
   sign(o.dir, own + "/permissions.xml", own + "/permissions.p7s");
-  write_file(own + "/role", o.role + "\n");
-  std::cerr << "hx security: identity '" << o.name << "' (" << subject << "), role " << o.role << ", valid " << o.days
+  write_file(own + "/role", o.role + "\n" + (o.glove.empty() ? "" : "glove=" + o.glove + "\n") +
+                                (o.platform.empty() ? "" : "platform=" + o.platform + "\n"));
+  const std::string devices = (o.glove.empty() ? "" : ", glove " + o.glove) + (o.platform.empty() ? "" : ", platform " + o.platform);
+  std::cerr << "hx security: identity '" << o.name << "' (" << subject << "), role " << o.role << devices << ", valid " << o.days
             << " days: " << own << "/{cert.pem,key.pem,permissions.p7s}\n";
   return 0;
 }
@@ -212,6 +218,15 @@ void add_security_command(CLI::App& app) {
   a->add_option("--role", add->role, "Its grants (hx security roles)")->required();
   a->add_option("--days", add->days, "Validity of the certificate and the permissions")->capture_default_str()->check(
       CLI::Range(1, 36500));
+  const auto device_name = [](const std::string& name) { return device_name_error(name); };
+  a->add_option("--glove", add->glove,
+                "Grant only this glove's topics (hx/glove/NAME/..., hx/lookup/NAME/..., hx/scene/NAME/...): the "
+                "identity of one glove's gateway or lookup")
+      ->check(device_name, "NAME");
+  a->add_option("--platform", add->platform,
+                "Grant only this platform's topics (hx/cable/NAME/..., hx/scene/NAME/...): the identity of one "
+                "platform's gateway or solver")
+      ->check(device_name, "NAME");
   a->add_flag("--replace", add->replace, "Issue a new key and certificate for an existing identity (rotation)");
   a->callback([add] { exit_code() = run_add(*add); });
 

@@ -41,9 +41,9 @@ int print_contract(bool json) {
     std::cout << "]\n";
     return 0;
   }
-  std::printf("%-28s %-22s %-13s %-34s %s\n", "TOPIC", "TYPE", "QOS", "WRITTEN BY", "WHAT");
+  std::printf("%-37s %-22s %-13s %-34s %s\n", "TOPIC", "TYPE", "QOS", "WRITTEN BY", "WHAT");
   for (const TopicInfo& t : topic_registry()) {
-    std::printf("%-28.*s %-22.*s %-13.*s %-34.*s %.*s\n", static_cast<int>(t.name.size()), t.name.data(),
+    std::printf("%-37.*s %-22.*s %-13.*s %-34.*s %.*s\n", static_cast<int>(t.name.size()), t.name.data(),
                 static_cast<int>(t.type_name.size()), t.type_name.data(), static_cast<int>(t.qos_profile.size()),
                 t.qos_profile.data(), static_cast<int>(t.writers.size()), t.writers.data(),
                 static_cast<int>(t.summary.size()), t.summary.data());
@@ -124,7 +124,7 @@ int run_topics(const TopicsOptions& options) {
     std::cout << "]\n";
     return 0;
   }
-  std::printf("%-28s %-22s %-13s %7s %7s %10s\n", "TOPIC", "TYPE", "QOS", "WRITERS", "READERS", "RATE (Hz)");
+  std::printf("%-37s %-22s %-13s %7s %7s %10s\n", "TOPIC", "TYPE", "QOS", "WRITERS", "READERS", "RATE (Hz)");
   for (const auto& [name, seen] : topics) {
     const double r = rate_of(name);
     char rate_text[32];
@@ -132,7 +132,7 @@ int run_topics(const TopicsOptions& options) {
     else if (seen.writers.empty()) std::snprintf(rate_text, sizeof(rate_text), "-");
     else if (r == 0.0) std::snprintf(rate_text, sizeof(rate_text), seen.any_transient_local_writer ? "latched" : "0");
     else std::snprintf(rate_text, sizeof(rate_text), "%.1f", r);
-    std::printf("%-28s %-22s %-13s %7zu %7zu %10s\n", name.c_str(), seen.type.c_str(),
+    std::printf("%-37s %-22s %-13s %7zu %7zu %10s\n", name.c_str(), seen.type.c_str(),
                 contract_qos(name, seen.type).c_str(), seen.writers.size(), seen.readers.size(), rate_text);
   }
   return 0;

@@ -144,11 +144,39 @@ bool may_publish(const Role& role, const std::string& topic) { return granted_by
 
 bool may_subscribe(const Role& role, const std::string& topic) { return granted_by(role.subscribes, topic); }
 
+Role for_devices(const Role& role, const std::string& glove, const std::string& platform) {
+  const DeviceNames every{"*", "*"};
+  const DeviceNames these{glove.empty() ? "*" : glove, platform.empty() ? "*" : platform};
+  const auto restrict = [&](std::vector<std::string>& grants) {
+    for (std::string& g : grants)
+      for (const TopicInfo& t : topic_registry())
+        if (is_topic_pattern(t.name) && g == topic_for(t.name, every)) g = topic_for(t.name, these);
+  };
+  Role out = role;
+  restrict(out.publishes);
+  restrict(out.subscribes);
+  return out;
+}
+
+std::optional<Role> issued_role(const std::string& dir, const std::string& identity) {
+  std::ifstream in(dir + "/identities/" + identity + "/role");
+  std::string name, line, glove, platform;
+  std::getline(in, name);
+  while (std::getline(in, line)) {
+    if (line.rfind("glove=", 0) == 0) glove = line.substr(6);
+    if (line.rfind("platform=", 0) == 0) platform = line.substr(9);
+  }
+  const Role* role = find_role(name);
+  if (!role) return std::nullopt;
+  return for_devices(*role, glove, platform);
+}
+
 std::string refusal(const std::string& identity, const std::vector<std::string>& topics, bool publish) {
   const char* dir = std::getenv("HX_SECURITY_DIR");
   if (!dir || !*dir) return "";
   const std::string role_name = role_of(dir, identity);
-  const Role* role = find_role(role_name);
+  const std::optional<Role> issued = issued_role(dir, identity);
+  const Role* role = issued ? &*issued : nullptr;
   std::string refused;
   for (const std::string& topic : topics) {
     const bool granted = role && (publish ? may_publish(*role, topic) : may_subscribe(*role, topic));

@@ -17,8 +17,9 @@ namespace {
 
 bool is_tool_role(const security::Role& role) { return role.name == "recorder" || role.name == "observer"; }
 
-// --inputs-of NODE: what the node's role reads (components/core/src/topics.cc).
-std::vector<std::string> inputs_of(const std::string& node) {
+// --inputs-of NODE: what the node's role reads (components/core/src/topics.cc),
+// of the devices named (--glove, --platform; none: of every instance).
+std::vector<std::string> inputs_of(const std::string& node, const std::string& glove, const std::string& platform) {
   const security::Role* role = security::find_role(node_role_name(node));
   if (!role || role->subscribes.empty() || is_tool_role(*role)) {
     std::string known;
@@ -26,7 +27,7 @@ std::vector<std::string> inputs_of(const std::string& node) {
       if (!r.subscribes.empty() && !is_tool_role(r) && r.name != "probe") known += (known.empty() ? "" : ", ") + r.name;
     throw ReplaySetupError(2, "--inputs-of '" + node + "': not a component that reads topics (known: " + known + ")");
   }
-  return role->subscribes;
+  return security::for_devices(*role, glove, platform).subscribes;
 }
 
 void check_options(const ReplaySelection& o) {
@@ -108,7 +109,8 @@ std::vector<std::string> ReplayPlan::topics() const {
 }
 
 ReplayPlan plan_replay(McapReader& reader, const McapSummary& summary, const ReplaySelection& o, std::ostream& log) {
-  const std::vector<std::string> selection = o.inputs_of.empty() ? o.topics : inputs_of(o.inputs_of);
+  const std::vector<std::string> selection =
+      o.inputs_of.empty() ? o.topics : inputs_of(o.inputs_of, o.glove, o.platform);
   check_options(o);
   std::vector<std::string> exclude = o.exclude;
   exclude.insert(exclude.end(), o.compare.begin(), o.compare.end());  // outputs are never replayed

@@ -16,13 +16,13 @@ namespace {
 using test::TestRecording;
 
 // 10 cable states 1 ms apart from t = 1 s, the solver's effector and
-// command for each, a wrench request for each effector, a replay control.
-void record_platform(TestRecording& r) {
-  const auto state = r.writer("hx/cable/a/state", "hx::CableState", false);
-  const auto eff = r.writer("hx/cable/a/effector", "hx::EffectorState", false);
-  const auto request = r.writer("hx/cable/a/wrench_request", "hx::WrenchRequest", false);
-  const auto command = r.writer("hx/cable/a/command", "hx::CableCommand", false);
-  const auto control = r.writer("hx/replay/control", "hx::ReplayState");
+// command for each, a wrench request for each effector, a replay control:
+// of the platform `p` (and no control when `control_too` is false).
+void record_platform(TestRecording& r, const std::string& p = "a", bool control_too = true) {
+  const auto state = r.writer("hx/cable/" + p + "/state", "hx::CableState", false);
+  const auto eff = r.writer("hx/cable/" + p + "/effector", "hx::EffectorState", false);
+  const auto request = r.writer("hx/cable/" + p + "/wrench_request", "hx::WrenchRequest", false);
+  const auto command = r.writer("hx/cable/" + p + "/command", "hx::CableCommand", false);
   for (uint64_t k = 1; k <= 10; ++k) {
     const uint64_t t = 1'000'000'000 + k * 1'000'000;
     r.add(state, t, test::cable_state(k));
@@ -30,7 +30,7 @@ void record_platform(TestRecording& r) {
     r.add(request, t + 200'000, test::wrench_request(200 + k, 100 + k, 1.0));
     r.add(command, t + 300'000, test::cable_command(300 + k, k, 5.0, 200 + k, true));
   }
-  r.add(control, 1'000'000'000, test::cable_state(1));  // any bytes: never replayed
+  if (control_too) r.add(r.writer("hx/replay/control", "hx::ReplayState"), 1'000'000'000, test::cable_state(1));  // any bytes: never replayed
 }
 
 ReplaySelection selection(const std::string& file) {
@@ -84,6 +84,36 @@ TEST(PlanReplay, InputsOfAComponentAreWhatItsRoleReadsAndTheWindowIsCut) {
   EXPECT_EQ(plan.topics(), (std::vector<std::string>{"hx/cable/a/state", "hx/cable/a/wrench_request"}));
   EXPECT_EQ(plan.start_log_ns, 1'003'000'000u);
   EXPECT_EQ(plan.end_log_ns, 1'006'000'000u);
+}
+
+// Two platforms in one recording (issue 23): the inputs of platform b's
+// solver are b's, and its comparison is triggered by b's states.
+TEST(PlanReplay, InputsOfOneDevicesComponentAreThatDevicesTopics) {
+  TestRecording r;
+  record_platform(r, "a");
+  record_platform(r, "b", false);
+  ReplaySelection s = selection(r.path());
+  s.inputs_of = "tension_solver";
+  s.platform = "b";
+  s.compare = {"hx/cable/b/command", "hx/cable/b/effector"};
+  std::ostringstream log;
+  McapReader& reader = r.read();
+  const ReplayPlan plan = plan_replay(reader, reader.summary(), s, log);
+  EXPECT_EQ(plan.topics(), (std::vector<std::string>{"hx/cable/b/state", "hx/cable/b/wrench_request"}));
+  s.lockstep = true;
+  const auto setup = set_up_comparison(reader, reader.summary(), plan, s);
+  ASSERT_NE(setup, nullptr);
+  EXPECT_EQ(setup->trigger, "hx/cable/b/state");
+  ASSERT_NE(setup->guided, nullptr);
+  EXPECT_EQ(setup->guided->topic, "hx/cable/b/wrench_request");
+  EXPECT_EQ(setup->guided->ack_topic(), "hx/cable/b/effector");
+  // Without --platform, every platform's inputs.
+  s.platform.clear();
+  s.compare.clear();
+  s.lockstep = false;
+  EXPECT_EQ(plan_replay(reader, reader.summary(), s, log).topics(),
+            (std::vector<std::string>{"hx/cable/a/state", "hx/cable/a/wrench_request", "hx/cable/b/state",
+                                      "hx/cable/b/wrench_request"}));
 }
 
 TEST(PlanReplay, ComparedOutputsAreNeverReplayed) {

@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -87,6 +88,15 @@ void add_security_options(CLI::App& app, const std::string& default_identity);
 enum class Protection { encrypt, payload, sign };
 /// "encrypt", "payload" or "sign"; throws std::invalid_argument otherwise.
 Protection parse_protection(const std::string& text);
+
+/// `role` for the devices named (an empty name: every instance of that
+/// kind): each grant of a device's topics (hx/cable/*/command) names that
+/// device (hx/cable/b/command), so that platform a's solver cannot command b.
+Role for_devices(const Role& role, const std::string& glove, const std::string& platform);
+/// The role an identity of `dir` was issued (hx security add: its role
+/// file, with the devices it names), nullopt without a role file or for an
+/// unknown role.
+std::optional<Role> issued_role(const std::string& dir, const std::string& identity);
 
 /// The governance document (unsigned): who may join, what is protected how.
 std::string governance_xml(Protection protection = Protection::encrypt);

@@ -43,6 +43,7 @@ struct ReplaySelection {
   std::vector<std::string> topics;       ///< names or globs; empty: all
   std::vector<std::string> exclude;
   std::string inputs_of;                 ///< a component: what its role reads (components/core/src/topics.cc)
+  std::string glove, platform;           ///< --inputs-of the component of these devices (empty: every instance)
   std::vector<std::string> compare;      ///< outputs of the component under test
   std::vector<std::string> tolerances;   ///< "FIELD=VALUE" / "FIELD=ignore"
   double start_s = 0.0;
