@@ -2,7 +2,7 @@
 # signals. No DDS: the pure algorithm libraries may link it.
 hx_add_library(hx_core_util
   SOURCES src/config.cc src/histogram.cc src/loop.cc src/stop.cc src/logging.cc src/device.cc src/frames.cc src/metrics.cc
-      src/config_path.cc
+      src/config_path.cc src/security_domains.cc
   DEPS yaml-cpp spdlog::spdlog Threads::Threads Eigen3::Eigen)
 # The one build-time path of the tree: its config/ (hx/core/config_path.h).
 target_compile_definitions(hx_core_util PRIVATE HX_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
@@ -25,6 +25,7 @@ hx_add_test(gateway_core_test SOURCES test/gateway_core_test.cc DEPS hx_core)
 hx_add_test(domain_test SOURCES test/domain_test.cc DEPS hx_core)
 hx_add_test(observer_test SOURCES test/observer_test.cc DEPS hx_core)
 hx_add_test(security_roles_test SOURCES test/security_roles_test.cc DEPS hx_core)
+hx_add_test(security_domains_test SOURCES test/security_domains_test.cc DEPS hx_core_util)
 
 # hx_frames: the one owner of the lab's static transforms (hx/frames/static).
 add_executable(hx_frames node/frames_main.cc)
