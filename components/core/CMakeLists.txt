@@ -25,7 +25,7 @@ hx_add_test(gateway_core_test SOURCES test/gateway_core_test.cc DEPS hx_core)
 hx_add_test(domain_test SOURCES test/domain_test.cc DEPS hx_core)
 hx_add_test(observer_test SOURCES test/observer_test.cc DEPS hx_core)
 hx_add_test(security_roles_test SOURCES test/security_roles_test.cc DEPS hx_core)
-hx_add_test(security_domains_test SOURCES test/security_domains_test.cc DEPS hx_core_util)
+hx_add_test(security_domains_test SOURCES test/security_domains_test.cc DEPS hx_core)
 
 # hx_frames: the one owner of the lab's static transforms (hx/frames/static).
 add_executable(hx_frames node/frames_main.cc)

@@ -1,5 +1,5 @@
 // hx security: the certificates and signed documents of a secure lab.
-//   hx security init DIR [--days N]                     two CAs + the signed governance
+//   hx security init DIR [--domain N | --domains D] [--days N]   two CAs + the signed governance of domains D (0-230)
 //   hx security add DIR NAME --role ROLE [--glove G] [--platform P] [--days N]
 //                                                       an identity and its signed permissions (of one device)
 //   hx security roles                                   what each role may publish and read
@@ -36,7 +36,38 @@ struct SecurityOptions {
   int days = 0;
   bool replace = false;
   std::string protection = "encrypt";
+  int domain = -1;      // init --domain: the lab's one domain; -1: not given
+  std::string domains;  // init --domains: "0-230", "7,42"; empty: not given
 };
+
+/// The domains `hx security init` writes: --domain, else --domains, else 0-230.
+security::Domains init_domains(const SecurityOptions& o) {
+  if (o.domain >= 0) return security::single_domain(o.domain);
+  if (!o.domains.empty()) {
+    try {
+      return security::parse_domains(o.domains, "--domains");
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(e.what());
+    }
+  }
+  return security::default_domains();
+}
+
+/// The domains of an existing directory for `hx security add`: DIR/domains,
+/// or 0-232, what its governance names, for a directory made before hx wrote that file.
+security::Domains lab_domains(const std::string& dir) {
+  security::Domains domains;
+  try {
+    domains = security::read_domains(dir);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("hx security: " + std::string(e.what()));
+  }
+  if (!domains.ranges.empty()) return domains;
+  std::cerr << "hx security: " << dir << "/domains is missing (made before hx wrote it; its governance names "
+            << "domains 0-232, which other vendors' DDS refuse): the permissions name the same; for other vendors' "
+            << "clients make a new directory (docs/security.md, \"Domains\")\n";
+  return security::Domains{{security::DomainRange{0, security::kMaxDomainId}}};
+}
 
 std::string read_all(const std::string& path) {
   std::ifstream in(path);
@@ -111,6 +142,7 @@ void sign(const std::string& dir, const std::string& xml, const std::string& p7s
 }
 
 int run_init(const SecurityOptions& o) {
+  const security::Domains domains = init_domains(o);
   if (fs::exists(o.dir + "/identity_ca.pem"))
     throw std::runtime_error("hx security: " + o.dir + " is already a security directory (identity_ca.pem exists); "
                              "its CAs sign every identity of the lab: make a new one elsewhere to start over");
@@ -120,11 +152,18 @@ int run_init(const SecurityOptions& o) {
   make_ca(o.dir, "identity_ca", "hx identity CA", o.days);
   std::cerr << "hx security: permissions CA (signs the governance and every permissions document)\n";
   make_ca(o.dir, "permissions_ca", "hx permissions CA", o.days);
-  write_file(o.dir + "/governance.xml", security::governance_xml(security::parse_protection(o.protection)));
+  write_file(o.dir + "/governance.xml",
+             security::governance_xml(security::parse_protection(o.protection), domains));
   sign(o.dir, o.dir + "/governance.xml", o.dir + "/governance.p7s");
+  write_file(o.dir + "/domains", security::domains_text(domains) + "\n");
   std::cerr << "hx security: wrote " << o.dir << "/{identity_ca,permissions_ca}.{pem,key}, governance.xml and its "
-            << "signed governance.p7s (protection " << o.protection << ", valid " << o.days << " days). Keep the two .key files off the lab's machines; "
+            << "signed governance.p7s (domains " << security::domains_text(domains) << ", protection " << o.protection
+            << ", valid " << o.days << " days). Keep the two .key files off the lab's machines; "
             << "next: hx security add " << o.dir << " NAME --role ROLE\n";
+  if (!security::portable(domains))
+    std::cerr << "hx security: note: domain ids above " << security::kMaxPortableDomainId
+              << ": Fast DDS takes them, other vendors' DDS (Cyclone DDS 0.10) refuse the governance and every "
+              << "permissions document (docs/security.md, \"Domains\")\n";
   return 0;
 }
 
@@ -141,6 +180,7 @@ int run_add(const SecurityOptions& o) {
     if (!fs::exists(o.dir + "/" + f))
       throw std::runtime_error("hx security: " + o.dir + "/" + f + " is missing: run hx security init " + o.dir +
                                " first (the CA keys are needed to add an identity)");
+  const security::Domains domains = lab_domains(o.dir);
   const std::string own = o.dir + "/identities/" + o.name;
   if (fs::exists(own + "/cert.pem") && !o.replace)
     throw std::runtime_error("hx security: identity '" + o.name + "' exists (" + own +
@@ -163,8 +203,8 @@ int run_add(const SecurityOptions& o) {
   subject = subject.substr(subject.find('=') + 1);
   while (!subject.empty() && (subject.back() == '\n' || subject.back() == '\r')) subject.pop_back();
   const security::Role granted = security::for_devices(*role, o.glove, o.platform);
-  write_file(own + "/permissions.xml",
-             security::permissions_xml(o.name, subject, granted, iso_time(-3600), iso_time(int64_t(o.days) * 86400)));
+  write_file(own + "/permissions.xml", security::permissions_xml(o.name, subject, granted, iso_time(-3600),
+                                                                 iso_time(int64_t(o.days) * 86400), domains));
   sign(o.dir, own + "/permissions.xml", own + "/permissions.p7s");
   write_file(own + "/role", o.role + "\n" + (o.glove.empty() ? "" : "glove=" + o.glove + "\n") +
                                 (o.platform.empty() ? "" : "platform=" + o.platform + "\n"));
@@ -195,8 +235,8 @@ void add_security_command(CLI::App& app) {
   auto init = std::make_shared<SecurityOptions>();
   init->days = 3650;
   CLI::App* i = cmd->add_subcommand(
-      "init", "Create DIR: an identity CA, a permissions CA and the signed governance (who may join; control "
-              "topics encrypted, diagnostics signed)");
+      "init", "Create DIR: an identity CA, a permissions CA and the signed governance (who may join which "
+              "domains; control topics encrypted, diagnostics signed)");
   i->add_option("dir", init->dir, "The new security directory")->required();
   i->add_option("--days", init->days, "Validity of the CAs and the governance")->capture_default_str()->check(
       CLI::Range(1, 36500));
@@ -206,6 +246,14 @@ void add_security_command(CLI::App& app) {
                 "hop, without replay protection; sign = signed, readable on the wire (docs/security.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"encrypt", "payload", "sign"}));
+  CLI::Option* domain =
+      i->add_option("--domain", init->domain,
+                    "The lab's one DDS domain id: the governance and every permissions document name only it")
+          ->check(CLI::Range(0, security::kMaxDomainId));
+  i->add_option("--domains", init->domains,
+                "The DDS domain ids the lab may use: N, A-B or a list (7,42,100-103), 0-232 (default: 0-230, "
+                "every id that Fast DDS and other vendors' DDS take; docs/security.md, \"Domains\")")
+      ->excludes(domain);
   i->callback([init] { exit_code() = run_init(*init); });
 
   auto add = std::make_shared<SecurityOptions>();

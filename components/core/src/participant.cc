@@ -114,6 +114,7 @@ Participant::Participant(const ParticipantOptions& options, dds::DomainParticipa
     const security::Files files = security::files_for(std::filesystem::absolute(dir).lexically_normal().string(),
                                                       security::identity_for(options_.name, options_.observer));
     security::check(files);
+    security::check_domain(files, options_.domain_id);
     security::apply(files, qos);
     secure = " with DDS Security, identity '" + files.identity + "' of " + files.dir +
              " (its permissions or the governance were refused: see the Fast DDS error above)";

@@ -24,6 +24,7 @@ Files files_for(const std::string& dir, const std::string& identity) {
   f.identity_ca = dir + "/identity_ca.pem";
   f.permissions_ca = dir + "/permissions_ca.pem";
   f.governance = dir + "/governance.p7s";
+  f.domains = dir + "/domains";
   const std::string own = dir + "/identities/" + identity;
   f.certificate = own + "/cert.pem";
   f.private_key = own + "/key.pem";
@@ -99,6 +100,30 @@ void check(const Files& f) {
   if (!key) fail(f, f.private_key, "not a PEM private key (or it is encrypted)");
   if (X509_check_private_key(cert.get(), key.get()) != 1)
     fail(f, f.private_key, "does not match the certificate " + f.certificate);
+}
+
+Domains read_domains(const std::string& dir) {
+  const std::string file = dir + "/domains";
+  std::ifstream in(file);
+  if (!in) return Domains{};
+  std::string text;
+  std::getline(in, text);
+  return parse_domains(text, file);
+}
+
+void check_domain(const Files& f, int domain_id) {
+  Domains domains;
+  try {
+    domains = read_domains(f.dir);
+  } catch (const std::invalid_argument& e) {  // it names the file
+    throw DdsError("security: " + std::string(e.what()) + " (identity '" + f.identity + "' in " + f.dir +
+                   "; docs/security.md)");
+  }
+  if (domains.ranges.empty() || contains(domains, domain_id)) return;
+  fail(f, f.domains,
+       "domain " + std::to_string(domain_id) + " is not among this lab's domains (" + domains_text(domains) +
+           "): its governance and permissions let nobody join it; run on one of them, or make a directory for it: "
+           "hx security init DIR --domain " + std::to_string(domain_id));
 }
 
 void apply(const Files& f, eprosima::fastdds::dds::DomainParticipantQos& qos) {
@@ -203,8 +228,8 @@ Protection parse_protection(const std::string& text) {
   throw std::invalid_argument("unknown protection '" + text + "' (expected encrypt, payload or sign)");
 }
 
-std::string governance_xml(Protection protection) {
-  // One rule for every hx domain. Nobody unauthenticated joins; discovery
+std::string governance_xml(Protection protection, const Domains& domains) {
+  // One rule for every domain of the lab. Nobody unauthenticated joins; discovery
   // and liveliness are encrypted (who is in the lab and what it offers is
   // not for the network). Device and control topics: payload encrypted and
   // submessages signed, so a command is neither read nor forged nor
@@ -226,7 +251,8 @@ std::string governance_xml(Protection protection) {
              "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd\">\n"
              "  <domain_access_rules>\n"
              "    <domain_rule>\n"
-             "      <domains><id_range><min>0</min><max>232</max></id_range></domains>\n"
+             "      ") + domains_xml(domains) + "\n" +
+         std::string(
              "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
              "      <enable_join_access_control>true</enable_join_access_control>\n"
              "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
@@ -242,7 +268,7 @@ std::string governance_xml(Protection protection) {
 }
 
 std::string permissions_xml(const std::string& grant_name, const std::string& subject, const Role& role,
-                            const std::string& not_before, const std::string& not_after) {
+                            const std::string& not_before, const std::string& not_after, const Domains& domains) {
   auto topics = [](const char* kind, const std::vector<std::string>& names) {
     if (names.empty()) return std::string();
     std::string out = std::string("        <") + kind + ">\n          <topics>\n";
@@ -258,7 +284,7 @@ std::string permissions_xml(const std::string& grant_name, const std::string& su
          "      <validity><not_before>" + not_before + "</not_before><not_after>" + not_after +
          "</not_after></validity>\n"
          "      <allow_rule>\n"
-         "        <domains><id_range><min>0</min><max>232</max></id_range></domains>\n" +
+         "        " + domains_xml(domains) + "\n" +
          topics("publish", role.publishes) + topics("subscribe", role.subscribes) +
          "      </allow_rule>\n"
          "      <default>DENY</default>\n"

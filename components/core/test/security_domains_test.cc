@@ -1,13 +1,19 @@
 // The domain ids a lab's governance and permissions name
 // (hx/core/security_domains.h): what `hx security init --domains` reads,
-// what it refuses (naming the option and the value), and the <domains>
-// element both documents carry.
+// what it refuses (naming the option and the value), the <domains> element
+// both documents carry, and a secure participant refused a domain its
+// lab's directory does not name (hx::security::check_domain).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "hx/core/participant.h"
+#include "hx/core/security.h"
 #include "hx/core/security_domains.h"
 
 namespace hx::security {
@@ -70,6 +76,58 @@ TEST(SecurityDomains, ContainsAndPortable) {
   EXPECT_TRUE(portable(parse_domains("230", "--domains")));
   EXPECT_FALSE(portable(parse_domains("231", "--domains")));
   EXPECT_FALSE(portable(parse_domains("0-232", "--domains")));
+}
+
+TEST(SecurityDomains, TheGovernanceAndThePermissionsNameTheLabsDomains) {
+  const Domains lab = parse_domains("7,42", "--domains");
+  EXPECT_NE(governance_xml(Protection::encrypt, lab).find("<domains><id>7</id><id>42</id></domains>"),
+            std::string::npos);
+  const Role* observer = find_role("observer");
+  ASSERT_NE(observer, nullptr);
+  const std::string permissions =
+      permissions_xml("observer", "CN=observer,O=hx lab", *observer, "2026-01-01T00:00:00", "2027-01-01T00:00:00", lab);
+  EXPECT_NE(permissions.find("<domains><id>7</id><id>42</id></domains>"), std::string::npos);
+  // Without domains given, both name 0-230, never the 0-232 that Cyclone DDS 0.10 refuses.
+  for (const std::string& xml : {governance_xml(), permissions_xml("observer", "CN=observer,O=hx lab", *observer,
+                                                                   "2026-01-01T00:00:00", "2027-01-01T00:00:00")}) {
+    EXPECT_NE(xml.find("<id_range><min>0</min><max>230</max></id_range>"), std::string::npos) << xml;
+    EXPECT_EQ(xml.find("232"), std::string::npos) << xml;
+  }
+}
+
+/// A directory with only DIR/domains holding `text` ("" : no such file).
+std::string lab_with_domains(const std::string& name, const std::string& text) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("hx_security_domains_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  if (!text.empty()) std::ofstream(dir / "domains") << text << "\n";
+  return dir.string();
+}
+
+/// The message check_domain throws for `domain_id` in `dir` ("" when it lets it join).
+std::string domain_refusal(const std::string& dir, int domain_id) {
+  try {
+    check_domain(files_for(dir, "observer"), domain_id);
+  } catch (const DdsError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SecurityDomains, AParticipantJoinsOnlyADomainOfItsLab) {
+  const std::string lab = lab_with_domains("lab", "7,100-103");
+  EXPECT_EQ(domain_refusal(lab, 7), "");
+  EXPECT_EQ(domain_refusal(lab, 101), "");
+  const std::string message = domain_refusal(lab, 8);
+  EXPECT_NE(message.find(lab + "/domains: domain 8 is not among this lab's domains (7,100-103)"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("hx security init DIR --domain 8"), std::string::npos) << message;
+  // A directory made before hx wrote DIR/domains: its documents name 0-232, nothing to check.
+  EXPECT_EQ(domain_refusal(lab_with_domains("old", ""), 8), "");
+  // A file that does not parse is named.
+  const std::string broken = lab_with_domains("broken", "seven");
+  EXPECT_NE(domain_refusal(broken, 7).find(broken + "/domains: domains 'seven'"), std::string::npos)
+      << domain_refusal(broken, 7);
 }
 
 }  // namespace

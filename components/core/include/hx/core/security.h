@@ -2,7 +2,7 @@
 // layout of a security directory, the check of an identity's files and the
 // participant properties that turn the builtin plugins on.
 //
-//   DIR/identity_ca.pem  permissions_ca.pem  governance.p7s      (hx security init DIR)
+//   DIR/identity_ca.pem  permissions_ca.pem  governance.p7s  domains   (hx security init DIR [--domains D])
 //   DIR/identities/NAME/cert.pem key.pem permissions.p7s role     (hx security add DIR NAME --role ROLE)
 //
 // A participant is secure when $HX_SECURITY_DIR is set (nodes: --security;
@@ -18,6 +18,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "hx/core/security_domains.h"
 
 namespace hx::security {
 
@@ -54,6 +56,7 @@ std::string role_of(const std::string& dir, const std::string& identity);
 struct Files {
   std::string dir, identity;
   std::string identity_ca, permissions_ca, governance;  // shared by the lab
+  std::string domains;                                  // the lab's domain ids (read_domains)
   std::string certificate, private_key, permissions;    // the identity's
 };
 Files files_for(const std::string& dir, const std::string& identity);
@@ -62,6 +65,18 @@ Files files_for(const std::string& dir, const std::string& identity);
 /// valid now, issued by the lab's identity CA and matches the private key.
 /// Throws hx::DdsError naming the file and the reason.
 void check(const Files& files);
+
+/// The domain ids that `hx security init` wrote to DIR/domains, which its
+/// governance names and `hx security add` writes into every permissions
+/// document. Empty ranges when the file is missing (a directory made before
+/// hx wrote it: its documents name 0-232). Throws std::invalid_argument
+/// naming the file when it does not parse.
+Domains read_domains(const std::string& dir);
+
+/// A secure participant on `domain_id` needs a directory whose documents
+/// name it: throws hx::DdsError naming the directory, its domains and how
+/// to make one that has it. Nothing to check when DIR/domains is missing.
+void check_domain(const Files& files, int domain_id);
 
 /// The DDS Security properties (PKI-DH, Access-Permissions, AES-GCM-GMAC).
 void apply(const Files& files, eprosima::fastdds::dds::DomainParticipantQos& qos);
@@ -98,11 +113,12 @@ Role for_devices(const Role& role, const std::string& glove, const std::string& 
 /// unknown role.
 std::optional<Role> issued_role(const std::string& dir, const std::string& identity);
 
-/// The governance document (unsigned): who may join, what is protected how.
-std::string governance_xml(Protection protection = Protection::encrypt);
-/// The permissions document (unsigned) of `subject` (RFC 2253) with `role`,
-/// valid between the two times (ISO 8601, UTC, "2026-12-16T00:00:00").
+/// The governance document (unsigned): who may join `domains`, what is protected how.
+std::string governance_xml(Protection protection = Protection::encrypt, const Domains& domains = default_domains());
+/// The permissions document (unsigned) of `subject` (RFC 2253) with `role`
+/// on `domains`, valid between the two times (ISO 8601, UTC, "2026-12-16T00:00:00").
 std::string permissions_xml(const std::string& grant_name, const std::string& subject, const Role& role,
-                            const std::string& not_before, const std::string& not_after);
+                            const std::string& not_before, const std::string& not_after,
+                            const Domains& domains = default_domains());
 
 }  // namespace hx::security
