@@ -231,9 +231,10 @@ std::string security_directory(const launch::Deployment& lab) {
 }
 
 /// Every node's identity (--identity, else --name, else its name in the
-/// file), checked before any node starts: a missing or expired certificate
-/// is one clear error, not a node failing on its own.
-void check_identities(const std::string& dir, std::vector<RunningNode>& nodes) {
+/// file), checked before any node starts: a missing or expired certificate,
+/// or a domain the directory does not name, is one clear error, not a node
+/// failing on its own.
+void check_identities(const std::string& dir, int domain_id, std::vector<RunningNode>& nodes) {
   int checked = 0;
   for (RunningNode& n : nodes) {
     if (n.spec.discovery_server) continue;
@@ -241,7 +242,9 @@ void check_identities(const std::string& dir, std::vector<RunningNode>& nodes) {
     n.identity = argument_of(n.spec.args, "--identity");
     if (n.identity.empty()) n.identity = argument_of(n.spec.args, "--name");
     if (n.identity.empty()) n.identity = n.spec.name;
-    security::check(security::files_for(dir, n.identity));
+    const security::Files files = security::files_for(dir, n.identity);
+    security::check(files);
+    security::check_domain(files, domain_id);
   }
   spdlog::info("hx launch: DDS Security on ({}): {} identities checked", dir, checked);
 }
@@ -289,7 +292,7 @@ int run_launch(LaunchOptions options) {
   }
   for (const launch::NodeSpec& spec : mine)
     if (!spec.discovery_server) nodes.emplace_back(spec);
-  if (!secure_dir.empty()) check_identities(secure_dir, nodes);
+  if (!secure_dir.empty()) check_identities(secure_dir, options.domain.domain_id, nodes);
   if (nodes.empty()) {
     spdlog::warn("hx launch: host '{}' runs no node of lab '{}' (nothing to supervise until stopped)", host,
                  deployment);
