@@ -76,6 +76,28 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver)
   endif()
 endif()
 
+# Another vendor's secure client (Debian's Cyclone DDS 0.10, test-only:
+# deploy/install-deps --tests installs cyclonedds-dev and cyclonedds-tools):
+# it parses the documents of an hx identity; the handshake with an hx
+# participant is recorded. Domain 147, loopback only. ctest -L security.
+find_package(CycloneDDS CONFIG QUIET)
+if(HX_BUILD_TESTS AND CycloneDDS_FOUND)
+  add_executable(hx_cyclone_secure_participant cyclone/cyclone_secure_participant.cc)
+  target_link_libraries(hx_cyclone_secure_participant PRIVATE CycloneDDS::ddsc)
+  hx_warnings(hx_cyclone_secure_participant)
+  hx_add_test(cyclone_security_test SOURCES cyclone_security_test.cc DEPS OpenSSL::Crypto LABELS security TIMEOUT 120)
+  target_include_directories(cyclone_security_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(cyclone_security_test PRIVATE
+    HX_CYCLONE_SECURITY_AUTH="$<TARGET_FILE:CycloneDDS::dds_security_auth>"
+    HX_CYCLONE_SECURITY_AC="$<TARGET_FILE:CycloneDDS::dds_security_ac>"
+    HX_CYCLONE_SECURITY_CRYPTO="$<TARGET_FILE:CycloneDDS::dds_security_crypto>")
+  set_tests_properties(cyclone_security_test PROPERTIES RUN_SERIAL TRUE)
+  add_dependencies(cyclone_security_test hx hx_cyclone_secure_participant)
+elseif(HX_BUILD_TESTS)
+  message(STATUS "cyclone_security_test: not built, Cyclone DDS not found (Debian: cyclonedds-dev cyclonedds-tools; "
+                 "deploy/install-deps --tests installs them)")
+endif()
+
 # The scenario figures under DDS Security: the same test executables with
 # HX_SCENARIO_SECURITY=1 (tests/support/secure_run.h), label security.
 function(hx_add_secure_scenario name executable filter)
