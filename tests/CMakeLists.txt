@@ -85,7 +85,7 @@ if(HX_BUILD_TESTS AND CycloneDDS_FOUND)
   add_executable(hx_cyclone_secure_participant cyclone/cyclone_secure_participant.cc)
   target_link_libraries(hx_cyclone_secure_participant PRIVATE CycloneDDS::ddsc)
   hx_warnings(hx_cyclone_secure_participant)
-  hx_add_test(cyclone_security_test SOURCES cyclone_security_test.cc DEPS OpenSSL::Crypto LABELS security TIMEOUT 120)
+  hx_add_test(cyclone_security_test SOURCES cyclone_security_test.cc DEPS hx_core LABELS security TIMEOUT 120)
   target_include_directories(cyclone_security_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(cyclone_security_test PRIVATE
     HX_CYCLONE_SECURITY_AUTH="$<TARGET_FILE:CycloneDDS::dds_security_auth>"

@@ -15,16 +15,12 @@
 // Loopback only: 127.0.0.1 unicast, no multicast. DDS domain 147. Label `security`.
 #include <gtest/gtest.h>
 
-#include <openssl/evp.h>
-#include <openssl/pem.h>
-#include <openssl/x509.h>
-
-#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "hx/core/security.h"
 #include "support/child_process.h"
 
 namespace hx::test {
@@ -87,28 +83,6 @@ CycloneRun run_cyclone(const std::string& lab, const std::string& identity, doub
   return run;
 }
 
-/// The first 48 bits of the GUID prefix a secure participant takes from its
-/// certificate (DDS Security 1.1, 9.3.3): the SHA-256 of the DER subject
-/// name, shifted right one bit, the top bit set. Fast DDS and Cyclone both
-/// derive it so; the handshake's initiator is the participant whose GUID is lower.
-uint64_t guid_prefix_of(const std::string& certificate_file) {
-  FILE* f = std::fopen(certificate_file.c_str(), "r");
-  if (!f) return 0;
-  X509* cert = PEM_read_X509(f, nullptr, nullptr, nullptr);
-  std::fclose(f);
-  if (!cert) return 0;
-  unsigned char* der = nullptr;
-  const int length = i2d_X509_NAME(X509_get_subject_name(cert), &der);
-  unsigned char hash[EVP_MAX_MD_SIZE];
-  unsigned int hash_length = 0;
-  EVP_Digest(der, static_cast<std::size_t>(length), hash, &hash_length, EVP_sha256(), nullptr);
-  OPENSSL_free(der);
-  X509_free(cert);
-  uint64_t prefix = 0;
-  for (int i = 0; i < 6; ++i) prefix = (prefix << 8) | hash[i];
-  return (prefix >> 1) | (uint64_t{1} << 47);
-}
-
 TEST(CycloneSecurity, ACycloneClientParsesTheDocumentsOfAnHxIdentity) {
   const std::string root = scratch_dir("cyclone_security_parse");
   // The default domains, the lab's one domain, and a list: each as hx security init writes it.
@@ -139,12 +113,14 @@ TEST(CycloneSecurity, TheHandshakeWithAnHxParticipantIsRecorded) {
   hx_security("add " + lab + " observer --role observer");
   // Cyclone identities until one's GUID is below the hx observer's (Cyclone
   // initiates) and one's above (Fast DDS initiates): fixed by the names.
-  const uint64_t observer = guid_prefix_of(lab + "/identities/observer/cert.pem");
+  // (hx security guids lists them; the lower GUID initiates.)
+  const std::string observer = security::guid_prefix(lab + "/identities/observer/cert.pem");
+  ASSERT_FALSE(observer.empty());
   std::string cyclone_initiates, fastdds_initiates;
   for (int i = 0; i < 16 && (cyclone_initiates.empty() || fastdds_initiates.empty()); ++i) {
     const std::string name = "cyclone_client_" + std::to_string(i);
     hx_security("add " + lab + " " + name + " --role observer");
-    const uint64_t prefix = guid_prefix_of(lab + "/identities/" + name + "/cert.pem");
+    const std::string prefix = security::guid_prefix(lab + "/identities/" + name + "/cert.pem");
     std::string& kind = prefix < observer ? cyclone_initiates : fastdds_initiates;
     if (kind.empty()) kind = name;
   }

@@ -2,12 +2,14 @@
 //   hx security init DIR [--domain N | --domains D] [--days N]   two CAs + the signed governance of domains D (0-230)
 //   hx security add DIR NAME --role ROLE [--glove G] [--platform P] [--days N]
 //                                                       an identity and its signed permissions (of one device)
+//   hx security guids DIR                               every identity's GUID prefix, lowest first
 //   hx security roles                                   what each role may publish and read
 // Uses the openssl program (Debian: openssl). See docs/security.md.
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -214,6 +216,28 @@ int run_add(const SecurityOptions& o) {
   return 0;
 }
 
+/// Every identity of `dir` with its GUID prefix, lowest first: of two
+/// participants the lower initiates the handshake, and another vendor's
+/// client authenticates with a Fast DDS 2.9 one only when it initiates.
+int run_guids(const std::string& dir) {
+  std::vector<std::pair<std::string, std::string>> identities;  // prefix, name
+  if (fs::is_directory(dir + "/identities"))
+    for (const fs::directory_entry& e : fs::directory_iterator(dir + "/identities"))
+      if (const std::string prefix = security::guid_prefix(e.path().string() + "/cert.pem"); !prefix.empty())
+        identities.emplace_back(prefix, e.path().filename().string());
+  if (identities.empty()) throw std::runtime_error("hx security: no identity in " + dir + "/identities (hx security add)");
+  std::sort(identities.begin(), identities.end());
+  for (const auto& [prefix, name] : identities) {
+    const std::string role = security::role_of(dir, name);
+    std::cout << prefix << "  " << name << (role.empty() ? "" : " (role " + role + ")") << "\n";
+  }
+  std::cerr << "hx security: the first 6 bytes of each identity's GUID, fixed by its name. Of two participants the "
+               "lower initiates the authentication handshake; another vendor's secure client (Cyclone DDS 0.10) "
+               "authenticates with a Fast DDS 2.9 participant only when it initiates: name it so that it is listed "
+               "above every hx identity it talks to (docs/security.md, \"Other vendors' secure clients\")\n";
+  return 0;
+}
+
 int run_roles() {
   for (const security::Role& r : security::roles()) {
     std::cout << r.name << ": " << r.description << "\n  publishes:";
@@ -277,6 +301,13 @@ void add_security_command(CLI::App& app) {
       ->check(device_name, "NAME");
   a->add_flag("--replace", add->replace, "Issue a new key and certificate for an existing identity (rotation)");
   a->callback([add] { exit_code() = run_add(*add); });
+
+  auto guids_dir = std::make_shared<std::string>();
+  CLI::App* g = cmd->add_subcommand(
+      "guids", "Every identity of DIR with the start of its GUID, lowest first (the lower of two participants "
+               "initiates the handshake: what decides whether another vendor's client authenticates)");
+  g->add_option("dir", *guids_dir, "The security directory")->required()->check(CLI::ExistingDirectory);
+  g->callback([guids_dir] { exit_code() = run_guids(*guids_dir); });
 
   CLI::App* r = cmd->add_subcommand("roles", "What each role may publish and read");
   r->callback([] { exit_code() = run_roles(); });

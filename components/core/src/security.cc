@@ -8,6 +8,8 @@
 
 #include <fnmatch.h>
 
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
@@ -124,6 +126,26 @@ void check_domain(const Files& f, int domain_id) {
        "domain " + std::to_string(domain_id) + " is not among this lab's domains (" + domains_text(domains) +
            "): its governance and permissions let nobody join it; run on one of them, or make a directory for it: "
            "hx security init DIR --domain " + std::to_string(domain_id));
+}
+
+std::string guid_prefix(const std::string& certificate_file) {
+  Bio bio(BIO_new_file(certificate_file.c_str(), "r"));
+  Certificate cert(bio ? PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (!cert) return "";
+  unsigned char* der = nullptr;
+  const int length = i2d_X509_NAME(X509_get_subject_name(cert.get()), &der);
+  if (length <= 0) return "";
+  unsigned char hash[EVP_MAX_MD_SIZE];
+  unsigned int hash_length = 0;
+  const int digested = EVP_Digest(der, static_cast<std::size_t>(length), hash, &hash_length, EVP_sha256(), nullptr);
+  OPENSSL_free(der);
+  if (digested != 1) return "";
+  uint64_t first_48_bits = 0;
+  for (int i = 0; i < 6; ++i) first_48_bits = (first_48_bits << 8) | hash[i];
+  char text[24];
+  std::snprintf(text, sizeof text, "%012llx",
+                static_cast<unsigned long long>((first_48_bits >> 1) | (uint64_t{1} << 47)));
+  return text;
 }
 
 void apply(const Files& f, eprosima::fastdds::dds::DomainParticipantQos& qos) {

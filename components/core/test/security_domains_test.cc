@@ -2,7 +2,9 @@
 // (hx/core/security_domains.h): what `hx security init --domains` reads,
 // what it refuses (naming the option and the value), the <domains> element
 // both documents carry, and a secure participant refused a domain its
-// lab's directory does not name (hx::security::check_domain).
+// lab's directory does not name (hx::security::check_domain). Beside them,
+// the GUID prefix an identity's certificate gives a participant
+// (hx::security::guid_prefix), which decides who initiates a handshake.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -128,6 +130,28 @@ TEST(SecurityDomains, AParticipantJoinsOnlyADomainOfItsLab) {
   const std::string broken = lab_with_domains("broken", "seven");
   EXPECT_NE(domain_refusal(broken, 7).find(broken + "/domains: domains 'seven'"), std::string::npos)
       << domain_refusal(broken, 7);
+}
+
+TEST(SecurityDomains, TheGuidPrefixIsTheOneFastDdsAnnouncesForTheCertificate) {
+  // The observer of a lab made by hx security add (subject O=hx lab, CN=observer):
+  // Fast DDS 2.9 announced participant a8197010:2eb0...:1c1 with it (seen in Cyclone's log).
+  const char* observer_certificate =
+    "-----BEGIN CERTIFICATE-----\n"
+    "MIIBsDCCAVagAwIBAgIUbnFo7rSGnE+0H8IvT8K/7ZrELREwCgYIKoZIzj0EAwIw\n"
+    "KjEPMA0GA1UECgwGaHggbGFiMRcwFQYDVQQDDA5oeCBpZGVudGl0eSBDQTAeFw0y\n"
+    "NjEyMjIxMzM3MzlaFw0yNzEyMjIxMzM3MzlaMCQxDzANBgNVBAoMBmh4IGxhYjER\n"
+    "MA8GA1UEAwwIb2JzZXJ2ZXIwWTATBgcqhkjOPQIBBggqhkjOPQMBBwNCAASpHHof\n"
+    "z62locIgBmxxthDuNVh4QGg1TYlC9HI3rUAWrdu/kB0e7RcFDnSRMrhOGCUwoQnC\n"
+    "l1EKAS173zExJotWo2AwXjAMBgNVHRMBAf8EAjAAMA4GA1UdDwEB/wQEAwIDiDAd\n"
+    "BgNVHQ4EFgQU1do4EnWEM6yfyJDFshEcIubmI9owHwYDVR0jBBgwFoAURQdZn68V\n"
+    "hV5MDTHMpUv0tAgFhwAwCgYIKoZIzj0EAwIDSAAwRQIhANvebGsFqfx7axZoqOdE\n"
+    "ItXfC0uc3oRC9dW7e57x48h2AiAvnMKzRdtv+D7Dx9LWM7DQcLcw2ioivXjz3ZWU\n"
+    "GW1qsw==\n"
+    "-----END CERTIFICATE-----\n";
+  const std::string file = lab_with_domains("guid", "") + "/cert.pem";
+  std::ofstream(file) << observer_certificate;
+  EXPECT_EQ(guid_prefix(file), "a81970102eb0");
+  EXPECT_EQ(guid_prefix(file + ".missing"), "");
 }
 
 }  // namespace

@@ -78,6 +78,16 @@ Domains read_domains(const std::string& dir);
 /// to make one that has it. Nothing to check when DIR/domains is missing.
 void check_domain(const Files& files, int domain_id);
 
+/// The first 6 bytes of the GUID prefix that a secure participant with
+/// `certificate_file` takes, as 12 hex digits ("" when it cannot be read):
+/// the SHA-256 of the certificate's DER subject, shifted right one bit, the
+/// top bit set (DDS Security 1.1, 9.3.3). Fixed by the subject, so by the
+/// identity's name. Of two participants, the one with the lower GUID
+/// initiates the authentication handshake (Fast DDS 2.9 and Cyclone DDS 0.10
+/// alike), which decides whether another vendor's client authenticates
+/// (docs/security.md, "Other vendors' secure clients").
+std::string guid_prefix(const std::string& certificate_file);
+
 /// The DDS Security properties (PKI-DH, Access-Permissions, AES-GCM-GMAC).
 void apply(const Files& files, eprosima::fastdds::dds::DomainParticipantQos& qos);
 
