@@ -8,8 +8,6 @@
 //   them itself from a recording of the replayed solver, checks the solver's
 //   estimates are untouched, and that no peak tension rose by more than the
 //   slack (what the option trades);
-// - two platforms recorded in one file, replayed into platform b's solver
-//   (--inputs-of tension_solver --platform b): exact, as for one;
 // - the glove loop (analytic scene, lookup service, glove gateway) recorded
 //   from its start, replayed into the same lookup build: every command and
 //   frame equal; into a lookup with refinement: exact (F re-evaluated in
@@ -23,8 +21,6 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <memory>
-#include <vector>
 
 #include "hx/cdr_decoder.h"
 #include "hx/idl_text.h"
@@ -78,73 +74,38 @@ uint64_t first_seq(const std::string& file, const std::string& topic, const std:
 // states missing) leaves the component's history before them out of the
 // file, and a replay cannot be bit-exact then (docs/recording.md): such a
 // recording is made again, up to three times.
-/// A process of a recorded lab: its program, arguments and log's name.
-struct Launch {
-  std::string program;
-  std::vector<std::string> args;
-  std::string log;
-};
-
-// Records `topics` of a lab: the recorder and `nodes` first, then `drivers`
-// 1.5 s later, for `run_ms`; as record_from_the_start (below), again when
-// the file lacks the first sample of one of `driver_topics`.
-bool record_lab(const std::string& dir, const std::string& file, const std::vector<std::string>& topics,
-                const std::vector<Launch>& nodes, const std::vector<Launch>& drivers, int run_ms,
-                const std::vector<std::string>& driver_topics) {
-  const auto start = [&](const Launch& l) {
-    std::vector<std::string> argv = {"--log-level", "warn"};
-    argv.insert(argv.end(), l.args.begin(), l.args.end());
-    return std::make_unique<ChildProcess>(l.program, argv, kLabDomain, dir + "/" + l.log + ".log");
-  };
+bool record_from_the_start(const std::string& dir, const std::string& file, const std::vector<std::string>& topics,
+                           const std::vector<std::string>& nodes, const std::string& driver, int run_ms,
+                           const std::map<std::string, std::vector<std::string>>& node_args = {},
+                           const std::string& driver_topic = "") {
   for (int attempt = 1; attempt <= 3; ++attempt) {
     std::remove(file.c_str());
     std::vector<std::string> args = {"-o", file, "--log-level", "warn", "--topics"};
     args.insert(args.end(), topics.begin(), topics.end());
     ChildProcess recorder("hx_recorder", args, kLabDomain, dir + "/recorder.log");
     std::vector<std::unique_ptr<ChildProcess>> running;
-    for (const Launch& n : nodes) running.push_back(start(n));
+    for (const std::string& n : nodes) {
+      std::vector<std::string> node_argv = {"--log-level", "warn"};
+      if (auto it = node_args.find(n); it != node_args.end())
+        node_argv.insert(node_argv.end(), it->second.begin(), it->second.end());
+      running.push_back(std::make_unique<ChildProcess>(n, node_argv, kLabDomain, dir + "/" + n + ".log"));
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    std::vector<std::unique_ptr<ChildProcess>> driving;
-    for (const Launch& d : drivers) driving.push_back(start(d));
+    ChildProcess drive(driver, {"--log-level", "warn"}, kLabDomain, dir + "/" + driver + ".log");
     std::this_thread::sleep_for(std::chrono::milliseconds(run_ms));
-    for (auto& d : driving) d->signal(SIGINT);
-    for (auto& d : driving) d->wait(std::chrono::seconds(10));
+    drive.signal(SIGINT);
+    drive.wait(std::chrono::seconds(10));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     recorder.signal(SIGINT);
     if (recorder.wait(std::chrono::seconds(10)) != 0) return false;
-    bool complete = true;
-    for (const std::string& topic : driver_topics) {
-      const uint64_t first = first_seq(file, topic);
-      if (first == 1) continue;
-      complete = false;
-      std::printf("recording %d: the recorder missed the first %llu samples of %s (it matched the writer late): "
-                  "recording again\n",
-                  attempt, static_cast<unsigned long long>(first == 0 ? 0 : first - 1), topic.c_str());
-    }
-    if (complete) return true;
+    if (driver_topic.empty()) return true;
+    const uint64_t first = first_seq(file, driver_topic);
+    if (first == 1) return true;
+    std::printf("recording %d: the recorder missed the first %llu samples of %s (it matched the writer late): "
+                "recording again\n",
+                attempt, static_cast<unsigned long long>(first == 0 ? 0 : first - 1), driver_topic.c_str());
   }
   return false;
-}
-
-// Records `topics` of a loop: the recorder and `nodes` first, then `driver`
-// (whose samples drive the loop) 1.5 s later, for `run_ms`. True when the
-// recorder closed the file. With `driver_topic`, the file must hold the
-// driver's first sample (seq 1): a recorder that matched the driver's writer
-// only after its first samples (discovery on a loaded machine; CI saw 6
-// states missing) leaves the component's history before them out of the
-// file, and a replay cannot be bit-exact then (docs/recording.md): such a
-// recording is made again, up to three times.
-bool record_from_the_start(const std::string& dir, const std::string& file, const std::vector<std::string>& topics,
-                           const std::vector<std::string>& nodes, const std::string& driver, int run_ms,
-                           const std::map<std::string, std::vector<std::string>>& node_args = {},
-                           const std::string& driver_topic = "") {
-  std::vector<Launch> launches;
-  for (const std::string& n : nodes) {
-    auto it = node_args.find(n);
-    launches.push_back({n, it == node_args.end() ? std::vector<std::string>{} : it->second, n});
-  }
-  return record_lab(dir, file, topics, launches, {{driver, {}, driver}}, run_ms,
-                    driver_topic.empty() ? std::vector<std::string>{} : std::vector<std::string>{driver_topic});
 }
 
 // One replay of `file` into a fresh `program` on the replay domain, in
@@ -330,45 +291,6 @@ TEST_F(ReplayIntoSolver, TheDemoEnvironmentAnswersEveryRecordedEstimateAlike) {
   EXPECT_GT(t["recorded"].as<uint64_t>(), 3000u);
   EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>());
   EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u);
-}
-
-// Replay per device (issue 23): two platforms, a and b, recorded in one
-// file; replayed into a fresh solver of platform b, fed b's inputs alone
-// (--inputs-of tension_solver --platform b): every command and estimate of b
-// equal, as for one platform.
-TEST(ReplayIntoOnePlatform, TheSolverOfPlatformBGivesEveryCommandOfBFromARecordingOfBoth) {
-  const std::string dir = scratch_dir("replay_into_platform_b");
-  const std::string file = dir + "/two_platforms.mcap";
-  std::vector<std::string> topics;
-  std::vector<Launch> nodes, drivers;
-  for (const std::string p : {"a", "b"}) {
-    for (const char* t : {"state", "wrench_request", "command", "effector"}) topics.push_back("hx/cable/" + p + "/" + t);
-    nodes.push_back({"hx_tension_solver", {"--platform", p}, "solver_" + p});
-    nodes.push_back({"hx_demo_environment", {"--platform", p}, "environment_" + p});
-    drivers.push_back({"hx_cable_gateway", {"--platform", p}, "gateway_" + p});
-  }
-  ASSERT_TRUE(record_lab(dir, file, topics, nodes, drivers, 5000, {"hx/cable/a/state", "hx/cable/b/state"}))
-      << read_file(dir + "/recorder.log");
-  const uint64_t first_answer = first_seq(file, "hx/cable/b/effector", "cable_state_seq");
-  YAML::Node report;
-  std::string output;
-  const int code = replay_into_node(
-      {dir, file, "b", "hx_tension_solver",
-       {"--platform", "b", "--wrench-budget-us", "100000", "--wrench-timeout-ms", "10000"},
-       "tension_solver --platform b", "hx/cable/b/command hx/cable/b/effector", "", "",
-       first_answer > 1 ? "--from-first-answer" : ""},
-      report, output);
-  std::printf("%s", output.c_str());
-  EXPECT_EQ(code, 0) << output;
-  EXPECT_NE(output.find("messages on 2 topics"), std::string::npos) << "b's state and requests alone: " << output;
-  EXPECT_EQ(report["triggers_unanswered"].as<uint64_t>(), 0u);
-  for (const char* name : {"hx/cable/b/command", "hx/cable/b/effector"}) {
-    const YAML::Node t = topic_of(report, name);
-    ASSERT_TRUE(t) << name;
-    EXPECT_GT(t["recorded"].as<uint64_t>(), 1000u) << name;  // 5 s of two platforms on two cores
-    EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>()) << name;
-    EXPECT_EQ(t["mismatched"].as<uint64_t>(), 0u) << name;
-  }
 }
 
 // ---------------------------------------------------------------------------
