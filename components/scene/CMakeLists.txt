@@ -3,6 +3,7 @@
 #   curve_query  — Embree BVH, first hit of each finger's lookup curve
 #   contact      — FCL: god-object proxy, effector contact, haptic wrench
 #   service_config — the service's file (config/scenes/service.yaml)
+# hx_scene_devices: the gloves and platforms one service serves (--gloves, --platforms).
 find_package(embree 3 REQUIRED)
 find_package(fcl REQUIRED)
 find_package(assimp REQUIRED)
@@ -18,6 +19,10 @@ hx_add_test(contact_test SOURCES test/contact_test.cc DEPS hx_scene)
 hx_add_test(isolated_import_test SOURCES test/isolated_import_test.cc DEPS hx_scene)
 hx_add_test(scene_service_config_test SOURCES test/service_config_test.cc DEPS hx_scene)
 
+# Device names are checked by hx_core's registry (hx::device_name_error).
+hx_add_library(hx_scene_devices SOURCES src/served_devices.cc DEPS hx_core)
+hx_add_test(served_devices_test SOURCES test/served_devices_test.cc DEPS hx_scene_devices)
+
 if(HX_BUILD_BENCHMARKS)
   # Bullet is only the comparison baseline of the benchmark.
   find_package(PkgConfig REQUIRED)
@@ -27,5 +32,5 @@ endif()
 
 # The service node (DDS).
 add_executable(hx_scene_service node/scene_service_main.cc)
-target_link_libraries(hx_scene_service PRIVATE hx_scene hx_core)
+target_link_libraries(hx_scene_service PRIVATE hx_scene hx_scene_devices hx_core)
 hx_warnings(hx_scene_service)

@@ -1,31 +1,48 @@
-// hx_scene_service — the scene collision service.
+// hx_scene_service — the scene collision service: one world for every hand.
 //
-// Reads                                   Writes
-//   hx/lookup/{glove}/tables   latched              hx/scene/info            latched, once loaded
-//   hx/lookup/{glove}/frames   control_slow, 30 Hz  hx/scene/{glove}/curve_hits      control_slow, per frame
+// Reads, per glove of --gloves                Writes, per glove
+//   hx/lookup/{glove}/tables   latched          hx/scene/{glove}/curve_hits      control_slow, per frame
+//   hx/lookup/{glove}/frames   control_slow, 30 Hz
+// Reads, per platform of --platforms          Writes, per platform
 //   hx/cable/{platform}/effector  control_fast, 1 kHz  hx/cable/{platform}/wrench_request  control_fast, per effector (echoes its seq)
-//   hx/frames/static   latched              hx/scene/{platform}/effector_contact control_fast, effector_contact_rate_hz (100 Hz)
+//                                           hx/scene/{platform}/effector_contact control_fast, effector_contact_rate_hz (100 Hz)
+// Reads                                       Writes
+//   hx/frames/static   latched              hx/scene/info            latched, once loaded
 //                                           hx/diagnostics/status    1 Hz
 //
-// Driven by its inputs, in two strands so that neither loop waits for the
-// other: each CurveFrames sample is answered on arrival (Embree first hit
-// along each finger's curve, plus a god-object proxy per fingertip), and
-// each EffectorState on arrival with the platform's haptic wrench (FCL god
-// object + spring-damper), echoing its seq. The scene is loaded once, before
-// DDS starts, with progress on stderr; a bad scene file ends the service
-// with a non-zero exit, never a half scene.
+// One scene (one BVH, one set of FCL models) for every device it serves
+// (--gloves right,left --platforms a,b; defaults: the default glove and
+// platform). Driven by its inputs, each device in its own strand, so that
+// no loop waits for another: each glove's CurveFrames sample is answered on
+// arrival (Embree first hit along each finger's curve, plus a god-object
+// proxy per fingertip), and each platform's EffectorState on arrival with
+// its haptic wrench (FCL god object + spring-damper), echoing its seq. The
+// god objects are each device's own; the scene is shared, read-only. Hands
+// touch the scene, not each other: no hand–hand or platform–platform
+// contact is modelled (docs/architecture.md, "The scene"). The scene is
+// loaded once, before DDS starts, with progress on stderr; a bad scene file
+// ends the service with a non-zero exit, never a half scene.
 //
-// Frames (docs/frames.md): the effector pose comes in the platform's frame;
-// world_from_platform is read from hx/frames/static (hx_frames), never
-// configured here. Until it arrives no estimate is answered (counted in
-// effector_without_frames; the solver renders no force meanwhile). The
-// wrench is computed in the world and sent in the platform's frame.
+// Figures (hx status): curve_query, finger_proxies, frames_answered per
+// glove; haptics, effector_contact, effector_without_frames per platform;
+// the default device's unsuffixed, every other's suffixed _NAME
+// (hx/scene/served_devices.h).
+//
+// Frames (docs/frames.md): each effector pose comes in its platform's
+// frame; world_from_platform is read per platform from hx/frames/static
+// (hx_frames), never configured here. Until it arrives no estimate of that
+// platform is answered (counted in effector_without_frames; the solver
+// renders no force meanwhile). The wrench is computed in the world and sent
+// in the platform's frame.
 #include <spdlog/spdlog.h>
 
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -36,6 +53,7 @@
 #include "hx/scene/contact.h"
 #include "hx/scene/curve_query.h"
 #include "hx/scene/scene_model.h"
+#include "hx/scene/served_devices.h"
 #include "hx/scene/service_config.h"
 #include "hx/hand/curve_hit_messages.h"
 
@@ -78,20 +96,92 @@ void publish_scene_info(hx::NodeRuntime&, hx::Writer<hx::SceneInfoPubSubType>& w
   writer.write(info);
 }
 
+// One glove's loop, on its own strand: its curves, its workspace and its
+// figures (hx status: curve_query, finger_proxies, frames_answered for the
+// default glove, suffixed _NAME for every other: served_devices.h).
+struct GloveLoop {
+  GloveLoop(std::string name_, hx::Strand& strand_, hx::Output<hx::CurveHitsPubSubType>& hits_out_,
+            hx::NodeRuntime& node)
+      : name(std::move(name_)),
+        strand(strand_),
+        hits_out(hits_out_),
+        curve_latency(node.histogram(figure("curve_query"))),
+        proxy_latency(node.histogram(figure("finger_proxies"))),
+        answered(node.counter(figure("frames_answered"))) {}
+  std::string figure(std::string_view base) const {
+    return hx::scene::instance_figure(base, name, hx::DeviceNames::kDefaultGlove);
+  }
+  const std::string name;
+  hx::Strand& strand;
+  hx::Output<hx::CurveHitsPubSubType>& hits_out;
+  hx::DurationHistogram& curve_latency;
+  hx::DurationHistogram& proxy_latency;
+  hx::Counter& answered;
+  CurveSet curves;
+  hx::scene::CurveQueryWorkspace workspace{256};
+  hx::scene::ContactWorkspace finger_workspace;
+  std::array<hx::scene::GodObject, kFingerCount> proxies{};
+  std::array<hx::scene::CurveView, kFingerCount> views{};
+  std::array<hx::scene::CurveHit, kFingerCount> results{};
+  hx::CurveHits hits;
+};
+
+// One platform's loop, on its own strand: its god object, its place in the
+// world and its figures (haptics, effector_contact, effector_without_frames;
+// suffixed _NAME but for the default platform).
+struct PlatformLoop {
+  PlatformLoop(std::string name_, hx::Strand& strand_, hx::Output<hx::WrenchRequestPubSubType>& wrench_out_,
+               hx::Output<hx::EffectorContactPubSubType>& contact_out_, hx::NodeRuntime& node)
+      : name(std::move(name_)),
+        strand(strand_),
+        wrench_out(wrench_out_),
+        contact_out(contact_out_),
+        haptic_latency(node.histogram(figure("haptics"))),
+        contact_latency(node.histogram(figure("effector_contact"))),
+        without_frames(node.counter(figure("effector_without_frames"))) {}
+  std::string figure(std::string_view base) const {
+    return hx::scene::instance_figure(base, name, hx::DeviceNames::kDefaultPlatform);
+  }
+  const std::string name;
+  hx::Strand& strand;
+  hx::Output<hx::WrenchRequestPubSubType>& wrench_out;
+  hx::Output<hx::EffectorContactPubSubType>& contact_out;
+  hx::DurationHistogram& haptic_latency;
+  hx::DurationHistogram& contact_latency;
+  hx::Counter& without_frames;
+  hx::scene::ContactWorkspace effector_workspace;
+  hx::scene::GodObject god_object;
+  hx::scene::EffectorSample sample;
+  hx::scene::EffectorContact contact;
+  hx::WrenchRequest wrench;
+  hx::EffectorContact contact_sample;
+  int64_t last_contact_ns = 0;
+  std::optional<Eigen::Isometry3d> world_from_platform;  // hx/frames/static
+};
+
+/// The frame of the platform named `platform` in the lab's tree.
+std::string platform_frame(const std::string& /*platform*/) { return hx::frames::kPlatform; }
+
 class SceneService final : public hx::Component {
  public:
   struct Options {
     std::string config_file = hx::default_config_path("scenes/service.yaml");
     std::string scene_override;
+    std::string gloves{hx::DeviceNames::kDefaultGlove};
+    std::string platforms{hx::DeviceNames::kDefaultPlatform};
   };
   struct Config {
     ServiceConfig service;
+    std::vector<std::string> gloves;     // --gloves
+    std::vector<std::string> platforms;  // --platforms
     std::shared_ptr<hx::scene::SceneModel> model;
     // Built here, before the node takes its SCHED_FIFO priority: the BVH
     // build (0.7 s of two threads for the paper-scale lab) at the solver's
     // priority kept it off both cores, and the cable gateway saw no command
     // for 529 ms while the scene started. Embree's worker threads start
-    // here too, under normal scheduling; queries run on the caller's thread.
+    // here too, under normal scheduling; queries run on the caller's thread
+    // (rtcIntersect on one committed scene is thread-safe: every glove's
+    // strand queries the same BVH).
     std::shared_ptr<hx::scene::CurveScene> curve_scene;
     std::shared_ptr<hx::scene::ContactScene> contact_scene;
     double load_seconds = 0.0;
@@ -99,9 +189,22 @@ class SceneService final : public hx::Component {
   static void add_options(CLI::App& app, Options& o) {
     app.add_option("--config", o.config_file, "Service configuration (YAML)")->capture_default_str();
     app.add_option("--scene", o.scene_override, "Scene file (YAML), overriding the one the configuration names");
+    const auto device_list = [](const std::string& list) { return hx::scene::device_list_error(list); };
+    app.add_option("--gloves", o.gloves,
+                   "The gloves answered in this one scene, NAME[,NAME...]: hx/lookup/NAME/frames -> "
+                   "hx/scene/NAME/curve_hits for each")
+        ->capture_default_str()
+        ->check(device_list, "NAME[,NAME...]");
+    app.add_option("--platforms", o.platforms,
+                   "The platforms answered in this one scene, NAME[,NAME...]: hx/cable/NAME/effector -> "
+                   "hx/cable/NAME/wrench_request for each")
+        ->capture_default_str()
+        ->check(device_list, "NAME[,NAME...]");
   }
   static Config configure(const Options& o, hx::NodeOptions&) {
     Config c;
+    c.gloves = hx::scene::parse_device_list("--gloves", o.gloves);
+    c.platforms = hx::scene::parse_device_list("--platforms", o.platforms);
     c.service = hx::scene::load_service_config(o.config_file, o.scene_override);
     // Load with progress on stderr (a line per stage step, one per 0.2 s at most).
     const int64_t load_start = hx::monotonic_ns();
@@ -126,71 +229,82 @@ class SceneService final : public hx::Component {
         model_(config.model),
         curve_scene_(config.curve_scene),
         contact_scene_(config.contact_scene),
-        glove_(add_strand()),
-        platform_(add_strand()),
-        hits_out_(output(hx::topics::kCurveHits)),
-        wrench_out_(output(hx::topics::kWrenchRequest)),
-        contact_out_(output(hx::topics::kEffectorContact)),
-        info_out_(output(hx::topics::kSceneInfo)),
-        curve_latency_(node.histogram("curve_query")),
-        proxy_latency_(node.histogram("finger_proxies")),
-        haptic_latency_(node.histogram("haptics")),
-        answered_metric_(node.counter("frames_answered")),
-        without_frames_metric_(node.counter("effector_without_frames")),
-        workspace_(256) {
+        info_out_(output(hx::topics::kSceneInfo)) {
     node.gauge("load_s").set(config.load_seconds);
     node.gauge("triangles").set(static_cast<double>(model_->triangle_count()));
-    spdlog::info("scene '{}' ready in {:.2f} s: {} triangles, {} colliders ({} near the workspace for contact)",
+    spdlog::info("scene '{}' ready in {:.2f} s: {} triangles, {} colliders ({} near the workspace for contact); "
+                 "{} glove(s), {} platform(s)",
                  model_->name, config.load_seconds, model_->triangle_count(), model_->colliders.size(),
-                 contact_scene_->modelled_collider_count());
+                 contact_scene_->modelled_collider_count(), config.gloves.size(), config.platforms.size());
     publish_scene_info(node, info_out_, *model_, config.load_seconds);
-    hx::InputOptions tables;
-    tables.strand = &glove_;
-    tables.newest_only = true;
-    input(hx::topics::kLookupTables, [this](const hx::LookupTables& t, const hx::Received&) { on_tables(t); }, tables);
-    hx::InputOptions frames;
-    frames.strand = &glove_;
-    input(hx::topics::kCurveFrames, [this](const hx::CurveFrames& f, const hx::Received&) { on_frames(f); }, frames);
-    hx::InputOptions effector;
-    effector.strand = &platform_;
-    effector.counts_as_cycle = true;
-    input(hx::topics::kCableEffector, [this](const hx::EffectorState& e, const hx::Received& r) { on_effector(e, r); },
-          effector);
-    hx::InputOptions tree;
-    tree.strand = &platform_;
+    for (const std::string& glove : config.gloves) serve_glove(glove);
+    for (const std::string& platform : config.platforms) serve_platform(platform);
+    hx::InputOptions tree;  // the default strand: each platform's place is set under its own
     tree.newest_only = true;
     input(hx::topics::kFramesStatic, [this](const hx::FrameTransforms& t, const hx::Received&) { on_frame_tree(t); },
           tree);
   }
 
  private:
-  // ---- the glove strand
-  void on_tables(const hx::LookupTables& tables) {  // latched, on change: may allocate and log
-    for (int f = 0; f < kFingerCount; ++f) {
-      curves_.points[f].clear();
-      for (const hx::Vector3& v : tables.curves()[f].points()) curves_.points[f].push_back(to_eigen(v));
-    }
-    curves_.model_version = tables.model_version();
-    curves_.valid = true;
-    spdlog::info("lookup tables version {} received ({} points per curve)", curves_.model_version,
-                 curves_.points[1].size());
+  void serve_glove(const std::string& name) {
+    hx::DeviceNames devices;
+    devices.glove = name;
+    GloveLoop& loop = gloves_.emplace_back(name, add_strand(), output(hx::topics::kCurveHits, &devices), node());
+    hx::InputOptions tables;
+    tables.strand = &loop.strand;
+    tables.newest_only = true;
+    tables.devices = &devices;
+    input(hx::topics::kLookupTables, [this, &loop](const hx::LookupTables& t, const hx::Received&) { on_tables(loop, t); },
+          tables);
+    hx::InputOptions frames;
+    frames.strand = &loop.strand;
+    frames.devices = &devices;
+    input(hx::topics::kCurveFrames, [this, &loop](const hx::CurveFrames& f, const hx::Received&) { on_frames(loop, f); },
+          frames);
   }
 
-  void on_frames(const hx::CurveFrames& frames) {
-    if (!curves_.valid) return;  // frames before tables: nothing to cast yet
+  void serve_platform(const std::string& name) {
+    hx::DeviceNames devices;
+    devices.platform = name;
+    PlatformLoop& loop =
+        platforms_.emplace_back(name, add_strand(), output(hx::topics::kWrenchRequest, &devices),
+                                output(hx::topics::kEffectorContact, &devices), node());
+    hx::InputOptions effector;
+    effector.strand = &loop.strand;
+    effector.counts_as_cycle = true;
+    effector.devices = &devices;
+    input(hx::topics::kCableEffector,
+          [this, &loop](const hx::EffectorState& e, const hx::Received& r) { on_effector(loop, e, r); }, effector);
+  }
+
+  // ---- a glove's strand
+  void on_tables(GloveLoop& loop, const hx::LookupTables& tables) {  // latched, on change: may allocate and log
+    CurveSet& curves = loop.curves;
+    for (int f = 0; f < kFingerCount; ++f) {
+      curves.points[f].clear();
+      for (const hx::Vector3& v : tables.curves()[f].points()) curves.points[f].push_back(to_eigen(v));
+    }
+    curves.model_version = tables.model_version();
+    curves.valid = true;
+    spdlog::info("glove {}: lookup tables version {} received ({} points per curve)", loop.name, curves.model_version,
+                 curves.points[1].size());
+  }
+
+  void on_frames(GloveLoop& loop, const hx::CurveFrames& frames) {
+    if (!loop.curves.valid) return;  // frames before tables: nothing to cast yet
     const auto& materials = curve_scene_->model().materials;
     const int64_t start = hx::monotonic_ns();
     for (int f = 0; f < kFingerCount; ++f) {
-      views_[f].local_points = curves_.points[f].data();
-      views_[f].point_count = curves_.points[f].size();
-      views_[f].world_from_curve = to_isometry(frames.world_from_curve()[f]);
+      loop.views[f].local_points = loop.curves.points[f].data();
+      loop.views[f].point_count = loop.curves.points[f].size();
+      loop.views[f].world_from_curve = to_isometry(frames.world_from_curve()[f]);
     }
-    hx::scene::query_curves(*curve_scene_, views_, workspace_, results_);
+    hx::scene::query_curves(*curve_scene_, loop.views, loop.workspace, loop.results);
     const int64_t query_ns = hx::monotonic_ns() - start;
-    curve_latency_.record(query_ns);
+    loop.curve_latency.record(query_ns);
     for (int f = 0; f < kFingerCount; ++f) {
-      hx::CurveHit& out = hits_.fingers()[f];
-      const hx::scene::CurveHit& r = results_[f];
+      hx::CurveHit& out = loop.hits.fingers()[f];
+      const hx::scene::CurveHit& r = loop.results[f];
       hx::hand::to_message(r, out);
       out.stiffness(r.hit && r.material_id >= 0 ? materials[r.material_id].glove_stiffness : 0.0);
       // The fingertip's god-object proxy, for the lookup service's god-object
@@ -198,109 +312,100 @@ class SceneService final : public hx::Component {
       if (frames.proxies_wanted()) {
         const Eigen::Vector3d goal = to_eigen(frames.fingertip_world()[f]);
         const Eigen::Vector3d proxy = hx::scene::update_god_object(*contact_scene_, config_.fingertip_proxy, goal,
-                                                                   finger_workspace_, proxies_[f]);
-        out.proxy_valid(proxies_[f].initialized);
+                                                                   loop.finger_workspace, loop.proxies[f]);
+        out.proxy_valid(loop.proxies[f].initialized);
         to_msg(proxy, out.proxy_point());
       } else {
-        proxies_[f] = hx::scene::GodObject{};  // restarts at the fingertip when asked for again
+        loop.proxies[f] = hx::scene::GodObject{};  // restarts at the fingertip when asked for again
         out.proxy_valid(false);
         to_msg(Eigen::Vector3d::Zero(), out.proxy_point());
       }
     }
-    proxy_latency_.record(hx::monotonic_ns() - start - query_ns);
-    hits_.frame_seq(frames.header().seq());
-    hits_.frame_stamp_ns(frames.header().stamp_ns());
-    hits_.query_ns(query_ns);
-    hits_out_.write(hits_);
-    answered_metric_.increment();
+    loop.proxy_latency.record(hx::monotonic_ns() - start - query_ns);
+    loop.hits.frame_seq(frames.header().seq());
+    loop.hits.frame_stamp_ns(frames.header().stamp_ns());
+    loop.hits.query_ns(query_ns);
+    loop.hits_out.write(loop.hits);
+    loop.answered.increment();
   }
 
-  // ---- the platform strand
+  // ---- the default strand: the tree, placed into each platform's strand
   void on_frame_tree(const hx::FrameTransforms& message) {  // latched, on change: may allocate and log
+    hx::FrameTree tree;
     try {
-      const hx::FrameTree tree = hx::from_message(message);
-      const Eigen::Isometry3d world_from_platform = tree.get(hx::frames::kWorld, hx::frames::kPlatform);
-      const Eigen::Vector3d p = world_from_platform.translation();
-      spdlog::info("frames from {}: world_from_platform position [{:.4f}, {:.4f}, {:.4f}] m",
-                   message.header().source().to_string(), p.x(), p.y(), p.z());
-      if (!config_.contact_region.contains(p))
-        spdlog::warn("the platform's origin [{:.3f}, {:.3f}, {:.3f}] is outside contact_region_m: no contact is "
-                     "modelled there",
-                     p.x(), p.y(), p.z());
-      world_from_platform_ = world_from_platform;
+      tree = hx::from_message(message);
     } catch (const std::exception& e) {
       node().report_error(std::string("hx/frames/static: ") + e.what());  // the previous tree stays
+      return;
+    }
+    for (PlatformLoop& platform : platforms_) {
+      const std::string frame = platform_frame(platform.name);
+      const std::optional<Eigen::Isometry3d> world_from_platform = tree.find(hx::frames::kWorld, frame);
+      if (!world_from_platform) {  // this platform keeps its previous place
+        node().report_error("hx/frames/static: no " + std::string(hx::frames::kWorld) + " <- " + frame +
+                            " for platform " + platform.name + " (config/frames.yaml)");
+        continue;
+      }
+      const Eigen::Vector3d p = world_from_platform->translation();
+      spdlog::info("frames from {}: platform {}: world_from_{} position [{:.4f}, {:.4f}, {:.4f}] m",
+                   message.header().source().to_string(), platform.name, frame, p.x(), p.y(), p.z());
+      if (!config_.contact_region.contains(p))
+        spdlog::warn("platform {}: its origin [{:.3f}, {:.3f}, {:.3f}] is outside contact_region_m: no contact is "
+                     "modelled there",
+                     platform.name, p.x(), p.y(), p.z());
+      with(platform.strand, [&] { platform.world_from_platform = world_from_platform; });
     }
   }
 
-  void on_effector(const hx::EffectorState& effector, const hx::Received& received) {
+  // ---- a platform's strand
+  void on_effector(PlatformLoop& loop, const hx::EffectorState& effector, const hx::Received& received) {
     if (effector.status() != hx::KINEMATICS_OK) return;
-    if (!world_from_platform_) {
-      without_frames_metric_.increment();
+    if (!loop.world_from_platform) {
+      loop.without_frames.increment();
       return;  // no world_from_platform yet: nothing to place the effector in the scene with
     }
     const int64_t start = hx::monotonic_ns();
-    const Eigen::Matrix3d world_r_platform = world_from_platform_->linear();
-    sample_.world_from_effector = *world_from_platform_ * to_isometry(effector.platform_from_effector());
-    sample_.linear_velocity_m_per_s = world_r_platform * to_eigen(effector.linear_velocity());
-    const hx::scene::Wrench7 w =
-        hx::scene::render_haptic_wrench(*contact_scene_, config_.haptics, sample_, effector_workspace_, god_object_);
+    const Eigen::Matrix3d world_r_platform = loop.world_from_platform->linear();
+    loop.sample.world_from_effector = *loop.world_from_platform * to_isometry(effector.platform_from_effector());
+    loop.sample.linear_velocity_m_per_s = world_r_platform * to_eigen(effector.linear_velocity());
+    const hx::scene::Wrench7 w = hx::scene::render_haptic_wrench(*contact_scene_, config_.haptics, loop.sample,
+                                                                 loop.effector_workspace, loop.god_object);
     // Computed in the world, about the effector origin; sent in the
     // platform's frame, where the solver maps it onto the strings.
-    wrench_.effector_seq(effector.header().seq());
-    to_msg(world_r_platform.transpose() * w.head<3>(), wrench_.force_n());
-    to_msg(world_r_platform.transpose() * w.segment<3>(3), wrench_.moment_nm());
-    wrench_.grasp_force_n(w[6]);
-    wrench_.grasp_enabled(true);
-    wrench_out_.write(wrench_, effector.header().stamp_ns());  // the answer first, the contact report after
-    haptic_latency_.record(hx::monotonic_ns() - start);
-    if (received.receive_ns - last_contact_ns_ < config_.effector_contact_period_ns) return;
-    last_contact_ns_ = received.receive_ns;
-    hx::scene::effector_contact(*contact_scene_, config_.effector_shape, sample_.world_from_effector, 0.1,
-                                effector_workspace_, contact_);
-    contact_sample_.effector_seq(effector.header().seq());
-    contact_sample_.in_contact(contact_.in_contact);
-    to_msg(contact_.world_point, contact_sample_.point());
-    to_msg(contact_.world_normal, contact_sample_.normal());
-    contact_sample_.penetration_m(contact_.penetration_depth_m);
-    contact_sample_.distance_m(contact_.closest_distance_m);
-    contact_sample_.material_id(contact_.material_id >= 0 ? static_cast<uint32_t>(contact_.material_id) : 0);
-    to_msg(sample_.world_from_effector.translation(), contact_sample_.effector_point());
-    contact_out_.write(contact_sample_, effector.header().stamp_ns());
+    loop.wrench.effector_seq(effector.header().seq());
+    to_msg(world_r_platform.transpose() * w.head<3>(), loop.wrench.force_n());
+    to_msg(world_r_platform.transpose() * w.segment<3>(3), loop.wrench.moment_nm());
+    loop.wrench.grasp_force_n(w[6]);
+    loop.wrench.grasp_enabled(true);
+    loop.wrench_out.write(loop.wrench, effector.header().stamp_ns());  // the answer first, the contact report after
+    const int64_t answered_ns = hx::monotonic_ns();
+    loop.haptic_latency.record(answered_ns - start);
+    if (received.receive_ns - loop.last_contact_ns < config_.effector_contact_period_ns) return;
+    loop.last_contact_ns = received.receive_ns;
+    hx::scene::effector_contact(*contact_scene_, config_.effector_shape, loop.sample.world_from_effector, 0.1,
+                                loop.effector_workspace, loop.contact);
+    loop.contact_latency.record(hx::monotonic_ns() - answered_ns);
+    hx::EffectorContact& report = loop.contact_sample;
+    report.effector_seq(effector.header().seq());
+    report.in_contact(loop.contact.in_contact);
+    to_msg(loop.contact.world_point, report.point());
+    to_msg(loop.contact.world_normal, report.normal());
+    report.penetration_m(loop.contact.penetration_depth_m);
+    report.distance_m(loop.contact.closest_distance_m);
+    report.material_id(loop.contact.material_id >= 0 ? static_cast<uint32_t>(loop.contact.material_id) : 0);
+    to_msg(loop.sample.world_from_effector.translation(), report.effector_point());
+    loop.contact_out.write(report, effector.header().stamp_ns());
   }
 
   const ServiceConfig config_;
   std::shared_ptr<const hx::scene::SceneModel> model_;
   std::shared_ptr<const hx::scene::CurveScene> curve_scene_;
   std::shared_ptr<const hx::scene::ContactScene> contact_scene_;
-  hx::Strand& glove_;
-  hx::Strand& platform_;
-  hx::Output<hx::CurveHitsPubSubType>& hits_out_;
-  hx::Output<hx::WrenchRequestPubSubType>& wrench_out_;
-  hx::Output<hx::EffectorContactPubSubType>& contact_out_;
   hx::Output<hx::SceneInfoPubSubType>& info_out_;
-  hx::DurationHistogram& curve_latency_;
-  hx::DurationHistogram& proxy_latency_;
-  hx::DurationHistogram& haptic_latency_;
-  hx::Counter& answered_metric_;
-  hx::Counter& without_frames_metric_;
-  // The glove strand's.
-  CurveSet curves_;
-  hx::scene::CurveQueryWorkspace workspace_;
-  hx::scene::ContactWorkspace finger_workspace_;
-  std::array<hx::scene::GodObject, kFingerCount> proxies_{};
-  std::array<hx::scene::CurveView, kFingerCount> views_{};
-  std::array<hx::scene::CurveHit, kFingerCount> results_{};
-  hx::CurveHits hits_;
-  // The platform strand's.
-  hx::scene::ContactWorkspace effector_workspace_;
-  hx::scene::GodObject god_object_;
-  hx::scene::EffectorSample sample_;
-  hx::scene::EffectorContact contact_;
-  hx::WrenchRequest wrench_;
-  hx::EffectorContact contact_sample_;
-  int64_t last_contact_ns_ = 0;
-  std::optional<Eigen::Isometry3d> world_from_platform_;  // hx/frames/static
+  // One loop per device, each on its own strand (deques: a loop's address,
+  // held by its handlers, never moves).
+  std::deque<GloveLoop> gloves_;
+  std::deque<PlatformLoop> platforms_;
 };
 
 }  // namespace
@@ -312,5 +417,5 @@ int main(int argc, char** argv) {
        "hx_scene_service: Embree curve queries for the glove, FCL haptics for the platform, each answered\n"
        "as its input arrives (hx/lookup/{glove}/frames -> hx/scene/{glove}/curve_hits, hx/cable/{platform}/effector ->\n"
        "hx/cable/{platform}/wrench_request).",
-       0.0, hx::kControlPriority, "", hx::kServesGlove | hx::kServesPlatform});
+       0.0, hx::kControlPriority});  // its devices: --gloves and --platforms (lists), not --glove / --platform
 }
