@@ -23,6 +23,11 @@ if(TARGET hx_scene_service)
   hx_add_integration_test(frames_test SOURCES frames_test.cc DEPS hx_core hx_lookup)
   add_dependencies(frames_test hx_frames hx_scene_service hx_lookup_service)
 endif()
+if(TARGET hx_scene_service AND TARGET hx_dexmo_gateway_node)
+  # One scene service for two gloves (two gateways, two lookups), no cross-talk, domain 121.
+  hx_add_integration_test(many_hands_test SOURCES many_hands_test.cc DEPS hx_core)
+  add_dependencies(many_hands_test hx_scene_service hx_lookup_service hx_dexmo_gateway_node)
+endif()
 if(TARGET hx_cable_gateway_node)
   # The glove placed by the moving platform, with and without pose prediction, domain 117.
   hx_add_integration_test(glove_on_platform_test SOURCES glove_on_platform_test.cc DEPS hx_core hx_hand yaml-cpp)

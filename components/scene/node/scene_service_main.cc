@@ -23,10 +23,13 @@
 // loaded once, before DDS starts, with progress on stderr; a bad scene file
 // ends the service with a non-zero exit, never a half scene.
 //
-// Figures (hx status): curve_query, finger_proxies, frames_answered per
-// glove; haptics, effector_contact, effector_without_frames per platform;
-// the default device's unsuffixed, every other's suffixed _NAME
-// (hx/scene/served_devices.h).
+// Figures (hx status): curve_query, finger_proxies and haptics, the
+// scene's time per query over every device of a kind; per device its count,
+// frames_answered for a glove, effector_without_frames for a platform, the
+// default device's unsuffixed and every other's suffixed _NAME
+// (hx/scene/served_devices.h). Each device's answer latency is its own
+// lookup's or solver's figure. A status carries 16 figures: 9 of the
+// scene's and one per device, so 7 devices show all their counts.
 //
 // Frames (docs/frames.md): each effector pose comes in its platform's
 // frame; world_from_platform is read per platform from hx/frames/static
@@ -96,26 +99,32 @@ void publish_scene_info(hx::NodeRuntime&, hx::Writer<hx::SceneInfoPubSubType>& w
   writer.write(info);
 }
 
+// The scene's time per query, over every device of a kind (hx status: a
+// query costs what the scene and the pose make it, whichever device asks;
+// each device's answer latency is its lookup's or its solver's figure).
+struct QueryTimes {
+  explicit QueryTimes(hx::NodeRuntime& node)
+      : curve(node.histogram("curve_query")),
+        finger_proxies(node.histogram("finger_proxies")),
+        haptics(node.histogram("haptics")) {}
+  hx::DurationHistogram& curve;
+  hx::DurationHistogram& finger_proxies;
+  hx::DurationHistogram& haptics;
+};
+
 // One glove's loop, on its own strand: its curves, its workspace and its
-// figures (hx status: curve_query, finger_proxies, frames_answered for the
-// default glove, suffixed _NAME for every other: served_devices.h).
+// count of answers (frames_answered for the default glove, suffixed _NAME
+// for every other: served_devices.h).
 struct GloveLoop {
   GloveLoop(std::string name_, hx::Strand& strand_, hx::Output<hx::CurveHitsPubSubType>& hits_out_,
             hx::NodeRuntime& node)
       : name(std::move(name_)),
         strand(strand_),
         hits_out(hits_out_),
-        curve_latency(node.histogram(figure("curve_query"))),
-        proxy_latency(node.histogram(figure("finger_proxies"))),
-        answered(node.counter(figure("frames_answered"))) {}
-  std::string figure(std::string_view base) const {
-    return hx::scene::instance_figure(base, name, hx::DeviceNames::kDefaultGlove);
-  }
+        answered(node.counter(hx::scene::instance_figure("frames_answered", name, hx::DeviceNames::kDefaultGlove))) {}
   const std::string name;
   hx::Strand& strand;
   hx::Output<hx::CurveHitsPubSubType>& hits_out;
-  hx::DurationHistogram& curve_latency;
-  hx::DurationHistogram& proxy_latency;
   hx::Counter& answered;
   CurveSet curves;
   hx::scene::CurveQueryWorkspace workspace{256};
@@ -127,8 +136,8 @@ struct GloveLoop {
 };
 
 // One platform's loop, on its own strand: its god object, its place in the
-// world and its figures (haptics, effector_contact, effector_without_frames;
-// suffixed _NAME but for the default platform).
+// world and its count of estimates it could not place
+// (effector_without_frames, suffixed _NAME but for the default platform).
 struct PlatformLoop {
   PlatformLoop(std::string name_, hx::Strand& strand_, hx::Output<hx::WrenchRequestPubSubType>& wrench_out_,
                hx::Output<hx::EffectorContactPubSubType>& contact_out_, hx::NodeRuntime& node)
@@ -136,18 +145,12 @@ struct PlatformLoop {
         strand(strand_),
         wrench_out(wrench_out_),
         contact_out(contact_out_),
-        haptic_latency(node.histogram(figure("haptics"))),
-        contact_latency(node.histogram(figure("effector_contact"))),
-        without_frames(node.counter(figure("effector_without_frames"))) {}
-  std::string figure(std::string_view base) const {
-    return hx::scene::instance_figure(base, name, hx::DeviceNames::kDefaultPlatform);
-  }
+        without_frames(node.counter(
+            hx::scene::instance_figure("effector_without_frames", name, hx::DeviceNames::kDefaultPlatform))) {}
   const std::string name;
   hx::Strand& strand;
   hx::Output<hx::WrenchRequestPubSubType>& wrench_out;
   hx::Output<hx::EffectorContactPubSubType>& contact_out;
-  hx::DurationHistogram& haptic_latency;
-  hx::DurationHistogram& contact_latency;
   hx::Counter& without_frames;
   hx::scene::ContactWorkspace effector_workspace;
   hx::scene::GodObject god_object;
@@ -161,6 +164,10 @@ struct PlatformLoop {
 
 /// The frame of the platform named `platform` in the lab's tree.
 std::string platform_frame(const std::string& /*platform*/) { return hx::frames::kPlatform; }
+
+/// ComponentStatus.values holds 16 figures: the scene's 9 (3 histograms of
+/// 2, load_s, triangles, second_writer_samples) and one count per device.
+constexpr std::size_t kDevicesInStatus = 16 - 9;
 
 class SceneService final : public hx::Component {
  public:
@@ -229,7 +236,8 @@ class SceneService final : public hx::Component {
         model_(config.model),
         curve_scene_(config.curve_scene),
         contact_scene_(config.contact_scene),
-        info_out_(output(hx::topics::kSceneInfo)) {
+        info_out_(output(hx::topics::kSceneInfo)),
+        times_(node) {
     node.gauge("load_s").set(config.load_seconds);
     node.gauge("triangles").set(static_cast<double>(model_->triangle_count()));
     spdlog::info("scene '{}' ready in {:.2f} s: {} triangles, {} colliders ({} near the workspace for contact); "
@@ -237,6 +245,9 @@ class SceneService final : public hx::Component {
                  model_->name, config.load_seconds, model_->triangle_count(), model_->colliders.size(),
                  contact_scene_->modelled_collider_count(), config.gloves.size(), config.platforms.size());
     publish_scene_info(node, info_out_, *model_, config.load_seconds);
+    if (const std::size_t devices = config.gloves.size() + config.platforms.size(); devices > kDevicesInStatus)
+      spdlog::warn("{} devices: hx status shows the answer counts of the first {} only (16 figures a status)",
+                   devices, kDevicesInStatus);
     for (const std::string& glove : config.gloves) serve_glove(glove);
     for (const std::string& platform : config.platforms) serve_platform(platform);
     hx::InputOptions tree;  // the default strand: each platform's place is set under its own
@@ -301,7 +312,7 @@ class SceneService final : public hx::Component {
     }
     hx::scene::query_curves(*curve_scene_, loop.views, loop.workspace, loop.results);
     const int64_t query_ns = hx::monotonic_ns() - start;
-    loop.curve_latency.record(query_ns);
+    times_.curve.record(query_ns);
     for (int f = 0; f < kFingerCount; ++f) {
       hx::CurveHit& out = loop.hits.fingers()[f];
       const hx::scene::CurveHit& r = loop.results[f];
@@ -321,7 +332,7 @@ class SceneService final : public hx::Component {
         to_msg(Eigen::Vector3d::Zero(), out.proxy_point());
       }
     }
-    loop.proxy_latency.record(hx::monotonic_ns() - start - query_ns);
+    times_.finger_proxies.record(hx::monotonic_ns() - start - query_ns);
     loop.hits.frame_seq(frames.header().seq());
     loop.hits.frame_stamp_ns(frames.header().stamp_ns());
     loop.hits.query_ns(query_ns);
@@ -378,13 +389,11 @@ class SceneService final : public hx::Component {
     loop.wrench.grasp_force_n(w[6]);
     loop.wrench.grasp_enabled(true);
     loop.wrench_out.write(loop.wrench, effector.header().stamp_ns());  // the answer first, the contact report after
-    const int64_t answered_ns = hx::monotonic_ns();
-    loop.haptic_latency.record(answered_ns - start);
+    times_.haptics.record(hx::monotonic_ns() - start);
     if (received.receive_ns - loop.last_contact_ns < config_.effector_contact_period_ns) return;
     loop.last_contact_ns = received.receive_ns;
     hx::scene::effector_contact(*contact_scene_, config_.effector_shape, loop.sample.world_from_effector, 0.1,
                                 loop.effector_workspace, loop.contact);
-    loop.contact_latency.record(hx::monotonic_ns() - answered_ns);
     hx::EffectorContact& report = loop.contact_sample;
     report.effector_seq(effector.header().seq());
     report.in_contact(loop.contact.in_contact);
@@ -402,6 +411,7 @@ class SceneService final : public hx::Component {
   std::shared_ptr<const hx::scene::CurveScene> curve_scene_;
   std::shared_ptr<const hx::scene::ContactScene> contact_scene_;
   hx::Output<hx::SceneInfoPubSubType>& info_out_;
+  QueryTimes times_;
   // One loop per device, each on its own strand (deques: a loop's address,
   // held by its handlers, never moves).
   std::deque<GloveLoop> gloves_;
