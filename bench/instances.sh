@@ -20,9 +20,11 @@
 #      lookup_service[_NAME] latency p50 / p99 (frame stamp -> glove command,
 #      through the scene), cable_gateway[_NAME] answer_latency p50 / p99 and
 #      stale_permille (state -> command, through the solver and the scene).
-# Glove names: right, left, g3, g4; platform names: a, b. All hands are held
-# at the lookup file's fixed pose and all platforms in one place (the same
-# queries for each: the cost of a device, not of a pose). Other load on the
+# Glove names: right, left, g3, g4; platform names: a, b. Every platform is
+# where config/frames.yaml puts platform a, and every glove is mounted on
+# platform a's effector as the glove right is there (with no platform, held
+# at the lookup file's fixed pose): the same queries for each, so that a
+# figure is the cost of a device, not of a pose. Other load on the
 # machine (a compile) shows in the figures: /proc/loadavg is printed per case.
 # Usage: bench/instances.sh [BUILD_DIR] [WINDOW_S] [WARMUP_S] [CASES...]
 #   e.g. bench/instances.sh build 20 8 G1P1 G2P1
@@ -67,8 +69,16 @@ start() {  # label, program, args...
 cpu_ticks() {  # pid: utime + stime
   awk '{print $14 + $15}' "/proc/$1/stat" 2>/dev/null || echo 0
 }
-# The frame tree: every platform where config/frames.yaml puts the one platform.
-frames_file="$here/config/frames.yaml"
+# The frame tree: every platform where config/frames.yaml puts platform a,
+# every glove mounted on effector a as the glove right is there.
+frames_file="$out/frames.yaml"
+{
+  echo "transforms:"
+  for p in "${platforms_all[@]}"; do echo "  - {parent: world, child: platform_$p, position: [0.0, 0.0, 0.25]}"; done
+  for g in "${gloves_all[@]}"; do
+    echo "  - {parent: effector_a, child: palm_$g, position: [0.0, -0.04, 0.02]}"
+  done
+} >"$frames_file"
 
 echo "# many devices, one scene: ${window} s CPU window after ${warmup} s, domain $HX_DOMAIN, $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ)"
 printf '%-5s %-8s %9s %7s %22s %22s  %s\n' "case" "loadavg" "scene CPU" "x G1P1" "curve_query p50/p99 us" "haptics p50/p99 us" \
@@ -123,8 +133,9 @@ for k in (1, 2, 3):
 def figure(component, name):
     values = [w[component][name] for w in windows if component in w and name in w[component]]
     return statistics.median(values) if values else float("nan")
-def pair(component, base):
-    return f"{figure(component, base + '_p50_us'):.0f}/{figure(component, base + '_p99_us'):.0f}"
+def pair(component, base):  # "-": no sample in the windows
+    p50, p99 = figure(component, base + "_p50_us"), figure(component, base + "_p99_us")
+    return "-" if not (p99 > 0) else f"{p50:.0f}/{p99:.0f}"
 def instance(base, name, default):
     return base if name == default else f"{base}_{name}"
 loops = []

@@ -14,7 +14,12 @@
 //  - the scene counts each glove's answers apart in hx status
 //    (frames_answered for the default glove, frames_answered_left for the
 //    other), and no component sees a second writer anywhere.
+// And one scene serving two platforms (the test plays both solvers): each
+// contact report and wrench answers its own platform's effector, one
+// pressed into the book, the other above it.
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 
 #include <chrono>
 #include <cmath>
@@ -27,7 +32,9 @@
 #include <utility>
 #include <vector>
 
+#include "hx/cablePubSubTypes.h"
 #include "hx/core/clock.h"
+#include "hx/core/msg_eigen.h"
 #include "hx/core/participant.h"
 #include "hx/core/topic_io.h"
 #include "hx/core/topics.h"
@@ -181,6 +188,102 @@ TEST(ManyHands, EachGloveIsAnsweredOnItsOwnTopicForItsOwnFrames) {
   }
 
   for (ChildProcess* p : {&left_glove, &right_glove, &left_lookup, &right_lookup, &scene}) {
+    p->signal(SIGTERM);
+    EXPECT_EQ(p->wait(std::chrono::seconds(10)), 0);
+  }
+}
+
+/// Plays two tension solvers (effector estimates of platforms a and b) and
+/// keeps what the scene answers on each platform's topics.
+class TwoPlatforms {
+ public:
+  TwoPlatforms()
+      : participant_(ParticipantOptions{kDomain, "", "hx_loopback", "many_hands_test"}),
+        a_out_(participant_, "hx/cable/a/effector", "control_fast", "solver_a"),
+        b_out_(participant_, "hx/cable/b/effector", "control_fast", "solver_b"),
+        a_contact_(participant_, "hx/scene/a/effector_contact", "control_fast", &wakeup_),
+        b_contact_(participant_, "hx/scene/b/effector_contact", "control_fast", &wakeup_),
+        a_wrench_(participant_, "hx/cable/a/wrench_request", "control_fast", &wakeup_),
+        b_wrench_(participant_, "hx/cable/b/wrench_request", "control_fast", &wakeup_) {
+    a_.status(hx::KINEMATICS_OK);
+    b_.status(hx::KINEMATICS_OK);
+  }
+  /// Estimates of both at 500 Hz for `seconds`, a's effector at `a_z` (m,
+  /// below its platform's centre) and b's at `b_z`; keeps every answer.
+  void run_for(double seconds, double a_z, double b_z) {
+    const int64_t end = hx::monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
+    while (hx::monotonic_ns() < end) {
+      send(a_out_, a_, a_z);
+      send(b_out_, b_, b_z);
+      wakeup_.wait_for(std::chrono::milliseconds(2));
+      while (a_contact_.take_next(contact_)) a_contacts.push_back(contact_);
+      while (b_contact_.take_next(contact_)) b_contacts.push_back(contact_);
+      while (a_wrench_.take_next(wrench_)) a_wrenches.push_back(wrench_);
+      while (b_wrench_.take_next(wrench_)) b_wrenches.push_back(wrench_);
+    }
+  }
+  static constexpr double kAX = 0.06, kBX = -0.06;  // each platform's centre, x in the world (frames.yaml)
+  std::vector<hx::EffectorContact> a_contacts, b_contacts;
+  std::vector<hx::WrenchRequest> a_wrenches, b_wrenches;
+
+ private:
+  static void send(Writer<hx::EffectorStatePubSubType>& out, hx::EffectorState& e, double z) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() << 0.0, 0.0, z;
+    hx::to_msg(pose, e.platform_from_effector());
+    out.write(e);
+  }
+  Participant participant_;
+  Wakeup wakeup_;
+  Writer<hx::EffectorStatePubSubType> a_out_, b_out_;
+  Reader<hx::EffectorContactPubSubType> a_contact_, b_contact_;
+  Reader<hx::WrenchRequestPubSubType> a_wrench_, b_wrench_;
+  hx::EffectorState a_, b_;
+  hx::EffectorContact contact_;
+  hx::WrenchRequest wrench_;
+};
+
+// Two platforms in one scene: each placed by its own frame, each answered on its own topics.
+TEST(ManyHands, EachPlatformIsAnsweredOnItsOwnTopics) {
+  const std::string dir = scratch_dir("many_platforms");
+  // Both platforms 0.25 m above the book (its top at z = 0), 0.12 m apart in x.
+  std::ofstream(dir + "/frames.yaml") << "transforms:\n"
+                                         "  - {parent: world, child: platform_a, position: [0.06, 0, 0.25]}\n"
+                                         "  - {parent: world, child: platform_b, position: [-0.06, 0, 0.25]}\n";
+  ChildProcess frames("hx_frames", {"--config", dir + "/frames.yaml", "--log-level", "warn"}, kDomain,
+                      dir + "/frames.log");
+  ChildProcess scene("hx_scene_service",
+                     {"--scene", source_dir() + "/config/scenes/small.yaml", "--platforms", "a,b", "--log-level",
+                      "warn"},
+                     kDomain, dir + "/scene.log");
+  TwoPlatforms lab;
+  lab.run_for(4.0, -0.19, -0.19);  // the scene's load, discovery: both 0.02 m above the book (sphere 0.04 m)
+  ASSERT_FALSE(lab.a_contacts.empty()) << read_file(dir + "/scene.log");
+  ASSERT_FALSE(lab.b_contacts.empty()) << read_file(dir + "/scene.log");
+  // a presses 1 cm into the book, step by step (the god object follows from
+  // outside); b stays above it.
+  for (int step = 1; step <= 30; ++step) lab.run_for(0.02, -0.19 - 0.03 * step / 30.0, -0.19);
+  lab.a_contacts.clear(), lab.b_contacts.clear(), lab.a_wrenches.clear(), lab.b_wrenches.clear();
+  lab.run_for(1.0, -0.22, -0.19);
+  ASSERT_FALSE(lab.a_wrenches.empty());
+  ASSERT_FALSE(lab.b_wrenches.empty());
+  ASSERT_FALSE(lab.a_contacts.empty());
+  ASSERT_FALSE(lab.b_contacts.empty());
+  // Each contact report places its own platform's effector, by its own
+  // platform's frame; a is in contact, b is not.
+  for (const hx::EffectorContact& c : lab.a_contacts) {
+    EXPECT_NEAR(c.effector_point().x(), TwoPlatforms::kAX, 1e-9);
+    EXPECT_TRUE(c.in_contact());
+  }
+  for (const hx::EffectorContact& c : lab.b_contacts) {
+    EXPECT_NEAR(c.effector_point().x(), TwoPlatforms::kBX, 1e-9);
+    EXPECT_FALSE(c.in_contact());
+  }
+  // a's god object pushes up out of the book; b, in free space, gets no force.
+  for (const hx::WrenchRequest& w : lab.a_wrenches) EXPECT_GT(w.force_n().z(), 1.0);
+  for (const hx::WrenchRequest& w : lab.b_wrenches) EXPECT_EQ(hx::to_eigen(w.force_n()).norm(), 0.0);
+
+  for (ChildProcess* p : {&scene, &frames}) {
     p->signal(SIGTERM);
     EXPECT_EQ(p->wait(std::chrono::seconds(10)), 0);
   }

@@ -28,8 +28,10 @@
 // frames_answered for a glove, effector_without_frames for a platform, the
 // default device's unsuffixed and every other's suffixed _NAME
 // (hx/scene/served_devices.h). Each device's answer latency is its own
-// lookup's or solver's figure. A status carries 16 figures: 9 of the
-// scene's and one per device, so 7 devices show all their counts.
+// lookup's or solver's figure. A status carries 32 figures: 9 of the
+// scene's (3 histograms of 2, load_s, triangles, second_writer_samples) and
+// one count per device, so 23 devices show all their counts (beyond, the
+// node names the first it leaves out).
 //
 // Frames (docs/frames.md): each effector pose comes in its platform's
 // frame; world_from_platform is read per platform from hx/frames/static
@@ -162,12 +164,12 @@ struct PlatformLoop {
   std::optional<Eigen::Isometry3d> world_from_platform;  // hx/frames/static
 };
 
-/// The frame of the platform named `platform` in the lab's tree.
-std::string platform_frame(const std::string& /*platform*/) { return hx::frames::kPlatform; }
-
-/// ComponentStatus.values holds 16 figures: the scene's 9 (3 histograms of
-/// 2, load_s, triangles, second_writer_samples) and one count per device.
-constexpr std::size_t kDevicesInStatus = 16 - 9;
+/// The frame of the platform named `platform` in the lab's tree (platform_a).
+std::string platform_frame(const std::string& platform) {
+  hx::DeviceNames devices;
+  devices.platform = platform;
+  return hx::frames::platform(devices);
+}
 
 class SceneService final : public hx::Component {
  public:
@@ -245,9 +247,6 @@ class SceneService final : public hx::Component {
                  model_->name, config.load_seconds, model_->triangle_count(), model_->colliders.size(),
                  contact_scene_->modelled_collider_count(), config.gloves.size(), config.platforms.size());
     publish_scene_info(node, info_out_, *model_, config.load_seconds);
-    if (const std::size_t devices = config.gloves.size() + config.platforms.size(); devices > kDevicesInStatus)
-      spdlog::warn("{} devices: hx status shows the answer counts of the first {} only (16 figures a status)",
-                   devices, kDevicesInStatus);
     for (const std::string& glove : config.gloves) serve_glove(glove);
     for (const std::string& platform : config.platforms) serve_platform(platform);
     hx::InputOptions tree;  // the default strand: each platform's place is set under its own
