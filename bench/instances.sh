@@ -21,10 +21,10 @@
 #      through the scene), cable_gateway[_NAME] answer_latency p50 / p99 and
 #      stale_permille (state -> command, through the solver and the scene).
 # Glove names: right, left, g3, g4; platform names: a, b. Every platform is
-# where config/frames.yaml puts platform a, and every glove is mounted on
-# platform a's effector as the glove right is there (with no platform, held
-# at the lookup file's fixed pose): the same queries for each, so that a
-# figure is the cost of a device, not of a pose. Other load on the
+# where config/frames.yaml puts platform a; every hand is held at
+# lookup_paper_scale.yaml's fixed pose over the book (use_platform_pose:
+# false, as in the sim lab), its five fingers in contact: the same queries
+# for each, so that a figure is the cost of a device, not of a pose. Other load on the
 # machine (a compile) shows in the figures: /proc/loadavg is printed per case.
 # Usage: bench/instances.sh [BUILD_DIR] [WINDOW_S] [WARMUP_S] [CASES...]
 #   e.g. bench/instances.sh build 20 8 G1P1 G2P1
@@ -70,7 +70,8 @@ cpu_ticks() {  # pid: utime + stime
   awk '{print $14 + $15}' "/proc/$1/stat" 2>/dev/null || echo 0
 }
 # The frame tree: every platform where config/frames.yaml puts platform a,
-# every glove mounted on effector a as the glove right is there.
+# every glove's palm on effector a as palm_right is there (read by a lookup
+# only with use_platform_pose: true).
 frames_file="$out/frames.yaml"
 {
   echo "transforms:"
