@@ -2,7 +2,7 @@
 // layout of a security directory, the check of an identity's files and the
 // participant properties that turn the builtin plugins on.
 //
-//   DIR/identity_ca.pem  permissions_ca.pem  governance.p7s      (hx security init DIR)
+//   DIR/identity_ca.pem  permissions_ca.pem  governance.p7s  domains   (hx security init DIR [--domains D])
 //   DIR/identities/NAME/cert.pem key.pem permissions.p7s role     (hx security add DIR NAME --role ROLE)
 //
 // A participant is secure when $HX_SECURITY_DIR is set (nodes: --security;
@@ -14,9 +14,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "hx/core/security_domains.h"
 
 namespace hx::security {
 
@@ -53,6 +56,7 @@ std::string role_of(const std::string& dir, const std::string& identity);
 struct Files {
   std::string dir, identity;
   std::string identity_ca, permissions_ca, governance;  // shared by the lab
+  std::string domains;                                  // the lab's domain ids (read_domains)
   std::string certificate, private_key, permissions;    // the identity's
 };
 Files files_for(const std::string& dir, const std::string& identity);
@@ -61,6 +65,28 @@ Files files_for(const std::string& dir, const std::string& identity);
 /// valid now, issued by the lab's identity CA and matches the private key.
 /// Throws hx::DdsError naming the file and the reason.
 void check(const Files& files);
+
+/// The domain ids that `hx security init` wrote to DIR/domains, which its
+/// governance names and `hx security add` writes into every permissions
+/// document. Empty ranges when the file is missing (a directory made before
+/// hx wrote it: its documents name 0-232). Throws std::invalid_argument
+/// naming the file when it does not parse.
+Domains read_domains(const std::string& dir);
+
+/// A secure participant on `domain_id` needs a directory whose documents
+/// name it: throws hx::DdsError naming the directory, its domains and how
+/// to make one that has it. Nothing to check when DIR/domains is missing.
+void check_domain(const Files& files, int domain_id);
+
+/// The first 6 bytes of the GUID prefix that a secure participant with
+/// `certificate_file` takes, as 12 hex digits ("" when it cannot be read):
+/// the SHA-256 of the certificate's DER subject, shifted right one bit, the
+/// top bit set (DDS Security 1.1, 9.3.3). Fixed by the subject, so by the
+/// identity's name. Of two participants, the one with the lower GUID
+/// initiates the authentication handshake (Fast DDS 2.9 and Cyclone DDS 0.10
+/// alike), which decides whether another vendor's client authenticates
+/// (docs/security.md, "Other vendors' secure clients").
+std::string guid_prefix(const std::string& certificate_file);
 
 /// The DDS Security properties (PKI-DH, Access-Permissions, AES-GCM-GMAC).
 void apply(const Files& files, eprosima::fastdds::dds::DomainParticipantQos& qos);
@@ -88,11 +114,21 @@ enum class Protection { encrypt, payload, sign };
 /// "encrypt", "payload" or "sign"; throws std::invalid_argument otherwise.
 Protection parse_protection(const std::string& text);
 
-/// The governance document (unsigned): who may join, what is protected how.
-std::string governance_xml(Protection protection = Protection::encrypt);
-/// The permissions document (unsigned) of `subject` (RFC 2253) with `role`,
-/// valid between the two times (ISO 8601, UTC, "2026-12-16T00:00:00").
+/// `role` for the devices named (an empty name: every instance of that
+/// kind): each grant of a device's topics (hx/cable/*/command) names that
+/// device (hx/cable/b/command), so that platform a's solver cannot command b.
+Role for_devices(const Role& role, const std::string& glove, const std::string& platform);
+/// The role an identity of `dir` was issued (hx security add: its role
+/// file, with the devices it names), nullopt without a role file or for an
+/// unknown role.
+std::optional<Role> issued_role(const std::string& dir, const std::string& identity);
+
+/// The governance document (unsigned): who may join `domains`, what is protected how.
+std::string governance_xml(Protection protection = Protection::encrypt, const Domains& domains = default_domains());
+/// The permissions document (unsigned) of `subject` (RFC 2253) with `role`
+/// on `domains`, valid between the two times (ISO 8601, UTC, "2026-12-16T00:00:00").
 std::string permissions_xml(const std::string& grant_name, const std::string& subject, const Role& role,
-                            const std::string& not_before, const std::string& not_after);
+                            const std::string& not_before, const std::string& not_after,
+                            const Domains& domains = default_domains());
 
 }  // namespace hx::security
