@@ -2,7 +2,7 @@
 # decimation, strings, hand), no DDS participant. hx_view wires it to topics.
 hx_add_library(hx_view_core
   SOURCES src/view.cc
-  DEPS hx_scene hx_tension hx_idl)
+  DEPS hx_scene hx_tension hx_idl hx_core)
 
 hx_add_test(view_test SOURCES test/view_test.cc DEPS hx_view_core hx_idl_text)
 if(TARGET view_test)

@@ -4,8 +4,8 @@
 // the newest of each input when it draws (passive ports, no wake-up per
 // sample) and never answers anything.
 //
-// Reads
-//   hx/frames/static      FrameTransforms latched    world_from_platform, effector_from_palm
+// Reads, for every platform of --platforms (a) and glove of --gloves (right)
+//   hx/frames/static      FrameTransforms latched    the frame tree (world -> platform_a, effector_a -> palm_right, ...)
 //   hx/cable/{platform}/effector     EffectorState control_fast (passive) the effector pose and circle
 //   hx/cable/{platform}/state        CableState   control_fast  (passive) the 8 tensions
 //   hx/lookup/{glove}/tables      LookupTables latched       the fingers' curves (curve frame)
@@ -15,17 +15,19 @@
 //   hx/view/scene         foxglove::SceneUpdate latched  the scene's meshes, decimated for display
 //                                                    (--max-triangles), once; again when a new
 //                                                    reader matches
-//   hx/view/live          foxglove::SceneUpdate control_slow  --rate (30 Hz): the platform's frame,
+//   hx/view/live          foxglove::SceneUpdate control_slow  --rate (30 Hz): each platform's frame,
 //                                                    strings coloured by tension, the effector
-//                                                    circle, the hand (a skeleton), its curves, hits,
-//                                                    god objects
-//   hx/view/transforms    foxglove::FrameTransforms control_slow  --rate: world -> platform ->
-//                                                    effector -> palm
+//                                                    circle, each hand (a skeleton), its curves, hits,
+//                                                    god objects; each device in its colour, labelled
+//   hx/view/transforms    foxglove::FrameTransforms control_slow  --rate: the frame tree, world ->
+//                                                    platform_{p} -> effector_{p} -> palm_{g}
 //   hx/diagnostics/status ComponentStatus 1 Hz: scene_triangles, display_triangles, display_relative_cell,
 //                         scene_readers, live_updates
 #include <spdlog/spdlog.h>
 
+#include <deque>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "hx/core/component.h"
@@ -47,11 +49,14 @@ class ViewNode final : public hx::Component {
     std::string scene;
     std::string platform = hx::default_config_path("cable/platform.yaml");
     std::size_t max_triangles = 60000;
+    std::vector<std::string> gloves{std::string(hx::DeviceNames::kDefaultGlove)};
+    std::vector<std::string> platforms{std::string(hx::DeviceNames::kDefaultPlatform)};
   };
   struct Config {
     hx::tension::Geometry geometry;
     std::vector<hx::scene::Material> materials;
     view::DecimatedScene scene;
+    std::vector<std::string> gloves, platforms;
   };
   static void add_options(CLI::App& app, Options& o) {
     app.add_option("--scene", o.scene,
@@ -64,10 +69,21 @@ class ViewNode final : public hx::Component {
                    "Display budget of hx/view/scene: the scene is decimated (vertex clustering) to at most this")
         ->capture_default_str()
         ->check(CLI::Range(100, 2'000'000));
+    app.add_option("--gloves", o.gloves, "The gloves to draw, each in its own colour (hx/glove/NAME/...)")
+        ->delimiter(',')
+        ->capture_default_str();
+    app.add_option("--platforms", o.platforms,
+                   "The platforms to draw, each in its own colour (hx/cable/NAME/...; one --platform-config for all)")
+        ->delimiter(',')
+        ->capture_default_str();
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
     if (node.rate_hz <= 0.0) node.rate_hz = 30.0;
     Config c;
+    for (const auto& [option, names] : {std::pair{"--gloves", &o.gloves}, std::pair{"--platforms", &o.platforms}})
+      if (const std::string e = view::device_list_error(option, *names); !e.empty()) throw std::invalid_argument(e);
+    c.gloves = o.gloves;
+    c.platforms = o.platforms;
     c.geometry = hx::tension::load_geometry_file(o.platform);
     std::string scene = o.scene;
     if (scene.empty()) scene = hx::scene::load_service_config(o.service_config).scene_file;  // as the service reads it
@@ -103,11 +119,26 @@ class ViewNode final : public hx::Component {
     scene_out_.write(scene_message_);
     hx::InputOptions passive;
     passive.passive = true;
-    effector_in_ = &input(hx::topics::kCableEffector, [](const hx::EffectorState&, const hx::Received&) {}, passive);
-    cable_in_ = &input(hx::topics::kCableState, [](const hx::CableState&, const hx::Received&) {}, passive);
-    curve_frames_in_ = &input(hx::topics::kCurveFrames, [](const hx::CurveFrames&, const hx::Received&) {}, passive);
-    hits_in_ = &input(hx::topics::kCurveHits, [](const hx::CurveHits&, const hx::Received&) {}, passive);
-    tables_in_ = &input(hx::topics::kLookupTables, [](const hx::LookupTables&, const hx::Received&) {}, passive);
+    for (const std::string& name : config.platforms) {
+      PlatformPorts& p = platforms_.emplace_back();
+      p.name = name;
+      hx::DeviceNames d;
+      d.platform = name;
+      passive.devices = &d;
+      p.effector_in = &input(hx::topics::kCableEffector, [](const hx::EffectorState&, const hx::Received&) {}, passive);
+      p.cable_in = &input(hx::topics::kCableState, [](const hx::CableState&, const hx::Received&) {}, passive);
+    }
+    for (const std::string& name : config.gloves) {
+      GlovePorts& g = gloves_.emplace_back();
+      g.name = name;
+      hx::DeviceNames d;
+      d.glove = name;
+      passive.devices = &d;
+      g.curve_frames_in = &input(hx::topics::kCurveFrames, [](const hx::CurveFrames&, const hx::Received&) {}, passive);
+      g.hits_in = &input(hx::topics::kCurveHits, [](const hx::CurveHits&, const hx::Received&) {}, passive);
+      g.tables_in = &input(hx::topics::kLookupTables, [](const hx::LookupTables&, const hx::Received&) {}, passive);
+    }
+    passive.devices = nullptr;
     tree_in_ = &input(hx::topics::kFramesStatic, [](const hx::FrameTransforms&, const hx::Received&) {}, passive);
     check_.arm(hx::monotonic_ns() + kReaderCheckNs);
   }
@@ -118,63 +149,98 @@ class ViewNode final : public hx::Component {
     read_inputs();
     const int64_t now = hx::realtime_ns();
     view::LiveInputs in;
-    in.geometry = &geometry_;
-    if (effector_) in.effector = effector_;
-    if (tension_) in.tension_n = tension_;
-    if (tables_ && curve_frames_) in.hand = hand();
+    std::vector<std::pair<std::string, std::optional<Eigen::Isometry3d>>> effectors;
+    for (const PlatformPorts& p : platforms_) {
+      view::LiveInputs::Platform& shown = in.platforms.emplace_back();
+      shown.name = p.name;
+      shown.geometry = &geometry_;
+      shown.effector = p.effector;
+      shown.tension_n = p.tension_n;
+      effectors.emplace_back(p.name, p.effector ? std::optional<Eigen::Isometry3d>(p.platform_from_effector)
+                                                : std::nullopt);
+    }
+    for (const GlovePorts& g : gloves_)
+      if (g.tables && g.curve_frames) in.hands.push_back({g.name, hand(g)});
     live_ = view::live_update(in, now);
     live_out_.write(live_);
-    transforms_ = view::frame_transforms(world_from_platform_,
-                                         effector_ ? std::optional<Eigen::Isometry3d>(platform_from_effector_)
-                                                   : std::nullopt,
-                                         effector_from_palm_, now);
+    transforms_ = view::frame_transforms(tree_links_, effectors, now);
     transforms_out_.write(transforms_);
     live_metric_.set(live_out_.last_seq());
   }
 
  private:
+  /// A platform's inputs and the newest of them (the loop's thread only).
+  struct PlatformPorts {
+    std::string name;
+    hx::Input<hx::EffectorStatePubSubType>* effector_in = nullptr;
+    hx::Input<hx::CableStatePubSubType>* cable_in = nullptr;
+    hx::EffectorState effector_msg;
+    hx::CableState cable;
+    std::optional<hx::tension::EffectorPose> effector;
+    std::optional<std::array<double, hx::tension::kStringCount>> tension_n;
+    Eigen::Isometry3d platform_from_effector = Eigen::Isometry3d::Identity();
+  };
+  /// A glove's inputs and the newest of them.
+  struct GlovePorts {
+    std::string name;
+    hx::Input<hx::CurveFramesPubSubType>* curve_frames_in = nullptr;
+    hx::Input<hx::CurveHitsPubSubType>* hits_in = nullptr;
+    hx::Input<hx::LookupTablesPubSubType>* tables_in = nullptr;
+    hx::LookupTables tables_msg;
+    hx::CurveFrames curve_frames_msg;
+    hx::CurveHits hits_msg;
+    std::optional<hx::LookupTables> tables;
+    std::optional<hx::CurveFrames> curve_frames;
+    std::optional<hx::CurveHits> hits;
+  };
+
   void read_inputs() {
     if (tree_in_->take_newest(tree_)) {
       try {
-        const hx::FrameTree tree = hx::from_message(tree_);
-        world_from_platform_ = tree.get(hx::frames::kWorld, hx::frames::platform(devices()));
-        effector_from_palm_ = tree.get(hx::frames::effector(devices()), hx::frames::palm(devices()));
+        tree_links_ = hx::from_message(tree_).transforms();
       } catch (const std::exception& e) {
         node().report_error(std::string("hx/frames/static: ") + e.what());
       }
     }
-    if (effector_in_->take_newest(effector_msg_) && effector_msg_.status() == hx::KINEMATICS_OK) {
-      const Eigen::Isometry3d pose = hx::to_isometry(effector_msg_.platform_from_effector());
-      if (pose.matrix().allFinite() && std::isfinite(effector_msg_.grasp_radius_m())) {
-        platform_from_effector_ = pose;
-        hx::tension::EffectorPose p;
-        p.position_m = pose.translation();
-        p.orientation = Eigen::Quaterniond(pose.linear());
-        p.grasp_radius_m = effector_msg_.grasp_radius_m();
-        effector_ = p;
-      }
+    for (PlatformPorts& p : platforms_) read_platform(p);
+    for (GlovePorts& g : gloves_) {
+      if (g.tables_in->take_newest(g.tables_msg)) g.tables = g.tables_msg;
+      if (g.curve_frames_in->take_newest(g.curve_frames_msg)) g.curve_frames = g.curve_frames_msg;
+      if (g.hits_in->take_newest(g.hits_msg)) g.hits = g.hits_msg;
     }
-    if (cable_in_->take_newest(cable_)) {
-      std::array<double, hx::tension::kStringCount> t{};
-      for (std::size_t i = 0; i < t.size(); ++i) t[i] = cable_.tension_n()[i];
-      tension_ = t;
-    }
-    if (tables_in_->take_newest(tables_msg_)) tables_ = tables_msg_;
-    if (curve_frames_in_->take_newest(curve_frames_msg_)) curve_frames_ = curve_frames_msg_;
-    if (hits_in_->take_newest(hits_msg_)) hits_ = hits_msg_;
   }
 
-  /// The hand in the world: each curve's samples placed by the newest frames.
-  std::array<view::LiveInputs::Finger, view::kFingers> hand() const {
+  static void read_platform(PlatformPorts& p) {
+    if (p.effector_in->take_newest(p.effector_msg) && p.effector_msg.status() == hx::KINEMATICS_OK) {
+      const Eigen::Isometry3d pose = hx::to_isometry(p.effector_msg.platform_from_effector());
+      if (pose.matrix().allFinite() && std::isfinite(p.effector_msg.grasp_radius_m())) {
+        p.platform_from_effector = pose;
+        hx::tension::EffectorPose e;
+        e.position_m = pose.translation();
+        e.orientation = Eigen::Quaterniond(pose.linear());
+        e.grasp_radius_m = p.effector_msg.grasp_radius_m();
+        p.effector = e;
+      }
+    }
+    if (p.cable_in->take_newest(p.cable)) {
+      std::array<double, hx::tension::kStringCount> t{};
+      for (std::size_t i = 0; i < t.size(); ++i) t[i] = p.cable.tension_n()[i];
+      p.tension_n = t;
+    }
+  }
+
+  /// A hand in the world: each curve's samples placed by the newest frames.
+  static std::array<view::LiveInputs::Finger, view::kFingers> hand(const GlovePorts& g) {
     std::array<view::LiveInputs::Finger, view::kFingers> out;
-    const bool hits_match = hits_ && hits_->frame_seq() == curve_frames_->header().seq();
+    const hx::CurveFrames& frames = *g.curve_frames;
+    const bool hits_match = g.hits && g.hits->frame_seq() == frames.header().seq();
     for (std::size_t f = 0; f < out.size(); ++f) {
-      const Eigen::Isometry3d world_from_curve = hx::to_isometry(curve_frames_->world_from_curve()[f]);
+      const Eigen::Isometry3d world_from_curve = hx::to_isometry(frames.world_from_curve()[f]);
       out[f].base_world = world_from_curve.translation();
-      for (const hx::Vector3& p : tables_->curves()[f].points()) out[f].curve_world.push_back(world_from_curve * hx::to_eigen(p));
-      out[f].fingertip_world = hx::to_eigen(curve_frames_->fingertip_world()[f]);
-      if (hits_ && (hits_match || hits_->frame_seq() + 3 >= curve_frames_->header().seq())) {
-        const hx::CurveHit& h = hits_->fingers()[f];
+      for (const hx::Vector3& p : g.tables->curves()[f].points()) out[f].curve_world.push_back(world_from_curve * hx::to_eigen(p));
+      out[f].fingertip_world = hx::to_eigen(frames.fingertip_world()[f]);
+      if (g.hits && (hits_match || g.hits->frame_seq() + 3 >= frames.header().seq())) {
+        const hx::CurveHit& h = g.hits->fingers()[f];
         if (h.hit()) out[f].hit_world = hx::to_eigen(h.point());
         if (h.proxy_valid()) out[f].proxy_world = hx::to_eigen(h.proxy_point());
       }
@@ -194,29 +260,13 @@ class ViewNode final : public hx::Component {
   hx::Timer& check_;
   hx::Gauge& readers_metric_;
   hx::Counter& live_metric_;
-  hx::Input<hx::EffectorStatePubSubType>* effector_in_ = nullptr;
-  hx::Input<hx::CableStatePubSubType>* cable_in_ = nullptr;
-  hx::Input<hx::CurveFramesPubSubType>* curve_frames_in_ = nullptr;
-  hx::Input<hx::CurveHitsPubSubType>* hits_in_ = nullptr;
-  hx::Input<hx::LookupTablesPubSubType>* tables_in_ = nullptr;
   hx::Input<hx::FrameTransformsPubSubType>* tree_in_ = nullptr;
+  std::deque<PlatformPorts> platforms_;  // a deque: the ports stay where they are
+  std::deque<GlovePorts> gloves_;
   foxglove::SceneUpdate scene_message_, live_;
   foxglove::FrameTransforms transforms_;
-  // The newest inputs (the loop's thread only).
   hx::FrameTransforms tree_;
-  hx::EffectorState effector_msg_;
-  hx::CableState cable_;
-  hx::LookupTables tables_msg_;
-  hx::CurveFrames curve_frames_msg_;
-  hx::CurveHits hits_msg_;
-  std::optional<hx::LookupTables> tables_;
-  std::optional<hx::CurveFrames> curve_frames_;
-  std::optional<hx::CurveHits> hits_;
-  std::optional<hx::tension::EffectorPose> effector_;
-  std::optional<std::array<double, hx::tension::kStringCount>> tension_;
-  Eigen::Isometry3d world_from_platform_ = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d platform_from_effector_ = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d effector_from_palm_ = Eigen::Isometry3d::Identity();
+  std::vector<hx::FrameLink> tree_links_;
 };
 
 }  // namespace
@@ -230,6 +280,6 @@ int main(int argc, char** argv) {
        "by tension, the effector and the hand's curves, hits and god objects on hx/view/live, and the\n"
        "frames on hx/view/transforms, at --rate (30 Hz). Open them in Foxglove's 3D panel through\n"
        "hx bridge, or on the bridge's page. Example:\n"
-       "  hx_view --scene config/scenes/paper_scale.yaml",
-       30.0, 0, "", hx::kServesGlove | hx::kServesPlatform});
+       "  hx_view --scene config/scenes/paper_scale.yaml --gloves right,left --platforms a,b",
+       30.0});
 }

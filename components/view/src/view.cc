@@ -199,13 +199,50 @@ foxglove::base::Color tension_color(double tension_n, double tension_min_n, doub
   return rgba(r, 1.0 - r - b, b, 1.0);
 }
 
-foxglove::SceneUpdate live_update(const LiveInputs& in, int64_t stamp_ns) {
-  foxglove::SceneUpdate update;
+foxglove::base::Color platform_color(std::size_t k) {
+  static const double palette[kDeviceColors][3] = {{0.95, 0.75, 0.20}, {0.85, 0.35, 0.85}, {0.30, 0.85, 0.85},
+                                                    {0.95, 0.45, 0.25}, {0.55, 0.85, 0.30}, {0.55, 0.55, 1.00}};
+  const auto& c = palette[k % kDeviceColors];
+  return rgba(c[0], c[1], c[2], 1.0);
+}
+
+foxglove::base::Color hand_color(std::size_t k) {
+  static const double palette[kDeviceColors][3] = {{0.95, 0.80, 0.65}, {0.60, 0.80, 1.00}, {0.80, 1.00, 0.60},
+                                                    {1.00, 0.65, 0.80}, {0.85, 0.70, 1.00}, {1.00, 0.95, 0.55}};
+  const auto& c = palette[k % kDeviceColors];
+  return rgba(c[0], c[1], c[2], 1.0);
+}
+
+namespace {
+
+foxglove::TextPrimitive label(const std::string& text, const Eigen::Vector3d& at, const foxglove::base::Color& color) {
+  foxglove::TextPrimitive t;
+  t.pose(identity_pose());
+  t.pose().position().x(at.x());
+  t.pose().position().y(at.y());
+  t.pose().position().z(at.z());
+  t.billboard(true);
+  t.font_size(14.0);
+  t.scale_invariant(true);
+  t.color(color);
+  t.text(text);
+  return t;
+}
+
+// A device colour lighter, for the lines that surround (a platform's frame).
+foxglove::base::Color toward_grey(const foxglove::base::Color& c) {
+  return rgba(0.5 * c.r() + 0.35, 0.5 * c.g() + 0.35, 0.5 * c.b() + 0.35, 1.0);
+}
+
+void add_platform(const LiveInputs::Platform& in, const foxglove::base::Color& color, int64_t stamp_ns,
+                  foxglove::SceneUpdate& update) {
   const tension::Geometry& g = *in.geometry;
+  const std::string prefix = "platform_" + in.name;
+  const std::string frame_id = prefix;  // hx::frames::platform
 
   // The frame: the box's 12 edges between the anchors (A1..A8 at (+-a, +-b, +-c)).
-  foxglove::SceneEntity frame = entity("platform/frame", "platform", stamp_ns);
-  foxglove::LinePrimitive edges = line(foxglove::LINE_LIST, 0.004, rgba(0.75, 0.75, 0.78, 1.0));
+  foxglove::SceneEntity frame = entity(prefix + "/frame", frame_id, stamp_ns);
+  foxglove::LinePrimitive edges = line(foxglove::LINE_LIST, 0.004, toward_grey(color));
   const double a = g.half_width_x_m, b = g.half_width_y_m, c = g.half_width_z_m;
   for (int axis = 0; axis < 3; ++axis)
     for (const double s1 : {-1.0, 1.0})
@@ -218,94 +255,129 @@ foxglove::SceneUpdate live_update(const LiveInputs& in, int64_t stamp_ns) {
         edges.points().push_back(point(q));
       }
   frame.lines().push_back(std::move(edges));
+  frame.texts().push_back(label("platform " + in.name, Eigen::Vector3d(-a, -b, c + 0.03), color));
   update.entities().push_back(std::move(frame));
 
-  if (in.effector) {
-    const std::array<Eigen::Vector3d, tension::kStringCount> attach = tension::attachment_points(g, *in.effector);
-    foxglove::SceneEntity strings = entity("platform/strings", "platform", stamp_ns);
-    for (int i = 0; i < tension::kStringCount; ++i) {
-      const auto is = static_cast<std::size_t>(i);
-      const double t = in.tension_n ? (*in.tension_n)[is] : std::nan("");
-      foxglove::LinePrimitive s = line(foxglove::LINE_STRIP, 0.003,
-                                       in.tension_n ? tension_color(t, g.tension_min_n, g.tension_max_n)
-                                                    : rgba(0.6, 0.6, 0.6, 1.0));
-      s.points().push_back(point(g.frame_anchor[is]));
-      s.points().push_back(point(attach[is]));
-      strings.lines().push_back(std::move(s));
-      foxglove::KeyValuePair kv;
-      kv.key("string " + std::to_string(i + 1) + " N");
-      kv.value(std::isfinite(t) ? std::to_string(t) : "-");
-      strings.metadata().push_back(kv);
-    }
-    update.entities().push_back(std::move(strings));
-
-    // The effector circle (its plane: the effector's local x-z, docs in geometry.h).
-    foxglove::SceneEntity circle = entity("platform/effector", "platform", stamp_ns);
-    foxglove::LinePrimitive ring = line(foxglove::LINE_LOOP, 0.004, rgba(0.95, 0.75, 0.2, 1.0));
-    const Eigen::Matrix3d r = in.effector->orientation.toRotationMatrix();
-    for (int k = 0; k < 48; ++k) {
-      const double phi = 2.0 * M_PI * k / 48.0;
-      ring.points().push_back(point(in.effector->position_m +
-                                    in.effector->grasp_radius_m * (std::cos(phi) * r.col(0) + std::sin(phi) * r.col(2))));
-    }
-    circle.lines().push_back(std::move(ring));
-    circle.spheres().push_back(sphere(in.effector->position_m, 0.01, rgba(0.95, 0.75, 0.2, 1.0)));
-    update.entities().push_back(std::move(circle));
+  if (!in.effector) return;
+  const std::array<Eigen::Vector3d, tension::kStringCount> attach = tension::attachment_points(g, *in.effector);
+  foxglove::SceneEntity strings = entity(prefix + "/strings", frame_id, stamp_ns);
+  for (int i = 0; i < tension::kStringCount; ++i) {
+    const auto is = static_cast<std::size_t>(i);
+    const double t = in.tension_n ? (*in.tension_n)[is] : std::nan("");
+    foxglove::LinePrimitive s = line(foxglove::LINE_STRIP, 0.003,
+                                     in.tension_n ? tension_color(t, g.tension_min_n, g.tension_max_n)
+                                                  : rgba(0.6, 0.6, 0.6, 1.0));
+    s.points().push_back(point(g.frame_anchor[is]));
+    s.points().push_back(point(attach[is]));
+    strings.lines().push_back(std::move(s));
+    foxglove::KeyValuePair kv;
+    kv.key("string " + std::to_string(i + 1) + " N");
+    kv.value(std::isfinite(t) ? std::to_string(t) : "-");
+    strings.metadata().push_back(kv);
   }
+  update.entities().push_back(std::move(strings));
 
-  if (in.hand) {
-    foxglove::SceneEntity model = entity("hand/model", "world", stamp_ns);
-    foxglove::LinePrimitive palm = line(foxglove::LINE_LOOP, 0.004, rgba(0.95, 0.8, 0.65, 1.0));
-    foxglove::LinePrimitive fingers = line(foxglove::LINE_LIST, 0.004, rgba(0.95, 0.8, 0.65, 1.0));
-    for (const LiveInputs::Finger& f : *in.hand) {
-      palm.points().push_back(point(f.base_world));
-      fingers.points().push_back(point(f.base_world));
-      fingers.points().push_back(point(f.fingertip_world));
-    }
-    model.lines().push_back(std::move(palm));
-    model.lines().push_back(std::move(fingers));
-    update.entities().push_back(std::move(model));
-    foxglove::SceneEntity curves = entity("hand/curves", "world", stamp_ns);
-    foxglove::SceneEntity hits = entity("hand/hits", "world", stamp_ns);
-    foxglove::SceneEntity proxies = entity("hand/god_objects", "world", stamp_ns);
-    for (const LiveInputs::Finger& f : *in.hand) {
-      foxglove::LinePrimitive l = line(foxglove::LINE_STRIP, 0.002, rgba(0.3, 0.8, 1.0, 1.0));
-      for (const Eigen::Vector3d& p : f.curve_world) l.points().push_back(point(p));
-      if (!l.points().empty()) curves.lines().push_back(std::move(l));
-      curves.spheres().push_back(sphere(f.fingertip_world, 0.008, rgba(0.9, 0.9, 0.95, 1.0)));
-      if (f.hit_world) hits.spheres().push_back(sphere(*f.hit_world, 0.006, rgba(1.0, 0.25, 0.2, 1.0)));
-      if (f.proxy_world) proxies.spheres().push_back(sphere(*f.proxy_world, 0.016, rgba(0.3, 1.0, 0.4, 0.5)));
-    }
-    update.entities().push_back(std::move(curves));
-    update.entities().push_back(std::move(hits));
-    update.entities().push_back(std::move(proxies));
+  // The effector circle (its plane: the effector's local x-z, docs in geometry.h).
+  foxglove::SceneEntity circle = entity(prefix + "/effector", frame_id, stamp_ns);
+  foxglove::LinePrimitive ring = line(foxglove::LINE_LOOP, 0.004, color);
+  const Eigen::Matrix3d r = in.effector->orientation.toRotationMatrix();
+  for (int k = 0; k < 48; ++k) {
+    const double phi = 2.0 * M_PI * k / 48.0;
+    ring.points().push_back(point(in.effector->position_m +
+                                  in.effector->grasp_radius_m * (std::cos(phi) * r.col(0) + std::sin(phi) * r.col(2))));
   }
+  circle.lines().push_back(std::move(ring));
+  circle.spheres().push_back(sphere(in.effector->position_m, 0.01, color));
+  update.entities().push_back(std::move(circle));
+}
+
+void add_hand(const LiveInputs::Hand& in, const foxglove::base::Color& color, int64_t stamp_ns,
+              foxglove::SceneUpdate& update) {
+  const std::string prefix = "hand_" + in.name;
+  foxglove::SceneEntity model = entity(prefix + "/model", "world", stamp_ns);
+  foxglove::LinePrimitive palm = line(foxglove::LINE_LOOP, 0.004, color);
+  foxglove::LinePrimitive fingers = line(foxglove::LINE_LIST, 0.004, color);
+  Eigen::Vector3d top = Eigen::Vector3d::Zero();
+  for (const LiveInputs::Finger& f : in.fingers) {
+    palm.points().push_back(point(f.base_world));
+    fingers.points().push_back(point(f.base_world));
+    fingers.points().push_back(point(f.fingertip_world));
+    top += f.base_world / kFingers;
+  }
+  model.lines().push_back(std::move(palm));
+  model.lines().push_back(std::move(fingers));
+  model.texts().push_back(label("hand " + in.name, top + Eigen::Vector3d(0.0, 0.0, 0.06), color));
+  update.entities().push_back(std::move(model));
+  foxglove::SceneEntity curves = entity(prefix + "/curves", "world", stamp_ns);
+  foxglove::SceneEntity hits = entity(prefix + "/hits", "world", stamp_ns);
+  foxglove::SceneEntity proxies = entity(prefix + "/god_objects", "world", stamp_ns);
+  for (const LiveInputs::Finger& f : in.fingers) {
+    foxglove::LinePrimitive l = line(foxglove::LINE_STRIP, 0.002, color);
+    for (const Eigen::Vector3d& p : f.curve_world) l.points().push_back(point(p));
+    if (!l.points().empty()) curves.lines().push_back(std::move(l));
+    curves.spheres().push_back(sphere(f.fingertip_world, 0.008, rgba(0.9, 0.9, 0.95, 1.0)));
+    if (f.hit_world) hits.spheres().push_back(sphere(*f.hit_world, 0.006, rgba(1.0, 0.25, 0.2, 1.0)));
+    if (f.proxy_world) proxies.spheres().push_back(sphere(*f.proxy_world, 0.016, rgba(0.3, 1.0, 0.4, 0.5)));
+  }
+  update.entities().push_back(std::move(curves));
+  update.entities().push_back(std::move(hits));
+  update.entities().push_back(std::move(proxies));
+}
+
+foxglove::FrameTransform transform(const std::string& parent, const std::string& child, const Eigen::Isometry3d& x,
+                                   int64_t stamp_ns) {
+  foxglove::FrameTransform t;
+  t.timestamp(to_time(stamp_ns));
+  t.parent_frame_id(parent);
+  t.child_frame_id(child);
+  t.translation().x(x.translation().x());
+  t.translation().y(x.translation().y());
+  t.translation().z(x.translation().z());
+  const Eigen::Quaterniond q(x.linear());
+  t.rotation().x(q.x());
+  t.rotation().y(q.y());
+  t.rotation().z(q.z());
+  t.rotation().w(q.w());
+  return t;
+}
+
+}  // namespace
+
+foxglove::SceneUpdate live_update(const LiveInputs& in, int64_t stamp_ns) {
+  foxglove::SceneUpdate update;
+  for (std::size_t k = 0; k < in.platforms.size(); ++k) add_platform(in.platforms[k], platform_color(k), stamp_ns, update);
+  for (std::size_t k = 0; k < in.hands.size(); ++k) add_hand(in.hands[k], hand_color(k), stamp_ns, update);
   return update;
 }
 
-foxglove::FrameTransforms frame_transforms(const Eigen::Isometry3d& world_from_platform,
-                                           const std::optional<Eigen::Isometry3d>& platform_from_effector,
-                                           const Eigen::Isometry3d& effector_from_palm, int64_t stamp_ns) {
+foxglove::FrameTransforms frame_transforms(
+    const std::vector<FrameLink>& tree,
+    const std::vector<std::pair<std::string, std::optional<Eigen::Isometry3d>>>& platforms_from_effector,
+    int64_t stamp_ns) {
   foxglove::FrameTransforms out;
-  const auto add = [&](const char* parent, const char* child, const Eigen::Isometry3d& x) {
-    foxglove::FrameTransform t;
-    t.timestamp(to_time(stamp_ns));
-    t.parent_frame_id(parent);
-    t.child_frame_id(child);
-    t.translation().x(x.translation().x());
-    t.translation().y(x.translation().y());
-    t.translation().z(x.translation().z());
-    const Eigen::Quaterniond q(x.linear());
-    t.rotation().x(q.x());
-    t.rotation().y(q.y());
-    t.rotation().z(q.z());
-    t.rotation().w(q.w());
-    out.transforms().push_back(t);
-  };
-  add("world", "platform", world_from_platform);
-  if (platform_from_effector) add("platform", "effector", *platform_from_effector);
-  add("effector", "palm", effector_from_palm);
+  for (const FrameLink& link : tree)
+    out.transforms().push_back(transform(link.parent, link.child, link.parent_from_child, stamp_ns));
+  for (const auto& [name, platform_from_effector] : platforms_from_effector) {
+    DeviceNames d;
+    d.platform = name;
+    const std::string platform = frames::platform(d);
+    const bool placed = std::any_of(tree.begin(), tree.end(), [&](const FrameLink& l) { return l.child == platform; });
+    if (!placed) out.transforms().push_back(transform(frames::kWorld, platform, Eigen::Isometry3d::Identity(), stamp_ns));
+    if (platform_from_effector)
+      out.transforms().push_back(transform(platform, frames::effector(d), *platform_from_effector, stamp_ns));
+  }
   return out;
+}
+
+std::string device_list_error(std::string_view option, const std::vector<std::string>& names) {
+  const std::string o(option);
+  if (names.empty()) return o + ": at least one device name";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (const std::string e = device_name_error(names[i]); !e.empty()) return o + ": '" + names[i] + "': " + e;
+    if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) != names.begin() + static_cast<std::ptrdiff_t>(i))
+      return o + ": '" + names[i] + "' is given twice";
+  }
+  return "";
 }
 
 }  // namespace hx::view

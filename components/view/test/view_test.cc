@@ -11,6 +11,7 @@
 
 #include <map>
 #include <random>
+#include <set>
 
 #include "hx/cdr_decoder.h"
 #include "hx/foxglovePubSubTypes.h"
@@ -93,15 +94,16 @@ TEST(LiveView, StringsRunFromTheAnchorsToTheAttachmentsAndAreColouredByTension) 
   pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.4).normalized()));
   pose.grasp_radius_m = 0.07;
   LiveInputs in;
-  in.geometry = &g;
-  in.effector = pose;
-  in.tension_n = std::array<double, 8>{1, 40, 20.5, 10, 30, 5, 35, 15};
+  LiveInputs::Platform& platform = in.platforms.emplace_back();
+  platform.geometry = &g;
+  platform.effector = pose;
+  platform.tension_n = std::array<double, 8>{1, 40, 20.5, 10, 30, 5, 35, 15};
   const foxglove::SceneUpdate update = live_update(in, 1'700'000'000'123'456'789);
   const foxglove::SceneEntity* strings = nullptr;
   for (const auto& e : update.entities())
-    if (e.id() == "platform/strings") strings = &e;
+    if (e.id() == "platform_a/strings") strings = &e;
   ASSERT_NE(strings, nullptr);
-  EXPECT_EQ(strings->frame_id(), "platform");
+  EXPECT_EQ(strings->frame_id(), "platform_a");
   EXPECT_EQ(strings->timestamp().sec(), 1'700'000'000u);
   EXPECT_EQ(strings->timestamp().nsec(), 123'456'789u);
   ASSERT_EQ(strings->lines().size(), 8u);
@@ -138,7 +140,7 @@ TEST(LiveView, StringsRunFromTheAnchorsToTheAttachmentsAndAreColouredByTension) 
 TEST(LiveView, TheHandIsDrawnWhereTheLookupPlacedIt) {
   const tension::Geometry g = tension::make_geometry(0.4, 0.35, 0.3, 1.0, 40.0, 0.03, 0.09);
   LiveInputs in;
-  in.geometry = &g;
+  in.platforms.emplace_back().geometry = &g;
   std::array<LiveInputs::Finger, kFingers> hand;
   for (int f = 0; f < kFingers; ++f) {
     auto& finger = hand[static_cast<std::size_t>(f)];
@@ -147,23 +149,113 @@ TEST(LiveView, TheHandIsDrawnWhereTheLookupPlacedIt) {
     finger.curve_world = {finger.fingertip_world, finger.fingertip_world + Eigen::Vector3d(0, -0.01, -0.02)};
     if (f == 2) finger.hit_world = Eigen::Vector3d(0.04, 0.07, 0.0);
   }
-  in.hand = hand;
+  in.hands.push_back({"right", hand});
   const foxglove::SceneUpdate update = live_update(in, 5);
   std::map<std::string, const foxglove::SceneEntity*> by_id;
   for (const auto& e : update.entities()) by_id[e.id()] = &e;
-  ASSERT_TRUE(by_id.count("hand/model") && by_id.count("hand/curves") && by_id.count("hand/hits"));
-  EXPECT_FALSE(by_id.count("platform/strings")) << "no effector, no strings";
-  const auto& bones = by_id["hand/model"]->lines()[1].points();
+  ASSERT_TRUE(by_id.count("hand_right/model") && by_id.count("hand_right/curves") && by_id.count("hand_right/hits"));
+  EXPECT_FALSE(by_id.count("platform_a/strings")) << "no effector, no strings";
+  const auto& bones = by_id["hand_right/model"]->lines()[1].points();
   ASSERT_EQ(bones.size(), 10u);
   for (std::size_t f = 0; f < 5; ++f) {
     EXPECT_EQ(bones[2 * f].x(), hand[f].base_world.x());
     EXPECT_EQ(bones[2 * f + 1].y(), hand[f].fingertip_world.y());
   }
-  EXPECT_EQ(by_id["hand/model"]->lines()[0].points().size(), 5u);  // the palm's loop
-  EXPECT_EQ(by_id["hand/curves"]->lines().size(), 5u);
-  ASSERT_EQ(by_id["hand/hits"]->spheres().size(), 1u);
-  EXPECT_EQ(by_id["hand/hits"]->spheres()[0].pose().position().x(), 0.04);
-  EXPECT_TRUE(by_id["hand/god_objects"]->spheres().empty());
+  EXPECT_EQ(by_id["hand_right/model"]->lines()[0].points().size(), 5u);  // the palm's loop
+  EXPECT_EQ(by_id["hand_right/curves"]->lines().size(), 5u);
+  ASSERT_EQ(by_id["hand_right/hits"]->spheres().size(), 1u);
+  EXPECT_EQ(by_id["hand_right/hits"]->spheres()[0].pose().position().x(), 0.04);
+  EXPECT_TRUE(by_id["hand_right/god_objects"]->spheres().empty());
+}
+
+// Several devices: each its own entities (named after it, in its own frame),
+// its own colour and a text label naming it.
+TEST(LiveView, EveryDeviceHasItsOwnEntitiesColourAndLabel) {
+  const tension::Geometry g = tension::make_geometry(0.4, 0.35, 0.3, 1.0, 40.0, 0.03, 0.09);
+  tension::EffectorPose pose;
+  pose.grasp_radius_m = 0.07;
+  LiveInputs in;
+  for (const char* name : {"a", "b", "lab_2"}) {
+    LiveInputs::Platform& p = in.platforms.emplace_back();
+    p.name = name;
+    p.geometry = &g;
+    p.effector = pose;
+  }
+  for (const char* name : {"right", "left"}) {
+    LiveInputs::Hand& h = in.hands.emplace_back();
+    h.name = name;
+    for (int f = 0; f < kFingers; ++f) h.fingers[static_cast<std::size_t>(f)].curve_world = {Eigen::Vector3d(0.01 * f, 0, 0)};
+  }
+  const foxglove::SceneUpdate update = live_update(in, 5);
+  std::map<std::string, const foxglove::SceneEntity*> by_id;
+  for (const auto& e : update.entities()) EXPECT_TRUE(by_id.emplace(e.id(), &e).second) << "twice: " << e.id();
+  EXPECT_EQ(by_id.size(), 3u * 3u + 2u * 4u);
+  const auto rgb = [](const foxglove::base::Color& c) { return std::array<double, 3>{c.r(), c.g(), c.b()}; };
+  std::set<std::array<double, 3>> colours;
+  for (const std::string p : {"a", "b", "lab_2"}) {
+    for (const char* part : {"/frame", "/strings", "/effector"}) {
+      ASSERT_TRUE(by_id.count("platform_" + p + part)) << p << part;
+      EXPECT_EQ(by_id["platform_" + p + part]->frame_id(), "platform_" + p);
+    }
+    const foxglove::SceneEntity& frame = *by_id["platform_" + p + "/frame"];
+    ASSERT_EQ(frame.texts().size(), 1u);
+    EXPECT_EQ(frame.texts()[0].text(), "platform " + p);
+    const auto ring = rgb(by_id["platform_" + p + "/effector"]->lines()[0].color());
+    EXPECT_EQ(rgb(frame.texts()[0].color()), ring) << "the label in the device's colour";
+    colours.insert(ring);
+  }
+  for (const std::string h : {"right", "left"}) {
+    for (const char* part : {"/model", "/curves", "/hits", "/god_objects"}) {
+      ASSERT_TRUE(by_id.count("hand_" + h + part)) << h << part;
+      EXPECT_EQ(by_id["hand_" + h + part]->frame_id(), "world");
+    }
+    const foxglove::SceneEntity& model = *by_id["hand_" + h + "/model"];
+    ASSERT_EQ(model.texts().size(), 1u);
+    EXPECT_EQ(model.texts()[0].text(), "hand " + h);
+    EXPECT_EQ(rgb(model.texts()[0].color()), rgb(model.lines()[0].color()));
+    EXPECT_EQ(rgb(by_id["hand_" + h + "/curves"]->lines()[0].color()), rgb(model.lines()[0].color()));
+    colours.insert(rgb(model.lines()[0].color()));
+  }
+  EXPECT_EQ(colours.size(), 5u) << "five devices, five colours";
+  for (std::size_t i = 0; i < kDeviceColors; ++i)
+    for (std::size_t j = 0; j < kDeviceColors; ++j) {
+      if (i != j) EXPECT_NE(rgb(platform_color(i)), rgb(platform_color(j)));
+      EXPECT_NE(rgb(platform_color(i)), rgb(hand_color(j)));
+    }
+}
+
+// The frame tree as hx/frames/static gives it, each platform's effector on
+// its own platform, and a platform the tree does not place yet at the world's origin.
+TEST(LiveView, TransformsFollowTheFrameTreePerDevice) {
+  Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+  up.translation() << 0.5, 0, 0.25;
+  Eigen::Isometry3d ea = Eigen::Isometry3d::Identity(), eb = Eigen::Isometry3d::Identity();
+  ea.translation().x() = 0.01;
+  eb.translation().x() = 0.02;
+  const std::vector<FrameLink> tree = {{"world", "platform_b", up},
+                                       {"effector_a", "palm_right", Eigen::Isometry3d::Identity()},
+                                       {"effector_b", "palm_left", Eigen::Isometry3d::Identity()}};
+  const foxglove::FrameTransforms t = frame_transforms(tree, {{"a", ea}, {"b", eb}, {"c", std::nullopt}}, 3);
+  std::map<std::string, std::pair<std::string, double>> parent_of;  // child -> parent, translation x
+  for (const auto& x : t.transforms())
+    EXPECT_TRUE(parent_of.emplace(x.child_frame_id(), std::pair{x.parent_frame_id(), x.translation().x()}).second)
+        << x.child_frame_id();
+  const std::map<std::string, std::pair<std::string, double>> expected = {
+      {"platform_a", {"world", 0.0}},     {"platform_b", {"world", 0.5}},      {"platform_c", {"world", 0.0}},
+      {"effector_a", {"platform_a", 0.01}}, {"effector_b", {"platform_b", 0.02}}, {"palm_right", {"effector_a", 0.0}},
+      {"palm_left", {"effector_b", 0.0}}};
+  EXPECT_EQ(parent_of, expected);
+}
+
+TEST(LiveView, DeviceListsAreCheckedNamingTheOptionAndTheValue) {
+  EXPECT_EQ(device_list_error("--gloves", {"right"}), "");
+  EXPECT_EQ(device_list_error("--gloves", {"right", "left", "left_2"}), "");
+  EXPECT_EQ(device_list_error("--platforms", {}), "--platforms: at least one device name");
+  const std::string bad = device_list_error("--gloves", {"right", "Left"});
+  EXPECT_NE(bad.find("--gloves"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("'Left'"), std::string::npos) << bad;
+  EXPECT_EQ(device_list_error("--platforms", {"a", "b", "a"}), "--platforms: 'a' is given twice");
+  EXPECT_NE(device_list_error("--platforms", {"a", ""}), "");
 }
 
 template <class PubSubType>
@@ -209,13 +301,15 @@ TEST(LiveView, TheMessagesDecodeWithTheSchemaTheyTravelWith) {
   a.translation() << 0, 0, 0.25;
   Eigen::Isometry3d b = Eigen::Isometry3d::Identity();
   b.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  foxglove::FrameTransforms t = frame_transforms(a, b, Eigen::Isometry3d::Identity(), 7);
+  const std::vector<FrameLink> tree = {{"world", "platform_a", a}, {"effector_a", "palm_right", Eigen::Isometry3d::Identity()}};
+  foxglove::FrameTransforms t = frame_transforms(tree, {{"a", b}}, 7);
   const IdlTypes ttypes = IdlTypes::parse(self_contained_idl("foxglove::FrameTransforms"));
   const Value tv = ttypes.decode("foxglove::FrameTransforms", serialize<foxglove::FrameTransformsPubSubType>(t));
   ASSERT_EQ(tv.find("transforms")->items.size(), 3u);
-  EXPECT_EQ(tv.find("transforms")->items[0].find("child_frame_id")->text, "platform");
+  EXPECT_EQ(tv.find("transforms")->items[0].find("child_frame_id")->text, "platform_a");
   EXPECT_EQ(tv.find("transforms")->items[0].find("translation.z")->real, 0.25);
-  EXPECT_NEAR(tv.find("transforms")->items[1].find("rotation.z")->real, std::sin(0.25), 1e-15);
+  EXPECT_EQ(tv.find("transforms")->items[2].find("child_frame_id")->text, "effector_a");
+  EXPECT_NEAR(tv.find("transforms")->items[2].find("rotation.z")->real, std::sin(0.25), 1e-15);
 }
 
 }  // namespace

@@ -3,15 +3,18 @@
 //
 //   hx/view/scene       foxglove::SceneUpdate   the scene's meshes, decimated for
 //                                               display (decimate_scene), frame "world"
-//   hx/view/live        foxglove::SceneUpdate   the platform's frame, its 8 strings
+//   hx/view/live        foxglove::SceneUpdate   every platform's frame, its 8 strings
 //                                               coloured by tension and the effector
-//                                               circle (frame "platform"); the hand's
-//                                               lookup curves, their hits and god
-//                                               objects (frame "world")
-//   hx/view/transforms  foxglove::FrameTransforms  world -> platform -> effector -> palm
+//                                               circle (frame "platform_{p}"); every
+//                                               hand's lookup curves, their hits and god
+//                                               objects (frame "world"); each device in
+//                                               its own colour, with a text label
+//   hx/view/transforms  foxglove::FrameTransforms  the frame tree: world -> platform_{p}
+//                                               -> effector_{p} -> palm_{g}
 //
-// Frames are hx's (docs/frames.md): "world", "platform" (the frame's centre),
-// "effector" (the circle's centre), "palm" (the glove's wrist frame).
+// Frames are hx's (docs/frames.md): "world", "platform_{p}" (platform p's
+// frame's centre), "effector_{p}" (its circle's centre), "palm_{g}" (glove
+// g's wrist frame).
 #pragma once
 
 #include <Eigen/Core>
@@ -20,8 +23,12 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
+#include "hx/core/frames.h"
+#include "hx/core/topic_registry.h"
 #include "hx/foxglove.h"
 #include "hx/scene/scene_model.h"
 #include "hx/tension/geometry.h"
@@ -63,12 +70,17 @@ foxglove::SceneUpdate scene_update(const DecimatedScene& scene, const std::vecto
 /// A string's colour: blue at Tmin through green to red at Tmax.
 foxglove::base::Color tension_color(double tension_n, double tension_min_n, double tension_max_n);
 
-/// What hx/view/live shows; absent parts are left out.
+/// What hx/view/live shows, for every device: absent parts are left out.
 struct LiveInputs {
-  const tension::Geometry* geometry = nullptr;                 ///< the platform's frame (required)
-  std::optional<tension::EffectorPose> effector;              ///< platform frame (hx/cable/{platform}/effector)
-  std::optional<std::array<double, tension::kStringCount>> tension_n;  ///< hx/cable/{platform}/state
-  /// The hand (hx/lookup/{glove}/tables + hx/lookup/{glove}/frames + hx/scene/{glove}/curve_hits), world frame.
+  /// One platform (hx/cable/{name}/...), drawn in its frame platform_{name}.
+  struct Platform {
+    std::string name{DeviceNames::kDefaultPlatform};
+    const tension::Geometry* geometry = nullptr;                 ///< its frame (required)
+    std::optional<tension::EffectorPose> effector;              ///< platform frame (hx/cable/{name}/effector)
+    std::optional<std::array<double, tension::kStringCount>> tension_n;  ///< hx/cable/{name}/state
+  };
+  /// A hand's finger (hx/lookup/{glove}/tables + hx/lookup/{glove}/frames +
+  /// hx/scene/{glove}/curve_hits), world frame.
   struct Finger {
     Eigen::Vector3d base_world = Eigen::Vector3d::Zero();  ///< the curve frame's origin (the finger's root)
     std::vector<Eigen::Vector3d> curve_world;  ///< the lookup curve's samples
@@ -76,20 +88,46 @@ struct LiveInputs {
     std::optional<Eigen::Vector3d> hit_world;
     std::optional<Eigen::Vector3d> proxy_world;
   };
-  std::optional<std::array<Finger, kFingers>> hand;
+  /// One glove's hand.
+  struct Hand {
+    std::string name{DeviceNames::kDefaultGlove};
+    std::array<Finger, kFingers> fingers;
+  };
+  std::vector<Platform> platforms;
+  std::vector<Hand> hands;
 };
 
-/// hx/view/live: entities "platform/frame", "platform/strings",
-/// "platform/effector", "hand/model" (a skeleton: the palm through the
-/// fingers' roots, each finger from its root to its fingertip),
-/// "hand/curves", "hand/hits", "hand/god_objects".
+/// Device k's colour among the devices of its kind (platforms and hands
+/// each have their own palette of kDeviceColors; the first platform amber,
+/// the first hand skin).
+inline constexpr int kDeviceColors = 6;
+foxglove::base::Color platform_color(std::size_t k);
+foxglove::base::Color hand_color(std::size_t k);
+
+/// hx/view/live: for platform p (the k-th), in frame platform_{p}:
+/// "platform_{p}/frame" (its 12 edges, in its colour, and a text label "platform p"),
+/// "platform_{p}/strings" (coloured by tension), "platform_{p}/effector" (the
+/// circle, in its colour); for glove g (the k-th), in frame world:
+/// "hand_{g}/model" (a skeleton in its colour: the palm through the fingers'
+/// roots, each finger from its root to its fingertip; a text label "hand g"
+/// above the palm), "hand_{g}/curves" (in its colour), "hand_{g}/hits",
+/// "hand_{g}/god_objects".
 foxglove::SceneUpdate live_update(const LiveInputs& inputs, int64_t stamp_ns);
 
-/// hx/view/transforms: world -> platform, platform -> effector (when known),
-/// effector -> palm.
-foxglove::FrameTransforms frame_transforms(const Eigen::Isometry3d& world_from_platform,
-                                           const std::optional<Eigen::Isometry3d>& platform_from_effector,
-                                           const Eigen::Isometry3d& effector_from_palm, int64_t stamp_ns);
+/// hx/view/transforms: every link of the frame tree (`tree`, hx/frames/static:
+/// world -> platform_a, effector_a -> palm_right, ...), world -> platform_{p}
+/// (identity) for a platform of `platforms_from_effector` the tree does not
+/// place yet, and platform_{p} -> effector_{p} for each platform whose effector
+/// is known.
+foxglove::FrameTransforms frame_transforms(
+    const std::vector<FrameLink>& tree,
+    const std::vector<std::pair<std::string, std::optional<Eigen::Isometry3d>>>& platforms_from_effector,
+    int64_t stamp_ns);
+
+/// Why `names`, given to `option` (--gloves, --platforms), is not a list of
+/// devices ("" when it is): empty, a name that is not a device name
+/// (hx::device_name_error), or a name given twice; names the option and the value.
+std::string device_list_error(std::string_view option, const std::vector<std::string>& names);
 
 /// CLOCK_REALTIME ns as foxglove::Time.
 foxglove::Time to_time(int64_t stamp_ns);
