@@ -17,6 +17,7 @@ nodes:
   - name: view
     command: hx_view
     args: [--name, view]                      # config/scenes/service.yaml's scene, config/cable/platform.yaml
+    # a lab of two gloves and two platforms: args: [--name, view, --gloves, 'right,left', --platforms, 'a,b']
   - name: bridge
     command: hx_bridge
     args: [--name, bridge]                    # ws://127.0.0.1:8765 and http://127.0.0.1:8765/

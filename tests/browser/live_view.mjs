@@ -11,7 +11,7 @@
 //  1. the page loads and runs with no console error, no page error, no failed
 //     request and no HTTP error;
 //  2. it connects, and hx/cable/a/state and hx/glove/right/state arrive decoded
-//     (8 finite tensions, 5 bends in [0, 1]);
+//     (8 finite tensions, 5 bends in [0, 1]), each device in a chart of its own;
 //  3. the plots redraw at >= --min-fps frames/s over --measure-s seconds
 //     (window.hxView.plotFrames against the page's own clock; the best of
 //     up to three windows, for a loaded machine);
@@ -124,6 +124,10 @@ try {
     if (states.bends.length !== 5 || !states.bends.every((b) => Number.isFinite(b) && b >= 0 && b <= 1))
       fail(`bends not 5 values in [0, 1]: ${JSON.stringify(states.bends)}`);
   }
+  // One chart per device, named after it (the lab's one platform and glove).
+  result.charts = await page.evaluate(() => window.hxView.charts);
+  for (const chart of ["platform/a", "glove/right"])
+    if (!result.charts.includes(chart)) fail(`no chart for ${chart}: ${JSON.stringify(result.charts)}`);
 
   // 5. Every component in the status table (statuses come at 1 Hz; the lab's
   // last node starts a few seconds after the first).

@@ -7,8 +7,10 @@
 // and shows:
 //   - hx/view/scene, hx/view/live (foxglove.SceneUpdate) placed through
 //     hx/view/transforms (foxglove.FrameTransforms): the 3-D view;
-//   - hx/cable/a/state (hx::CableState, tension_n[8], at most 60 Hz) and
-//     hx/glove/right/state (hx::GloveState, fingers[5].bend): two strip charts;
+//   - every platform's hx/cable/{platform}/state (hx::CableState, tension_n[8],
+//     at most 60 Hz) and every glove's hx/glove/{glove}/state (hx::GloveState,
+//     fingers[5].bend): one strip chart per device, named after it, made when
+//     its topic is first advertised (platforms first, then gloves, by name);
 //   - hx/diagnostics/status (hx::ComponentStatus): the `hx status` table.
 // It depends on topics only, so it shows a live lab and `hx replay FILE` alike.
 // window.hxView holds counters for tests (tests/browser/live_view.mjs).
@@ -40,8 +42,11 @@ const view = {
   connected: false,
   connections: 0,
   channels: 0,
-  tensions: null, // the newest tension_n
-  bends: null, // the newest fingers[].bend
+  tensions: null, // the newest tension_n (of any platform)
+  bends: null, // the newest fingers[].bend (of any glove)
+  tensionsOf: {}, // platform -> its newest tension_n
+  bendsOf: {}, // glove -> its newest fingers[].bend
+  charts: [], // the charts shown, in order: "platform/a", "glove/right", ...
   url: "",
 };
 window.hxView = view;
@@ -73,23 +78,6 @@ try {
 } catch (e) {
   reportError(`3-D view unavailable (WebGL): ${e.message}`);
 }
-const tensionChart = new StripChart(document.getElementById("tensions"), {
-  title: "string tensions",
-  unit: "N",
-  labels: STRING_COLORS.map((_, i) => `T${i + 1}`),
-  colors: STRING_COLORS,
-  yMin: 0,
-  yMax: 10,
-});
-const bendChart = new StripChart(document.getElementById("bends"), {
-  title: "finger bends",
-  unit: "0 open .. 1 closed",
-  labels: FINGER_NAMES,
-  colors: FINGER_COLORS,
-  yMin: 0,
-  yMax: 1,
-  fixedY: true,
-});
 const statusTable = new StatusTable(document.querySelector("#status tbody"));
 
 function stampSeconds(header, receiveTimeNs) {
@@ -97,24 +85,82 @@ function stampSeconds(header, receiveTimeNs) {
   return Number(ns) / 1e9;
 }
 
-// The topics the page shows: how to subscribe and what to do with a message.
-const TOPICS = {
-  "hx/cable/a/state": {
-    maxRateHz: 60,
-    handle(m, receiveTimeNs) {
+// ---- the devices' charts -------------------------------------------------------
+// One strip chart per device, made when its state topic is first advertised
+// (hx/cable/NAME/state, hx/glove/NAME/state: the topic patterns of
+// docs/architecture.md, "Devices are instances").
+const DEVICE_NAME = "([a-z][a-z0-9_]{0,19})";
+const DEVICE_TOPICS = [
+  {
+    kind: "platform",
+    order: 0,
+    pattern: new RegExp(`^hx/cable/${DEVICE_NAME}/state$`),
+    chart: (name) => ({
+      title: `platform ${name} · string tensions`,
+      unit: "N",
+      labels: STRING_COLORS.map((_, i) => `T${i + 1}`),
+      colors: STRING_COLORS,
+      yMin: 0,
+      yMax: 10,
+    }),
+    handle(chart, name, m, receiveTimeNs) {
       const tensions = Array.from(m.tension_n);
-      tensionChart.push(stampSeconds(m.header, receiveTimeNs), tensions);
+      chart.push(stampSeconds(m.header, receiveTimeNs), tensions);
       view.tensions = tensions;
+      view.tensionsOf[name] = tensions;
     },
   },
-  "hx/glove/right/state": {
-    maxRateHz: 60,
-    handle(m, receiveTimeNs) {
+  {
+    kind: "glove",
+    order: 1,
+    pattern: new RegExp(`^hx/glove/${DEVICE_NAME}/state$`),
+    chart: (name) => ({
+      title: `glove ${name} · finger bends`,
+      unit: "0 open .. 1 closed",
+      labels: FINGER_NAMES,
+      colors: FINGER_COLORS,
+      yMin: 0,
+      yMax: 1,
+      fixedY: true,
+    }),
+    handle(chart, name, m, receiveTimeNs) {
       const bends = m.fingers.map((f) => f.bend);
-      bendChart.push(stampSeconds(m.header, receiveTimeNs), bends);
+      chart.push(stampSeconds(m.header, receiveTimeNs), bends);
       view.bends = bends;
+      view.bendsOf[name] = bends;
     },
   },
+];
+const charts = new Map(); // topic -> { chart, kind, name, order }
+
+/// The chart of a device's state topic (made on first sight, its canvas
+/// placed among the others by kind and name), or null for another topic.
+function deviceTopic(topic) {
+  for (const device of DEVICE_TOPICS) {
+    const match = device.pattern.exec(topic);
+    if (!match) continue;
+    const name = match[1];
+    let entry = charts.get(topic);
+    if (!entry) {
+      const canvas = document.createElement("canvas");
+      canvas.setAttribute("aria-label", `${device.kind} ${name}, ${topic}`);
+      canvas.dataset.device = `${device.kind}/${name}`;
+      entry = { chart: new StripChart(canvas, device.chart(name)), kind: device.kind, name, order: device.order, canvas };
+      const after = [...charts.values()]
+        .filter((e) => e.order < entry.order || (e.order === entry.order && e.name < name))
+        .map((e) => e.canvas);
+      const plots = document.getElementById("plots");
+      const next = [...plots.children].find((c) => !after.includes(c));
+      plots.insertBefore(canvas, next ?? null);
+      charts.set(topic, entry);
+      view.charts = [...plots.children].map((c) => c.dataset.device);
+    }
+    return { maxRateHz: 60, handle: (m, receiveTimeNs) => device.handle(entry.chart, name, m, receiveTimeNs) };
+  }
+  return null;
+}
+// The world-wide topics the page shows: how to subscribe and what to do with a message.
+const TOPICS = {
   "hx/diagnostics/status": {
     handle(m) {
       statusTable.update(m);
@@ -195,7 +241,7 @@ const client = new FoxgloveClient(view.url, {
   },
   onAdvertise(channel) {
     view.channels = client.channels.size;
-    const topic = TOPICS[channel.topic];
+    const topic = TOPICS[channel.topic] ?? deviceTopic(channel.topic);
     if (topic && !subscriptionOfChannel.has(channel.id)) {
       if (channel.encoding !== "cdr" || channel.schemaEncoding !== "omgidl") {
         reportError(`${channel.topic}: encoding ${channel.encoding}/${channel.schemaEncoding}, expected cdr/omgidl`);
@@ -308,9 +354,9 @@ function pace(nowMs) {
 function animate(nowMs) {
   ++view.animationFrames;
   pace(nowMs);
-  const tensionsDrawn = tensionChart.draw();
-  const bendsDrawn = bendChart.draw();
-  if (tensionsDrawn || bendsDrawn) ++view.plotFrames;
+  let plotted = false;
+  for (const { chart } of charts.values()) plotted = chart.draw() || plotted;
+  if (plotted) ++view.plotFrames;
   if (scene && nowMs - lastSceneMs >= sceneIntervalMs) {
     takeNewestPending();
     try {
