@@ -62,6 +62,11 @@ if(TARGET hx_analytic_scene AND TARGET hx_lookup_service AND TARGET hx_dexmo_gat
   hx_add_integration_test(instances_test SOURCES instances_test.cc DEPS hx_core)
   add_dependencies(instances_test hx_analytic_scene hx_lookup_service hx_dexmo_gateway_node)
 endif()
+if(TARGET hx_scene_service AND TARGET hx_lookup_service AND TARGET hx_dexmo_gateway_node)
+  # Two hands, one book: config/deploy/two_hands.yaml under hx launch, recorded, domain 129.
+  hx_add_integration_test(two_hands_test SOURCES two_hands_test.cc DEPS hx_core hx_hand hx_mcap)
+  add_dependencies(two_hands_test hx hx_frames hx_scene_service hx_lookup_service hx_dexmo_gateway_node hx_recorder)
+endif()
 if(TARGET hx_scene_service AND TARGET hx_lookup_service AND TARGET hx_cable_gateway_node)
   # hx launch's supervisor: restarts, giving up, stop_on_exit, a killed supervisor, domains 110-114.
   hx_add_integration_test(supervisor_test SOURCES supervisor_test.cc DEPS yaml-cpp)
