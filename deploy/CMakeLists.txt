@@ -1,7 +1,8 @@
 # Deployment and lab files (config/deploy): the loader, the supervisor's
-# restart policy and the per-host DDS profiles, without DDS.
+# restart policy and the per-host DDS profiles, with no DDS header (hx_core
+# for the device names' rule, hx/core/topic_registry.h).
 hx_add_library(hx_launch SOURCES launch/src/deployment.cc launch/src/restart.cc launch/src/lab_profiles.cc
-               DEPS hx_core_util tinyxml2::tinyxml2)
+               DEPS hx_core_util hx_core tinyxml2::tinyxml2)
 target_include_directories(hx_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/launch/include)
 
 # The hx command (deploy/cli) and the deployment files (config/deploy).

@@ -4,9 +4,11 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <optional>
 #include <stdexcept>
 
 #include "hx/core/config.h"
+#include "hx/core/topic_registry.h"
 
 namespace hx::launch {
 
@@ -121,11 +123,284 @@ void load_security(const ConfigNode& root, Deployment& deployment) {
   deployment.security_directory = dir;
 }
 
+/// The keys a node entry and a device node's settings share: args (replacing
+/// any before), start_delay_s, the restart keys and stop_on_exit.
+void load_node_settings(const ConfigNode& n, NodeSpec& spec) {
+  if (auto args = n.optional_child("args")) {
+    if (!args->is_sequence()) args->fail("expected a list of arguments");
+    spec.args.clear();
+    for (std::size_t a = 0; a < args->size(); ++a) spec.args.push_back((*args)[a].as<std::string>());
+  }
+  spec.start_delay_s = n.get_in_range_or<double>("start_delay_s", 0.0, 60.0, spec.start_delay_s);
+  if (auto restart = n.optional_child("restart")) {
+    try {
+      spec.restart.mode = parse_restart_mode(restart->as<std::string>());
+    } catch (const std::invalid_argument& e) {
+      restart->fail(e.what());
+    }
+  }
+  spec.restart.max_restarts = n.get_in_range_or<int>("max_restarts", 0, 1000, spec.restart.max_restarts);
+  spec.restart.window_s = n.get_in_range_or<double>("restart_window_s", 1.0, 86400.0, spec.restart.window_s);
+  if (n.optional_child("stop_on_exit") && n.optional_child("required"))
+    n.child("required").fail("'required' is the older name of 'stop_on_exit': give one of them");
+  spec.stop_on_exit = n.get_or<bool>("stop_on_exit", n.get_or<bool>("required", spec.stop_on_exit));
+}
+
+/// The `host:` of entry `n`, checked against the lab's hosts; `fallback`
+/// when it names none (an empty fallback: `missing` is the error).
+std::string load_host(const ConfigNode& n, const Deployment& deployment, const std::string& fallback,
+                      const std::string& missing) {
+  if (!deployment.is_lab()) {
+    if (n.has("host")) n.child("host").fail("'host' needs a 'hosts' list at the top of the file");
+    return "";
+  }
+  if (!n.has("host")) {
+    if (fallback.empty()) n.fail(missing);
+    return fallback;
+  }
+  const std::string host = n.get<std::string>("host");
+  try {
+    deployment.host(host);
+  } catch (const ConfigError& e) {
+    n.child("host").fail(e.what());
+  }
+  return host;
+}
+
+void check_command(const ConfigNode& at, const std::string& command, const std::string& binary_directory) {
+  const std::string resolved = resolve_command(command, binary_directory);
+  if (resolved.find('/') != std::string::npos && access(resolved.c_str(), X_OK) != 0)
+    at.fail("no executable '" + command + "' (looked in " + binary_directory + ")");
+}
+
+/// `name` is no other node's; `device`: the device whose node it is.
+void check_unique_name(const ConfigNode& at, const Deployment& deployment, const std::string& name,
+                       const std::string& device = "") {
+  for (const NodeSpec& other : deployment.nodes) {
+    if (other.name != name) continue;
+    if (device.empty()) at.fail("duplicate node name '" + name + "'");
+    at.fail("device '" + device + "' starts node '" + name + "', the name of a node in 'nodes' (drop that node, "
+            "or rename the device)");
+  }
+}
+
+const DeviceSpec* find_device(const Deployment& deployment, const std::string& name) {
+  for (const DeviceSpec& d : deployment.devices)
+    if (d.name == name) return &d;
+  return nullptr;
+}
+
+DeviceKind parse_kind(const ConfigNode& n) {
+  const std::string kind = n.as<std::string>();
+  if (kind == "glove") return DeviceKind::glove;
+  if (kind == "platform") return DeviceKind::platform;
+  n.fail("unknown kind '" + kind + "' (expected glove or platform)");
+}
+
+HandSide parse_side(const ConfigNode& n) {
+  const std::string side = n.as<std::string>();
+  if (side == "right") return HandSide::right;
+  if (side == "left") return HandSide::left;
+  n.fail("unknown side '" + side + "' (expected right or left)");
+}
+
+/// `devices:` (none: a file of explicit nodes only).
+void load_devices(const ConfigNode& root, Deployment& deployment) {
+  const auto devices = root.optional_child("devices");
+  if (!devices) return;
+  if (!devices->is_sequence() || devices->size() == 0)
+    devices->fail("expected a non-empty list of devices ({name, kind: glove | platform, side, host, mounted_on})");
+  for (std::size_t i = 0; i < devices->size(); ++i) {
+    const ConfigNode e = (*devices)[i];
+    e.expect_only_keys({"name", "kind", "side", "host", "mounted_on", "nodes", "description"});
+    DeviceSpec device;
+    device.name = e.get<std::string>("name");
+    if (const std::string why = device_name_error(device.name); !why.empty())
+      e.child("name").fail("'" + device.name + "' is not a device name: " + why);
+    if (const DeviceSpec* other = find_device(deployment, device.name))
+      e.child("name").fail("two devices named '" + device.name + "' (the other is a " + to_string(other->kind) +
+                           "): a device's name names its topics, frames and nodes");
+    device.kind = parse_kind(e.child("kind"));
+    if (const auto side = e.optional_child("side")) {
+      if (device.kind != DeviceKind::glove) side->fail("'side' is a glove's (right or left); '" + device.name + "' is a platform");
+      device.side = parse_side(*side);
+    }
+    if (const auto mount = e.optional_child("mounted_on")) {
+      if (device.kind != DeviceKind::glove)
+        mount->fail("'mounted_on' is a glove's (the platform whose exoskeleton carries it); '" + device.name +
+                    "' is a platform");
+      device.mounted_on = mount->as<std::string>();
+    }
+    device.host = load_host(e, deployment, "",
+                            "device '" + device.name + "' has no 'host': in a lab file every device names its host");
+    deployment.devices.push_back(device);
+  }
+  // Mounts, once every platform is known.
+  for (std::size_t i = 0; i < devices->size(); ++i) {
+    const DeviceSpec& glove = deployment.devices[i];
+    if (glove.mounted_on.empty()) continue;
+    const ConfigNode at = (*devices)[i].child("mounted_on");
+    const DeviceSpec* platform = find_device(deployment, glove.mounted_on);
+    if (platform == nullptr || platform->kind != DeviceKind::platform) {
+      const std::string platforms = deployment.device_list(DeviceKind::platform);
+      at.fail("no platform '" + glove.mounted_on + "' to mount glove '" + glove.name + "' on (" +
+              (platforms.empty() ? std::string("the file declares no platform") : "platforms: " + platforms) + ")");
+    }
+    for (std::size_t j = 0; j < i; ++j)
+      if (deployment.devices[j].mounted_on == glove.mounted_on)
+        at.fail("platform '" + glove.mounted_on + "' carries glove '" + deployment.devices[j].name +
+                "' already (one effector, one hand)");
+  }
+}
+
+/// The settings of one device node (device_nodes.ROLE or a device's nodes.ROLE).
+void apply_device_node_settings(const ConfigNode& s, const Deployment& deployment, NodeSpec& spec) {
+  s.expect_only_keys({"command", "args", "host", "start_delay_s", "restart", "max_restarts", "restart_window_s",
+                      "stop_on_exit", "required"});
+  spec.command = s.get_or<std::string>("command", spec.command);
+  load_node_settings(s, spec);
+  if (const auto args = s.optional_child("args"))
+    for (std::size_t a = 0; a < args->size(); ++a)
+      for (const char* own : {"--name", "--glove", "--platform", "--side"}) {
+        const std::string arg = spec.args[a];
+        if (arg == own || arg.rfind(std::string(own) + "=", 0) == 0)
+          (*args)[a].fail(std::string("'") + own + "' is hx launch's: it comes from the device (name, side, mounted_on)");
+      }
+  spec.host = load_host(s, deployment, spec.host, "");
+}
+
+/// `nodes` (device_nodes, or a device's own): only roles of `kind`'s devices
+/// (any device's when `kind` is null).
+void check_roles(const ConfigNode& nodes, const DeviceKind* kind) {
+  if (!nodes.is_map()) nodes.fail("expected a map from a device node (lookup_service, ...) to its settings");
+  for (const std::string& key : nodes.keys()) {
+    std::string roles;
+    bool known = false;
+    for (const DeviceNodeRole& r : kDeviceNodes) {
+      if (kind && r.kind != *kind) continue;
+      roles += (roles.empty() ? "" : ", ") + std::string(r.role);
+      known = known || key == r.role;
+    }
+    if (!known)
+      nodes.child(key).fail("'" + key + "' is not a node of a " + (kind ? std::string(to_string(*kind)) : "device") +
+                            " (" + roles + ")");
+  }
+}
+
+/// The arguments hx launch gives a device's node.
+std::vector<std::string> device_arguments(const DeviceNodeRole& role, const DeviceSpec& device,
+                                          const std::string& name) {
+  std::vector<std::string> args = {"--name", name};
+  if (device.kind == DeviceKind::platform) {
+    args.insert(args.end(), {"--platform", device.name});
+    return args;
+  }
+  args.insert(args.end(), {"--glove", device.name, "--side", to_string(device.side)});
+  if (!device.mounted_on.empty()) args.insert(args.end(), {"--platform", device.mounted_on, role.mounted_flag});
+  return args;
+}
+
+/// The nodes of every device: kDeviceNodes with device_nodes' and the
+/// device's own settings.
+void add_device_nodes(const ConfigNode& root, Deployment& deployment, const std::string& binary_directory) {
+  const auto common = root.optional_child("device_nodes");
+  if (common && deployment.devices.empty())
+    common->fail("'device_nodes' tunes the nodes of the devices: the file declares no 'devices'");
+  if (common) check_roles(*common, nullptr);
+  for (std::size_t i = 0; i < deployment.devices.size(); ++i) {
+    const DeviceSpec device = deployment.devices[i];
+    const ConfigNode entry = root.child("devices")[i];
+    const auto own = entry.optional_child("nodes");
+    if (own) check_roles(*own, &device.kind);
+    for (const DeviceNodeRole& role : kDeviceNodes) {
+      if (role.kind != device.kind) continue;
+      NodeSpec spec;
+      spec.command = role.command;
+      spec.host = device.host;
+      spec.device = device.name;
+      std::optional<ConfigNode> where;
+      for (const auto& settings : {common, own})
+        if (settings && settings->has(role.role)) {
+          where = settings->child(role.role);
+          apply_device_node_settings(*where, deployment, spec);
+        }
+      // As the component names itself (hx::name_after_device).
+      const bool default_device = device.name == (device.kind == DeviceKind::glove ? DeviceNames::kDefaultGlove
+                                                                                   : DeviceNames::kDefaultPlatform);
+      spec.name = default_device ? role.role : std::string(role.role) + "_" + device.name;
+      std::vector<std::string> args = device_arguments(role, device, spec.name);
+      args.insert(args.end(), spec.args.begin(), spec.args.end());
+      spec.args = std::move(args);
+      check_unique_name(entry.child("name"), deployment, spec.name, device.name);
+      check_command(where ? (where->has("command") ? where->child("command") : *where) : entry, spec.command,
+                    binary_directory);
+      deployment.nodes.push_back(std::move(spec));
+    }
+  }
+}
+
+/// An explicit node's argument `a`: "{gloves}" and "{platforms}" replaced by
+/// the lists; a --glove / --platform value checked against the devices.
+std::string explicit_argument(const ConfigNode& at, std::string arg, const std::string* option_before,
+                              const Deployment& deployment) {
+  for (const auto& [placeholder, kind] :
+       {std::pair{std::string("{gloves}"), DeviceKind::glove}, std::pair{std::string("{platforms}"), DeviceKind::platform}}) {
+    for (std::size_t at_char = arg.find(placeholder); at_char != std::string::npos; at_char = arg.find(placeholder)) {
+      const std::string list = deployment.device_list(kind);
+      if (list.empty())
+        at.fail("'" + placeholder + "' lists the " + to_string(kind) + "s of 'devices', and the file declares none");
+      arg.replace(at_char, placeholder.size(), list);
+    }
+  }
+  if (deployment.devices.empty() || option_before == nullptr) return arg;
+  for (const DeviceKind kind : {DeviceKind::glove, DeviceKind::platform}) {
+    if (*option_before != std::string("--") + to_string(kind)) continue;
+    const DeviceSpec* device = find_device(deployment, arg);
+    if (device == nullptr || device->kind != kind) {
+      const std::string list = deployment.device_list(kind);
+      at.fail("no " + std::string(to_string(kind)) + " '" + arg + "' in 'devices' (" +
+              (list.empty() ? std::string("none declared") : to_string(kind) + std::string("s: ") + list) + ")");
+    }
+  }
+  return arg;
+}
+
+void load_explicit_nodes(const ConfigNode& nodes, Deployment& deployment, const std::string& binary_directory) {
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const ConfigNode n = nodes[i];
+    n.expect_only_keys({"name", "command", "args", "host", "start_delay_s", "restart", "max_restarts",
+                        "restart_window_s", "stop_on_exit", "required"});
+    NodeSpec spec;
+    spec.name = n.get<std::string>("name");
+    spec.command = n.get<std::string>("command");
+    spec.host = load_host(n, deployment, "",
+                          "node '" + spec.name + "' has no 'host': in a lab file every node names its host");
+    load_node_settings(n, spec);
+    for (std::size_t a = 0; a < spec.args.size(); ++a)
+      spec.args[a] = explicit_argument(n.child("args")[a], spec.args[a], a > 0 ? &spec.args[a - 1] : nullptr,
+                                       deployment);
+    check_unique_name(n.child("name"), deployment, spec.name);
+    check_command(n.child("command"), spec.command, binary_directory);
+    deployment.nodes.push_back(std::move(spec));
+  }
+}
+
 }  // namespace
+
+const char* to_string(DeviceKind kind) { return kind == DeviceKind::glove ? "glove" : "platform"; }
+const char* to_string(HandSide side) { return side == HandSide::left ? "left" : "right"; }
+
+std::string Deployment::device_list(DeviceKind kind) const {
+  std::string out;
+  for (const DeviceSpec& d : devices)
+    if (d.kind == kind) out += (out.empty() ? "" : ",") + d.name;
+  return out;
+}
 
 Deployment load_deployment(const std::string& file, const std::string& binary_directory) {
   const ConfigNode root = load_config(file);
-  root.expect_only_keys({"name", "description", "working_directory", "hosts", "discovery", "security", "nodes"});
+  root.expect_only_keys({"name", "description", "working_directory", "hosts", "discovery", "security", "devices",
+                         "device_nodes", "nodes"});
   Deployment deployment;
   deployment.file = file;
   deployment.name = root.get_or<std::string>("name", file);
@@ -139,6 +414,7 @@ Deployment load_deployment(const std::string& file, const std::string& binary_di
   load_hosts(root, deployment);
   load_discovery(root, deployment);
   load_security(root, deployment);
+  load_devices(root, deployment);
   // Server mode: each server host starts its discovery server first.
   for (std::size_t id = 0; id < deployment.discovery.servers.size(); ++id) {
     NodeSpec server;
@@ -152,50 +428,14 @@ Deployment load_deployment(const std::string& file, const std::string& binary_di
     server.discovery_server = true;
     deployment.nodes.push_back(server);
   }
-  const ConfigNode nodes = root.child("nodes");
-  if (!nodes.is_sequence() || nodes.size() == 0) nodes.fail("expected a non-empty list of nodes");
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const ConfigNode n = nodes[i];
-    n.expect_only_keys({"name", "command", "args", "host", "start_delay_s", "restart", "max_restarts",
-                        "restart_window_s", "stop_on_exit", "required"});
-    NodeSpec spec;
-    spec.name = n.get<std::string>("name");
-    spec.command = n.get<std::string>("command");
-    if (auto args = n.optional_child("args")) {
-      if (!args->is_sequence()) args->fail("expected a list of arguments");
-      for (std::size_t a = 0; a < args->size(); ++a) spec.args.push_back((*args)[a].as<std::string>());
-    }
-    if (deployment.is_lab()) {
-      if (!n.has("host")) n.fail("node '" + spec.name + "' has no 'host': in a lab file every node names its host");
-      spec.host = n.get<std::string>("host");
-      try {
-        deployment.host(spec.host);
-      } catch (const ConfigError& e) {
-        n.child("host").fail(e.what());
-      }
-    } else if (n.has("host")) {
-      n.child("host").fail("'host' needs a 'hosts' list at the top of the file");
-    }
-    spec.start_delay_s = n.get_in_range_or<double>("start_delay_s", 0.0, 60.0, 0.0);
-    if (auto restart = n.optional_child("restart")) {
-      try {
-        spec.restart.mode = parse_restart_mode(restart->as<std::string>());
-      } catch (const std::invalid_argument& e) {
-        restart->fail(e.what());
-      }
-    }
-    spec.restart.max_restarts = n.get_in_range_or<int>("max_restarts", 0, 1000, spec.restart.max_restarts);
-    spec.restart.window_s = n.get_in_range_or<double>("restart_window_s", 1.0, 86400.0, spec.restart.window_s);
-    if (n.optional_child("stop_on_exit") && n.optional_child("required"))
-      n.child("required").fail("'required' is the older name of 'stop_on_exit': give one of them");
-    spec.stop_on_exit = n.get_or<bool>("stop_on_exit", n.get_or<bool>("required", false));
-    for (const NodeSpec& other : deployment.nodes)
-      if (other.name == spec.name) n.child("name").fail("duplicate node name '" + spec.name + "'");
-    const std::string resolved = resolve_command(spec.command, binary_directory);
-    if (resolved.find('/') != std::string::npos && access(resolved.c_str(), X_OK) != 0)
-      n.child("command").fail("no executable '" + spec.command + "' (looked in " + binary_directory + ")");
-    deployment.nodes.push_back(std::move(spec));
+  const auto nodes = root.optional_child("nodes");
+  if (nodes || deployment.devices.empty()) {
+    const ConfigNode list = root.child("nodes");
+    if (!list.is_sequence() || (list.size() == 0 && deployment.devices.empty()))
+      list.fail("expected a non-empty list of nodes");
+    load_explicit_nodes(list, deployment, binary_directory);
   }
+  add_device_nodes(root, deployment, binary_directory);
   return deployment;
 }
 

@@ -137,6 +137,175 @@ TEST(LabFile, ServerModeStartsAServerFirstOnEachServerHost) {
   EXPECT_EQ(devices[0].args[1], "1");
 }
 
+const NodeSpec& node_named(const Deployment& d, const std::string& name) {
+  for (const NodeSpec& n : d.nodes)
+    if (n.name == name) return n;
+  throw std::runtime_error("no node " + name);
+}
+
+std::vector<std::string> node_names(const Deployment& d) {
+  std::vector<std::string> out;
+  for (const NodeSpec& n : d.nodes) out.push_back(n.name);
+  return out;
+}
+
+TEST(LabDevices, EachDeviceStartsItsNodesNamedAfterItWithItsFlags) {
+  const Deployment lab = load_deployment(
+      write("devices.yaml",
+            "name: lab\n"
+            "devices:\n"
+            "  - {name: a, kind: platform}\n"
+            "  - {name: right, kind: glove, mounted_on: a}\n"
+            "  - {name: left, kind: glove, side: left}\n"
+            "  - {name: b, kind: platform}\n"
+            "nodes:\n"
+            "  - {name: scene_service, command: hx_scene_service, args: [--gloves, '{gloves}', --platforms, '{platforms}']}\n"),
+      "/nonexistent");
+  ASSERT_EQ(lab.devices.size(), 4u);
+  EXPECT_EQ(lab.device_list(DeviceKind::glove), "right,left");
+  EXPECT_EQ(lab.device_list(DeviceKind::platform), "a,b");
+  // The explicit nodes first, then each device's in the devices' order;
+  // the default devices (right, a) keep the plain names.
+  EXPECT_EQ(node_names(lab),
+            (std::vector<std::string>{"scene_service", "tension_solver", "cable_gateway", "lookup_service",
+                                      "dexmo_gateway", "lookup_service_left", "dexmo_gateway_left",
+                                      "tension_solver_b", "cable_gateway_b"}));
+  EXPECT_EQ(node_named(lab, "scene_service").args,
+            (std::vector<std::string>{"--gloves", "right,left", "--platforms", "a,b"}));
+  EXPECT_TRUE(node_named(lab, "scene_service").device.empty());
+  EXPECT_EQ(node_named(lab, "tension_solver_b").args, (std::vector<std::string>{"--name", "tension_solver_b", "--platform", "b"}));
+  EXPECT_EQ(node_named(lab, "tension_solver_b").command, "hx_tension_solver");
+  EXPECT_EQ(node_named(lab, "tension_solver_b").device, "b");
+  EXPECT_EQ(node_named(lab, "cable_gateway").args, (std::vector<std::string>{"--name", "cable_gateway", "--platform", "a"}));
+  // Mounted on a: the lookup places the hand with a's effector, the
+  // gateway's wearer is a's simulated hand.
+  EXPECT_EQ(node_named(lab, "lookup_service").args,
+            (std::vector<std::string>{"--name", "lookup_service", "--glove", "right", "--side", "right", "--platform",
+                                      "a", "--platform-pose"}));
+  EXPECT_EQ(node_named(lab, "dexmo_gateway").args,
+            (std::vector<std::string>{"--name", "dexmo_gateway", "--glove", "right", "--side", "right", "--platform",
+                                      "a", "--hand-from-platform"}));
+  EXPECT_EQ(node_named(lab, "dexmo_gateway_left").args,
+            (std::vector<std::string>{"--name", "dexmo_gateway_left", "--glove", "left", "--side", "left"}));
+  EXPECT_EQ(node_named(lab, "dexmo_gateway_left").restart.mode, RestartMode::on_failure);
+}
+
+TEST(LabDevices, DeviceNodesTuneEveryDeviceAndADevicesNodesTuneOne) {
+  const Deployment lab = load_deployment(
+      write("tuned.yaml", std::string(kHosts) +
+                              "devices:\n"
+                              "  - {name: right, kind: glove, host: devices}\n"
+                              "  - name: left\n"
+                              "    kind: glove\n"
+                              "    side: left\n"
+                              "    host: devices\n"
+                              "    nodes:\n"
+                              "      lookup_service: {args: [--config, left.yaml]}\n"
+                              "device_nodes:\n"
+                              "  lookup_service: {args: [--config, both.yaml], host: compute, restart: always}\n"
+                              "  dexmo_gateway: {start_delay_s: 3.0, command: my_glove_gateway}\n"),
+      "/nonexistent");
+  EXPECT_EQ(node_named(lab, "lookup_service").args,
+            (std::vector<std::string>{"--name", "lookup_service", "--glove", "right", "--side", "right", "--config", "both.yaml"}));
+  EXPECT_EQ(node_named(lab, "lookup_service_left").args,
+            (std::vector<std::string>{"--name", "lookup_service_left", "--glove", "left", "--side", "left", "--config", "left.yaml"}));
+  // Key by key: the device's args replace device_nodes' args, the rest stays.
+  EXPECT_EQ(node_named(lab, "lookup_service_left").host, "compute");
+  EXPECT_EQ(node_named(lab, "lookup_service_left").restart.mode, RestartMode::always);
+  EXPECT_EQ(node_named(lab, "dexmo_gateway_left").host, "devices");
+  EXPECT_EQ(node_named(lab, "dexmo_gateway_left").start_delay_s, 3.0);
+  EXPECT_EQ(node_named(lab, "dexmo_gateway_left").command, "my_glove_gateway");
+  std::set<std::string> compute;
+  for (const NodeSpec& n : lab.nodes_on("compute")) compute.insert(n.name);
+  EXPECT_EQ(compute, (std::set<std::string>{"lookup_service", "lookup_service_left"}));
+}
+
+TEST(LabDevices, MistakesNameTheLineAndTheValue) {
+  const std::string head = "name: lab\ndevices:\n";  // devices[0] is on line 3
+  expect_error(head + "  - {name: a, kind: platform}\n  - {name: a, kind: glove}\n",
+               "bad.yaml:4: devices[1].name: two devices named 'a' (the other is a platform)");
+  expect_error(head + "  - {name: Left, kind: glove}\n",
+               "bad.yaml:3: devices[0].name: 'Left' is not a device name: a device name starts with a lower-case letter");
+  expect_error(head + "  - {name: left-hand, kind: glove}\n", "bad.yaml:3: devices[0].name: 'left-hand' is not a device name");
+  expect_error(head + "  - {name: a, kind: glvoe}\n",
+               "bad.yaml:3: devices[0].kind: unknown kind 'glvoe' (expected glove or platform)");
+  expect_error(head + "  - {name: l, kind: glove, side: middle}\n",
+               "bad.yaml:3: devices[0].side: unknown side 'middle' (expected right or left)");
+  expect_error(head + "  - {name: a, kind: platform, side: left}\n", "bad.yaml:3: devices[0].side: 'side' is a glove's");
+  expect_error(head + "  - {name: a, kind: platform}\n  - {name: right, kind: glove, mounted_on: b}\n",
+               "bad.yaml:4: devices[1].mounted_on: no platform 'b' to mount glove 'right' on (platforms: a)");
+  expect_error(head + "  - {name: right, kind: glove, mounted_on: left}\n  - {name: left, kind: glove}\n",
+               "bad.yaml:3: devices[0].mounted_on: no platform 'left' to mount glove 'right' on (the file declares no platform)");
+  expect_error(head + "  - {name: a, kind: platform}\n  - {name: right, kind: glove, mounted_on: a}\n"
+                      "  - {name: left, kind: glove, mounted_on: a}\n",
+               "bad.yaml:5: devices[2].mounted_on: platform 'a' carries glove 'right' already");
+  expect_error(head + "  - {name: a, kind: platform, mounted_on: a}\n", "'mounted_on' is a glove's");
+  expect_error(head + "  - {name: a, kind: platform, colour: red}\n", "bad.yaml:3: devices[0]");
+  expect_error("name: lab\ndevices: []\n", "bad.yaml:2: devices: expected a non-empty list of devices");
+  // Hosts: a device of a lab names one of its hosts; without hosts it names none.
+  expect_error(std::string(kHosts) + "devices:\n  - {name: a, kind: platform, host: laptop}\n",
+               "bad.yaml:7: devices[0].host:");
+  expect_error(std::string(kHosts) + "devices:\n  - {name: a, kind: platform, host: laptop}\n", "no host 'laptop' (hosts: devices, compute)");
+  expect_error(std::string(kHosts) + "devices:\n  - {name: a, kind: platform}\n",
+               "bad.yaml:7: devices[0]: device 'a' has no 'host'");
+  expect_error(head + "  - {name: a, kind: platform, host: devices}\n",
+               "bad.yaml:3: devices[0].host: 'host' needs a 'hosts' list");
+  expect_error(std::string(kHosts) + "devices:\n  - {name: a, kind: platform, host: devices}\n"
+                                     "device_nodes:\n  tension_solver: {host: laptop}\n",
+               "bad.yaml:9: device_nodes.tension_solver.host:");
+  // The nodes' settings: known nodes of the kind, no argument hx launch gives.
+  expect_error(head + "  - {name: a, kind: platform}\ndevice_nodes:\n  solver: {}\n",
+               "bad.yaml:5: device_nodes.solver: 'solver' is not a node of a device (tension_solver, cable_gateway, "
+               "lookup_service, dexmo_gateway)");
+  expect_error(head + "  - {name: a, kind: platform, nodes: {lookup_service: {}}}\n",
+               "bad.yaml:3: devices[0].nodes.lookup_service: 'lookup_service' is not a node of a platform "
+               "(tension_solver, cable_gateway)");
+  expect_error(head + "  - {name: a, kind: platform}\ndevice_nodes:\n  tension_solver: {args: [--rate, '5', --platform, b]}\n",
+               "bad.yaml:5: device_nodes.tension_solver.args[2]: '--platform' is hx launch's");
+  expect_error(head + "  - {name: a, kind: platform}\ndevice_nodes:\n  tension_solver: {name: x}\n",
+               "bad.yaml:5: device_nodes.tension_solver");
+  expect_error("name: lab\ndevice_nodes:\n  tension_solver: {}\nnodes:\n  - {name: a, command: sleep}\n",
+               "bad.yaml:3: device_nodes: 'device_nodes' tunes the nodes of the devices");
+  // Explicit nodes: a --glove / --platform is a declared device; a list needs devices of its kind.
+  expect_error(head + "  - {name: right, kind: glove}\nnodes:\n"
+                      "  - {name: lookup_x, command: hx_lookup_service, args: [--glove, x]}\n",
+               "bad.yaml:5: nodes[0].args[1]: no glove 'x' in 'devices' (gloves: right)");
+  expect_error(head + "  - {name: right, kind: glove}\nnodes:\n"
+                      "  - {name: solver, command: hx_tension_solver, args: [--platform, right]}\n",
+               "bad.yaml:5: nodes[0].args[1]: no platform 'right' in 'devices' (none declared)");
+  expect_error(head + "  - {name: right, kind: glove}\nnodes:\n"
+                      "  - {name: scene, command: hx_scene_service, args: [--platforms, '{platforms}']}\n",
+               "bad.yaml:5: nodes[0].args[1]: '{platforms}' lists the platforms of 'devices', and the file declares none");
+  expect_error(head + "  - {name: a, kind: platform}\nnodes:\n  - {name: tension_solver, command: sleep}\n",
+               "bad.yaml:3: devices[0].name: device 'a' starts node 'tension_solver', the name of a node in 'nodes'");
+}
+
+TEST(LabDevices, FilesWithoutDevicesAreUnchanged) {
+  // No devices: no check of --glove / --platform, no placeholder, and
+  // every shipped single-device file loads as before.
+  const Deployment one = load_deployment(
+      write("one.yaml", "name: one\nnodes:\n  - {name: g, command: hx_dexmo_gateway, args: [--glove, left]}\n"),
+      "/nonexistent");
+  EXPECT_EQ(one.nodes.size(), 1u);
+  EXPECT_TRUE(one.devices.empty());
+  for (const char* file : {"sim_lab", "glove_on_platform", "platform_demo", "demo", "demo_recorded", "view"}) {
+    const Deployment d = load_deployment(source_dir() + "/config/deploy/" + file + ".yaml", "/nonexistent");
+    EXPECT_TRUE(d.devices.empty()) << file;
+    for (const NodeSpec& n : d.nodes) EXPECT_TRUE(n.device.empty()) << file << " " << n.name;
+  }
+}
+
+TEST(LabDevices, TheShippedTwoHandsAndTwoPlatformsLabs) {
+  const Deployment hands = load_deployment(source_dir() + "/config/deploy/two_hands.yaml", "/nonexistent");
+  EXPECT_EQ(hands.device_list(DeviceKind::glove), "right,left");
+  EXPECT_EQ(node_named(hands, "lookup_service_left").device, "left");
+  EXPECT_EQ(node_named(hands, "dexmo_gateway_left").args[5], "left");  // --side left
+  const Deployment platforms = load_deployment(source_dir() + "/config/deploy/two_platforms.yaml", "/nonexistent");
+  EXPECT_EQ(platforms.device_list(DeviceKind::platform), "a,b");
+  EXPECT_EQ(node_named(platforms, "tension_solver_b").device, "b");
+  EXPECT_EQ(node_named(platforms, "cable_gateway_b").device, "b");
+}
+
 /// Loads generated profiles into Fast DDS and returns a participant profile's
 /// QoS. Fast DDS keeps what it loaded and refuses a second profile of the
 /// same name, so each file is loaded once per process: the tests that load
