@@ -136,5 +136,33 @@ TEST(ForwardKinematics, LeftHandIsRightHandMirroredInX) {
   EXPECT_LT(rd.fingertip_world[kThumb].x(), rd.fingertip_world[kIndex].x());
 }
 
+TEST(ForwardKinematics, LeftFingertipsAreTheRightOnesReflectedThroughTheWristPlane) {
+  // A left glove's components load mirrored(right) (a lab file's side: left):
+  // for any wrist pose and any joint angles, each fingertip of the left hand
+  // is the right hand's reflected through the wrist frame's y-z plane
+  // (world_from_wrist * S * wrist_from_world, S = diag(-1, 1, 1)), with the
+  // same joint angles, and the curve frame still puts it there.
+  const HandModel right = load_right();
+  const HandModel left = mirrored(right);
+  HandData rd(right), ld(left);
+  std::mt19937 rng(2026);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Isometry3d world_from_wrist = random_pose(rng);
+    const GloveParameters glove = random_glove(rng);
+    forward_kinematics(right, world_from_wrist, glove, rd);
+    forward_kinematics(left, world_from_wrist, glove, ld);
+    for (int f = 0; f < kFingerCount; ++f) {
+      const auto fs = static_cast<std::size_t>(f);
+      EXPECT_EQ(ld.joint_angles_rad[fs], rd.joint_angles_rad[fs]);
+      Eigen::Vector3d reflected = world_from_wrist.inverse() * rd.fingertip_world[fs];
+      reflected.x() = -reflected.x();
+      reflected = world_from_wrist * reflected;
+      EXPECT_NEAR((ld.fingertip_world[fs] - reflected).norm(), 0.0, 1e-12) << "finger " << f << ", trial " << trial;
+      const Eigen::Vector3d tip_local = fingertip_in_curve_frame(left, f, glove.bend[fs]);
+      EXPECT_NEAR((ld.world_from_curve[fs] * tip_local - reflected).norm(), 0.0, 1e-12);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hx::hand

@@ -84,6 +84,7 @@ class LookupService final : public hx::Component {
     bool every_state = false;
     double answer_timeout_ms = 0.0;  // 0: the config's
     bool platform_pose = false;
+    std::string side;  // empty: the config's
   };
   struct Config {
     ServiceConfig service;
@@ -103,6 +104,10 @@ class LookupService final : public hx::Component {
     app.add_flag("--platform-pose", o.platform_pose,
                  "Place the hand with the platform's effector pose even where the config says use_platform_pose: false "
                  "(the glove worn on the platform: config/deploy/glove_on_platform.yaml)");
+    app.add_option("--side", o.side,
+                   "The glove's hand, overriding the config's side: left loads the hand model mirrored "
+                   "(hx::hand::mirrored; a lab file's glove side, docs/deployment.md)")
+        ->check(CLI::IsMember({"right", "left"}));
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
     ServiceConfig config = lookup::load_service_config(o.config_path);
@@ -111,6 +116,7 @@ class LookupService final : public hx::Component {
     config.every_state = o.every_state;
     if (o.answer_timeout_ms > 0) config.answer_timeout_ns = static_cast<int64_t>(o.answer_timeout_ms * 1e6);
     if (o.platform_pose) config.use_platform_pose = true;
+    if (!o.side.empty()) config.side = o.side == "left" ? hand::Side::left : hand::Side::right;
     node.rate_hz = config.command_rate_hz;  // shown as the target rate; not a loop
     return Config{config, lookup::load_service_hand_model(config), o.config_path};
   }

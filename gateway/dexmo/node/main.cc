@@ -56,6 +56,7 @@ class DexmoGatewayNode final : public hx::Component {
     std::string config_path = hx::default_config_path("glove/sim.yaml");
     double rate_hz = 0.0;
     bool hand_from_platform = false;
+    std::string side;  // empty: the config's
   };
   struct Config {
     gw::GatewayConfig gateway;
@@ -70,11 +71,17 @@ class DexmoGatewayNode final : public hx::Component {
                  "The simulated wearer is the platform's simulated person (driver: sim, glove on the platform): "
                  "the fingers stay open until the hand the cable gateway simulates (hx/cable/{platform}/sim_truth) has ended "
                  "its reach (moved 10 mm, then below 5 mm/s for 0.3 s), then close (docs/frames.md)");
+    app.add_option("--side", o.side,
+                   "The glove's hand, overriding the config's side (the state's side field; a lab file's glove "
+                   "side, docs/deployment.md)")
+        ->check(CLI::IsMember({"right", "left"}));
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
     Config config{gw::load_gateway_config(o.config_path), o.hand_from_platform};
+    if (!o.side.empty()) config.gateway.side = o.side == "left" ? hx::hand::Side::left : hx::hand::Side::right;
     node.rate_hz = o.rate_hz > 0.0 ? o.rate_hz : config.gateway.loop_rate_hz;
-    spdlog::info("dexmo gateway: {} at {} Hz, command timeout {} ms, a_max {}", o.config_path, node.rate_hz,
+    spdlog::info("dexmo gateway: {} hand, {} at {} Hz, command timeout {} ms, a_max {}",
+                 config.gateway.side == hx::hand::Side::left ? "left" : "right", o.config_path, node.rate_hz,
                  config.gateway.safety.command_timeout_ns / 1'000'000, config.gateway.safety.max_stiffness);
     if (o.hand_from_platform && config.gateway.driver->sim_input() == nullptr)
       throw hx::ConfigError("--hand-from-platform needs the simulated glove (driver: sim in " + o.config_path + ")");
