@@ -60,6 +60,12 @@ if(TARGET hx_scene_service AND TARGET hx_lookup_service AND TARGET hx_cable_gate
 endif()
 
 if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver)
+  # Supervision per instance: kill -9 of platform a's solver in a two-platform lab file, domain 123.
+  hx_add_integration_test(two_platforms_test SOURCES two_platforms_test.cc DEPS yaml-cpp)
+  add_dependencies(two_platforms_test hx hx_tension_solver hx_cable_gateway_node)
+endif()
+
+if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver)
   # DDS Security: hx security init/add, a secure platform loop, outsiders refused, the recorder and replay,
   # the simulated lab from a secure deployment file; domains 140-147. ctest -L security.
   hx_add_test(security_test SOURCES security_test.cc DEPS hx_core yaml-cpp LABELS security TIMEOUT 400)

@@ -16,24 +16,10 @@
 #include <regex>
 
 #include "support/child_process.h"
+#include "support/status.h"
 
 namespace hx::test {
 namespace {
-
-std::map<std::string, YAML::Node> status_by_name(int domain) {
-  std::map<std::string, YAML::Node> out;
-  int code = -1;
-  const std::string text = run_capture(hx_command(domain, "status --json --timeout 1.5 2>/dev/null"), &code);
-  if (code != 0) return out;
-  const YAML::Node all = YAML::Load(text);
-  for (std::size_t i = 0; i < all.size(); ++i) out[all[i]["component"].as<std::string>()] = all[i];
-  return out;
-}
-
-double value_of(const YAML::Node& component, const std::string& name) {
-  const YAML::Node v = component["values"][name];
-  return v ? v.as<double>() : 0.0;
-}
 
 TEST(Supervisor, KilledSceneServiceIsRestartedWhileTheGatewaysGoOnAndTheLoopsResume) {
   constexpr int kDomain = 110;

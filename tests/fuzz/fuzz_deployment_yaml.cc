@@ -11,6 +11,8 @@
 // [0, 60] s, an existing working directory. A lab file (with hosts) must
 // put every node on one of its hosts, and give each host DDS profiles
 // (hx::launch::lab_profiles_xml) that name its address and no loopback.
+// Devices: every device node serves a declared device, and a glove is
+// mounted on a declared platform only.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -30,7 +32,8 @@ std::string binary_dir() { return hx::fuzz::scratch_dir() + "/bin"; }
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   for (const char* node : {"hx_probe", "hx_recorder", "hx_cable_gateway", "hx_tension_solver", "hx_demo_environment",
-                           "hx_scene_service", "hx_lookup_service", "hx_dexmo_gateway", "hx_analytic_scene"}) {
+                           "hx_scene_service", "hx_lookup_service", "hx_dexmo_gateway", "hx_analytic_scene",
+                           "hx_frames"}) {
     const std::string path = binary_dir() + "/" + node;
     hx::fuzz::write_file(path, std::string("#!/bin/sh\nexit 0\n"));
     ::chmod(path.c_str(), 0755);
@@ -51,6 +54,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       HX_FUZZ_CHECK(hx::fuzz::within(n.start_delay_s, 0.0, 60.0));
       const std::string resolved = hx::launch::resolve_command(n.command, binary_dir());
       HX_FUZZ_CHECK(resolved.find('/') == std::string::npos || ::access(resolved.c_str(), X_OK) == 0);
+    }
+    for (const hx::launch::NodeSpec& n : d.nodes) {
+      if (n.device.empty()) continue;
+      bool declared = false;
+      for (const hx::launch::DeviceSpec& device : d.devices) declared = declared || device.name == n.device;
+      HX_FUZZ_CHECK(declared);
+    }
+    for (const hx::launch::DeviceSpec& glove : d.devices) {
+      if (glove.mounted_on.empty()) continue;
+      HX_FUZZ_CHECK(glove.kind == hx::launch::DeviceKind::glove);
+      bool on_platform = false;
+      for (const hx::launch::DeviceSpec& p : d.devices)
+        on_platform = on_platform || (p.name == glove.mounted_on && p.kind == hx::launch::DeviceKind::platform);
+      HX_FUZZ_CHECK(on_platform);
     }
     if (d.is_lab()) {
       std::size_t placed = 0;
