@@ -246,6 +246,17 @@ void check_identities(const std::string& dir, std::vector<RunningNode>& nodes) {
   spdlog::info("hx launch: DDS Security on ({}): {} identities checked", dir, checked);
 }
 
+/// ", devices: gloves right,left; platforms a,b" (empty without devices).
+std::string devices_text(const launch::Deployment& lab) {
+  if (lab.devices.empty()) return "";
+  std::string text;
+  for (const launch::DeviceKind kind : {launch::DeviceKind::glove, launch::DeviceKind::platform}) {
+    const std::string list = lab.device_list(kind);
+    if (!list.empty()) text += (text.empty() ? "" : "; ") + std::string(launch::to_string(kind)) + "s " + list;
+  }
+  return ", devices: " + text;
+}
+
 int run_launch(LaunchOptions options) {
   const launch::Deployment loaded = launch::load_deployment(options.file, executable_directory());
   const std::string& deployment = loaded.name;
@@ -294,15 +305,16 @@ int run_launch(LaunchOptions options) {
     spdlog::warn("hx launch: host '{}' runs no node of lab '{}' (nothing to supervise until stopped)", host,
                  deployment);
   }
-  spdlog::info("hx launch: deployment '{}' with {} nodes on domain {}", deployment, nodes.size(),
-               options.domain.domain_id);
+  spdlog::info("hx launch: deployment '{}' with {} nodes on domain {}{}", deployment, nodes.size(),
+               options.domain.domain_id, devices_text(loaded));
   int exit_status = 0;
   const int64_t start = monotonic_ns();
   for (RunningNode& n : nodes) {
     if (n.spec.start_delay_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(n.spec.start_delay_s));
     if (stop_flag().load()) break;
     n.pid = start_node(n.spec, options, working_directory, 0, n.identity);
-    spdlog::info("hx launch: started {} (pid {})", n.spec.name, n.pid);
+    spdlog::info("hx launch: started {} (pid {}){}", n.spec.name, n.pid,
+                 n.spec.device.empty() ? "" : " for device " + n.spec.device);
   }
   int64_t next_status = start + static_cast<int64_t>(options.status_every_s * 1e9);
   while (!stop_flag().load()) {

@@ -179,8 +179,8 @@ class LookupService final : public hx::Component {
     for (int f = 0; f < kFingers; ++f) radius[static_cast<std::size_t>(f)] = hand::power_grasp_radius_m(model_, grasp, f);
     lookup::to_message(tables_, palm_from_curve, radius, tables_message_);
     tables_out_.write(tables_message_);
-    spdlog::info("published hx/lookup/{glove}/tables: version {:016x}, {} samples per finger", tables_.version,
-                 tables_.options.samples);
+    spdlog::info("published {}: version {:016x}, {} samples per finger", hx::topics::kLookupTables.of(devices()),
+                 tables_.version, tables_.options.samples);
   }
 
   /// The lab's static transforms (latched, on change: may allocate and log).

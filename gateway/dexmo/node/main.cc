@@ -163,8 +163,9 @@ class DexmoGatewayNode final : public hx::Component {
     hx::InputOptions passive;  // 1 kHz, read by the 100 Hz loop
     passive.passive = true;
     truth_in_ = &input(hx::topics::kCableSimTruth, [](const hx::CableSimTruth&, const hx::Received&) {}, passive);
-    spdlog::info("dexmo gateway: the wearer is the platform's simulated person (hx/cable/{platform}/sim_truth): the fingers "
-                 "close at the end of its hand's reach");
+    spdlog::info("dexmo gateway: the wearer is the platform's simulated person ({}): the fingers close at the end of "
+                 "its hand's reach",
+                 hx::topics::kCableSimTruth.of(devices()));
   }
 
   /// The platform's simulated hand (the newest hx/cable/{platform}/sim_truth): the
