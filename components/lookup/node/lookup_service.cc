@@ -184,7 +184,10 @@ class LookupService final : public hx::Component {
   }
 
   /// The lab's static transforms (latched, on change: may allocate and log).
+  /// A glove on no platform (use_platform_pose: false) is placed by
+  /// fixed_hand_pose and needs none: its frame tree need not have a palm_<glove>.
   void on_frame_tree(const hx::FrameTransforms& message) {
+    if (!config_.use_platform_pose) return;
     try {
       const hx::FrameTree tree = hx::from_message(message);
       platform_frames_ = PlatformFrames{tree.get(hx::frames::kWorld, hx::frames::platform(devices())),
