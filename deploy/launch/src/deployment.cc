@@ -222,7 +222,8 @@ void load_devices(const ConfigNode& root, Deployment& deployment) {
                            "): a device's name names its topics, frames and nodes");
     device.kind = parse_kind(e.child("kind"));
     if (const auto side = e.optional_child("side")) {
-      if (device.kind != DeviceKind::glove) side->fail("'side' is a glove's (right or left); '" + device.name + "' is a platform");
+      if (device.kind != DeviceKind::glove)
+        side->fail("'side' is a glove's (right or left); '" + device.name + "' is a platform");
       device.side = parse_side(*side);
     }
     if (const auto mount = e.optional_child("mounted_on")) {
@@ -264,7 +265,8 @@ void apply_device_node_settings(const ConfigNode& s, const Deployment& deploymen
       for (const char* own : {"--name", "--glove", "--platform", "--side"}) {
         const std::string arg = spec.args[a];
         if (arg == own || arg.rfind(std::string(own) + "=", 0) == 0)
-          (*args)[a].fail(std::string("'") + own + "' is hx launch's: it comes from the device (name, side, mounted_on)");
+          (*args)[a].fail(std::string("'") + own +
+                          "' is hx launch's: it comes from the device (name, side, mounted_on)");
       }
   spec.host = load_host(s, deployment, spec.host, "");
 }
@@ -339,12 +341,12 @@ void add_device_nodes(const ConfigNode& root, Deployment& deployment, const std:
   }
 }
 
-/// An explicit node's argument `a`: "{gloves}" and "{platforms}" replaced by
+/// An explicit node's argument `arg`: "{gloves}" and "{platforms}" replaced by
 /// the lists; a --glove / --platform value checked against the devices.
 std::string explicit_argument(const ConfigNode& at, std::string arg, const std::string* option_before,
                               const Deployment& deployment) {
-  for (const auto& [placeholder, kind] :
-       {std::pair{std::string("{gloves}"), DeviceKind::glove}, std::pair{std::string("{platforms}"), DeviceKind::platform}}) {
+  for (const auto& [placeholder, kind] : {std::pair{std::string("{gloves}"), DeviceKind::glove},
+                                          std::pair{std::string("{platforms}"), DeviceKind::platform}}) {
     for (std::size_t at_char = arg.find(placeholder); at_char != std::string::npos; at_char = arg.find(placeholder)) {
       const std::string list = deployment.device_list(kind);
       if (list.empty())
