@@ -1,12 +1,15 @@
 // hx security: the certificates and signed documents of a secure lab.
-//   hx security init DIR [--days N]                     two CAs + the signed governance
-//   hx security add DIR NAME --role ROLE [--days N]     an identity and its signed permissions
+//   hx security init DIR [--domain N | --domains D] [--days N]   two CAs + the signed governance of domains D (0-230)
+//   hx security add DIR NAME --role ROLE [--glove G] [--platform P] [--days N]
+//                                                       an identity and its signed permissions (of one device)
+//   hx security guids DIR                               every identity's GUID prefix, lowest first
 //   hx security roles                                   what each role may publish and read
 // Uses the openssl program (Debian: openssl). See docs/security.md.
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -21,6 +24,7 @@
 
 #include "cli.h"
 #include "hx/core/security.h"
+#include "hx/core/topic_registry.h"
 
 namespace hx::cli {
 
@@ -30,10 +34,42 @@ namespace fs = std::filesystem;
 
 struct SecurityOptions {
   std::string dir, name, role;
+  std::string glove, platform;  // the devices its grants name (empty: every instance)
   int days = 0;
   bool replace = false;
   std::string protection = "encrypt";
+  int domain = -1;      // init --domain: the lab's one domain; -1: not given
+  std::string domains;  // init --domains: "0-230", "7,42"; empty: not given
 };
+
+/// The domains `hx security init` writes: --domain, else --domains, else 0-230.
+security::Domains init_domains(const SecurityOptions& o) {
+  if (o.domain >= 0) return security::single_domain(o.domain);
+  if (!o.domains.empty()) {
+    try {
+      return security::parse_domains(o.domains, "--domains");
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(e.what());
+    }
+  }
+  return security::default_domains();
+}
+
+/// The domains of an existing directory for `hx security add`: DIR/domains,
+/// or 0-232, what its governance names, for a directory made before hx wrote that file.
+security::Domains lab_domains(const std::string& dir) {
+  security::Domains domains;
+  try {
+    domains = security::read_domains(dir);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("hx security: " + std::string(e.what()));
+  }
+  if (!domains.ranges.empty()) return domains;
+  std::cerr << "hx security: " << dir << "/domains is missing (made before hx wrote it; its governance names "
+            << "domains 0-232, which other vendors' DDS refuse): the permissions name the same; for other vendors' "
+            << "clients make a new directory (docs/security.md, \"Domains\")\n";
+  return security::Domains{{security::DomainRange{0, security::kMaxDomainId}}};
+}
 
 std::string read_all(const std::string& path) {
   std::ifstream in(path);
@@ -108,6 +144,7 @@ void sign(const std::string& dir, const std::string& xml, const std::string& p7s
 }
 
 int run_init(const SecurityOptions& o) {
+  const security::Domains domains = init_domains(o);
   if (fs::exists(o.dir + "/identity_ca.pem"))
     throw std::runtime_error("hx security: " + o.dir + " is already a security directory (identity_ca.pem exists); "
                              "its CAs sign every identity of the lab: make a new one elsewhere to start over");
@@ -117,11 +154,18 @@ int run_init(const SecurityOptions& o) {
   make_ca(o.dir, "identity_ca", "hx identity CA", o.days);
   std::cerr << "hx security: permissions CA (signs the governance and every permissions document)\n";
   make_ca(o.dir, "permissions_ca", "hx permissions CA", o.days);
-  write_file(o.dir + "/governance.xml", security::governance_xml(security::parse_protection(o.protection)));
+  write_file(o.dir + "/governance.xml",
+             security::governance_xml(security::parse_protection(o.protection), domains));
   sign(o.dir, o.dir + "/governance.xml", o.dir + "/governance.p7s");
+  write_file(o.dir + "/domains", security::domains_text(domains) + "\n");
   std::cerr << "hx security: wrote " << o.dir << "/{identity_ca,permissions_ca}.{pem,key}, governance.xml and its "
-            << "signed governance.p7s (protection " << o.protection << ", valid " << o.days << " days). Keep the two .key files off the lab's machines; "
+            << "signed governance.p7s (domains " << security::domains_text(domains) << ", protection " << o.protection
+            << ", valid " << o.days << " days). Keep the two .key files off the lab's machines; "
             << "next: hx security add " << o.dir << " NAME --role ROLE\n";
+  if (!security::portable(domains))
+    std::cerr << "hx security: note: domain ids above " << security::kMaxPortableDomainId
+              << ": Fast DDS takes them, other vendors' DDS (Cyclone DDS 0.10) refuse the governance and every "
+              << "permissions document (docs/security.md, \"Domains\")\n";
   return 0;
 }
 
@@ -138,6 +182,7 @@ int run_add(const SecurityOptions& o) {
     if (!fs::exists(o.dir + "/" + f))
       throw std::runtime_error("hx security: " + o.dir + "/" + f + " is missing: run hx security init " + o.dir +
                                " first (the CA keys are needed to add an identity)");
+  const security::Domains domains = lab_domains(o.dir);
   const std::string own = o.dir + "/identities/" + o.name;
   if (fs::exists(own + "/cert.pem") && !o.replace)
     throw std::runtime_error("hx security: identity '" + o.name + "' exists (" + own +
@@ -159,12 +204,37 @@ int run_add(const SecurityOptions& o) {
   std::string subject = openssl({"x509", "-in", own + "/cert.pem", "-noout", "-subject", "-nameopt", "RFC2253"}, own);
   subject = subject.substr(subject.find('=') + 1);
   while (!subject.empty() && (subject.back() == '\n' || subject.back() == '\r')) subject.pop_back();
-  write_file(own + "/permissions.xml",
-             security::permissions_xml(o.name, subject, *role, iso_time(-3600), iso_time(int64_t(o.days) * 86400)));
+  const security::Role granted = security::for_devices(*role, o.glove, o.platform);
+  write_file(own + "/permissions.xml", security::permissions_xml(o.name, subject, granted, iso_time(-3600),
+                                                                 iso_time(int64_t(o.days) * 86400), domains));
   sign(o.dir, own + "/permissions.xml", own + "/permissions.p7s");
-  write_file(own + "/role", o.role + "\n");
-  std::cerr << "hx security: identity '" << o.name << "' (" << subject << "), role " << o.role << ", valid " << o.days
+  write_file(own + "/role", o.role + "\n" + (o.glove.empty() ? "" : "glove=" + o.glove + "\n") +
+                                (o.platform.empty() ? "" : "platform=" + o.platform + "\n"));
+  const std::string devices = (o.glove.empty() ? "" : ", glove " + o.glove) + (o.platform.empty() ? "" : ", platform " + o.platform);
+  std::cerr << "hx security: identity '" << o.name << "' (" << subject << "), role " << o.role << devices << ", valid " << o.days
             << " days: " << own << "/{cert.pem,key.pem,permissions.p7s}\n";
+  return 0;
+}
+
+/// Every identity of `dir` with its GUID prefix, lowest first: of two
+/// participants the lower initiates the handshake, and another vendor's
+/// client authenticates with a Fast DDS 2.9 one only when it initiates.
+int run_guids(const std::string& dir) {
+  std::vector<std::pair<std::string, std::string>> identities;  // prefix, name
+  if (fs::is_directory(dir + "/identities"))
+    for (const fs::directory_entry& e : fs::directory_iterator(dir + "/identities"))
+      if (const std::string prefix = security::guid_prefix(e.path().string() + "/cert.pem"); !prefix.empty())
+        identities.emplace_back(prefix, e.path().filename().string());
+  if (identities.empty()) throw std::runtime_error("hx security: no identity in " + dir + "/identities (hx security add)");
+  std::sort(identities.begin(), identities.end());
+  for (const auto& [prefix, name] : identities) {
+    const std::string role = security::role_of(dir, name);
+    std::cout << prefix << "  " << name << (role.empty() ? "" : " (role " + role + ")") << "\n";
+  }
+  std::cerr << "hx security: the first 6 bytes of each identity's GUID, fixed by its name. Of two participants the "
+               "lower initiates the authentication handshake; another vendor's secure client (Cyclone DDS 0.10) "
+               "authenticates with a Fast DDS 2.9 participant only when it initiates: name it so that it is listed "
+               "above every hx identity it talks to (docs/security.md, \"Other vendors' secure clients\")\n";
   return 0;
 }
 
@@ -189,8 +259,8 @@ void add_security_command(CLI::App& app) {
   auto init = std::make_shared<SecurityOptions>();
   init->days = 3650;
   CLI::App* i = cmd->add_subcommand(
-      "init", "Create DIR: an identity CA, a permissions CA and the signed governance (who may join; control "
-              "topics encrypted, diagnostics signed)");
+      "init", "Create DIR: an identity CA, a permissions CA and the signed governance (who may join which "
+              "domains; control topics encrypted, diagnostics signed)");
   i->add_option("dir", init->dir, "The new security directory")->required();
   i->add_option("--days", init->days, "Validity of the CAs and the governance")->capture_default_str()->check(
       CLI::Range(1, 36500));
@@ -200,6 +270,14 @@ void add_security_command(CLI::App& app) {
                 "hop, without replay protection; sign = signed, readable on the wire (docs/security.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"encrypt", "payload", "sign"}));
+  CLI::Option* domain =
+      i->add_option("--domain", init->domain,
+                    "The lab's one DDS domain id: the governance and every permissions document name only it")
+          ->check(CLI::Range(0, security::kMaxDomainId));
+  i->add_option("--domains", init->domains,
+                "The DDS domain ids the lab may use: N, A-B or a list (7,42,100-103), 0-232 (default: 0-230, "
+                "every id that Fast DDS and other vendors' DDS take; docs/security.md, \"Domains\")")
+      ->excludes(domain);
   i->callback([init] { exit_code() = run_init(*init); });
 
   auto add = std::make_shared<SecurityOptions>();
@@ -212,8 +290,24 @@ void add_security_command(CLI::App& app) {
   a->add_option("--role", add->role, "Its grants (hx security roles)")->required();
   a->add_option("--days", add->days, "Validity of the certificate and the permissions")->capture_default_str()->check(
       CLI::Range(1, 36500));
+  const auto device_name = [](const std::string& name) { return device_name_error(name); };
+  a->add_option("--glove", add->glove,
+                "Grant only this glove's topics (hx/glove/NAME/..., hx/lookup/NAME/..., hx/scene/NAME/...): the "
+                "identity of one glove's gateway or lookup")
+      ->check(device_name, "NAME");
+  a->add_option("--platform", add->platform,
+                "Grant only this platform's topics (hx/cable/NAME/..., hx/scene/NAME/...): the identity of one "
+                "platform's gateway or solver")
+      ->check(device_name, "NAME");
   a->add_flag("--replace", add->replace, "Issue a new key and certificate for an existing identity (rotation)");
   a->callback([add] { exit_code() = run_add(*add); });
+
+  auto guids_dir = std::make_shared<std::string>();
+  CLI::App* g = cmd->add_subcommand(
+      "guids", "Every identity of DIR with the start of its GUID, lowest first (the lower of two participants "
+               "initiates the handshake: what decides whether another vendor's client authenticates)");
+  g->add_option("dir", *guids_dir, "The security directory")->required()->check(CLI::ExistingDirectory);
+  g->callback([guids_dir] { exit_code() = run_guids(*guids_dir); });
 
   CLI::App* r = cmd->add_subcommand("roles", "What each role may publish and read");
   r->callback([] { exit_code() = run_roles(); });

@@ -8,6 +8,8 @@
 
 #include <fnmatch.h>
 
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
@@ -24,6 +26,7 @@ Files files_for(const std::string& dir, const std::string& identity) {
   f.identity_ca = dir + "/identity_ca.pem";
   f.permissions_ca = dir + "/permissions_ca.pem";
   f.governance = dir + "/governance.p7s";
+  f.domains = dir + "/domains";
   const std::string own = dir + "/identities/" + identity;
   f.certificate = own + "/cert.pem";
   f.private_key = own + "/key.pem";
@@ -101,6 +104,50 @@ void check(const Files& f) {
     fail(f, f.private_key, "does not match the certificate " + f.certificate);
 }
 
+Domains read_domains(const std::string& dir) {
+  const std::string file = dir + "/domains";
+  std::ifstream in(file);
+  if (!in) return Domains{};
+  std::string text;
+  std::getline(in, text);
+  return parse_domains(text, file);
+}
+
+void check_domain(const Files& f, int domain_id) {
+  Domains domains;
+  try {
+    domains = read_domains(f.dir);
+  } catch (const std::invalid_argument& e) {  // it names the file
+    throw DdsError("security: " + std::string(e.what()) + " (identity '" + f.identity + "' in " + f.dir +
+                   "; docs/security.md)");
+  }
+  if (domains.ranges.empty() || contains(domains, domain_id)) return;
+  fail(f, f.domains,
+       "domain " + std::to_string(domain_id) + " is not among this lab's domains (" + domains_text(domains) +
+           "): its governance and permissions let nobody join it; run on one of them, or make a directory for it: "
+           "hx security init DIR --domain " + std::to_string(domain_id));
+}
+
+std::string guid_prefix(const std::string& certificate_file) {
+  Bio bio(BIO_new_file(certificate_file.c_str(), "r"));
+  Certificate cert(bio ? PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (!cert) return "";
+  unsigned char* der = nullptr;
+  const int length = i2d_X509_NAME(X509_get_subject_name(cert.get()), &der);
+  if (length <= 0) return "";
+  unsigned char hash[EVP_MAX_MD_SIZE];
+  unsigned int hash_length = 0;
+  const int digested = EVP_Digest(der, static_cast<std::size_t>(length), hash, &hash_length, EVP_sha256(), nullptr);
+  OPENSSL_free(der);
+  if (digested != 1) return "";
+  uint64_t first_48_bits = 0;
+  for (int i = 0; i < 6; ++i) first_48_bits = (first_48_bits << 8) | hash[i];
+  char text[24];
+  std::snprintf(text, sizeof text, "%012llx",
+                static_cast<unsigned long long>((first_48_bits >> 1) | (uint64_t{1} << 47)));
+  return text;
+}
+
 void apply(const Files& f, eprosima::fastdds::dds::DomainParticipantQos& qos) {
   auto& p = qos.properties().properties();
   auto set = [&](const std::string& name, const std::string& value) { p.emplace_back(name, value); };
@@ -144,11 +191,39 @@ bool may_publish(const Role& role, const std::string& topic) { return granted_by
 
 bool may_subscribe(const Role& role, const std::string& topic) { return granted_by(role.subscribes, topic); }
 
+Role for_devices(const Role& role, const std::string& glove, const std::string& platform) {
+  const DeviceNames every{"*", "*"};
+  const DeviceNames these{glove.empty() ? "*" : glove, platform.empty() ? "*" : platform};
+  const auto restrict = [&](std::vector<std::string>& grants) {
+    for (std::string& g : grants)
+      for (const TopicInfo& t : topic_registry())
+        if (is_topic_pattern(t.name) && g == topic_for(t.name, every)) g = topic_for(t.name, these);
+  };
+  Role out = role;
+  restrict(out.publishes);
+  restrict(out.subscribes);
+  return out;
+}
+
+std::optional<Role> issued_role(const std::string& dir, const std::string& identity) {
+  std::ifstream in(dir + "/identities/" + identity + "/role");
+  std::string name, line, glove, platform;
+  std::getline(in, name);
+  while (std::getline(in, line)) {
+    if (line.rfind("glove=", 0) == 0) glove = line.substr(6);
+    if (line.rfind("platform=", 0) == 0) platform = line.substr(9);
+  }
+  const Role* role = find_role(name);
+  if (!role) return std::nullopt;
+  return for_devices(*role, glove, platform);
+}
+
 std::string refusal(const std::string& identity, const std::vector<std::string>& topics, bool publish) {
   const char* dir = std::getenv("HX_SECURITY_DIR");
   if (!dir || !*dir) return "";
   const std::string role_name = role_of(dir, identity);
-  const Role* role = find_role(role_name);
+  const std::optional<Role> issued = issued_role(dir, identity);
+  const Role* role = issued ? &*issued : nullptr;
   std::string refused;
   for (const std::string& topic : topics) {
     const bool granted = role && (publish ? may_publish(*role, topic) : may_subscribe(*role, topic));
@@ -175,8 +250,8 @@ Protection parse_protection(const std::string& text) {
   throw std::invalid_argument("unknown protection '" + text + "' (expected encrypt, payload or sign)");
 }
 
-std::string governance_xml(Protection protection) {
-  // One rule for every hx domain. Nobody unauthenticated joins; discovery
+std::string governance_xml(Protection protection, const Domains& domains) {
+  // One rule for every domain of the lab. Nobody unauthenticated joins; discovery
   // and liveliness are encrypted (who is in the lab and what it offers is
   // not for the network). Device and control topics: payload encrypted and
   // submessages signed, so a command is neither read nor forged nor
@@ -198,7 +273,8 @@ std::string governance_xml(Protection protection) {
              "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd\">\n"
              "  <domain_access_rules>\n"
              "    <domain_rule>\n"
-             "      <domains><id_range><min>0</min><max>232</max></id_range></domains>\n"
+             "      ") + domains_xml(domains) + "\n" +
+         std::string(
              "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
              "      <enable_join_access_control>true</enable_join_access_control>\n"
              "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
@@ -214,7 +290,7 @@ std::string governance_xml(Protection protection) {
 }
 
 std::string permissions_xml(const std::string& grant_name, const std::string& subject, const Role& role,
-                            const std::string& not_before, const std::string& not_after) {
+                            const std::string& not_before, const std::string& not_after, const Domains& domains) {
   auto topics = [](const char* kind, const std::vector<std::string>& names) {
     if (names.empty()) return std::string();
     std::string out = std::string("        <") + kind + ">\n          <topics>\n";
@@ -230,7 +306,7 @@ std::string permissions_xml(const std::string& grant_name, const std::string& su
          "      <validity><not_before>" + not_before + "</not_before><not_after>" + not_after +
          "</not_after></validity>\n"
          "      <allow_rule>\n"
-         "        <domains><id_range><min>0</min><max>232</max></id_range></domains>\n" +
+         "        " + domains_xml(domains) + "\n" +
          topics("publish", role.publishes) + topics("subscribe", role.subscribes) +
          "      </allow_rule>\n"
          "      <default>DENY</default>\n"
