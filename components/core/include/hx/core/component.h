@@ -104,8 +104,17 @@ bool answers_writer(const Received& received, const Writer<PubSubType>& writer) 
 /// What a one-writer input does about a second writer (InputOptions::one_writer).
 struct WriterPolicy {
   /// The writer an input follows may hand over to another after this long
-  /// without a sample (a component restarted by its supervisor).
+  /// without a sample (a component restarted by its supervisor): five of
+  /// the topic's deadline periods, within [kMinTakeoverNs, kTakeoverNs]
+  /// (control_fast's 2 ms deadline: 20 ms; no deadline: 250 ms).
   static constexpr int64_t kTakeoverNs = 250'000'000;
+  static constexpr int64_t kMinTakeoverNs = 20'000'000;
+  static int64_t takeover_ns(const eprosima::fastdds::dds::DataReaderQos& qos) {
+    const auto& period = qos.deadline().period;
+    if (period == eprosima::fastrtps::c_TimeInfinite) return kTakeoverNs;
+    const int64_t deadline_ns = static_cast<int64_t>(period.seconds) * 1'000'000'000 + period.nanosec;
+    return std::min(kTakeoverNs, std::max(kMinTakeoverNs, 5 * deadline_ns));
+  }
 };
 
 /// Serialises the handlers, timers and cycle that share a component's state.
@@ -183,7 +192,7 @@ struct InputOptions {
   /// which have one writer each). A second writer sending while the first
   /// does is an error: named in the log and hx status (last_error), its
   /// samples dropped and counted (second_writer_samples). The first may hand
-  /// over after WriterPolicy::kTakeoverNs of silence (a restarted writer).
+  /// over after WriterPolicy::takeover_ns of silence (a restarted writer).
   std::optional<bool> one_writer;
 };
 
@@ -227,6 +236,7 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
     // A passive port listens for matches and deadlines only: data never wakes it.
     dds::StatusMask mask = dds::StatusMask::all();
     if (passive_) mask >> dds::StatusMask::data_available() >> dds::StatusMask::data_on_readers();
+    takeover_ns_ = WriterPolicy::takeover_ns(qos);
     reader_ = participant.subscriber().create_datareader(&t, qos, this, mask);
     if (!reader_) throw DdsError("cannot create a reader on '" + name + "'");
   }
@@ -312,7 +322,7 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   bool from_followed_writer(const eprosima::fastdds::dds::SampleInfo& info, int64_t now_ns) {
     if (!one_writer_) return true;
     if (!following_ || info.publication_handle == followed_ ||
-        now_ns - followed_last_ns_ > WriterPolicy::kTakeoverNs) {
+        now_ns - followed_last_ns_ > takeover_ns_) {
       if (following_ && info.publication_handle != followed_)
         spdlog::info("{}: now taking the samples of {} (the writer followed was silent for {:.0f} ms)", topic_,
                      source_of(scratch_), 1e-6 * static_cast<double>(now_ns - followed_last_ns_));
@@ -325,10 +335,15 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
     if (watch_.dropped) watch_.dropped->increment();
     if (!second_writer_reported_) {
       second_writer_reported_ = true;
+      const std::string source = source_of(scratch_);
       if (watch_.report)
-        watch_.report(topic_ + " has a second writer, " + source_of(scratch_) + ", beside " + followed_source_ +
-                      ": its samples are dropped (counted in second_writer_samples). Two devices or components "
-                      "with one instance name? Give each its own --glove / --platform");
+        watch_.report(topic_ + " has a second writer, " + source + ", beside " + followed_source_ +
+                      ": its samples are dropped (counted in second_writer_samples). " +
+                      (source == followed_source_
+                           ? "Both under one name: two components started with one --name and device, or one "
+                             "restarted while its previous writer still sends"
+                           : "Two devices or components with one instance name? Give each its own --glove / "
+                             "--platform"));
     }
     return false;
   }
@@ -346,6 +361,7 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   const std::string topic_;
   const WriterWatch watch_;
   const bool one_writer_ = static_cast<bool>(watch_.report);
+  int64_t takeover_ns_ = WriterPolicy::kTakeoverNs;
   bool following_ = false;  // the fields below: under the strand
   eprosima::fastdds::dds::InstanceHandle_t followed_;
   int64_t followed_last_ns_ = 0;
