@@ -321,9 +321,12 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   /// first to send, or one taking over after its silence). Under the strand.
   bool from_followed_writer(const eprosima::fastdds::dds::SampleInfo& info, int64_t now_ns) {
     if (!one_writer_) return true;
-    if (!following_ || info.publication_handle == followed_ ||
-        now_ns - followed_last_ns_ > takeover_ns_) {
-      if (following_ && info.publication_handle != followed_)
+    if (following_ && info.publication_handle == followed_) {  // the 1 kHz path: no allocation
+      followed_last_ns_ = now_ns;
+      return true;
+    }
+    if (!following_ || now_ns - followed_last_ns_ > takeover_ns_) {
+      if (following_)
         spdlog::info("{}: now taking the samples of {} (the writer followed was silent for {:.0f} ms)", topic_,
                      source_of(scratch_), 1e-6 * static_cast<double>(now_ns - followed_last_ns_));
       following_ = true;
