@@ -264,16 +264,16 @@ class Follower : public Component {
 };
 
 TEST(Component, ADevicesTopicFollowsOneWriterAndNamesASecondOne) {
-  NodeOptions o = options(47);
+  NodeOptions o = options(48);
   NodeRuntime node(o);
   Follower follower(node);
-  Sender first(47);
+  Sender first(48);
   ASSERT_TRUE(wait_until([&] { return follower.state_in->matched_writers() == 1 && first.state_out.matched_readers() == 1; }));
   CableState state;
   for (int k = 0; k < 5; ++k) first.state_out.write(state);
   ASSERT_TRUE(wait_until([&] { return follower.state_in->received() == 5; }));
   // A second writer of hx/cable/a/state while the first one sends: dropped, counted, named.
-  Participant other_participant(ParticipantOptions{47, "", "hx_loopback", "second"});
+  Participant other_participant(ParticipantOptions{48, "", "hx_loopback", "second"});
   Writer<CableStatePubSubType> second(other_participant, "hx/cable/a/state", Sender::reliable_keep_all(other_participant),
                                       "second_gateway");
   ASSERT_TRUE(wait_until([&] { return second.matched_readers() == 1; }));
