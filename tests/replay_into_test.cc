@@ -12,7 +12,9 @@
 //   from its start, replayed into the same lookup build: every command and
 //   frame equal; into a lookup with refinement: exact (F re-evaluated in
 //   the hit segment): only the targets move, each by less than one segment,
-//   and the frames stay equal.
+//   and the frames stay equal;
+// - two platforms recorded in one file, replayed into platform a's solver
+//   alone: every one of a's commands and estimates, none of b's inputs.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -21,6 +23,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "hx/cdr_decoder.h"
 #include "hx/idl_text.h"
@@ -66,44 +69,74 @@ uint64_t first_seq(const std::string& file, const std::string& topic, const std:
   return first;
 }
 
-// Records `topics` of a loop: the recorder and `nodes` first, then `driver`
+// The header.seq values of `topic` in a file that are missing between its
+// first and last.
+uint64_t seq_gaps(const std::string& file, const std::string& topic) {
+  static const IdlTypes types = IdlTypes::parse(all_idl());
+  McapReader reader = McapReader::openFile(file);
+  std::set<uint64_t> seen;
+  reader.readMessages(ReadOrder::kLogTime, [&](const MessageView& m) {
+    if (m.channel->topic == topic && m.schema)
+      seen.insert(types.decode(m.schema->name, m.data, m.size).find("header.seq")->unsigned_integer);
+    return true;
+  });
+  return seen.empty() ? 0 : *seen.rbegin() - *seen.begin() + 1 - seen.size();
+}
+
+// A process of the recorded lab: its program and arguments; `log` names its
+// log file (default: the program's name).
+struct LabNode {
+  std::string program;
+  std::vector<std::string> args = {};
+  std::string log = "";
+};
+
+// Records `topics` of a loop: the recorder and `nodes` first, then `drivers`
 // (whose samples drive the loop) 1.5 s later, for `run_ms`. True when the
 // recorder closed the file. With `driver_topic`, the file must hold the
 // driver's first sample (seq 1): a recorder that matched the driver's writer
 // only after its first samples (discovery on a loaded machine; CI saw 6
 // states missing) leaves the component's history before them out of the
 // file, and a replay cannot be bit-exact then (docs/recording.md): such a
-// recording is made again, up to three times.
+// recording is made again, up to three times. With `whole`, so is one that
+// lost any of the driver's samples on the way (seq gaps: a loaded machine),
+// up to five times (two platforms' discovery took 40-60 ms at a load of 15).
 bool record_from_the_start(const std::string& dir, const std::string& file, const std::vector<std::string>& topics,
-                           const std::vector<std::string>& nodes, const std::string& driver, int run_ms,
-                           const std::map<std::string, std::vector<std::string>>& node_args = {},
-                           const std::string& driver_topic = "") {
-  for (int attempt = 1; attempt <= 3; ++attempt) {
+                           const std::vector<LabNode>& nodes, const std::vector<LabNode>& drivers, int run_ms,
+                           const std::string& driver_topic = "", bool whole = false) {
+  auto start = [&](const LabNode& n) {
+    std::vector<std::string> argv = {"--log-level", "warn"};
+    argv.insert(argv.end(), n.args.begin(), n.args.end());
+    return std::make_unique<ChildProcess>(n.program, argv, kLabDomain,
+                                          dir + "/" + (n.log.empty() ? n.program : n.log) + ".log");
+  };
+  for (int attempt = 1; attempt <= (whole ? 5 : 3); ++attempt) {
     std::remove(file.c_str());
     std::vector<std::string> args = {"-o", file, "--log-level", "warn", "--topics"};
     args.insert(args.end(), topics.begin(), topics.end());
     ChildProcess recorder("hx_recorder", args, kLabDomain, dir + "/recorder.log");
     std::vector<std::unique_ptr<ChildProcess>> running;
-    for (const std::string& n : nodes) {
-      std::vector<std::string> node_argv = {"--log-level", "warn"};
-      if (auto it = node_args.find(n); it != node_args.end())
-        node_argv.insert(node_argv.end(), it->second.begin(), it->second.end());
-      running.push_back(std::make_unique<ChildProcess>(n, node_argv, kLabDomain, dir + "/" + n + ".log"));
-    }
+    for (const LabNode& n : nodes) running.push_back(start(n));
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    ChildProcess drive(driver, {"--log-level", "warn"}, kLabDomain, dir + "/" + driver + ".log");
+    std::vector<std::unique_ptr<ChildProcess>> driving;
+    for (const LabNode& n : drivers) driving.push_back(start(n));
     std::this_thread::sleep_for(std::chrono::milliseconds(run_ms));
-    drive.signal(SIGINT);
-    drive.wait(std::chrono::seconds(10));
+    for (auto& d : driving) d->signal(SIGINT);
+    for (auto& d : driving) d->wait(std::chrono::seconds(10));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     recorder.signal(SIGINT);
     if (recorder.wait(std::chrono::seconds(10)) != 0) return false;
     if (driver_topic.empty()) return true;
     const uint64_t first = first_seq(file, driver_topic);
-    if (first == 1) return true;
-    std::printf("recording %d: the recorder missed the first %llu samples of %s (it matched the writer late): "
-                "recording again\n",
-                attempt, static_cast<unsigned long long>(first == 0 ? 0 : first - 1), driver_topic.c_str());
+    const uint64_t lost = whole ? seq_gaps(file, driver_topic) : 0;
+    if (first == 1 && lost == 0) return true;
+    if (first != 1)
+      std::printf("recording %d: the recorder missed the first %llu samples of %s (it matched the writer late): "
+                  "recording again\n",
+                  attempt, static_cast<unsigned long long>(first == 0 ? 0 : first - 1), driver_topic.c_str());
+    else
+      std::printf("recording %d: the recorder lost %llu samples of %s on the way (%s): recording again\n", attempt,
+                  static_cast<unsigned long long>(lost), driver_topic.c_str(), read_file(dir + "/recorder.log").c_str());
   }
   return false;
 }
@@ -157,7 +190,7 @@ class ReplayIntoSolver : public ::testing::Test {
     // The file holds every state from the first.
     recorded_ = record_from_the_start(*dir_, *lab_,
                                       {"hx/cable/a/state", "hx/cable/a/wrench_request", "hx/cable/a/command", "hx/cable/a/effector"},
-                                      {"hx_tension_solver", "hx_demo_environment"}, "hx_cable_gateway", 5000, {},
+                                      {{"hx_tension_solver"}, {"hx_demo_environment"}}, {{"hx_cable_gateway"}}, 5000,
                                       "hx/cable/a/state");
     // The solver may have matched the gateway's writer after its first
     // states (discovery; 2 of 3 recordings on an idle machine, the first
@@ -294,6 +327,72 @@ TEST_F(ReplayIntoSolver, TheDemoEnvironmentAnswersEveryRecordedEstimateAlike) {
 }
 
 // ---------------------------------------------------------------------------
+// Replay per device (issue 23): two platforms, a and b, each with its
+// solver, environment and gateway, recorded in one file; the file replayed
+// into a fresh solver of platform a (`--inputs-of tension_solver --platform
+// a`) gives every one of a's recorded commands and estimates, and none of
+// b's inputs is sent. The recorder opens its readers of the named topics
+// at start-up (hx_recorder, "open_contract_topics"), so that a's first
+// states are in the file: opened on discovery, it missed 115-226 of them
+// beside two platforms.
+std::vector<std::string> platform_topics(const std::vector<std::string>& platforms) {
+  std::vector<std::string> topics;
+  for (const std::string& p : platforms)
+    for (const char* t : {"state", "wrench_request", "command", "effector"}) topics.push_back("hx/cable/" + p + "/" + t);
+  return topics;
+}
+
+TEST(ReplayIntoOnePlatformOfTwo, ASolverOfPlatformAGivesEveryOneOfAsCommandsAndEstimates) {
+  const std::string dir = scratch_dir("replay_into_platform_a");
+  const std::string lab = dir + "/two_platforms.mcap";
+  std::vector<LabNode> nodes, gateways;
+  for (const std::string p : {"a", "b"}) {
+    // The original solvers' free-space timeout as long as the replayed
+    // one's: this lab's environments are always live, and a 20 ms silence
+    // of one on a loaded machine (a command for zero wrench) is a timing of
+    // the host no replay reproduces (docs/recording.md).
+    nodes.push_back({"hx_tension_solver", {"--platform", p, "--wrench-timeout-ms", "10000"}, "solver_" + p});
+    nodes.push_back({"hx_demo_environment", {"--platform", p}, "environment_" + p});
+    gateways.push_back({"hx_cable_gateway", {"--platform", p}, "gateway_" + p});
+  }
+  ASSERT_TRUE(record_from_the_start(dir, lab, platform_topics({"a", "b"}), nodes, gateways, 4000, "hx/cable/a/state",
+                                    true))
+      << read_file(dir + "/recorder.log");
+  const uint64_t first_answer = first_seq(lab, "hx/cable/a/effector", "cable_state_seq");
+  std::printf("a's states: %llu missing in the file; b's: %llu; a's solver's first estimate answers state %llu\n",
+              static_cast<unsigned long long>(seq_gaps(lab, "hx/cable/a/state")),
+              static_cast<unsigned long long>(seq_gaps(lab, "hx/cable/b/state")),
+              static_cast<unsigned long long>(first_answer));
+  ASSERT_GT(first_seq(lab, "hx/cable/b/command", "cable_state_seq"), 0u) << "both platforms are in the file";
+  // A state the recorder lost leaves the solver's history (its velocity
+  // filter) out of the file, and the replay inexact after it.
+  ASSERT_EQ(seq_gaps(lab, "hx/cable/a/state"), 0u) << "the recorder lost some of a's states";
+
+  YAML::Node report;
+  std::string output;
+  const int code = replay_into_node(
+      {dir, lab, "platform_a", "hx_tension_solver",
+       {"--platform", "a", "--wrench-budget-us", "100000", "--wrench-timeout-ms", "10000"}, "tension_solver",
+       "hx/cable/a/command hx/cable/a/effector", "", "",
+       std::string("--platform a") + (first_answer > 1 ? " --from-first-answer" : "")},
+      report, output);
+  std::printf("%s", output.c_str());
+  EXPECT_EQ(code, 0) << output;
+  EXPECT_EQ(report["triggers_unanswered"].as<uint64_t>(), 0u);
+  for (const char* name : {"hx/cable/a/command", "hx/cable/a/effector"}) {
+    const YAML::Node t = topic_of(report, name);
+    ASSERT_TRUE(t) << name;
+    EXPECT_GT(t["recorded"].as<uint64_t>(), 2000u) << name;  // 4 s at 1 kHz, on a loaded machine too
+    EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>()) << name;
+    EXPECT_EQ(t["mismatched"].as<uint64_t>(), 0u) << name;
+    EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u) << name;
+  }
+  for (const auto& t : report["topics"])
+    EXPECT_EQ(t["topic"].as<std::string>().rfind("hx/cable/a/", 0), 0u) << "only a's answers are compared";
+  EXPECT_EQ(output.find("hx/cable/b/"), std::string::npos) << "none of b's inputs is replayed: " << output;
+}
+
+// ---------------------------------------------------------------------------
 class ReplayIntoLookup : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -302,7 +401,7 @@ class ReplayIntoLookup : public ::testing::Test {
     // The simulated wearer closes the hand in the 6 s.
     recorded_ = record_from_the_start(
         *dir_, *lab_, {"hx/glove/right/state", "hx/scene/right/curve_hits", "hx/frames/static", "hx/glove/right/command", "hx/lookup/right/frames"},
-        {"hx_analytic_scene", "hx_lookup_service"}, "hx_dexmo_gateway", 6000);
+        {{"hx_analytic_scene"}, {"hx_lookup_service"}}, {{"hx_dexmo_gateway"}}, 6000);
   }
   static void TearDownTestSuite() {
     delete lab_;
@@ -354,8 +453,8 @@ TEST(ReplayIntoLookupLate, AnOriginalAnsweredLateIsComparedByItsLastAnswer) {
   ASSERT_TRUE(record_from_the_start(dir, lab,
                                     {"hx/glove/right/state", "hx/scene/right/curve_hits", "hx/frames/static", "hx/glove/right/command",
                                      "hx/lookup/right/frames"},
-                                    {"hx_analytic_scene", "hx_lookup_service"}, "hx_dexmo_gateway", 3000,
-                                    {{"hx_analytic_scene", {"--answer-delay-ms", "25"}}}))
+                                    {{"hx_analytic_scene", {"--answer-delay-ms", "25"}}, {"hx_lookup_service"}},
+                                    {{"hx_dexmo_gateway"}}, 3000))
       << read_file(dir + "/recorder.log");
   YAML::Node report;
   std::string output;

@@ -1,5 +1,9 @@
 #include "hx/core/observer.h"
 
+#include <pthread.h>
+#include <sched.h>
+#include <spdlog/spdlog.h>
+
 #include "hx/core/clock.h"
 
 namespace hx {
@@ -22,10 +26,40 @@ ObservedReader::ObservedReader(uint32_t id_, Participant& participant, const std
       transient_local(transient_local_),
       reader(participant, topic_, type_, reliable_, transient_local_, &wakeup, keep_last_depth) {}
 
-Observer::Observer(const DomainOptions& domain, const std::string& name, int keep_last_depth)
+namespace {
+
+/// Runs `make` with the calling thread at SCHED_FIFO `priority` (when
+/// permitted), then puts the thread's scheduling back: the threads that
+/// `make` starts inherit the priority, the caller keeps its own.
+template <typename Make>
+auto with_inherited_priority(int priority, Make make) {
+  int policy = SCHED_OTHER;
+  sched_param previous{};
+  const bool raised = priority > 0 && pthread_getschedparam(pthread_self(), &policy, &previous) == 0 && [&] {
+    sched_param param{};
+    param.sched_priority = priority;
+    return pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+  }();
+  if (priority > 0 && !raised)
+    spdlog::warn("observer: SCHED_FIFO {} for the receive threads not permitted; normal scheduling", priority);
+  struct Restore {
+    bool raised;
+    int policy;
+    sched_param previous;
+    ~Restore() {
+      if (raised) pthread_setschedparam(pthread_self(), policy, &previous);
+    }
+  } restore{raised, policy, previous};
+  return make();
+}
+
+}  // namespace
+
+Observer::Observer(const DomainOptions& domain, const std::string& name, int keep_last_depth, int receive_priority)
     : keep_last_depth_(keep_last_depth),
-      participant_(std::make_unique<Participant>(participant_options(domain, name, ParticipantRole::kObserver),
-                                                 &monitor_)),
+      participant_(with_inherited_priority(receive_priority, [&] {
+        return std::make_unique<Participant>(participant_options(domain, name, ParticipantRole::kObserver), &monitor_);
+      })),
       own_prefix_(guid_to_string(participant_->dds().guid()).substr(0, 24)) {}
 
 Observer::~Observer() {

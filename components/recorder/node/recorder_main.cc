@@ -4,7 +4,9 @@
 //         participant listener, including topics that appear later), any type,
 //         as raw CDR. One reader per (topic, reliability, durability) of the
 //         writers, so that best-effort 1 kHz topics and transient-local topics
-//         are matched as offered.
+//         are matched as offered. A --topics name of the contract (no glob)
+//         has its reader from the start, so that a device's first samples
+//         are in the file.
 // Writes: FILE (MCAP: see hx/recorder/recording.h), and ComponentStatus on
 //         hx/diagnostics/status (values: messages, mbytes, topics, channels,
 //         dropped, seq_missing, in_file).
@@ -37,6 +39,7 @@
 #include "hx/core/node.h"
 #include "hx/core/observer.h"
 #include "hx/core/stop.h"
+#include "hx/core/topic_registry.h"
 #include "hx/recorder/mcap_writer.h"
 #include "hx/recorder/recorded_qos.h"
 #include "hx/recorder/recording.h"
@@ -58,6 +61,13 @@ struct RecorderOptions {
   std::size_t chunk_size_bytes = 1024 * 1024;
   double flush_interval_s = 1.0;
   bool progress = false;
+  // SCHED_FIFO of the middleware's receive threads (hx/core/observer.h):
+  // below the control loops' 20, so that they preempt it, above everything
+  // else. Under normal scheduling, beside two 1 kHz platforms and two
+  // compilers on 2 cores, the recorder lost thousands of samples in 4 s
+  // (full shared-memory ports), the thread that compresses and writes
+  // runs under normal scheduling still (see main()).
+  int receive_priority = 15;
   uint64_t split_size_bytes = 0;  // 0: one file
   double split_duration_s = 0.0;  // 0: one file
   std::string split_stem;         // files are STEM-0001.mcap, STEM-0002.mcap, ...
@@ -97,7 +107,7 @@ class Recorder {
         session_(session),
         // A participant of its own (hx/core/observer.h): every writer of the
         // domain, with the recorder's identity when secure.
-        observer_(node.options().domain, node.name() + "_rx"),
+        observer_(node.options().domain, node.name() + "_rx", 0, options.receive_priority),
         messages_(node.counter("messages")),
         mbytes_(node.gauge("mbytes")),
         topics_(node.gauge("topics")),
@@ -107,6 +117,7 @@ class Recorder {
         in_file_(node.gauge("in_file")) {}
 
   void run() {
+    open_contract_topics();
     node_.set_state(hx::NodeState::kRunning);
     int64_t next_progress_ns = hx::monotonic_ns() + 1'000'000'000;
     uint32_t chunks_logged = 0;
@@ -139,6 +150,24 @@ class Recorder {
   bool selected(const std::string& topic) const {
     return hx::recorder::topic_selected(topic, options_.topics) &&
            (options_.exclude.empty() || !hx::recorder::topic_selected(topic, options_.exclude));
+  }
+
+  // The readers of the --topics that name a topic of the contract (no glob),
+  // opened before any writer is discovered, with the QoS its writers offer:
+  // a reader opened on discovery matches the writer some milliseconds after
+  // it began, and a 1 kHz device's first states were lost (115-226 of
+  // them with two platforms on 2 cores), so that a replay from the
+  // recording could not be exact. Other topics are opened on discovery.
+  void open_contract_topics() {
+    for (const std::string& topic : options_.topics) {
+      if (topic.find_first_of("*?[") != std::string::npos || !selected(topic)) continue;
+      const hx::TopicInfo* info = hx::find_topic(topic);
+      if (!info || hx::is_topic_pattern(topic)) continue;
+      const auto qos = observer_.participant().writer_qos(std::string(info->qos_profile));
+      const bool reliable = qos.reliability().kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+      const bool transient_local = qos.durability().kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+      reader_for(topic, std::string(info->type_name), reliable, transient_local);
+    }
   }
 
   void apply_discovery() {
@@ -326,6 +355,11 @@ void add_recorder_options(CLI::App& app, RecorderOptions& o) {
       ->capture_default_str()
       ->check(CLI::Range(0.01, 60.0));
   app.add_flag("--progress", o.progress, "A progress line on stderr every second");
+  app.add_option("--receive-priority", o.receive_priority,
+                 "SCHED_FIFO priority of the threads that take samples off DDS (0: normal scheduling; the file's "
+                 "thread keeps --priority)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 99));
   app.add_option("--split-size", o.split_size_mb,
                  "Start a new file once this one holds this many MB (files NAME-0001.mcap, -0002, ...; 0: one file)")
       ->check(CLI::NonNegativeNumber);
@@ -384,6 +418,11 @@ void print_summary(const RecorderOptions& o, const RecordingSession& session, ui
   else
     std::fprintf(stderr, "hx_recorder: wrote %s: %llu messages on %u topics, %.2f MB\n", o.output.c_str(),
                  static_cast<unsigned long long>(s.messages), s.topics, s.file_bytes * 1e-6);
+  if (dropped > 0)
+    std::fprintf(stderr,
+                 "hx_recorder: %llu samples were lost before the recorder took them (best-effort writers; the "
+                 "file's seq gaps show where: hx info)\n",
+                 static_cast<unsigned long long>(dropped));
 }
 
 /// Records until SIGINT, SIGTERM or --duration.

@@ -60,8 +60,13 @@ class Observer {
   /// Joins `domain` as the observer participant `name`. keep_last_depth:
   /// 0 keeps every sample until taken (the recorder); N > 0 the newest N,
   /// so that an observer that falls behind never holds a reliable writer
-  /// back (the bridge). Throws DdsError.
-  Observer(const DomainOptions& domain, const std::string& name, int keep_last_depth = 0);
+  /// back (the bridge). receive_priority > 0: the middleware's receive
+  /// threads run at SCHED_FIFO of that priority (when permitted), the
+  /// owner's thread as it was: the recorder's, so that a machine busy with
+  /// compilers and control loops never starves the threads that take the
+  /// samples off the shared-memory ports (a full port drops them). Throws
+  /// DdsError.
+  Observer(const DomainOptions& domain, const std::string& name, int keep_last_depth = 0, int receive_priority = 0);
   /// Readers first, then the participant.
   ~Observer();
   Observer(const Observer&) = delete;
