@@ -17,6 +17,7 @@ hx_add_library(hx_core
 hx_add_test(config_test SOURCES test/config_test.cc DEPS hx_core_util)
 hx_add_test(config_path_test SOURCES test/config_path_test.cc DEPS hx_core_util)
 hx_add_test(loop_test SOURCES test/loop_test.cc DEPS hx_core_util)
+hx_add_test(deadline_watch_test SOURCES test/deadline_watch_test.cc DEPS hx_core_util)
 hx_add_test(metrics_test SOURCES test/metrics_test.cc DEPS hx_core_util)
 hx_add_test(frames_tree_test SOURCES test/frames_tree_test.cc DEPS hx_core_util)
 hx_add_test(participant_test SOURCES test/participant_test.cc DEPS hx_core)

@@ -16,10 +16,15 @@
 
   Endpoint QoS profiles (same names for data_writer and data_reader):
     control_fast  1 kHz control topics: best effort, keep last 1, volatile,
-                  deadline 2 ms (2 periods), automatic liveliness 50 ms,
                   data-sharing when both ends are on this host.
-    control_slow  30 Hz topics: reliable, keep last 1, volatile, deadline
-                  100 ms (3 periods).
+    control_slow  30 Hz topics: reliable, keep last 1, volatile.
+  No DDS deadline or liveliness lease: hx's readers watch the deadline
+  themselves (control_fast 2 ms = 2 periods, control_slow 100 ms = 3 periods:
+  components/core, hx/core/deadline_watch.h). In Fast DDS 2.9 a deadline or
+  a lease restarts a timer on every sample at each end, and each restart
+  wakes the participant's event thread: at 1 kHz that was a quarter of a
+  round trip (docs/performance.md, "The hop"). A third-party reader may ask
+  for a deadline; it will not match these writers (they offer none).
     latched       on-change state (tables, scene info): reliable, transient
                   local, keep last 1; late joiners get the last sample.
     diagnostics   1 Hz ComponentStatus: reliable, transient local, keep last 4
@@ -104,12 +109,6 @@
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
-      <deadline><period><sec>0</sec><nanosec>2000000</nanosec></period></deadline>
-      <liveliness>
-        <kind>AUTOMATIC</kind>
-        <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
-        <announcement_period><sec>0</sec><nanosec>20000000</nanosec></announcement_period>
-      </liveliness>
       <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       <publishMode><kind>SYNCHRONOUS</kind></publishMode>
     </qos>
@@ -121,7 +120,6 @@
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
-      <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
       <data_sharing><kind>AUTOMATIC</kind></data_sharing>
     </qos>
     <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
@@ -152,11 +150,6 @@
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
-      <deadline><period><sec>0</sec><nanosec>2000000</nanosec></period></deadline>
-      <liveliness>
-        <kind>AUTOMATIC</kind>
-        <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
-      </liveliness>
       <data_sharing><kind>AUTOMATIC</kind></data_sharing>
     </qos>
     <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
@@ -167,7 +160,6 @@
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
-      <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
       <data_sharing><kind>AUTOMATIC</kind></data_sharing>
     </qos>
     <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>

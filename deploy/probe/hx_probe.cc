@@ -164,13 +164,19 @@ int run_subscribe(hx::NodeRuntime& node, const ProbeOptions& o) {
   hx::Participant& p = node.participant();
   hx::Wakeup wakeup;
   hx::Reader<hx::SignalPubSubType> reader(p, o.topic, maybe_without_data_sharing(p.reader_qos(o.profile), o.no_data_sharing),
-                                          &wakeup, node.input_deadline_sink());
+                                          &wakeup, node.input_deadline_sink(), hx::input_deadline_ns(o.profile));
+  // The deadline is watched by this thread (hx/core/deadline_watch.h): it
+  // looks every 0.5 ms, a quarter of control_fast's 2 ms.
+  const auto poll = reader.events().deadline_ns() > 0
+                        ? std::chrono::microseconds(std::min<int64_t>(500, reader.events().deadline_ns() / 4000))
+                        : std::chrono::microseconds(20'000);
   node.set_state(hx::NodeState::kRunning);
   hx::Signal s;
   uint64_t received = 0, gaps = 0, missing = 0, last_seq = 0, first_seq = 0;
   int64_t first_ns = 0, last_ns = 0, first_stamp_ns = 0, last_stamp_ns = 0;
   while (!node.stop_requested()) {
-    wakeup.wait_for(std::chrono::milliseconds(20));
+    wakeup.wait_for(poll);
+    reader.check_deadline();
     while (reader.take_next(s)) {
       const int64_t now = hx::monotonic_ns();
       if (received == 0) {

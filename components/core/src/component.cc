@@ -130,12 +130,20 @@ void Watchdog::feed(int64_t now_ns) {
 
 Component::Component(NodeRuntime& node) : node_(node) {
   ports_.push_back({std::string(topics::kStatus.name), true});  // NodeRuntime publishes it
+  // The inputs' deadlines (hx/core/deadline_watch.h): a silent writer's
+  // misses are counted, and named once it is silent for 250 ms.
+  deadline_check_ = node_.add_periodic_check([this](int64_t now_ns) {
+    std::lock_guard<std::mutex> lock(inputs_mutex_);
+    for (auto& input : inputs_) input->check_deadline(now_ns);
+  });
 }
 
 Component::~Component() { shutdown(); }
 
 void Component::shutdown() {
   open_.store(false, std::memory_order_release);
+  if (deadline_check_ != 0) node_.remove_periodic_check(deadline_check_);
+  deadline_check_ = 0;
   for (auto& input : inputs_) input->close();
   if (timers_) timers_->stop();
 }

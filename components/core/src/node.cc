@@ -195,6 +195,18 @@ Gauge& NodeRuntime::gauge(const std::string& name) {
   return metrics_.gauge(name);
 }
 
+int NodeRuntime::add_periodic_check(std::function<void(int64_t)> check) {
+  std::lock_guard<std::mutex> lock(checks_mutex_);
+  checks_.emplace_back(next_check_id_, std::move(check));
+  return next_check_id_++;
+}
+
+void NodeRuntime::remove_periodic_check(int id) {
+  std::lock_guard<std::mutex> lock(checks_mutex_);
+  checks_.erase(std::remove_if(checks_.begin(), checks_.end(), [id](const auto& c) { return c.first == id; }),
+                checks_.end());
+}
+
 void NodeRuntime::status_thread_main() {
   const int64_t start_ns = monotonic_ns();
   int64_t next_ns = start_ns + 1'000'000'000;
@@ -202,6 +214,10 @@ void NodeRuntime::status_thread_main() {
   while (!status_thread_stop_.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const int64_t now = monotonic_ns();
+    {
+      std::lock_guard<std::mutex> lock(checks_mutex_);
+      for (const auto& [id, check] : checks_) check(now);
+    }
     if (options_.duration_s > 0.0 && now - start_ns >= static_cast<int64_t>(options_.duration_s * 1e9)) request_stop();
     if (stop_requested() && !shutdown_budget_armed) {
       arm_shutdown_budget(options_.name);

@@ -187,7 +187,7 @@ RawWriter::RawWriter(Participant& participant, const std::string& topic, const s
   qos.deadline().period = to_duration(offered.deadline_ns);
   qos.liveliness().kind = offered.liveliness;
   qos.liveliness().lease_duration = to_duration(offered.liveliness_lease_ns);
-  // Announce well within the lease (the hx profiles use 20 ms for a 50 ms lease).
+  // Announce well within the lease (recordings made before issue 24 offer a 50 ms lease; hx announced every 20 ms).
   if (offered.liveliness_lease_ns > 0) qos.liveliness().announcement_period = to_duration(offered.liveliness_lease_ns * 2 / 5);
   qos.ownership().kind = offered.exclusive_ownership ? dds::EXCLUSIVE_OWNERSHIP_QOS : dds::SHARED_OWNERSHIP_QOS;
   qos.ownership_strength().value = static_cast<uint32_t>(offered.ownership_strength);

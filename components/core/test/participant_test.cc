@@ -26,7 +26,16 @@ TEST(Participant, EveryNamedQosProfileExists) {
     EXPECT_NO_THROW(p.reader_qos(profile)) << profile;
   }
   EXPECT_EQ(p.writer_qos("control_fast").reliability().kind, eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS);
-  EXPECT_EQ(p.writer_qos("control_fast").deadline().period.nanosec, 2'000'000u);
+  // No DDS deadline or liveliness lease on the control topics: hx watches
+  // the deadline (hx/core/deadline_watch.h) without a timer per sample.
+  for (const char* profile : {"control_fast", "control_slow"}) {
+    EXPECT_EQ(p.writer_qos(profile).deadline().period, eprosima::fastrtps::c_TimeInfinite) << profile;
+    EXPECT_EQ(p.reader_qos(profile).deadline().period, eprosima::fastrtps::c_TimeInfinite) << profile;
+    EXPECT_EQ(p.writer_qos(profile).liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite) << profile;
+  }
+  EXPECT_EQ(input_deadline_ns("control_fast"), 2'000'000);
+  EXPECT_EQ(input_deadline_ns("control_slow"), 100'000'000);
+  EXPECT_EQ(input_deadline_ns("latched"), 0);
   EXPECT_EQ(p.reader_qos("latched").durability().kind, eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS);
   EXPECT_EQ(p.reader_qos("control_slow").reliability().kind, eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS);
 }

@@ -109,11 +109,16 @@ struct WriterPolicy {
   /// (control_fast's 2 ms deadline: 20 ms; no deadline: 250 ms).
   static constexpr int64_t kTakeoverNs = 250'000'000;
   static constexpr int64_t kMinTakeoverNs = 20'000'000;
-  static int64_t takeover_ns(const eprosima::fastdds::dds::DataReaderQos& qos) {
-    const auto& period = qos.deadline().period;
-    if (period == eprosima::fastrtps::c_TimeInfinite) return kTakeoverNs;
-    const int64_t deadline_ns = static_cast<int64_t>(period.seconds) * 1'000'000'000 + period.nanosec;
+  /// deadline_ns: the input's (input_deadline_ns, or its QoS's); 0: none.
+  static int64_t takeover_ns(int64_t deadline_ns) {
+    if (deadline_ns <= 0) return kTakeoverNs;
     return std::min(kTakeoverNs, std::max(kMinTakeoverNs, 5 * deadline_ns));
+  }
+  /// The deadline a reader's QoS asks DDS for (0: none).
+  static int64_t dds_deadline_ns(const eprosima::fastdds::dds::DataReaderQos& qos) {
+    const auto& period = qos.deadline().period;
+    if (period == eprosima::fastrtps::c_TimeInfinite) return 0;
+    return static_cast<int64_t>(period.seconds) * 1'000'000'000 + period.nanosec;
   }
 };
 
@@ -207,6 +212,8 @@ class InputBase {
   virtual ~InputBase() = default;
   virtual void close() = 0;
   virtual int matched_writers() const = 0;
+  /// A silent writer's deadline misses up to `now_ns` (the status thread, every 20 ms).
+  virtual void check_deadline(int64_t now_ns) = 0;
 };
 
 /// A reader whose samples call a handler inside on_data_available.
@@ -228,7 +235,9 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
         newest_only_(options.newest_only),
         passive_(options.passive),
         cycles_(options.counts_as_cycle ? &statistics.cycles : nullptr),
-        deadline_sink_(deadline_sink) {
+        deadline_sink_(deadline_sink),
+        // A profile's deadline is hx's to watch; one in explicit QoS is DDS's.
+        deadline_watch_(options.qos ? 0 : input_deadline_ns(qos_profile)) {
     namespace dds = eprosima::fastdds::dds;
     const std::string& name = topic_;
     dds::Topic& t = participant.topic(name, dds::TypeSupport(new SafeType<PubSubType>()));  // a bad sample is dropped
@@ -236,7 +245,7 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
     // A passive port listens for matches and deadlines only: data never wakes it.
     dds::StatusMask mask = dds::StatusMask::all();
     if (passive_) mask >> dds::StatusMask::data_available() >> dds::StatusMask::data_on_readers();
-    takeover_ns_ = WriterPolicy::takeover_ns(qos);
+    takeover_ns_ = WriterPolicy::takeover_ns(options.qos ? WriterPolicy::dds_deadline_ns(qos) : deadline_watch_.deadline_ns());
     reader_ = participant.subscriber().create_datareader(&t, qos, this, mask);
     if (!reader_) throw DdsError("cannot create a reader on '" + name + "'");
   }
@@ -294,15 +303,12 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   }
   void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
-    deadline_missed_.fetch_add(1, std::memory_order_relaxed);
-    if (deadline_sink_) deadline_sink_->fetch_add(1, std::memory_order_relaxed);
-    // A writer that has sent before and is now silent for longer than a
-    // stall of this host (a partition, a peer that died): said once.
-    const int64_t last = last_sample_ns_.load(std::memory_order_relaxed);
-    const int64_t silent_ns = monotonic_ns() - last;
-    if (last > 0 && silent_ns > kSilenceReportNs && !silent_.exchange(true))
-      spdlog::warn("{}: no sample for {:.0f} ms (peer silent: link cut, or the writer stopped)", topic_,
-                   1e-6 * static_cast<double>(silent_ns));
+    count_missed(1);
+    report_silence(monotonic_ns());
+  }
+  void check_deadline(int64_t now_ns) override {
+    if (const uint64_t missed = deadline_watch_.check(now_ns)) count_missed(missed);
+    if (deadline_watch_.watching()) report_silence(now_ns);
   }
 
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
@@ -313,9 +319,23 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
  private:
   static constexpr int64_t kSilenceReportNs = 250'000'000;
   void note_sample(int64_t now_ns) {
+    if (const uint64_t missed = deadline_watch_.sample(now_ns)) count_missed(missed);
     const int64_t last = last_sample_ns_.exchange(now_ns, std::memory_order_relaxed);
     if (silent_.exchange(false))
       spdlog::info("{}: samples again after {:.0f} ms of silence", topic_, 1e-6 * static_cast<double>(now_ns - last));
+  }
+  void count_missed(uint64_t missed) {
+    deadline_missed_.fetch_add(missed, std::memory_order_relaxed);
+    if (deadline_sink_) deadline_sink_->fetch_add(missed, std::memory_order_relaxed);
+  }
+  /// A writer that has sent before and is now silent for longer than a
+  /// stall of this host (a partition, a peer that died): said once.
+  void report_silence(int64_t now_ns) {
+    const int64_t last = last_sample_ns_.load(std::memory_order_relaxed);
+    const int64_t silent_ns = now_ns - last;
+    if (last > 0 && silent_ns > kSilenceReportNs && !silent_.exchange(true))
+      spdlog::warn("{}: no sample for {:.0f} ms (peer silent: link cut, or the writer stopped)", topic_,
+                   1e-6 * static_cast<double>(silent_ns));
   }
   /// One-writer inputs: whether `info`'s writer is the one followed (the
   /// first to send, or one taking over after its silence). Under the strand.
@@ -377,6 +397,7 @@ class Input final : public InputBase, public eprosima::fastdds::dds::DataReaderL
   const bool passive_;
   std::atomic<uint64_t>* cycles_;
   std::atomic<uint64_t>* deadline_sink_;
+  DeadlineWatch deadline_watch_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   Data scratch_;
   std::atomic<uint64_t> received_{0};
@@ -434,7 +455,10 @@ class Component {
                                                     options, options.strand ? *options.strand : strand_, open_,
                                                     node_.loop_statistics(), node_.input_deadline_sink(), watch);
     Input<PubSubType>& ref = *port;
-    inputs_.push_back(std::move(port));
+    {
+      std::lock_guard<std::mutex> lock(inputs_mutex_);  // the status thread checks them
+      inputs_.push_back(std::move(port));
+    }
     ports_.push_back({name, false});
     return ref;
   }
@@ -475,7 +499,9 @@ class Component {
   Strand strand_;
   std::deque<Strand> strands_;
   std::atomic<bool> open_{true};
+  std::mutex inputs_mutex_;  // guards inputs_ against the deadline check (NodeRuntime's status thread)
   std::vector<std::unique_ptr<InputBase>> inputs_;
+  int deadline_check_ = 0;  // NodeRuntime::add_periodic_check
   std::vector<std::shared_ptr<void>> outputs_;
   std::vector<DeclaredPort> ports_;
   std::unique_ptr<ComponentTimers> timers_;

@@ -82,8 +82,14 @@ class NodeRuntime {
   void set_state(NodeState state) { state_.store(static_cast<uint8_t>(state)); }
   /// Logs the error and reports it as last_error (not for 1 kHz paths).
   void report_error(const std::string& message);
-  /// DDS requested-deadline-missed events of the node's inputs; pass to Reader.
+  /// Deadline misses of the node's inputs (hx/core/deadline_watch.h, and DDS
+  /// requested-deadline-missed events); pass to Reader.
   std::atomic<uint64_t>* input_deadline_sink() { return &input_deadline_misses_; }
+  /// Runs `check(now_ns)` on the status thread every 20 ms until
+  /// remove_periodic_check(id): a component's inputs count the deadlines a
+  /// silent writer misses (hx/core/deadline_watch.h). Keep it short.
+  int add_periodic_check(std::function<void(int64_t)> check);
+  void remove_periodic_check(int id);
 
   /// A histogram published as <name>_p50_us / <name>_p99_us. Create at start-up.
   DurationHistogram& histogram(const std::string& name);
@@ -109,6 +115,9 @@ class NodeRuntime {
 
   struct StatusPublisher;
   std::unique_ptr<StatusPublisher> status_;
+  std::mutex checks_mutex_;  // guards checks_ (the status thread runs them holding it)
+  std::vector<std::pair<int, std::function<void(int64_t)>>> checks_;
+  int next_check_id_ = 1;
   std::thread status_thread_;
   std::atomic<bool> status_thread_stop_{false};
 };

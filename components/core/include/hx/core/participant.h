@@ -14,10 +14,12 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace hx {
@@ -25,6 +27,16 @@ namespace hx {
 /// The endpoint QoS profiles every hx profiles file must define.
 inline constexpr std::array<const char*, 4> kQosProfiles = {"control_fast", "control_slow", "latched",
                                                              "diagnostics"};
+
+/// The deadline an hx reader of a profile watches (hx/core/deadline_watch.h;
+/// the profiles carry no DDS deadline): control_fast 2 ms (two 1 kHz
+/// periods), control_slow 100 ms (three 30 Hz periods); 0 for latched and
+/// diagnostics (on change), and for any other profile.
+constexpr int64_t input_deadline_ns(std::string_view profile) {
+  if (profile == "control_fast") return 2'000'000;
+  if (profile == "control_slow") return 100'000'000;
+  return 0;
+}
 
 class DdsError : public std::runtime_error {
  public:

@@ -27,6 +27,7 @@
 #include <utility>
 
 #include "hx/core/clock.h"
+#include "hx/core/deadline_watch.h"
 #include "hx/core/participant.h"
 #include "hx/core/safe_type.h"
 
@@ -58,24 +59,37 @@ class Wakeup {
 };
 
 /// Reader events counted by the listener (middleware thread, no work done).
+/// Deadline misses: those of the DeadlineWatch (deadline_ns > 0: a gap
+/// between samples counted when the next arrives, a silence when the owner
+/// calls check_deadline), and DDS's for a reader whose QoS has a deadline.
 class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  explicit ReaderEvents(Wakeup* wakeup, std::atomic<uint64_t>* deadline_sink)
-      : wakeup_(wakeup), deadline_sink_(deadline_sink) {}
+  explicit ReaderEvents(Wakeup* wakeup, std::atomic<uint64_t>* deadline_sink, int64_t deadline_ns = 0)
+      : wakeup_(wakeup), deadline_sink_(deadline_sink), watch_(deadline_ns) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader*) override {
-    last_data_ns.store(monotonic_ns(), std::memory_order_relaxed);
+    const int64_t now = monotonic_ns();
+    if (const uint64_t missed = watch_.sample(now)) count_missed(missed, now);
+    last_data_ns.store(now, std::memory_order_relaxed);
     awaiting_first_miss_.store(true, std::memory_order_relaxed);
     if (wakeup_) wakeup_->notify();
   }
+  /// A silent writer's deadline misses up to `now_ns` (call now and then
+  /// from the owner's thread; the first one after data is timed).
+  void check_deadline(int64_t now_ns) {
+    const uint64_t missed = watch_.check(now_ns);
+    if (missed == 0) return;
+    count_missed(missed, now_ns);
+    if (awaiting_first_miss_.exchange(false, std::memory_order_relaxed))
+      first_miss_after_data_ns.store(now_ns, std::memory_order_relaxed);
+  }
+  int64_t deadline_ns() const { return watch_.deadline_ns(); }
   void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
     const int64_t now = monotonic_ns();
-    deadline_missed.fetch_add(1, std::memory_order_relaxed);
-    last_deadline_missed_ns.store(now, std::memory_order_relaxed);
+    count_missed(1, now);
     if (awaiting_first_miss_.exchange(false, std::memory_order_relaxed))
       first_miss_after_data_ns.store(now, std::memory_order_relaxed);
-    if (deadline_sink_) deadline_sink_->fetch_add(1, std::memory_order_relaxed);
   }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
@@ -96,8 +110,15 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<uint64_t> samples_lost{0};
 
  private:
+  void count_missed(uint64_t missed, int64_t now_ns) {
+    deadline_missed.fetch_add(missed, std::memory_order_relaxed);
+    last_deadline_missed_ns.store(now_ns, std::memory_order_relaxed);
+    if (deadline_sink_) deadline_sink_->fetch_add(missed, std::memory_order_relaxed);
+  }
+
   Wakeup* wakeup_;
   std::atomic<uint64_t>* deadline_sink_;
+  DeadlineWatch watch_;
   std::atomic<bool> awaiting_first_miss_{false};
 };
 
@@ -192,13 +213,17 @@ class Reader {
  public:
   using Data = typename PubSubType::type;
 
+  /// Watches the profile's deadline (input_deadline_ns): a silence is
+  /// counted when the owner calls check_deadline().
   Reader(Participant& participant, const std::string& topic_name, const std::string& qos_profile,
          Wakeup* wakeup = nullptr, std::atomic<uint64_t>* deadline_sink = nullptr)
-      : Reader(participant, topic_name, participant.reader_qos(qos_profile), wakeup, deadline_sink) {}
-  /// With explicit QoS (e.g. a profile's QoS with data-sharing turned off).
+      : Reader(participant, topic_name, participant.reader_qos(qos_profile), wakeup, deadline_sink,
+               input_deadline_ns(qos_profile)) {}
+  /// With explicit QoS (e.g. a profile's QoS with data-sharing turned off),
+  /// watching `deadline_ns` (0: none; a deadline in `qos` is DDS's to watch).
   Reader(Participant& participant, const std::string& topic_name, const eprosima::fastdds::dds::DataReaderQos& qos,
-         Wakeup* wakeup = nullptr, std::atomic<uint64_t>* deadline_sink = nullptr)
-      : participant_(participant), events_(wakeup, deadline_sink) {
+         Wakeup* wakeup = nullptr, std::atomic<uint64_t>* deadline_sink = nullptr, int64_t deadline_ns = 0)
+      : participant_(participant), events_(wakeup, deadline_sink, deadline_ns) {
     eprosima::fastdds::dds::Topic& topic =
         participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new SafeType<PubSubType>()));
     reader_ = participant.subscriber().create_datareader(&topic, qos, &events_,
@@ -235,6 +260,8 @@ class Reader {
     return false;
   }
 
+  /// Counts a silent writer's deadline misses up to now (hx/core/deadline_watch.h).
+  void check_deadline() { events_.check_deadline(monotonic_ns()); }
   uint64_t deadline_missed() const { return events_.deadline_missed.load(std::memory_order_relaxed); }
   int64_t last_deadline_missed_ns() const { return events_.last_deadline_missed_ns.load(std::memory_order_relaxed); }
   int matched_writers() const { return events_.matched_writers.load(std::memory_order_relaxed); }
