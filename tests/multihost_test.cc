@@ -1,9 +1,9 @@
 // The lab across three hosts (ctest -L multihost): network namespaces made
-// and removed by the test, one per host (devices, compute, workstation) on a
-// bridge of their own, each with its own /dev/shm and host name, as three
-// machines would be. Nothing touches a real interface: the addresses
-// (10.88.0.11-13, from config/deploy/three_hosts.yaml) exist only inside
-// the namespaces. Needs root (ip netns).
+// and removed by the test (support/netns_lab.h), one per host (devices,
+// compute, workstation) on a bridge of their own, each with its own /dev/shm
+// and host name, as three machines would be. Nothing touches a real
+// interface: the addresses (10.88.0.11-13, from config/deploy/three_hosts.yaml)
+// exist only inside the namespaces. Needs root (ip netns).
 //
 // Simple discovery (the lab file as shipped), domain 130:
 //   - the loops run across hosts; their latencies, by the gateways' seq
@@ -40,68 +40,19 @@
 #include "hx/glovePubSubTypes.h"
 #include "hx/recorder/mcap_reader.h"
 #include "support/child_process.h"
+#include "support/netns_lab.h"
+#include "support/recorded_messages.h"
 
 namespace hx::test {
 namespace {
 
-constexpr const char* kPrefix = "hxmh";
-const std::vector<std::pair<std::string, std::string>> kHosts = {
-    {"devices", "10.88.0.11"}, {"compute", "10.88.0.12"}, {"workstation", "10.88.0.13"}};
+const NetLab::Hosts kHosts = {{"devices", "10.88.0.11"}, {"compute", "10.88.0.12"}, {"workstation", "10.88.0.13"}};
 
 int64_t realtime_ns() {
   timespec t{};
   clock_gettime(CLOCK_REALTIME, &t);
   return static_cast<int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
-
-int sh(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string ns_of(const std::string& host) { return std::string(kPrefix) + "-" + host; }
-
-/// Three namespaces on a bridge (in a fourth), removed on destruction.
-class NetLab {
- public:
-  NetLab() {
-    remove();  // leftovers of an interrupted run
-    ok_ = sh("ip netns add " + ns_of("switch") + " && ip -n " + ns_of("switch") +
-             " link add br0 type bridge && ip -n " + ns_of("switch") + " link set br0 up") == 0;
-    for (std::size_t i = 0; ok_ && i < kHosts.size(); ++i) {
-      const std::string ns = ns_of(kHosts[i].first);
-      const std::string veth = std::string(kPrefix) + std::to_string(i + 1);
-      ok_ = sh("ip netns add " + ns + " && ip link add " + veth + " type veth peer name " + veth + "s" +
-               " && ip link set " + veth + " netns " + ns + " && ip link set " + veth + "s netns " + ns_of("switch") +
-               " && ip -n " + ns_of("switch") + " link set " + veth + "s master br0 up" + " && ip -n " + ns +
-               " link set lo up && ip -n " + ns + " addr add " + kHosts[i].second + "/24 dev " + veth +
-               " && ip -n " + ns + " link set " + veth + " up") == 0;
-    }
-  }
-  ~NetLab() { remove(); }
-  bool ok() const { return ok_; }
-  /// Cuts (or heals) every packet between two hosts: a blackhole route on each side.
-  void cut(const std::string& a, const std::string& b, bool on) {
-    const char* verb = on ? "add" : "del";
-    EXPECT_EQ(sh(std::string("ip -n ") + ns_of(a) + " route " + verb + " blackhole " + address(b) + "/32"), 0);
-    EXPECT_EQ(sh(std::string("ip -n ") + ns_of(b) + " route " + verb + " blackhole " + address(a) + "/32"), 0);
-  }
-  static std::string address(const std::string& host) {
-    for (const auto& [name, a] : kHosts)
-      if (name == host) return a;
-    return "";
-  }
-
- private:
-  static void remove() {
-    // Nothing of a failed run outlives its hosts (a launcher killed by the
-    // test leaves its nodes to stop by themselves: PR_SET_PDEATHSIG).
-    for (const auto& [name, a] : kHosts) sh("ip netns pids " + ns_of(name) + " 2>/dev/null | xargs -r kill -9");
-    for (const auto& [name, a] : kHosts) sh("ip netns del " + ns_of(name) + " 2>/dev/null");
-    sh("ip netns del " + ns_of("switch") + " 2>/dev/null");
-  }
-  bool ok_ = false;
-};
 
 /// The lab file as shipped, with this checkout as working directory and the
 /// recordings in `dir`; `discovery` replaces its discovery section.
@@ -113,51 +64,6 @@ std::string write_lab(const std::string& dir, const std::string& discovery) {
   const std::string file = dir + "/lab.yaml";
   std::ofstream(file) << text;
   return file;
-}
-
-/// `hx launch LAB --host NAME` inside the host's namespace, with a private
-/// /dev/shm and host name (what a separate machine has).
-std::unique_ptr<ChildProcess> launch_host(const std::string& host, const std::string& lab, const std::string& dir,
-                                          int domain) {
-  // Its own machine id too: Fast DDS derives the host part of a participant's
-  // GUID from it, and uses data-sharing with peers of the same host id.
-  char machine_id[33];
-  std::snprintf(machine_id, sizeof(machine_id), "%032x", static_cast<unsigned>(std::hash<std::string>{}(host)));
-  std::ofstream(dir + "/" + host + ".machine-id") << machine_id << "\n";
-  const std::string command = "hostname " + host + " && mount -t tmpfs -o size=1g tmpfs /dev/shm && mount --bind " +
-                              dir + "/" + host + ".machine-id /etc/machine-id && exec " +
-                              binary_dir() + "/hx launch " + lab + " --host " + host + " --domain " +
-                              std::to_string(domain) + " --duration 400 --profiles-out " + dir + "/" + host + ".xml";
-  return std::make_unique<ChildProcess>(
-      "/usr/sbin/ip",
-      std::vector<std::string>{"netns", "exec", ns_of(host), "unshare", "-m", "-u", "--propagation", "private", "sh",
-                               "-c", command},
-      domain, dir + "/" + host + ".log");
-}
-
-/// A command run on a lab host: in its launcher's namespaces, with its
-/// generated profiles.
-std::string on_host(pid_t launcher, const std::string& dir, const std::string& host, const std::string& command) {
-  const std::string profiles = dir + "/" + host + ".xml";
-  return "HX_DDS_PROFILES=" + profiles + " FASTRTPS_DEFAULT_PROFILES_FILE=" + profiles + " nsenter -t " +
-         std::to_string(launcher) + " -n -m -u " + command;
-}
-
-std::map<std::string, YAML::Node> status_on(pid_t launcher, const std::string& dir, const std::string& host,
-                                            int domain) {
-  std::map<std::string, YAML::Node> out;
-  int code = -1;
-  const std::string text = run_capture(
-      on_host(launcher, dir, host,
-              binary_dir() + "/hx status --json --timeout 3 --domain " + std::to_string(domain) + " 2>/dev/null"),
-      &code);
-  if (code != 0) return out;
-  try {
-    const YAML::Node all = YAML::Load(text);
-    for (std::size_t i = 0; i < all.size(); ++i) out[all[i]["component"].as<std::string>()] = all[i];
-  } catch (const YAML::Exception&) {
-  }
-  return out;
 }
 
 /// A value of a component's status; 0 when absent, NaN when not a number
@@ -194,15 +100,6 @@ struct DeviceState {
   uint64_t timeouts = 0;
   bool safe = false;  // cable: every string at Tmin; glove: safe_state (stiffness 0)
 };
-
-template <class PubSubType>
-bool decode(const recorder::MessageView& m, typename PubSubType::type& out) {
-  static PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.size));
-  std::copy(m.data, m.data + m.size, payload.data);
-  payload.length = static_cast<uint32_t>(m.size);
-  return type.deserialize(&payload, &out);
-}
 
 struct Recording {
   std::vector<DeviceState> cable, glove;  // in stamp order
@@ -324,12 +221,13 @@ class MultiHost : public ::testing::Test {
  protected:
   void SetUp() override {
     if (geteuid() != 0) GTEST_FAIL() << "the multihost tests make network namespaces: run them as root";
-    net_ = std::make_unique<NetLab>();
+    net_ = std::make_unique<NetLab>("hxmh", kHosts);
     ASSERT_TRUE(net_->ok()) << "could not create the network namespaces (ip netns, veth, bridge)";
   }
   void start(const std::string& dir, const std::string& lab, int domain) {
     // Compute first (the scene loads for ~2 s), devices, then the workstation.
-    for (const char* host : {"compute", "devices", "workstation"}) launchers_[host] = launch_host(host, lab, dir, domain);
+    for (const char* host : {"compute", "devices", "workstation"})
+      launchers_[host] = net_->launch_host(host, lab, dir, domain, 400);
   }
   pid_t pid_of(const std::string& host) { return launchers_.at(host)->pid(); }
   /// Every host's hx launch still runs.
@@ -589,9 +487,9 @@ TEST_F(MultiHost, LabAcrossHostsSurvivesAPartitionAndCrashes) {
   ASSERT_TRUE(wait_for_lab(dir, "workstation", kDomain, s)) << describe(s);
   for (const std::string& c : kComponents) pids[c] = s[c]["pid"].as<pid_t>();
   const int64_t cut_ns = realtime_ns();
-  net_->cut("devices", "compute", true);
+  EXPECT_TRUE(net_->cut("devices", "compute", true));
   std::this_thread::sleep_for(std::chrono::seconds(5));
-  net_->cut("devices", "compute", false);
+  EXPECT_TRUE(net_->cut("devices", "compute", false));
   const int64_t healed_ns = realtime_ns();
   std::this_thread::sleep_for(std::chrono::seconds(4));
   // Every component, running (one `hx status` may miss one on a loaded host, or see it restarting).
