@@ -37,7 +37,9 @@
 #include "hx/diagnosticsPubSubTypes.h"
 #include "support/child_process.h"
 #include "support/deep_reader.h"
+#include "support/lockstep_gateway.h"
 #include "support/secure_run.h"
+#include "support/wall_contact.h"
 
 namespace hx::test {
 namespace {
@@ -194,15 +196,9 @@ struct Scene {
 /// latency is measured by bench/ (docs/performance.md), its safety by
 /// bad_command_test and multihost_test.
 std::string write_gateway_config(const std::string& dir, const std::string& trajectory_yaml) {
-  YAML::Node root = YAML::LoadFile(source_dir() + "/config/cable/gateway.yaml");
-  root["gateway"]["platform"] = source_dir() + "/config/cable/platform.yaml";
-  root["gateway"]["clock"] = "lockstep";
+  YAML::Node root = lockstep_gateway_config();
   root["sim"]["hand"]["trajectory"] = YAML::Load(trajectory_yaml);
-  YAML::Emitter out;
-  out << root;
-  const std::string path = dir + "/gateway.yaml";
-  std::ofstream(path) << out.c_str() << "\n";
-  return path;
+  return write_yaml(root, dir + "/gateway.yaml");
 }
 
 /// The nodes of one run. The solver (and the scene) start first; the gateway,
@@ -366,102 +362,24 @@ TEST(CableScenario, FreeSpaceFeltForceBelow1NHybridWithPositionOnlyBesideIt) {
 
 // ---------------------------------------------------------------- wall
 
-/// Hand at the centre, radius at its 85 mm stop, moving along +x at 0.1 m/s
-/// into the +x wall and pushing 10 N once there (the arm's reference stops at
-/// the wall: overshoot 0, so the contact force is the push minus the arm's
-/// stiffness times the penetration).
-struct WallSetup {
-  double radius_m = 0.085;
-  double push_n = 10.0;
-  double speed_mps = 0.1;
-  double start_x_m = -0.05;
-  double touch_x_m = 0.0;  // centre x at which the hand's sphere touches the wall
-  std::string trajectory() const {
-    char text[256];
-    std::snprintf(text, sizeof(text),
-                  "{type: wall_push, position_m: [%.4f, 0, 0], grasp_radius_m: %.4f, wall_x_m: %.6f, speed_mps: %.3f, "
-                  "push_force_n: %.2f, overshoot_m: 0}",
-                  start_x_m, radius_m, touch_x_m, speed_mps, push_n);
-    return text;
-  }
-};
-
-WallSetup wall_setup(const Scene& scene) {
-  WallSetup w;
-  // The hand is a sphere of the grasp radius: its surface reaches the wall at
-  // x = half width when its centre is at half width - r.
-  w.touch_x_m = scene.half_width_x_m() - w.radius_m;
-  return w;
-}
-
-struct WallFigures {
-  double first_command_s = -1, contact_s = -1;
-  double max_penetration_m = 0, steady_max_penetration_m = -1, steady_mean_penetration_m = 0, steady_x_p2p_m = 0;
-  double steady_felt_mean_n = 0, steady_felt_std_n = 0, steady_speed_max_mps = 0;
-  double radius_min_m = 1, radius_max_m = 0;
-  std::size_t steady_samples = 0;
-  uint64_t timeouts = 0;
-};
-
 WallFigures run_wall(int domain, const std::string& label) {
   const std::string dir = scratch_dir("cable_wall_" + label);
   const Scene scene;
-  const WallSetup w = wall_setup(scene);
+  const WallSetup w = wall_setup(scene.half_width_x_m());
   PlatformRecorder recorder(domain);
   PlatformLoop loop(dir, domain, w.trajectory(), /*with_scene=*/true);
   constexpr double kEndS = 6.0, kSteadyS = 2.0;
-  WallFigures f;
   EXPECT_TRUE(recorder.record_until_sim_time(kEndS, 20.0)) << loop.logs();
   EXPECT_TRUE(loop.solver->running() && loop.scene->running() && loop.gateway->running()) << loop.logs();
   loop.stop();
   recorder.print_status("cable wall " + label);
   recorder.write_csv(dir);
-  f.first_command_s = first_command_sim_time_s(recorder);
-  const double reach_s = (w.touch_x_m - w.start_x_m) / w.speed_mps;
-  EXPECT_GE(f.first_command_s, 0.0) << loop.logs();
-  EXPECT_LT(f.first_command_s, reach_s - 0.3) << "the loop closed too late: the hand reached the wall before";
-  double sum = 0.0, sum2 = 0.0, x_min = 1e9, x_max = -1e9;
-  for (const TruthRecord& t : recorder.truths) {
-    const double time = t.truth.sim_time_s();
-    if (f.first_command_s < 0 || time < f.first_command_s) continue;
-    const double x = t.truth.platform_from_hand().position().x();
-    const double penetration = x - w.touch_x_m;
-    if (penetration > 0.0 && f.contact_s < 0) f.contact_s = time;
-    f.max_penetration_m = std::max(f.max_penetration_m, penetration);
-    f.radius_min_m = std::min(f.radius_min_m, t.truth.hand_grasp_radius_m());
-    f.radius_max_m = std::max(f.radius_max_m, t.truth.hand_grasp_radius_m());
-    if (time >= kEndS - kSteadyS) {
-      const double felt_x = t.truth.felt_force_n().x();
-      f.steady_max_penetration_m = std::max(f.steady_max_penetration_m, penetration);
-      f.steady_mean_penetration_m += penetration;
-      x_min = std::min(x_min, x);
-      x_max = std::max(x_max, x);
-      sum += felt_x;
-      sum2 += felt_x * felt_x;
-      f.steady_speed_max_mps = std::max(f.steady_speed_max_mps, vec(t.truth.hand_velocity()).norm());
-      ++f.steady_samples;
-    }
-  }
-  if (f.steady_samples > 0) {
-    const double n = static_cast<double>(f.steady_samples);
-    f.steady_mean_penetration_m /= n;
-    f.steady_x_p2p_m = x_max - x_min;
-    f.steady_felt_mean_n = sum / n;
-    f.steady_felt_std_n = std::sqrt(std::max(0.0, sum2 / n - f.steady_felt_mean_n * f.steady_felt_mean_n));
-  }
+  WallContact contact(w, first_command_sim_time_s(recorder), kEndS, kSteadyS);
+  for (const TruthRecord& t : recorder.truths) contact.add(t.truth);
+  WallFigures f = contact.figures();
+  expect_loop_closed_before_contact(w, f, loop.logs());
   f.timeouts = timeouts_between(recorder, f.first_command_s, kEndS);
-  const double k_wall = scene.wall_stiffness(), k_arm = 2000.0;
-  std::printf("[cable wall %s] wall k %.0f N/m, push %.1f N, touch at x = %.4f m (sphere r %.3f m at the x = %.3f m "
-              "wall); first command %.3f s, contact %.3f s\n",
-              label.c_str(), k_wall, w.push_n, w.touch_x_m, w.radius_m, scene.half_width_x_m(), f.first_command_s,
-              f.contact_s);
-  std::printf("[cable wall %s] penetration: max %.3f mm (incl. the impact), steady (last %.0f s) max %.3f mm mean "
-              "%.3f mm (static prediction push/(k_wall + k_arm) = %.3f mm); x peak-to-peak %.4f mm; felt x mean %.3f N "
-              "std %.4f N; speed max %.4f m/s; radius %.2f-%.2f mm; %zu samples; safety timeouts %llu\n",
-              label.c_str(), f.max_penetration_m * 1e3, kSteadyS, f.steady_max_penetration_m * 1e3,
-              f.steady_mean_penetration_m * 1e3, w.push_n / (k_wall + k_arm) * 1e3, f.steady_x_p2p_m * 1e3,
-              f.steady_felt_mean_n, f.steady_felt_std_n, f.steady_speed_max_mps, f.radius_min_m * 1e3,
-              f.radius_max_m * 1e3, f.steady_samples, static_cast<unsigned long long>(f.timeouts));
+  print_wall_figures("cable wall " + label, w, f, scene.wall_stiffness(), scene.half_width_x_m(), kSteadyS);
   return f;
 }
 
@@ -482,18 +400,7 @@ TEST(CableScenario, WallPenetrationAtMost1mmWithoutOscillationRadiusLockedAt85mm
               "%.2f-%.2f mm (safety timeouts in the run: %llu)\n",
               f.steady_max_penetration_m * 1e3, f.steady_x_p2p_m * 1e3, f.steady_felt_std_n, f.radius_min_m * 1e3,
               f.radius_max_m * 1e3, static_cast<unsigned long long>(f.timeouts));
-  ASSERT_GT(f.steady_samples, 1800u);
-  EXPECT_GT(f.contact_s, 0.0) << "the hand never touched the wall";
-  EXPECT_GT(f.steady_mean_penetration_m, 0.0) << "not pushing into the wall at the end";
-  EXPECT_LE(f.steady_max_penetration_m, 1e-3);
-  // No sustained oscillation: still against the wall, steady contact force.
-  EXPECT_LT(f.steady_x_p2p_m, 0.5e-3);
-  // One 62.8 um encoder count of forward-kinematics position noise is ~1 N of
-  // wall force at 15 kN/m; an oscillating wall (40 kN/m) shows a std of ~12 N.
-  EXPECT_LT(f.steady_felt_std_n, 0.5);
-  EXPECT_LT(f.steady_felt_mean_n, -5.0);  // the wall pushes back (-x) with most of the 10 N
-  EXPECT_GE(f.radius_min_m, 0.084);
-  EXPECT_LE(f.radius_max_m, 0.086);
+  expect_wall_holds(f, 1e-3, "the platform");
 }
 
 // ---------------------------------------------------------------- grasp
@@ -677,7 +584,7 @@ TEST(CableScenario, KillingTheSolverBringsTheGatewayToTminWithinTheTimeoutPlus10
   const int domain = 105;
   const PlatformLimits limits = platform_limits();
   const Scene scene;
-  const WallSetup w = wall_setup(scene);  // pushing into the wall: tensions well above Tmin
+  const WallSetup w = wall_setup(scene.half_width_x_m());  // pushing into the wall: tensions well above Tmin
   PlatformRecorder recorder(domain);
   PlatformLoop loop(dir, domain, w.trajectory(), /*with_scene=*/true);
   const double pushing_s = (w.touch_x_m - w.start_x_m) / w.speed_mps + 1.0;

@@ -22,6 +22,7 @@
 #include <map>
 
 #include "support/child_process.h"
+#include "support/lockstep_gateway.h"
 #include "support/status.h"
 
 namespace hx::test {
@@ -43,18 +44,11 @@ std::string figures(const std::map<std::string, YAML::Node>& status) {
   return out;
 }
 
-/// config/cable/gateway.yaml with the platform path made absolute, the
-/// lockstep clock and its wait for each state's answer.
+/// The lockstep gateway configuration with its wait for each state's answer.
 std::string write_gateway_config(const std::string& dir, const std::string& name, double lockstep_wait_ms) {
-  YAML::Node root = YAML::LoadFile(source_dir() + "/config/cable/gateway.yaml");
-  root["gateway"]["platform"] = source_dir() + "/config/cable/platform.yaml";
-  root["gateway"]["clock"] = "lockstep";
+  YAML::Node root = lockstep_gateway_config();
   root["gateway"]["lockstep_wait_ms"] = lockstep_wait_ms;
-  YAML::Emitter out;
-  out << root;
-  const std::string path = dir + "/" + name;
-  std::ofstream(path) << out.c_str() << "\n";
-  return path;
+  return write_yaml(root, dir + "/" + name);
 }
 
 /// The lab: two platforms, declared once; the gateways after their solvers.
