@@ -306,6 +306,23 @@ TEST(LabDevices, TheShippedTwoHandsAndTwoPlatformsLabs) {
   EXPECT_EQ(node_named(platforms, "cable_gateway_b").device, "b");
 }
 
+TEST(LabDevices, TheShippedTwoPeopleLabPutsEachGatewayOnItsDeviceHost) {
+  const Deployment lab = load_deployment(source_dir() + "/config/deploy/two_people.yaml", "/nonexistent");
+  auto names_on = [&](const std::string& host) {
+    std::vector<std::string> names;
+    for (const NodeSpec& n : lab.nodes_on(host)) names.push_back(n.name);
+    return names;
+  };
+  EXPECT_EQ(names_on("device-a"), std::vector<std::string>{"cable_gateway"});
+  EXPECT_EQ(names_on("device-b"), std::vector<std::string>{"cable_gateway_b"});
+  EXPECT_EQ(names_on("compute"), (std::vector<std::string>{"frames", "demo_environment", "demo_environment_b",
+                                                           "tension_solver", "tension_solver_b"}));
+  EXPECT_EQ(names_on("workstation"), std::vector<std::string>{"recorder"});
+  EXPECT_EQ(node_named(lab, "cable_gateway_b").args,
+            (std::vector<std::string>{"--name", "cable_gateway_b", "--platform", "b", "--trajectory",
+                                      "config/cable/trajectories/wall_push.yaml"}));
+}
+
 /// Loads generated profiles into Fast DDS and returns a participant profile's
 /// QoS. Fast DDS keeps what it loaded and refuses a second profile of the
 /// same name, so each file is loaded once per process: the tests that load
