@@ -163,6 +163,19 @@ if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_
   endif()
 endif()
 
+# Two people, two platforms, across hosts: config/deploy/two_people.yaml in
+# four network namespaces (needs root: ip netns), domain 150. ctest -L multihost.
+if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment)
+  hx_add_test(two_people_test SOURCES two_people_test.cc DEPS hx_recorder_core hx_idl yaml-cpp LABELS multihost
+              TIMEOUT 300)
+  if(TARGET two_people_test)
+    target_include_directories(two_people_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(two_people_test PROPERTIES RUN_SERIAL TRUE)
+    add_dependencies(two_people_test hx hx_recorder hx_frames hx_demo_environment hx_tension_solver
+                     hx_cable_gateway_node)
+  endif()
+endif()
+
 # The live view page (web/) in Debian's chromium, headless, driven by
 # puppeteer-core (tests/browser, npm, pinned), against the simulated lab and
 # hx bridge; domain 127. ctest -L browser; deploy/install-deps --tests installs

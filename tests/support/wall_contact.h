@@ -98,7 +98,8 @@ class WallContact {
     x_max_ = std::max(x_max_, x);
     felt_sum_ += felt_x;
     felt_sum2_ += felt_x * felt_x;
-    f_.steady_speed_max_mps = std::max(f_.steady_speed_max_mps, std::sqrt(v.x() * v.x() + v.y() * v.y() + v.z() * v.z()));
+    const double speed = std::sqrt(v.x() * v.x() + v.y() * v.y() + v.z() * v.z());
+    f_.steady_speed_max_mps = std::max(f_.steady_speed_max_mps, speed);
     ++f_.steady_samples;
   }
   WallFigures figures() const {
