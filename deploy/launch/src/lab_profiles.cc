@@ -144,6 +144,14 @@ std::string lab_profiles_xml(const Deployment& lab, const std::string& host, con
   add(udp, "type", "UDPv4");
   add(add(udp, "interfaceWhiteList"), "address", self.address);
   add(udp, "maxInitialPeersRange", "32");
+  // A socket's receive buffer holds the datagrams that arrive while its
+  // reader thread waits for a core. At the kernel's default (rmem_default,
+  // 208 KiB: ~170 of the 1 kHz loops' 300-byte datagrams, which count at
+  // their ~1.2 KiB buffer size) a workstation recording two platforms lost
+  // 40-70 % of them on a loaded 2-core host (RcvbufErrors; two_people_test);
+  // 4 MiB holds ~300 ms of that. The kernel caps it at net.core.rmem_max
+  // (docs/deployment.md, "Firewall").
+  add(udp, "receiveBufferSize", std::to_string(kLabUdpReceiveBufferBytes));
   XMLElement* shm = add(descriptors, "transport_descriptor");
   add(shm, "transport_id", "hx_shm");
   add(shm, "type", "SHM");

@@ -379,7 +379,8 @@ TEST(LabProfiles, SimpleDiscoveryPeersAreTheHostsAndUdpIsTheLabAddressOnly) {
     bool udp_on_lab_address = false;
     for (const auto& t : qos.transport().user_transports)
       if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t))
-        udp_on_lab_address = udp->interfaceWhiteList == std::vector<std::string>{"10.88.0.12"};
+        udp_on_lab_address = udp->interfaceWhiteList == std::vector<std::string>{"10.88.0.12"} &&
+                             udp->receiveBufferSize == static_cast<uint32_t>(hx::launch::kLabUdpReceiveBufferBytes);
     EXPECT_TRUE(udp_on_lab_address) << profile;
   }
   });

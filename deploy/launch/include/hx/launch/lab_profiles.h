@@ -21,6 +21,10 @@
 
 namespace hx::launch {
 
+/// Each UDP socket's receive buffer (SO_RCVBUF) in the generated profiles:
+/// why 4 MiB is in lab_profiles.cc. The kernel caps it at net.core.rmem_max.
+constexpr int kLabUdpReceiveBufferBytes = 4 * 1024 * 1024;
+
 /// The Fast DDS XML profiles file of `host` in `lab` (a full document),
 /// built on `base_profiles_file` (config/dds/hx_profiles.xml). Throws
 /// hx::ConfigError for an unknown host or an unreadable base file.
