@@ -65,9 +65,9 @@ std::string write_lookup_config(const std::string& dir, double prediction_ms) {
   std::string config = read_file(source_dir() + "/config/glove/lookup.yaml");
   const auto model = config.find("../hand/right.yaml");
   config.replace(model, 18, source_dir() + "/config/hand/right.yaml");
-  const auto key = config.find("pose_prediction_ms: 17");
+  const auto key = config.find("pose_prediction_ms: ");
   if (key == std::string::npos) return "";  // the test reads config/glove/lookup.yaml's default
-  config.replace(key, 22, "pose_prediction_ms: " + std::to_string(prediction_ms));
+  config.replace(key, config.find(' ', key + 20) - key, "pose_prediction_ms: " + std::to_string(prediction_ms));
   const std::string path = dir + "/lookup_" + std::to_string(static_cast<int>(prediction_ms)) + ".yaml";
   std::ofstream(path) << config;
   return path;
@@ -84,8 +84,9 @@ struct Command {
 };
 
 struct Errors {
-  std::vector<double> at_arrival_mm, over_hold_mm;
+  std::vector<double> at_arrival_mm, over_hold_mm, hold_ms;
   double speed_max_mps = 0.0;
+  std::size_t states_sent = 0, commands = 0;
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -138,9 +139,11 @@ Errors run(const std::string& dir, double prediction_ms, double seconds) {
   const int64_t limit_ns = settle_ns + static_cast<int64_t>(3.0 * seconds * 1e9);
   const std::size_t wanted = static_cast<std::size_t>(seconds * 1000.0);
   int64_t next_state_ns = 0;
+  std::size_t states_sent = 0;
   while (hx::monotonic_ns() < end_ns || (truth.size() < wanted && hx::monotonic_ns() < limit_ns)) {
     if (hx::monotonic_ns() >= next_state_ns) {
       state_out.write(state);
+      if (hx::monotonic_ns() >= settle_ns) ++states_sent;
       next_state_ns = hx::monotonic_ns() + 10'000'000;  // 100 Hz
     }
     wakeup.wait_for(std::chrono::microseconds(500));
@@ -170,10 +173,13 @@ Errors run(const std::string& dir, double prediction_ms, double seconds) {
   hand::forward_kinematics(model, Eigen::Isometry3d::Identity(), glove, data);
 
   Errors out;
+  out.states_sent = states_sent;
+  out.commands = commands.size();
   std::size_t ti = 0;
   for (std::size_t k = 0; k + 1 < commands.size(); ++k) {
     const auto frame = placed.find(commands[k].frame_seq);
     if (frame == placed.end()) continue;
+    out.hold_ms.push_back((commands[k + 1].arrival_ns - commands[k].arrival_ns) * 1e-6);
     bool first = true;
     for (; ti < truth.size() && truth[ti].stamp_ns < commands[k + 1].arrival_ns; ++ti) {
       if (truth[ti].stamp_ns < commands[k].arrival_ns) continue;
@@ -190,9 +196,10 @@ Errors run(const std::string& dir, double prediction_ms, double seconds) {
     }
   }
   for (const Truth& x : truth) out.speed_max_mps = std::max(out.speed_max_mps, x.speed_mps);
-  std::printf("[glove_on_platform] pose_prediction_ms %.0f: %zu truth samples in %.1f s, %zu commands, %zu frames; "
-              "hand up to %.2f m/s\n",
-              prediction_ms, truth.size(), recorded_s, commands.size(), placed.size(), out.speed_max_mps);
+  std::printf("[glove_on_platform] pose_prediction_ms %.0f: %zu truth samples in %.1f s, %zu glove states sent, %zu "
+              "commands, %zu frames; hand up to %.2f m/s; a command held p50 %.1f ms, p95 %.1f ms\n",
+              prediction_ms, truth.size(), recorded_s, states_sent, commands.size(), placed.size(), out.speed_max_mps,
+              percentile(out.hold_ms, 0.5), percentile(out.hold_ms, 0.95));
   std::printf("[glove_on_platform]   fingertip error at the command's arrival: p50 %.2f mm, p95 %.2f mm, max %.2f mm\n",
               percentile(out.at_arrival_mm, 0.5), percentile(out.at_arrival_mm, 0.95),
               percentile(out.at_arrival_mm, 1.0));
@@ -204,9 +211,13 @@ Errors run(const std::string& dir, double prediction_ms, double seconds) {
 TEST(GloveOnPlatform, PosePredictionBringsTheMovingFingertipsCloserToTheTrueHand) {
   const std::string dir = scratch_dir("glove_on_platform");
   const Errors plain = run(dir, 0.0, 6.0);
-  const Errors predicted = run(dir, 17.0, 6.0);
+  const Errors predicted = run(dir, 6.0, 6.0);
   ASSERT_GT(plain.over_hold_mm.size(), 3000u) << read_file(dir + "/lookup_0.log") << read_file(dir + "/gateway_0.log");
-  ASSERT_GT(predicted.over_hold_mm.size(), 3000u) << read_file(dir + "/lookup_17.log");
+  ASSERT_GT(predicted.over_hold_mm.size(), 3000u) << read_file(dir + "/lookup_6.log");
+  // The lookup answers every glove state (no 30 Hz limit: that would be 0.3
+  // of them); a state it missed under load was overwritten (keep last 1).
+  for (const Errors* e : {&plain, &predicted})
+    EXPECT_GT(e->commands, e->states_sent / 2) << e->commands << " commands for " << e->states_sent << " states";
   EXPECT_GT(plain.speed_max_mps, 0.25);
   EXPECT_GT(predicted.speed_max_mps, 0.25);
   const double ratio = percentile(predicted.over_hold_mm, 0.5) / percentile(plain.over_hold_mm, 0.5);

@@ -17,11 +17,12 @@ materials:                      # id -> stiffness a in [0, 1.5]
 # Service node (hx_lookup_service, components/lookup/node):
 hand_model: ../hand/right.yaml  # relative to this file
 side: left                      # right | left (left = right mirrored in x); hx launch gives --side too
-command_rate_hz: 30             # frames and commands (seed 000 VII-C: 30 Hz)
+command_rate_hz: 0              # 0: a frame and a command per glove state, at the glove's rate (its gateway's
+                                #   loop_rate_hz: 100 Hz for the sim), each held one device period; 30: the paper's limit (VII-C)
 max_answer_age_frames: 3        # curve hits older than this many frames: stiffness 0
 answer_timeout_ms: 16.7         # no hits for the newest frame this long after it: a command with stiffness 0
 pose_timeout_ms: 200            # no valid platform pose (hx/cable/{platform}/effector + hx/frames/static) for longer -> fixed_hand_pose
-pose_prediction_ms: 17          # carry the platform pose this far past the glove state (latency + half a command period: docs/frames.md)
+pose_prediction_ms: 6           # carry the platform pose this far past the glove state (latency + half a command period, 1 + 5 ms at 100 Hz; 17 at 30 Hz: docs/frames.md)
 pose_prediction_noise_mps: 0.05   # velocities well below these are the estimate's noise: not carried into the pose
 pose_prediction_noise_rad_s: 0.5
 pose_rest_band_mm: 0.3          # a resting hand (each estimate within these of the mean since it came to rest)

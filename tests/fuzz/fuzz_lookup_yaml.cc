@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   hx::fuzz::write_file(dir + "/hand/right.yaml", input.found ? input.second : default_hand_model());
   try {
     const lookup::ServiceConfig config = lookup::load_service_config(dir + "/glove/lookup.yaml");
-    HX_FUZZ_CHECK(within(config.command_rate_hz, 1.0, 200.0) && config.pose_timeout_ns > 0);
+    HX_FUZZ_CHECK(within(config.command_rate_hz, 0.0, 200.0) && config.pose_timeout_ns > 0);
     HX_FUZZ_CHECK(config.answer_timeout_ns > 0 && config.max_answer_age_frames >= 1);
     HX_FUZZ_CHECK(config.lookup.lookup.samples >= 2);
     HX_FUZZ_CHECK(config.fixed_world_from_palm.matrix().allFinite());

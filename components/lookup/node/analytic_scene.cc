@@ -5,7 +5,7 @@
 //
 // Reads
 //   hx/lookup/{glove}/tables      LookupTables latched       (tables must arrive before any frame is answered)
-//   hx/lookup/{glove}/frames      CurveFrames  control_slow  30 Hz; each is answered inside its arrival
+//   hx/lookup/{glove}/frames      CurveFrames  control_slow  one per glove state; each is answered inside its arrival
 // Writes
 //   hx/scene/{glove}/curve_hits   CurveHits    control_slow  one per frame: echoes frame_seq / frame_stamp_ns,
 //                                                    query_ns; per finger the first hit along the curve

@@ -15,17 +15,19 @@
 // stops on a surface do not follow the estimate's count flips.
 //
 // Reads
-//   hx/glove/{glove}/state        GloveState   control_slow  100 Hz (gateway)
+//   hx/glove/{glove}/state        GloveState   control_slow  the glove's rate (gateway loop_rate_hz;
+//                                                    sim: 100 Hz): each state places frames
 //   hx/cable/{platform}/effector     EffectorState control_fast (passive, 1 kHz: the newest is read
 //                                                    per frame; without a valid one, or
 //                                                    without the frames below, for
 //                                                    pose_timeout_ms: fixed_hand_pose)
 //   hx/frames/static      FrameTransforms latched    world_from_platform, effector_from_palm
-//   hx/scene/{glove}/curve_hits   CurveHits    control_slow  30 Hz, echoes frame_seq
+//   hx/scene/{glove}/curve_hits   CurveHits    control_slow  one per frame, echoes frame_seq
 // Writes
 //   hx/lookup/{glove}/tables      LookupTables latched       at start-up, again when a new reader matches
-//   hx/lookup/{glove}/frames      CurveFrames  control_slow  30 Hz (command_rate_hz)
-//   hx/glove/{glove}/command      GloveCommand control_slow  30 Hz, one per frame, carrying the
+//   hx/lookup/{glove}/frames      CurveFrames  control_slow  one per glove state (at most command_rate_hz
+//                                                    where a lab sets that limit)
+//   hx/glove/{glove}/command      GloveCommand control_slow  one per frame, carrying the
 //                                                    frame_seq / frame_stamp_ns it answers
 //   hx/diagnostics/status ComponentStatus 1 Hz: latency_p50_us / latency_p99_us
 //                         (frame stamp → command), curve_hits_per_s, finger_hits_per_s,
@@ -37,15 +39,18 @@
 //                         stamp → its frame's hits back)
 //
 // Driven by its inputs, with no poll in between: a glove state places the
-// curves and publishes the frames, at most at command_rate_hz (a rate limit
-// on a schedule: hx/lookup/frame_loop.h); the scene's hits that echo a frame
+// curves and publishes the frames, so the lookup follows the glove's own
+// rate and a command is held for one device period (docs/frames.md); a lab
+// may still limit it with command_rate_hz (a rate limit on a schedule:
+// hx/lookup/frame_loop.h; the paper's 30 Hz). The scene's hits that echo a frame
 // give the command at once (intersection: γ from the hit segment/fraction;
 // god object: γ from the closest curve point to CurveHit.proxy_point, in
 // contact while the proxy is held back from the frame's fingertip by more
 // than 0.1 mm). Stiffness is the hit's CurveHit.stiffness (the scene's
-// material table). Watchdogs: no hits for the newest frame within
-// answer_timeout_ms (half a frame period by default) → a command with
-// stiffness 0 (counted unanswered_frames); no hand pose for pose_timeout_ms →
+// material table). Watchdogs: no hits for a frame (nor a later one) within
+// answer_timeout_ms of it (16.7 ms by default; each frame its own deadline,
+// even when the next comes sooner) → a command with stiffness 0 answering
+// it (counted unanswered_frames); no hand pose for pose_timeout_ms →
 // fixed_hand_pose. Hits older than max_answer_age_frames are not used.
 #include <spdlog/spdlog.h>
 
@@ -96,8 +101,8 @@ class LookupService final : public hx::Component {
         ->capture_default_str();
     app.add_option("--mode", o.mode, "Override the config's mode")->check(CLI::IsMember({"intersection", "god_object"}));
     app.add_flag("--every-state", o.every_state,
-                 "Place frames for every glove state, with no rate limit (under hx replay --lockstep, where the "
-                 "recording chose the states)");
+                 "Place frames for every glove state even where the config sets a command_rate_hz limit (under hx "
+                 "replay --lockstep, where the recording chose the states)");
     app.add_option("--answer-timeout-ms", o.answer_timeout_ms,
                    "Override the config's answer_timeout_ms (no hits for a frame this long: a safe command)")
         ->check(CLI::Range(1.0, 100000.0));
@@ -135,7 +140,7 @@ class LookupService final : public hx::Component {
           rest_filter_.reset();
         })),
         rest_filter_(config.service.rest_band_m, config.service.rest_band_rad,
-                     static_cast<int>(std::lround(config.service.rest_window_s * config.service.command_rate_hz))),
+                     static_cast<int64_t>(std::llround(config.service.rest_window_s * 1e9))),
         latency_(node.histogram("latency")),
         pose_age_(node.histogram("pose_age")),
         hits_rate_metric_(node.gauge("curve_hits_per_s")),
@@ -154,7 +159,7 @@ class LookupService final : public hx::Component {
     hx::InputOptions trigger;
     trigger.counts_as_cycle = true;
     input(hx::topics::kGloveState, [this](const hx::GloveState& s, const hx::Received& r) { on_state(s, r); }, trigger);
-    hx::InputOptions passive;  // 1 kHz, read by the 30 Hz frames: no wake-up per pose
+    hx::InputOptions passive;  // 1 kHz, read by the frames (one per glove state): no wake-up per pose
     passive.passive = true;
     effector_in_ = &input(hx::topics::kCableEffector, [](const hx::EffectorState&, const hx::Received&) {}, passive);
     hx::InputOptions latched;
@@ -213,7 +218,7 @@ class LookupService final : public hx::Component {
       return;
     }
     // At rest, the mean of the estimates since it came to rest (their counts flip).
-    Eigen::Isometry3d platform_from_effector = rest_filter_.filter(measured);
+    Eigen::Isometry3d platform_from_effector = rest_filter_.filter(measured, effector_.header().stamp_ns());
     pose_averaged_metric_.set(rest_filter_.averaged());
     pose_restarts_metric_.set(rest_filter_.restarts());
     prediction_s_ = 0.0;
@@ -240,7 +245,8 @@ class LookupService final : public hx::Component {
     pose_from_platform_ = true;
   }
 
-  /// A glove state: the frames it places, when the rate limit is due.
+  /// A glove state: the frames it places (every state, or when the rate
+  /// limit command_rate_hz is due).
   void on_state(const hx::GloveState& state, const hx::Received& received) {
     // Latched, and written again when a new reader matches: a late joiner's
     // transient-local delivery was seen to go missing once in ~10 launches.
@@ -272,9 +278,29 @@ class LookupService final : public hx::Component {
     }
     const int64_t frame_stamp_ns = hx::realtime_ns();
     frames_out_.write(frames_, frame_stamp_ns);
+    const int64_t deadline_ns = received.receive_ns + config_.answer_timeout_ns;
     history_.add({frames_out_.last_seq(), frame_stamp_ns, state.header().seq(), data_.world_from_curve,
-                  data_.fingertip_world, pose_from_platform_ ? effector_stamp_ns_ : 0});
-    answer_timer_.arm(received.receive_ns + config_.answer_timeout_ns);
+                  data_.fingertip_world, pose_from_platform_ ? effector_stamp_ns_ : 0, deadline_ns});
+    // Each frame has its own deadline: at the glove's 100 Hz a frame comes
+    // before the previous one's 16.7 ms are up, and re-arming for it would
+    // put off the safe command as long as states keep coming.
+    if (unanswered_seq_ == 0) {
+      unanswered_seq_ = frames_out_.last_seq();
+      answer_timer_.arm(deadline_ns);
+    }
+  }
+
+  /// The oldest frame still waiting for hits is now `seq` (none once past
+  /// the newest): the timer waits for its deadline.
+  void wait_for_frame(uint64_t seq) {
+    const PublishedFrame* frame = seq <= frames_out_.last_seq() ? history_.find(seq) : nullptr;
+    if (frame == nullptr) {
+      unanswered_seq_ = 0;
+      answer_timer_.cancel();
+      return;
+    }
+    unanswered_seq_ = seq;
+    answer_timer_.arm(frame->answer_deadline_ns);
   }
 
   /// The scene's hits: the command answering the frame they echo.
@@ -284,7 +310,8 @@ class LookupService final : public hx::Component {
     const bool recent = answered != nullptr && message.header().stamp_ns() != 0 &&
                         frames_out_.last_seq() - answered->seq < static_cast<uint64_t>(config_.max_answer_age_frames);
     if (!recent) return;
-    if (answered->seq == frames_out_.last_seq()) answer_timer_.cancel();
+    // Hits for a frame answer it and every older one still waiting.
+    if (unanswered_seq_ != 0 && answered->seq >= unanswered_seq_) wait_for_frame(answered->seq + 1);
     targets_ = lookup::FingerTargets{};
     for (int f = 0; f < kFingers; ++f) {
       const auto fs = static_cast<std::size_t>(f);
@@ -327,10 +354,14 @@ class LookupService final : public hx::Component {
     }
   }
 
-  /// No hits for the newest frame in time: no force on any finger (the safe output).
+  /// No hits for a frame in time: no force on any finger (the safe output),
+  /// answering that frame; then the next frame's deadline.
   void on_unanswered() {
-    const PublishedFrame* frame = history_.find(frames_out_.last_seq());
-    if (!frame) return;
+    const PublishedFrame* frame = history_.find(unanswered_seq_);
+    if (!frame) {
+      unanswered_seq_ = 0;
+      return;
+    }
     for (hx::FingerCommand& out : command_.fingers()) {
       out.target(0.0);
       out.stiffness(0.0);
@@ -340,6 +371,7 @@ class LookupService final : public hx::Component {
     publish_command(*frame);
     unanswered_metric_.increment();
     engaged_metric_.set(0.0);
+    wait_for_frame(frame->seq + 1);
   }
 
   void publish_command(const PublishedFrame& frame) {
@@ -386,6 +418,7 @@ class LookupService final : public hx::Component {
   double prediction_s_ = 0.0;
   Eigen::Isometry3d world_from_palm_topic_ = Eigen::Isometry3d::Identity();
   lookup::FrameHistory history_;
+  uint64_t unanswered_seq_ = 0;  // the oldest frame waiting for hits (0: none), the answer timer's
   lookup::CurveHits hits_;
   lookup::GodObjects god_objects_;
   lookup::FingerTargets targets_;
@@ -403,7 +436,7 @@ int main(int argc, char** argv) {
       argc, argv,
       {"lookup_service",
        "hx_lookup_service: glove inverse mapping. Publishes hx/lookup/{glove}/tables (latched), hx/lookup/{glove}/frames from\n"
-       "hx/glove/{glove}/state (at most command_rate_hz), hx/glove/{glove}/command as hx/scene/{glove}/curve_hits answer them;\n"
+       "hx/glove/{glove}/state (one per state; at most command_rate_hz if set), hx/glove/{glove}/command as hx/scene/{glove}/curve_hits answer them;\n"
        "hx/cable/{platform}/effector with hx/frames/static (or the config's fixed_hand_pose) places the hand. Example:\n"
        "  hx_lookup_service --config config/glove/lookup.yaml --mode god_object",
        0.0, hx::kControlPriority, "", hx::kServesGlove | hx::kServesPlatform});

@@ -14,10 +14,15 @@ ServiceConfig load_service_config(const std::string& path) {
   const std::string side = root.get_or<std::string>("side", "right");
   if (side == "left") c.side = hand::Side::left;
   else if (side != "right") root.child("side").fail("expected 'right' or 'left', got '" + side + "'");
-  c.command_rate_hz = root.get_in_range_or<double>("command_rate_hz", 1.0, 200.0, 30.0);
+  // 0 (the default): a frame and a command per glove state, at the glove's
+  // rate; a positive rate limits them (the paper's 30 Hz).
+  c.command_rate_hz = root.get_in_range_or<double>("command_rate_hz", 0.0, 200.0, 0.0);
   c.max_answer_age_frames = root.get_in_range_or<int>("max_answer_age_frames", 1, 100, 3);
-  c.answer_timeout_ns = static_cast<int64_t>(
-      root.get_in_range_or<double>("answer_timeout_ms", 1.0, 1000.0, 500.0 / c.command_rate_hz) * 1e6);
+  // Default: half a limited frame period, or 16.7 ms (half the paper's 30 Hz
+  // period: a scene answers in about a millisecond, and a later frame re-arms it).
+  const double timeout_ms = c.command_rate_hz > 0.0 ? 500.0 / c.command_rate_hz : 16.7;
+  c.answer_timeout_ns =
+      static_cast<int64_t>(root.get_in_range_or<double>("answer_timeout_ms", 1.0, 1000.0, timeout_ms) * 1e6);
   c.pose_timeout_ns = static_cast<int64_t>(root.get_in_range_or<double>("pose_timeout_ms", 1.0, 1e5, 200.0) * 1e6);
   c.use_platform_pose = root.get_or<bool>("use_platform_pose", true);
   c.pose_prediction_s = root.get_in_range_or<double>("pose_prediction_ms", 0.0, 200.0, 0.0) * 1e-3;

@@ -32,6 +32,12 @@ TEST(FrameSchedule, ThirtyHertzFromHundredHertzStatesOnAverage) {
   EXPECT_LE(longest, 41 * kMs);
 }
 
+TEST(FrameSchedule, RateZeroTakesEveryState) {
+  FrameSchedule schedule(0.0);
+  EXPECT_EQ(schedule.period_ns(), 0);
+  for (int k = 0; k < 100; ++k) EXPECT_TRUE(schedule.due(k * 10 * kMs + (k % 3) * 100'000)) << k;
+}
+
 TEST(FrameSchedule, RestartsFromNowAfterAGap) {
   FrameSchedule schedule(30.0);
   EXPECT_TRUE(schedule.due(0));
@@ -84,22 +90,23 @@ TEST(PosePrediction, VelocityNoiseIsTakenOutSmoothly) {
 }
 
 // A hand at rest placed by noisy estimates (fixed seed: +-0.1 mm, +-1 mrad,
-// uniform, like counts flipping): the filtered poses spread far less than
-// the estimates and sit at the true pose (the reference) within the noise
-// of a 15-pose mean; moving 10 mm per frame, every pose passes as it is.
+// uniform, like counts flipping), one per 10 ms: the filtered poses spread
+// far less than the estimates and sit at the true pose (the reference)
+// within the noise of the 15-pose mean a 150 ms window holds; moving 10 mm
+// per frame, every pose passes as it is.
 TEST(PoseRestFilter, HoldsARestingHandStillAndFollowsAMovingOneWithoutLag) {
   Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
   truth.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, -0.4).normalized()).toRotationMatrix();
   truth.translation() << 0.01, -0.03, -0.17;
   std::mt19937 rng(14);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  PoseRestFilter filter(0.0003, 0.003, 15);
+  PoseRestFilter filter(0.0003, 0.003, 150 * kMs);
   double raw_lo = 1, raw_hi = -1, lo = 1, hi = -1, worst_m = 0, worst_rad = 0;
   for (int k = 0; k < 300; ++k) {
     Eigen::Isometry3d noisy = truth;
     noisy.translation() += 1e-4 * Eigen::Vector3d(u(rng), u(rng), u(rng));
     noisy.linear() = Eigen::AngleAxisd(1e-3 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()) * truth.linear();
-    const Eigen::Isometry3d out = filter.filter(noisy);
+    const Eigen::Isometry3d out = filter.filter(noisy, k * 10 * kMs);
     if (k < 15) continue;  // the mean fills
     EXPECT_EQ(filter.averaged(), 15);
     raw_lo = std::min(raw_lo, noisy.translation().z());
@@ -118,7 +125,7 @@ TEST(PoseRestFilter, HoldsARestingHandStillAndFollowsAMovingOneWithoutLag) {
   Eigen::Isometry3d moving = truth;
   for (int k = 0; k < 20; ++k) {
     moving.translation().x() += 0.010;
-    const Eigen::Isometry3d out = filter.filter(moving);
+    const Eigen::Isometry3d out = filter.filter(moving, (300 + k) * 10 * kMs);
     EXPECT_TRUE(out.isApprox(moving, 1e-12)) << k;
     EXPECT_EQ(filter.averaged(), 1);
   }
@@ -132,14 +139,27 @@ TEST(PoseRestFilter, AveragesRotationsAndCanBeTurnedOff) {
   Eigen::Isometry3d a = base, b = base;
   a.linear() = Eigen::AngleAxisd(+0.001, Eigen::Vector3d::UnitZ()) * base.linear();
   b.linear() = Eigen::AngleAxisd(-0.001, Eigen::Vector3d::UnitZ()) * base.linear();
-  PoseRestFilter filter(0.001, 0.01, 8);
-  filter.filter(a);
-  const Eigen::Isometry3d mean = filter.filter(b);
+  PoseRestFilter filter(0.001, 0.01, 80 * kMs);
+  filter.filter(a, 0);
+  const Eigen::Isometry3d mean = filter.filter(b, 10 * kMs);
   const Eigen::Quaterniond half = Eigen::Quaterniond(a.linear()).slerp(0.5, Eigen::Quaterniond(b.linear()));
   EXPECT_LT(Eigen::AngleAxisd(mean.linear() * half.toRotationMatrix().transpose()).angle(), 1e-12);
-  for (PoseRestFilter off : {PoseRestFilter(0.001, 0.01, 1), PoseRestFilter(0.0, 0.0, 8)}) {
-    off.filter(a);
-    EXPECT_TRUE(off.filter(b).isApprox(b, 1e-12));
+  for (PoseRestFilter off : {PoseRestFilter(0.001, 0.01, 0), PoseRestFilter(0.0, 0.0, 80 * kMs)}) {
+    off.filter(a, 0);
+    EXPECT_TRUE(off.filter(b, 10 * kMs).isApprox(b, 1e-12));
+  }
+}
+
+// The window is a time: the same 1 s holds 30 poses at 30 Hz and 100 at
+// 100 Hz (the glove's rate, whatever it is); past kMaxWindow poses, the
+// newest kMaxWindow.
+TEST(PoseRestFilter, TheWindowIsATimeWhateverTheRate) {
+  const Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (const auto& [period_ns, expected] :
+       {std::pair<int64_t, int>{33'333'334, 30}, {10 * kMs, 100}, {5 * kMs, 200}, {1 * kMs, PoseRestFilter::kMaxWindow}}) {
+    PoseRestFilter filter(0.0003, 0.003, 1000 * kMs);
+    for (int k = 0; k < 2000; ++k) filter.filter(pose, 1'000'000'000 + k * period_ns);
+    EXPECT_EQ(filter.averaged(), expected) << period_ns;
   }
 }
 

@@ -36,10 +36,10 @@ constexpr const char* kMinimal =
 TEST(ServiceConfig, TheProjectFileGivesThePosePredictionAndTheRestBand) {
   const ServiceConfig c = load_service_config(hx_source_path("config/glove/lookup.yaml"));
   EXPECT_EQ(c.lookup.lookup.samples, 128);
-  EXPECT_DOUBLE_EQ(c.command_rate_hz, 30.0);
+  EXPECT_DOUBLE_EQ(c.command_rate_hz, 0.0);  // a frame and a command per glove state
   EXPECT_EQ(c.answer_timeout_ns, 16'700'000);
   EXPECT_EQ(c.pose_timeout_ns, 200'000'000);
-  EXPECT_DOUBLE_EQ(c.pose_prediction_s, 0.017);
+  EXPECT_DOUBLE_EQ(c.pose_prediction_s, 0.006);
   EXPECT_DOUBLE_EQ(c.prediction_noise_mps, 0.05);
   EXPECT_DOUBLE_EQ(c.prediction_noise_rad_s, 0.5);
   EXPECT_DOUBLE_EQ(c.rest_band_m, 0.0003);
@@ -50,8 +50,15 @@ TEST(ServiceConfig, TheProjectFileGivesThePosePredictionAndTheRestBand) {
   EXPECT_EQ(load_service_hand_model(c).side(), hand::Side::right);
 }
 
-TEST(ServiceConfig, AbsentKeysTakeTheDefaultsAndTheAnswerTimeoutIsHalfAFrame) {
+TEST(ServiceConfig, AbsentKeysTakeTheDefaultsEveryGloveStateAndA16msAnswerTimeout) {
+  const ServiceConfig c = load_service_config(write_service_file("minimal", kMinimal));
+  EXPECT_DOUBLE_EQ(c.command_rate_hz, 0.0);
+  EXPECT_EQ(c.answer_timeout_ns, 16'700'000);
+}
+
+TEST(ServiceConfig, AbsentKeysTakeTheDefaultsAndTheAnswerTimeoutIsHalfALimitedFrame) {
   const ServiceConfig c = load_service_config(write_service_file("minimal", std::string(kMinimal) + "command_rate_hz: 50\n"));
+  EXPECT_DOUBLE_EQ(c.command_rate_hz, 50.0);
   EXPECT_EQ(c.side, hand::Side::right);
   EXPECT_EQ(c.max_answer_age_frames, 3);
   EXPECT_EQ(c.answer_timeout_ns, 10'000'000);  // 500 / 50 ms

@@ -21,10 +21,10 @@ struct ServiceConfig {
   LookupServiceConfig lookup;
   std::string hand_model_path;             // absolute, or relative to the working directory
   hand::Side side = hand::Side::right;
-  double command_rate_hz = 30.0;
+  double command_rate_hz = 0.0;            // 0: every glove state; > 0: at most this rate
   int max_answer_age_frames = 3;
-  int64_t answer_timeout_ns = 16'666'667;  // default: half a frame period
-  bool every_state = false;                // no rate limit (the node's --every-state; not in the file)
+  int64_t answer_timeout_ns = 16'700'000;  // default: 16.7 ms, or half a limited frame period
+  bool every_state = false;                // no rate limit even with command_rate_hz (the node's --every-state)
   int64_t pose_timeout_ns = 200'000'000;
   bool use_platform_pose = true;
   double pose_prediction_s = 0.0;          // 0: the estimate as it is
@@ -32,7 +32,7 @@ struct ServiceConfig {
   double prediction_noise_rad_s = 0.5;
   double rest_band_m = 0.0003;             // pose_rest_*: lookup::PoseRestFilter
   double rest_band_rad = 0.003;
-  double rest_window_s = 1.0;
+  double rest_window_s = 1.0;             // a time, whatever the glove's rate
   Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
 };
 
