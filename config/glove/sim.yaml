@@ -1,13 +1,15 @@
 # Dexmo gateway with the built-in simulated glove (gateway/dexmo).
 driver: sim
 side: right
-loop_rate_hz: 100             # gateway loop = sim sensor rate (reads, state, writes)
+loop_rate_hz: 100             # the glove's rate: gateway loop = sim sensor rate (reads, state, writes); the
+                              #   lookup answers each state, so commands come at this rate too
 safety:
   command_timeout_ms: 100     # no command for longer -> every stiffness 0
   max_stiffness: 1.5          # a_max (seed 000: fits valid over 0..1.5)
 sim:
   physics_step_us: 1000
-  command_rate_hz: 30         # Dexta's advice (seed 000 VII-C): commands latched at 30 Hz
+  command_rate_hz: 100        # commands latched once per device period (loop_rate_hz); 30: Dexta's advice to
+                              #   the paper (seed 000 VII-C), each command then held three periods
   sensor_bits: 12             # normalised readings quantized to 12 bit
   sensor_noise: 0.0
   seed: 1

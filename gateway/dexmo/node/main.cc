@@ -4,7 +4,7 @@
 // it owns the glove's clock (loop_rate_hz).
 //
 // Reads
-//   hx/glove/{glove}/command      GloveCommand control_slow  30 Hz (lookup service); every sample is
+//   hx/glove/{glove}/command      GloveCommand control_slow  one per state (lookup service); every sample is
 //                                                    submitted to CommandSafety as it arrives
 //                                                    (every field checked: γ → [0, 1], a → [0, a_max],
 //                                                    non-finite or unknown direction rejected)
@@ -26,7 +26,8 @@
 // Each cycle (GloveGateway): driver.write(safety output) (stiffness 0 after
 // safety.command_timeout_ms without a command) → driver.read → publish the
 // readings, the command the device reports it applies and the safety's
-// state. The sim device latches commands at sim.command_rate_hz (30 Hz) and
+// state. The sim device latches commands at sim.command_rate_hz (100 Hz, one
+// per loop period; the paper's Dexmo took 30) and
 // applies a release at once. Which commands are taken, their
 // answer latency and the counters' report are the gateway core's
 // (hx/core/gateway_core.h). On exit every finger is left without force.

@@ -25,7 +25,7 @@ SimGloveConfig load_sim_glove_config(const ConfigNode& node) {
                          "thumb_cmc_flex", "user"});
   SimGloveConfig c;
   c.physics_step_ns = static_cast<std::int64_t>(node.get_in_range_or<int>("physics_step_us", 10, 100000, 1000)) * 1000;
-  c.command_rate_hz = node.get_in_range_or<double>("command_rate_hz", 1.0, 1000.0, 30.0);
+  c.command_rate_hz = node.get_in_range_or<double>("command_rate_hz", 1.0, 1000.0, 100.0);
   c.sensor_bits = node.get_in_range_or<int>("sensor_bits", 4, 24, 12);
   c.sensor_noise = node.get_in_range_or<double>("sensor_noise", 0.0, 0.1, 0.0);
   c.seed = static_cast<unsigned>(node.get_in_range_or<int>("seed", 0, 1 << 30, 1));
@@ -125,7 +125,7 @@ DriverStatus SimGlove::write(std::int64_t now_ns, const GloveCommand& command) {
   ++counters_.commands_written;
   // A command that releases every finger (the gateway's safe state) takes
   // effect at once, like the device's torque-off: only force feedback waits
-  // for the 30 Hz command slot.
+  // for the command slot (command_rate_hz).
   bool releases_all = true;
   for (const FingerCommand& f : command.fingers) releases_all = releases_all && (!f.enabled || f.stiffness <= 0.0);
   if (releases_all) {

@@ -1,4 +1,4 @@
-// glove_grasp_test: the whole glove loop in-process — sim glove (30 Hz
+// glove_grasp_test: the whole glove loop in-process — sim glove (100 Hz
 // command latch, 12-bit sensors) + safety + placement + curve casting against
 // an analytic book + F⁻¹ — closes on the book; in intersection mode every
 // finger stops within 1 mm of the surface and stays still for 10 s. God-object
@@ -71,7 +71,9 @@ GraspResult run_grasp(lookup::GoalMode mode, lookup::Refinement refinement, bool
   settled_min.fill(1e9);
   settled_max.fill(-1e9);
   std::array<bool, kFingerCount> engaged{};
-  const std::int64_t command_period_ns = 1'000'000'000 / 30;
+  // The lookup service answers every glove state (config/glove/lookup.yaml
+  // command_rate_hz: 0): one command per 100 Hz cycle.
+  const std::int64_t command_period_ns = 10 * kMs;
   std::int64_t next_command_ns = 0;
   for (std::int64_t t = 0; t <= 10'000 * kMs; t += 10 * kMs) {  // 100 Hz gateway loop
     glove.read(t, reading);
@@ -79,7 +81,7 @@ GraspResult run_grasp(lookup::GoalMode mode, lookup::Refinement refinement, bool
     glove_parameters.bend = reading.bend;
     glove_parameters.abduction = reading.abduction;
     glove_parameters.thumb_cmc_flex = reading.thumb_cmc_flex;
-    if (t >= next_command_ns) {  // 30 Hz lookup service
+    if (t >= next_command_ns) {  // the lookup service, once per glove state
       next_command_ns += command_period_ns;
       hand::forward_kinematics(model, world_from_wrist, glove_parameters, data);
       if (mode == lookup::GoalMode::intersection) {

@@ -1,6 +1,7 @@
 // sim_glove_test: the simulated glove and wearer — free closing against the
 // closed-form solution, stopping at γ when τ(a) exceeds the user's torque,
-// passing it otherwise, dorsal constraints, 12-bit readings, 30 Hz latching.
+// passing it otherwise, dorsal constraints, 12-bit readings, latching at the
+// file's 100 Hz and at the paper's 30 Hz.
 #include "hx/dexmo_gateway/sim_glove.h"
 
 #include "hx/core/config.h"
@@ -18,6 +19,14 @@ constexpr std::int64_t kMs = 1'000'000;
 
 SimGloveConfig file_config() {
   return load_sim_glove_config(load_config(hx_source_path("config/glove/sim.yaml")).child("sim"));
+}
+
+/// The file's glove with the paper's 30 Hz command slot (seed 000 VII-C):
+/// the latching tests below, whose ticks are 33.33 ms apart.
+SimGloveConfig paper_rate_config() {
+  SimGloveConfig c = file_config();
+  c.command_rate_hz = 30.0;
+  return c;
 }
 
 GloveCommand constant_command(double gamma, double stiffness, ConstraintDirection direction) {
@@ -95,8 +104,26 @@ TEST(SimGlove, ReadingsAreQuantizedTo12Bits) {
   EXPECT_NEAR(r.abduction[1], std::round(0.5 * 4095.0) / 4095.0, 1e-15);
 }
 
+// The file's glove takes a command once per device period: the 100 Hz of
+// its gateway loop (config/glove/sim.yaml loop_rate_hz).
+TEST(SimGlove, TheFilesGloveLatchesCommandsOncePerDevicePeriod) {
+  const ConfigNode root = load_config(hx_source_path("config/glove/sim.yaml"));
+  const SimGloveConfig c = load_sim_glove_config(root.child("sim"));
+  EXPECT_EQ(c.command_rate_hz, root.get<double>("loop_rate_hz"));
+  SimGlove glove(c);
+  glove.activate(0);
+  GloveReading r;
+  for (int k = 0; k < 1000; ++k) {  // 1 kHz writes for 1 s
+    glove.read(k * kMs, r);
+    glove.write(k * kMs, constant_command(0.001 * k, 0.5, ConstraintDirection::palmar));
+  }
+  glove.read(1000 * kMs, r);
+  EXPECT_GE(glove.counters().commands_latched, 100u);
+  EXPECT_LE(glove.counters().commands_latched, 101u);
+}
+
 TEST(SimGlove, CommandsAreLatchedAt30Hz) {
-  SimGlove glove(file_config());
+  SimGlove glove(paper_rate_config());
   glove.activate(0);
   GloveReading r;
   for (int k = 0; k < 1000; ++k) {  // 1 kHz writes for 1 s
@@ -110,7 +137,7 @@ TEST(SimGlove, CommandsAreLatchedAt30Hz) {
 }
 
 TEST(SimGlove, ACommandTakesEffectAtTheNextTickOnly) {
-  SimGlove glove(file_config());
+  SimGlove glove(paper_rate_config());
   glove.activate(0);
   GloveReading r;
   glove.write(0, constant_command(0.2, 0.5, ConstraintDirection::palmar));
@@ -127,7 +154,7 @@ TEST(SimGlove, ACommandTakesEffectAtTheNextTickOnly) {
 // A release of every finger (stiffness 0: the gateway's safe state) does not
 // wait for the 30 Hz command slot.
 TEST(SimGlove, AReleaseTakesEffectAtOnce) {
-  SimGlove glove(file_config());
+  SimGlove glove(paper_rate_config());
   glove.activate(0);
   GloveReading r;
   glove.write(0, constant_command(0.2, 0.5, ConstraintDirection::palmar));
@@ -141,7 +168,7 @@ TEST(SimGlove, AReleaseTakesEffectAtOnce) {
 
 // The reading reports what the device applies: the latched command, not the last written.
 TEST(SimGlove, ReadingReportsTheLatchedCommand) {
-  SimGlove glove(file_config());
+  SimGlove glove(paper_rate_config());
   glove.activate(0);
   GloveReading r;
   glove.read(0, r);

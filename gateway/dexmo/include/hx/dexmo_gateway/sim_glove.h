@@ -27,7 +27,7 @@ struct SimUserConfig {
 
 struct SimGloveConfig {
   std::int64_t physics_step_ns = 1'000'000;
-  double command_rate_hz = 30.0;
+  double command_rate_hz = 100.0;  ///< one per 100 Hz device period; the paper's Dexmo: 30
   int sensor_bits = 12;
   double sensor_noise = 0.0;       ///< normalised std of additive noise (before quantization)
   unsigned seed = 1;
