@@ -274,8 +274,8 @@ void print(const std::string& mode, const GraspFigures& r) {
 }
 
 TEST(GloveScenario, IntersectionModeStopsEveryFingerOnTheBookWithoutOscillation) {
-  // A safety timeout during the run (a > 100 ms gap in the lookup's 30 Hz
-  // commands: the process was descheduled on a loaded machine) drops every
+  // A safety timeout during the run (a > 100 ms gap in the lookup's
+  // commands, one per 100 Hz glove state: the process was descheduled on a loaded machine) drops every
   // finger; the stillness check needs an undisturbed run, so such a run is
   // reported and repeated once (on another domain).
   GraspFigures r = run_grasp("intersection", 91);
@@ -365,7 +365,7 @@ TEST(GloveScenario, KillingTheLookupServiceZeroesTheStiffnessWithinTheTimeoutPlu
   // The chain: the gateway accepts a command at its next 10 ms cycle, times out
   // 100 ms later and notices it at a cycle (safe_state, commanded stiffness 0);
   // the sim device applies a release at once (only force feedback waits for
-  // its 30 Hz command slot), so the same state reports applied stiffness 0.
+  // its command slot), so the same state reports applied stiffness 0.
   // 10 ms allowance for DDS delivery and scheduling on a shared machine.
   constexpr double kGatewayPeriodMs = 10.0, kSlackMs = 10.0;
   EXPECT_GE(safe_ms, 100.0);

@@ -154,7 +154,7 @@ TEST(ManyHands, EachGloveIsAnsweredOnItsOwnTopicForItsOwnFrames) {
   ChildProcess left_glove("hx_dexmo_gateway", {"--glove", "left", "--log-level", "warn"}, kDomain,
                           dir + "/gateway_left.log");
   TwoGloves lab;
-  constexpr std::size_t kAnswers = 150;  // 5 s of each lookup's 30 Hz
+  constexpr std::size_t kAnswers = 150;  // 1.5 s of each lookup's 100 Hz (a frame per glove state)
   lab.record(kAnswers, 60.0);            // the scene's load, discovery, then the answers
   const std::string logs = read_file(dir + "/scene.log") + read_file(dir + "/lookup_left.log");
   ASSERT_GE(lab.right.hits.size(), kAnswers) << logs;

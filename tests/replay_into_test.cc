@@ -433,7 +433,7 @@ TEST_F(ReplayIntoLookup, TheSameBuildGivesEveryCommandAndFrame) {
   for (const char* name : {"hx/glove/right/command", "hx/lookup/right/frames"}) {
     const YAML::Node t = topic_of(report, name);
     ASSERT_TRUE(t) << name;
-    EXPECT_GT(t["recorded"].as<uint64_t>(), 120u) << name;  // 6 s at 30 Hz
+    EXPECT_GT(t["recorded"].as<uint64_t>(), 120u) << name;  // 6 s at 100 Hz (30 Hz before issue 24)
     EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>()) << name;
     EXPECT_EQ(t["mismatched"].as<uint64_t>(), 0u) << name;
     EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u) << name;
@@ -465,7 +465,7 @@ TEST(ReplayIntoLookupLate, AnOriginalAnsweredLateIsComparedByItsLastAnswer) {
   EXPECT_EQ(code, 0) << output;
   const YAML::Node t = topic_of(report, "hx/glove/right/command");
   ASSERT_TRUE(t);
-  EXPECT_GT(t["recorded"].as<uint64_t>(), 60u);  // 3 s at 30 Hz
+  EXPECT_GT(t["recorded"].as<uint64_t>(), 60u);  // 3 s at 100 Hz (30 Hz before issue 24)
   EXPECT_GE(t["recorded_repeats"].as<uint64_t>(), t["recorded"].as<uint64_t>() - 2)
       << "every frame of the original was answered late";
   EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>());

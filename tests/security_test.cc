@@ -455,7 +455,8 @@ TEST(Security, TheSimulatedLabRunsSecureFromItsDeploymentFile) {
   // (CI saw 0.45), so it is bench/security_cost.sh's figure, not an
   // assertion. A link that security refuses answers none.
   EXPECT_GT(cable_answers, 0.1 * cable_rate) << read_file(dir + "/launch.log");
-  // Commands come at 30 Hz against a 100 Hz glove loop: at least half of that share.
+  // Commands come one per glove state (30 Hz before issue 24): at least half
+  // of the old 30 % share, the bound this loaded secure lab was held to.
   const double glove_rate = status_value(second, "dexmo_gateway", "rate_hz");
   EXPECT_GT(glove_answers, 0.5 * 0.3 * glove_rate) << read_file(dir + "/launch.log");
   launch.signal(SIGINT);

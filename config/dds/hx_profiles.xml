@@ -18,8 +18,9 @@
     control_fast  1 kHz control topics: best effort, keep last 1, volatile,
                   deadline 2 ms (2 periods), automatic liveliness 50 ms,
                   data-sharing when both ends are on this host.
-    control_slow  30 Hz topics: reliable, keep last 1, volatile, deadline
-                  100 ms (3 periods).
+    control_slow  the glove's topics (100 Hz sim, 30 Hz where a lab limits
+                  the lookup): reliable, keep last 1, volatile, deadline
+                  100 ms (3 periods at 30 Hz, 10 at 100 Hz).
     latched       on-change state (tables, scene info): reliable, transient
                   local, keep last 1; late joiners get the last sample.
     diagnostics   1 Hz ComponentStatus: reliable, transient local, keep last 4

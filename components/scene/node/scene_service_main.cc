@@ -2,7 +2,7 @@
 //
 // Reads, per glove of --gloves                Writes, per glove
 //   hx/lookup/{glove}/tables   latched          hx/scene/{glove}/curve_hits      control_slow, per frame
-//   hx/lookup/{glove}/frames   control_slow, 30 Hz
+//   hx/lookup/{glove}/frames   control_slow, one per glove state (100 Hz sim)
 // Reads, per platform of --platforms          Writes, per platform
 //   hx/cable/{platform}/effector  control_fast, 1 kHz  hx/cable/{platform}/wrench_request  control_fast, per effector (echoes its seq)
 //                                           hx/scene/{platform}/effector_contact control_fast, effector_contact_rate_hz (100 Hz)
