@@ -8,7 +8,7 @@
 # book, where the scene's god object holds it; the lookup service places the
 # glove's hand model where the platform's forward kinematics put the
 # effector (world_from_platform * platform_from_effector * effector_from_palm,
-# hx/frames/static from hx_frames, predicted 17 ms ahead; a resting hand by
+# hx/frames/static from hx_frames, predicted 6 ms ahead; a resting hand by
 # the mean of its estimates), so the fingers stop at the book's surface in
 # world coordinates. One simulated person: the glove's wearer is the
 # platform's simulated hand (hx_dexmo_gateway --hand-from-platform reads

@@ -2,7 +2,7 @@
 # config/deploy/sim_lab.yaml --status-every 5; add --record recordings to
 # record every topic to recordings/hx-*.mcap).
 #
-# Glove loop (seed 000, 30 Hz): sim Dexmo glove → lookup service → scene
+# Glove loop (seed 000; a command per 100 Hz glove state): sim Dexmo glove → lookup service → scene
 # service (Embree curve queries on the paper-scale scene: 904k triangles,
 # 1013 colliders) → glove commands; the simulated hand closes on the book.
 # Platform loop (seed 001, 1 kHz): sim cable units with the mocap-driven hand
