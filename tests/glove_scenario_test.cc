@@ -1,4 +1,4 @@
-// The glove loop as real processes over the loopback profile:
+// The glove loop as real processes over the loopback profile (domains 91-95, 150):
 // hx_dexmo_gateway (sim glove) + hx_lookup_service + hx_analytic_scene, the
 // simulated hand closing on a book-sized box (config/scenes/analytic_book.yaml).
 //  - grasp, intersection mode: every finger stops within 1 mm of the surface and
@@ -374,6 +374,47 @@ TEST(GloveScenario, KillingTheLookupServiceZeroesTheStiffnessWithinTheTimeoutPlu
   EXPECT_LE(zero_ms, 100.0 + 2 * kGatewayPeriodMs + kSlackMs);
   EXPECT_EQ(timeouts, 1u);
   EXPECT_TRUE(loop.gateway->running());
+}
+
+// No scene at all (issue 24): the lookup answers each 100 Hz glove state
+// with a frame, and each frame's own answer deadline (16.7 ms, longer than
+// the 10 ms between states) gives it a command with stiffness 0. Were the
+// deadline pushed back by each new frame, none would come while the states
+// do. Domain 150; the test plays the glove.
+TEST(GloveScenario, WithoutASceneEachFrameOfA100HzGloveGetsASafeCommand) {
+  const std::string dir = scratch_dir("glove_no_scene");
+  constexpr int kDomain = 150;
+  GloveRecorder recorder(kDomain);
+  ChildProcess lookup("hx_lookup_service", {"--log-level", "warn"}, kDomain, dir + "/lookup.log");
+  Participant participant(ParticipantOptions{kDomain, "", "hx_loopback", "glove_no_scene_test"});
+  Writer<hx::GloveStatePubSubType> state_out(participant, "hx/glove/right/state", "control_slow", "test_glove");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
+  hx::GloveState state;
+  for (auto& finger : state.fingers()) finger.abduction(0.5);
+  std::size_t sent = 0;
+  for (int k = 0; k < 200; ++k) {  // 2 s of 100 Hz states
+    state_out.write(state);
+    ++sent;
+    recorder.record_for(0.01);
+  }
+  recorder.record_for(0.2);
+  EXPECT_TRUE(lookup.running()) << read_file(dir + "/lookup.log");
+  std::map<uint64_t, std::size_t> per_frame;
+  std::size_t safe = 0;
+  for (const CommandRecord& c : recorder.commands) {
+    ++per_frame[c.command.frame_seq()];
+    bool none = true;
+    for (const auto& finger : c.command.fingers()) none = none && !finger.enabled() && finger.stiffness() == 0.0;
+    safe += none ? 1 : 0;
+  }
+  std::printf("[glove no scene] %zu states sent, %zu commands for %zu frames, %zu of them safe; unanswered_frames %.0f\n",
+              sent, recorder.commands.size(), per_frame.size(), safe,
+              recorder.status_value("lookup_service", "unanswered_frames"));
+  EXPECT_GT(recorder.commands.size(), sent / 2) << read_file(dir + "/lookup.log");
+  EXPECT_EQ(safe, recorder.commands.size());
+  for (const auto& [seq, n] : per_frame) EXPECT_EQ(n, 1u) << "frame " << seq;
+  lookup.signal(SIGTERM);
+  EXPECT_EQ(lookup.wait(std::chrono::seconds(5)), 0);
 }
 
 }  // namespace

@@ -443,17 +443,19 @@ TEST_F(ReplayIntoLookup, TheSameBuildGivesEveryCommandAndFrame) {
 
 // An original lookup whose hits came after its answer timeout published the
 // safe command for the frame and then the command from those hits (CI saw
-// it once, on the first frame). Here the scene holds every answer 25 ms,
-// past the lookup's 16.7 ms, so every frame is answered twice; the lookup
-// under test, given each frame's hits at once, answers once, and its answer
-// is the original's last.
+// it once, on the first frame). Here the scene holds every answer until the
+// next frame comes (at most 25 ms: 10 ms at the glove's 100 Hz), past the
+// original lookup's answer timeout (5 ms here, below the glove's period),
+// so every frame is answered twice; the lookup under test, given each
+// frame's hits at once, answers once, and its answer is the original's last.
 TEST(ReplayIntoLookupLate, AnOriginalAnsweredLateIsComparedByItsLastAnswer) {
   const std::string dir = scratch_dir("replay_into_lookup_late");
   const std::string lab = dir + "/glove_late.mcap";
   ASSERT_TRUE(record_from_the_start(dir, lab,
                                     {"hx/glove/right/state", "hx/scene/right/curve_hits", "hx/frames/static", "hx/glove/right/command",
                                      "hx/lookup/right/frames"},
-                                    {{"hx_analytic_scene", {"--answer-delay-ms", "25"}}, {"hx_lookup_service"}},
+                                    {{"hx_analytic_scene", {"--answer-delay-ms", "25"}},
+                                     {"hx_lookup_service", {"--answer-timeout-ms", "5"}}},
                                     {{"hx_dexmo_gateway"}}, 3000))
       << read_file(dir + "/recorder.log");
   YAML::Node report;
