@@ -17,14 +17,16 @@
   Endpoint QoS profiles (same names for data_writer and data_reader):
     control_fast  1 kHz control topics: best effort, keep last 1, volatile,
                   data-sharing when both ends are on this host.
-    control_slow  30 Hz topics: reliable, keep last 1, volatile.
+    control_slow  the glove's topics (100 Hz sim, 30 Hz where a lab limits
+                  the lookup): reliable, keep last 1, volatile.
   No DDS deadline or liveliness lease: hx's readers watch the deadline
-  themselves (control_fast 2 ms = 2 periods, control_slow 100 ms = 3 periods:
-  components/core, hx/core/deadline_watch.h). In Fast DDS 2.9 a deadline or
-  a lease restarts a timer on every sample at each end, and each restart
-  wakes the participant's event thread: at 1 kHz that was a quarter of a
-  round trip (docs/performance.md, "The hop"). A third-party reader may ask
-  for a deadline; it will not match these writers (they offer none).
+  themselves (control_fast 2 ms = 2 periods, control_slow 100 ms = 3 periods
+  at 30 Hz, 10 at 100 Hz: components/core, hx/core/deadline_watch.h). In
+  Fast DDS 2.9 a deadline or a lease restarts a timer on every sample at
+  each end, and each restart wakes the participant's event thread: at 1 kHz
+  that was a quarter of a round trip (docs/performance.md, "The hop"). A
+  third-party reader may ask for a deadline; it will not match these
+  writers (they offer none).
     latched       on-change state (tables, scene info): reliable, transient
                   local, keep last 1; late joiners get the last sample.
     diagnostics   1 Hz ComponentStatus: reliable, transient local, keep last 4
