@@ -14,7 +14,7 @@ add_dependencies(dds_exchange_test hx_probe)
 hx_add_integration_test(cli_test SOURCES cli_test.cc DEPS yaml-cpp)
 add_dependencies(cli_test hx hx_probe)
 if(TARGET hx_lookup AND TARGET hx_dexmo_gateway_node)
-  # The glove loop (gateway/dexmo + components/lookup nodes), domains 91-95 and 150.
+  # The glove loop (gateway/dexmo + components/lookup nodes), domains 91-95 and 151.
   hx_add_integration_test(glove_scenario_test SOURCES glove_scenario_test.cc DEPS hx_core hx_lookup)
   add_dependencies(glove_scenario_test hx_dexmo_gateway_node hx_lookup_service hx_analytic_scene)
 endif()

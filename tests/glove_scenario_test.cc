@@ -1,4 +1,4 @@
-// The glove loop as real processes over the loopback profile (domains 91-95, 150):
+// The glove loop as real processes over the loopback profile (domains 91-95, 151):
 // hx_dexmo_gateway (sim glove) + hx_lookup_service + hx_analytic_scene, the
 // simulated hand closing on a book-sized box (config/scenes/analytic_book.yaml).
 //  - grasp, intersection mode: every finger stops within 1 mm of the surface and
@@ -380,10 +380,10 @@ TEST(GloveScenario, KillingTheLookupServiceZeroesTheStiffnessWithinTheTimeoutPlu
 // with a frame, and each frame's own answer deadline (16.7 ms, longer than
 // the 10 ms between states) gives it a command with stiffness 0. Were the
 // deadline pushed back by each new frame, none would come while the states
-// do. Domain 150; the test plays the glove.
+// do. Domain 151; the test plays the glove.
 TEST(GloveScenario, WithoutASceneEachFrameOfA100HzGloveGetsASafeCommand) {
   const std::string dir = scratch_dir("glove_no_scene");
-  constexpr int kDomain = 150;
+  constexpr int kDomain = 151;
   GloveRecorder recorder(kDomain);
   ChildProcess lookup("hx_lookup_service", {"--log-level", "warn"}, kDomain, dir + "/lookup.log");
   Participant participant(ParticipantOptions{kDomain, "", "hx_loopback", "glove_no_scene_test"});
