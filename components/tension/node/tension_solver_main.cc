@@ -97,6 +97,7 @@ class TensionSolver final : public hx::Component {
           environment_live_ = false;
         })),
         work_(node.histogram("cycle_work")),
+        solve_(node.histogram("solve_work")),
         wrench_wait_(node.histogram("wrench_wait")),
         fk_failures_(node.counter("fk_failures")),
         infeasible_(node.counter("infeasible")),
@@ -168,6 +169,7 @@ class TensionSolver final : public hx::Component {
     const int64_t start = hx::monotonic_ns();
     if (!fresh && environment_live_) stale_.increment();
     ht::to_message(ht::solve_tensions(model_, data_, request_), command_);
+    solve_.record(hx::monotonic_ns() - start);  // the rest of cycle_work is the command's write
     command_.cable_state_seq(pending_.state_seq);
     command_.cable_state_stamp_ns(pending_.state_stamp_ns);
     command_.wrench_seq(environment_live_ ? request_seq_ : 0);
@@ -196,7 +198,8 @@ class TensionSolver final : public hx::Component {
   hx::Timer& budget_;
   hx::Watchdog& state_watchdog_;
   hx::Watchdog& wrench_watchdog_;
-  hx::DurationHistogram& work_;
+  hx::DurationHistogram& work_;   // a command: solved, written
+  hx::DurationHistogram& solve_;  // of it, the tension distribution alone
   hx::DurationHistogram& wrench_wait_;
   hx::Counter& fk_failures_;
   hx::Counter& infeasible_;
