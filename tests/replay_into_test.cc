@@ -187,10 +187,14 @@ class ReplayIntoSolver : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new std::string(scratch_dir("replay_into_solver"));
     lab_ = new std::string(*dir_ + "/lab.mcap");
-    // The file holds every state from the first.
+    // The file holds every state from the first. The original solver's
+    // free-space timeout is the replayed one's: a 20 ms silence of the
+    // environment on a loaded machine (CI saw one at state 1091) made it
+    // command zero wrench once, a timing no replay reproduces.
     recorded_ = record_from_the_start(*dir_, *lab_,
                                       {"hx/cable/a/state", "hx/cable/a/wrench_request", "hx/cable/a/command", "hx/cable/a/effector"},
-                                      {{"hx_tension_solver"}, {"hx_demo_environment"}}, {{"hx_cable_gateway"}}, 5000,
+                                      {{"hx_tension_solver", {"--wrench-timeout-ms", "10000"}}, {"hx_demo_environment"}},
+                                      {{"hx_cable_gateway"}}, 5000,
                                       "hx/cable/a/state");
     // The solver may have matched the gateway's writer after its first
     // states (discovery; 2 of 3 recordings on an idle machine, the first
