@@ -8,11 +8,15 @@ hx_add_library(hx_core_util
 target_compile_definitions(hx_core_util PRIVATE HX_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # hx_core: the DDS runtime of every node (participant from config/dds, typed
-# and raw endpoints, ComponentStatus at 1 Hz, CLI options).
+# and raw endpoints, ComponentStatus at 1 Hz, command-line options).
+# CLI11 is private: the nodes declare their options through hx::CommandLine
+# (hx/core/command_line.h), so that its header is compiled here, not in each
+# node; a program that uses CLI::App itself (the hx command) links CLI11::CLI11.
 hx_add_library(hx_core
   SOURCES src/participant.cc src/domain.cc src/raw.cc src/observer.cc src/node.cc src/topics.cc src/component.cc src/security.cc
-          src/gateway_core.cc
-  DEPS hx_core_util hx_idl fastrtps fastcdr tinyxml2::tinyxml2 CLI11::CLI11 Eigen3::Eigen OpenSSL::Crypto)
+          src/gateway_core.cc src/command_line.cc
+  DEPS hx_core_util hx_idl fastrtps fastcdr tinyxml2::tinyxml2 Eigen3::Eigen OpenSSL::Crypto
+  PRIVATE_DEPS CLI11::CLI11)
 
 hx_add_test(config_test SOURCES test/config_test.cc DEPS hx_core_util)
 hx_add_test(config_path_test SOURCES test/config_path_test.cc DEPS hx_core_util)
@@ -22,7 +26,7 @@ hx_add_test(frames_tree_test SOURCES test/frames_tree_test.cc DEPS hx_core_util)
 hx_add_test(participant_test SOURCES test/participant_test.cc DEPS hx_core)
 hx_add_test(component_test SOURCES test/component_test.cc DEPS hx_core)
 hx_add_test(gateway_core_test SOURCES test/gateway_core_test.cc DEPS hx_core)
-hx_add_test(domain_test SOURCES test/domain_test.cc DEPS hx_core)
+hx_add_test(domain_test SOURCES test/domain_test.cc DEPS hx_core CLI11::CLI11)
 hx_add_test(observer_test SOURCES test/observer_test.cc DEPS hx_core)
 hx_add_test(security_roles_test SOURCES test/security_roles_test.cc DEPS hx_core)
 hx_add_test(security_domains_test SOURCES test/security_domains_test.cc DEPS hx_core)

@@ -3,8 +3,6 @@
 // cli_support.cc, so that no subcommand depends on main.cc.
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 #include <string>
 
 #include "hx/core/domain.h"

@@ -16,6 +16,7 @@
 //
 // Every mode is an hx node: it publishes ComponentStatus and stops cleanly
 // on SIGINT/SIGTERM or --duration.
+#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include "hx/core/clock.h"
+#include "hx/core/command_line.h"
 #include "hx/core/loop.h"
 #include "hx/core/node.h"
 #include "hx/core/safe_type.h"
@@ -350,7 +352,8 @@ using ProbeMode = int (*)(hx::NodeRuntime&, const ProbeOptions&);
 std::map<const CLI::App*, ProbeMode> add_probe_commands(CLI::App& app, ProbeOptions& o, hx::NodeOptions& node_options) {
   auto add = [&](const char* name, const char* description) {
     CLI::App* cmd = app.add_subcommand(name, description);
-    hx::add_node_options(*cmd, node_options);
+    hx::CommandLine node_command_line(*cmd);
+    hx::add_node_options(node_command_line, node_options);
     cmd->add_option("--profile", o.profile, "Endpoint QoS profile")->capture_default_str();
     cmd->add_flag("--no-data-sharing", o.no_data_sharing, "Turn data-sharing off (transport only)");
     cmd->add_option("--wake", o.wake,

@@ -47,6 +47,7 @@
 #include "hx/bridge/rate_limiter.h"
 #include "hx/bridge/static_files.h"
 #include "hx/core/clock.h"
+#include "hx/core/command_line.h"
 #include "hx/core/node.h"
 #include "hx/core/observer.h"
 #include "hx/core/topics.h"
@@ -631,7 +632,7 @@ void schedule_flush(asio::steady_timer& timer, Bridge& bridge) {
   });
 }
 
-void add_bridge_options(CLI::App& app, BridgeOptions& o) {
+void add_bridge_options(hx::CommandLine& app, BridgeOptions& o) {
   app.add_option("--address", o.address, "Address to listen on (0.0.0.0: every interface)")->capture_default_str();
   app.add_option("--port", o.port, "TCP port of the WebSocket server and the web page")->capture_default_str();
   app.add_option("--max-rate", o.max_rates,
@@ -643,7 +644,7 @@ void add_bridge_options(CLI::App& app, BridgeOptions& o) {
   app.add_option("--queue", o.queue_messages,
                  "Messages queued per client before the oldest are dropped (a slow client's backlog)")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
+      ->range(std::size_t{1}, std::size_t{1} << 20);
   app.add_option("--web-root", o.web_root,
                  "Directory served over HTTP on the same port (GET / is index.html; default: $HX_WEB_ROOT, else "
                  "the repository's web/ folder when present)");
@@ -703,7 +704,7 @@ int serve(const hx::NodeOptions& node_options, const BridgeOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  hx::CommandLine app{
       "hx_bridge: the live DDS domain as a Foxglove WebSocket server (foxglove.websocket.v1): every topic as a "
       "cdr channel with its omgidl schema; in Foxglove: Open connection -> Foxglove WebSocket -> "
       "ws://127.0.0.1:8765 (docs/bridge.md)"};
@@ -713,7 +714,7 @@ int main(int argc, char** argv) {
   BridgeOptions o;
   hx::add_node_options(app, node_options);
   add_bridge_options(app, o);
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> exit_code = app.parse(argc, argv)) return *exit_code;
   if (o.web_root.empty()) o.web_root = bridge::default_web_root(HX_SOURCE_DIR);
   hx::run_node_main("hx_bridge", [&] { return serve(node_options, o); });
 }

@@ -33,7 +33,7 @@ class FramesNode final : public hx::Component {
     hx::FrameTree tree;
     std::string path;
   };
-  static void add_options(CLI::App& app, Options& o) {
+  static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_path, "The lab's static transforms (YAML: transforms: [{parent, child, position, rpy_deg}])")
         ->capture_default_str();
   }

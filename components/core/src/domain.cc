@@ -1,10 +1,27 @@
 #include "hx/core/domain.h"
 
+#include <CLI/CLI.hpp>
+
 #include <cstdlib>
 
 #include "hx/core/security.h"
 
 namespace hx {
+
+// Defined here, beside the other domain options, so that security.cc
+// compiles no CLI11 (hx/core/command_line.h says why that matters).
+namespace security {
+
+void add_security_options(CLI::App& app, const std::string& default_identity) {
+  app.add_option_function<std::string>(
+      "--security", [](const std::string& dir) { setenv("HX_SECURITY_DIR", dir.c_str(), 1); },
+      "DDS Security directory (hx security init; default: $HX_SECURITY_DIR, none: no security)");
+  app.add_option_function<std::string>(
+      "--identity", [](const std::string& name) { setenv("HX_SECURITY_IDENTITY", name.c_str(), 1); },
+      "Identity in that directory (hx security add; default: $HX_SECURITY_IDENTITY, else " + default_identity + ")");
+}
+
+}  // namespace security
 
 void add_domain_options(CLI::App& app, DomainOptions& options, const std::string& default_identity) {
   if (const char* domain = std::getenv("HX_DOMAIN"); domain && *domain) options.domain_id = std::atoi(domain);

@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "hx/core/command_line.h"
+
 #include "hx/core/clock.h"
 #include "hx/core/config.h"
 #include "hx/core/logging.h"
@@ -36,15 +38,15 @@ struct NodeRuntime::StatusPublisher {
 // The bound of ComponentStatus.values (idl/hx/diagnostics.idl).
 constexpr std::size_t kMaxStatusValues = 32;
 
-void add_node_options(CLI::App& app, NodeOptions& options) {
+void add_node_options(CommandLine& app, NodeOptions& options) {
   // A deployment-wide override of the nodes' default priority (0: normal scheduling everywhere).
   if (const char* priority = std::getenv("HX_PRIORITY"); priority && *priority) options.priority = std::atoi(priority);
   app.add_option("--name", options.name, "Component instance name (in ComponentStatus and sample headers)")
       ->capture_default_str();
   if (options.rate_hz > 0.0)
-    app.add_option("--rate", options.rate_hz, "Loop rate in Hz")->capture_default_str()->check(CLI::Range(0.1, 20000.0));
+    app.add_option("--rate", options.rate_hz, "Loop rate in Hz")->capture_default_str()->range(0.1, 20000.0);
   // A deployment (hx launch) passes its domain and profiles through the environment.
-  add_domain_options(app, options.domain, "this node's name");
+  add_domain_options(app.app(), options.domain, "this node's name");
   const auto device_name = [](const std::string& name) { return device_name_error(name); };
   if (options.serves & kServesGlove)
     app.add_option("--glove", options.devices.glove,
@@ -60,15 +62,15 @@ void add_node_options(CLI::App& app, NodeOptions& options) {
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error or off")->capture_default_str();
   app.add_option("--duration", options.duration_s, "Stop after this many seconds (0: run until SIGINT/SIGTERM)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->non_negative();
   app.add_option("--priority", options.priority,
                  "SCHED_FIFO priority of the node's threads, used when permitted (CAP_SYS_NICE or an rtprio "
                  "limit); 0: normal scheduling")
       ->capture_default_str()
-      ->check(CLI::Range(0, 98));
+      ->range(0, 98);
 }
 
-void name_after_device(const CLI::App& app, NodeOptions& options) {
+void name_after_device(const CommandLine& app, NodeOptions& options) {
   if (app.count("--name") > 0) return;
   if ((options.serves & kServesGlove) && options.devices.glove != DeviceNames::kDefaultGlove)
     options.name += "_" + options.devices.glove;

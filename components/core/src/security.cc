@@ -162,15 +162,6 @@ void apply(const Files& f, eprosima::fastdds::dds::DomainParticipantQos& qos) {
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
-void add_security_options(CLI::App& app, const std::string& default_identity) {
-  app.add_option_function<std::string>(
-      "--security", [](const std::string& dir) { setenv("HX_SECURITY_DIR", dir.c_str(), 1); },
-      "DDS Security directory (hx security init; default: $HX_SECURITY_DIR, none: no security)");
-  app.add_option_function<std::string>(
-      "--identity", [](const std::string& name) { setenv("HX_SECURITY_IDENTITY", name.c_str(), 1); },
-      "Identity in that directory (hx security add; default: $HX_SECURITY_IDENTITY, else " + default_identity + ")");
-}
-
 std::string identity_for(const std::string& name, bool observer) {
   if (const char* id = std::getenv("HX_SECURITY_IDENTITY"); id && *id) return id;
   return observer ? "observer" : name;

@@ -1,6 +1,7 @@
 // How a process's domain options are read (hx/core/domain.h): $HX_DOMAIN is
 // the default of --domain, the command line wins, an empty variable counts
 // as unset; and participant_options carries them, the name and the role.
+#include <CLI/CLI.hpp>
 #include <gtest/gtest.h>
 
 #include <cstdlib>

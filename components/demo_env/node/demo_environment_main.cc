@@ -23,7 +23,7 @@ class DemoEnvironmentNode final : public hx::Component {
     std::string config_file = hx::default_config_path("cable/demo_env.yaml");
   };
   using Config = hx::demo_env::DemoEnvironmentModel;
-  static void add_options(CLI::App& app, Options& o) {
+  static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_file, "Scene configuration (YAML)")->capture_default_str();
   }
   static Config configure(const Options& o, hx::NodeOptions&) {

@@ -86,16 +86,16 @@ class AnalyticSceneNode final : public hx::Component {
     double contact_margin_m;
     int64_t answer_delay_ns;
   };
-  static void add_options(CLI::App& app, Options& o) {
+  static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--scene", o.scene_path, "Analytic scene YAML (materials, boxes, half_spaces)")->capture_default_str();
     app.add_option("--contact-margin", o.contact_margin_m,
                    "Hold the god-object proxy on a surface the fingertip is within this distance (m) of")
         ->capture_default_str()
-        ->check(CLI::Range(0.0, 0.05));
+        ->range(0.0, 0.05);
     app.add_option("--answer-delay-ms", o.answer_delay_ms,
                    "Hold each answer this long after its frame arrived (a slow scene, for tests)")
         ->capture_default_str()
-        ->check(CLI::Range(0.0, 1000.0));
+        ->range(0.0, 1000.0);
   }
   static Config configure(const Options& o, hx::NodeOptions&) {
     const int64_t start = hx::monotonic_ns();

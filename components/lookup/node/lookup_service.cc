@@ -91,23 +91,23 @@ class LookupService final : public hx::Component {
     hand::HandModel model;
     std::string config_path;
   };
-  static void add_options(CLI::App& app, Options& o) {
+  static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_path, "Lookup service YAML (samples, mode, hand_model, fixed_hand_pose, ...)")
         ->capture_default_str();
-    app.add_option("--mode", o.mode, "Override the config's mode")->check(CLI::IsMember({"intersection", "god_object"}));
+    app.add_option("--mode", o.mode, "Override the config's mode")->is_member({"intersection", "god_object"});
     app.add_flag("--every-state", o.every_state,
                  "Place frames for every glove state, with no rate limit (under hx replay --lockstep, where the "
                  "recording chose the states)");
     app.add_option("--answer-timeout-ms", o.answer_timeout_ms,
                    "Override the config's answer_timeout_ms (no hits for a frame this long: a safe command)")
-        ->check(CLI::Range(1.0, 100000.0));
+        ->range(1.0, 100000.0);
     app.add_flag("--platform-pose", o.platform_pose,
                  "Place the hand with the platform's effector pose even where the config says use_platform_pose: false "
                  "(the glove worn on the platform: config/deploy/glove_on_platform.yaml)");
     app.add_option("--side", o.side,
                    "The glove's hand, overriding the config's side: left loads the hand model mirrored "
                    "(hx::hand::mirrored; a lab file's glove side, docs/deployment.md)")
-        ->check(CLI::IsMember({"right", "left"}));
+        ->is_member({"right", "left"});
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
     ServiceConfig config = lookup::load_service_config(o.config_path);

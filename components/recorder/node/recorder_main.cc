@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "hx/core/clock.h"
+#include "hx/core/command_line.h"
 #include "hx/core/config.h"
 #include "hx/core/node.h"
 #include "hx/core/observer.h"
@@ -312,7 +313,7 @@ class Recorder {
   int64_t file_started_ns_ = hx::monotonic_ns();
 };
 
-void add_recorder_options(CLI::App& app, RecorderOptions& o) {
+void add_recorder_options(hx::CommandLine& app, RecorderOptions& o) {
   app.add_option("-o,--output", o.output, "MCAP file (default: hx-YYYYmmdd-HHMMSS.mcap in --output-dir)");
   app.add_option("--output-dir", o.output_dir, "Directory of the default file name, created if missing (default: current directory)");
   app.add_option("--topics", o.topics, "Topics to record (names or shell globs; default: all)");
@@ -321,16 +322,16 @@ void add_recorder_options(CLI::App& app, RecorderOptions& o) {
   app.add_option("--compression", o.compression, "Chunk compression: zstd, lz4 or none")->capture_default_str();
   app.add_option("--chunk-size", o.chunk_size_bytes, "Uncompressed bytes that close a chunk")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{1024}, std::size_t{256} << 20));
+      ->range(std::size_t{1024}, std::size_t{256} << 20);
   app.add_option("--flush-interval", o.flush_interval_s, "Seconds between chunk flushes (at most this much is lost on a crash)")
       ->capture_default_str()
-      ->check(CLI::Range(0.01, 60.0));
+      ->range(0.01, 60.0);
   app.add_flag("--progress", o.progress, "A progress line on stderr every second");
   app.add_option("--split-size", o.split_size_mb,
                  "Start a new file once this one holds this many MB (files NAME-0001.mcap, -0002, ...; 0: one file)")
-      ->check(CLI::NonNegativeNumber);
+      ->non_negative();
   app.add_option("--split-duration", o.split_duration_s, "Start a new file every this many seconds (0: one file)")
-      ->check(CLI::NonNegativeNumber);
+      ->non_negative();
 }
 
 /// What the options ask for, before DDS starts: the file names (and their
@@ -420,7 +421,7 @@ void keep_freed_memory() {
 // --compression), before DDS starts; 1 cannot record (the output file or
 // directory, DDS); 3 the shutdown overran its budget (NodeRuntime).
 int main(int argc, char** argv) {
-  CLI::App app{"hx_recorder: records every topic of the domain (any type, raw CDR) into an MCAP file"};
+  hx::CommandLine app{"hx_recorder: records every topic of the domain (any type, raw CDR) into an MCAP file"};
   hx::NodeOptions node_options;
   node_options.name = "recorder";
   // Normal scheduling: with SCHED_FIFO 10 (its zstd compression and file
@@ -431,7 +432,7 @@ int main(int argc, char** argv) {
   RecorderOptions o;
   hx::add_node_options(app, node_options);
   add_recorder_options(app, o);
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> exit_code = app.parse(argc, argv)) return *exit_code;
   keep_freed_memory();
   hx::run_node_main("hx_recorder", [&] { return record(node_options, o); });
 }

@@ -195,7 +195,7 @@ class SceneService final : public hx::Component {
     std::shared_ptr<hx::scene::ContactScene> contact_scene;
     double load_seconds = 0.0;
   };
-  static void add_options(CLI::App& app, Options& o) {
+  static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_file, "Service configuration (YAML)")->capture_default_str();
     app.add_option("--scene", o.scene_override, "Scene file (YAML), overriding the one the configuration names");
     const auto device_list = [](const std::string& list) { return hx::scene::device_list_error(list); };

@@ -55,25 +55,25 @@ class TensionSolver final : public hx::Component {
     int64_t wrench_timeout_ns;
     int64_t wrench_budget_ns;
   };
-  static void add_options(CLI::App& app, Options& o) {
+  static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--platform-config", o.platform_file, "Platform geometry and limits (YAML)")->capture_default_str();
     app.add_option("--wrench-timeout-ms", o.wrench_timeout_ms,
                    "Free space (zero wrench) when no request arrived for this long")
         ->capture_default_str()
-        ->check(CLI::Range(1.0, 10000.0));
+        ->range(1.0, 10000.0);
     app.add_option("--wrench-budget-us", o.wrench_budget_us,
                    "How long a state waits for the wrench answering it before the newest one is used (stale)")
         ->capture_default_str()
-        ->check(CLI::Range(0.0, 100000.0));
+        ->range(0.0, 100000.0);
     app.add_option("--velocity-filter-hz", o.velocity_filter_hz, "Low-pass cut-off of the effector velocity estimate")
         ->capture_default_str()
-        ->check(CLI::Range(1.0, 500.0));
+        ->range(1.0, 500.0);
     app.add_flag("--continuity", o.continuity,
                  "Keep tensions continuous where the optimal vertex changes (docs/tension.md)");
     app.add_option("--continuity-slack-n", o.continuity_slack_n,
                    "With --continuity: peak tension given up for smoother tensions (0: the exact optimum)")
         ->capture_default_str()
-        ->check(CLI::Range(0.0, 100.0));
+        ->range(0.0, 100.0);
   }
   static Config configure(const Options& o, hx::NodeOptions&) {
     ht::PlatformSolverOptions options;

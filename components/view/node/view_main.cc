@@ -58,7 +58,7 @@ class ViewNode final : public hx::Component {
     view::DecimatedScene scene;
     std::vector<std::string> gloves, platforms;
   };
-  static void add_options(CLI::App& app, Options& o) {
+  static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--scene", o.scene,
                    "Scene file (YAML) to show (default: the one config/scenes/service.yaml names, as the scene "
                    "service loads)");
@@ -68,7 +68,7 @@ class ViewNode final : public hx::Component {
     app.add_option("--max-triangles", o.max_triangles,
                    "Display budget of hx/view/scene: the scene is decimated (vertex clustering) to at most this")
         ->capture_default_str()
-        ->check(CLI::Range(100, 2'000'000));
+        ->range(100, 2'000'000);
     app.add_option("--gloves", o.gloves, "The gloves to draw, each in its own colour (hx/glove/NAME/...)")
         ->delimiter(',')
         ->capture_default_str();

@@ -62,15 +62,15 @@ class CableGatewayNode final : public hx::Component {
     /// --trajectory: the simulated hand's, loaded (and its errors said) in configure().
     std::unique_ptr<gw::HandTrajectory> trajectory;
   };
-  static void add_options(CLI::App& app, Options& o) {
+  static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_file, "Gateway configuration (YAML)")->capture_default_str();
     app.add_option("--mode", o.mode, "Inner loop: hybrid (the paper's position/force) or position_only")
         ->capture_default_str()
-        ->check(CLI::IsMember({"hybrid", "position_only"}));
+        ->is_member({"hybrid", "position_only"});
     app.add_option("--trajectory", o.trajectory_file,
                    "Sim driver: the simulated hand's trajectory from this YAML file (a sim.hand.trajectory mapping, "
                    "e.g. config/cable/trajectories/reach_book.yaml) instead of the config's")
-        ->check(CLI::ExistingFile);
+        ->existing_file();
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
     Config c{gw::load_gateway_config(o.config_file),

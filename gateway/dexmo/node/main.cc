@@ -62,11 +62,11 @@ class DexmoGatewayNode final : public hx::Component {
     gw::GatewayConfig gateway;
     bool hand_from_platform = false;
   };
-  static void add_options(CLI::App& app, Options& o) {
+  static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_path, "Gateway YAML (driver, side, loop_rate_hz, safety, sim)")
         ->capture_default_str();
     app.add_option("--rate", o.rate_hz, "Loop rate in Hz (default: the config's loop_rate_hz)")
-        ->check(CLI::Range(1.0, 10000.0));
+        ->range(1.0, 10000.0);
     app.add_flag("--hand-from-platform", o.hand_from_platform,
                  "The simulated wearer is the platform's simulated person (driver: sim, glove on the platform): "
                  "the fingers stay open until the hand the cable gateway simulates (hx/cable/{platform}/sim_truth) has ended "
@@ -74,7 +74,7 @@ class DexmoGatewayNode final : public hx::Component {
     app.add_option("--side", o.side,
                    "The glove's hand, overriding the config's side (the state's side field; a lab file's glove "
                    "side, docs/deployment.md)")
-        ->check(CLI::IsMember({"right", "left"}));
+        ->is_member({"right", "left"});
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
     Config config{gw::load_gateway_config(o.config_path), o.hand_from_platform};

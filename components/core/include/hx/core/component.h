@@ -6,7 +6,7 @@
 //    public:
 //     struct Options {};
 //     using Config = Options;
-//     static void add_options(CLI::App&, Options&) {}
+//     static void add_options(hx::CommandLine&, Options&) {}
 //     static Config configure(const Options& o, hx::NodeOptions&) { return o; }
 //     Echo(hx::NodeRuntime& node, const Config&) : Component(node) {
 //       input(hx::topics::kCableState, [this](const hx::CableState& s, const hx::Received&) { out_.write(...); });
@@ -75,6 +75,7 @@
 #include <vector>
 
 #include "hx/core/clock.h"
+#include "hx/core/command_line.h"
 #include "hx/core/config.h"
 #include "hx/core/loop.h"
 #include "hx/core/node.h"
@@ -521,7 +522,7 @@ inline constexpr int kControlPriority = 20;
 
 /// The main of a component process. C provides:
 ///   struct Options;                                    its command-line options
-///   static void add_options(CLI::App&, Options&);
+///   static void add_options(CommandLine&, Options&);    (hx/core/command_line.h)
 ///   using Config = ...;                                what it runs with
 ///   static Config configure(const Options&, NodeOptions&);   files read, validated (may set the rate)
 ///   C(NodeRuntime&, Config&);
@@ -531,7 +532,7 @@ inline constexpr int kControlPriority = 20;
 /// SIGTERM / --duration, shutdown(), deactivate().
 template <class C>
 int run_component(int argc, char** argv, const ComponentProgram& program) {
-  CLI::App app{program.description};
+  CommandLine app{program.description};
   NodeOptions node_options;
   node_options.name = program.name;
   node_options.rate_hz = program.rate_hz;
@@ -543,7 +544,7 @@ int run_component(int argc, char** argv, const ComponentProgram& program) {
   bool list_ports = false;
   app.add_flag("--list-ports", list_ports,
                "Print the topics this component writes and reads (after reading its configuration), then exit");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> exit_code = app.parse(argc, argv)) return *exit_code;
   name_after_device(app, node_options);
   const std::string role = program.role.empty() ? program.name : program.role;
   const std::string program_name = "hx_" + program.name;

@@ -14,7 +14,9 @@
 // participant of the process secure (hx/core/security.h).
 #pragma once
 
-#include <CLI/CLI.hpp>
+namespace CLI {
+class App;  // <CLI/CLI.hpp>: only the .cc files that add options include it
+}  // namespace CLI
 
 #include <string>
 

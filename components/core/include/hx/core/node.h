@@ -3,13 +3,12 @@
 // hx/diagnostics/status at 1 Hz (diagnostics QoS).
 //
 //   hx::NodeOptions options{"tension_solver", 1000.0};
-//   CLI::App app{"..."}; hx::add_node_options(app, options); CLI11_PARSE(app, argc, argv);
+//   hx::CommandLine app{"..."}; hx::add_node_options(app, options);   // hx/core/command_line.h
+//   if (const std::optional<int> exit_code = app.parse(argc, argv)) return *exit_code;
 //   hx::NodeRuntime node(options);
 //   hx::FixedRateLoop loop(node.period_ns(), node.loop_statistics());
 //   while (loop.wait_next(node.stop_flag())) { ... }
 #pragma once
-
-#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <cstdint>
@@ -28,6 +27,8 @@
 #include "hx/core/topic_registry.h"
 
 namespace hx {
+
+class CommandLine;  // hx/core/command_line.h
 
 /// Which devices a component serves (NodeOptions::serves): it takes --glove
 /// and/or --platform, the instance names its topics are named from.
@@ -49,11 +50,11 @@ struct NodeOptions {
 /// --name, the domain options (add_domain_options), --log-level, --duration,
 /// --priority (and --rate when the node has a fixed rate, --glove /
 /// --platform when it serves a device).
-void add_node_options(CLI::App& app, NodeOptions& options);
+void add_node_options(CommandLine& app, NodeOptions& options);
 /// After parsing: a component of a device that is not the default one, not
 /// given a --name, is named after it ("dexmo_gateway" serving the glove
 /// "left": "dexmo_gateway_left"), so that two instances never share a name.
-void name_after_device(const CLI::App& app, NodeOptions& options);
+void name_after_device(const CommandLine& app, NodeOptions& options);
 
 /// Runs a node's body and ends the process (hx::exit_process) with its exit
 /// code: a configuration error prints "program: file:line: ..." and exits 2,

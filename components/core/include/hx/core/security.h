@@ -12,7 +12,9 @@
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
-#include <CLI/CLI.hpp>
+namespace CLI {
+class App;  // <CLI/CLI.hpp>: only the .cc files that add options include it
+}  // namespace CLI
 
 #include <optional>
 #include <string>
@@ -98,7 +100,7 @@ std::string identity_for(const std::string& name, bool observer);
 /// --security DIR and --identity NAME: set $HX_SECURITY_DIR and
 /// $HX_SECURITY_IDENTITY for every participant of the process.
 /// `default_identity` says what the identity is when none is given.
-void add_security_options(CLI::App& app, const std::string& default_identity);
+void add_security_options(CLI::App& app, const std::string& default_identity);  // in domain.cc
 
 /// How the governance protects the hx topics other than diagnostics (which
 /// are signed either way; docs/security.md, "Protection"):
