@@ -16,6 +16,10 @@ if(TARGET hx_bridge)
   add_dependencies(hx hx_bridge)
 endif()
 hx_warnings(hx)
+# A unity build: the subcommands are compiled 8 to a translation unit. Each
+# includes CLI11 (header-only) and the DDS headers, which cost more than the
+# subcommand's own code (docs/performance.md, "The build").
+set_target_properties(hx PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 
 # Demo, test and benchmark nodes.
 add_executable(hx_probe probe/hx_probe.cc)

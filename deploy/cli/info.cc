@@ -35,7 +35,7 @@ struct InfoOptions {
   bool fast = false;
 };
 
-struct TopicInfo {
+struct RecordedTopic {
   std::string type;
   std::set<std::string> writers;
   uint64_t messages = 0;
@@ -70,7 +70,7 @@ std::string human_bytes(uint64_t bytes) {
   return text;
 }
 
-double rate_hz(const TopicInfo& t) {
+double rate_hz(const RecordedTopic& t) {
   if (t.messages < 2 || t.last_ns <= t.first_ns) return 0.0;
   return static_cast<double>(t.messages - 1) / ((t.last_ns - t.first_ns) * 1e-9);
 }
@@ -181,12 +181,12 @@ int run_info_directory(const InfoOptions& o) {
 
 /// The recording's channels grouped by topic, with the recorder's per-writer
 /// sequence and silence figures (its hx.recorder.writers metadata).
-std::map<std::string, TopicInfo> collect_topics(McapReader& reader, const recorder::McapSummary& summary,
+std::map<std::string, RecordedTopic> collect_topics(McapReader& reader, const recorder::McapSummary& summary,
                                                 const std::vector<recorder::Metadata>& metadata) {
-  std::map<std::string, TopicInfo> topics;
+  std::map<std::string, RecordedTopic> topics;
   std::map<uint16_t, std::string> topic_of_channel;
   for (const recorder::ChannelSummary& c : summary.channels) {
-    TopicInfo& t = topics[c.topic];
+    RecordedTopic& t = topics[c.topic];
     topic_of_channel[c.channel_id] = c.topic;
     const recorder::Channel* channel = reader.channel(c.channel_id);
     std::string type = c.schema_name;
@@ -214,7 +214,7 @@ std::map<std::string, TopicInfo> collect_topics(McapReader& reader, const record
       const auto id = static_cast<uint16_t>(std::strtoul(key.c_str() + 8, nullptr, 10));
       auto it = topic_of_channel.find(id);
       if (it == topic_of_channel.end()) continue;
-      TopicInfo& t = topics[it->second];
+      RecordedTopic& t = topics[it->second];
       bool found = false;
       t.seq_gaps += field_of(text, "gaps", found);
       t.seq_missing += field_of(text, "missing", found);
@@ -230,7 +230,7 @@ std::map<std::string, TopicInfo> collect_topics(McapReader& reader, const record
 
 /// `hx info --json`: one line.
 std::string info_json(const std::string& file, long long size_bytes, McapReader& reader,
-                      const recorder::McapSummary& summary, const std::map<std::string, TopicInfo>& topics,
+                      const recorder::McapSummary& summary, const std::map<std::string, RecordedTopic>& topics,
                       const std::string& compressions, double duration_s) {
   const bool ok = reader.ok() && reader.isIndexed();
   const std::vector<McapDiagnostic>& diagnostics = reader.diagnostics();
@@ -286,7 +286,7 @@ int run_info(const InfoOptions& o) {
   const recorder::McapSummary summary = reader->summary();
 
   const std::vector<recorder::Metadata> metadata = reader->readMetadata();
-  const std::map<std::string, TopicInfo> topics = collect_topics(*reader, summary, metadata);
+  const std::map<std::string, RecordedTopic> topics = collect_topics(*reader, summary, metadata);
   std::string compressions;
   for (const std::string& c : summary.compressions) compressions += (compressions.empty() ? "" : ", ") + (c.empty() ? std::string("none") : c);
   const double duration_s = summary.message_end_time_ns > summary.message_start_time_ns
