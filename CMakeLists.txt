@@ -12,8 +12,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 # RelWithDebInfo with line tables only (-g1): backtraces and perf keep
 # function, file and line, and the build takes about 30 % less time than with
-# full -g (a node's main: 40 s -> 25 s; CLI11's header alone costs 15 s per
-# translation unit at -g). Set the variable yourself for full debug info.
+# full -g (a node's main: 40 s -> 25 s, when it still compiled CLI11's header,
+# which now only hx_core's command_line.cc and the hx command do). Set the
+# variable yourself for full debug info.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS_RELWITHDEBINFO STREQUAL "-O2 -g -DNDEBUG")
   set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "Flags of RelWithDebInfo builds" FORCE)
 endif()
