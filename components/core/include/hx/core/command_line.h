@@ -1,8 +1,9 @@
 // A program's command line: CLI11 behind a small facade compiled once, in
 // hx_core. Why: CLI11 2.1 is header-only, and a translation unit that builds
-// a CLI::App and adds options to it compiles most of the library (about 15 s
-// at -O2, as much as the rest of a node's main); with the facade a node's
-// main includes no CLI11 header at all (docs/performance.md, "The build").
+// a CLI::App and adds options to it compiles much of the library: a node's
+// main took 7-13 s of CPU more with it, nearly as much as the rest of the
+// main. With the facade a node's main includes no CLI11 header at all
+// (docs/performance.md, "The build").
 //
 // The names are CLI11's, and each call is the same CLI11 call made in
 // command_line.cc, so that options, --help and exit codes are CLI11's:
