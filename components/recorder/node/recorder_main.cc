@@ -360,7 +360,7 @@ void add_recorder_options(hx::CommandLine& app, RecorderOptions& o) {
                  "SCHED_FIFO priority of the threads that take samples off DDS (0: normal scheduling; the file's "
                  "thread keeps --priority)")
       ->capture_default_str()
-      ->check(CLI::Range(0, 99));
+      ->range(0, 99);
   app.add_option("--split-size", o.split_size_mb,
                  "Start a new file once this one holds this many MB (files NAME-0001.mcap, -0002, ...; 0: one file)")
       ->non_negative();
