@@ -118,8 +118,13 @@ bool record_from_the_start(const std::string& dir, const std::string& file, cons
     std::vector<std::unique_ptr<ChildProcess>> running;
     for (const LabNode& n : nodes) running.push_back(start(n));
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    // One driver at a time: a gateway starting beside another on 2 cores
+    // matched the recorder ~30 ms after its first state, every time.
     std::vector<std::unique_ptr<ChildProcess>> driving;
-    for (const LabNode& n : drivers) driving.push_back(start(n));
+    for (const LabNode& n : drivers) {
+      if (!driving.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      driving.push_back(start(n));
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(run_ms));
     for (auto& d : driving) d->signal(SIGINT);
     for (auto& d : driving) d->wait(std::chrono::seconds(10));
@@ -182,6 +187,20 @@ YAML::Node topic_of(const YAML::Node& report, const std::string& name) {
   return YAML::Node();
 }
 
+// Every input answered, and each of platform a's recorded commands and
+// estimates matched by the replayed solver's (at least `min_recorded`).
+void expect_every_answer_equal(const YAML::Node& report, uint64_t min_recorded) {
+  EXPECT_EQ(report["triggers_unanswered"].as<uint64_t>(), 0u);
+  for (const char* name : {"hx/cable/a/command", "hx/cable/a/effector"}) {
+    const YAML::Node t = topic_of(report, name);
+    ASSERT_TRUE(t) << name;
+    EXPECT_GT(t["recorded"].as<uint64_t>(), min_recorded) << name;
+    EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>()) << name;
+    EXPECT_EQ(t["mismatched"].as<uint64_t>(), 0u) << name;
+    EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u) << name;
+  }
+}
+
 class ReplayIntoSolver : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -238,15 +257,7 @@ TEST_F(ReplayIntoSolver, TheSameBuildGivesEveryCommandAndEstimateWithinOneNanone
   const int code = replay_into({}, "same", report, output);
   std::printf("%s", output.c_str());
   EXPECT_EQ(code, 0) << output;
-  EXPECT_EQ(report["triggers_unanswered"].as<uint64_t>(), 0u);
-  for (const char* name : {"hx/cable/a/command", "hx/cable/a/effector"}) {
-    const YAML::Node t = topic_of(report, name);
-    ASSERT_TRUE(t) << name;
-    EXPECT_GT(t["recorded"].as<uint64_t>(), 3000u) << name;  // 5 s at 1 kHz, on a loaded machine too
-    EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>()) << name;
-    EXPECT_EQ(t["mismatched"].as<uint64_t>(), 0u) << name;
-    EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u) << name;
-  }
+  expect_every_answer_equal(report, 3000);  // 5 s at 1 kHz, on a loaded machine too
   const YAML::Node worst = topic_of(report, "hx/cable/a/command")["worst"];
   for (int i = 0; i < 8; ++i)
     EXPECT_LE(worst["tension_n[" + std::to_string(i) + "]"].as<double>(), 1e-9) << "tension_n[" << i << "]";
@@ -382,15 +393,7 @@ TEST(ReplayIntoOnePlatformOfTwo, ASolverOfPlatformAGivesEveryOneOfAsCommandsAndE
       report, output);
   std::printf("%s", output.c_str());
   EXPECT_EQ(code, 0) << output;
-  EXPECT_EQ(report["triggers_unanswered"].as<uint64_t>(), 0u);
-  for (const char* name : {"hx/cable/a/command", "hx/cable/a/effector"}) {
-    const YAML::Node t = topic_of(report, name);
-    ASSERT_TRUE(t) << name;
-    EXPECT_GT(t["recorded"].as<uint64_t>(), 2000u) << name;  // 4 s at 1 kHz, on a loaded machine too
-    EXPECT_EQ(t["matched"].as<uint64_t>(), t["recorded"].as<uint64_t>()) << name;
-    EXPECT_EQ(t["mismatched"].as<uint64_t>(), 0u) << name;
-    EXPECT_EQ(t["unanswered"].as<uint64_t>(), 0u) << name;
-  }
+  expect_every_answer_equal(report, 2000);  // 4 s at 1 kHz, on a loaded machine too
   for (const auto& t : report["topics"])
     EXPECT_EQ(t["topic"].as<std::string>().rfind("hx/cable/a/", 0), 0u) << "only a's answers are compared";
   EXPECT_EQ(output.find("hx/cable/b/"), std::string::npos) << "none of b's inputs is replayed: " << output;

@@ -159,14 +159,16 @@ void ComponentReplay::lockstep(const PrefetchedMessage& m, const ReadAhead& read
     }
     // Older requests the original had before this state (e.g. the first
     // ones, which make the environment live): before it, given 2 ms to land.
+    // Stale: the named one too, so that the solver has it when the state
+    // comes, waits out its budget and takes it, as the original did. (Sent
+    // after the state, a first request came too late once in ~10 replays:
+    // the solver, not live yet, answered at once for free space.)
     const uint64_t before = counts_.guided_sent;
-    send_held_up_to(named - 1, send);
+    send_held_up_to(fresh ? named - 1 : named, send);
     if (counts_.guided_sent > before) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   send(trigger);
   ++counts_.triggers_sent;
-  // Stale: the solver waits out its budget and takes the newest request there is.
-  if (named > 0 && !fresh) send_held_up_to(named, send);
   // Fresh: wait for the ack, then send the request as its answer.
   if (fresh) send_answer(seq, named, send);
   if (!wait_for_answers(seq)) ++counts_.triggers_unanswered;

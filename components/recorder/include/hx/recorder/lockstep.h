@@ -16,7 +16,7 @@
 //   - fresh: after state k, once the solver under test has published its
 //     estimate for k, that request is sent with effector_seq set to the
 //     estimate's seq, so the solver takes it as the answer, as it did;
-//   - stale: the request (and no newer one) is sent after state k, and the
+//   - stale: the request (and no newer one) is sent before state k, and the
 //     solver answers when its budget expires, for the newest request, as it
 //     did. The solver under test runs with a budget longer than any hop
 //     (--wrench-budget-us 100000) and --wrench-timeout-ms 10000, so that
