@@ -169,9 +169,7 @@ int run_subscribe(hx::NodeRuntime& node, const ProbeOptions& o) {
                                           &wakeup, node.input_deadline_sink(), hx::input_deadline_ns(o.profile));
   // The deadline is watched by this thread (hx/core/deadline_watch.h): it
   // looks every 0.5 ms, a quarter of control_fast's 2 ms.
-  const auto poll = reader.events().deadline_ns() > 0
-                        ? std::chrono::microseconds(std::min<int64_t>(500, reader.events().deadline_ns() / 4000))
-                        : std::chrono::microseconds(20'000);
+  const auto poll = reader.events().deadline_ns() > 0 ? std::chrono::microseconds(500) : std::chrono::microseconds(20'000);
   node.set_state(hx::NodeState::kRunning);
   hx::Signal s;
   uint64_t received = 0, gaps = 0, missing = 0, last_seq = 0, first_seq = 0;

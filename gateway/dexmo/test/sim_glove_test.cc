@@ -104,6 +104,18 @@ TEST(SimGlove, ReadingsAreQuantizedTo12Bits) {
   EXPECT_NEAR(r.abduction[1], std::round(0.5 * 4095.0) / 4095.0, 1e-15);
 }
 
+// Activates `glove` and writes a new command every 1 ms of its clock for 1 s
+// (reading it each time, as its gateway does), then reads once more.
+void write_for_one_second_at_1khz(SimGlove& glove) {
+  glove.activate(0);
+  GloveReading r;
+  for (int k = 0; k < 1000; ++k) {
+    glove.read(k * kMs, r);
+    glove.write(k * kMs, constant_command(0.001 * k, 0.5, ConstraintDirection::palmar));
+  }
+  glove.read(1000 * kMs, r);
+}
+
 // The file's glove takes a command once per device period: the 100 Hz of
 // its gateway loop (config/glove/sim.yaml loop_rate_hz).
 TEST(SimGlove, TheFilesGloveLatchesCommandsOncePerDevicePeriod) {
@@ -111,26 +123,14 @@ TEST(SimGlove, TheFilesGloveLatchesCommandsOncePerDevicePeriod) {
   const SimGloveConfig c = load_sim_glove_config(root.child("sim"));
   EXPECT_EQ(c.command_rate_hz, root.get<double>("loop_rate_hz"));
   SimGlove glove(c);
-  glove.activate(0);
-  GloveReading r;
-  for (int k = 0; k < 1000; ++k) {  // 1 kHz writes for 1 s
-    glove.read(k * kMs, r);
-    glove.write(k * kMs, constant_command(0.001 * k, 0.5, ConstraintDirection::palmar));
-  }
-  glove.read(1000 * kMs, r);
+  write_for_one_second_at_1khz(glove);
   EXPECT_GE(glove.counters().commands_latched, 100u);
   EXPECT_LE(glove.counters().commands_latched, 101u);
 }
 
 TEST(SimGlove, CommandsAreLatchedAt30Hz) {
   SimGlove glove(paper_rate_config());
-  glove.activate(0);
-  GloveReading r;
-  for (int k = 0; k < 1000; ++k) {  // 1 kHz writes for 1 s
-    glove.read(k * kMs, r);
-    glove.write(k * kMs, constant_command(0.001 * k, 0.5, ConstraintDirection::palmar));
-  }
-  glove.read(1000 * kMs, r);
+  write_for_one_second_at_1khz(glove);
   EXPECT_EQ(glove.counters().commands_written, 1000u);
   EXPECT_GE(glove.counters().commands_latched, 30u);
   EXPECT_LE(glove.counters().commands_latched, 31u);
