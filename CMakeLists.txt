@@ -26,6 +26,11 @@ option(HX_BUILD_TESTS "Build the unit and integration tests" ON)
 option(HX_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+# The FHS layout of `cmake --install` and the packages (cmake/HxInstall.cmake).
+include(GNUInstallDirs)
+# Installing or packing builds only what is installed (target hx_installed,
+# deploy/package), not every test: `cmake --install` never builds.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 include(HxHelpers)
 
 # Every dependency is a Debian package installed by deploy/install-deps.
@@ -57,3 +62,4 @@ add_subdirectory(bench)
 if(HX_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+include(HxInstall)

@@ -26,7 +26,8 @@ foreach(name ${HX_IDL_FILES})
 endforeach()
 
 add_library(hx_idl STATIC ${generated_sources})
-target_include_directories(hx_idl SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen)
+target_include_directories(hx_idl SYSTEM PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/gen>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hx_idl PUBLIC fastrtps fastcdr)
 set_target_properties(hx_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

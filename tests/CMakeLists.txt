@@ -203,3 +203,12 @@ endif()
 # Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus
 # and regressions (ctest -L fuzz); bench/fuzz.sh builds them with libFuzzer.
 add_subdirectory(fuzz)
+
+# The Debian packages as a lab installs them: built from this build dir
+# (deploy/package), apt-installed in a private overlay of / and chroot with
+# the source tree hidden, the extracted tree moved to another prefix, and
+# examples/client built against the installed hx-dev, each running the
+# simulated lab: domains 152 (installed), 153 (moved); 154 kept for the
+# driver example (tests/package_test.sh). Needs root.
+add_test(NAME package_test COMMAND ${PROJECT_SOURCE_DIR}/tests/package_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(package_test PROPERTIES LABELS "integration;package" RUN_SERIAL TRUE TIMEOUT 900)

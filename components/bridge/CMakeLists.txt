@@ -16,7 +16,7 @@ hx_add_test(bridge_core_test SOURCES test/bridge_core_test.cc DEPS hx_bridge_cor
 
 add_executable(hx_bridge node/bridge_main.cc)
 target_include_directories(hx_bridge SYSTEM PRIVATE ${HX_WEBSOCKETPP_INCLUDE} ${HX_ASIO_INCLUDE})
-target_compile_definitions(hx_bridge PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_ HX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(hx_bridge PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
 target_link_libraries(hx_bridge PRIVATE hx_bridge_core hx_core hx_idl_text nlohmann_json::nlohmann_json)
 hx_warnings(hx_bridge)
 

@@ -4,8 +4,8 @@ hx_add_library(hx_core_util
   SOURCES src/config.cc src/histogram.cc src/loop.cc src/stop.cc src/logging.cc src/device.cc src/frames.cc src/metrics.cc
       src/config_path.cc src/security_domains.cc
   DEPS yaml-cpp spdlog::spdlog Threads::Threads Eigen3::Eigen)
-# The one build-time path of the tree: its config/ (hx/core/config_path.h).
-target_compile_definitions(hx_core_util PRIVATE HX_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+# No build-time path: the configuration is found relative to the executable
+# (hx/core/config_path.h; the build tree's share/hx links: cmake/HxInstall.cmake).
 
 # hx_core: the DDS runtime of every node (participant from config/dds, typed
 # and raw endpoints, ComponentStatus at 1 Hz, command-line options).

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "hx/core/config_path.h"  // hx::executable_directory(): where the sibling nodes are
 #include "hx/core/domain.h"
 #include "hx/core/participant.h"
 
@@ -22,9 +23,6 @@ struct DomainOptions : hx::DomainOptions {
 inline void add_domain_options(CLI::App& app, DomainOptions& options) {
   hx::add_domain_options(app, options, "observer");
 }
-
-/// The directory of the running hx executable (where its sibling nodes are).
-std::string executable_directory();
 
 /// Exit code of a subcommand (CLI11 callbacks cannot return one).
 int& exit_code();

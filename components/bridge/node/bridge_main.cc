@@ -48,6 +48,7 @@
 #include "hx/bridge/static_files.h"
 #include "hx/core/clock.h"
 #include "hx/core/command_line.h"
+#include "hx/core/config_path.h"
 #include "hx/core/node.h"
 #include "hx/core/observer.h"
 #include "hx/core/topics.h"
@@ -647,7 +648,7 @@ void add_bridge_options(hx::CommandLine& app, BridgeOptions& o) {
       ->range(std::size_t{1}, std::size_t{1} << 20);
   app.add_option("--web-root", o.web_root,
                  "Directory served over HTTP on the same port (GET / is index.html; default: $HX_WEB_ROOT, else "
-                 "the repository's web/ folder when present)");
+                 "<exe>/../share/hx/web when present: the installed page, or the repository's web/ from build/bin)");
 }
 
 /// The WebSocket server listening on --address:--port, before DDS starts.
@@ -715,6 +716,6 @@ int main(int argc, char** argv) {
   hx::add_node_options(app, node_options);
   add_bridge_options(app, o);
   if (const std::optional<int> exit_code = app.parse(argc, argv)) return *exit_code;
-  if (o.web_root.empty()) o.web_root = bridge::default_web_root(HX_SOURCE_DIR);
+  if (o.web_root.empty()) o.web_root = bridge::default_web_root(hx::share_directory());
   hx::run_node_main("hx_bridge", [&] { return serve(node_options, o); });
 }

@@ -63,11 +63,11 @@ std::string content_type_of(const std::string& path) {
   return "application/octet-stream";
 }
 
-std::string default_web_root(const std::string& source_dir) {
+std::string default_web_root(const std::string& share_dir) {
   if (const char* env = std::getenv("HX_WEB_ROOT"); env && *env) return env;
   std::error_code ec;
-  const std::string dir = source_dir + "/web";
-  if (!source_dir.empty() && std::filesystem::is_directory(dir, ec)) return dir;
+  const std::string dir = share_dir + "/web";
+  if (!share_dir.empty() && std::filesystem::is_directory(dir, ec)) return dir;
   return "";
 }
 

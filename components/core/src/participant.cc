@@ -37,6 +37,17 @@ void log_middleware_to_stderr_once() {
   });
 }
 
+// The name to load `file` under: FASTRTPS_DEFAULT_PROFILES_FILE's when that
+// names the same file by another path (the build tree's share/hx/config is a
+// link to config/: hx/core/config_path.h), since Fast DDS loads a file name
+// once and the same profiles twice would be refused.
+std::string name_fast_dds_loads(const std::string& file) {
+  const char* other = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  std::error_code ec;
+  if (other && *other && file != other && std::filesystem::equivalent(file, other, ec)) return other;
+  return file;
+}
+
 // Loads each profiles file once per process (the factory keeps them).
 void load_profiles_once(const std::string& file) {
   static std::mutex mutex;
@@ -44,7 +55,8 @@ void load_profiles_once(const std::string& file) {
   std::lock_guard<std::mutex> lock(mutex);
   if (loaded.count(file)) return;
   if (!std::ifstream(file)) throw DdsError("DDS profiles file '" + file + "' not found (set --dds-profiles or HX_DDS_PROFILES)");
-  if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
+  if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(name_fast_dds_loads(file)) !=
+      ReturnCode_t::RETCODE_OK)
     throw DdsError("DDS profiles file '" + file + "' could not be loaded (see the Fast DDS error above)" +
                    [&] {
                      const char* other = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");

@@ -1,9 +1,13 @@
 // Checks where the default configuration files are found: $HX_CONFIG_DIR
-// first, else the source tree's config/ that the build baked in.
+// first, else <exe>/../share/hx/config (in the build tree a link to the
+// source's config/), else hx/config under $XDG_DATA_DIRS.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "hx/core/config_path.h"
 
@@ -13,15 +17,18 @@ namespace {
 class ConfigPath : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (const char* env = std::getenv("HX_CONFIG_DIR")) saved_ = env, had_ = true;
-    unsetenv("HX_CONFIG_DIR");
+    for (const char* name : {"HX_CONFIG_DIR", "XDG_DATA_DIRS"}) {
+      if (const char* env = std::getenv(name)) saved_[name] = env;
+      unsetenv(name);
+    }
   }
   void TearDown() override {
-    if (had_) setenv("HX_CONFIG_DIR", saved_.c_str(), 1);
-    else unsetenv("HX_CONFIG_DIR");
+    for (const char* name : {"HX_CONFIG_DIR", "XDG_DATA_DIRS"}) {
+      if (saved_.count(name)) setenv(name, saved_[name].c_str(), 1);
+      else unsetenv(name);
+    }
   }
-  std::string saved_;
-  bool had_ = false;
+  std::map<std::string, std::string> saved_;
 };
 
 TEST_F(ConfigPath, EnvironmentDirectoryComesFirst) {
@@ -31,8 +38,26 @@ TEST_F(ConfigPath, EnvironmentDirectoryComesFirst) {
 }
 
 TEST_F(ConfigPath, EmptyEnvironmentCountsAsUnset) {
+  const std::string unset = config_directory();
   setenv("HX_CONFIG_DIR", "", 1);
-  EXPECT_EQ(config_directory(), config_directory_candidates().back());
+  EXPECT_EQ(config_directory(), unset);
+}
+
+TEST_F(ConfigPath, FirstCandidateIsRelativeToTheExecutableThenTheXdgDataDirs) {
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe");
+  const std::string beside = (exe.parent_path() / ".." / "share" / "hx" / "config").lexically_normal().string();
+  EXPECT_EQ(share_directory() + "/config", beside);
+  EXPECT_EQ(config_directory_candidates(),
+            (std::vector<std::string>{beside, "/usr/local/share/hx/config", "/usr/share/hx/config"}));
+  setenv("XDG_DATA_DIRS", "/opt/lab/share/::/srv/", 1);
+  EXPECT_EQ(config_directory_candidates(),
+            (std::vector<std::string>{beside, "/opt/lab/share/hx/config", "/srv/hx/config"}));
+}
+
+TEST_F(ConfigPath, TheBuildTreeLinksItsShareToTheSourceTreeConfig) {
+  const char* source = std::getenv("HX_SOURCE_DIR");
+  if (!source) GTEST_SKIP() << "HX_SOURCE_DIR not set (run through ctest)";
+  EXPECT_EQ(std::filesystem::canonical(config_directory()), std::filesystem::canonical(std::string(source) + "/config"));
 }
 
 TEST_F(ConfigPath, WithoutEnvironmentTheSourceTreeConfigHasTheProjectFiles) {

@@ -18,8 +18,9 @@ std::optional<std::string> resolve_static_path(const std::string& root, const st
 /// for unknown ones).
 std::string content_type_of(const std::string& path);
 
-/// The default web root: $HX_WEB_ROOT, else `source_dir`/web when it exists,
-/// else "" (no page).
-std::string default_web_root(const std::string& source_dir);
+/// The default web root: $HX_WEB_ROOT, else `share_dir`/web when it exists
+/// (hx::share_directory(): the installed page, or in the build tree a link to
+/// the source's web/), else "" (no page).
+std::string default_web_root(const std::string& share_dir);
 
 }  // namespace hx::bridge
