@@ -43,7 +43,7 @@ if [ "${1:-}" = --in-chroot ]; then
 
   echo "== b. apt installs hx and hx-dev"
   start=$(date +%s.%N)
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-download /pkg/hx_*.deb /pkg/hx-dev_*.deb \
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq /pkg/hx_*.deb /pkg/hx-dev_*.deb \
     > /tmp/apt.log 2>&1 || { cat /tmp/apt.log; fail "apt-get install"; }
   echo "   install time: $(seconds_since "$start") s"
   installed=$(dpkg -L hx hx-dev | while read -r f; do [ -f "$f" ] && echo "$f"; done)

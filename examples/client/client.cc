@@ -1,6 +1,9 @@
 // A third-party client of an hx lab: subscribes to the device states (the
 // glove's hx/glove/{glove}/state and the platform's hx/cable/{platform}/state)
-// through hx::core's typed readers and prints each one's rate once a second.
+// through hx::core's typed readers and prints, once a second, each one's
+// publish rate (from the samples' header.seq: the device's loop rate) and the
+// rate this client took samples at (the profiles keep the last sample only,
+// so a 1 kHz state polled every 10 ms is taken at about 100 Hz).
 //
 //   hx_client_example [--domain N] [--seconds S] [--glove NAME] [--platform NAME]
 //
@@ -50,15 +53,18 @@ struct Counted {
   std::string name;
   hx::Reader<typename Spec::PubSubType> reader;
   typename Spec::Data sample;
-  uint64_t total = 0, at_last_print = 0;
+  uint64_t total = 0, total_at_print = 0, seq_at_print = 0;
 };
 
 template <class C>
 void print_rate(C& c, double seconds) {
-  std::printf("  %-24s %8.1f Hz  (%llu samples, %d writers)\n", c.name.c_str(),
-              static_cast<double>(c.total - c.at_last_print) / seconds, static_cast<unsigned long long>(c.total),
-              c.reader.matched_writers());
-  c.at_last_print = c.total;
+  const uint64_t seq = c.total > 0 ? c.sample.header().seq() : 0;
+  const uint64_t published = c.seq_at_print > 0 && seq >= c.seq_at_print ? seq - c.seq_at_print : 0;  // a restarted writer starts again at 1
+  std::printf("  %-24s published %7.1f Hz, taken %7.1f Hz  (%llu samples, %d writers)\n", c.name.c_str(),
+              static_cast<double>(published) / seconds, static_cast<double>(c.total - c.total_at_print) / seconds,
+              static_cast<unsigned long long>(c.total), c.reader.matched_writers());
+  c.total_at_print = c.total;
+  c.seq_at_print = seq;
 }
 
 }  // namespace
