@@ -15,7 +15,7 @@
 #         /usr/bin/hx launch /etc/hx/sim_lab.yaml runs (domain 152).
 #   The machine is left as it was: every write lands in the overlay's tmpfs,
 #   gone with the namespace.
-#   tests/package_test.sh SOURCE_DIR BUILD_DIR          (root; ctest package_test)
+#   tests/package_test.sh SOURCE_DIR BUILD_DIR          (root; ctest -R package_test)
 # Prints the package sizes, the install time and the example's build time.
 set -euo pipefail
 
@@ -106,7 +106,7 @@ fi
 
 # --- 1. the packages, then 2. in a private mount and network namespace -------
 source_dir="$(cd "$1" && pwd)" build_dir="$(cd "$2" && pwd)"
-if [ "$(id -u)" -ne 0 ]; then echo "package_test: needs root (unshare, mount, chroot)" >&2; exit 1; fi
+if [ "$(id -u)" -ne 0 ]; then echo "package_test: FAIL: run it as root (unshare, mount, chroot)" >&2; exit 1; fi
 "$source_dir/deploy/package" "$build_dir" > "$build_dir/package_test_pack.log" 2>&1 ||
   { cat "$build_dir/package_test_pack.log"; exit 1; }
 scratch=$(mktemp -d /tmp/hx-package-test.XXXXXX)
