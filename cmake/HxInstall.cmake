@@ -92,8 +92,19 @@ endforeach()
 # Imported targets hx::NAME for the libraries a third party links: the IDL
 # types (hx::idl), the topic registry and typed endpoints (hx::core), the
 # DDS-free libraries and the gateways' pure libraries (a driver built out of
-# tree). A library added here has its include/ installed with it.
-set(HX_SDK_LIBRARIES hx_idl hx_core_util hx_core hx_tension hx_hand hx_lookup hx_cable_gateway hx_dexmo_gateway)
+# tree). A library added here has its include/ installed with it, and a
+# header added to one of those include/ folders is installed as it is: a
+# driver SDK (hx/core/driver_plugin.h, the gateways' reading and command
+# types) needs no other change here; a new library is one more name (and its
+# dependencies below, if new). Plugins a package ships would go to
+# HX_INSTALL_DRIVERDIR (component runtime).
+set(HX_INSTALL_DRIVERDIR ${CMAKE_INSTALL_LIBDIR}/hx/drivers)
+set(HX_SDK_LIBRARIES)
+foreach(library hx_idl hx_core_util hx_core hx_tension hx_hand hx_lookup hx_cable_gateway hx_dexmo_gateway)
+  if(TARGET ${library})  # HX_SKIP_COMPONENTS may leave some out
+    list(APPEND HX_SDK_LIBRARIES ${library})
+  endif()
+endforeach()
 # What the SDK's targets link, as find_package arguments and the Debian
 # package that provides each: hxConfig.cmake finds the first, hx-dev depends
 # on the second. Static archives carry no NEEDED entries, so dpkg-shlibdeps
