@@ -68,6 +68,7 @@ void ControlChannel::publish() {
   st.sent(sent_.load(std::memory_order_relaxed));
   st.pass(pass_.load(std::memory_order_relaxed));
   st.control_stamp_ns(acted_stamp_ns_);
+  st.start_ns(static_cast<int64_t>(first_ns_));
   state_out_.write(st);
 }
 

@@ -8,6 +8,7 @@
 //   hx/frames/static      FrameTransforms latched    the frame tree (world -> platform_a, effector_a -> palm_right, ...)
 //   hx/cable/{platform}/effector     EffectorState control_fast (passive) the effector pose and circle
 //   hx/cable/{platform}/state        CableState   control_fast  (passive) the 8 tensions
+//   hx/cable/{platform}/wrench_request WrenchRequest control_fast (passive) the force the scene asks for
 //   hx/lookup/{glove}/tables      LookupTables latched       the fingers' curves (curve frame)
 //   hx/lookup/{glove}/frames      CurveFrames  control_slow  (passive) where each curve lies in the world
 //   hx/scene/{glove}/curve_hits   CurveHits    control_slow  (passive) hit points, god objects
@@ -17,7 +18,7 @@
 //                                                    reader matches
 //   hx/view/live          foxglove::SceneUpdate control_slow  --rate (30 Hz): each platform's frame,
 //                                                    strings coloured by tension, the effector
-//                                                    circle, each hand (a skeleton), its curves, hits,
+//                                                    circle, the requested force (an arrow), each hand (a skeleton), its curves, hits,
 //                                                    god objects; each device in its colour, labelled
 //   hx/view/transforms    foxglove::FrameTransforms control_slow  --rate: the frame tree, world ->
 //                                                    platform_{p} -> effector_{p} -> palm_{g}
@@ -127,6 +128,7 @@ class ViewNode final : public hx::Component {
       passive.devices = &d;
       p.effector_in = &input(hx::topics::kCableEffector, [](const hx::EffectorState&, const hx::Received&) {}, passive);
       p.cable_in = &input(hx::topics::kCableState, [](const hx::CableState&, const hx::Received&) {}, passive);
+      p.wrench_in = &input(hx::topics::kWrenchRequest, [](const hx::WrenchRequest&, const hx::Received&) {}, passive);
     }
     for (const std::string& name : config.gloves) {
       GlovePorts& g = gloves_.emplace_back();
@@ -156,6 +158,7 @@ class ViewNode final : public hx::Component {
       shown.geometry = &geometry_;
       shown.effector = p.effector;
       shown.tension_n = p.tension_n;
+      shown.wrench_force_n = p.wrench_force_n;
       effectors.emplace_back(p.name, p.effector ? std::optional<Eigen::Isometry3d>(p.platform_from_effector)
                                                 : std::nullopt);
     }
@@ -174,8 +177,11 @@ class ViewNode final : public hx::Component {
     std::string name;
     hx::Input<hx::EffectorStatePubSubType>* effector_in = nullptr;
     hx::Input<hx::CableStatePubSubType>* cable_in = nullptr;
+    hx::Input<hx::WrenchRequestPubSubType>* wrench_in = nullptr;
     hx::EffectorState effector_msg;
     hx::CableState cable;
+    hx::WrenchRequest wrench;
+    std::optional<Eigen::Vector3d> wrench_force_n;
     std::optional<hx::tension::EffectorPose> effector;
     std::optional<std::array<double, hx::tension::kStringCount>> tension_n;
     Eigen::Isometry3d platform_from_effector = Eigen::Isometry3d::Identity();
@@ -222,6 +228,7 @@ class ViewNode final : public hx::Component {
         p.effector = e;
       }
     }
+    if (p.wrench_in->take_newest(p.wrench)) p.wrench_force_n = hx::to_eigen(p.wrench.force_n());
     if (p.cable_in->take_newest(p.cable)) {
       std::array<double, hx::tension::kStringCount> t{};
       for (std::size_t i = 0; i < t.size(); ++i) t[i] = p.cable.tension_n()[i];

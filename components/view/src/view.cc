@@ -8,6 +8,16 @@ namespace hx::view {
 
 namespace {
 
+// Line widths in pixels: the strings widest, so that each stays visible and
+// coloured at the workspace's view, then the devices' outlines.
+constexpr double kStringPx = 4.0;
+constexpr double kDevicePx = 3.0;
+constexpr double kFramePx = 2.0;
+// The wrench request's arrow: 1 cm per newton (30 N, the gateway's limit: 30 cm).
+constexpr double kArrowMPerN = 0.01;
+constexpr double kArrowMinM = 0.04;
+constexpr double kArrowMinN = 0.05;
+
 foxglove::base::Pose identity_pose() {
   foxglove::base::Pose p;
   p.orientation().w(1.0);
@@ -53,12 +63,15 @@ foxglove::SpherePrimitive sphere(const Eigen::Vector3d& centre, double diameter,
   return s;
 }
 
-foxglove::LinePrimitive line(foxglove::LineType type, double thickness, const foxglove::base::Color& color) {
+// thickness in metres, or in pixels when `pixels` (scale_invariant: the
+// devices' lines stay visible however far the camera is).
+foxglove::LinePrimitive line(foxglove::LineType type, double thickness, const foxglove::base::Color& color,
+                             bool pixels = false) {
   foxglove::LinePrimitive l;
   l.type(type);
   l.pose(identity_pose());
   l.thickness(thickness);
-  l.scale_invariant(false);
+  l.scale_invariant(pixels);
   l.color(color);
   return l;
 }
@@ -234,6 +247,38 @@ foxglove::base::Color toward_grey(const foxglove::base::Color& c) {
   return rgba(0.5 * c.r() + 0.35, 0.5 * c.g() + 0.35, 0.5 * c.b() + 0.35, 1.0);
 }
 
+// The force the scene asks for (hx/cable/{p}/wrench_request, platform frame)
+// as an arrow from the effector's centre: kArrowMPerN long, at least
+// kArrowMinM; no arrow below kArrowMinN (the entity still replaces the last one).
+foxglove::SceneEntity wrench_arrow(const std::string& prefix, const Eigen::Vector3d& at, const Eigen::Vector3d& force_n,
+                                   int64_t stamp_ns) {
+  foxglove::SceneEntity e = entity(prefix + "/wrench", prefix, stamp_ns);
+  const double n = force_n.norm();
+  foxglove::KeyValuePair kv;
+  kv.key("force N");
+  kv.value(std::isfinite(n) ? std::to_string(n) : "-");
+  e.metadata().push_back(kv);
+  if (!(n >= kArrowMinN) || !force_n.allFinite()) return e;
+  foxglove::ArrowPrimitive a;
+  a.pose(identity_pose());
+  a.pose().position().x(at.x());
+  a.pose().position().y(at.y());
+  a.pose().position().z(at.z());
+  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), force_n / n);
+  a.pose().orientation().x(q.x());
+  a.pose().orientation().y(q.y());
+  a.pose().orientation().z(q.z());
+  a.pose().orientation().w(q.w());
+  const double length = std::max(kArrowMinM, kArrowMPerN * n);
+  a.head_length(0.25 * length);
+  a.shaft_length(0.75 * length);
+  a.shaft_diameter(0.008);
+  a.head_diameter(0.022);
+  a.color(rgba(1.0, 0.1, 0.75, 1.0));  // pink: no tension's, no device's colour
+  e.arrows().push_back(a);
+  return e;
+}
+
 void add_platform(const LiveInputs::Platform& in, const foxglove::base::Color& color, int64_t stamp_ns,
                   foxglove::SceneUpdate& update) {
   const tension::Geometry& g = *in.geometry;
@@ -242,7 +287,7 @@ void add_platform(const LiveInputs::Platform& in, const foxglove::base::Color& c
 
   // The frame: the box's 12 edges between the anchors (A1..A8 at (+-a, +-b, +-c)).
   foxglove::SceneEntity frame = entity(prefix + "/frame", frame_id, stamp_ns);
-  foxglove::LinePrimitive edges = line(foxglove::LINE_LIST, 0.004, toward_grey(color));
+  foxglove::LinePrimitive edges = line(foxglove::LINE_LIST, kFramePx, toward_grey(color), true);
   const double a = g.half_width_x_m, b = g.half_width_y_m, c = g.half_width_z_m;
   for (int axis = 0; axis < 3; ++axis)
     for (const double s1 : {-1.0, 1.0})
@@ -264,9 +309,10 @@ void add_platform(const LiveInputs::Platform& in, const foxglove::base::Color& c
   for (int i = 0; i < tension::kStringCount; ++i) {
     const auto is = static_cast<std::size_t>(i);
     const double t = in.tension_n ? (*in.tension_n)[is] : std::nan("");
-    foxglove::LinePrimitive s = line(foxglove::LINE_STRIP, 0.003,
+    foxglove::LinePrimitive s = line(foxglove::LINE_STRIP, kStringPx,
                                      in.tension_n ? tension_color(t, g.tension_min_n, g.tension_max_n)
-                                                  : rgba(0.6, 0.6, 0.6, 1.0));
+                                                  : rgba(0.6, 0.6, 0.6, 1.0),
+                                     true);
     s.points().push_back(point(g.frame_anchor[is]));
     s.points().push_back(point(attach[is]));
     strings.lines().push_back(std::move(s));
@@ -275,11 +321,19 @@ void add_platform(const LiveInputs::Platform& in, const foxglove::base::Color& c
     kv.value(std::isfinite(t) ? std::to_string(t) : "-");
     strings.metadata().push_back(kv);
   }
+  // The colour scale's ends, for a viewer's legend (Tmin blue .. Tmax red).
+  for (const auto& [key, value] : {std::pair{"tension_min_n", g.tension_min_n}, std::pair{"tension_max_n", g.tension_max_n}}) {
+    foxglove::KeyValuePair kv;
+    kv.key(key);
+    kv.value(std::to_string(value));
+    strings.metadata().push_back(kv);
+  }
   update.entities().push_back(std::move(strings));
+  if (in.wrench_force_n) update.entities().push_back(wrench_arrow(prefix, in.effector->position_m, *in.wrench_force_n, stamp_ns));
 
   // The effector circle (its plane: the effector's local x-z, docs in geometry.h).
   foxglove::SceneEntity circle = entity(prefix + "/effector", frame_id, stamp_ns);
-  foxglove::LinePrimitive ring = line(foxglove::LINE_LOOP, 0.004, color);
+  foxglove::LinePrimitive ring = line(foxglove::LINE_LOOP, kDevicePx, color, true);
   const Eigen::Matrix3d r = in.effector->orientation.toRotationMatrix();
   for (int k = 0; k < 48; ++k) {
     const double phi = 2.0 * M_PI * k / 48.0;
@@ -295,8 +349,8 @@ void add_hand(const LiveInputs::Hand& in, const foxglove::base::Color& color, in
               foxglove::SceneUpdate& update) {
   const std::string prefix = "hand_" + in.name;
   foxglove::SceneEntity model = entity(prefix + "/model", "world", stamp_ns);
-  foxglove::LinePrimitive palm = line(foxglove::LINE_LOOP, 0.004, color);
-  foxglove::LinePrimitive fingers = line(foxglove::LINE_LIST, 0.004, color);
+  foxglove::LinePrimitive palm = line(foxglove::LINE_LOOP, kDevicePx, color, true);
+  foxglove::LinePrimitive fingers = line(foxglove::LINE_LIST, kDevicePx, color, true);
   Eigen::Vector3d top = Eigen::Vector3d::Zero();
   for (const LiveInputs::Finger& f : in.fingers) {
     palm.points().push_back(point(f.base_world));
@@ -312,7 +366,7 @@ void add_hand(const LiveInputs::Hand& in, const foxglove::base::Color& color, in
   foxglove::SceneEntity hits = entity(prefix + "/hits", "world", stamp_ns);
   foxglove::SceneEntity proxies = entity(prefix + "/god_objects", "world", stamp_ns);
   for (const LiveInputs::Finger& f : in.fingers) {
-    foxglove::LinePrimitive l = line(foxglove::LINE_STRIP, 0.002, color);
+    foxglove::LinePrimitive l = line(foxglove::LINE_STRIP, kFramePx, color, true);
     for (const Eigen::Vector3d& p : f.curve_world) l.points().push_back(point(p));
     if (!l.points().empty()) curves.lines().push_back(std::move(l));
     curves.spheres().push_back(sphere(f.fingertip_world, 0.008, rgba(0.9, 0.9, 0.95, 1.0)));

@@ -224,6 +224,53 @@ TEST(LiveView, EveryDeviceHasItsOwnEntitiesColourAndLabel) {
     }
 }
 
+// The scene's requested force: an arrow from the effector's centre along the
+// force, 1 cm per newton; a force below 0.05 N keeps the entity (it replaces
+// the last arrow) with no arrow. The strings are pixels wide and carry the
+// colour scale's ends for a legend.
+TEST(LiveView, TheRequestedForceIsAnArrowAtTheEffector) {
+  const tension::Geometry g = tension::make_geometry(0.4, 0.35, 0.3, 1.0, 40.0, 0.03, 0.09);
+  tension::EffectorPose pose;
+  pose.position_m = Eigen::Vector3d(0.05, -0.02, 0.1);
+  pose.grasp_radius_m = 0.07;
+  LiveInputs in;
+  LiveInputs::Platform& platform = in.platforms.emplace_back();
+  platform.geometry = &g;
+  platform.effector = pose;
+  platform.tension_n = std::array<double, 8>{};
+  platform.wrench_force_n = Eigen::Vector3d(0.0, 6.0, 8.0);  // 10 N
+  std::map<std::string, foxglove::SceneEntity> by_id;
+  const foxglove::SceneUpdate update = live_update(in, 5);
+  for (const auto& e : update.entities()) by_id[e.id()] = e;
+  ASSERT_TRUE(by_id.count("platform_a/wrench"));
+  const foxglove::SceneEntity& wrench = by_id["platform_a/wrench"];
+  EXPECT_EQ(wrench.frame_id(), "platform_a");
+  ASSERT_EQ(wrench.arrows().size(), 1u);
+  const foxglove::ArrowPrimitive& a = wrench.arrows()[0];
+  EXPECT_NEAR(a.shaft_length() + a.head_length(), 0.10, 1e-12);
+  EXPECT_EQ(a.pose().position().x(), 0.05);
+  EXPECT_EQ(a.pose().position().z(), 0.1);
+  const auto& o = a.pose().orientation();
+  const Eigen::Vector3d along = Eigen::Quaterniond(o.w(), o.x(), o.y(), o.z()) * Eigen::Vector3d::UnitX();
+  EXPECT_LT((along - Eigen::Vector3d(0.0, 0.6, 0.8)).norm(), 1e-12);
+  const foxglove::SceneEntity& strings = by_id["platform_a/strings"];
+  for (const auto& l : strings.lines()) {
+    EXPECT_TRUE(l.scale_invariant());
+    EXPECT_EQ(l.thickness(), 4.0);
+  }
+  std::map<std::string, std::string> meta;
+  for (const auto& kv : strings.metadata()) meta[kv.key()] = kv.value();
+  EXPECT_DOUBLE_EQ(std::stod(meta["tension_min_n"]), 1.0);
+  EXPECT_DOUBLE_EQ(std::stod(meta["tension_max_n"]), 40.0);
+
+  platform.wrench_force_n = Eigen::Vector3d(0.0, 0.0, 0.01);
+  by_id.clear();
+  const foxglove::SceneUpdate weak = live_update(in, 6);
+  for (const auto& e : weak.entities()) by_id[e.id()] = e;
+  ASSERT_TRUE(by_id.count("platform_a/wrench"));
+  EXPECT_TRUE(by_id["platform_a/wrench"].arrows().empty());
+}
+
 // The frame tree as hx/frames/static gives it, each platform's effector on
 // its own platform, and a platform the tree does not place yet at the world's origin.
 TEST(LiveView, TransformsFollowTheFrameTreePerDevice) {

@@ -78,6 +78,7 @@ struct LiveInputs {
     const tension::Geometry* geometry = nullptr;                 ///< its frame (required)
     std::optional<tension::EffectorPose> effector;              ///< platform frame (hx/cable/{name}/effector)
     std::optional<std::array<double, tension::kStringCount>> tension_n;  ///< hx/cable/{name}/state
+    std::optional<Eigen::Vector3d> wrench_force_n;  ///< platform frame (hx/cable/{name}/wrench_request)
   };
   /// A hand's finger (hx/lookup/{glove}/tables + hx/lookup/{glove}/frames +
   /// hx/scene/{glove}/curve_hits), world frame.
@@ -106,8 +107,11 @@ foxglove::base::Color hand_color(std::size_t k);
 
 /// hx/view/live: for platform p (the k-th), in frame platform_{p}:
 /// "platform_{p}/frame" (its 12 edges, in its colour, and a text label "platform p"),
-/// "platform_{p}/strings" (coloured by tension), "platform_{p}/effector" (the
-/// circle, in its colour); for glove g (the k-th), in frame world:
+/// "platform_{p}/strings" (coloured by tension, 4 px wide; metadata: each
+/// string's tension, tension_min_n, tension_max_n), "platform_{p}/effector" (the
+/// circle, in its colour), "platform_{p}/wrench" when the wrench request is
+/// known (the force as a pink arrow from the effector's centre, 1 cm per N,
+/// none below 0.05 N); for glove g (the k-th), in frame world:
 /// "hand_{g}/model" (a skeleton in its colour: the palm through the fingers'
 /// roots, each finger from its root to its fingertip; a text label "hand g"
 /// above the palm), "hand_{g}/curves" (in its colour), "hand_{g}/hits",
