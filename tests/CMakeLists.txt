@@ -200,6 +200,21 @@ if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_
   endif()
 endif()
 
+# The live view driving a replay (tests/browser/replay_view.mjs): a short
+# recording of the platform demo on domain 165, replayed on 166 into hx bridge
+# with --allow-publish hx/replay/control; the page pauses, steps and seeks it.
+if(TARGET hx_cable_gateway_node AND TARGET hx_demo_environment AND TARGET hx_bridge AND TARGET hx_view)
+  hx_add_test(replay_view_test SOURCES browser/replay_view_test.cc DEPS yaml-cpp LABELS browser TIMEOUT 240)
+  if(TARGET replay_view_test)
+    target_include_directories(replay_view_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(replay_view_test PROPERTIES RUN_SERIAL TRUE)
+    set_property(TEST replay_view_test APPEND PROPERTY ENVIRONMENT
+                 "HX_NODE=${HX_NODE_EXECUTABLE}" "HX_CHROMIUM=${HX_CHROMIUM_EXECUTABLE}")
+    add_dependencies(replay_view_test hx hx_recorder hx_tension_solver hx_cable_gateway_node hx_demo_environment
+                     hx_bridge hx_view)
+  endif()
+endif()
+
 # Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus
 # and regressions (ctest -L fuzz); bench/fuzz.sh builds them with libFuzzer.
 add_subdirectory(fuzz)

@@ -6,6 +6,7 @@
 //   node live_view.mjs --url http://127.0.0.1:PORT/ --components a,b,c
 //        [--screenshot FILE] [--result FILE] [--chromium /usr/bin/chromium]
 //        [--measure-s 3] [--timeout-s 150] [--min-fps 20] [--expect-scene]
+//        [--expect-force]
 //
 // It checks, and fails (exit 1, one line per failure) unless:
 //  1. the page loads and runs with no console error, no page error, no failed
@@ -19,11 +20,22 @@
 //     the canvas element, differ from the clear colour (grid and axes at
 //     least; with --expect-scene also the hx_view entities);
 //  5. the status table lists every component of --components;
-// and saves a screenshot of the whole page (--screenshot).
+//  6. with --expect-scene, at the default view (the devices' workspace):
+//     every string of platform a shows its tension colour where it projects
+//     (the page gives the projected points, window.hxView.project(); the
+//     pixels come from a screenshot): along 5 of 15 points of each at least,
+//     90 of the 120 in all; the default preset is the workspace, the legend's
+//     Tmin < Tmax;
+//  7. with --expect-force, once the scene asks platform a for a force
+//     (hx/cable/a/wrench_request, >= 0.05 N), its arrow is drawn pink where
+//     it projects;
+//  8. with --expect-scene, the presets: the whole scene (where check 4 is
+//     made), following hand right (the plots then show glove right's alone);
+// and saves a screenshot of the whole page at the default view (--screenshot).
 import { writeFileSync } from "node:fs";
 import { parseArgs } from "node:util";
 
-import puppeteer from "puppeteer-core";
+import { describeArrow, describeStrings, judgeDevices, measureDevices, openBrowser } from "./browser.mjs";
 
 const { values: args } = parseArgs({
   options: {
@@ -36,6 +48,7 @@ const { values: args } = parseArgs({
     "timeout-s": { type: "string", default: "150" },
     "min-fps": { type: "string", default: "20" },
     "expect-scene": { type: "boolean", default: false },
+    "expect-force": { type: "boolean", default: false },
     background: { type: "string", default: "1b1f24" }, // SceneView's clear colour (web/src/scene_view.js)
   },
 });
@@ -71,39 +84,8 @@ async function waitInPage(page, what, fn, limitMs = deadlineMs - Date.now(), arg
   }
 }
 
-const browser = await puppeteer.launch({
-  executablePath: args.chromium,
-  headless: true,
-  args: [
-    ...(process.getuid?.() === 0 ? ["--no-sandbox"] : []),
-    // No GPU here: WebGL on SwiftShader through ANGLE, and the page composited
-    // and its 2-D canvases drawn in software (with SwiftShader compositing,
-    // Chromium reached 12 frames/s on this page on a loaded 2-core machine,
-    // 60 with these two flags).
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--disable-gpu-compositing",
-    "--disable-accelerated-2d-canvas",
-    "--window-size=1280,720",
-    "--no-first-run",
-    "--no-default-browser-check",
-    "--disable-background-networking",
-    "--disable-component-update",
-  ],
-  defaultViewport: { width: 1280, height: 720 },
-  protocolTimeout: 60000,
-});
+const { browser, page } = await openBrowser(args.chromium, pageProblems);
 try {
-  const page = await browser.newPage();
-  page.on("console", (message) => {
-    if (message.type() === "error") pageProblems.push(`console error: ${message.text()}`);
-  });
-  page.on("pageerror", (error) => pageProblems.push(`page error: ${error.message}`));
-  page.on("requestfailed", (request) => pageProblems.push(`request failed: ${request.url()} (${request.failure()?.errorText})`));
-  page.on("response", (response) => {
-    if (response.status() >= 400) pageProblems.push(`HTTP ${response.status()}: ${response.url()}`);
-  });
-
   const loadStart = Date.now();
   const response = await page.goto(args.url, { waitUntil: "load", timeout: 30000 });
   if (!response || !response.ok()) fail(`GET ${args.url}: ${response ? response.status() : "no response"}`);
@@ -178,12 +160,39 @@ try {
   if (!(result.plot_fps >= minFps))
     fail(`plots redrawn at ${result.plot_fps.toFixed(1)} frames/s at best over ${result.windows.length} windows (< ${minFps})`);
 
-  // 4. The 3-D canvas drawn: a screenshot of the canvas element, decoded by the
-  // browser into pixels, against the clear colour.
+  // 6, 7. The devices at the default view: the strings and the force's arrow
+  // where the page says they project, in the pixels of a screenshot.
   if (args["expect-scene"])
     await waitInPage(page, "scene entities from hx_view", () => window.hxView.sceneEntities > 0, 30000);
-  await new Promise((r) => setTimeout(r, 300));
   const canvas = await page.$("#scene");
+  if (args["expect-scene"]) await checkDevices(page, canvas);
+  if (args.screenshot) {
+    await page.screenshot({ path: args.screenshot });
+    log(`screenshot ${args.screenshot} (the default view)`);
+  }
+
+  // 8. The presets: the whole scene, then following the hand (whose glove's
+  // chart is then the only one shown: the plots follow the device).
+  if (args["expect-scene"]) await checkPresets(page);
+
+  if (!args["expect-scene"]) await checkCanvas(page, canvas);
+
+  // 1. No console error, page error, failed request or HTTP error, all along.
+  const pageView = await page.evaluate(() => ({ errors: window.hxView.errors, messages: window.hxView.errorMessages }));
+  result.page_errors = pageView.errors;
+  for (const problem of pageProblems) fail(problem);
+  if (pageView.errors > 0) fail(`the page reported ${pageView.errors} errors: ${pageView.messages.join("; ")}`);
+} catch (e) {
+  fail(`${e.stack ?? e}`);
+} finally {
+  await browser.close();
+}
+
+async function checkCanvas(page, canvas) {
+  // 4. The 3-D canvas drawn: a screenshot of the canvas element, decoded by
+  // the browser into pixels, against the clear colour (with --expect-scene at
+  // the whole scene's view: the workspace's may be meshes from edge to edge).
+  await new Promise((r) => setTimeout(r, 300));
   const png = await canvas.screenshot({ encoding: "base64" });
   const background = [0, 2, 4].map((i) => parseInt(args.background.slice(i, i + 2), 16));
   const pixels = await page.evaluate(async (data, bg) => {
@@ -212,21 +221,56 @@ try {
       `(${(100 * pixels.clear_fraction).toFixed(1)} % clear colour); ${result.scene_entities} scene entities`);
   if (pixels.clear_fraction < 0.05) fail("the 3-D canvas does not show its clear colour: WebGL did not draw");
   if (pixels.differing_fraction < 0.002) fail("the 3-D canvas shows nothing but its clear colour");
+}
 
-  if (args.screenshot) {
-    await page.screenshot({ path: args.screenshot });
-    log(`screenshot ${args.screenshot}`);
+async function checkDevices(page, canvas) {
+  const view = await waitInPage(page, "platform a's strings and the legend", () => {
+    const v = window.hxView;
+    const projected = v.project();
+    const strings = projected?.strings.find((e) => e.id === "platform_a/strings");
+    return strings && strings.lines.length === 8 && v.legend ? { preset: v.preset, legend: v.legend } : null;
+  }, 60000);
+  if (!view) return;
+  result.preset = view.preset;
+  result.legend = view.legend;
+  if (view.preset !== "workspace") fail(`the default view is '${view.preset}', not the workspace`);
+  if (!(view.legend.min < view.legend.max)) fail(`the tension legend is ${JSON.stringify(view.legend)}`);
+  if (args["expect-force"]) {
+    const force = await waitInPage(page, "the scene to ask platform a for a force (>= 0.05 N)", () => {
+      const f = window.hxView.wrenchOf.a;
+      return f >= 0.05 && window.hxView.project().arrows.some((a) => a.id === "platform_a/wrench") ? f : null;
+    }, 60000);
+    if (force) log(`the scene asks platform a for ${force.toFixed(2)} N`);
   }
+  const measured = await measureDevices(page, canvas, "a");
+  result.strings = measured.strings;
+  result.arrow = measured.arrow;
+  log(`strings at the default view: ${describeStrings(measured)}`);
+  if (measured.arrow) log(`the force's arrow: ${describeArrow(measured)}`);
+  for (const problem of judgeDevices(measured, { arrow: args["expect-force"] })) fail(problem);
+}
 
-  // 1. No console error, page error, failed request or HTTP error, all along.
-  const pageView = await page.evaluate(() => ({ errors: window.hxView.errors, messages: window.hxView.errorMessages }));
-  result.page_errors = pageView.errors;
-  for (const problem of pageProblems) fail(problem);
-  if (pageView.errors > 0) fail(`the page reported ${pageView.errors} errors: ${pageView.messages.join("; ")}`);
-} catch (e) {
-  fail(`${e.stack ?? e}`);
-} finally {
-  await browser.close();
+async function choose(page, preset) {
+  const before = await page.evaluate(() => window.hxView.sceneRenders);
+  await page.select("#preset", preset);
+  return waitInPage(page, `a render at the preset ${preset}`, (n) => window.hxView.sceneRenders > n + 1, 30000, before);
+}
+
+async function checkPresets(page) {
+  const presets = await waitInPage(page, "the presets of platform a and hand right",
+    () => (window.hxView.presets.includes("hand:right") && window.hxView.presets.includes("platform:a") ? window.hxView.presets : null), 30000);
+  if (!presets) return;
+  result.presets = presets;
+  log(`presets: ${presets.join(", ")}`);
+  if (await choose(page, "scene")) await checkCanvas(page, await page.$("#scene"));
+  if (await choose(page, "hand:right")) {
+    await new Promise((r) => setTimeout(r, 700)); // the table's tick applies the choice to the plots
+    const shown = await page.evaluate(() => window.hxView.shownCharts);
+    result.charts_following_hand = shown;
+    log(`following hand right, the plots shown: ${shown.join(", ")}`);
+    if (shown.length !== 1 || shown[0] !== "glove/right") fail(`following hand right the page shows the charts ${JSON.stringify(shown)}, not glove/right's alone`);
+  }
+  await choose(page, "workspace");
 }
 
 result.failures = failures;

@@ -4,7 +4,10 @@
 // and hx_view (the 3-D scene), then
 // tests/browser/live_view.mjs (puppeteer-core) checks that the page loads
 // with no console error, the 3-D canvas is drawn, the plots redraw at
-// >= 20 frames/s and the status table lists every node of sim_lab.yaml. The
+// >= 20 frames/s and the status table lists every node of sim_lab.yaml; at
+// the default view (the devices' workspace) every string of platform a shows
+// its tension colour where it projects (the simulated lab's scene asks for no
+// force: replay_view_test checks the force's arrow). The
 // screenshot goes to <build>/test-artifacts/live_view.png. ctest -L browser.
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,7 +1,8 @@
 // A small client of the Foxglove WebSocket protocol (subprotocol
 // foxglove.websocket.v1, https://github.com/foxglove/ws-protocol), the part
 // the live view needs: serverInfo, advertise, unadvertise and status from the
-// server; subscribe and unsubscribe to it (with hx bridge's maxRateHz
+// server; subscribe, unsubscribe, and advertise + Client Message Data (a
+// replay's controls, under the server's clientPublish capability) to it (with hx bridge's maxRateHz
 // extension, docs/bridge.md); binary Message Data frames:
 //   u8 opcode 0x01, u32 LE subscription id, u64 LE receive time (ns), payload.
 // It reconnects after a lost connection; channels and subscriptions start
@@ -9,6 +10,7 @@
 
 export const SUBPROTOCOL = "foxglove.websocket.v1";
 const OP_MESSAGE_DATA = 0x01;
+const OP_CLIENT_MESSAGE_DATA = 0x01; // client to server: the same opcode, a channel id instead
 
 export class FoxgloveClient {
   /// url: ws://host:port/; handlers: onOpen(), onClose(), onServerInfo(info),
@@ -114,6 +116,24 @@ export class FoxgloveClient {
 
   unsubscribe(subscriptionId) {
     this.send({ op: "unsubscribe", subscriptionIds: [subscriptionId] });
+  }
+
+  /// Advertises a channel this client publishes on (the server must have
+  /// the clientPublish capability): { id, topic, encoding, schemaName }.
+  advertise(channel) {
+    this.send({ op: "advertise", channels: [channel] });
+  }
+
+  /// One message on an advertised client channel: a Client Message Data
+  /// frame, u8 opcode 0x01, u32 LE channel id, payload.
+  publish(channelId, payload) {
+    if (!this.connected) return false;
+    const frame = new Uint8Array(5 + payload.byteLength);
+    frame[0] = OP_CLIENT_MESSAGE_DATA;
+    new DataView(frame.buffer).setUint32(1, channelId, true);
+    frame.set(payload, 5);
+    this.socket.send(frame);
+    return true;
   }
 
   send(message) {

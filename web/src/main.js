@@ -11,7 +11,11 @@
 //     at most 60 Hz) and every glove's hx/glove/{glove}/state (hx::GloveState,
 //     fingers[5].bend): one strip chart per device, named after it, made when
 //     its topic is first advertised (platforms first, then gloves, by name);
-//   - hx/diagnostics/status (hx::ComponentStatus): the `hx status` table.
+//   - hx/diagnostics/status (hx::ComponentStatus): the `hx status` table;
+//   - hx/replay/state (hx::ReplayState): while a replay runs, its timeline,
+//     which drives it through hx/replay/control (replay_bar.js).
+// The camera frames the devices (presets: workspace, whole scene, a
+// platform, follow a hand); the plots follow the device chosen.
 // It depends on topics only, so it shows a live lab and `hx replay FILE` alike.
 // window.hxView holds counters for tests (tests/browser/live_view.mjs).
 
@@ -19,6 +23,7 @@ import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 
 import { FoxgloveClient } from "./foxglove_client.js";
+import { REPLAY_STATE, ReplayBar } from "./replay_bar.js";
 import { SceneView } from "./scene_view.js";
 import { StatusTable } from "./status_table.js";
 import { StripChart } from "./strip_chart.js";
@@ -46,7 +51,13 @@ const view = {
   bends: null, // the newest fingers[].bend (of any glove)
   tensionsOf: {}, // platform -> its newest tension_n
   bendsOf: {}, // glove -> its newest fingers[].bend
-  charts: [], // the charts shown, in order: "platform/a", "glove/right", ...
+  charts: [], // the charts made, in order: "platform/a", "glove/right", ...
+  shownCharts: [], // those shown for the chosen device
+  preset: "workspace", // the camera preset / device chosen
+  presets: [], // those offered
+  legend: null, // { min, max } of the string colours (N), from hx/view/live
+  wrenchOf: {}, // platform -> the force of its newest platform_{p}/wrench (N), from hx/view/live
+  frozen: false, // tests: no 3-D render while set (the projection stays the drawn one)
   url: "",
 };
 window.hxView = view;
@@ -74,7 +85,7 @@ function websocketUrl() {
 
 let scene = null;
 try {
-  scene = new SceneView(document.getElementById("scene"));
+  scene = new SceneView(document.getElementById("scene"), document.getElementById("labels"));
 } catch (e) {
   reportError(`3-D view unavailable (WebGL): ${e.message}`);
 }
@@ -177,7 +188,13 @@ const TOPICS = {
     maxRateHz: 15,
     newestOnly: true,
     handle(m) {
+      showLegend(m);
       scene?.applySceneUpdate(m, "hx/view/live");
+    },
+  },
+  [REPLAY_STATE]: {
+    handle(m) {
+      replayBar.update(m);
     },
   },
   "hx/view/transforms": {
@@ -188,6 +205,85 @@ const TOPICS = {
     },
   },
 };
+
+// ---- the devices in the 3-D view ---------------------------------------------------
+
+/// The strings' colour scale (hx_view's tension_color: blue at Tmin, green,
+/// red at Tmax), its ends from platform_*/strings' metadata; the requested
+/// forces from platform_*/wrench.
+function showLegend(update) {
+  for (const e of update.entities ?? []) {
+    const meta = Object.fromEntries((e.metadata ?? []).map((kv) => [kv.key, kv.value]));
+    const platform = /^platform_(.+)\/(strings|wrench)$/.exec(e.id);
+    if (!platform) continue;
+    if (platform[2] === "wrench") view.wrenchOf[platform[1]] = Number(meta["force N"]);
+    else if (meta.tension_min_n !== undefined && meta.tension_max_n !== undefined) {
+      const min = Number(meta.tension_min_n);
+      const max = Number(meta.tension_max_n);
+      if (view.legend?.min === min && view.legend?.max === max) continue;
+      view.legend = { min, max };
+      const legend = document.getElementById("legend");
+      legend.hidden = false;
+      legend.querySelector(".min").textContent = `${min.toFixed(1)} N`;
+      legend.querySelector(".max").textContent = `${max.toFixed(1)} N`;
+    }
+  }
+}
+
+/// The camera presets and devices offered: the workspace, the whole scene,
+/// each platform and each hand (from hx_view's entities and the devices' topics).
+function updatePresets() {
+  const devices = new Set(scene ? scene.devices() : []);
+  for (const { kind, name } of charts.values()) devices.add(kind === "platform" ? `platform_${name}` : `hand_${name}`);
+  const presets = [
+    ["workspace", "workspace (the devices)"],
+    ["scene", "whole scene"],
+    ...[...devices].sort().map((d) => {
+      const [, kind, name] = /^(platform|hand)_(.+)$/.exec(d);
+      return kind === "platform" ? [`platform:${name}`, `platform ${name}`] : [`hand:${name}`, `follow hand ${name}`];
+    }),
+  ];
+  const keys = presets.map(([k]) => k).join(",");
+  if (keys === view.presets.join(",")) return;
+  view.presets = presets.map(([k]) => k);
+  const select = document.getElementById("preset");
+  select.replaceChildren(...presets.map(([value, text]) => new Option(text, value, false, value === view.preset)));
+}
+
+/// The chosen device's charts only (a platform: its tensions; a hand: its
+/// glove's bends); every chart for the workspace and the whole scene.
+function showChartsFor(preset) {
+  const [kind, name] = preset.split(":");
+  for (const entry of charts.values()) {
+    const chartKind = entry.kind === "platform" ? "platform" : "hand";
+    entry.canvas.hidden = name !== undefined && !(chartKind === kind && entry.name === name);
+  }
+  view.shownCharts = [...charts.values()].filter((e) => !e.canvas.hidden).map((e) => `${e.kind}/${e.name}`);
+}
+
+function choosePreset(preset) {
+  view.preset = preset;
+  if (scene) scene.setPreset(preset);
+  showChartsFor(preset);
+}
+document.getElementById("preset").addEventListener("change", (e) => choosePreset(e.target.value));
+document.getElementById("on-top").addEventListener("change", (e) => {
+  if (!scene) return;
+  scene.devicesOnTop = e.target.checked;
+  scene.dirty = true;
+});
+
+// ---- the replay ---------------------------------------------------------------------
+
+/// A replay sought back (or started a new pass): what is newer than the new
+/// position goes from the plots and the 3-D view's live entities.
+function replaySought(positionS, startNs) {
+  const atNs = startNs + BigInt(Math.round(positionS * 1e9));
+  for (const { chart } of charts.values()) chart.clearAfter(Number(atNs) / 1e9);
+  scene?.removeNewerThan("hx/view/live", atNs);
+  ++view.replaySeeks;
+}
+view.replaySeeks = 0;
 
 // ---- the connection ---------------------------------------------------------------
 
@@ -238,9 +334,11 @@ const client = new FoxgloveClient(view.url, {
   },
   onServerInfo(info) {
     document.getElementById("server").textContent = info.name ?? "";
+    replayBar.setServer(info.capabilities);
   },
   onAdvertise(channel) {
     view.channels = client.channels.size;
+    if (channel.topic === REPLAY_STATE) replayBar.setStateChannel(channel);
     const topic = TOPICS[channel.topic] ?? deviceTopic(channel.topic);
     if (topic && !subscriptionOfChannel.has(channel.id)) {
       if (channel.encoding !== "cdr" || channel.schemaEncoding !== "omgidl") {
@@ -269,6 +367,7 @@ const client = new FoxgloveClient(view.url, {
     describeConnection();
   },
   onUnadvertise(channelId) {
+    if (replayBar.channelId === channelId) replayBar.setStateChannel(null);
     view.channels = client.channels.size;
     const id = subscriptionOfChannel.get(channelId);
     if (id !== undefined) {
@@ -326,6 +425,26 @@ function handleMessage(subscription, receiveTimeNs, payload, count = true) {
   if (count) view.messages[subscription.topic] = (view.messages[subscription.topic] ?? 0) + 1;
 }
 view.client = client;
+const replayBar = new ReplayBar(document.getElementById("replay"), client, { onSeek: replaySought, reportError });
+Object.defineProperty(view, "replay", {
+  get: () => {
+    const s = replayBar.state;
+    const shown = document.querySelector("[data-replay=time]").dataset.positionS;
+    return {
+      ...(s ? { ...s, controlStampNs: String(s.controlStampNs), startNs: String(s.startNs), startS: Number(s.startNs) / 1e9 } : {}),
+      shownPositionS: shown === undefined ? null : Number(shown), // what the timeline says, as drawn
+      states: replayBar.states,
+      controls: replayBar.sentControls,
+      canPublish: replayBar.canPublish,
+      visible: !replayBar.root.hidden,
+    };
+  },
+});
+view.replayControl = (command, value) => replayBar.send(command, value);
+/// For tests: where the strings and the force arrows are drawn now, in canvas pixels.
+view.project = () => (scene ? { strings: scene.projectLines("/strings"), arrows: scene.projectArrows("/wrench") } : null);
+/// For tests: the newest sample of each chart, s (its header.stamp_ns).
+view.chartNewest = () => Object.fromEntries([...charts.values()].map((e) => [`${e.kind}/${e.name}`, e.chart.count > 0 ? e.chart.newestTime() : null]));
 
 // ---- drawing ---------------------------------------------------------------------
 
@@ -357,7 +476,7 @@ function animate(nowMs) {
   let plotted = false;
   for (const { chart } of charts.values()) plotted = chart.draw() || plotted;
   if (plotted) ++view.plotFrames;
-  if (scene && nowMs - lastSceneMs >= sceneIntervalMs) {
+  if (scene && !view.frozen && nowMs - lastSceneMs >= sceneIntervalMs) {
     takeNewestPending();
     try {
       const startMs = performance.now();
@@ -375,11 +494,13 @@ function animate(nowMs) {
     lastStatusMs = nowMs;
     view.statusRows = statusTable.render();
     view.statusComponents = statusTable.rows().map((r) => r.name);
+    updatePresets();
+    showChartsFor(view.preset);
   }
   requestAnimationFrame(animate);
 }
 requestAnimationFrame(animate);
 
 document.getElementById("fit").addEventListener("click", () => {
-  if (scene?.fitCamera()) scene.dirty = true;
+  if (scene) scene.setPreset(view.preset);
 });

@@ -9,6 +9,14 @@
 // scale), arrows. Texts and models are not drawn (counted in `skipped`).
 // An entity whose frame does not resolve to "world" is hidden until it does.
 //
+// The camera: presets "workspace" (the devices: every platform_* and hand_*
+// entity, the default), "scene" (the scene's meshes) and "hand:<g>" (follows
+// hand_<g>/model, orbit kept); until the user moves the camera, the preset
+// frames again whenever a device appears. The devices (hx_view's platform_*
+// and hand_* entities) are drawn over the scene's meshes (devicesOnTop), so
+// that no string or finger hides behind a table or a wall. Text primitives are drawn as HTML
+// labels over the canvas (the devices' names), placed after each render.
+//
 // Live entities come 30 times a second; their geometries are disposed when
 // replaced, their materials are cached by appearance, so that no shader is
 // compiled again for a replaced entity.
@@ -29,10 +37,18 @@ const LINE_LIST = 2;
 const DELETE_MATCHING_ID = 0;
 const DELETE_ALL = 1;
 const MAX_FRAME_DEPTH = 32;
+const DEVICE_LAYER = 1;
+const DEVICE_ENTITY = /^((?:platform|hand)_[a-z][a-z0-9_]{0,19})\//; // hx_view's device entities: platform_a/strings, hand_right/model
 
 export class SceneView {
-  constructor(canvas) {
+  constructor(canvas, labelLayer = null) {
     this.canvas = canvas;
+    this.labelLayer = labelLayer;
+    this.labels = new Map(); // entity key + index -> its label element
+    this.preset = "workspace";
+    this.autoFit = true; // until the user moves the camera
+    this.fittedDevices = ""; // the device set the camera was last framed for
+    this.followed = null; // the followed hand's last centre
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false });
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     this.renderer.setClearColor(BACKGROUND, 1);
@@ -44,11 +60,16 @@ export class SceneView {
     this.controls.target.set(0, 0, 0.2);
     this.controls.update();
     this.controls.addEventListener("change", () => (this.dirty = true));
+    this.controls.addEventListener("start", () => (this.autoFit = false));
 
-    this.scene.add(new THREE.HemisphereLight(0xe8eef8, 0x30343a, 2.2));
+    const sky = new THREE.HemisphereLight(0xe8eef8, 0x30343a, 2.2);
     const sun = new THREE.DirectionalLight(0xffffff, 1.4);
     sun.position.set(1, -2, 3);
-    this.scene.add(sun);
+    for (const light of [sky, sun]) {
+      light.layers.enableAll(); // they light the devices' layer too
+      this.scene.add(light);
+    }
+    this.devicesOnTop = true; // the devices drawn over the scene's meshes (render())
     const grid = new THREE.GridHelper(2, 20, 0x56606c, 0x343b44); // 2 m, 10 cm cells
     grid.rotation.x = Math.PI / 2; // the XY plane: world is z up
     this.scene.add(grid);
@@ -111,14 +132,21 @@ export class SceneView {
       this.removeEntity(key);
       const group = this.buildEntity(entity);
       group.matrixAutoUpdate = false;
+      // hx_view's devices on a layer of their own, drawn after the scene's
+      // meshes (render()): a string behind the table stays visible.
+      if (DEVICE_ENTITY.test(entity.id)) group.traverse((object) => object.layers.set(DEVICE_LAYER));
       this.entitiesRoot.add(group);
       const lifetimeMs = Number(entity.lifetime?.sec ?? 0) * 1e3 + Number(entity.lifetime?.nsec ?? 0) / 1e6;
       this.entities.set(key, {
         topic,
+        id: entity.id,
         group,
         frameId: entity.frame_id || FIXED_FRAME,
         expiresMs: lifetimeMs > 0 ? nowMs + lifetimeMs : Infinity,
+        stampNs: BigInt(entity.timestamp?.sec ?? 0) * 1000000000n + BigInt(entity.timestamp?.nsec ?? 0),
         hasTriangles: (entity.triangles?.length ?? 0) > 0,
+        device: DEVICE_ENTITY.exec(entity.id)?.[1] ?? null,
+        texts: (entity.texts ?? []).map((t) => ({ text: t.text, color: t.color, position: t.pose.position })),
       });
     }
     if (!this.fitted && [...this.entities.values()].some((e) => e.hasTriangles)) this.fitPending = true;
@@ -137,6 +165,18 @@ export class SceneView {
     this.dirty = true;
   }
 
+  /// Removes the entities of `topic` stamped after `stampNs` (a replay sought
+  /// back: what is newer than the new position goes; the next update redraws).
+  removeNewerThan(topic, stampNs) {
+    let removed = 0;
+    for (const [key, entry] of [...this.entities])
+      if (entry.topic === topic && entry.stampNs > stampNs) {
+        this.removeEntity(key);
+        ++removed;
+      }
+    return removed;
+  }
+
   clear() {
     for (const id of [...this.entities.keys()]) this.removeEntity(id);
     this.transforms.clear();
@@ -153,6 +193,11 @@ export class SceneView {
       if (geometry && geometry !== this.unitSphere && geometry !== this.unitCube) geometry.dispose();
     });
     this.entities.delete(id);
+    for (const [labelKey, element] of [...this.labels])
+      if (labelKey.startsWith(`${id}\u0001`)) {
+        element.remove();
+        this.labels.delete(labelKey);
+      }
     this.dirty = true;
   }
 
@@ -235,6 +280,9 @@ export class SceneView {
     }
     object.computeLineDistances();
     setPose(object, p.pose);
+    object.userData.points = points; // for projectLines (tests sample the drawn pixels there)
+    object.userData.colors = colors ?? points.map(() => p.color);
+    object.userData.type = p.type;
     return object;
   }
 
@@ -250,6 +298,7 @@ export class SceneView {
     head.position.x = p.shaft_length + p.head_length / 2;
     arrow.add(shaft, head);
     setPose(arrow, p.pose);
+    arrow.userData.arrow = { length: p.shaft_length + p.head_length, shaft: p.shaft_length, color: p.color };
     return arrow;
   }
 
@@ -284,19 +333,148 @@ export class SceneView {
     return null; // a cycle
   }
 
-  fitCamera() {
+  /// The camera preset: "workspace", "scene" or "hand:<g>"; frames at once.
+  setPreset(preset) {
+    this.preset = preset;
+    this.autoFit = true;
+    this.followed = null;
+    this.fittedDevices = "";
+    this.dirty = true;
+  }
+
+  /// The devices shown now: "platform_a", "hand_right", ...
+  devices() {
+    const names = new Set();
+    for (const entry of this.entities.values()) if (entry.device) names.add(entry.device);
+    return [...names].sort();
+  }
+
+  /// The world box of the entities `accept` picks (visible ones), or null.
+  boxOf(accept) {
     const box = new THREE.Box3();
-    for (const entry of this.entities.values()) if (entry.hasTriangles && entry.group.visible) box.expandByObject(entry.group);
-    if (box.isEmpty()) return false;
+    for (const entry of this.entities.values()) if (entry.group.visible && accept(entry)) box.expandByObject(entry.group);
+    return box.isEmpty() ? null : box;
+  }
+
+  presetBox() {
+    if (this.preset === "scene") return this.boxOf((e) => e.hasTriangles);
+    if (this.preset.startsWith("hand:")) {
+      const hand = `hand_${this.preset.slice(5)}`;
+      return this.boxOf((e) => e.device === hand);
+    }
+    return this.boxOf((e) => e.device !== null) ?? this.boxOf((e) => e.hasTriangles);
+  }
+
+  /// Frames `box` from the usual side, the whole of its bounding sphere in view.
+  frameBox(box, margin = 1.15) {
     const center = box.getCenter(new THREE.Vector3());
-    const size = box.getSize(new THREE.Vector3()).length();
+    const radius = Math.max(0.05, 0.5 * box.getSize(new THREE.Vector3()).length());
+    const vertical = THREE.MathUtils.degToRad(this.camera.fov);
+    const horizontal = 2 * Math.atan(Math.tan(vertical / 2) * this.camera.aspect);
+    const distance = (margin * radius) / Math.sin(Math.min(vertical, horizontal) / 2);
     this.controls.target.copy(center);
-    this.camera.position.copy(center).add(new THREE.Vector3(0.8, -1.0, 0.7).normalize().multiplyScalar(Math.max(0.3, size * 1.6)));
-    this.camera.near = Math.max(0.001, size / 1000);
-    this.camera.far = Math.max(100, size * 20);
+    this.camera.position.copy(center).add(new THREE.Vector3(0.8, -1.0, 0.7).normalize().multiplyScalar(distance));
+    this.camera.near = Math.max(0.001, distance / 1000);
+    this.camera.far = Math.max(100, distance * 20);
     this.camera.updateProjectionMatrix();
     this.controls.update();
+  }
+
+  /// Frames the current preset; false when it has nothing to frame yet.
+  fitCamera() {
+    const box = this.presetBox();
+    if (!box) return false;
+    this.frameBox(box, this.preset.startsWith("hand:") ? 2.0 : 1.15);
+    this.followed = box.getCenter(new THREE.Vector3());
     return true;
+  }
+
+  /// The camera after the scene's entities are placed: the preset framed when
+  /// the devices shown changed (until the user moves the camera), and a
+  /// followed hand kept at the centre (the orbit moves with it).
+  placeCamera() {
+    const devices = this.devices().join(",");
+    if (this.autoFit && (devices !== this.fittedDevices || this.fitPending)) {
+      if (this.fitCamera()) {
+        this.fittedDevices = devices;
+        this.fitPending = false;
+        this.fitted = true;
+      }
+    } else if (this.preset.startsWith("hand:") && this.followed) {
+      const box = this.presetBox();
+      if (box) {
+        const center = box.getCenter(new THREE.Vector3());
+        const delta = center.clone().sub(this.followed);
+        this.camera.position.add(delta);
+        this.controls.target.add(delta);
+        this.followed = center;
+        this.controls.update();
+      }
+    }
+  }
+
+  /// Canvas pixels (CSS px from its top left) of a world point, or null behind the camera.
+  project(world) {
+    const p = world.clone().project(this.camera);
+    if (p.z < -1 || p.z > 1) return null;
+    return [((p.x + 1) / 2) * this.canvas.clientWidth, ((1 - p.y) / 2) * this.canvas.clientHeight];
+  }
+
+  /// The lines of the entities whose id ends with `suffix`, projected as drawn
+  /// now: for each entity, each line's points in canvas pixels and colour (sRGB 0..1).
+  projectLines(suffix) {
+    const out = [];
+    for (const entry of this.entities.values()) {
+      if (!entry.group.visible || !entry.id.endsWith(suffix)) continue;
+      const lines = [];
+      entry.group.traverse((object) => {
+        if (!object.userData.points) return;
+        lines.push({
+          points: object.userData.points.map((q) => this.project(new THREE.Vector3(q.x, q.y, q.z).applyMatrix4(object.matrixWorld))),
+          colors: object.userData.colors.map((c) => [c.r, c.g, c.b]),
+        });
+      });
+      out.push({ id: entry.id, lines });
+    }
+    return out;
+  }
+
+  /// The arrows of the entities whose id ends with `suffix`: their tail, the
+  /// shaft's middle and the head's base in canvas pixels, and their colour.
+  projectArrows(suffix) {
+    const out = [];
+    for (const entry of this.entities.values()) {
+      if (!entry.group.visible || !entry.id.endsWith(suffix)) continue;
+      entry.group.traverse((object) => {
+        const a = object.userData.arrow;
+        if (!a) return;
+        const at = (x) => this.project(new THREE.Vector3(x, 0, 0).applyMatrix4(object.matrixWorld));
+        out.push({ id: entry.id, tail: at(0), middle: at(a.shaft / 2), head: at(a.shaft), tip: at(a.length), color: [a.color.r, a.color.g, a.color.b] });
+      });
+    }
+    return out;
+  }
+
+  /// The text primitives as HTML labels over the canvas, where they project now.
+  placeLabels() {
+    if (!this.labelLayer) return;
+    for (const [key, entry] of this.entities) {
+      entry.texts.forEach((t, k) => {
+        const labelKey = `${key}\u0001${k}`;
+        let element = this.labels.get(labelKey);
+        if (!element) {
+          element = document.createElement("span");
+          element.className = "label";
+          this.labelLayer.appendChild(element);
+          this.labels.set(labelKey, element);
+        }
+        element.textContent = t.text;
+        element.style.color = `rgb(${255 * t.color.r}, ${255 * t.color.g}, ${255 * t.color.b})`;
+        const at = entry.group.visible ? this.project(new THREE.Vector3(t.position.x, t.position.y, t.position.z).applyMatrix4(entry.group.matrixWorld)) : null;
+        element.hidden = at === null;
+        if (at) element.style.transform = `translate(${at[0].toFixed(1)}px, ${at[1].toFixed(1)}px) translate(-50%, -100%)`;
+      });
+    }
   }
 
   /// Draws when something changed; returns whether it drew.
@@ -323,11 +501,18 @@ export class SceneView {
     }
     this.unresolved = unresolved;
     this.entitiesRoot.updateMatrixWorld(true);
-    if (this.fitPending && this.fitCamera()) {
-      this.fitPending = false;
-      this.fitted = true;
-    }
+    this.placeCamera();
+    // The scene (meshes, grid, axes), then the devices over it: their own
+    // depth among themselves, none against the meshes when devicesOnTop.
+    this.renderer.autoClear = false;
+    this.renderer.clear();
+    this.camera.layers.set(0);
     this.renderer.render(this.scene, this.camera);
+    if (this.devicesOnTop) this.renderer.clearDepth();
+    this.camera.layers.set(DEVICE_LAYER);
+    this.renderer.render(this.scene, this.camera);
+    this.camera.layers.set(0);
+    this.placeLabels();
     ++this.renders;
     return true;
   }

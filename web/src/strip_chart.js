@@ -37,6 +37,19 @@ export class StripChart {
     this.dirty = true;
   }
 
+  /// Drops the samples newer than t_s (a replay sought back: what is shown
+  /// stops at the new position until samples from there arrive).
+  clearAfter(t_s) {
+    let dropped = 0;
+    while (this.count > 0 && this.newestTime() > t_s) {
+      this.head = (this.head - 1 + this.capacity) % this.capacity;
+      --this.count;
+      ++dropped;
+    }
+    if (dropped > 0) this.dirty = true;
+    return dropped;
+  }
+
   clear() {
     this.count = 0;
     this.head = 0;

@@ -272,8 +272,8 @@ foxglove::SceneEntity wrench_arrow(const std::string& prefix, const Eigen::Vecto
   const double length = std::max(kArrowMinM, kArrowMPerN * n);
   a.head_length(0.25 * length);
   a.shaft_length(0.75 * length);
-  a.shaft_diameter(0.008);
-  a.head_diameter(0.022);
+  a.shaft_diameter(0.012);
+  a.head_diameter(0.032);
   a.color(rgba(1.0, 0.1, 0.75, 1.0));  // pink: no tension's, no device's colour
   e.arrows().push_back(a);
   return e;
