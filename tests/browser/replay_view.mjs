@@ -15,10 +15,11 @@
 //     and over 2 s its `sent` count does not move, nor does any replayed topic
 //     the page counts (hx/replay/state itself keeps coming);
 //  3. the page's step button sends exactly one message (`sent` + 1);
-//  4. the page's seek (the timeline's slider) to a time before the position
-//     lands there: the replay's own state (hx replay-control state) and the
-//     time the page shows agree within one message (1 ms: the fastest
-//     topic's period), and the plot holds nothing newer than the new position;
+//  4. the page's seek (the timeline's slider) back to half way between the
+//     plot's oldest sample and the position lands there: the replay's own
+//     state (hx replay-control state) and the time the page shows agree
+//     within one message (1 ms: the fastest topic's period), and the plot
+//     holds nothing newer than the new position, and still what is older;
 //  5. a step of a period (0.1 s) moves the replay by that much (within 10 ms:
 //     from the next message to the last one within the period), shown alike;
 //     then, paused where the demo's scene asks for a force (periods stepped
@@ -133,8 +134,11 @@ try {
     result.step = { sent_before: before.own.sent, sent_after: own.sent };
     if (stepped && own.sent !== before.own.sent + 1) fail(`one step sent ${own.sent - before.own.sent} messages (not 1)`);
 
-    // 4. Seek back, from the timeline's slider.
-    const target = Math.round(Math.max(0.2, 0.4 * own.position_s) * 1000) / 1000;
+    // 4. Seek back, from the timeline's slider: half way between the plot's
+    // oldest sample and the position, so that the plot keeps what is older
+    // and must drop what is newer.
+    const oldest = await page.evaluate(() => window.hxView.chartOldest()["platform/a"] - window.hxView.replay.startS);
+    const target = Math.round(Math.max(0.2, (Math.max(0, oldest) + own.position_s) / 2) * 1000) / 1000;
     if (!(own.position_s > target + 0.1)) fail(`the replay is at ${own.position_s} s: too early to seek back to ${target} s`);
     await page.evaluate((t) => {
       const slider = document.querySelector("[data-replay=seek]");
@@ -157,7 +161,8 @@ try {
       const newestLogS = newest === null ? null : newest - sought.startS;
       result.seek.plot_newest_s = newestLogS;
       log(`after the seek the plot's newest sample is at ${newestLogS === null ? "none" : newestLogS.toFixed(6)} s of log time`);
-      if (newestLogS !== null && newestLogS > at.position_s + ONE_MESSAGE_S)
+      if (newestLogS === null) fail(`seeking back to ${at.position_s} s emptied the plot (its samples from ${oldest} s were older)`);
+      else if (newestLogS > at.position_s + ONE_MESSAGE_S)
         fail(`after seeking to ${at.position_s} s the plot still shows a sample at ${newestLogS} s`);
       if (!(result.seek.page_seeks >= 1)) fail("the page did not see its seek back");
 

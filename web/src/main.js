@@ -195,6 +195,9 @@ const TOPICS = {
   [REPLAY_STATE]: {
     handle(m) {
       replayBar.update(m);
+      // The plots' time axis in the replay's log time.
+      const origin = m.start_ns > 0n ? Number(m.start_ns) / 1e9 : null;
+      for (const { chart } of charts.values()) chart.setTimeOrigin(origin);
     },
   },
   "hx/view/transforms": {
@@ -367,7 +370,10 @@ const client = new FoxgloveClient(view.url, {
     describeConnection();
   },
   onUnadvertise(channelId) {
-    if (replayBar.channelId === channelId) replayBar.setStateChannel(null);
+    if (replayBar.channelId === channelId) {
+      replayBar.setStateChannel(null);
+      for (const { chart } of charts.values()) chart.setTimeOrigin(null);
+    }
     view.channels = client.channels.size;
     const id = subscriptionOfChannel.get(channelId);
     if (id !== undefined) {
@@ -443,7 +449,8 @@ Object.defineProperty(view, "replay", {
 view.replayControl = (command, value) => replayBar.send(command, value);
 /// For tests: where the strings and the force arrows are drawn now, in canvas pixels.
 view.project = () => (scene ? { strings: scene.projectLines("/strings"), arrows: scene.projectArrows("/wrench") } : null);
-/// For tests: the newest sample of each chart, s (its header.stamp_ns).
+/// For tests: the oldest and the newest sample of each chart, s (its header.stamp_ns).
+view.chartOldest = () => Object.fromEntries([...charts.values()].map((e) => [`${e.kind}/${e.name}`, e.chart.count > 0 ? e.chart.oldestTime() : null]));
 view.chartNewest = () => Object.fromEntries([...charts.values()].map((e) => [`${e.kind}/${e.name}`, e.chart.count > 0 ? e.chart.newestTime() : null]));
 
 // ---- drawing ---------------------------------------------------------------------

@@ -23,6 +23,13 @@ export class StripChart {
     this.head = 0; // next slot
     this.dirty = true;
     this.latest = null;
+    this.timeOrigin = null; // s: the time axis then says t - timeOrigin (a replay's log time)
+  }
+
+  setTimeOrigin(origin) {
+    if (origin === this.timeOrigin) return;
+    this.timeOrigin = origin;
+    this.dirty = true;
   }
 
   /// t_s: the sample's time in seconds (any origin); a time earlier than the
@@ -54,6 +61,10 @@ export class StripChart {
     this.count = 0;
     this.head = 0;
     this.dirty = true;
+  }
+
+  oldestTime() {
+    return this.times[(this.head - this.count + this.capacity) % this.capacity];
   }
 
   newestTime() {
@@ -143,7 +154,9 @@ export class StripChart {
       g.lineTo(x(t), top + plotH);
       g.stroke();
       g.textAlign = s === 0 ? "right" : "center";
-      g.fillText(s === 0 ? "now" : `-${s} s`, x(t), top + plotH + 3);
+      // A replay's log time when the page knows its origin, else the age.
+      const label = this.timeOrigin !== null ? `${(t - this.timeOrigin).toFixed(1)} s` : s === 0 ? "now" : `-${s} s`;
+      if (this.timeOrigin === null || t >= this.timeOrigin) g.fillText(label, x(t), top + plotH + 3); // no log time before the file's start
     }
 
     // The series.
@@ -170,6 +183,14 @@ export class StripChart {
         pen = true;
       }
       g.stroke();
+      // A few samples (a paused replay stepped): each a dot, a lone one visible too.
+      if (this.count < 20) {
+        g.fillStyle = g.strokeStyle;
+        for (let k = 0; k < this.count; ++k) {
+          const slot = (first + k) % this.capacity;
+          if (this.times[slot] >= start && Number.isFinite(series[slot])) g.fillRect(x(this.times[slot]) - 2, y(series[slot]) - 2, 4, 4);
+        }
+      }
     }
     g.restore();
 
