@@ -181,6 +181,7 @@ export class SceneView {
     for (const id of [...this.entities.keys()]) this.removeEntity(id);
     this.transforms.clear();
     this.fitted = false;
+    this.fittedDevices = ""; // framed again when the devices come back
     this.dirty = true;
   }
 

@@ -370,7 +370,7 @@ void add_hand(const LiveInputs::Hand& in, const foxglove::base::Color& color, in
     for (const Eigen::Vector3d& p : f.curve_world) l.points().push_back(point(p));
     if (!l.points().empty()) curves.lines().push_back(std::move(l));
     curves.spheres().push_back(sphere(f.fingertip_world, 0.008, rgba(0.9, 0.9, 0.95, 1.0)));
-    if (f.hit_world) hits.spheres().push_back(sphere(*f.hit_world, 0.006, rgba(1.0, 0.25, 0.2, 1.0)));
+    if (f.hit_world) hits.spheres().push_back(sphere(*f.hit_world, 0.010, rgba(1.0, 0.25, 0.2, 1.0)));
     if (f.proxy_world) proxies.spheres().push_back(sphere(*f.proxy_world, 0.016, rgba(0.3, 1.0, 0.4, 0.5)));
   }
   update.entities().push_back(std::move(curves));
