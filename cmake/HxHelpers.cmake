@@ -64,3 +64,35 @@ function(hx_add_benchmark name)
       ENVIRONMENT "HX_SOURCE_DIR=${PROJECT_SOURCE_DIR};HX_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml")
   endif()
 endfunction()
+
+# hx_add_driver_plugin(NAME SOURCES a.cc DEPS lib [DEFINITIONS X=1] [TEST | NOINSTALL])
+# A device driver as a shared object (hx/core/driver_plugin.h,
+# docs/drivers.md): lib${NAME}.so in build/lib/hx/drivers, where the gateways
+# in build/bin look for a plugin named without a directory (<exe>/../lib/hx/drivers,
+# as in an installed tree). The static hx libraries it links are linked into
+# it and hidden (--exclude-libs), so that it exports only its entry point;
+# every symbol must resolve at link time (--no-undefined: the gateways export
+# nothing). TEST: a test's plugin, in build/lib/hx/test_drivers (never
+# installed). NOINSTALL: in build/lib/hx/drivers, not installed (the
+# example driver). The plugins to install are listed in the global property
+# HX_DRIVER_PLUGINS.
+function(hx_add_driver_plugin name)
+  cmake_parse_arguments(ARG "TEST;NOINSTALL" "" "SOURCES;DEPS;DEFINITIONS" ${ARGN})
+  add_library(${name} MODULE ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS})
+  if(ARG_DEFINITIONS)
+    target_compile_definitions(${name} PRIVATE ${ARG_DEFINITIONS})
+  endif()
+  if(ARG_TEST)
+    set(directory ${CMAKE_BINARY_DIR}/lib/hx/test_drivers)
+  else()
+    set(directory ${CMAKE_BINARY_DIR}/lib/hx/drivers)
+    if(NOT ARG_NOINSTALL)
+      set_property(GLOBAL APPEND PROPERTY HX_DRIVER_PLUGINS ${name})
+    endif()
+  endif()
+  set_target_properties(${name} PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${directory}
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_link_options(${name} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+  hx_warnings(${name})
+endfunction()

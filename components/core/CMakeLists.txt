@@ -2,8 +2,8 @@
 # signals. No DDS: the pure algorithm libraries may link it.
 hx_add_library(hx_core_util
   SOURCES src/config.cc src/histogram.cc src/loop.cc src/stop.cc src/logging.cc src/device.cc src/frames.cc src/metrics.cc
-      src/config_path.cc src/security_domains.cc
-  DEPS yaml-cpp spdlog::spdlog Threads::Threads Eigen3::Eigen)
+      src/config_path.cc src/security_domains.cc src/driver_plugin.cc src/driver_health.cc
+  DEPS yaml-cpp spdlog::spdlog Threads::Threads Eigen3::Eigen ${CMAKE_DL_LIBS})
 # The one build-time path of the tree: its config/ (hx/core/config_path.h).
 target_compile_definitions(hx_core_util PRIVATE HX_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 

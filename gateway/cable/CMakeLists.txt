@@ -13,6 +13,7 @@ hx_add_library(hx_cable_gateway
     src/command_validation.cc
     src/command_guard.cc
     src/cable_gateway.cc
+    src/driver_plugin.cc
   DEPS hx_tension hx_core_util Eigen3::Eigen)
 
 hx_add_test(bvh_test SOURCES test/bvh_test.cc DEPS hx_cable_gateway assimp)

@@ -2,6 +2,7 @@
 # The library has no DDS; node/main.cc (hx_dexmo_gateway) wires it to topics.
 hx_add_library(hx_dexmo_gateway
   SOURCES src/sim_glove.cc src/command_validation.cc src/command_safety.cc src/gateway_config.cc src/glove_gateway.cc
+      src/driver_plugin.cc
   DEPS hx_hand hx_core_util)
 
 hx_add_test(sim_glove_test SOURCES test/sim_glove_test.cc DEPS hx_dexmo_gateway)

@@ -1,6 +1,11 @@
 #include "hx/core/gateway_core.h"
 
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+
 #include "hx/core/node.h"
+#include "hx/core/stop.h"
 
 namespace hx {
 
@@ -69,6 +74,67 @@ void GatewayCore::report_status(const DeviceCounters& counters) {
   figures_.commands_clamped.set(counters.values_clamped);
   figures_.command_timeouts.set(counters.timeouts);
   figures_.safe_state.set(counters.timed_out ? 1.0 : 0.0);
+}
+
+DriverWatch::DriverWatch(NodeRuntime& node, const DriverBudget& budget, std::string driver_label)
+    : node_(node),
+      health_(budget),
+      label_(std::move(driver_label)),
+      exceptions_(node.counter("driver_exceptions")),
+      hardware_errors_(node.counter("driver_hardware_errors")),
+      overruns_(node.counter("driver_overruns")),
+      faults_(node.counter("driver_faults")),
+      max_cycle_us_(node.gauge("driver_max_cycle_us")) {
+  // Faults of the processes before this one (hx launch counts their exits).
+  if (const char* before = std::getenv("HX_DRIVER_FAULTS"); before && std::atoi(before) > 0)
+    faults_.set(static_cast<std::uint64_t>(std::atoi(before)));
+}
+
+void DriverWatch::publish() {
+  const DriverHealthCounters& c = health_.counters();
+  exceptions_.set(c.exceptions);
+  hardware_errors_.set(c.hardware_errors);
+  overruns_.set(c.overruns);
+  max_cycle_us_.set(static_cast<double>(c.max_cycle_ns) * 1e-3);
+}
+
+bool DriverWatch::cycle(DriverStatus read, DriverStatus write, const DriverExceptions& exceptions,
+                        std::int64_t driver_ns) {
+  const DriverFault fault = health_.on_cycle(read, write, exceptions.count, driver_ns);
+  publish();
+  if (fault != DriverFault::none && !reported_)
+    report("the cycle", exceptions, read != DriverStatus::ok ? read : write, driver_ns);
+  return fault != DriverFault::none;
+}
+
+bool DriverWatch::call(const char* what, DriverStatus status, const DriverExceptions& exceptions) {
+  const DriverFault fault = health_.on_call(status, exceptions.count);
+  publish();
+  if (fault != DriverFault::none && !reported_) report(what, exceptions, status, 0);
+  return fault != DriverFault::none;
+}
+
+void DriverWatch::report(const char* where, const DriverExceptions& exceptions, DriverStatus status,
+                         std::int64_t driver_ns) {
+  reported_ = true;
+  faults_.increment();
+  std::string why;
+  switch (health_.fault()) {
+    case DriverFault::exception: why = std::string("threw: ") + exceptions.last; break;
+    case DriverFault::hardware_error: why = std::string("returned ") + to_string(status); break;
+    case DriverFault::overrun:
+      why = "overran its cycle budget of " + std::to_string(health_.budget().cycle_ns / 1000) + " us in " +
+            std::to_string(health_.budget().overruns_to_fault) + " consecutive cycles (the last took " +
+            std::to_string(driver_ns / 1000) + " us)";
+      break;
+    case DriverFault::none: break;
+  }
+  const std::string message = "driver " + label_ + " faulted in " + where + ": " + why +
+                              "; safe output, exiting (status " + std::to_string(kDriverFaultExit) +
+                              ") to be restarted";
+  node_.report_error(message);
+  node_.set_state(NodeState::kFailed);
+  request_stop();
 }
 
 }  // namespace hx

@@ -35,8 +35,8 @@
 
 #include "cable_messages.h"
 #include "hx/cable_gateway/cable_gateway.h"
+#include "hx/cable_gateway/driver_plugin.h"
 #include "hx/cable_gateway/hand_trajectory.h"
-#include "hx/cable_gateway/sim_driver.h"
 #include "hx/core/component.h"
 #include "hx/core/config_path.h"
 #include "hx/core/gateway_core.h"
@@ -59,8 +59,10 @@ class CableGatewayNode final : public hx::Component {
     gw::GatewayConfig gateway;
     gw::ControlMode mode;
     std::string config_file;
-    /// --trajectory: the simulated hand's, loaded (and its errors said) in configure().
-    std::unique_ptr<gw::HandTrajectory> trajectory;
+    /// The platform the driver was made on (its context's; lives as long as the node).
+    std::shared_ptr<const gw::Platform> platform;
+    /// Loaded (built in, or the plugin's), created, not yet configured.
+    std::unique_ptr<hx::ContainedDriver<gw::CableDriver>> driver;
   };
   static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_file, "Gateway configuration (YAML)")->capture_default_str();
@@ -72,53 +74,79 @@ class CableGatewayNode final : public hx::Component {
                    "e.g. config/cable/trajectories/reach_book.yaml) instead of the config's")
         ->existing_file();
   }
+  /// The file read and the driver loaded (a plugin refused, or one that
+  /// cannot be loaded, is a configuration error: exit 2, never restarted).
   static Config configure(const Options& o, hx::NodeOptions& node) {
     Config c{gw::load_gateway_config(o.config_file),
              o.mode == "position_only" ? gw::ControlMode::position_only : gw::ControlMode::hybrid, o.config_file,
-             nullptr};
-    if (!o.trajectory_file.empty()) {
-      if (c.gateway.driver_name != "sim")
-        throw hx::ConfigError("--trajectory " + o.trajectory_file + ": only the sim driver has a simulated hand (" +
-                              o.config_file + " names driver '" + c.gateway.driver_name + "')");
-      c.trajectory = gw::load_hand_trajectory(hx::load_config(o.trajectory_file));
-    }
+             nullptr, nullptr};
+    c.platform = std::make_shared<const gw::Platform>(c.gateway.platform);
+    gw::CableDriverContext context{c.platform.get(), nullptr};
+    if (!o.trajectory_file.empty()) context.sim_trajectory = gw::load_hand_trajectory(hx::load_config(o.trajectory_file));
+    c.driver = gw::load_cable_driver(c.gateway.driver, context);
+    if (!o.trajectory_file.empty() && !c.driver->simulated())
+      throw hx::ConfigError("--trajectory " + o.trajectory_file + ": only a simulated driver has a simulated hand (" +
+                            o.config_file + " names driver " + c.driver->label() + ")");
+    if (c.gateway.lockstep && !c.driver->simulated())
+      throw hx::ConfigError(o.config_file + ": gateway.clock: lockstep needs a simulated driver (a real device does "
+                            "not wait); " + c.driver->label() + " is not one");
     node.rate_hz = c.gateway.cycle_rate_hz;
     return c;
   }
 
   CableGatewayNode(hx::NodeRuntime& node, Config& config)
       : Component(node),
-        gateway_(make_driver(config), config.gateway.safety),
+        platform_(config.platform),
+        driver_(*config.driver),
+        gateway_(std::move(config.driver), config.gateway.safety),
         core_(hx::GatewayFigures::on(node, /*haptic_latency=*/true, /*stale_cycles=*/true)),
+        watch_(node, config.gateway.driver_budget, driver_.label()),
         state_out_(output(hx::topics::kCableState)),
         driver_errors_(node.counter("driver_errors")),
         lockstep_(config.gateway.lockstep),
         lockstep_wait_ns_(config.gateway.lockstep_wait_ns),
         period_ns_(node.period_ns()),
         lockstep_waits_expired_(node.counter("lockstep_waits_expired")) {
-    const gw::ConfigureResult configured =
-        gateway_.configure(config.gateway.driver_section, hx::monotonic_ns());
-    if (!configured.ok) throw hx::ConfigError(configured.message);
+    const gw::ConfigureResult configured = gateway_.configure_driver(config.gateway.driver_section);
+    if (!configured.ok) throw hx::ConfigError(driver_.label() + ": configure failed: " + configured.message);
     gateway_.set_mode(config.mode);
     mode_ = config.mode;
-    applied_counters_ = gateway_.safety_counters();
     // A simulated device also says what only it knows.
     if (gateway_.driver().ground_truth()) truth_out_ = &output(hx::topics::kCableSimTruth);
     input(hx::topics::kCableCommand, [this](const hx::CableCommand& c, const hx::Received& r) { on_command(c, r); });
-    spdlog::info("{} running: driver {}, {} mode, {} Hz, timeout {} ms, {} clock", name(), config.gateway.driver_name,
-                 config.mode == gw::ControlMode::hybrid ? "hybrid" : "position_only", config.gateway.cycle_rate_hz,
-                 config.gateway.safety.command_timeout_ns / 1e6, lockstep_ ? "lockstep (simulation)" : "realtime");
+    // A device that does not start is a fault (restarted), not a bad file.
+    const gw::ConfigureResult activated = gateway_.activate(hx::monotonic_ns());
+    applied_counters_ = gateway_.safety_counters();
+    if (!activated.ok && watch_.call("activate", hx::DriverStatus::hardware_error, driver_.exceptions())) {
+      gateway_.deactivate(hx::monotonic_ns());
+      return;
+    }
+    spdlog::info("{} running: driver {}, {} mode, {} Hz, timeout {} ms, {} clock, driver budget {} us", name(),
+                 driver_.label(), config.mode == gw::ControlMode::hybrid ? "hybrid" : "position_only",
+                 config.gateway.cycle_rate_hz, config.gateway.safety.command_timeout_ns / 1e6,
+                 lockstep_ ? "lockstep (simulation)" : "realtime", config.gateway.driver_budget.cycle_ns / 1000);
   }
 
   bool periodic() const override { return true; }
-  /// Every string to Tmin under tension control before the process exits.
-  void deactivate() override { gateway_.deactivate(hx::monotonic_ns()); }
+  /// Every string to Tmin under tension control before the process exits
+  /// (done already when the driver faulted).
+  void deactivate() override {
+    if (!watch_.faulted()) gateway_.deactivate(hx::monotonic_ns());
+  }
+  int exit_code() const override { return watch_.exit_code(); }
 
   void cycle(int64_t wall_now) override {
+    if (watch_.faulted()) return;  // stopping
     const int64_t now = device_time(wall_now);
     take_command(now, wall_now);
+    const int64_t driver_start_ns = hx::monotonic_ns();
     const gw::CycleResult result = gateway_.cycle(now, reading_);
+    const int64_t driver_ns = hx::monotonic_ns() - driver_start_ns;
     if (!result.ok()) driver_errors_.increment();
+    if (watch_.cycle(result.read_status, result.write_status, driver_.exceptions(), driver_ns)) {
+      gateway_.deactivate(hx::monotonic_ns());  // contained: the safe output at once
+      return;
+    }
     // realtime: stamped now; lockstep: on the simulation's clock.
     const int64_t stamp_ns = lockstep_ ? realtime_start_ns_ + (now - device_start_ns_) : 0;
     publish_state(now, stamp_ns);
@@ -165,15 +193,6 @@ class CableGatewayNode final : public hx::Component {
     applied_counters_ = gateway_.safety_counters();  // what the next state's reading ran under
   }
 
-  static std::unique_ptr<gw::CableDriver> make_driver(Config& config) {
-    if (config.trajectory)
-      return std::make_unique<gw::SimCableDriver>(config.gateway.platform, std::move(config.trajectory));
-    std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.gateway.driver_name, config.gateway.platform);
-    if (!driver)
-      throw hx::ConfigError(config.config_file + ": unknown driver '" + config.gateway.driver_name + "' (known: sim)");
-    return driver;
-  }
-
   /// The cycle's time: the wall clock, or (lockstep) the simulation's,
   /// monotonic from the first cycle on at one period per cycle.
   int64_t device_time(int64_t wall_now) {
@@ -215,9 +234,12 @@ class CableGatewayNode final : public hx::Component {
     truth_out_->write(truth_, stamp_ns);
   }
 
+  std::shared_ptr<const gw::Platform> platform_;  // the driver's context: outlives it
+  hx::ContainedDriver<gw::CableDriver>& driver_;  // owned by gateway_
   gw::CableGateway gateway_;
   gw::ControlMode mode_ = gw::ControlMode::hybrid;
   hx::GatewayCore core_;  // the strand's
+  hx::DriverWatch watch_;  // the cycle's
   hx::Output<hx::CableStatePubSubType>& state_out_;
   hx::Output<hx::CableSimTruthPubSubType>* truth_out_ = nullptr;
   hx::Counter& driver_errors_;

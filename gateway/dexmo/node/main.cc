@@ -91,22 +91,34 @@ class DexmoGatewayNode final : public hx::Component {
 
   DexmoGatewayNode(hx::NodeRuntime& node, Config& config)
       : Component(node),
+        driver_(*config.gateway.driver),
         gateway_(std::move(config.gateway.driver), config.gateway.safety),
         core_(hx::GatewayFigures::on(node, /*haptic_latency=*/false, /*stale_cycles=*/false)),
+        watch_(node, config.gateway.driver_budget, driver_.label()),
         state_out_(output(hx::topics::kGloveState)),
         device_(node.gauge("device_status")) {
     state_.side(config.gateway.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
+    // A glove that does not start is a fault (restarted), not a bad file.
     const hx::ConfigureResult started = gateway_.configure(hx::monotonic_ns());
-    if (!started.ok) throw std::runtime_error(started.message);
+    if (!started.ok && watch_.call("activate", hx::DriverStatus::hardware_error, driver_.exceptions()))
+      gateway_.deactivate(hx::monotonic_ns());
     input(hx::topics::kGloveCommand, [this](const hx::GloveCommand& c, const hx::Received& r) { on_command(c, r); });
     if (config.hand_from_platform) follow_the_platform(node);
   }
 
   bool periodic() const override { return true; }
+  int exit_code() const override { return watch_.exit_code(); }
 
   void cycle(int64_t now) override {
+    if (watch_.faulted()) return;  // stopping
     if (truth_in_ != nullptr) follow_platform_hand();
+    const int64_t driver_start_ns = hx::monotonic_ns();
     const gw::GloveCycleResult result = gateway_.cycle(now, reading_);
+    const int64_t driver_ns = hx::monotonic_ns() - driver_start_ns;
+    if (watch_.cycle(result.read_status, result.write_status, driver_.exceptions(), driver_ns)) {
+      gateway_.deactivate(hx::monotonic_ns());  // contained: every finger without force at once
+      return;
+    }
     if (result.ok() == degraded_) {
       degraded_ = !result.ok();
       node().set_state(result.ok() ? hx::NodeState::kRunning : hx::NodeState::kDegraded);
@@ -114,9 +126,9 @@ class DexmoGatewayNode final : public hx::Component {
     publish_state(result);
   }
 
-  /// Leave the device without force.
+  /// Leave the device without force (done already when the driver faulted).
   void deactivate() override {
-    gateway_.deactivate(hx::monotonic_ns());
+    if (!watch_.faulted()) gateway_.deactivate(hx::monotonic_ns());
     const gw::SafetyCounters& c = gateway_.safety_counters();
     spdlog::info("dexmo gateway: {} states, {} commands accepted, {} rejected, {} timeouts", state_out_.last_seq(),
                  c.commands_accepted, c.commands_rejected_non_finite, c.timeouts);
@@ -186,8 +198,10 @@ class DexmoGatewayNode final : public hx::Component {
                  person_.reach_m() * 1e3, hand.x(), hand.y(), hand.z(), truth_.sim_time_s());
   }
 
+  hx::ContainedDriver<gw::GloveDriver>& driver_;  // owned by gateway_
   gw::GloveGateway gateway_;
   hx::GatewayCore core_;  // the strand's
+  hx::DriverWatch watch_;  // the cycle's
   hx::Output<hx::GloveStatePubSubType>& state_out_;
   hx::Gauge& device_;
   gw::GloveCommand command_;  // the strand's

@@ -54,15 +54,6 @@ SimGloveConfig load_sim_glove_config(const ConfigNode& node) {
   return c;
 }
 
-std::unique_ptr<GloveDriver> make_glove_driver(const ConfigNode& root) {
-  const std::string name = root.get<std::string>("driver");
-  if (name != "sim") root.child("driver").fail("unknown driver '" + name + "' (available: sim)");
-  auto driver = std::make_unique<SimGlove>(SimGloveConfig{});
-  const ConfigureResult configured = driver->configure(root.child("sim"));
-  if (!configured.ok) throw ConfigError(configured.message);
-  return driver;
-}
-
 ConfigureResult SimGlove::configure(const ConfigNode& section) {
   try {
     config_ = load_sim_glove_config(section);

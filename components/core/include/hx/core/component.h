@@ -436,6 +436,10 @@ class Component {
   virtual void cycle(int64_t /*now_ns*/) {}
   /// After shutdown(), before destruction: a device goes to its safe output.
   virtual void deactivate() {}
+  /// The process's exit status after deactivate(): non-zero for a component
+  /// that stopped itself on a fault (a gateway's faulted driver:
+  /// hx::kDriverFaultExit, hx/core/driver_health.h).
+  virtual int exit_code() const { return 0; }
 
   NodeRuntime& node() { return node_; }
   const std::string& name() const { return node_.name(); }
@@ -594,7 +598,7 @@ int run_component(int argc, char** argv, const ComponentProgram& program) {
     }
     component.shutdown();
     component.deactivate();
-    return 0;
+    return component.exit_code();
   });
 }
 

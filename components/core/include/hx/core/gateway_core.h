@@ -24,8 +24,11 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "hx/core/device.h"
+#include "hx/core/driver_health.h"
+#include "hx/core/driver_plugin.h"
 #include "hx/core/histogram.h"
 #include "hx/core/metrics.h"
 
@@ -141,6 +144,42 @@ class GatewayCore {
   GatewayFigures figures_;
   std::uint64_t window_cycles_ = 0, window_stale_ = 0;
   std::int64_t window_start_ns_ = 0;
+};
+
+/// A gateway's driver under watch (hx/core/driver_health.h): each cycle's
+/// verdict, published on the node's status as driver_exceptions,
+/// driver_hardware_errors, driver_overruns, driver_max_cycle_us and
+/// driver_faults (this process's, plus those of the processes before it:
+/// $HX_DRIVER_FAULTS, set by hx launch), and what a fault does: the
+/// message logged and set as last_error, the node failed, a stop requested.
+/// The gateway goes to its safe output itself and returns exit_code().
+class DriverWatch {
+ public:
+  DriverWatch(NodeRuntime& node, const DriverBudget& budget, std::string driver_label);
+
+  /// The cycle's statuses and how long read + write took (wall time);
+  /// true once the driver has faulted (reported the first time).
+  bool cycle(DriverStatus read, DriverStatus write, const DriverExceptions& exceptions, std::int64_t driver_ns);
+  /// A call outside the cycle (`what`: "activate"); true when it faulted.
+  bool call(const char* what, DriverStatus status, const DriverExceptions& exceptions);
+  bool faulted() const { return health_.fault() != DriverFault::none; }
+  /// kDriverFaultExit after a fault, else 0.
+  int exit_code() const { return faulted() ? kDriverFaultExit : 0; }
+  const DriverHealth& health() const { return health_; }
+
+ private:
+  void publish();
+  void report(const char* where, const DriverExceptions& exceptions, DriverStatus status, std::int64_t driver_ns);
+
+  NodeRuntime& node_;
+  DriverHealth health_;
+  std::string label_;
+  bool reported_ = false;
+  Counter& exceptions_;
+  Counter& hardware_errors_;
+  Counter& overruns_;
+  Counter& faults_;
+  Gauge& max_cycle_us_;
 };
 
 }  // namespace hx

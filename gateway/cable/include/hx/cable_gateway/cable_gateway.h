@@ -10,6 +10,8 @@
 
 #include "hx/cable_gateway/cable_driver.h"
 #include "hx/cable_gateway/command_guard.h"
+#include "hx/core/driver_health.h"
+#include "hx/core/driver_plugin.h"
 
 namespace hx::cable_gateway {
 
@@ -17,8 +19,10 @@ struct GatewayConfig {
   Platform platform;
   SafetyParams safety;
   double cycle_rate_hz = 1000.0;
-  std::string driver_name;          // "sim"
-  hx::ConfigNode driver_section;    // the section named driver_name
+  std::string driver_name;          // "sim", or the plugin's file (for messages)
+  hx::ConfigNode driver_section;    // the top-level section of a built-in, or the plugin's driver: mapping
+  hx::DriverSource driver;          // built-in or plugin (hx/core/driver_plugin.h)
+  hx::DriverBudget driver_budget;   // gateway.driver_budget (hx/core/driver_health.h)
   /// clock: lockstep (sim driver only). The gateway's clock is the
   /// simulation's: while commands flow, each cycle waits (up to
   /// lockstep_wait_ns of wall time) for the command answering the previous
@@ -31,11 +35,14 @@ struct GatewayConfig {
 };
 
 /// Reads config/cable/gateway.yaml: `gateway: {platform, driver,
-/// cycle_rate_hz, clock, lockstep_wait_ms, safety}` and the driver's section. The platform path is
-/// relative to the gateway file. Throws hx::ConfigError naming file:line.
+/// cycle_rate_hz, clock, lockstep_wait_ms, safety, driver_budget}` and the driver's section
+/// (`driver: sim` and a top-level `sim:`, or `driver: {plugin: FILE, ...its settings}`, the plugin
+/// found now). The platform path is relative to the gateway file. Throws hx::ConfigError naming file:line.
 GatewayConfig load_gateway_config(const std::string& path);
 
-/// "sim" -> SimCableDriver on `platform`; nullptr for an unknown name.
+/// "sim" -> SimCableDriver on `platform`; nullptr for an unknown name. The
+/// library's own tests and fuzzers; the gateway loads its driver through
+/// load_cable_driver (hx/cable_gateway/driver_plugin.h).
 std::unique_ptr<CableDriver> make_driver(const std::string& name, const Platform& platform);
 
 struct CycleResult {
@@ -57,6 +64,11 @@ class CableGateway {
   /// Configures and activates the driver, reads the state once and starts
   /// the guard with command = state at now_ns.
   ConfigureResult configure(const hx::ConfigNode& driver_section, std::int64_t now_ns);
+  /// The two halves of configure(): the driver's configure() (a bad file:
+  /// the configuration error of the gateway), then activate and the first
+  /// read (a device that does not start: a fault, started again).
+  ConfigureResult configure_driver(const hx::ConfigNode& driver_section) { return driver_->configure(driver_section); }
+  ConfigureResult activate(std::int64_t now_ns);
   /// The device's safe output (every string at Tmin) before the process exits.
   DriverStatus deactivate(std::int64_t now_ns) { return driver_->deactivate(now_ns); }
   /// The inner loop's mode (the gateway's --mode; default hybrid). A

@@ -4,14 +4,11 @@
 #pragma once
 
 #include "hx/core/device.h"
+#include "hx/core/driver_plugin.h"
 #include "hx/dexmo_gateway/glove_types.h"
 
 #include <cstdint>
 #include <memory>
-
-namespace hx {
-class ConfigNode;
-}
 
 namespace hx::dexmo_gateway {
 
@@ -38,9 +35,10 @@ struct GloveSimInput {
 /// rate); deactivate() leaves every finger without force.
 using GloveDriver = hx::DeviceDriver<GloveReading, GloveCommand, GloveTruth, GloveSimInput>;
 
-/// Builds the driver named by `driver:` (only "sim" is built in) and
-/// configures it with its section. Throws hx::ConfigError (file:line) for a
-/// bad configuration.
-std::unique_ptr<GloveDriver> make_glove_driver(const ConfigNode& root);
+/// Loads the driver named by `driver:` (`sim`, built in, with the file's
+/// `sim:` section; or `{plugin: FILE, ...its settings}`: hx/core/driver_plugin.h)
+/// and configures it with its section. Throws hx::ConfigError (file:line, or
+/// the plugin's file and why it was refused) for a bad configuration.
+std::unique_ptr<hx::ContainedDriver<GloveDriver>> make_glove_driver(const ConfigNode& root);
 
 }  // namespace hx::dexmo_gateway
