@@ -203,3 +203,12 @@ endif()
 # Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus
 # and regressions (ctest -L fuzz); bench/fuzz.sh builds them with libFuzzer.
 add_subdirectory(fuzz)
+
+if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
+  # Device drivers as plugins (hx/core/driver_plugin.h): refused plugins, contained faults, the supervisor's
+  # restart, and the example driver (examples/cable_driver) in the platform loop, domains 155-159.
+  add_subdirectory(plugins)
+  hx_add_integration_test(driver_plugin_test SOURCES driver_plugin_test.cc DEPS yaml-cpp)
+  add_dependencies(driver_plugin_test hx hx_cable_gateway_node hx_dexmo_gateway_node hx_tension_solver
+                   hx_demo_environment hx_example_cable_units ${HX_TEST_DRIVER_PLUGINS})
+endif()

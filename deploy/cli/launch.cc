@@ -29,6 +29,7 @@
 #include "cli.h"
 #include "hx/core/clock.h"
 #include "hx/core/config.h"
+#include "hx/core/driver_health.h"
 #include "hx/core/security.h"
 #include "hx/core/stop.h"
 #include "hx/launch/deployment.h"
@@ -37,6 +38,8 @@
 namespace hx::cli {
 
 namespace {
+
+static_assert(launch::kDriverFaultExit == hx::kDriverFaultExit, "one exit status for a driver fault");
 
 struct LaunchOptions {
   DomainOptions domain;
@@ -59,10 +62,11 @@ struct RunningNode {
   bool gave_up = false;      // ... because it was restarted too often
   int64_t restart_at_ns = 0;  // > 0: start it again then
   int64_t ended_ns = 0;       // when its last process ended
+  int driver_faults = 0;      // its processes that ended on a driver fault (exit 75)
 };
 
 pid_t start_node(const launch::NodeSpec& spec, const LaunchOptions& options, const std::string& working_directory,
-                 int restarts, const std::string& identity) {
+                 int restarts, const std::string& identity, int driver_faults = 0) {
   const std::string path = launch::resolve_command(spec.command, executable_directory());
   std::vector<std::string> argv_text = {path};
   argv_text.insert(argv_text.end(), spec.args.begin(), spec.args.end());
@@ -118,6 +122,8 @@ pid_t start_node(const launch::NodeSpec& spec, const LaunchOptions& options, con
     if (spec.discovery_server) unsetenv("HX_SECURITY_DIR");
     // The node reports it in its ComponentStatus ("restarts", in hx status).
     if (restarts > 0) setenv("HX_RESTARTS", std::to_string(restarts).c_str(), 1);
+    // ... and the driver faults of the processes before it ("driver_faults").
+    if (driver_faults > 0) setenv("HX_DRIVER_FAULTS", std::to_string(driver_faults).c_str(), 1);
     execvp(argv[0], argv.data());
     std::fprintf(stderr, "hx launch: cannot start %s: %s\n", argv[0], std::strerror(errno));
     _exit(127);
@@ -326,7 +332,7 @@ int run_launch(LaunchOptions options) {
       const int64_t now = monotonic_ns();
       if (n.restart_at_ns > 0 && now >= n.restart_at_ns) {
         n.restart_at_ns = 0;
-        n.pid = start_node(n.spec, options, working_directory, n.tracker.restarts(), n.identity);
+        n.pid = start_node(n.spec, options, working_directory, n.tracker.restarts(), n.identity, n.driver_faults);
         spdlog::warn("hx launch: restarted {} (pid {}, restart {}, {:.0f} ms after it ended)", n.spec.name, n.pid,
                      n.tracker.restarts(), 1e-6 * static_cast<double>(monotonic_ns() - n.ended_ns));
         continue;
@@ -337,6 +343,7 @@ int run_launch(LaunchOptions options) {
       n.pid = -1;
       n.ended_ns = now;
       const launch::ProcessEnd end = process_end(status);
+      if (!end.signaled && end.code == launch::kDriverFaultExit) ++n.driver_faults;
       const launch::RestartDecision d = n.tracker.on_end(end, 1e-9 * static_cast<double>(now));
       if (d.restart) {
         spdlog::warn("hx launch: {} ended ({}); restarting it in {:.0f} ms ({} of at most {} within {:.0f} s)",

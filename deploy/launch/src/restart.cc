@@ -56,6 +56,7 @@ const char* to_string(RestartMode mode) {
 
 std::string describe(const ProcessEnd& end) {
   if (end.signaled) return "killed by signal " + std::to_string(end.code) + " (" + strsignal(end.code) + ")";
+  if (end.code == kDriverFaultExit) return "exit status " + std::to_string(end.code) + " (a driver fault)";
   return "exit status " + std::to_string(end.code);
 }
 

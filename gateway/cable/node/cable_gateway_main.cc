@@ -108,7 +108,9 @@ class CableGatewayNode final : public hx::Component {
         period_ns_(node.period_ns()),
         lockstep_waits_expired_(node.counter("lockstep_waits_expired")) {
     const gw::ConfigureResult configured = gateway_.configure_driver(config.gateway.driver_section);
-    if (!configured.ok) throw hx::ConfigError(driver_.label() + ": configure failed: " + configured.message);
+    if (!configured.ok)
+      throw hx::ConfigError(config.gateway.driver.where + ": " + driver_.label() + ": configure failed: " +
+                            configured.message);
     gateway_.set_mode(config.mode);
     mode_ = config.mode;
     // A simulated device also says what only it knows.

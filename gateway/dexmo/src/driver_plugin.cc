@@ -41,7 +41,8 @@ std::unique_ptr<hx::ContainedDriver<GloveDriver>> make_glove_driver(const Config
   std::unique_ptr<hx::ContainedDriver<GloveDriver>> driver =
       hx::load_driver<GloveDriverKind>(source, builtin_glove_drivers(), context, "hx_dexmo_gateway");
   const ConfigureResult configured = driver->configure(section);
-  if (!configured.ok) throw ConfigError(driver->label() + ": configure failed: " + configured.message);
+  if (!configured.ok)
+    throw ConfigError(source.where + ": " + driver->label() + ": configure failed: " + configured.message);
   return driver;
 }
 

@@ -28,6 +28,10 @@ struct ProcessEnd {
 /// A configuration error (exit 2, hx::ConfigError in every hx node) does not
 /// heal by restarting: it is never restarted.
 constexpr int kConfigErrorExit = 2;
+/// A gateway whose driver faulted (hx::kDriverFaultExit, hx/core/driver_health.h):
+/// restarted by its policy like any failure, and counted (the next process
+/// reports the faults before it as driver_faults: $HX_DRIVER_FAULTS).
+constexpr int kDriverFaultExit = 75;
 
 struct RestartDecision {
   bool restart = false;
@@ -56,7 +60,7 @@ class RestartTracker {
 RestartMode parse_restart_mode(const std::string& text);
 const char* to_string(RestartMode mode);
 
-/// "exit status 3", "killed by signal 9 (Killed)".
+/// "exit status 3", "exit status 75 (a driver fault)", "killed by signal 9 (Killed)".
 std::string describe(const ProcessEnd& end);
 
 }  // namespace hx::launch
