@@ -50,17 +50,17 @@ std::string glove_gateway_file(const std::string& dir, const std::string& driver
   return file;
 }
 
-struct Run {
+struct GatewayRun {
   int code = -1;
   std::string log;
 };
 
 /// Runs a gateway to its end (at most `seconds`).
-Run run_gateway(const std::string& program, const std::string& config, int domain, const std::string& dir,
+GatewayRun run_gateway(const std::string& program, const std::string& config, int domain, const std::string& dir,
                 double seconds = 20.0) {
   const std::string log = dir + "/" + program + ".log";
   ChildProcess gateway(program, {"--config", config, "--duration", "15"}, domain, log);
-  Run run;
+  GatewayRun run;
   run.code = gateway.wait(std::chrono::milliseconds(static_cast<int>(seconds * 1000)));
   run.log = read_file(log);
   return run;
@@ -93,14 +93,14 @@ TEST(DriverPlugin, ARefusedPluginNamesTheFileAndTheReasonAndIsAConfigurationErro
   };
   for (const Case& c : cases) {
     const std::string config = cable_gateway_file(dir, "    plugin: " + c.plugin + "\n" + c.settings);
-    const Run run = run_gateway("hx_cable_gateway", config, kDomain, dir);
+    const GatewayRun run = run_gateway("hx_cable_gateway", config, kDomain, dir);
     EXPECT_EQ(run.code, 2) << c.plugin << "\n" << run.log;
     EXPECT_NE(run.log.find(c.expected), std::string::npos) << "expected: " << c.expected << "\n" << run.log;
-    EXPECT_NE(run.log.find(dir + "/gateway.yaml:4: gateway.driver: "), std::string::npos) << run.log;
+    EXPECT_NE(run.log.find(dir + "/gateway.yaml:4: gateway.driver"), std::string::npos) << run.log;  // file:line: key
   }
   // The glove gateway likewise: the cable's plugin is of the other kind.
   const std::string glove = glove_gateway_file(dir, "  plugin: " + misbehaving + "\n");
-  const Run run = run_gateway("hx_dexmo_gateway", glove, kDomain, dir);
+  const GatewayRun run = run_gateway("hx_dexmo_gateway", glove, kDomain, dir);
   EXPECT_EQ(run.code, 2) << run.log;
   EXPECT_NE(run.log.find(misbehaving + ": driver 'misbehaving' is a cable driver; hx_dexmo_gateway drives dexmo devices"),
             std::string::npos)
@@ -129,7 +129,7 @@ TEST(DriverPlugin, AMisbehavingCableDriverIsContainedSafeAndExitsForARestart) {
     const std::string marker = dir + "/deactivated";
     const std::string config =
         cable_gateway_file(dir, "    plugin: " + plugin + "\n" + c.settings + "    deactivate_marker: " + marker + "\n");
-    const Run run = run_gateway("hx_cable_gateway", config, kDomain, dir);
+    const GatewayRun run = run_gateway("hx_cable_gateway", config, kDomain, dir);
     EXPECT_EQ(run.code, 75) << c.settings << run.log;
     EXPECT_NE(run.log.find("driver " + plugin + " " + c.expected), std::string::npos) << c.expected << "\n" << run.log;
     EXPECT_NE(run.log.find("safe output, exiting (status 75) to be restarted"), std::string::npos) << run.log;
@@ -161,7 +161,7 @@ TEST(DriverPlugin, AMisbehavingGloveDriverIsContainedSafeAndExitsForARestart) {
     const std::string marker = dir + "/deactivated";
     const std::string config =
         glove_gateway_file(dir, "  plugin: " + plugin + "\n" + c[0] + "  deactivate_marker: " + marker + "\n");
-    const Run run = run_gateway("hx_dexmo_gateway", config, kDomain, dir);
+    const GatewayRun run = run_gateway("hx_dexmo_gateway", config, kDomain, dir);
     EXPECT_EQ(run.code, 75) << c[0] << run.log;
     EXPECT_NE(run.log.find("driver " + plugin + " " + c[1]), std::string::npos) << c[1] << "\n" << run.log;
     const std::string deactivated = read_file(marker);

@@ -2,8 +2,8 @@
 # signals. No DDS: the pure algorithm libraries may link it.
 hx_add_library(hx_core_util
   SOURCES src/config.cc src/histogram.cc src/loop.cc src/stop.cc src/logging.cc src/device.cc src/frames.cc src/metrics.cc
-      src/config_path.cc src/security_domains.cc src/driver_plugin.cc src/driver_health.cc
-  DEPS yaml-cpp spdlog::spdlog Threads::Threads Eigen3::Eigen ${CMAKE_DL_LIBS})
+      src/config_path.cc src/security_domains.cc
+  DEPS yaml-cpp spdlog::spdlog Threads::Threads Eigen3::Eigen)
 # The one build-time path of the tree: its config/ (hx/core/config_path.h).
 target_compile_definitions(hx_core_util PRIVATE HX_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
@@ -17,6 +17,11 @@ hx_add_library(hx_core
           src/gateway_core.cc src/command_line.cc
   DEPS hx_core_util hx_idl fastrtps fastcdr tinyxml2::tinyxml2 Eigen3::Eigen OpenSSL::Crypto
   PRIVATE_DEPS CLI11::CLI11)
+
+# Device drivers as plugins: the entry point's checks, the loader (dlopen)
+# and the gateways' judgement of their driver (docs/drivers.md).
+target_sources(hx_core_util PRIVATE src/driver_plugin.cc src/driver_health.cc)
+target_link_libraries(hx_core_util PUBLIC ${CMAKE_DL_LIBS})
 
 hx_add_test(config_test SOURCES test/config_test.cc DEPS hx_core_util)
 hx_add_test(config_path_test SOURCES test/config_path_test.cc DEPS hx_core_util)

@@ -3,9 +3,7 @@
 # cable_gateway/actuating_unit.h and sim_driver.h.
 gateway:
   platform: platform.yaml        # relative to this file
-  driver: sim                    # built in (the `sim:` section below); a lab's own units:
-                                 #   driver: {plugin: libmy_units.so, ...its settings} (docs/drivers.md)
-  # driver_budget: {cycle_us: 500, overruns_to_fault: 10}   # read + write per cycle; default half the period
+  driver: sim                    # built in (sim: below); a lab's own units: {plugin: libmy_units.so, ...} (docs/drivers.md)
   cycle_rate_hz: 1000            # hx/cable/{platform}/state rate (paper: > 1 kHz)
   clock: realtime                # realtime | lockstep (sim only: waits for each state's answer,
   lockstep_wait_ms: 100          #   at most this long; gateway/cable/README.md)

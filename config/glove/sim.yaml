@@ -1,6 +1,5 @@
 # Dexmo gateway with the built-in simulated glove (gateway/dexmo).
-driver: sim                   # built in (the `sim:` section below); a lab's own glove:
-                              #   driver: {plugin: libmy_glove.so, ...its settings} (docs/drivers.md)
+driver: sim                   # built in (sim: below); a glove's own: {plugin: libmy_glove.so, ...} (docs/drivers.md)
 side: right
 loop_rate_hz: 100             # the glove's rate: gateway loop = sim sensor rate (reads, state, writes); the
                               #   lookup answers each state, so commands come at this rate too

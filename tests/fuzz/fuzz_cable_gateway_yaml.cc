@@ -81,8 +81,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     HX_FUZZ_CHECK(within(s.slew_rate_n_per_s, 1.0, 1e6) && s.command_timeout_ns > 0 && s.safe_ramp_ns >= 0);
     HX_FUZZ_CHECK(within(s.command.length_max_m, 0.0, 100.0));
 
+    // A plugin (driver: {plugin: ...}) is loaded by the gateway, not here:
+    // this target never opens a shared object a fuzzed file names.
+    if (config.driver.builtin.empty()) return 0;
     std::unique_ptr<gw::CableDriver> driver = gw::make_driver(config.driver_name, config.platform);
-    HX_FUZZ_CHECK(driver != nullptr);  // load_gateway_config accepts known drivers only
+    HX_FUZZ_CHECK(driver != nullptr);  // load_gateway_config accepts known built-in drivers only
     gw::CableGateway gateway(std::move(driver), config.safety);
     const gw::ConfigureResult configured = gateway.configure(config.driver_section, 0);
     if (!configured.ok) return 0;

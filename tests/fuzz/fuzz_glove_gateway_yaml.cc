@@ -13,6 +13,7 @@
 #include <string>
 
 #include "fuzz_support.h"
+#include "hx/core/config.h"
 #include "hx/dexmo_gateway/gateway_config.h"
 
 namespace gw = hx::dexmo_gateway;
@@ -22,6 +23,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = hx::fuzz::scratch_dir() + "/glove/sim.yaml";
   hx::fuzz::write_file(path, data, size);
   try {
+    // A plugin (driver: {plugin: ...}) would be dlopen()ed: this target never
+    // opens a shared object a fuzzed file names (the built-in driver only).
+    if (hx::load_config(path).yaml()["driver"].IsMap()) return 0;
     gw::GatewayConfig config = gw::load_gateway_config(path);
     HX_FUZZ_CHECK(config.driver != nullptr);
     HX_FUZZ_CHECK(within(config.loop_rate_hz, 1.0, 10000.0));

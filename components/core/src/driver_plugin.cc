@@ -39,7 +39,8 @@ DriverLibrary::~DriverLibrary() {
 
 namespace {
 
-std::string executable_directory() {
+/// The running executable's directory (/proc/self/exe), "." if unknown.
+std::string running_executable_directory() {
   char buffer[PATH_MAX];
   const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
   if (n <= 0) return ".";
@@ -85,7 +86,7 @@ std::vector<std::string> driver_plugin_directories() {
       start = end + 1;
     }
   }
-  out.push_back((std::filesystem::path(executable_directory()) / ".." / "lib" / "hx" / "drivers")
+  out.push_back((std::filesystem::path(running_executable_directory()) / ".." / "lib" / "hx" / "drivers")
                     .lexically_normal()
                     .string());
   return out;
