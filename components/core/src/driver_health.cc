@@ -18,7 +18,8 @@ DriverBudget load_driver_budget(const ConfigNode* section, double cycle_rate_hz)
   budget.cycle_ns = static_cast<std::int64_t>(0.5e9 / cycle_rate_hz);
   if (!section) return budget;
   section->expect_only_keys({"cycle_us", "overruns_to_fault"});
-  if (section->has("cycle_us"))
+  budget.cycle_given = section->has("cycle_us");
+  if (budget.cycle_given)
     budget.cycle_ns = static_cast<std::int64_t>(section->get_in_range<double>("cycle_us", 1.0, 1e7) * 1e3);
   budget.overruns_to_fault = section->get_in_range_or<int>("overruns_to_fault", 1, 100000, budget.overruns_to_fault);
   return budget;

@@ -76,9 +76,16 @@ void GatewayCore::report_status(const DeviceCounters& counters) {
   figures_.safe_state.set(counters.timed_out ? 1.0 : 0.0);
 }
 
+namespace {
+DriverBudget at_rate_of(const NodeRuntime& node, DriverBudget budget) {
+  if (!budget.cycle_given && node.period_ns() > 0) budget.cycle_ns = node.period_ns() / 2;
+  return budget;
+}
+}  // namespace
+
 DriverWatch::DriverWatch(NodeRuntime& node, const DriverBudget& budget, std::string driver_label)
     : node_(node),
-      health_(budget),
+      health_(at_rate_of(node, budget)),
       label_(std::move(driver_label)),
       exceptions_(node.counter("driver_exceptions")),
       hardware_errors_(node.counter("driver_hardware_errors")),

@@ -126,7 +126,7 @@ class CableGatewayNode final : public hx::Component {
     spdlog::info("{} running: driver {}, {} mode, {} Hz, timeout {} ms, {} clock, driver budget {} us", name(),
                  driver_.label(), config.mode == gw::ControlMode::hybrid ? "hybrid" : "position_only",
                  config.gateway.cycle_rate_hz, config.gateway.safety.command_timeout_ns / 1e6,
-                 lockstep_ ? "lockstep (simulation)" : "realtime", config.gateway.driver_budget.cycle_ns / 1000);
+                 lockstep_ ? "lockstep (simulation)" : "realtime", watch_.health().budget().cycle_ns / 1000);
   }
 
   bool periodic() const override { return true; }

@@ -34,6 +34,9 @@ struct DriverBudget {
   std::int64_t cycle_ns = 500'000;
   /// This many consecutive cycles over it fault the driver.
   int overruns_to_fault = 10;
+  /// cycle_ns came from the file; otherwise it is half the period, and a
+  /// gateway run at another rate (--rate) takes half of its own (DriverWatch).
+  bool cycle_given = false;
 };
 
 /// `driver_budget: {cycle_us, overruns_to_fault}` of a gateway file (both

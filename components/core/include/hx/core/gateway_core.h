@@ -152,7 +152,8 @@ class GatewayCore {
 /// driver_faults (this process's, plus those of the processes before it:
 /// $HX_DRIVER_FAULTS, set by hx launch), and what a fault does: the
 /// message logged and set as last_error, the node failed, a stop requested.
-/// The gateway goes to its safe output itself and returns exit_code().
+/// The gateway goes to its safe output itself and returns exit_code(). A
+/// budget not given in the file is half of the node's period.
 class DriverWatch {
  public:
   DriverWatch(NodeRuntime& node, const DriverBudget& budget, std::string driver_label);
