@@ -200,11 +200,8 @@ if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_
   endif()
 endif()
 
-# Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus
-# and regressions (ctest -L fuzz); bench/fuzz.sh builds them with libFuzzer.
-add_subdirectory(fuzz)
-
-if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
+if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node AND TARGET hx_tension_solver
+   AND TARGET hx_demo_environment)
   # Device drivers as plugins (hx/core/driver_plugin.h): refused plugins, contained faults, the supervisor's
   # restart, and the example driver (examples/cable_driver) in the platform loop, domains 155-159.
   add_subdirectory(plugins)
@@ -212,3 +209,7 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
   add_dependencies(driver_plugin_test hx hx_cable_gateway_node hx_dexmo_gateway_node hx_tension_solver
                    hx_demo_environment hx_example_cable_units ${HX_TEST_DRIVER_PLUGINS})
 endif()
+
+# Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus
+# and regressions (ctest -L fuzz); bench/fuzz.sh builds them with libFuzzer.
+add_subdirectory(fuzz)
