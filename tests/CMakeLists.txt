@@ -213,6 +213,15 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_demo_environment AND TARGET hx_bri
     add_dependencies(replay_view_test hx hx_recorder hx_tension_solver hx_cable_gateway_node hx_demo_environment
                      hx_bridge hx_view)
   endif()
+
+if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node AND TARGET hx_tension_solver
+   AND TARGET hx_demo_environment)
+  # Device drivers as plugins (hx/core/driver_plugin.h): refused plugins, contained faults, the supervisor's
+  # restart, and the example driver (examples/cable_driver) in the platform loop, domains 155-159.
+  add_subdirectory(plugins)
+  hx_add_integration_test(driver_plugin_test SOURCES driver_plugin_test.cc DEPS yaml-cpp)
+  add_dependencies(driver_plugin_test hx hx_cable_gateway_node hx_dexmo_gateway_node hx_tension_solver
+                   hx_demo_environment hx_example_cable_units ${HX_TEST_DRIVER_PLUGINS})
 endif()
 
 # Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus

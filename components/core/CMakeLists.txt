@@ -18,12 +18,18 @@ hx_add_library(hx_core
   DEPS hx_core_util hx_idl fastrtps fastcdr tinyxml2::tinyxml2 Eigen3::Eigen OpenSSL::Crypto
   PRIVATE_DEPS CLI11::CLI11)
 
+# Device drivers as plugins: the entry point's checks, the loader (dlopen)
+# and the gateways' judgement of their driver (docs/drivers.md).
+target_sources(hx_core_util PRIVATE src/driver_plugin.cc src/driver_health.cc)
+target_link_libraries(hx_core_util PUBLIC ${CMAKE_DL_LIBS})
+
 hx_add_test(config_test SOURCES test/config_test.cc DEPS hx_core_util)
 hx_add_test(config_path_test SOURCES test/config_path_test.cc DEPS hx_core_util)
 hx_add_test(loop_test SOURCES test/loop_test.cc DEPS hx_core_util)
 hx_add_test(deadline_watch_test SOURCES test/deadline_watch_test.cc DEPS hx_core_util)
 hx_add_test(metrics_test SOURCES test/metrics_test.cc DEPS hx_core_util)
 hx_add_test(frames_tree_test SOURCES test/frames_tree_test.cc DEPS hx_core_util)
+hx_add_test(driver_health_test SOURCES test/driver_health_test.cc DEPS hx_core_util)
 hx_add_test(participant_test SOURCES test/participant_test.cc DEPS hx_core)
 hx_add_test(component_test SOURCES test/component_test.cc DEPS hx_core)
 hx_add_test(gateway_core_test SOURCES test/gateway_core_test.cc DEPS hx_core)

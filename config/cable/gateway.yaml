@@ -3,7 +3,7 @@
 # cable_gateway/actuating_unit.h and sim_driver.h.
 gateway:
   platform: platform.yaml        # relative to this file
-  driver: sim
+  driver: sim                    # built in (sim: below); a lab's own units: {plugin: libmy_units.so, ...} (docs/drivers.md)
   cycle_rate_hz: 1000            # hx/cable/{platform}/state rate (paper: > 1 kHz)
   clock: realtime                # realtime | lockstep (sim only: waits for each state's answer,
   lockstep_wait_ms: 100          #   at most this long; gateway/cable/README.md)
