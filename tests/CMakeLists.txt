@@ -213,6 +213,7 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_demo_environment AND TARGET hx_bri
     add_dependencies(replay_view_test hx hx_recorder hx_tension_solver hx_cable_gateway_node hx_demo_environment
                      hx_bridge hx_view)
   endif()
+endif()
 
 if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node AND TARGET hx_tension_solver
    AND TARGET hx_demo_environment)
