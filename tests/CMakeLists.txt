@@ -233,7 +233,8 @@ add_subdirectory(fuzz)
 # (deploy/package), apt-installed in a private overlay of / and chroot with
 # the source tree hidden, the extracted tree moved to another prefix, and
 # examples/client built against the installed hx-dev, each running the
-# simulated lab: domains 152 (installed), 153 (moved); 154 kept for the
-# driver example (tests/package_test.sh). Needs root.
+# simulated lab: domains 152 (installed), 153 (moved); examples/cable_driver
+# built against it drives the installed hx_cable_gateway, domain 154
+# (tests/package_test.sh). Needs root.
 add_test(NAME package_test COMMAND ${PROJECT_SOURCE_DIR}/tests/package_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(package_test PROPERTIES LABELS "integration;package" RUN_SERIAL TRUE TIMEOUT 900)

@@ -12,7 +12,10 @@
 #         /etc/hx/LAB.yaml, which systemd-analyze verifies;
 #      c. examples/client, built against the installed hx-dev only
 #         (find_package(hx)), receives both device states of the lab that
-#         /usr/bin/hx launch /etc/hx/sim_lab.yaml runs (domain 152).
+#         /usr/bin/hx launch /etc/hx/sim_lab.yaml runs (domain 152);
+#      d. examples/cable_driver, built against the installed hx-dev, drives
+#         the installed hx_cable_gateway with the installed tension solver and
+#         demo environment (domain 154): its commands are taken.
 #   The machine is left as it was: every write lands in the overlay's tmpfs,
 #   gone with the namespace.
 #   tests/package_test.sh SOURCE_DIR BUILD_DIR          (root; ctest -R package_test)
@@ -78,6 +81,36 @@ if [ "${1:-}" = --in-chroot ]; then
   /tmp/examples/client/hx_client_example --domain 152 --seconds 3 ||
     { cat /tmp/lab.log; fail "examples/client received no device state"; }
   kill -TERM "$lab"; wait "$lab" || true
+
+  echo "== d. examples/cable_driver, built out of tree, drives the installed hx_cable_gateway (domain 154)"
+  plugin=/tmp/examples/cable_driver/libexample_units.so
+  [ -f "$plugin" ] || fail "examples/cable_driver built no $plugin"
+  printf 'gateway:\n  platform: /usr/share/hx/config/cable/platform.yaml\n  driver:\n    plugin: %s\n    watchdog_ms: 20\n' \
+    "$plugin" > /tmp/driver_gateway.yaml
+  hx_demo_environment --config /usr/share/hx/config/cable/demo_env.yaml --domain 154 --log-level warn \
+    > /tmp/driver_env.log 2>&1 &
+  env_pid=$!
+  hx_tension_solver --domain 154 --log-level warn > /tmp/driver_solver.log 2>&1 &
+  solver_pid=$!
+  sleep 1.5
+  hx_cable_gateway --config /tmp/driver_gateway.yaml --domain 154 > /tmp/driver_gateway.log 2>&1 &
+  gateway_pid=$!
+  driver_logs() { for f in /tmp/driver_gateway.log /tmp/driver_solver.log /tmp/driver_env.log; do echo "--- $f"; cat "$f"; done; }
+  accepted=0
+  for _ in $(seq 30); do
+    accepted=$(hx status --json --timeout 1.5 --domain 154 2>/dev/null | /usr/bin/python3 -c '
+import json, sys
+for c in json.load(sys.stdin):
+    if c["component"] == "cable_gateway" and c["values"].get("driver_faults", 0) == 0:
+        print(int(c["values"].get("commands_accepted", 0)))' || true)
+    [ "${accepted:-0}" -gt 2000 ] && break
+    sleep 1
+  done
+  [ "${accepted:-0}" -gt 2000 ] || { driver_logs; fail "the example driver's gateway took ${accepted:-no} commands (want > 2000)"; }
+  grep -q "driver $plugin" /tmp/driver_gateway.log || { driver_logs; fail "the gateway did not name its plugin"; }
+  echo "   the example driver's gateway took $accepted commands from the installed solver"
+  kill -TERM "$gateway_pid" "$solver_pid" "$env_pid"
+  for pid in "$gateway_pid" "$solver_pid" "$env_pid"; do wait "$pid" || fail "a node of the driver's loop exited with $?"; done
   echo "package_test: OK"
   exit 0
 fi
