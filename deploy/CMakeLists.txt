@@ -7,7 +7,7 @@ target_include_directories(hx_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/launch/i
 
 # The hx command (deploy/cli) and the deployment files (config/deploy).
 add_executable(hx cli/main.cc cli/scan.cc cli/topics.cc cli/echo.cc cli/status.cc cli/frames.cc cli/launch.cc cli/deploy.cc
-                  cli/record.cc cli/bridge.cc cli/info.cc cli/replay.cc cli/rewrite.cc cli/security.cc cli/cli_support.cc)
+                  cli/record.cc cli/bridge.cc cli/info.cc cli/export.cc cli/replay.cc cli/rewrite.cc cli/security.cc cli/cli_support.cc)
 target_link_libraries(hx PRIVATE hx_core hx_idl_text hx_recorder_core hx_replay hx_launch CLI11::CLI11)
 # `hx record` runs the recorder node (components/recorder) found next to hx.
 add_dependencies(hx hx_recorder)

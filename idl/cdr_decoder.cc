@@ -6,31 +6,9 @@
 #include <iomanip>
 #include <sstream>
 
+#include "cdr_cursor.h"
+
 namespace hx {
-
-// ---------------------------------------------------------------- types
-
-struct IdlTypes::TypeRef {
-  enum class Kind { kPrimitive, kString, kSequence, kNamed };
-  Kind kind = Kind::kPrimitive;
-  std::string primitive;                 // "double", "unsigned long", ...
-  std::string name;                      // kNamed: fully scoped "hx::Pose"
-  std::shared_ptr<TypeRef> element;      // kSequence
-};
-
-struct IdlTypes::Member {
-  std::string name;
-  TypeRef type;
-  std::vector<uint32_t> array_dims;
-};
-
-struct IdlTypes::TypeDef {
-  enum class Kind { kStruct, kAlias, kEnum };
-  Kind kind = Kind::kStruct;
-  std::vector<Member> members;     // kStruct
-  TypeRef aliased;                 // kAlias
-  std::vector<std::string> enumerators;  // kEnum
-};
 
 // ---------------------------------------------------------------- lexer + parser
 
@@ -207,14 +185,14 @@ class IdlParser {
       if (t == p) { ref.primitive = t; return ref; }
     if (t == "string") {
       ref.kind = IdlTypes::TypeRef::Kind::kString;
-      if (peek() == "<") { next(); parse_constant_value(); expect(">"); }
+      if (peek() == "<") { next(); ref.bound = static_cast<uint32_t>(parse_constant_value()); expect(">"); }
       return ref;
     }
     if (t == "sequence") {
       ref.kind = IdlTypes::TypeRef::Kind::kSequence;
       expect("<");
       ref.element = std::make_shared<IdlTypes::TypeRef>(parse_type());
-      if (peek() == ",") { next(); parse_constant_value(); }
+      if (peek() == ",") { next(); ref.bound = static_cast<uint32_t>(parse_constant_value()); }
       expect(">");
       return ref;
     }
@@ -259,158 +237,6 @@ std::vector<std::string> IdlTypes::struct_names() const {
   return out;
 }
 
-// ---------------------------------------------------------------- CDR
-
-class CdrCursor {
- public:
-  CdrCursor(const IdlTypes& types, const uint8_t* data, std::size_t size) : types_(types), data_(data), size_(size) {
-    if (size < 4) throw IdlError("sample of " + std::to_string(size) + " bytes has no encapsulation header");
-    if (data[0] != 0x00 || (data[1] != 0x00 && data[1] != 0x01))
-      throw IdlError("unsupported encapsulation 0x" + hex(data[0]) + hex(data[1]) + " at offset 0 (plain CDR expected)");
-    little_ = data[1] == 0x01;
-    pos_ = 4;
-  }
-
-  Value read_named(const std::string& name, int depth) {
-    if (depth > 32) throw IdlError("type nesting too deep at " + name);
-    auto it = types_.types_.find(name);
-    if (it == types_.types_.end()) throw IdlError("unknown type '" + name + "'");
-    const IdlTypes::TypeDef& def = *it->second;
-    switch (def.kind) {
-      case IdlTypes::TypeDef::Kind::kAlias:
-        return read(def.aliased, depth + 1);
-      case IdlTypes::TypeDef::Kind::kEnum: {
-        Value v;
-        v.kind = Value::Kind::kString;
-        const uint32_t index = static_cast<uint32_t>(read_unsigned(4));
-        v.text = index < def.enumerators.size() ? def.enumerators[index] : std::to_string(index);
-        return v;
-      }
-      case IdlTypes::TypeDef::Kind::kStruct: {
-        Value v;
-        v.kind = Value::Kind::kStruct;
-        for (const IdlTypes::Member& m : def.members) v.fields.emplace_back(m.name, read_member(m, depth + 1));
-        return v;
-      }
-    }
-    return {};
-  }
-
-  std::size_t position() const { return pos_; }
-
- private:
-  static std::string hex(uint8_t b) {
-    std::ostringstream o;
-    o << std::hex << std::setw(2) << std::setfill('0') << static_cast<int>(b);
-    return o.str();
-  }
-
-  Value read_member(const IdlTypes::Member& m, int depth) {
-    if (m.array_dims.empty()) return read(m.type, depth);
-    std::size_t count = 1;
-    for (uint32_t d : m.array_dims) count *= d;
-    Value list;
-    list.kind = Value::Kind::kList;
-    for (std::size_t i = 0; i < count; ++i) list.items.push_back(read(m.type, depth));
-    return list;
-  }
-
-  Value read(const IdlTypes::TypeRef& t, int depth) {
-    switch (t.kind) {
-      case IdlTypes::TypeRef::Kind::kPrimitive: return read_primitive(t.primitive);
-      case IdlTypes::TypeRef::Kind::kString: {
-        const uint32_t length = static_cast<uint32_t>(read_unsigned(4));
-        need(length, "string");
-        Value v;
-        v.kind = Value::Kind::kString;
-        std::size_t n = length;
-        if (n > 0 && data_[pos_ + n - 1] == '\0') --n;
-        v.text.assign(reinterpret_cast<const char*>(data_ + pos_), n);
-        pos_ += length;
-        return v;
-      }
-      case IdlTypes::TypeRef::Kind::kSequence: {
-        const uint32_t count = static_cast<uint32_t>(read_unsigned(4));
-        if (count > size_) throw IdlError("sequence length " + std::to_string(count) + " at offset " +
-                                          std::to_string(pos_ - 4) + " exceeds the sample");
-        Value list;
-        list.kind = Value::Kind::kList;
-        for (uint32_t i = 0; i < count; ++i) list.items.push_back(read(*t.element, depth));
-        return list;
-      }
-      case IdlTypes::TypeRef::Kind::kNamed: return read_named(t.name, depth);
-    }
-    return {};
-  }
-
-  void align(std::size_t n) {
-    const std::size_t offset = pos_ - 4;  // alignment is relative to after the encapsulation
-    pos_ += (n - offset % n) % n;
-  }
-  void need(std::size_t n, const char* what) {
-    if (pos_ + n > size_)
-      throw IdlError(std::string("sample ends at offset ") + std::to_string(size_) + " while reading " + what +
-                     " at offset " + std::to_string(pos_));
-  }
-  uint64_t read_unsigned(std::size_t n) {
-    align(n);
-    need(n, "a number");
-    uint64_t v = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const uint64_t byte = data_[pos_ + (little_ ? i : n - 1 - i)];
-      v |= byte << (8 * i);
-    }
-    pos_ += n;
-    return v;
-  }
-  Value read_primitive(const std::string& p) {
-    Value v;
-    auto signed_of = [&](std::size_t n) {
-      const uint64_t u = read_unsigned(n);
-      const int shift = static_cast<int>(64 - 8 * n);
-      v.kind = Value::Kind::kInteger;
-      v.integer = static_cast<int64_t>(u << shift) >> shift;
-      return v;
-    };
-    auto unsigned_of = [&](std::size_t n) {
-      v.kind = Value::Kind::kUnsigned;
-      v.unsigned_integer = read_unsigned(n);
-      return v;
-    };
-    if (p == "boolean") { v.kind = Value::Kind::kBoolean; v.boolean = read_unsigned(1) != 0; return v; }
-    if (p == "octet" || p == "uint8") return unsigned_of(1);
-    if (p == "char" || p == "int8") return signed_of(1);
-    if (p == "short" || p == "int16") return signed_of(2);
-    if (p == "unsigned short" || p == "uint16") return unsigned_of(2);
-    if (p == "long" || p == "int32") return signed_of(4);
-    if (p == "unsigned long" || p == "uint32") return unsigned_of(4);
-    if (p == "long long" || p == "int64") return signed_of(8);
-    if (p == "unsigned long long" || p == "uint64") return unsigned_of(8);
-    if (p == "float") {
-      const uint32_t bits = static_cast<uint32_t>(read_unsigned(4));
-      float f;
-      std::memcpy(&f, &bits, 4);
-      v.kind = Value::Kind::kReal;
-      v.real = f;
-      return v;
-    }
-    if (p == "double") {
-      const uint64_t bits = read_unsigned(8);
-      double d;
-      std::memcpy(&d, &bits, 8);
-      v.kind = Value::Kind::kReal;
-      v.real = d;
-      return v;
-    }
-    throw IdlError("unsupported primitive '" + p + "'");
-  }
-
-  const IdlTypes& types_;
-  const uint8_t* data_;
-  std::size_t size_;
-  std::size_t pos_ = 0;
-  bool little_ = true;
-};
 
 Value IdlTypes::decode(const std::string& type_name, const uint8_t* data, std::size_t size) const {
   if (!has(type_name)) throw IdlError("unknown type '" + type_name + "'");

@@ -32,7 +32,7 @@ endif()
 # It reads the topic registry (what each output answers: hx/core/topic_registry.h,
 # no DDS header) from hx_core.
 hx_add_library(hx_recorder_core
-  SOURCES src/recording.cc src/replay.cc src/rewrite.cc src/compare.cc
+  SOURCES src/recording.cc src/replay.cc src/rewrite.cc src/compare.cc src/topic_tables.cc
   DEPS hx_mcap hx_idl_text hx_core_util
   PRIVATE_DEPS hx_core)
 

@@ -17,6 +17,7 @@ void add_deploy_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_bridge_command(CLI::App& app);  // runs hx_bridge
 void add_info_command(CLI::App& app);
+void add_export_command(CLI::App& app);  // recordings as CSV tables
 void add_replay_command(CLI::App& app);
 void add_replay_control_command(CLI::App& app);
 void add_security_command(CLI::App& app);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   hx::cli::add_record_command(app);
   hx::cli::add_bridge_command(app);
   hx::cli::add_info_command(app);
+  hx::cli::add_export_command(app);
   hx::cli::add_replay_command(app);
   hx::cli::add_replay_control_command(app);
   hx::cli::add_rewrite_commands(app);

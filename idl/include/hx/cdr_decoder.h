@@ -64,6 +64,8 @@ class IdlTypes {
   std::map<std::string, std::shared_ptr<TypeDef>> types_;
   friend class IdlParser;
   friend class CdrCursor;
+  friend class CdrTable;
+  friend class CdrEncoder;
 };
 
 /// One JSON object on one line.

@@ -1,0 +1,39 @@
+# The Python package hx (docs/python.md): python/hx/*.py and the C++
+# extension _hx (pybind11), assembled in build/python/hx so that
+# PYTHONPATH=build/python imports the build tree, and installed to
+# HX_PYTHON_INSTALL_DIR. Debian's Python (/usr/bin/python3) sees Debian's
+# numpy, pandas and pybind11; another python3 first on PATH (pyenv) does not,
+# so it is the default.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG)
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "hx Python module not built: needs python3-dev and pybind11-dev (deploy/install-deps)")
+  return()
+endif()
+set(HX_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "The Python of the hx module")
+# Debian's python3 reads /usr/lib/python3/dist-packages (not the multiarch
+# CMAKE_INSTALL_LIBDIR, lib/x86_64-linux-gnu): the package goes there.
+set(HX_PYTHON_INSTALL_DIR lib/python3/dist-packages/hx CACHE STRING
+    "Where the Python package hx is installed (relative to the prefix)")
+
+set(package_dir ${CMAKE_BINARY_DIR}/python/hx)
+pybind11_add_module(_hx MODULE src/module.cc src/values.cc src/recording_binding.cc)
+target_link_libraries(_hx PRIVATE hx_recorder_core hx_idl_text)
+set_target_properties(_hx PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+hx_warnings(_hx)
+
+file(GLOB hx_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hx/*.py)
+set(copied)
+foreach(src ${hx_python_sources})
+  get_filename_component(name ${src} NAME)
+  add_custom_command(OUTPUT ${package_dir}/${name} COMMAND ${CMAKE_COMMAND} -E copy ${src} ${package_dir}/${name}
+                     DEPENDS ${src} VERBATIM)
+  list(APPEND copied ${package_dir}/${name})
+endforeach()
+add_custom_target(hx_python ALL DEPENDS ${copied} _hx)
+
+install(TARGETS _hx LIBRARY DESTINATION ${HX_PYTHON_INSTALL_DIR})
+install(FILES ${hx_python_sources} DESTINATION ${HX_PYTHON_INSTALL_DIR})
