@@ -39,8 +39,9 @@ add_custom_command(
   DEPENDS ${idl_paths} ${PROJECT_SOURCE_DIR}/cmake/EmbedIdl.cmake
   COMMENT "Embedding IDL texts"
   VERBATIM)
-hx_add_library(hx_idl_text SOURCES ${embedded} idl_text.cc cdr_decoder.cc cdr_columns.cc)
+hx_add_library(hx_idl_text SOURCES ${embedded} idl_text.cc cdr_decoder.cc cdr_columns.cc cdr_encoder.cc)
 
 # The decoder checked against fastddsgen serialization of every hx type.
 hx_add_test(cdr_decoder_test SOURCES test/cdr_decoder_test.cc DEPS hx_idl_text hx_idl)
 hx_add_test(cdr_columns_test SOURCES test/cdr_columns_test.cc DEPS hx_idl_text hx_idl)
+hx_add_test(cdr_encoder_test SOURCES test/cdr_encoder_test.cc DEPS hx_idl_text hx_idl)

@@ -20,8 +20,14 @@ set(HX_PYTHON_INSTALL_DIR lib/python3/dist-packages/hx CACHE STRING
     "Where the Python package hx is installed (relative to the prefix)")
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/hx)
-pybind11_add_module(_hx MODULE src/module.cc src/values.cc src/recording_binding.cc)
-target_link_libraries(_hx PRIVATE hx_recorder_core hx_idl_text)
+pybind11_add_module(_hx MODULE src/module.cc src/values.cc src/recording_binding.cc src/lab_binding.cc
+                    src/publish_checks.cc)
+# The validation units of the inputs a script may publish (publish_checks.h)
+# and their message conversions, which are static libraries of the nodes:
+# position-independent here, to go into the extension.
+set_target_properties(hx_tension_messages hx_glove_messages hx_cable_messages PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(_hx PRIVATE hx_recorder_core hx_idl_text hx_core hx_tension_messages hx_glove_messages
+                      hx_cable_messages)
 set_target_properties(_hx PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 hx_warnings(_hx)
 

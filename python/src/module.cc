@@ -6,9 +6,11 @@ namespace py = pybind11;
 
 namespace hx::python {
 void bind_recording(py::module_& m);
+void bind_lab(py::module_& m);
 }  // namespace hx::python
 
 PYBIND11_MODULE(_hx, m) {
   m.doc() = "The C++ half of hx (use the package hx)";
   hx::python::bind_recording(m);
+  hx::python::bind_lab(m);
 }

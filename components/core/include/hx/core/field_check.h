@@ -23,6 +23,7 @@ struct CheckResult {
   bool accepted = true;
   std::uint32_t clamped_values = 0;   // finite values moved into their range
   const char* rejected_field = nullptr;  // the first field that rejected it
+  const char* clamped_field = nullptr;   // the first field clamped (a publisher that refuses rather than clamps names it)
 };
 
 class FieldCheck {
@@ -35,13 +36,10 @@ class FieldCheck {
       reject(field);
       return lo;
     }
-    if (value < lo) {
+    if (value < lo || value > hi) {
       ++result_.clamped_values;
-      return lo;
-    }
-    if (value > hi) {
-      ++result_.clamped_values;
-      return hi;
+      if (!result_.clamped_field) result_.clamped_field = field;
+      return value < lo ? lo : hi;
     }
     return value;
   }
