@@ -27,21 +27,12 @@ class Sample(dict):
         except KeyError:
             raise AttributeError(f"the sample has no field '{name}' (its fields: {', '.join(self)})") from None
 
-    @staticmethod
-    def wrap(value):
-        if isinstance(value, dict):
-            out = Sample()
-            for k, v in value.items():
-                out[k] = Sample.wrap(v) if isinstance(v, (dict, list)) else v
-            return out
-        if isinstance(value, list):
-            return [Sample.wrap(v) if isinstance(v, (dict, list)) else v for v in value]
-        return value
+
+_hx._set_struct_type(Sample)  # decoded structs are Samples, made in C++
 
 
 def _sample(taken):
-    value, receive_ns = taken
-    s = Sample.wrap(value)
+    s, receive_ns = taken
     s.receive_ns = receive_ns
     return s
 

@@ -64,13 +64,29 @@ Value list_from_python(const py::handle& o, const std::string& path) {
   return v;
 }
 
+// numpy's scalar types, looked up once (an import per field cost ~1 µs each).
+struct NumpyScalars {
+  py::object bool_, integer, floating;
+};
+const NumpyScalars& numpy_scalars() {
+  static const NumpyScalars* types = [] {
+    py::module_ np = py::module_::import("numpy");
+    return new NumpyScalars{np.attr("bool_"), np.attr("integer"), np.attr("floating")};
+  }();
+  return *types;
+}
+
 // A Python value as the encoder's Value: dicts are structs, sequences lists.
 Value from_python(const py::handle& o, const std::string& path) {
   Value v;
-  if (py::isinstance<py::bool_>(o) || py::isinstance(o, py::module_::import("numpy").attr("bool_"))) {
+  const NumpyScalars& np = numpy_scalars();
+  if (PyFloat_Check(o.ptr())) {  // the common case first
+    v.kind = Value::Kind::kReal;
+    v.real = PyFloat_AS_DOUBLE(o.ptr());
+  } else if (py::isinstance<py::bool_>(o) || py::isinstance(o, np.bool_)) {
     v.kind = Value::Kind::kBoolean;
     v.boolean = o.cast<bool>();
-  } else if (py::isinstance<py::int_>(o) || py::isinstance(o, py::module_::import("numpy").attr("integer"))) {
+  } else if (py::isinstance<py::int_>(o) || py::isinstance(o, np.integer)) {
     const py::int_ i = py::reinterpret_steal<py::int_>(PyNumber_Index(o.ptr()));
     if (PyObject_RichCompareBool(i.ptr(), py::int_(0).ptr(), Py_LT) == 1) {
       v.kind = Value::Kind::kInteger;
@@ -79,7 +95,7 @@ Value from_python(const py::handle& o, const std::string& path) {
       v.kind = Value::Kind::kUnsigned;
       v.unsigned_integer = i.cast<uint64_t>();
     }
-  } else if (py::isinstance<py::float_>(o) || py::isinstance(o, py::module_::import("numpy").attr("floating"))) {
+  } else if (py::isinstance(o, np.floating)) {
     v.kind = Value::Kind::kReal;
     v.real = o.cast<double>();
   } else if (py::isinstance<py::str>(o)) {

@@ -21,6 +21,11 @@ py::array owning_array(const char* code, std::size_t rows, std::size_t width, st
 
 }  // namespace
 
+PyObject*& struct_type() {
+  static PyObject* type = nullptr;  // a strong reference, kept for the process
+  return type;
+}
+
 py::object to_python(const Value& v) {
   switch (v.kind) {
     case Value::Kind::kInteger: return py::int_(v.integer);
@@ -56,9 +61,14 @@ py::object to_python(const Value& v) {
       return std::move(out);
     }
     case Value::Kind::kStruct: {
-      py::dict out;
-      for (const auto& [name, field] : v.fields) out[py::str(name)] = to_python(field);
-      return std::move(out);
+      // hx.Sample (a dict with attribute access) when the package set it.
+      py::object out = struct_type() ? py::reinterpret_steal<py::object>(PyObject_CallNoArgs(struct_type()))
+                                     : py::dict();
+      if (!out) throw py::error_already_set();
+      for (const auto& [name, field] : v.fields) {
+        if (PyDict_SetItem(out.ptr(), py::str(name).ptr(), to_python(field).ptr()) != 0) throw py::error_already_set();
+      }
+      return out;
     }
   }
   return py::none();

@@ -9,6 +9,10 @@
 
 namespace hx::python {
 
+/// The dict subclass that decoded structs are made of (hx.Sample, set by
+/// the package at import: _hx._set_struct_type); nullptr: plain dicts.
+PyObject*& struct_type();
+
 /// A decoded sample as nested dicts; a list of numbers (a fixed array) as a
 /// numpy array, any other list as a Python list.
 pybind11::object to_python(const Value& value);
