@@ -43,3 +43,21 @@ add_custom_target(hx_python ALL DEPENDS ${copied} _hx)
 
 install(TARGETS _hx LIBRARY DESTINATION ${HX_PYTHON_INSTALL_DIR})
 install(FILES ${hx_python_sources} DESTINATION ${HX_PYTHON_INSTALL_DIR})
+
+# The pytest suites (python/tests), against real processes of this build,
+# each on its own DDS domains (160-164, conftest.py): label "python", one at
+# a time (RUN_SERIAL, like the integration tests). Needs python3-pytest
+# (deploy/install-deps --tests); matplotlib for the docs' case.
+if(HX_BUILD_TESTS)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE hx_no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(hx_no_pytest)
+    message(STATUS "hx Python tests not registered: ${Python3_EXECUTABLE} has no pytest (deploy/install-deps --tests)")
+  else()
+    foreach(suite recording live wall docs)
+      add_test(NAME python_${suite}_test
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)
+      set_tests_properties(python_${suite}_test PROPERTIES LABELS python RUN_SERIAL TRUE TIMEOUT 300
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HX_SOURCE_DIR=${PROJECT_SOURCE_DIR};HX_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml;MPLBACKEND=Agg")
+    endforeach()
+  endif()
+endif()
