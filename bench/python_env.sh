@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The platform loop with its environment in C++ (hx_demo_environment) and
-# then in Python (examples/python/virtual_wall.py, the same walls), one
-# after the other in one run, and the cable gateway's own figures for each
+# then in Python (examples/python/virtual_wall.py, the same walls: taking
+# in its main thread, then answering in a callback), one after the other
+# in one run, and the cable gateway's own figures for each
 # (hx status --json near the end of each case): the platform answer (state
 # k -> the command answering k), the haptic chain (state k -> the command
 # carrying the environment's wrench for k), stale cycles (no fresh answer in
@@ -29,13 +30,14 @@ echo "# python_env: platform loop, C++ then Python environment, ${seconds} s eac
 chrt_cmd=()
 if [ "$priority" -gt 0 ] && chrt -f "$priority" true 2>/dev/null; then chrt_cmd=(chrt -f "$priority"); fi
 
-run_case() {  # NAME DEPLOYMENT [python]
+run_case() {  # NAME DEPLOYMENT [python [SCRIPT_ARGS...]]
   local name="$1" deployment="$2" with_python="${3:-}"
+  shift 3 2>/dev/null || shift $#
   fastdds shm clean >/dev/null 2>&1 || true
   "$bin/hx" launch "$deployment" --domain "$domain" --duration "$seconds" >"$out/$name.launch.log" 2>&1 &
   local launch=$! env_pid=""
   if [ -n "$with_python" ]; then
-    "${chrt_cmd[@]}" "$python" "$here/examples/python/virtual_wall.py" --domain "$domain" --duration "$((seconds - 1))" \
+    "${chrt_cmd[@]}" "$python" "$here/examples/python/virtual_wall.py" --domain "$domain" --duration "$((seconds - 1))" "$@" \
       >"$out/$name.python.json" 2>"$out/$name.python.log" &
     env_pid=$!
   fi
@@ -48,6 +50,7 @@ run_case() {  # NAME DEPLOYMENT [python]
 for round in $(seq 1 "$rounds"); do
   run_case "cpp_$round" "$here/config/deploy/platform_demo.yaml"
   run_case "python_$round" "$here/config/deploy/platform_python.yaml" python
+  run_case "pycallback_$round" "$here/config/deploy/platform_python.yaml" python --callback
 done
 
 "$python" - "$out" "$rounds" "$at" "${chrt_cmd[*]:-normal scheduling}" <<'PY'
@@ -62,14 +65,16 @@ print(f"## cable_gateway at {at} s (hx status --json); Python environment: {sche
 print("| environment | round | platform answer p50 / p99 | haptic chain p50 / p99 | stale cycles | command timeouts | Python work p50 / p99 |")
 print("|---|---|---|---|---|---|---|")
 for r in range(1, rounds + 1):
-    for name in ("cpp", "python"):
+    for name in ("cpp", "python", "pycallback"):
         v = gateway(f"{out}/{name}_{r}.status.json")
         g = lambda k: v.get(k, float("nan"))
         work = ""
-        if name == "python":
+        if name != "cpp":
             p = json.loads(open(f"{out}/{name}_{r}.python.json").read().strip().splitlines()[-1])
             work = f"{p['python_work_p50_us']} / {p['python_work_p99_us']} µs ({p['answered']} answers, {p['contact_cycles']} in contact)"
-        print(f"| {'C++ hx_demo_environment' if name == 'cpp' else 'Python virtual_wall.py'} | {r} "
+        label = {"cpp": "C++ hx_demo_environment", "python": "Python virtual_wall.py (take in the main thread)",
+                 "pycallback": "Python virtual_wall.py --callback (the subscription's thread)"}[name]
+        print(f"| {label} | {r} "
               f"| {g('answer_latency_p50_us'):.0f} / {g('answer_latency_p99_us'):.0f} µs "
               f"| {g('haptic_latency_p50_us'):.0f} / {g('haptic_latency_p99_us'):.0f} µs "
               f"| {g('stale_permille'):.1f} ‰ ({g('stale_cycles'):.0f}) | {g('command_timeouts'):.0f} | {work} |")

@@ -72,6 +72,8 @@ def parse_args():
     a.add_argument("--scene", choices=["wall", "spring"], default="wall")
     a.add_argument("--stiffness", type=float, default=None, help="N/m (wall 15000, spring 200)")
     a.add_argument("--duration", type=float, default=0.0, help="seconds to run (0: until Ctrl-C)")
+    a.add_argument("--callback", action="store_true",
+                   help="answer in the subscription's callback thread instead of taking in the main thread")
     a.add_argument("--security", default=None, help="DDS Security directory (as hx --security)")
     a.add_argument("--identity", default=None, help="identity in it (a role that may write the wrench request)")
     return a.parse_args()
@@ -80,25 +82,23 @@ def parse_args():
 def main():
     args = parse_args()
     lab = hx.Lab(domain=args.domain, security=args.security, identity=args.identity, name="python_env")
-    effector = lab.subscribe(f"hx/cable/{args.platform}/effector", queue=8, history=1)
     wrench = lab.publisher(f"hx/cable/{args.platform}/wrench_request")
     stop = []
     signal.signal(signal.SIGINT, lambda *_: stop.append(1))
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     options = {} if args.stiffness is None else {"stiffness": args.stiffness}
-    render = wall_force if args.scene == "wall" else spring_force
-    answered = contact_cycles = 0
+    counts = {"answered": 0, "contact": 0}
     work_us = []
-    end = time.monotonic() + args.duration if args.duration > 0 else math.inf
-    while not stop and time.monotonic() < end:
-        e = effector.take(timeout=0.2)
-        if e is None or e.status != 0:  # no estimate, or the kinematics did not converge
-            continue
+
+    def answer(e):
+        """One wrench request for the effector estimate `e`."""
+        if e.status != 0:  # the kinematics did not converge
+            return
         start = time.perf_counter()
         pose = e.platform_from_effector.position
         p = (pose.x, pose.y, pose.z)
         v = (e.linear_velocity.x, e.linear_velocity.y, e.linear_velocity.z)
-        if render is wall_force:
+        if args.scene == "wall":
             force, contact = wall_force(p, v, e.grasp_radius_m, **options)
         else:
             force, contact = spring_force(p, v, **options)
@@ -108,11 +108,25 @@ def main():
             "force_n": {"x": force[0], "y": force[1], "z": force[2]},
         })
         work_us.append((time.perf_counter() - start) * 1e6)
-        answered += 1
-        contact_cycles += contact
+        counts["answered"] += 1
+        counts["contact"] += contact
+
+    end = time.monotonic() + args.duration if args.duration > 0 else math.inf
+    if args.callback:
+        effector = lab.subscribe(f"hx/cable/{args.platform}/effector", queue=8, history=1, callback=answer)
+        while not stop and time.monotonic() < end:
+            time.sleep(0.05)
+        effector.close()
+    else:
+        effector = lab.subscribe(f"hx/cable/{args.platform}/effector", queue=8, history=1)
+        while not stop and time.monotonic() < end:
+            e = effector.take(timeout=0.2)
+            if e is not None:
+                answer(e)
+    answered, contact_cycles = counts["answered"], counts["contact"]
     work_us.sort()
     pick = lambda q: round(work_us[int(q * (len(work_us) - 1))], 1) if work_us else None
-    print(json.dumps({"scene": args.scene, "answered": answered, "contact_cycles": contact_cycles,
+    print(json.dumps({"scene": args.scene, "callback": args.callback, "answered": answered, "contact_cycles": contact_cycles,
                       "dropped": effector.dropped, "python_work_p50_us": pick(0.5),
                       "python_work_p99_us": pick(0.99)}), flush=True)
     lab.close()
