@@ -146,8 +146,9 @@ class Lab {
   // {topic: {"type", "writers", "readers"}} of the other participants, after
   // waiting `wait_s` for discovery.
   py::dict topics(double wait_s) {
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(seen_mutex_);  // two Python threads may ask at once
     {
-      py::gil_scoped_release release;
       const int64_t end = monotonic_ns() + static_cast<int64_t>(wait_s * 1e9);
       do {
         apply(monitor_.drain());
@@ -155,6 +156,7 @@ class Lab {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       } while (true);
     }
+    py::gil_scoped_acquire acquire;
     py::dict out;
     for (const auto& [topic, seen] : seen_) {
       if (seen.writers.empty() && seen.readers.empty()) continue;
@@ -190,6 +192,7 @@ class Lab {
   DiscoveryMonitor monitor_;
   std::unique_ptr<Participant> participant_;
   std::map<std::string, Seen> seen_;
+  std::mutex seen_mutex_;
 };
 
 class Subscription {
