@@ -57,7 +57,7 @@ if(HX_BUILD_TESTS)
       add_test(NAME python_${suite}_test
                COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)
       set_tests_properties(python_${suite}_test PROPERTIES LABELS python RUN_SERIAL TRUE TIMEOUT 300
-        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HX_SOURCE_DIR=${PROJECT_SOURCE_DIR};HX_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml;MPLBACKEND=Agg")
+        ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;HX_SOURCE_DIR=${PROJECT_SOURCE_DIR};HX_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml;MPLBACKEND=Agg")
     endforeach()
   endif()
 endif()
