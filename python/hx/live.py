@@ -108,13 +108,15 @@ class Subscription:
     @property
     def dropped(self):
         """Samples that went before they were taken (the queue was full, or the middleware lost them)."""
-        return self._native.dropped
+        return self._native.dropped if self._native is not None else self._dropped_at_close
 
     def close(self):
         """Stops the callback thread (if any) and leaves the topic."""
         self._stop.set()
         if self._thread is not None and self._thread is not threading.current_thread():
             self._thread.join()
+        if self._native is not None:
+            self._dropped_at_close = self._native.dropped
         self._native = None
 
     def __enter__(self):

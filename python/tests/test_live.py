@@ -75,6 +75,7 @@ def test_callback_runs_for_each_sample(lab):
     assert done.wait(timeout=10)
     sub.close()
     assert got == sorted(got)
+    assert sub.dropped >= 0  # still readable once closed
 
 
 def test_publish_is_received_with_every_field(lab):
