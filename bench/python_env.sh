@@ -62,7 +62,7 @@ def gateway(path):
             return c["values"]
     return {}
 print(f"## cable_gateway at {at} s (hx status --json); Python environment: {sched}")
-print("| environment | round | platform answer p50 / p99 | haptic chain p50 / p99 | stale cycles | command timeouts | Python work p50 / p99 |")
+print("| environment | round | platform answer p50 / p99 | haptic chain p50 / p99 | stale cycles | command timeouts | Python's work per answer p50 / p99 |")
 print("|---|---|---|---|---|---|---|")
 for r in range(1, rounds + 1):
     for name in ("cpp", "python", "pycallback"):
@@ -71,7 +71,8 @@ for r in range(1, rounds + 1):
         work = ""
         if name != "cpp":
             p = json.loads(open(f"{out}/{name}_{r}.python.json").read().strip().splitlines()[-1])
-            work = f"{p['python_work_p50_us']} / {p['python_work_p99_us']} µs ({p['answered']} answers, {p['contact_cycles']} in contact)"
+            work = (f"{p['python_work_p50_us']} / {p['python_work_p99_us']} µs, of which publish {p.get('publish_p50_us')} / "
+                    f"{p.get('publish_p99_us')} µs ({p['answered']} answers, {p['contact_cycles']} in contact)")
         label = {"cpp": "C++ hx_demo_environment", "python": "Python virtual_wall.py (take in the main thread)",
                  "pycallback": "Python virtual_wall.py --callback (the subscription's thread)"}[name]
         print(f"| {label} | {r} "

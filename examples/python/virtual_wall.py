@@ -88,7 +88,7 @@ def main():
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     options = {} if args.stiffness is None else {"stiffness": args.stiffness}
     counts = {"answered": 0, "contact": 0}
-    work_us = []
+    work_us, publish_us = [], []  # per answer: all of it, and the publish alone (encode, check, write)
 
     def answer(e):
         """One wrench request for the effector estimate `e`."""
@@ -102,12 +102,15 @@ def main():
             force, contact = wall_force(p, v, e.grasp_radius_m, **options)
         else:
             force, contact = spring_force(p, v, **options)
+        computed = time.perf_counter()
         wrench.publish({
             "header": {"stamp_ns": e.header.stamp_ns},  # the estimate's acquisition time, as the C++ environment
             "effector_seq": e.header.seq,
             "force_n": {"x": force[0], "y": force[1], "z": force[2]},
         })
-        work_us.append((time.perf_counter() - start) * 1e6)
+        done = time.perf_counter()
+        work_us.append((done - start) * 1e6)
+        publish_us.append((done - computed) * 1e6)
         counts["answered"] += 1
         counts["contact"] += contact
 
@@ -125,10 +128,12 @@ def main():
                 answer(e)
     answered, contact_cycles = counts["answered"], counts["contact"]
     work_us.sort()
-    pick = lambda q: round(work_us[int(q * (len(work_us) - 1))], 1) if work_us else None
+    publish_us.sort()
+    pick = lambda q, xs=work_us: round(xs[int(q * (len(xs) - 1))], 1) if xs else None
     print(json.dumps({"scene": args.scene, "callback": args.callback, "answered": answered, "contact_cycles": contact_cycles,
                       "dropped": effector.dropped, "python_work_p50_us": pick(0.5),
-                      "python_work_p99_us": pick(0.99)}), flush=True)
+                      "python_work_p99_us": pick(0.99), "publish_p50_us": pick(0.5, publish_us),
+                      "publish_p99_us": pick(0.99, publish_us)}), flush=True)
     lab.close()
 
 
