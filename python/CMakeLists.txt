@@ -21,7 +21,7 @@ set(HX_PYTHON_INSTALL_DIR lib/python3/dist-packages/hx CACHE STRING
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/hx)
 pybind11_add_module(_hx MODULE src/module.cc src/values.cc src/recording_binding.cc src/lab_binding.cc
-                    src/publish_checks.cc)
+                    src/endpoints.cc src/publish_checks.cc)
 # The validation units of the inputs a script may publish (publish_checks.h)
 # and their message conversions, which are static libraries of the nodes:
 # position-independent here, to go into the extension.

@@ -32,6 +32,7 @@
 #include "hx/core/security.h"
 #include "hx/core/topic_registry.h"
 #include "hx/idl_text.h"
+#include "endpoints.h"
 #include "publish_checks.h"
 #include "values.h"
 
@@ -41,7 +42,6 @@ namespace hx::python {
 
 namespace {
 
-int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) { return int64_t{t.seconds()} * 1'000'000'000 + t.nanosec(); }
 
 // The registry entry of `topic`, or a ValueError in the wording of the CLI.
 const TopicInfo& contract_topic(const std::string& topic) {
@@ -202,12 +202,9 @@ class Subscription {
         queue_(static_cast<std::size_t>(std::max(queue, 1))), history_(static_cast<std::size_t>(std::max(history, 1))) {
     if (const std::string why = security::refusal(lab_->identity(), {topic}, false); !why.empty())
       throw py::value_error("hx: " + why);
-    const auto qos = lab_->participant().reader_qos(std::string(info_.qos_profile));
-    reader_ = std::make_unique<RawReader>(
-        lab_->participant(), topic, std::string(info_.type_name),
-        qos.reliability().kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS,
-        qos.durability().kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS, &wakeup_,
-        static_cast<int>(std::max(queue_, history_)));
+    reader_ = make_reader(lab_->participant(), topic, std::string(info_.type_name),
+                          lab_->participant().reader_qos(std::string(info_.qos_profile)),
+                          static_cast<int>(std::max(queue_, history_)), &wakeup_);
   }
   ~Subscription() {
     reader_.reset();  // before the Lab's participant
@@ -215,7 +212,7 @@ class Subscription {
 
   const std::string& topic() const { return topic_; }
   const std::string& type() const { return type_; }
-  uint64_t dropped() const { return dropped_ + reader_->samples_lost(); }
+  uint64_t dropped() const { return dropped_ + reader_->lost(); }
 
   // The oldest unread sample as (dict, receive_ns), or None after timeout_s.
   py::object take(double timeout_s) {
@@ -295,8 +292,8 @@ class Subscription {
 
   // Moves what the reader holds into the queue and the history (mutex_ held).
   void drain() {
-    while (reader_->take_next(scratch_, info_dds_)) {
-      int64_t receive_ns = to_ns(info_dds_.reception_timestamp);
+    int64_t receive_ns = 0;
+    while (reader_->take(scratch_, receive_ns)) {
       if (receive_ns <= 0) receive_ns = realtime_ns();
       history_buffer_.push_back({scratch_, receive_ns});
       if (history_buffer_.size() > history_) history_buffer_.pop_front();
@@ -326,11 +323,10 @@ class Subscription {
   std::string type_;
   std::size_t queue_, history_;
   Wakeup wakeup_;
-  std::unique_ptr<RawReader> reader_;
+  std::unique_ptr<SampleReader> reader_;
   std::mutex mutex_;
   std::deque<Entry> pending_, history_buffer_;
   RawSample scratch_;
-  eprosima::fastdds::dds::SampleInfo info_dds_;
   uint64_t dropped_ = 0;
 };
 
@@ -345,14 +341,14 @@ class Publisher {
     // Every hx type that starts with a SampleHeader has it as "header" (hx/common.idl).
     CdrTable layout(lab_->types(), type_);
     has_header_ = !layout.columns().empty() && layout.columns()[0].name == "header.seq";
-    writer_ = std::make_unique<RawWriter>(lab_->participant(), topic, std::string(info_.type_name),
-                                          lab_->participant().writer_qos(std::string(info_.qos_profile)));
+    writer_ = make_writer(lab_->participant(), topic, std::string(info_.type_name),
+                          lab_->participant().writer_qos(std::string(info_.qos_profile)));
   }
   ~Publisher() { writer_.reset(); }
 
   const std::string& topic() const { return topic_; }
   const std::string& type() const { return type_; }
-  int matched() const { return writer_->matched_readers(); }
+  int matched() const { return writer_->matched(); }
   uint64_t seq() const { return seq_; }
 
   // Encodes and checks `sample` (a dict of fields); header.seq, stamp_ns and
@@ -369,11 +365,10 @@ class Publisher {
     }
     if (const std::string why = publish_refusal(type_, bytes, lab_->limits()); !why.empty())
       throw py::value_error("hx: " + topic_ + ": " + why + " (nothing published)");
-    raw_.bytes = std::move(bytes);
     bool written;
     {
       py::gil_scoped_release release;
-      written = writer_->write(raw_);
+      written = writer_->write(bytes);
     }
     if (!written) throw std::runtime_error("hx: " + topic_ + ": the DDS write failed");
     return last_seq_;
@@ -416,8 +411,7 @@ class Publisher {
   std::string topic_;
   const TopicInfo& info_;
   std::string type_;
-  std::unique_ptr<RawWriter> writer_;
-  RawSample raw_;
+  std::unique_ptr<SampleWriter> writer_;
   uint64_t seq_ = 0, last_seq_ = 0;
   bool has_header_ = false;
 };
@@ -445,6 +439,7 @@ void bind_lab(py::module_& m) {
       .def_property_readonly("type", &Publisher::type)
       .def_property_readonly("matched", &Publisher::matched)
       .def("publish", &Publisher::publish, py::arg("sample"));
+  m.def("_typed_types", &typed_type_names, "The DDS types that have typed endpoints (data sharing)");
   m.def("contract", [] {
     py::list out;
     for (const TopicInfo& t : topic_registry()) {

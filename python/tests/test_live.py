@@ -130,6 +130,11 @@ def test_wrong_topic_names_are_clear_errors(lab):
     assert "hx/cable/{platform}/state" in names
 
 
+def test_every_type_of_the_contract_has_typed_endpoints():  # data sharing with the components (endpoints.h)
+    from hx import _hx
+    assert {t["type"] for t in hx.contract()} <= set(_hx._typed_types())
+
+
 def test_status_is_that_of_hx_status_json(lab):
     mine = {c["component"]: c for c in lab.status(timeout=3.0)}
     cli = subprocess.run(hx_command("status", "--domain", DOMAIN_LIVE, "--json"), capture_output=True, text=True)
