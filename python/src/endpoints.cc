@@ -74,7 +74,14 @@ class TypedSampleReader final : public SampleReader {
   uint64_t lost() const override { return reader_.events().samples_lost.load(); }
 
  private:
+  // The newest `depth` samples kept in this reader until taken. No data
+  // sharing on the reader side: with it a reader reads the writer's pool,
+  // which the writer reuses after its own history depth, so a script that
+  // takes later than that loses samples its queue promised to keep
+  // (python_wall_test read no commands after 8 s).
   static dds::DataReaderQos with_depth(dds::DataReaderQos qos, int depth) {
+    qos.data_sharing().off();
+    qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
     qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = depth;
     qos.resource_limits().max_samples = depth;

@@ -4,7 +4,8 @@
 // hx_profiles.xml, AUTOMATIC) needs a bounded type, and a raw endpoint
 // (hx/core/raw.h) has none, so a raw writer reaches a component through the
 // shared-memory transport instead: a wrench request from Python took 52 us
-// to publish with a raw writer against ~10 us typed (bench/python_env.sh).
+// to publish with a raw writer (bench/python_env.sh). Readers keep data
+// sharing off (a queue of their own: endpoints.cc).
 // Both kinds move CDR bytes in and out, so the generic decoder and encoder
 // (hx/cdr_decoder.h, hx/cdr_encoder.h) stay the only code that knows fields.
 #pragma once
