@@ -1,12 +1,13 @@
 // The DDS endpoints of the Python module: typed (the fastddsgen type of the
-// topic, as every hx component's) wherever the contract has the type, raw
-// CDR otherwise. Why typed: the profiles' data sharing (config/dds/
-// hx_profiles.xml, AUTOMATIC) needs a bounded type, and a raw endpoint
-// (hx/core/raw.h) has none, so a raw writer reaches a component through the
-// shared-memory transport instead: a wrench request from Python took 52 us
-// to publish with a raw writer (bench/python_env.sh). Readers keep data
-// sharing off (a queue of their own: endpoints.cc).
-// Both kinds move CDR bytes in and out, so the generic decoder and encoder
+// topic, as every hx component's endpoints) wherever the contract has the
+// type, raw CDR otherwise. Writers take the profile's QoS as the
+// components' do, data sharing (config/dds/hx_profiles.xml, AUTOMATIC)
+// included, which a raw type (no bound: hx/core/raw.h) cannot have.
+// Measured (bench/python_env.sh, 2026-12-25): the publish of a wrench
+// request took 52 us per answer with raw and with typed writers alike, so
+// the write's cost is elsewhere than the transport choice. Readers keep
+// data sharing off (a queue of their own: endpoints.cc). Both kinds move
+// CDR bytes in and out, so the generic decoder and encoder
 // (hx/cdr_decoder.h, hx/cdr_encoder.h) stay the only code that knows fields.
 #pragma once
 
