@@ -200,6 +200,30 @@ if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_
   endif()
 endif()
 
+# The live view driving a replay (tests/browser/replay_view.mjs): a short
+# recording of the platform demo on domain 165, replayed on 166 into hx bridge
+# with --allow-publish hx/replay/control; the page pauses, steps and seeks it.
+if(TARGET hx_cable_gateway_node AND TARGET hx_demo_environment AND TARGET hx_bridge AND TARGET hx_view)
+  hx_add_test(replay_view_test SOURCES browser/replay_view_test.cc DEPS yaml-cpp LABELS browser TIMEOUT 240)
+  if(TARGET replay_view_test)
+    target_include_directories(replay_view_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(replay_view_test PROPERTIES RUN_SERIAL TRUE)
+    set_property(TEST replay_view_test APPEND PROPERTY ENVIRONMENT
+                 "HX_NODE=${HX_NODE_EXECUTABLE}" "HX_CHROMIUM=${HX_CHROMIUM_EXECUTABLE}")
+    add_dependencies(replay_view_test hx hx_recorder hx_tension_solver hx_cable_gateway_node hx_demo_environment
+                     hx_bridge hx_view)
+  endif()
+endif()
+
 # Fuzz targets (tests/fuzz): in this build each replays its checked-in corpus
 # and regressions (ctest -L fuzz); bench/fuzz.sh builds them with libFuzzer.
 add_subdirectory(fuzz)
+
+# The Debian packages as a lab installs them: built from this build dir
+# (deploy/package), apt-installed in a private overlay of / and chroot with
+# the source tree hidden, the extracted tree moved to another prefix, and
+# examples/client built against the installed hx-dev, each running the
+# simulated lab: domains 152 (installed), 153 (moved); 154 kept for the
+# driver example (tests/package_test.sh). Needs root.
+add_test(NAME package_test COMMAND ${PROJECT_SOURCE_DIR}/tests/package_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(package_test PROPERTIES LABELS "integration;package" RUN_SERIAL TRUE TIMEOUT 900)
