@@ -46,6 +46,9 @@ install(TARGETS ${installed_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR
 # `deploy/package` builds exactly this before packing (CMAKE_SKIP_INSTALL_ALL_DEPENDENCY:
 # packing does not build the tests).
 add_custom_target(hx_installed DEPENDS ${installed_programs})
+if(TARGET hx_python)  # the Python package (python/CMakeLists.txt: its install rules, component python)
+  add_dependencies(hx_installed hx_python)
+endif()
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hx/config COMPONENT runtime)
 install(FILES ${PROJECT_SOURCE_DIR}/web/index.html ${PROJECT_SOURCE_DIR}/web/style.css

@@ -41,8 +41,10 @@ foreach(src ${hx_python_sources})
 endforeach()
 add_custom_target(hx_python ALL DEPENDS ${copied} _hx)
 
-install(TARGETS _hx LIBRARY DESTINATION ${HX_PYTHON_INSTALL_DIR})
-install(FILES ${hx_python_sources} DESTINATION ${HX_PYTHON_INSTALL_DIR})
+# Component "python": a package of its own (python3-hx, beside hx and hx-dev)
+# is the packager's choice (cmake/HxInstall.cmake, deploy/package).
+install(TARGETS _hx LIBRARY DESTINATION ${HX_PYTHON_INSTALL_DIR} COMPONENT python)
+install(FILES ${hx_python_sources} DESTINATION ${HX_PYTHON_INSTALL_DIR} COMPONENT python)
 
 # The pytest suites (python/tests), against real processes of this build,
 # each on its own DDS domains (160-164, conftest.py): label "python", one at
