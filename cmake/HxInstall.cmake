@@ -182,6 +182,9 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "hx: a distributed control system for hapt
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL runtime dev)
+if(TARGET hx_python)
+  list(APPEND CPACK_COMPONENTS_ALL python)  # python3-hx: import hx (python/, docs/python.md)
+endif()
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 # Installed with DESTDIR and the final prefix, so that /etc/hx is /etc/hx.
 set(CPACK_SET_DESTDIR ON)
@@ -201,6 +204,17 @@ set(CPACK_DEBIAN_DEV_PACKAGE_NAME hx-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_DESCRIPTION "hx SDK: headers, static libraries, IDL and find_package(hx)\n Imported targets hx::core, hx::idl, hx::tension, hx::hand, hx::lookup, hx::cable_gateway, hx::dexmo_gateway.")
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "${dev_depends}")
+set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-hx)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
+set(CPACK_DEBIAN_PYTHON_DESCRIPTION "hx for Python: import hx (live topics, recordings as arrays)\n Subscribe and publish any topic of an hx lab by name, and read recordings as numpy arrays and pandas DataFrames.")
+# The extension's libraries come from shlibdeps; what it imports or reads is
+# listed: the interpreter its ABI is built for, numpy (arrays), and hx (the
+# configuration in share/hx/config the module reads). pandas and matplotlib
+# only for DataFrames and the docs' plots.
+set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS
+    "hx (= ${PROJECT_VERSION}), ${HX_PYTHON_DEPENDS}, python3-numpy")
+set(CPACK_DEBIAN_PYTHON_PACKAGE_RECOMMENDS "python3-pandas, python3-matplotlib")
+set(CPACK_COMPONENT_PYTHON_DESCRIPTION "${CPACK_DEBIAN_PYTHON_DESCRIPTION}")
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "${CPACK_DEBIAN_RUNTIME_DESCRIPTION}")
 set(CPACK_COMPONENT_DEV_DESCRIPTION "${CPACK_DEBIAN_DEV_DESCRIPTION}")
 set(CPACK_OUTPUT_FILE_PREFIX ${CMAKE_BINARY_DIR}/packages)

@@ -14,6 +14,10 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 set(HX_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "The Python of the hx module")
+# The interpreter series the extension's ABI is for (python3-hx's Depends, cmake/HxInstall.cmake).
+math(EXPR hx_python_next_minor "${Python3_VERSION_MINOR} + 1")
+set(HX_PYTHON_DEPENDS "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), python3 (<< ${Python3_VERSION_MAJOR}.${hx_python_next_minor})"
+    CACHE INTERNAL "The Debian interpreter dependency of python3-hx")
 # Debian's python3 reads /usr/lib/python3/dist-packages (not the multiarch
 # CMAKE_INSTALL_LIBDIR, lib/x86_64-linux-gnu): the package goes there.
 set(HX_PYTHON_INSTALL_DIR lib/python3/dist-packages/hx CACHE STRING

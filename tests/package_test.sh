@@ -7,12 +7,13 @@
 #      a. the extracted hx (dpkg-deb -x), moved to another prefix, runs the
 #         simulated lab (config/deploy/sim_lab.yaml, domain 153): both device
 #         states arrive (hx echo of the moved tree);
-#      b. apt installs both .debs; no installed file names the source or build
+#      b. apt installs the .debs (hx, hx-dev, python3-hx); no installed file names the source or build
 #         tree; hx deploy systemd writes ExecStart=/usr/bin/hx launch
 #         /etc/hx/LAB.yaml, which systemd-analyze verifies;
 #      c. examples/client, built against the installed hx-dev only
 #         (find_package(hx)), receives both device states of the lab that
-#         /usr/bin/hx launch /etc/hx/sim_lab.yaml runs (domain 152);
+#         /usr/bin/hx launch /etc/hx/sim_lab.yaml runs (domain 152), and so
+#         does import hx of python3-hx;
 #      d. examples/cable_driver, built against the installed hx-dev, drives
 #         the installed hx_cable_gateway with the installed tension solver and
 #         demo environment (domain 154): its commands are taken.
@@ -44,12 +45,12 @@ if [ "${1:-}" = --in-chroot ]; then
   done
   kill -TERM "$moved_lab"; wait "$moved_lab" || true
 
-  echo "== b. apt installs hx and hx-dev"
+  echo "== b. apt installs hx, hx-dev and python3-hx"
   start=$(date +%s.%N)
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq /pkg/hx_*.deb /pkg/hx-dev_*.deb \
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq /pkg/*.deb \
     > /tmp/apt.log 2>&1 || { cat /tmp/apt.log; fail "apt-get install"; }
   echo "   install time: $(seconds_since "$start") s"
-  installed=$(dpkg -L hx hx-dev | while read -r f; do [ -f "$f" ] && echo "$f"; done)
+  installed=$(dpkg -L $(ls /pkg/*.deb | sed "s@.*/@@; s@_.*@@") | while read -r f; do [ -f "$f" ] && echo "$f"; done)
   echo "   $(echo "$installed" | wc -l) files"
   leaks=$(echo "$installed" | xargs grep -l -a -F -e "$source_dir" -e "$build_dir" || true)
   [ -z "$leaks" ] || fail "installed files name the source or build tree: $leaks"
@@ -80,6 +81,15 @@ if [ "${1:-}" = --in-chroot ]; then
   hx echo hx/cable/a/state --domain 152 -n 1 --timeout 40 > /dev/null 2>&1 || { cat /tmp/lab.log; fail "lab up"; }
   /tmp/examples/client/hx_client_example --domain 152 --seconds 3 ||
     { cat /tmp/lab.log; fail "examples/client received no device state"; }
+  if [ -n "$(ls /pkg/python3-hx_*.deb 2>/dev/null)" ]; then
+    # python3-hx from /usr/lib/python3/dist-packages, its configuration from /usr/share/hx/config.
+    HX_DOMAIN=152 /usr/bin/python3 -c '
+import hx
+s = hx.Lab().subscribe("hx/cable/a/state").take(timeout=20.0)
+assert s is not None, "no hx/cable/a/state"
+print("   import hx (%s): hx/cable/a/state seq %d, tension_n[0] %.1f N" % (hx.__file__, s.header.seq, s.tension_n[0]))
+' || { cat /tmp/lab.log; fail "python3-hx: import hx and a state of the lab"; }
+  fi
   kill -TERM "$lab"; wait "$lab" || true
 
   echo "== d. examples/cable_driver, built out of tree, drives the installed hx_cable_gateway (domain 154)"
@@ -145,7 +155,7 @@ if [ "$(id -u)" -ne 0 ]; then echo "package_test: FAIL: run it as root (unshare,
 scratch=$(mktemp -d /tmp/hx-package-test.XXXXXX)
 trap 'rm -rf "$scratch"' EXIT
 mkdir "$scratch/overlay"
-cp "$build_dir"/packages/hx_*.deb "$build_dir"/packages/hx-dev_*.deb "$scratch/"
+cp "$build_dir"/packages/*.deb "$scratch/"
 for deb in "$scratch"/*.deb; do
   echo "$(basename "$deb"): $(du -k "$deb" | cut -f1) KiB; Depends: $(dpkg-deb -f "$deb" Depends)"
 done
