@@ -121,7 +121,50 @@ void check_in_world(const Collider& c, const ConfigNode& object) {
   }
 }
 
+/// An object's `movable:` section: a box's mass, inertia, friction and
+/// restitution (docs/scene.md, "Movable objects"). Bad values fail at their line.
+MovableObject read_movable(const ConfigNode& object, const ConfigNode& movable, const std::string& name,
+                           const Material& material, int material_id, const Eigen::Vector3d& translation,
+                           const Eigen::Matrix3d& rotation) {
+  if (!movable.is_map()) movable.fail("expected a mapping {mass_kg, inertia_kg_m2, friction, restitution}");
+  movable.expect_only_keys({"mass_kg", "inertia_kg_m2", "friction", "restitution"});
+  if (!object.has("box")) object.child("mesh").fail("only a box can be movable in this version (a mesh's mass properties are not done)");
+  MovableObject m;
+  m.name = name;
+  m.material_id = material_id;
+  m.source_line = object.line();
+  m.box_size_m = read_vector3(object, "box");
+  if (!(m.box_size_m.minCoeff() > 0.0)) object.child("box").fail("box sizes must be positive");
+  m.world_from_object.translation() = translation;
+  m.world_from_object.linear() = rotation;
+  m.mass_kg = movable.get_in_range<double>("mass_kg", 1e-6, 1e4);
+  const Eigen::Vector3d s2 = m.box_size_m.cwiseProduct(m.box_size_m);
+  m.inertia_kg_m2 = m.mass_kg / 12.0 * Eigen::Vector3d(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y());
+  if (movable.has("inertia_kg_m2")) {
+    const ConfigNode inertia = movable.child("inertia_kg_m2");
+    const std::vector<double> v = movable.get_vector("inertia_kg_m2", 3);
+    m.inertia_kg_m2 = Eigen::Vector3d(v[0], v[1], v[2]);
+    if (!m.inertia_kg_m2.allFinite() || !(m.inertia_kg_m2.minCoeff() > 0.0) || m.inertia_kg_m2.maxCoeff() > 1e6)
+      inertia.fail("principal moments must be in (0, 1e6] kg m^2");
+    // A rigid body's principal moments satisfy the triangle inequality.
+    for (int k = 0; k < 3; ++k) {
+      if (m.inertia_kg_m2[k] > m.inertia_kg_m2[(k + 1) % 3] + m.inertia_kg_m2[(k + 2) % 3] + 1e-12)
+        inertia.fail("moment " + std::to_string(m.inertia_kg_m2[k]) +
+                     " exceeds the sum of the other two: no rigid body has these principal moments");
+    }
+  }
+  m.friction = movable.get_in_range_or<double>("friction", 0.0, 10.0, material.friction);
+  m.restitution = movable.get_in_range_or<double>("restitution", 0.0, 1.0, 0.0);
+  return m;
+}
+
 }  // namespace
+
+int SceneModel::movable_id(const std::string& object_name) const {
+  for (std::size_t i = 0; i < movable_objects.size(); ++i)
+    if (movable_objects[i].name == object_name) return static_cast<int>(i);
+  return -1;
+}
 
 std::size_t SceneModel::triangle_count() const {
   std::size_t n = 0;
@@ -193,6 +236,8 @@ Collider make_box_collider(const std::string& name, const Eigen::Vector3d& size,
     c.triangles.emplace_back(f[0], f[2], f[3]);
   }
   update_bounds(c);
+  c.box_size_m = size;
+  c.world_from_box = world_from_box;
   return c;
 }
 
@@ -273,7 +318,8 @@ SceneModel load_scene(const std::string& yaml_path, const LoadProgressCallback& 
   if (!objects.is_sequence() || objects.size() == 0) objects.fail("expected a non-empty list of objects");
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const ConfigNode o = objects[i];
-    o.expect_only_keys({"name", "mesh", "box", "material", "translation", "rpy", "rpy_deg", "axis_angle", "scale"});
+    o.expect_only_keys(
+        {"name", "mesh", "box", "material", "translation", "rpy", "rpy_deg", "axis_angle", "scale", "movable"});
     const std::string name = o.get<std::string>("name");
     if (progress) progress({"instance", name, i, objects.size()});
     const std::string material_name = o.get<std::string>("material");
@@ -282,6 +328,17 @@ SceneModel load_scene(const std::string& yaml_path, const LoadProgressCallback& 
     const Eigen::Vector3d translation = o.has("translation") ? read_vector3(o, "translation") : Eigen::Vector3d::Zero();
     const Eigen::Matrix3d rotation = read_rotation(o);
     if (o.has("mesh") == o.has("box")) o.fail("give exactly one of mesh or box");
+    if (o.has("movable")) {
+      // A rigid body for hx_world, not a static collider.
+      if (model.movable_id(name) >= 0) o.child("name").fail("duplicate movable object '" + name + "'");
+      if (o.has("scale")) o.child("scale").fail("a box takes its size from box: [x, y, z]");
+      model.movable_objects.push_back(read_movable(o, o.child("movable"), name, model.materials[material_id],
+                                                   material_id, translation, rotation));
+      check_in_world(make_box_collider(name, model.movable_objects.back().box_size_m,
+                                       model.movable_objects.back().world_from_object, material_id),
+                     o);
+      continue;
+    }
     if (o.has("box")) {
       if (o.has("scale")) o.child("scale").fail("a box takes its size from box: [x, y, z]");
       const Eigen::Vector3d size = read_vector3(o, "box");
@@ -316,8 +373,8 @@ SceneModel load_scene(const std::string& yaml_path, const LoadProgressCallback& 
     }
   }
   if (progress) progress({"done", model.name, objects.size(), objects.size()});
-  spdlog::info("scene '{}': {} colliders, {} triangles from {} mesh files", model.name, model.colliders.size(),
-               model.triangle_count(), cache->file_count());
+  spdlog::info("scene '{}': {} colliders, {} triangles from {} mesh files, {} movable objects", model.name,
+               model.colliders.size(), model.triangle_count(), cache->file_count(), model.movable_objects.size());
   return model;
 }
 

@@ -183,5 +183,79 @@ TEST(SceneModelErrors, NameTheFileLineAndProblem) {
   EXPECT_NE(e.find("only one of rpy"), std::string::npos) << e;
 }
 
+// Movable objects: a rigid body each, left out of the static colliders; the
+// box's inertia m (b^2 + c^2) / 12 computed here by hand.
+TEST(SceneModelMovable, ABoxGetsItsMassPropertiesAndIsNoStaticCollider) {
+  const std::string path = write_scene("movable.yaml", kHeader +
+      "objects:\n"
+      "  - {name: table, box: [1.2, 0.8, 0.04], translation: [0, 0, -0.02], material: wood}\n"
+      "  - name: crate\n"
+      "    box: [0.1, 0.2, 0.3]\n"
+      "    translation: [0.1, 0, 0.15]\n"
+      "    rpy_deg: [0, 0, 30]\n"
+      "    material: wood\n"
+      "    movable: {mass_kg: 0.6, restitution: 0.2}\n"
+      "  - {name: given, box: [0.1, 0.1, 0.1], material: wood,\n"
+      "     movable: {mass_kg: 1, inertia_kg_m2: [0.002, 0.003, 0.004], friction: 0.3}}\n");
+  const SceneModel model = load_scene(path);
+  EXPECT_EQ(model.colliders.size(), 1u);
+  EXPECT_EQ(model.collider_id("crate"), -1);
+  ASSERT_EQ(model.movable_objects.size(), 2u);
+  const MovableObject& crate = model.movable_objects[static_cast<std::size_t>(model.movable_id("crate"))];
+  EXPECT_DOUBLE_EQ(crate.mass_kg, 0.6);
+  EXPECT_NEAR(crate.inertia_kg_m2.x(), 0.6 * (0.04 + 0.09) / 12.0, 1e-15);
+  EXPECT_NEAR(crate.inertia_kg_m2.y(), 0.6 * (0.01 + 0.09) / 12.0, 1e-15);
+  EXPECT_NEAR(crate.inertia_kg_m2.z(), 0.6 * (0.01 + 0.04) / 12.0, 1e-15);
+  EXPECT_DOUBLE_EQ(crate.friction, 0.5);  // the material's
+  EXPECT_DOUBLE_EQ(crate.restitution, 0.2);
+  EXPECT_EQ(crate.source_line, 6);  // the "- name: crate" line
+  EXPECT_TRUE(crate.world_from_object.translation().isApprox(Eigen::Vector3d(0.1, 0, 0.15)));
+  EXPECT_NEAR(Eigen::AngleAxisd(crate.world_from_object.linear()).angle(), 30.0 * M_PI / 180.0, 1e-12);
+  const MovableObject& given = model.movable_objects[1];
+  EXPECT_TRUE(given.inertia_kg_m2.isApprox(Eigen::Vector3d(0.002, 0.003, 0.004)));
+  EXPECT_DOUBLE_EQ(given.friction, 0.3);
+  EXPECT_DOUBLE_EQ(given.restitution, 0.0);
+  // The static box keeps its exact shape for the physics engine.
+  EXPECT_TRUE(model.colliders[0].is_box());
+  EXPECT_TRUE(model.colliders[0].box_size_m.isApprox(Eigen::Vector3d(1.2, 0.8, 0.04)));
+}
+
+TEST(SceneModelMovable, BadValuesNameTheFileLineAndValue) {
+  const auto error_of = [](const std::string& name, const std::string& object) {
+    return load_error(write_scene(name, kHeader + "objects:\n" + object));
+  };
+  std::string e = error_of("mass.yaml", "  - {name: a, box: [1, 1, 1], material: wood, movable: {mass_kg: -2}}\n");
+  EXPECT_NE(e.find("mass.yaml:5"), std::string::npos) << e;
+  EXPECT_NE(e.find("mass_kg"), std::string::npos) << e;
+  e = error_of("nomass.yaml", "  - {name: a, box: [1, 1, 1], material: wood, movable: {friction: 0.2}}\n");
+  EXPECT_NE(e.find("nomass.yaml:5"), std::string::npos) << e;
+  EXPECT_NE(e.find("mass_kg"), std::string::npos) << e;
+  e = error_of("restitution.yaml",
+               "  - {name: a, box: [1, 1, 1], material: wood, movable: {mass_kg: 1, restitution: 1.5}}\n");
+  EXPECT_NE(e.find("restitution.yaml:5"), std::string::npos) << e;
+  EXPECT_NE(e.find("restitution"), std::string::npos) << e;
+  e = error_of("friction.yaml",
+               "  - {name: a, box: [1, 1, 1], material: wood, movable: {mass_kg: 1, friction: -0.1}}\n");
+  EXPECT_NE(e.find("friction.yaml:5"), std::string::npos) << e;
+  e = error_of("inertia.yaml", "  - {name: a, box: [1, 1, 1], material: wood,\n"
+                               "     movable: {mass_kg: 1, inertia_kg_m2: [0.1, 0.1, 0.5]}}\n");
+  EXPECT_NE(e.find("inertia.yaml:6"), std::string::npos) << e;
+  EXPECT_NE(e.find("0.500000 exceeds the sum"), std::string::npos) << e;
+  e = error_of("negative.yaml", "  - {name: a, box: [1, 1, 1], material: wood,\n"
+                                "     movable: {mass_kg: 1, inertia_kg_m2: [0.1, 0, 0.1]}}\n");
+  EXPECT_NE(e.find("negative.yaml:6"), std::string::npos) << e;
+  EXPECT_NE(e.find("principal moments"), std::string::npos) << e;
+  e = error_of("key.yaml", "  - {name: a, box: [1, 1, 1], material: wood, movable: {mass_kg: 1, mas: 2}}\n");
+  EXPECT_NE(e.find("key.yaml:5"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'mas'"), std::string::npos) << e;
+  e = load_error(write_scene("mesh.yaml", kHeader +
+                             "meshes:\n"
+                             "  - {name: m, file: PLY/cube.ply}\n"
+                             "objects:\n"
+                             "  - {name: a, mesh: m, material: wood, movable: {mass_kg: 1}}\n"));
+  EXPECT_NE(e.find("mesh.yaml:7"), std::string::npos) << e;
+  EXPECT_NE(e.find("only a box can be movable"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace hx::scene

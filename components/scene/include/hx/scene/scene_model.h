@@ -38,6 +38,29 @@ struct Collider {
   std::vector<Eigen::Vector3f> world_vertices;
   std::vector<Eigen::Vector3i> triangles;  ///< indices into world_vertices
   Eigen::AlignedBox3d world_bounds;
+  /// A `box:` object: its size (m) and placement, so that a physics engine
+  /// can collide with the exact box (hx_world); zero for a mesh.
+  Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d world_from_box = Eigen::Isometry3d::Identity();
+  bool is_box() const { return box_size_m.minCoeff() > 0.0; }
+};
+
+/// An object marked `movable:` in the scene file: a rigid body whose dynamics
+/// hx_world owns (docs/scene.md, "Movable objects"). It is not a static
+/// collider. Only boxes in this version.
+struct MovableObject {
+  std::string name;
+  int material_id = 0;
+  Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();
+  /// The initial pose of the body frame: the centre of mass, principal axes.
+  Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
+  double mass_kg = 0.0;
+  /// Principal moments about the centre of mass, in the object's axes
+  /// (given, or the solid box's m (b^2 + c^2) / 12).
+  Eigen::Vector3d inertia_kg_m2 = Eigen::Vector3d::Zero();
+  double friction = 0.5;     ///< Coulomb coefficient (default: the material's)
+  double restitution = 0.0;  ///< in [0, 1]
+  int source_line = 0;       ///< the object's line in the scene file (for messages)
 };
 
 struct SceneModel {
@@ -45,11 +68,13 @@ struct SceneModel {
   std::string source_file;
   std::vector<Material> materials;
   std::vector<Collider> colliders;
+  std::vector<MovableObject> movable_objects;
 
   std::size_t triangle_count() const;
   Eigen::AlignedBox3d world_bounds() const;
   int material_id(const std::string& material_name) const;  ///< -1 when absent
   int collider_id(const std::string& collider_name) const;  ///< -1 when absent
+  int movable_id(const std::string& object_name) const;     ///< -1 when absent
 };
 
 /// Progress of load_scene, reported through LoadProgressCallback.
