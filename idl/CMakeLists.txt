@@ -4,7 +4,7 @@
 # recorder's MCAP schemas.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(HX_IDL_FILES common glove lookup scene cable diagnostics demo replay frames foxglove)
+set(HX_IDL_FILES common glove lookup scene cable diagnostics demo replay frames foxglove world)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen/hx)
 file(MAKE_DIRECTORY ${gen_dir})
 

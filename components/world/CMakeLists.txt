@@ -1,12 +1,20 @@
-# hx_world: the dynamics of the world's movable objects (Bullet rigid bodies
+# hx_world_dynamics: the dynamics of the world's movable objects (Bullet rigid bodies
 # against the static scene). Pure, no DDS. The node hx_world steps it at
 # 1 kHz and publishes hx/world/objects.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 
-hx_add_library(hx_world
+hx_add_library(hx_world_dynamics
   SOURCES src/world_dynamics.cc
   DEPS hx_scene Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::BULLET)
 
-hx_add_test(world_dynamics_test SOURCES test/world_dynamics_test.cc DEPS hx_world)
+hx_add_test(world_dynamics_test SOURCES test/world_dynamics_test.cc DEPS hx_world_dynamics)
+
+hx_add_library(hx_world_config SOURCES src/world_config.cc DEPS hx_world_dynamics hx_core_util)
+hx_add_test(world_config_test SOURCES test/world_config_test.cc DEPS hx_world_config)
+
+# The node (DDS).
+add_executable(hx_world node/world_main.cc)
+target_link_libraries(hx_world PRIVATE hx_world_config hx_scene_devices hx_core)
+hx_warnings(hx_world)

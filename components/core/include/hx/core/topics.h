@@ -18,6 +18,7 @@
 #include "hx/lookupPubSubTypes.h"
 #include "hx/replayPubSubTypes.h"
 #include "hx/scenePubSubTypes.h"
+#include "hx/worldPubSubTypes.h"
 #include "hx/core/topic_registry.h"
 
 namespace hx {
@@ -51,6 +52,9 @@ inline constexpr TopicSpec<WrenchRequestPubSubType> kWrenchRequest{"hx/cable/{pl
 inline constexpr TopicSpec<CableCommandPubSubType> kCableCommand{"hx/cable/{platform}/command", "control_fast"};
 inline constexpr TopicSpec<EffectorContactPubSubType> kEffectorContact{"hx/scene/{platform}/effector_contact", "control_fast"};
 inline constexpr TopicSpec<CableSimTruthPubSubType> kCableSimTruth{"hx/cable/{platform}/sim_truth", "control_fast"};
+// The world's movable objects (hx_world, docs/scene.md "Movable objects").
+inline constexpr TopicSpec<WorldObjectsPubSubType> kWorldObjects{"hx/world/objects", "latched"};
+inline constexpr TopicSpec<ObjectWrenchPubSubType> kObjectWrench{"hx/cable/{platform}/object_wrench", "control_fast"};
 // The lab's static frame tree (docs/frames.md), from hx_frames.
 inline constexpr TopicSpec<FrameTransformsPubSubType> kFramesStatic{"hx/frames/static", "latched"};
 // The live view (hx_view, docs/live_view.md): Foxglove's own schemas.

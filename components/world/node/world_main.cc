@@ -1,0 +1,204 @@
+// hx_world — the one owner of the world's movable objects (docs/scene.md,
+// "Movable objects"): Bullet rigid bodies against the static scene, stepped
+// on its own clock at the platform's 1 kHz.
+//
+// Reads                                              Writes
+//   hx/cable/{platform}/object_wrench  control_fast,    hx/world/objects       latched, every step (1 kHz)
+//     one per effector estimate, per platform of      hx/diagnostics/status  1 Hz
+//     --platforms (the environment's reaction forces)
+//   hx/world/objects  latched, at start only (a restart resumes from it)
+//
+// Why periodic: the world is a simulation with a time of its own, as the
+// simulated devices are; it moves (a box falls, slides to rest) whether or
+// not any device answers. Each step applies every platform's newest object
+// forces (held for force_hold_ms at most: an environment that stops
+// pushes no more), steps once, and publishes every object's state.
+//
+// Restart: for resume_wait_ms after start the world only listens to
+// hx/world/objects; the last state a previous run published (transient
+// local) is where it resumes, step count included. Heard nothing: the scene
+// file's poses, at rest.
+#include <spdlog/spdlog.h>
+
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "hx/core/component.h"
+#include "hx/core/config_path.h"
+#include "hx/core/msg_eigen.h"
+#include "hx/scene/scene_model.h"
+#include "hx/scene/served_devices.h"
+#include "hx/world/world_config.h"
+#include "hx/world/world_dynamics.h"
+
+namespace {
+
+class WorldNode final : public hx::Component {
+ public:
+  struct Options {
+    std::string config_file = hx::default_config_path("world/world.yaml");
+    std::string scene_file;
+    std::string platforms{hx::DeviceNames::kDefaultPlatform};
+  };
+  struct Config {
+    hx::world::WorldConfig world;
+    hx::scene::SceneModel scene;
+    std::vector<std::string> platforms;
+  };
+  static void add_options(hx::CommandLine& app, Options& o) {
+    app.add_option("--config", o.config_file, "World configuration (YAML)")->capture_default_str();
+    app.add_option("--scene", o.scene_file, "Scene file (replaces the configuration's scene)");
+    app.add_option("--platforms", o.platforms,
+                   "The platforms whose object forces act on the world, NAME[,NAME...]: hx/cable/NAME/object_wrench")
+        ->capture_default_str();
+  }
+  static Config configure(const Options& o, hx::NodeOptions& node) {
+    Config c;
+    c.world = hx::world::load_world_config(o.config_file, o.scene_file);
+    c.scene = hx::scene::load_scene(c.world.scene_file);
+    c.platforms = hx::scene::parse_device_list("--platforms", o.platforms);
+    node.rate_hz = 1.0 / c.world.dynamics.step_s;
+    return c;
+  }
+
+  WorldNode(hx::NodeRuntime& node, const Config& config)
+      : Component(node),
+        config_(config.world),
+        world_(config.scene, config.world.dynamics),
+        objects_out_(output(hx::topics::kWorldObjects)),
+        forces_applied_(node.counter("forces_applied")),
+        forces_rejected_(node.counter("forces_rejected")),
+        resumed_step_(node.gauge("resumed_step")),
+        step_us_(node.gauge("step_us")) {
+    hx::InputOptions passive;
+    passive.passive = true;
+    passive.one_writer = false;
+    previous_run_ = &input(hx::topics::kWorldObjects, [](const hx::WorldObjects&, const hx::Received&) {}, passive);
+    for (const std::string& name : config.platforms) {
+      platforms_.emplace_back();
+      Platform& p = platforms_.back();
+      p.devices.platform = name;
+      hx::InputOptions options;
+      options.devices = &p.devices;
+      input(hx::topics::kObjectWrench, [this, &p](const hx::ObjectWrench& w, const hx::Received&) { on_wrench(p, w); },
+            options);
+    }
+    sample_.objects().resize(world_.object_count());
+    for (std::size_t i = 0; i < world_.object_count(); ++i) sample_.objects()[i].name(world_.object(i).name);
+    sample_.step_s(config_.dynamics.step_s);
+    spdlog::info("world: {} movable objects, {} static colliders, step {} ms", world_.object_count(),
+                 world_.static_collider_count(), 1e3 * config_.dynamics.step_s);
+  }
+
+  bool periodic() const override { return true; }
+
+  void cycle(int64_t now_ns) override {
+    with(default_strand(), [&] {
+      if (start_ns_ == 0) start_ns_ = now_ns;
+      if (!started_) {
+        if (now_ns - start_ns_ < static_cast<int64_t>(config_.resume_wait_s * 1e9)) return;
+        resume();
+        started_ = true;
+      }
+      apply_forces(now_ns);
+      const int64_t before = hx::monotonic_ns();
+      world_.step();
+      step_us_.set(1e-3 * static_cast<double>(hx::monotonic_ns() - before));
+      publish();
+    });
+  }
+
+ private:
+  struct Platform {
+    hx::DeviceNames devices;
+    hx::ObjectWrench newest;
+    int64_t received_ns = 0;  // monotonic; 0: none yet
+  };
+
+  void on_wrench(Platform& p, const hx::ObjectWrench& w) {
+    p.newest = w;
+    p.received_ns = hx::monotonic_ns();
+  }
+
+  /// Every platform's newest forces, while they are fresh.
+  void apply_forces(int64_t now_ns) {
+    const auto hold_ns = static_cast<int64_t>(config_.force_hold_s * 1e9);
+    for (const Platform& p : platforms_) {
+      if (p.received_ns == 0 || now_ns - p.received_ns > hold_ns) continue;
+      for (const hx::ObjectForce& f : p.newest.forces()) {
+        const bool ok = world_.apply_force(f.object_index(), hx::to_eigen(f.force_n()), hx::to_eigen(f.point_m()));
+        (ok ? forces_applied_ : forces_rejected_).increment();
+      }
+    }
+  }
+
+  /// The last state of a previous run, when its objects are these.
+  void resume() {
+    hx::WorldObjects last;
+    if (!previous_run_->take_newest(last)) {
+      spdlog::info("world: no previous state heard in {} ms; starting from the scene file", 1e3 * config_.resume_wait_s);
+      return;
+    }
+    if (last.objects().size() != world_.object_count()) {
+      spdlog::warn("world: the last published state has {} objects, the scene {}; starting from the scene file",
+                   last.objects().size(), world_.object_count());
+      return;
+    }
+    for (std::size_t i = 0; i < world_.object_count(); ++i) {
+      const hx::WorldObject& o = last.objects()[i];
+      if (o.name() != world_.object(i).name) {
+        spdlog::warn("world: the last published state names '{}' where the scene has '{}'; starting from the scene file",
+                     o.name(), world_.object(i).name);
+        return;
+      }
+    }
+    for (std::size_t i = 0; i < world_.object_count(); ++i) {
+      const hx::WorldObject& o = last.objects()[i];
+      hx::world::ObjectState s;
+      s.position_m = hx::to_eigen(o.world_from_object().position());
+      s.orientation = hx::to_eigen(o.world_from_object().orientation());
+      s.linear_velocity_mps = hx::to_eigen(o.linear_velocity());
+      s.angular_velocity_radps = hx::to_eigen(o.angular_velocity());
+      if (!world_.set_state(i, s)) spdlog::warn("world: the last state of '{}' is not usable; kept the file's", o.name());
+    }
+    world_.restore_step_count(static_cast<int64_t>(last.step()));
+    resumed_step_.set(static_cast<double>(last.step()));
+    spdlog::info("world: resumed from step {} of the last published state", last.step());
+  }
+
+  void publish() {
+    sample_.step(static_cast<uint64_t>(world_.step_count()));
+    for (std::size_t i = 0; i < world_.object_count(); ++i) {
+      const hx::world::ObjectState s = world_.state(i);
+      hx::WorldObject& o = sample_.objects()[i];
+      hx::to_msg(s.position_m, o.world_from_object().position());
+      hx::to_msg(s.orientation, o.world_from_object().orientation());
+      hx::to_msg(s.linear_velocity_mps, o.linear_velocity());
+      hx::to_msg(s.angular_velocity_radps, o.angular_velocity());
+    }
+    objects_out_.write(sample_);
+  }
+
+  const hx::world::WorldConfig config_;
+  hx::world::WorldDynamics world_;
+  hx::Output<hx::WorldObjectsPubSubType>& objects_out_;
+  hx::Input<hx::WorldObjectsPubSubType>* previous_run_ = nullptr;
+  std::deque<Platform> platforms_;  // stable addresses: the handlers hold them
+  hx::Counter &forces_applied_, &forces_rejected_;
+  hx::Gauge &resumed_step_, &step_us_;
+  hx::WorldObjects sample_;
+  int64_t start_ns_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return hx::run_component<WorldNode>(
+      argc, argv,
+      {"world",
+       "hx_world: the movable objects' dynamics (Bullet), stepped at 1 kHz, published on hx/world/objects;\n"
+       "each platform's hx/cable/NAME/object_wrench acts on them.",
+       1000.0, hx::kControlPriority});  // its platforms: --platforms (a list)
+}
