@@ -137,7 +137,7 @@ if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_
   # Roles and ports: every node's --list-ports against its security role (both ways), domain 119.
   hx_add_integration_test(ports_test SOURCES ports_test.cc DEPS hx_core)
   add_dependencies(ports_test hx_cable_gateway_node hx_dexmo_gateway_node hx_tension_solver hx_lookup_service
-                   hx_frames hx_scene_service hx_analytic_scene hx_view hx_demo_environment)
+                   hx_frames hx_scene_service hx_analytic_scene hx_view hx_demo_environment hx_world)
 endif()
 
 # hx deploy: systemd units checked by systemd-analyze, lab file errors.

@@ -49,6 +49,8 @@ std::vector<NodeRun> node_runs() {
       {"hx_analytic_scene", "scene_service", {}},  // the scene service's stand-in, under its role
       {"hx_view", "view", {"--scene", scene}},
       {"hx_demo_environment", "demo_environment", {}},
+      {"hx_demo_environment", "demo_environment", {"--world"}},  // hx_world's boxes: object_wrench
+      {"hx_world", "world", {}},
   };
 }
 

@@ -2,12 +2,22 @@
 //
 // Reads                                   Writes
 //   hx/cable/{platform}/effector  control_fast 1 kHz   hx/cable/{platform}/wrench_request  control_fast, one per effector (echoes its seq)
+//   hx/world/objects  latched 1 kHz, passive (--world)  hx/cable/{platform}/object_wrench   control_fast, one per effector (--world)
 //                                           hx/diagnostics/status    1 Hz
 //
 // A cube frame of walls 300 mm apart (god-object proxy, spring-damper) and a
 // graspable cylinder of radius 60 mm that follows the hand once grasped. The
 // scene service replaces it behind the same topic.
+//
+// --world: the hand also touches hx_world's movable boxes at their newest
+// published states (read when an effector estimate comes, never waited
+// for), and the reaction of each contact goes back to hx_world on
+// object_wrench, echoing the effector's seq and the world step it was
+// computed against (docs/scene.md, "Coupling").
 #include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <array>
 
 #include "hx/core/component.h"
 #include "hx/core/config_path.h"
@@ -21,18 +31,24 @@ class DemoEnvironmentNode final : public hx::Component {
  public:
   struct Options {
     std::string config_file = hx::default_config_path("cable/demo_env.yaml");
+    bool world = false;
   };
-  using Config = hx::demo_env::DemoEnvironmentModel;
+  struct Config {
+    hx::demo_env::DemoEnvironmentModel model;
+    bool world = false;
+  };
   static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_file, "Scene configuration (YAML)")->capture_default_str();
+    app.add_flag("--world", o.world,
+                 "Touch hx_world's movable boxes (hx/world/objects) and send their reactions on object_wrench");
   }
   static Config configure(const Options& o, hx::NodeOptions&) {
-    return hx::demo_env::load_demo_environment(hx::load_config(o.config_file));
+    return {hx::demo_env::load_demo_environment(hx::load_config(o.config_file)), o.world};
   }
 
-  DemoEnvironmentNode(hx::NodeRuntime& node, const Config& model)
+  DemoEnvironmentNode(hx::NodeRuntime& node, const Config& config)
       : Component(node),
-        model_(model),
+        model_(config.model),
         data_(hx::demo_env::make_demo_environment_data(model_)),
         wrench_out_(output(hx::topics::kWrenchRequest)),
         grasped_(node.gauge("grasped")),
@@ -40,6 +56,15 @@ class DemoEnvironmentNode final : public hx::Component {
         object_x_(node.gauge("object_x_m")),  // where the cylinder is (it follows the hand while grasped)
         object_y_(node.gauge("object_y_m")),
         object_z_(node.gauge("object_z_m")) {
+    if (config.world) {
+      hx::InputOptions passive;
+      passive.passive = true;
+      passive.one_writer = false;
+      world_in_ = &input(hx::topics::kWorldObjects, [](const hx::WorldObjects&, const hx::Received&) {}, passive);
+      object_wrench_out_ = &output(hx::topics::kObjectWrench);
+      object_contacts_ = &node.gauge("object_contacts");
+      object_wrench_.forces().reserve(hx::demo_env::kMaxObjectContacts);  // no allocation per answer
+    }
     hx::InputOptions trigger;
     trigger.counts_as_cycle = true;
     input(hx::topics::kCableEffector, [this](const hx::EffectorState& e, const hx::Received&) { on_effector(e); },
@@ -56,7 +81,8 @@ class DemoEnvironmentNode final : public hx::Component {
     effector_.velocity_mps = hx::to_eigen(in.linear_velocity());
     effector_.grasp_rate_mps = in.grasp_radius_rate();
     effector_.stamp_ns = in.header().stamp_ns();
-    const hx::demo_env::WrenchRequest w = hx::demo_env::compute_wrench(model_, data_, effector_);
+    const hx::demo_env::WrenchRequest w =
+        world_in_ ? touch_world(in) : hx::demo_env::compute_wrench(model_, data_, effector_);
     out_.effector_seq(in.header().seq());
     hx::to_msg(w.force_n, out_.force_n());
     hx::to_msg(w.moment_nm, out_.moment_nm());
@@ -72,12 +98,52 @@ class DemoEnvironmentNode final : public hx::Component {
     object_z_.set(object.z());
   }
 
+  /// The haptic answer with the world's boxes at their newest states; their
+  /// reactions go to hx_world.
+  hx::demo_env::WrenchRequest touch_world(const hx::EffectorState& in) {
+    if (world_in_->take_newest(world_)) {
+      box_count_ = std::min(world_.objects().size(), boxes_.size());
+      for (std::size_t i = 0; i < box_count_; ++i) {
+        const hx::WorldObject& o = world_.objects()[i];
+        hx::demo_env::MovableBox& b = boxes_[i];
+        b.object_index = static_cast<uint32_t>(i);
+        b.size_m = hx::to_eigen(o.size_m());
+        b.world_from_box = hx::to_isometry(o.world_from_object());
+        b.linear_velocity_mps = hx::to_eigen(o.linear_velocity());
+        b.angular_velocity_radps = hx::to_eigen(o.angular_velocity());
+      }
+    }
+    const hx::demo_env::WrenchRequest w =
+        hx::demo_env::compute_wrench(model_, data_, effector_, boxes_.data(), box_count_, contacts_);
+    object_wrench_.effector_seq(in.header().seq());
+    object_wrench_.objects_step(world_.step());
+    object_wrench_.forces().resize(contacts_.count);
+    for (std::size_t c = 0; c < contacts_.count; ++c) {
+      hx::ObjectForce& f = object_wrench_.forces()[c];
+      f.object_index(contacts_.contacts[c].object_index);
+      hx::to_msg(contacts_.contacts[c].force_n, f.force_n());
+      hx::to_msg(contacts_.contacts[c].point_m, f.point_m());
+    }
+    object_wrench_out_->write(object_wrench_, in.header().stamp_ns());
+    object_contacts_->set(static_cast<double>(contacts_.count));
+    return w;
+  }
+
   const hx::demo_env::DemoEnvironmentModel model_;
   hx::demo_env::DemoEnvironmentData data_;
   hx::Output<hx::WrenchRequestPubSubType>& wrench_out_;
   hx::Gauge &grasped_, &contact_, &object_x_, &object_y_, &object_z_;
   hx::demo_env::EffectorState effector_;
   hx::WrenchRequest out_;
+  // --world only.
+  hx::Input<hx::WorldObjectsPubSubType>* world_in_ = nullptr;
+  hx::Output<hx::ObjectWrenchPubSubType>* object_wrench_out_ = nullptr;
+  hx::Gauge* object_contacts_ = nullptr;
+  hx::WorldObjects world_;
+  std::array<hx::demo_env::MovableBox, 128> boxes_{};  // WorldObjects.objects' bound
+  std::size_t box_count_ = 0;
+  hx::demo_env::ObjectContacts contacts_;
+  hx::ObjectWrench object_wrench_;
 };
 
 }  // namespace

@@ -26,7 +26,7 @@ DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
                          "cylinder_mass_kg", "enclose_tolerance_m", "latch_tolerance_m", "release_hysteresis_m",
                          "grasp_rendering", "grasp_stiffness_n_per_m", "grasp_damping_n_s_per_m",
                          "grasp_integral_n_per_m_s", "grasp_remote_integral_n_per_m_s", "grasp_force_limit_n",
-                         "gravity_mps2"});
+                         "gravity_mps2", "object_stiffness_n_per_m", "object_damping_n_s_per_m"});
   DemoEnvironmentModel m;
   m.frame_centre_m = vector3_or(node, "frame_centre_m", m.frame_centre_m);
   m.frame_half_width_m = vector3_or(node, "frame_half_width_m", m.frame_half_width_m);
@@ -58,6 +58,10 @@ DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
   m.grasp_damping_n_s_per_m = node.get_in_range_or<double>("grasp_damping_n_s_per_m", 0.0, 1e4, m.grasp_damping_n_s_per_m);
   m.grasp_force_limit_n = node.get_in_range_or<double>("grasp_force_limit_n", 0.0, 1e4, m.grasp_force_limit_n);
   m.gravity_mps2 = node.get_in_range_or<double>("gravity_mps2", 0.0, 100.0, m.gravity_mps2);
+  m.object_stiffness_n_per_m =
+      node.get_in_range_or<double>("object_stiffness_n_per_m", 0.0, 1e6, m.object_stiffness_n_per_m);
+  m.object_damping_n_s_per_m =
+      node.get_in_range_or<double>("object_damping_n_s_per_m", 0.0, 1e4, m.object_damping_n_s_per_m);
   return m;
 }
 
@@ -129,6 +133,72 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
   request.force_n = force;
   request.grasped = data.grasped;
   data.previous_stamp_ns = effector.stamp_ns;
+  return request;
+}
+
+bool sphere_box_contact(const Eigen::Vector3d& centre_m, double radius_m, const MovableBox& box, double& depth_m,
+                        Eigen::Vector3d& normal, Eigen::Vector3d& point_m) {
+  const Eigen::Vector3d half = 0.5 * box.size_m;
+  const Eigen::Vector3d q = box.world_from_box.inverse() * centre_m;  // the centre in the box's frame
+  const Eigen::Vector3d closest = q.cwiseMax(-half).cwiseMin(half);
+  Eigen::Vector3d normal_box;
+  if (closest != q) {
+    const Eigen::Vector3d out = q - closest;
+    const double distance = out.norm();
+    if (distance >= radius_m) return false;
+    depth_m = radius_m - distance;
+    normal_box = out / distance;
+  } else {
+    // The centre is inside: out through the nearest face.
+    int axis = 0;
+    double least = half[0] - std::abs(q[0]);
+    for (int k = 1; k < 3; ++k) {
+      if (half[k] - std::abs(q[k]) < least) {
+        least = half[k] - std::abs(q[k]);
+        axis = k;
+      }
+    }
+    depth_m = radius_m + least;
+    normal_box = Eigen::Vector3d::Zero();
+    normal_box[axis] = q[axis] >= 0.0 ? 1.0 : -1.0;
+  }
+  Eigen::Vector3d surface = closest;
+  if (closest == q) {  // the centre inside: its projection onto that face
+    for (int k = 0; k < 3; ++k)
+      if (normal_box[k] != 0.0) surface[k] = normal_box[k] * half[k];
+  }
+  normal = box.world_from_box.linear() * normal_box;
+  point_m = box.world_from_box * surface;
+  return true;
+}
+
+WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector,
+                             const MovableBox* boxes, std::size_t box_count, ObjectContacts& contacts) {
+  WrenchRequest request = compute_wrench(model, data, effector);
+  contacts.count = 0;
+  Eigen::Vector3d on_hand = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < box_count && contacts.count < kMaxObjectContacts; ++i) {
+    double depth = 0.0;
+    Eigen::Vector3d n, point;
+    if (!sphere_box_contact(effector.position_m, effector.grasp_radius_m, boxes[i], depth, n, point)) continue;
+    const MovableBox& box = boxes[i];
+    const Eigen::Vector3d box_velocity =
+        box.linear_velocity_mps + box.angular_velocity_radps.cross(point - box.world_from_box.translation());
+    const double closing_mps = -(effector.velocity_mps - box_velocity).dot(n);  // > 0: the hand goes further in
+    const double magnitude = std::max(0.0, model.object_stiffness_n_per_m * depth +
+                                               model.object_damping_n_s_per_m * std::max(0.0, closing_mps));
+    const Eigen::Vector3d f = magnitude * n;  // on the hand
+    on_hand += f;
+    contacts.contacts[contacts.count++] = {box.object_index, -f, point};
+  }
+  if (contacts.count == 0) return request;
+  // One limit for the sum: every contact scaled alike, so each box gets the
+  // exact opposite of the hand's share.
+  const Eigen::Vector3d total = request.force_n + on_hand;
+  const double norm = total.norm();
+  const double scale = norm > model.force_limit_n ? model.force_limit_n / norm : 1.0;
+  request.force_n = scale * total;
+  for (std::size_t c = 0; c < contacts.count; ++c) contacts.contacts[c].force_n *= scale;
   return request;
 }
 

@@ -179,5 +179,95 @@ TEST(DemoEnvironmentTest, RepoConfigLoads) {  // config/cable/demo_env.yaml
   EXPECT_DOUBLE_EQ(2.0 * m.frame_half_width_m.x(), 0.300);
 }
 
+// Movable boxes: a model with the walls and the cylinder out of reach.
+DemoEnvironmentModel open_room() {
+  DemoEnvironmentModel m;
+  m.frame_half_width_m = Eigen::Vector3d::Constant(1.0);
+  m.cylinder_centre_m = Eigen::Vector3d(0.0, 0.0, -5.0);
+  return m;
+}
+
+MovableBox box_at(const Eigen::Vector3d& centre, const Eigen::Vector3d& size, double yaw = 0.0) {
+  MovableBox b;
+  b.object_index = 3;
+  b.size_m = size;
+  b.world_from_box = Eigen::Translation3d(centre) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  return b;
+}
+
+TEST(DemoEnvironmentBoxes, TheSphereOnAFacePushesAlongItsNormalWithTheOppositeOnTheBox) {
+  const DemoEnvironmentModel m = open_room();
+  auto data = make_demo_environment_data(m);
+  const MovableBox box = box_at(Eigen::Vector3d(0.0, 0.0, -0.05), Eigen::Vector3d(0.12, 0.12, 0.10));
+  // Its -x face is at x = -0.06; a 45 mm sphere centred 43 mm from it is 2 mm in.
+  ObjectContacts contacts;
+  const WrenchRequest w = compute_wrench(m, data, at(Eigen::Vector3d(-0.103, 0.0, -0.05), 0.045), &box, 1, contacts);
+  ASSERT_EQ(contacts.count, 1u);
+  EXPECT_NEAR(w.force_n.x(), -3000.0 * 0.002, 1e-9);
+  EXPECT_NEAR(w.force_n.y(), 0.0, 1e-12);
+  EXPECT_NEAR(w.force_n.z(), 0.0, 1e-12);
+  EXPECT_EQ(contacts.contacts[0].object_index, 3u);
+  EXPECT_TRUE(contacts.contacts[0].force_n.isApprox(-w.force_n, 1e-12));
+  EXPECT_TRUE(contacts.contacts[0].point_m.isApprox(Eigen::Vector3d(-0.06, 0.0, -0.05), 1e-12));
+  // Not touching: nothing either way.
+  const WrenchRequest free = compute_wrench(m, data, at(Eigen::Vector3d(-0.106, 0.0, -0.05), 0.045), &box, 1, contacts);
+  EXPECT_EQ(contacts.count, 0u);
+  EXPECT_EQ(free.force_n.norm(), 0.0);
+}
+
+TEST(DemoEnvironmentBoxes, TheDamperActsOnTheRelativeVelocityAndNeverPulls) {
+  const DemoEnvironmentModel m = open_room();
+  auto data = make_demo_environment_data(m);
+  MovableBox box = box_at(Eigen::Vector3d(0.0, 0.0, -0.05), Eigen::Vector3d(0.12, 0.12, 0.10));
+  EffectorState hand = at(Eigen::Vector3d(-0.103, 0.0, -0.05), 0.045);
+  ObjectContacts contacts;
+  // Hand and box moving together at 0.1 m/s: the spring alone.
+  hand.velocity_mps = Eigen::Vector3d(0.1, 0.0, 0.0);
+  box.linear_velocity_mps = Eigen::Vector3d(0.1, 0.0, 0.0);
+  EXPECT_NEAR(compute_wrench(m, data, hand, &box, 1, contacts).force_n.x(), -6.0, 1e-9);
+  // Closing at 0.1 m/s: the damper adds b v.
+  box.linear_velocity_mps.setZero();
+  EXPECT_NEAR(compute_wrench(m, data, hand, &box, 1, contacts).force_n.x(), -6.0 - 20.0 * 0.1, 1e-9);
+  // Separating fast: no pull (the damper only resists going in).
+  hand.velocity_mps = Eigen::Vector3d(-1.0, 0.0, 0.0);
+  EXPECT_NEAR(compute_wrench(m, data, hand, &box, 1, contacts).force_n.x(), -6.0, 1e-9);
+  // A spinning box: its surface point's velocity r x omega counts.
+  hand.velocity_mps.setZero();
+  box.angular_velocity_radps = Eigen::Vector3d(0.0, 0.0, 1.0);  // the -x face's centre moves along -y: no closing
+  EXPECT_NEAR(compute_wrench(m, data, hand, &box, 1, contacts).force_n.x(), -6.0, 1e-9);
+}
+
+TEST(DemoEnvironmentBoxes, ARotatedBoxsCornerAndAnInsideCentre) {
+  const MovableBox box = box_at(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.2, 0.2, 0.2), M_PI / 4);
+  // The corner at (0.1 sqrt 2, 0, z in [-0.1, 0.1]): a sphere beyond it along +x.
+  double depth = 0.0;
+  Eigen::Vector3d n, p;
+  ASSERT_TRUE(sphere_box_contact(Eigen::Vector3d(0.1 * std::sqrt(2.0) + 0.04, 0, 0), 0.05, box, depth, n, p));
+  EXPECT_NEAR(depth, 0.01, 1e-12);
+  EXPECT_TRUE(n.isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  EXPECT_TRUE(p.isApprox(Eigen::Vector3d(0.1 * std::sqrt(2.0), 0, 0), 1e-12));
+  // The centre 1 cm inside the +z face: out through it, depth r + 1 cm.
+  ASSERT_TRUE(sphere_box_contact(Eigen::Vector3d(0.0, 0.0, 0.09), 0.05, box, depth, n, p));
+  EXPECT_NEAR(depth, 0.06, 1e-12);
+  EXPECT_TRUE(n.isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
+  EXPECT_NEAR(p.z(), 0.1, 1e-12);
+}
+
+TEST(DemoEnvironmentBoxes, TheForceLimitScalesTheHandAndEveryBoxAlike) {
+  DemoEnvironmentModel m = open_room();
+  m.force_limit_n = 10.0;
+  auto data = make_demo_environment_data(m);
+  const MovableBox boxes[2] = {box_at(Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d::Constant(0.1)),
+                               box_at(Eigen::Vector3d(0.0, 0.15, 0.0), Eigen::Vector3d::Constant(0.1))};
+  ObjectContacts contacts;
+  // A 35 mm sphere between them: 15 mm into the first (45 N along +y on the
+  // hand), 5 mm into the second (15 N along -y); 30 N in all, limited to 10 N.
+  const WrenchRequest w = compute_wrench(m, data, at(Eigen::Vector3d(0.0, 0.07, 0.0), 0.035), boxes, 2, contacts);
+  ASSERT_EQ(contacts.count, 2u);
+  EXPECT_TRUE(w.force_n.isApprox(Eigen::Vector3d(0.0, 10.0, 0.0), 1e-9));
+  EXPECT_TRUE(contacts.contacts[0].force_n.isApprox(Eigen::Vector3d(0.0, -15.0, 0.0), 1e-9));
+  EXPECT_TRUE(contacts.contacts[1].force_n.isApprox(Eigen::Vector3d(0.0, 5.0, 0.0), 1e-9));
+}
+
 }  // namespace
 }  // namespace hx::demo_env

@@ -85,7 +85,10 @@ class WorldNode final : public hx::Component {
             options);
     }
     sample_.objects().resize(world_.object_count());
-    for (std::size_t i = 0; i < world_.object_count(); ++i) sample_.objects()[i].name(world_.object(i).name);
+    for (std::size_t i = 0; i < world_.object_count(); ++i) {
+      sample_.objects()[i].name(world_.object(i).name);
+      hx::to_msg(world_.object(i).box_size_m, sample_.objects()[i].size_m());
+    }
     sample_.step_s(config_.dynamics.step_s);
     spdlog::info("world: {} movable objects, {} static colliders, step {} ms", world_.object_count(),
                  world_.static_collider_count(), 1e3 * config_.dynamics.step_s);

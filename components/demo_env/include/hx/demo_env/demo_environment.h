@@ -33,10 +33,27 @@
 // radius opens beyond R + release_hysteresis_m; it then stays where it is.
 // When not latched the sphere may pass over the cylinder (paper: "the user
 // can pass above this object").
+//
+// Movable boxes (hx_world's objects, docs/scene.md "Coupling"). With the
+// world's newest published states, the sphere also touches each movable box
+// at its current pose: a spring-damper on the sphere's penetration into the
+// box, F = k_o d n + b_o max(0, -(v_hand - v_box(point)) . n) n along the
+// box's outward normal n at the closest point (pushing only), and the
+// reaction -F acts on the box at that point (an ObjectContact, which the
+// node sends to hx_world for its next step). The box's velocity at the point
+// includes its rotation, so the damper dissipates only relative motion. The
+// walls', the boxes' and the weight's sum is limited to force_limit_n, each
+// contact scaled by the same factor, so the box feels exactly the opposite
+// of what the hand is given. The demo environment's world is the platform's
+// frame (it reads platform_from_effector as the world pose, as it always
+// did); hx_world's scene is placed in that frame.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
 
 #include "hx/tension/grasp_stop.h"
 
@@ -67,6 +84,9 @@ struct DemoEnvironmentModel {
   double grasp_remote_integral_n_per_m_s = 0.0;
   double grasp_force_limit_n = 30.0;
   double gravity_mps2 = 9.81;
+  /// The hand-box coupling (docs/scene.md, "Coupling": b_o > k_o (T/2 + delay)).
+  double object_stiffness_n_per_m = 3000.0;
+  double object_damping_n_s_per_m = 20.0;
 };
 
 /// Reads a demo_env section (all keys optional); throws hx::ConfigError
@@ -109,5 +129,37 @@ struct WrenchRequest {
 
 /// One haptic cycle. Never allocates, never throws.
 WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector);
+
+/// A movable box of hx/world/objects at its newest published state.
+struct MovableBox {
+  uint32_t object_index = 0;  // its index in WorldObjects.objects
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d world_from_box = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d linear_velocity_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();
+};
+
+/// The force the hand's contact puts on one box (the reaction of what the hand is given).
+struct ObjectContact {
+  uint32_t object_index = 0;
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();  // on the box, world
+  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();  // on its surface, world
+};
+inline constexpr std::size_t kMaxObjectContacts = 8;  // ObjectWrench.forces' bound
+struct ObjectContacts {
+  std::array<ObjectContact, kMaxObjectContacts> contacts;
+  std::size_t count = 0;
+};
+
+/// The sphere's penetration into a box: depth, outward normal and closest
+/// surface point (world); false when they do not touch.
+bool sphere_box_contact(const Eigen::Vector3d& centre_m, double radius_m, const MovableBox& box, double& depth_m,
+                        Eigen::Vector3d& normal, Eigen::Vector3d& point_m);
+
+/// One haptic cycle with the world's movable boxes: the walls, the cylinder
+/// and every box the sphere touches; `contacts` gets the boxes' reactions
+/// (the first kMaxObjectContacts in the boxes' order). Never allocates.
+WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector,
+                             const MovableBox* boxes, std::size_t box_count, ObjectContacts& contacts);
 
 }  // namespace hx::demo_env
