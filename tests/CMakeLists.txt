@@ -46,6 +46,11 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_
   hx_add_integration_test(cable_scenario_test SOURCES cable_scenario_test.cc DEPS hx_core yaml-cpp Eigen3::Eigen)
   add_dependencies(cable_scenario_test hx_cable_gateway_node hx_tension_solver hx_demo_environment)
 endif()
+if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment AND TARGET hx_world)
+  # Issue 27's push: the platform hand pushes hx_world's box across the table, domain 169.
+  hx_add_integration_test(world_push_test SOURCES world_push_test.cc DEPS hx_core hx_world_config yaml-cpp Eigen3::Eigen)
+  add_dependencies(world_push_test hx_cable_gateway_node hx_tension_solver hx_demo_environment hx_world)
+endif()
 if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment AND TARGET hx_lookup)
   # hx replay --inputs-of / --compare / --lockstep into a solver and a lookup service under test, domains 88-89.
   hx_add_integration_test(replay_into_test SOURCES replay_into_test.cc DEPS hx_recorder_core yaml-cpp)

@@ -346,7 +346,7 @@ TEST(TopicNames, EveryInstanceOfEveryPatternIsFoundAsItAndNamesItsDevices) {
 }
 
 TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
-  EXPECT_EQ(topic_registry().size(), 19u);
+  EXPECT_EQ(topic_registry().size(), 22u);
   auto check = [](const auto& spec) {
     using P = typename std::decay_t<decltype(spec)>::PubSubType;
     const TopicInfo* info = find_topic(spec.name);
@@ -358,6 +358,9 @@ TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
     EXPECT_TRUE(known) << spec.name;
   };
   check(topics::kGloveState);
+  check(topics::kWorldObjects);
+  check(topics::kWorldLastState);
+  check(topics::kObjectWrench);
   check(topics::kGloveCommand);
   check(topics::kLookupTables);
   check(topics::kCurveFrames);

@@ -2,7 +2,7 @@
 //
 // Reads                                   Writes
 //   hx/cable/{platform}/effector  control_fast 1 kHz   hx/cable/{platform}/wrench_request  control_fast, one per effector (echoes its seq)
-//   hx/world/objects  latched 1 kHz, passive (--world)  hx/cable/{platform}/object_wrench   control_fast, one per effector (--world)
+//   hx/world/objects  control_fast 1 kHz, passive (--world)  hx/cable/{platform}/object_wrench   control_fast, one per effector (--world)
 //                                           hx/diagnostics/status    1 Hz
 //
 // A cube frame of walls 300 mm apart (god-object proxy, spring-damper) and a
@@ -59,7 +59,6 @@ class DemoEnvironmentNode final : public hx::Component {
     if (config.world) {
       hx::InputOptions passive;
       passive.passive = true;
-      passive.one_writer = false;
       world_in_ = &input(hx::topics::kWorldObjects, [](const hx::WorldObjects&, const hx::Received&) {}, passive);
       object_wrench_out_ = &output(hx::topics::kObjectWrench);
       object_contacts_ = &node.gauge("object_contacts");

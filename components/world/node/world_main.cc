@@ -3,10 +3,10 @@
 // on its own clock at the platform's 1 kHz.
 //
 // Reads                                              Writes
-//   hx/cable/{platform}/object_wrench  control_fast,    hx/world/objects       latched, every step (1 kHz)
-//     one per effector estimate, per platform of      hx/diagnostics/status  1 Hz
-//     --platforms (the environment's reaction forces)
-//   hx/world/objects  latched, at start only (a restart resumes from it)
+//   hx/cable/{platform}/object_wrench  control_fast,    hx/world/objects       control_fast, every step (1 kHz)
+//     one per effector estimate, per platform of      hx/world/last_state    latched, every 10th step
+//     --platforms (the environment's reaction forces) hx/diagnostics/status  1 Hz
+//   hx/world/last_state  latched, at start only (a restart resumes from it)
 //
 // Why periodic: the world is a simulation with a time of its own, as the
 // simulated devices are; it moves (a box falls, slides to rest) whether or
@@ -15,8 +15,9 @@
 // pushes no more), steps once, and publishes every object's state.
 //
 // Restart: for resume_wait_ms after start the world only listens to
-// hx/world/objects; the last state a previous run published (transient
-// local) is where it resumes, step count included. Heard nothing: the scene
+// hx/world/last_state; the last state a previous run published there
+// (transient local, every 10 ms: at most 10 steps of motion are lost) is
+// where it resumes, step count included. Heard nothing: the scene
 // file's poses, at rest.
 #include <spdlog/spdlog.h>
 
@@ -67,6 +68,7 @@ class WorldNode final : public hx::Component {
         config_(config.world),
         world_(config.scene, config.world.dynamics),
         objects_out_(output(hx::topics::kWorldObjects)),
+        last_state_out_(output(hx::topics::kWorldLastState)),
         forces_applied_(node.counter("forces_applied")),
         forces_rejected_(node.counter("forces_rejected")),
         resumed_step_(node.gauge("resumed_step")),
@@ -74,7 +76,7 @@ class WorldNode final : public hx::Component {
     hx::InputOptions passive;
     passive.passive = true;
     passive.one_writer = false;
-    previous_run_ = &input(hx::topics::kWorldObjects, [](const hx::WorldObjects&, const hx::Received&) {}, passive);
+    previous_run_ = &input(hx::topics::kWorldLastState, [](const hx::WorldObjects&, const hx::Received&) {}, passive);
     for (const std::string& name : config.platforms) {
       platforms_.emplace_back();
       Platform& p = platforms_.back();
@@ -105,6 +107,7 @@ class WorldNode final : public hx::Component {
         started_ = true;
       }
       apply_forces(now_ns);
+      record_applied();
       const int64_t before = hx::monotonic_ns();
       world_.step();
       step_us_.set(1e-3 * static_cast<double>(hx::monotonic_ns() - before));
@@ -170,6 +173,16 @@ class WorldNode final : public hx::Component {
     spdlog::info("world: resumed from step {} of the last published state", last.step());
   }
 
+  /// What acts on each object in this step, published with its result.
+  void record_applied() {
+    for (std::size_t i = 0; i < world_.object_count(); ++i) {
+      Eigen::Vector3d force, torque;
+      world_.applied(i, force, torque);
+      hx::to_msg(force, sample_.objects()[i].applied_force_n());
+      hx::to_msg(torque, sample_.objects()[i].applied_torque_nm());
+    }
+  }
+
   void publish() {
     sample_.step(static_cast<uint64_t>(world_.step_count()));
     for (std::size_t i = 0; i < world_.object_count(); ++i) {
@@ -181,11 +194,15 @@ class WorldNode final : public hx::Component {
       hx::to_msg(s.angular_velocity_radps, o.angular_velocity());
     }
     objects_out_.write(sample_);
+    if (world_.step_count() % kLastStateEverySteps == 0) last_state_out_.write(sample_);
   }
+
+  static constexpr int64_t kLastStateEverySteps = 10;
 
   const hx::world::WorldConfig config_;
   hx::world::WorldDynamics world_;
   hx::Output<hx::WorldObjectsPubSubType>& objects_out_;
+  hx::Output<hx::WorldObjectsPubSubType>& last_state_out_;
   hx::Input<hx::WorldObjectsPubSubType>* previous_run_ = nullptr;
   std::deque<Platform> platforms_;  // stable addresses: the handlers hold them
   hx::Counter &forces_applied_, &forces_rejected_;

@@ -129,6 +129,19 @@ bool WorldDynamics::apply_force(std::size_t i, const Eigen::Vector3d& force_n, c
   return true;
 }
 
+bool WorldDynamics::apply_wrench(std::size_t i, const Eigen::Vector3d& force_n, const Eigen::Vector3d& torque_nm) {
+  if (i >= bullet_->bodies.size() || !force_n.allFinite() || !torque_nm.allFinite()) return false;
+  bullet_->bodies[i]->applyCentralForce(to_bt(force_n));
+  bullet_->bodies[i]->applyTorque(to_bt(torque_nm));
+  return true;
+}
+
+void WorldDynamics::applied(std::size_t i, Eigen::Vector3d& force_n, Eigen::Vector3d& torque_nm) const {
+  const btRigidBody& body = *bullet_->bodies.at(i);
+  force_n = to_eigen(body.getTotalForce());
+  torque_nm = to_eigen(body.getTotalTorque());
+}
+
 void WorldDynamics::step() {
   // maxSubSteps 0: exactly one step of step_s (no interpolation, no catching up).
   bullet_->world.stepSimulation(btScalar(bullet_->options.step_s), 0);

@@ -177,6 +177,22 @@ TEST(WorldDynamics, TheSameInputsGiveBitIdenticalStates) {
   EXPECT_EQ(a.state(0).linear_velocity_mps, b.state(0).linear_velocity_mps);
 }
 
+TEST(WorldDynamics, TheAppliedWrenchesReplayedRepeatTheRunBitForBit) {
+  const scene::SceneModel model = table_and_box(0.4, 0.4, Eigen::Vector3d(0.1, 0.1, 0.05), 0.5);
+  WorldDynamics pushed(model, {}), replayed(model, {});
+  for (int k = 0; k < 500; ++k) {
+    pushed.apply_force(0, Eigen::Vector3d(3.0, 0.5 * std::cos(k * 0.02), 0.0),
+                       pushed.state(0).position_m + Eigen::Vector3d(-0.05, 0.02, 0.01));
+    Eigen::Vector3d force, torque;
+    pushed.applied(0, force, torque);
+    ASSERT_TRUE(replayed.apply_wrench(0, force, torque));
+    pushed.step();
+    replayed.step();
+    ASSERT_EQ(replayed.state(0).position_m, pushed.state(0).position_m) << "step " << k;
+  }
+  EXPECT_GT(pushed.state(0).position_m.x(), 0.05);  // it moved
+}
+
 TEST(WorldDynamics, ARestoredStateContinuesTheFlight) {
   scene::SceneModel model = table_and_box(0.5, 0.5, Eigen::Vector3d(0.1, 0.2, 0.3), 1.0);
   model.colliders.clear();

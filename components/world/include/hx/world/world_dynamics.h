@@ -72,6 +72,12 @@ class WorldDynamics {
   /// Adds `force_n` (world) acting at `point_m` (world) on object i for the
   /// next step. False (and nothing applied) for a bad index or a non-finite value.
   bool apply_force(std::size_t i, const Eigen::Vector3d& force_n, const Eigen::Vector3d& point_m);
+  /// Adds a force through the centre of mass and a torque (world) for the next step.
+  bool apply_wrench(std::size_t i, const Eigen::Vector3d& force_n, const Eigen::Vector3d& torque_nm);
+  /// The net force and torque (about the centre of mass, world) applied so
+  /// far for the next step, as the engine holds them: a run that applies
+  /// these with apply_wrench repeats this one bit for bit.
+  void applied(std::size_t i, Eigen::Vector3d& force_n, Eigen::Vector3d& torque_nm) const;
   /// One step of options().step_s; the forces applied are then cleared.
   void step();
   /// Steps taken since construction or the last restore_step_count().

@@ -1,0 +1,269 @@
+// The push scenario of issue 27 between real processes: hx_world (the box
+// of config/scenes/push.yaml on the table, Bullet at 1 kHz), the demo
+// environment touching it (--world: the hand-box coupling, docs/scene.md
+// "Coupling"), the tension solver and the simulated cable gateway on its
+// lockstep clock (cable_scenario_test's write_gateway_config says why), the
+// simulated hand moving at a constant 0.1 m/s along +x into the box
+// (config/cable/trajectories/push_box.yaml).
+//  - the felt force while the box slides matches friction, mu m g (within 10 %);
+//  - the box's motion is the engine's own: the same engine, run here without
+//    any device from the same scene with the forces hx_world published as
+//    applied in each step (WorldObject.applied_*), repeats every published
+//    state; the box slid, stayed on its line and did not tip.
+// Domain 169. Figures as [world push ...] lines; the streams in its scratch dir.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "hx/core/clock.h"
+#include "hx/core/participant.h"
+#include "hx/core/topic_io.h"
+#include "hx/core/topics.h"
+#include "hx/scene/scene_model.h"
+#include "hx/world/world_config.h"
+#include "hx/world/world_dynamics.h"
+#include "support/child_process.h"
+#include "support/deep_reader.h"
+#include "support/lockstep_gateway.h"
+
+namespace hx::test {
+namespace {
+
+constexpr int kDomain = 169;
+
+Eigen::Vector3d vec(const hx::Vector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+/// hx/cable/a/sim_truth and hx/world/objects, every sample (deep readers).
+class PushRecorder {
+ public:
+  PushRecorder()
+      : participant_(ParticipantOptions{kDomain, "", "hx_loopback", "world_push_test"}),
+        truth_in_(participant_, "hx/cable/a/sim_truth", recording_qos(participant_), &wakeup_),
+        world_in_(participant_, std::string(topics::kWorldObjects.name), recording_qos(participant_),
+                  &wakeup_),
+        effector_in_(participant_, "hx/cable/a/effector", recording_qos(participant_), &wakeup_),
+        wrench_in_(participant_, "hx/cable/a/object_wrench", recording_qos(participant_), &wakeup_) {
+    truths.reserve(16384);
+    worlds.reserve(16384);
+  }
+  /// Records until the gateway's simulation reaches `sim_time_s` (at most `timeout_s`).
+  bool record_until_sim_time(double sim_time_s, double timeout_s) {
+    const int64_t until = monotonic_ns() + static_cast<int64_t>(timeout_s * 1e9);
+    while (monotonic_ns() < until) {
+      wakeup_.wait_for(std::chrono::milliseconds(2));
+      while (truth_in_.take_next(truth_)) truths.push_back(truth_);
+      while (world_in_.take_next(world_)) worlds.push_back(world_);
+      while (effector_in_.take_next(effector_)) effectors.push_back(effector_);
+      while (wrench_in_.take_next(wrench_)) wrenches.push_back(wrench_);
+      if (!truths.empty() && truths.back().sim_time_s() >= sim_time_s) return true;
+    }
+    return false;
+  }
+  std::vector<hx::CableSimTruth> truths;
+  std::vector<hx::WorldObjects> worlds;
+  std::vector<hx::EffectorState> effectors;
+  std::vector<hx::ObjectWrench> wrenches;
+
+ private:
+  Participant participant_;
+  Wakeup wakeup_;
+  Reader<hx::CableSimTruthPubSubType> truth_in_;
+  Reader<hx::WorldObjectsPubSubType> world_in_;
+  Reader<hx::EffectorStatePubSubType> effector_in_;
+  Reader<hx::ObjectWrenchPubSubType> wrench_in_;
+  hx::CableSimTruth truth_;
+  hx::WorldObjects world_;
+  hx::EffectorState effector_;
+  hx::ObjectWrench wrench_;
+};
+
+struct Percentiles {
+  double p5 = 0, p50 = 0, p95 = 0;
+};
+Percentiles percentiles(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
+  return {at(0.05), at(0.5), at(0.95)};
+}
+
+/// What the engine alone gives for the recorded steps.
+struct ReferenceFigures {
+  std::size_t compared = 0, resyncs = 0, steps_with_force = 0;
+  double max_position_error_m = 0.0, max_velocity_error_mps = 0.0;
+};
+
+/// Re-runs the engine from the scene file with the forces hx_world applied:
+/// each recorded step k follows step k - 1 with its applied wrench; a step
+/// the recorder missed (a gap) re-syncs the reference to the next recorded
+/// state (counted: a restored state has no contact caches, so it is then
+/// close, not bit-identical).
+ReferenceFigures compare_with_engine(const std::vector<hx::WorldObjects>& worlds) {
+  const world::WorldConfig config = world::load_world_config(source_dir() + "/config/world/world.yaml");
+  world::WorldDynamics reference(scene::load_scene(config.scene_file), config.dynamics);
+  ReferenceFigures f;
+  for (const hx::WorldObjects& w : worlds) {
+    if (w.objects().size() != reference.object_count()) continue;
+    if (static_cast<int64_t>(w.step()) <= reference.step_count()) continue;  // a repeat (latched)
+    const bool next = static_cast<int64_t>(w.step()) == reference.step_count() + 1;
+    for (std::size_t i = 0; i < reference.object_count(); ++i) {
+      const hx::WorldObject& o = w.objects()[i];
+      if (next) {
+        reference.apply_wrench(i, vec(o.applied_force_n()), vec(o.applied_torque_nm()));
+        if (vec(o.applied_force_n()).norm() > 0.0) ++f.steps_with_force;
+      }
+    }
+    if (next) {
+      reference.step();
+    } else {
+      ++f.resyncs;
+      for (std::size_t i = 0; i < reference.object_count(); ++i) {
+        const hx::WorldObject& o = w.objects()[i];
+        world::ObjectState s;
+        s.position_m = vec(o.world_from_object().position());
+        const hx::Quaternion& q = o.world_from_object().orientation();
+        s.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+        s.linear_velocity_mps = vec(o.linear_velocity());
+        s.angular_velocity_radps = vec(o.angular_velocity());
+        reference.set_state(i, s);
+      }
+      reference.restore_step_count(static_cast<int64_t>(w.step()));
+      continue;
+    }
+    for (std::size_t i = 0; i < reference.object_count(); ++i) {
+      const world::ObjectState s = reference.state(i);
+      const hx::WorldObject& o = w.objects()[i];
+      f.max_position_error_m =
+          std::max(f.max_position_error_m, (s.position_m - vec(o.world_from_object().position())).norm());
+      f.max_velocity_error_mps =
+          std::max(f.max_velocity_error_mps, (s.linear_velocity_mps - vec(o.linear_velocity())).norm());
+    }
+    ++f.compared;
+  }
+  return f;
+}
+
+TEST(WorldPush, TheHandPushesTheBoxAcrossTheTableFeelingItsFriction) {
+  const std::string dir = scratch_dir("world_push");
+  YAML::Node gateway = lockstep_gateway_config();
+  gateway["sim"]["hand"]["trajectory"] = YAML::LoadFile(source_dir() + "/config/cable/trajectories/push_box.yaml");
+  const std::string gateway_config = write_yaml(gateway, dir + "/gateway.yaml");
+
+  PushRecorder recorder;  // before hx_world: every step it publishes
+  ChildProcess world("hx_world", {"--log-level", "info"}, kDomain, dir + "/world.log");
+  ChildProcess environment(
+      "hx_demo_environment",
+      {"--world", "--config", source_dir() + "/config/cable/demo_env_world.yaml", "--log-level", "warn"}, kDomain,
+      dir + "/demo_env.log");
+  ChildProcess solver("hx_tension_solver",
+                      {"--wrench-budget-us", "50000", "--wrench-timeout-ms", "1000", "--log-level", "warn"}, kDomain,
+                      dir + "/solver.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the box settles on the table meanwhile
+  ChildProcess gateway_process("hx_cable_gateway", {"--config", gateway_config, "--log-level", "warn"}, kDomain,
+                               dir + "/gateway.log");
+  const auto logs = [&] {
+    return "--- world\n" + read_file(dir + "/world.log") + "--- demo_env\n" + read_file(dir + "/demo_env.log") +
+           "--- solver\n" + read_file(dir + "/solver.log") + "--- gateway\n" + read_file(dir + "/gateway.log");
+  };
+  const bool reached = recorder.record_until_sim_time(2.6, 25.0);
+  for (ChildProcess* p : {&gateway_process, &solver, &environment, &world}) {
+    EXPECT_TRUE(p->running()) << logs();
+    p->signal(SIGTERM);
+    EXPECT_EQ(p->wait(std::chrono::seconds(5)), 0);
+  }
+  ASSERT_TRUE(reached) << "the simulation did not reach 2.6 s\n" << logs();
+  ASSERT_FALSE(recorder.worlds.empty()) << logs();
+
+  // The box: mu m g from the scene file (both surfaces wood: the contact's mu is theirs).
+  const scene::SceneModel scene = scene::load_scene(source_dir() + "/config/scenes/push.yaml");
+  const scene::MovableObject& box = scene.movable_objects.at(0);
+  const double mu = scene.materials.at(static_cast<std::size_t>(box.material_id)).friction;
+  ASSERT_DOUBLE_EQ(mu, box.friction);
+  const double friction_n = mu * box.mass_kg * 9.81;
+
+  // Felt force while sliding: the hand touches at 0.85 s; from 1.2 s to the
+  // end of its move at 2.5 s it pushes the box along at 0.1 m/s.
+  std::vector<double> felt_x, felt_yz;
+  double sum_x = 0.0;
+  if (FILE* f = std::fopen((dir + "/sim_truth.csv").c_str(), "w")) {
+    std::fprintf(f, "sim_time_s,x_m,felt_x_n,felt_y_n,felt_z_n\n");
+    for (const hx::CableSimTruth& t : recorder.truths)
+      std::fprintf(f, "%.4f,%.6f,%.4f,%.4f,%.4f\n", t.sim_time_s(), t.platform_from_hand().position().x(),
+                   t.felt_force_n().x(), t.felt_force_n().y(), t.felt_force_n().z());
+    std::fclose(f);
+  }
+  for (const hx::CableSimTruth& t : recorder.truths) {
+    if (t.sim_time_s() < 1.2 || t.sim_time_s() > 2.45) continue;
+    felt_x.push_back(t.felt_force_n().x());
+    felt_yz.push_back(std::hypot(t.felt_force_n().y(), t.felt_force_n().z()));
+    sum_x += t.felt_force_n().x();
+  }
+  ASSERT_GT(felt_x.size(), 1000u) << logs();
+  const double mean_x = sum_x / static_cast<double>(felt_x.size());
+  const Percentiles px = percentiles(felt_x), pyz = percentiles(felt_yz);
+  std::printf("[world push] felt force along x while sliding (1.2-2.45 s, %zu samples): mean %.3f N, p5 %.3f, p50 %.3f, "
+              "p95 %.3f; mu m g = %.3f N; |felt y,z| p50 %.3f N p95 %.3f N\n",
+              felt_x.size(), mean_x, px.p5, px.p50, px.p95, friction_n, pyz.p50, pyz.p95);
+  EXPECT_NEAR(-mean_x, friction_n, 0.10 * friction_n);
+
+  if (FILE* f = std::fopen((dir + "/effector.csv").c_str(), "w")) {
+    std::fprintf(f, "seq,x_m,r_m,vx_mps\n");
+    for (const hx::EffectorState& e : recorder.effectors)
+      std::fprintf(f, "%llu,%.6f,%.6f,%.4f\n", static_cast<unsigned long long>(e.header().seq()),
+                   e.platform_from_effector().position().x(), e.grasp_radius_m(), e.linear_velocity().x());
+    std::fclose(f);
+  }
+  if (FILE* f = std::fopen((dir + "/object_wrench.csv").c_str(), "w")) {
+    std::fprintf(f, "effector_seq,objects_step,forces,fx_n,px_m\n");
+    for (const hx::ObjectWrench& w : recorder.wrenches)
+      std::fprintf(f, "%llu,%llu,%zu,%.4f,%.6f\n", static_cast<unsigned long long>(w.effector_seq()),
+                   static_cast<unsigned long long>(w.objects_step()), w.forces().size(),
+                   w.forces().empty() ? 0.0 : w.forces()[0].force_n().x(),
+                   w.forces().empty() ? 0.0 : w.forces()[0].point_m().x());
+    std::fclose(f);
+  }
+
+  // The box's motion.
+  if (FILE* f = std::fopen((dir + "/world.csv").c_str(), "w")) {
+    std::fprintf(f, "step,x_m,y_m,z_m,vx_mps,applied_x_n\n");
+    for (const hx::WorldObjects& w : recorder.worlds) {
+      if (w.objects().empty()) continue;
+      const hx::WorldObject& o = w.objects()[0];
+      std::fprintf(f, "%llu,%.6f,%.6f,%.6f,%.4f,%.4f\n", static_cast<unsigned long long>(w.step()),
+                   o.world_from_object().position().x(), o.world_from_object().position().y(),
+                   o.world_from_object().position().z(), o.linear_velocity().x(), o.applied_force_n().x());
+    }
+    std::fclose(f);
+  }
+  const hx::WorldObject& last = recorder.worlds.back().objects().at(0);
+  const Eigen::Vector3d end = vec(last.world_from_object().position());
+  const hx::Quaternion& q = last.world_from_object().orientation();
+  const double tilt_rad = Eigen::AngleAxisd(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z())).angle();
+  std::printf("[world push] box from (%.4f, %.4f, %.4f) to (%.4f, %.4f, %.4f) m, turned %.4f rad; %zu world states\n",
+              box.world_from_object.translation().x(), box.world_from_object.translation().y(),
+              box.world_from_object.translation().z(), end.x(), end.y(), end.z(), tilt_rad, recorder.worlds.size());
+  EXPECT_GT(end.x(), 0.10);  // the hand's 0.2 m move less the 35 mm approach (0.165 m), less its lag
+  EXPECT_NEAR(end.y(), 0.0, 2e-3);
+  EXPECT_NEAR(end.z(), -0.05, 1e-3);  // on the table
+  EXPECT_LT(tilt_rad, 0.02);
+
+  const ReferenceFigures r = compare_with_engine(recorder.worlds);
+  std::printf("[world push] the engine without a device: %zu steps compared, %zu with a device force, %zu re-syncs "
+              "(steps the recorder missed); max error %.3g m, %.3g m/s\n",
+              r.compared, r.steps_with_force, r.resyncs, r.max_position_error_m, r.max_velocity_error_mps);
+  EXPECT_GT(r.steps_with_force, 1000u);
+  EXPECT_GT(r.compared, 0.9 * static_cast<double>(recorder.worlds.size()));
+  // Bit-identical where no step was missed; within the solver's tolerance after a re-sync.
+  EXPECT_LT(r.max_position_error_m, r.resyncs == 0 ? 1e-12 : 1e-4);
+}
+
+}  // namespace
+}  // namespace hx::test
