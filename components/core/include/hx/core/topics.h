@@ -53,9 +53,9 @@ inline constexpr TopicSpec<CableCommandPubSubType> kCableCommand{"hx/cable/{plat
 inline constexpr TopicSpec<EffectorContactPubSubType> kEffectorContact{"hx/scene/{platform}/effector_contact", "control_fast"};
 inline constexpr TopicSpec<CableSimTruthPubSubType> kCableSimTruth{"hx/cable/{platform}/sim_truth", "control_fast"};
 // The world's movable objects (hx_world, docs/scene.md "Movable objects").
-// Every step on control_fast, for the loops; every 10 ms latched, for late
-// joiners and a restarted hx_world (a reliable 1 kHz stream fell tens of ms
-// behind whenever a sample needed repair: docs/scene.md, "Movable objects").
+// Every step on control_fast, as every 1 kHz loop topic (best effort: a
+// late sample is not worth waiting for); every 10 ms latched, for late
+// joiners and a restarted hx_world (docs/scene.md, "Movable objects").
 inline constexpr TopicSpec<WorldObjectsPubSubType> kWorldObjects{"hx/world/objects", "control_fast"};
 inline constexpr TopicSpec<WorldObjectsPubSubType> kWorldLastState{"hx/world/last_state", "latched"};
 inline constexpr TopicSpec<ObjectWrenchPubSubType> kObjectWrench{"hx/cable/{platform}/object_wrench", "control_fast"};
