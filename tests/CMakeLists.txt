@@ -51,6 +51,11 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_
   hx_add_integration_test(world_push_test SOURCES world_push_test.cc DEPS hx_core hx_world_config yaml-cpp Eigen3::Eigen)
   add_dependencies(world_push_test hx_cable_gateway_node hx_tension_solver hx_demo_environment hx_world)
 endif()
+if(TARGET hx_world)
+  # kill -9 of hx_world: the restart resumes from hx/world/last_state, domain 170.
+  hx_add_integration_test(world_restart_test SOURCES world_restart_test.cc DEPS hx_core Eigen3::Eigen)
+  add_dependencies(world_restart_test hx_world)
+endif()
 if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment AND TARGET hx_lookup)
   # hx replay --inputs-of / --compare / --lockstep into a solver and a lookup service under test, domains 88-89.
   hx_add_integration_test(replay_into_test SOURCES replay_into_test.cc DEPS hx_recorder_core yaml-cpp)

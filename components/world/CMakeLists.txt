@@ -11,7 +11,8 @@ hx_add_library(hx_world_dynamics
 
 hx_add_test(world_dynamics_test SOURCES test/world_dynamics_test.cc DEPS hx_world_dynamics)
 
-hx_add_library(hx_world_config SOURCES src/world_config.cc DEPS hx_world_dynamics hx_core_util)
+hx_add_library(hx_world_config SOURCES src/world_config.cc src/resume_file.cc DEPS hx_world_dynamics hx_core_util)
+hx_add_test(resume_file_test SOURCES test/resume_file_test.cc DEPS hx_world_config)
 hx_add_test(world_config_test SOURCES test/world_config_test.cc DEPS hx_world_config)
 
 # The node (DDS).

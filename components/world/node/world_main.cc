@@ -22,6 +22,7 @@
 #include <spdlog/spdlog.h>
 
 #include <deque>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@
 #include "hx/core/msg_eigen.h"
 #include "hx/scene/scene_model.h"
 #include "hx/scene/served_devices.h"
+#include "hx/world/resume_file.h"
 #include "hx/world/world_config.h"
 #include "hx/world/world_dynamics.h"
 
@@ -92,6 +94,14 @@ class WorldNode final : public hx::Component {
       hx::to_msg(world_.object(i).box_size_m, sample_.objects()[i].size_m());
     }
     sample_.step_s(config_.dynamics.step_s);
+    snapshot_.names.resize(world_.object_count());
+    snapshot_.states.resize(world_.object_count());
+    for (std::size_t i = 0; i < world_.object_count(); ++i) snapshot_.names[i] = world_.object(i).name;
+    if (!config_.resume_file.empty()) {
+      hx::Strand& disk = add_strand();
+      snapshot_timer_ = &timer([this](int64_t now_ns) { write_snapshot(now_ns); }, &disk);
+      snapshot_timer_->arm(hx::monotonic_ns() + kSnapshotPeriodNs);
+    }
     spdlog::info("world: {} movable objects, {} static colliders, step {} ms", world_.object_count(),
                  world_.static_collider_count(), 1e3 * config_.dynamics.step_s);
   }
@@ -139,10 +149,12 @@ class WorldNode final : public hx::Component {
     }
   }
 
-  /// The last state of a previous run, when its objects are these.
+  /// The last state of a previous run, when its objects are these: a live
+  /// hx/world/last_state, else the resume file.
   void resume() {
     hx::WorldObjects last;
     if (!previous_run_->take_newest(last)) {
+      if (resume_from_file()) return;
       spdlog::info("world: no previous state heard in {} ms; starting from the scene file", 1e3 * config_.resume_wait_s);
       return;
     }
@@ -173,6 +185,49 @@ class WorldNode final : public hx::Component {
     spdlog::info("world: resumed from step {} of the last published state", last.step());
   }
 
+  bool resume_from_file() {
+    if (config_.resume_file.empty()) return false;
+    hx::world::WorldSnapshot file;
+    bool found = false;
+    const std::string error = hx::world::read_resume_file(config_.resume_file, file, found);
+    if (!found) return false;
+    if (!error.empty() || file.names != snapshot_.names) {
+      spdlog::warn("world: {} is not this scene's state ({}); starting from the scene file", config_.resume_file,
+                   error.empty() ? "other objects" : error);
+      return false;
+    }
+    for (std::size_t i = 0; i < file.states.size(); ++i)
+      if (!world_.set_state(i, file.states[i])) spdlog::warn("world: the state of '{}' in {} is not usable", file.names[i], config_.resume_file);
+    world_.restore_step_count(file.step);
+    resumed_step_.set(static_cast<double>(file.step));
+    spdlog::info("world: resumed from step {} of {} (the last state published)", file.step, config_.resume_file);
+    return true;
+  }
+
+  /// The timer on its own strand: the newest snapshot to disk.
+  void write_snapshot(int64_t now_ns) {
+    snapshot_timer_->arm(now_ns + kSnapshotPeriodNs);
+    {
+      std::lock_guard<std::mutex> lock(snapshot_mutex_);
+      if (!snapshot_fresh_) return;
+      disk_copy_ = snapshot_;
+      snapshot_fresh_ = false;
+    }
+    if (!hx::world::write_resume_file(config_.resume_file, disk_copy_) && !write_failed_) {
+      write_failed_ = true;
+      spdlog::warn("world: cannot write {}", config_.resume_file);
+    }
+  }
+
+  /// Hands the state just published to the disk timer, never waiting for it.
+  void offer_snapshot() {
+    std::unique_lock<std::mutex> lock(snapshot_mutex_, std::try_to_lock);
+    if (!lock.owns_lock()) return;
+    snapshot_.step = world_.step_count();
+    for (std::size_t i = 0; i < world_.object_count(); ++i) snapshot_.states[i] = world_.state(i);
+    snapshot_fresh_ = true;
+  }
+
   /// What acts on each object in this step, published with its result.
   void record_applied() {
     for (std::size_t i = 0; i < world_.object_count(); ++i) {
@@ -194,10 +249,14 @@ class WorldNode final : public hx::Component {
       hx::to_msg(s.angular_velocity_radps, o.angular_velocity());
     }
     objects_out_.write(sample_);
-    if (world_.step_count() % kLastStateEverySteps == 0) last_state_out_.write(sample_);
+    if (world_.step_count() % kLastStateEverySteps == 0) {
+      last_state_out_.write(sample_);
+      if (snapshot_timer_) offer_snapshot();
+    }
   }
 
   static constexpr int64_t kLastStateEverySteps = 10;
+  static constexpr int64_t kSnapshotPeriodNs = 10'000'000;
 
   const hx::world::WorldConfig config_;
   hx::world::WorldDynamics world_;
@@ -210,6 +269,12 @@ class WorldNode final : public hx::Component {
   hx::WorldObjects sample_;
   int64_t start_ns_ = 0;
   bool started_ = false;
+  // The resume file: the loop's copy (snapshot_, under snapshot_mutex_) and the timer's.
+  hx::Timer* snapshot_timer_ = nullptr;
+  std::mutex snapshot_mutex_;
+  hx::world::WorldSnapshot snapshot_, disk_copy_;
+  bool snapshot_fresh_ = false;
+  bool write_failed_ = false;
 };
 
 }  // namespace

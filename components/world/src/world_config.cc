@@ -7,7 +7,7 @@ namespace hx::world {
 WorldConfig load_world_config(const std::string& file, const std::string& scene_override) {
   const ConfigNode root = load_config(file);
   root.expect_only_keys({"scene", "step_hz", "gravity_mps2", "static_region_m", "solver_iterations", "force_hold_ms",
-                         "resume_wait_ms"});
+                         "resume_wait_ms", "resume_file"});
   WorldConfig c;
   c.scene_file = scene_override.empty() ? resolve_relative_to(file, root.get<std::string>("scene")) : scene_override;
   c.dynamics.step_s = 1.0 / root.get_in_range_or<double>("step_hz", 10.0, 20000.0, 1000.0);
@@ -27,6 +27,7 @@ WorldConfig load_world_config(const std::string& file, const std::string& scene_
   c.dynamics.solver_iterations = root.get_in_range_or<int>("solver_iterations", 1, 1000, c.dynamics.solver_iterations);
   c.force_hold_s = 1e-3 * root.get_in_range_or<double>("force_hold_ms", 0.0, 1000.0, 1e3 * c.force_hold_s);
   c.resume_wait_s = 1e-3 * root.get_in_range_or<double>("resume_wait_ms", 0.0, 60000.0, 1e3 * c.resume_wait_s);
+  if (root.has("resume_file")) c.resume_file = resolve_relative_to(file, root.get<std::string>("resume_file"));
   return c;
 }
 

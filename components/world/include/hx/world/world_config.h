@@ -20,6 +20,9 @@ struct WorldConfig {
   /// At start, how long the world waits for hx/world/objects of a previous
   /// run (transient local) before it starts from the scene file's poses.
   double resume_wait_s = 0.5;
+  /// Where the last state is also kept on disk for a restart (hx/world/resume_file.h);
+  /// relative to the file; empty: nowhere.
+  std::string resume_file;
 };
 
 /// Reads a world file; `scene_override` (the node's --scene), when not
