@@ -19,3 +19,6 @@ hx_add_test(world_config_test SOURCES test/world_config_test.cc DEPS hx_world_co
 add_executable(hx_world node/world_main.cc)
 target_link_libraries(hx_world PRIVATE hx_world_config hx_scene_devices hx_core)
 hx_warnings(hx_world)
+
+# The dynamics step with 1, 10, 100 boxes (docs/performance.md, "The world's step").
+hx_add_benchmark(world_bench SOURCES bench/world_bench.cc DEPS hx_world_dynamics)
