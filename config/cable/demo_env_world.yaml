@@ -9,6 +9,6 @@ wall_damping_n_s_per_m: 20
 force_limit_n: 30
 cylinder_centre_m: [0.0, 0.0, -5.0]
 # The hand-box virtual coupling: k_o = 3 kN/m, b_o = 20 N s/m > k_o (T/2 +
-# delay) = 3000 (0.0005 + 0.002) = 7.5 N s/m (docs/scene.md, "Coupling").
+# delay) = 3000 (0.0005 + 0.005) = 16.5 N s/m (docs/scene.md, "Coupling").
 object_stiffness_n_per_m: 3000
 object_damping_n_s_per_m: 20
