@@ -19,6 +19,7 @@
 #include "hx/glovePubSubTypes.h"
 #include "hx/lookupPubSubTypes.h"
 #include "hx/scenePubSubTypes.h"
+#include "hx/worldPubSubTypes.h"
 #include "hx/idl_text.h"
 #include "hx/recorder/mcap_reader.h"
 #include "hx/recorder/recording.h"
@@ -111,6 +112,13 @@ std::vector<uint8_t> answer_bytes(const std::string& type, const std::string& so
     m.query_ns(static_cast<int64_t>(echo + 2));
     return serialize<hx::CurveHitsPubSubType>(m);
   }
+  if (type == "hx::ObjectWrench") {
+    hx::ObjectWrench m;
+    fill(m);
+    m.effector_seq(echo);
+    m.objects_step(echo + 1);
+    return serialize<hx::ObjectWrenchPubSubType>(m);
+  }
   ADD_FAILURE() << "no sample for " << type << ": add it here";
   return {};
 }
@@ -137,7 +145,7 @@ TEST(SeqEcho, EveryRegistryEntryNamesAFieldReadAndWrittenInPlaceAsFastDdsLaysItO
       EXPECT_EQ(v.find("header.seq")->unsigned_integer, 0x0101010101010101ull);
     }
   }
-  EXPECT_EQ(answering, 6u);  // commands, effector, frames, hits, wrench
+  EXPECT_EQ(answering, 7u);  // commands, effector, frames, hits, wrench, object wrench
   EXPECT_EQ(find_answering_type("hx::CableState"), nullptr);
 }
 
