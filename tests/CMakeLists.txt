@@ -46,6 +46,16 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_
   hx_add_integration_test(cable_scenario_test SOURCES cable_scenario_test.cc DEPS hx_core yaml-cpp Eigen3::Eigen)
   add_dependencies(cable_scenario_test hx_cable_gateway_node hx_tension_solver hx_demo_environment)
 endif()
+if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment AND TARGET hx_world)
+  # Issue 27's push: the platform hand pushes hx_world's box across the table, domain 169.
+  hx_add_integration_test(world_push_test SOURCES world_push_test.cc DEPS hx_core hx_world_config yaml-cpp Eigen3::Eigen)
+  add_dependencies(world_push_test hx_cable_gateway_node hx_tension_solver hx_demo_environment hx_world)
+endif()
+if(TARGET hx_world)
+  # kill -9 of hx_world: the restart resumes from hx/world/last_state, domain 170.
+  hx_add_integration_test(world_restart_test SOURCES world_restart_test.cc DEPS hx_core Eigen3::Eigen)
+  add_dependencies(world_restart_test hx_world)
+endif()
 if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment AND TARGET hx_lookup)
   # hx replay --inputs-of / --compare / --lockstep into a solver and a lookup service under test, domains 88-89.
   hx_add_integration_test(replay_into_test SOURCES replay_into_test.cc DEPS hx_recorder_core yaml-cpp)
@@ -137,7 +147,7 @@ if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_
   # Roles and ports: every node's --list-ports against its security role (both ways), domain 119.
   hx_add_integration_test(ports_test SOURCES ports_test.cc DEPS hx_core)
   add_dependencies(ports_test hx_cable_gateway_node hx_dexmo_gateway_node hx_tension_solver hx_lookup_service
-                   hx_frames hx_scene_service hx_analytic_scene hx_view hx_demo_environment)
+                   hx_frames hx_scene_service hx_analytic_scene hx_view hx_demo_environment hx_world)
 endif()
 
 # hx deploy: systemd units checked by systemd-analyze, lab file errors.
