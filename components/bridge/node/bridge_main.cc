@@ -48,9 +48,11 @@
 #include "hx/bridge/static_files.h"
 #include "hx/core/clock.h"
 #include "hx/core/command_line.h"
+#include "hx/core/config.h"
 #include "hx/core/config_path.h"
 #include "hx/core/node.h"
 #include "hx/core/observer.h"
+#include "hx/core/security.h"
 #include "hx/core/topics.h"
 #include "hx/cdr_decoder.h"
 #include "hx/idl_text.h"
@@ -666,9 +668,23 @@ void listen(Server& server, const BridgeOptions& o) {
   if (ec) throw std::runtime_error("cannot accept on port " + std::to_string(o.port) + ": " + ec.message());
 }
 
+/// In a secure lab, the identity must be granted its status and the
+/// --allow-publish topics: said before DDS starts, naming the role, rather
+/// than Fast DDS refusing a writer later (the status at start, a client's
+/// topic at its advertise).
+void check_grants(const hx::NodeOptions& node_options, const BridgeOptions& o) {
+  std::vector<std::string> topics = split_commas(o.allow_publish);
+  topics.insert(topics.begin(), std::string(hx::topics::kStatus.name));
+  const std::string identity = hx::security::identity_for(node_options.name, false);
+  if (const std::string why = hx::security::refusal(identity, topics, true); !why.empty())
+    throw hx::ConfigError(why + ". Run it with an identity whose role grants them (--identity operator for " +
+                          "--allow-publish hx/replay/control: hx security add DIR operator --role operator)");
+}
+
 /// Serves until SIGINT, SIGTERM or --duration; then closes every connection.
 int serve(const hx::NodeOptions& node_options, const BridgeOptions& o) {
   for (const std::string& text : o.max_rates) bridge::parse_max_rate(text);  // a bad one exits before DDS starts
+  check_grants(node_options, o);
   asio::io_context io;
   Server server;
   server.clear_access_channels(websocketpp::log::alevel::all);

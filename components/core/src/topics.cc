@@ -122,11 +122,15 @@ const std::vector<Role>& roles() {
       // It reads every topic for --compare (the component under test's outputs).
       {"replay", "hx replay: publishes every recorded topic but the device commands, reads every topic",
        replayable(), replay_reads()},
+      // Its status too: a node run as operator (hx bridge --identity operator
+      // --allow-publish hx/replay/control) publishes one like every node; and
+      // the view topics an observer reads, which the live view's page shows.
       {"operator", "a person or a script at a tool: what an observer reads, and drives hx replay",
-       {n(topics::kReplayControl.name)},
+       {n(topics::kReplayControl.name), status},
        {n(topics::kCableState.name), n(topics::kGloveState.name), n(topics::kCableEffector.name),
         n(topics::kSceneInfo.name), n(topics::kLookupTables.name), n(topics::kEffectorContact.name),
-        n(topics::kFramesStatic.name), status, n(topics::kReplayState.name)}},
+        n(topics::kFramesStatic.name), status, n(topics::kViewScene.name), n(topics::kViewLive.name),
+        n(topics::kViewTransforms.name), n(topics::kReplayState.name)}},
       {"probe", "hx_probe, the DDS benchmarks and checks: hx/bench/* and hx/demo/* only",
        {"hx/bench/*", "hx/demo/*", status}, {"hx/bench/*", "hx/demo/*"}},
       {"observer", "third-party clients and the hx tools: reads states, poses, the scene and statuses, writes nothing",
