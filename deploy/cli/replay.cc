@@ -355,6 +355,7 @@ int run_replay_control(const ReplayControlOptions& o) {
     std::cerr << "hx replay-control: rate needs a value > 0 (e.g. rate 0.5)\n";
     return 2;
   }
+  const int64_t joined_ns = realtime_ns();
   Participant participant(o.domain.participant("hx_replay_control"));
   Wakeup wakeup;
   Reader<hx::ReplayStatePubSubType> state_in(participant, std::string(topics::kReplayState.name),
@@ -392,9 +393,21 @@ int run_replay_control(const ReplayControlOptions& o) {
       wakeup.wait_for(std::chrono::milliseconds(20));
     }
   } else {
-    while (!have_state && monotonic_ns() < end && !stop_flag().load()) {
-      have_state = state_in.take_latest(st);
-      if (!have_state) wakeup.wait_for(std::chrono::milliseconds(20));
+    // The transient-local history (4 states) comes first, oldest first, and
+    // may arrive one by one: the first state taken can be from before the
+    // last control (seen under DDS Security, 60 ms after a pause). Where it
+    // is now is the first state the replay publishes after this joined (every
+    // 100 ms); the newest seen when none comes within 1 s of the first.
+    int64_t first_at = 0;
+    while (monotonic_ns() < end && !stop_flag().load()) {
+      hx::ReplayState s;
+      while (state_in.take_next(s)) {
+        if (!have_state) first_at = monotonic_ns();
+        st = s;
+        have_state = true;
+      }
+      if (have_state && (st.header().stamp_ns() >= joined_ns || monotonic_ns() - first_at > 1'000'000'000)) break;
+      wakeup.wait_for(std::chrono::milliseconds(20));
     }
   }
   if (!have_state) {
