@@ -51,7 +51,7 @@ install(TARGETS _hx LIBRARY DESTINATION ${HX_PYTHON_INSTALL_DIR} COMPONENT pytho
 install(FILES ${hx_python_sources} DESTINATION ${HX_PYTHON_INSTALL_DIR} COMPONENT python)
 
 # The pytest suites (python/tests), against real processes of this build,
-# each on its own DDS domains (160-164, conftest.py): label "python", one at
+# each on its own DDS domains (160-164, 173-176 under security: conftest.py): label "python", one at
 # a time (RUN_SERIAL, like the integration tests). Needs python3-pytest
 # (deploy/install-deps --tests); matplotlib for the docs' case.
 if(HX_BUILD_TESTS)
@@ -59,11 +59,16 @@ if(HX_BUILD_TESTS)
   if(hx_no_pytest)
     message(STATUS "hx Python tests not registered: ${Python3_EXECUTABLE} has no pytest (deploy/install-deps --tests)")
   else()
-    foreach(suite recording live wall docs)
+    foreach(suite recording live wall docs security bridge_security)
       add_test(NAME python_${suite}_test
                COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)
       set_tests_properties(python_${suite}_test PROPERTIES LABELS python RUN_SERIAL TRUE TIMEOUT 300
         ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;HX_SOURCE_DIR=${PROJECT_SOURCE_DIR};HX_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/config/dds/hx_profiles.xml;MPLBACKEND=Agg")
     endforeach()
+    # Under DDS Security (domains 173-176): hx.Lab with identities of a
+    # secure lab, and hx bridge's publish path (a Foxglove client pausing a
+    # secure hx replay, tests/bridge_client/replay_control.mjs).
+    set_tests_properties(python_security_test python_bridge_security_test PROPERTIES LABELS "python;security")
+    set_property(TEST python_bridge_security_test APPEND PROPERTY LABELS bridge)
   endif()
 endif()

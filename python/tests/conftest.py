@@ -1,6 +1,6 @@
 """Fixtures of the hx Python tests: real processes of the build tree
-(HX_BINARY_DIR/bin), each lab on its own DDS domain (160-164, given to
-these tests: tests/CMakeLists.txt). ctest sets HX_BINARY_DIR, HX_SOURCE_DIR
+(HX_BINARY_DIR/bin), each lab on its own DDS domain (160-164 and, under
+DDS Security, 173-176, given to these tests: tests/CMakeLists.txt). ctest sets HX_BINARY_DIR, HX_SOURCE_DIR
 and PYTHONPATH (python/CMakeLists.txt)."""
 import os
 import signal
@@ -19,10 +19,55 @@ DOMAIN_LIVE = 161
 DOMAIN_WALL = 162
 DOMAIN_GLOVE = 163
 DOMAIN_DOCS = 164
+DOMAIN_SECURE_LAB = 173      # test_security.py: a secure cable gateway
+DOMAIN_SECURE_REPLAY = 174   # test_bridge_security.py: a secure hx replay and hx bridge
+DOMAIN_SECURE_RECORD = 175   # test_bridge_security.py: the recording it replays
+DOMAIN_SECURE_REFUSED = 176  # test_bridge_security.py: a bridge whose identity lacks the grant
 
 
 def hx_command(*args):
     return [os.path.join(BIN, "hx"), *map(str, args)]
+
+
+def make_security_dir(folder, identities):
+    """`hx security init folder`, then `hx security add folder NAME --role ROLE`
+    for each of `identities` ({name: role}), as a lab makes them (docs/security.md)."""
+    runs = [["init", folder]] + [["add", folder, name, "--role", role] for name, role in identities.items()]
+    for args in runs:
+        done = subprocess.run(hx_command("security", *args), capture_output=True, text=True)
+        assert done.returncode == 0, f"hx security {' '.join(map(str, args))}: {done.stdout}{done.stderr}"
+    return folder
+
+
+def unsecured_env():
+    """This process's environment without DDS Security: a Lab made before sets it process-wide."""
+    return {k: v for k, v in os.environ.items() if not k.startswith("HX_SECURITY_")}
+
+
+class Node:
+    """build/bin/PROGRAM args on `domain` (HX_DOMAIN), output to `log`; stop() sends SIGINT and waits."""
+
+    def __init__(self, program, args, domain, log, env=None):
+        self.log_path = log
+        self.log = open(log, "w")
+        env = dict(env or unsecured_env(), HX_DOMAIN=str(domain))
+        self.process = subprocess.Popen([os.path.join(BIN, program), *map(str, args)], stdout=self.log,
+                                        stderr=subprocess.STDOUT, env=env)
+
+    def output(self):
+        self.log.flush()
+        with open(self.log_path) as f:
+            return f.read()
+
+    def stop(self):
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGINT)
+            try:
+                self.process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        self.log.close()
 
 
 class Launched:
