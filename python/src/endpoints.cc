@@ -171,6 +171,8 @@ const std::map<std::string, Factories>& factories() {
     add(t, kStatus);
     add(t, kReplayControl);
     add(t, kReplayState);
+    add(t, kWorldObjects);  // kWorldLastState: the same type
+    add(t, kObjectWrench);
     return t;
   }();
   return table;
