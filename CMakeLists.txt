@@ -19,6 +19,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS_RELWITHDEBINFO STREQ
   set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "Flags of RelWithDebInfo builds" FORCE)
 endif()
 
+# __FILE__ as the path inside the tree (OpenSSL's and spdlog's macros put it
+# into the objects): nothing installed names the source or build tree
+# (tests/package_test.sh greps every installed file). Debug information keeps
+# its absolute paths, for debuggers in the build tree.
+add_compile_options("-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=" "-fmacro-prefix-map=${PROJECT_BINARY_DIR}/=")
+
 # Every executable lands in build/bin, where `hx launch` finds its nodes.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
