@@ -387,15 +387,28 @@ export class SceneView {
     if (!box) return false;
     this.frameBox(box, this.preset.startsWith("hand:") ? 2.0 : 1.15);
     this.followed = box.getCenter(new THREE.Vector3());
+    this.fittedBox = box.clone();
     return true;
   }
 
+  /// Whether the preset's box has left the one last framed (by more than a
+  /// tenth of its size): a device's pose or extent known only after the fit
+  /// (its frame transform arriving after its entity) is framed again.
+  outgrewFit() {
+    if (!this.fittedBox || this.preset.startsWith("hand:")) return false;
+    const box = this.presetBox();
+    if (!box) return false;
+    const slack = 0.1 * Math.max(0.05, this.fittedBox.getSize(new THREE.Vector3()).length());
+    return !this.fittedBox.clone().expandByScalar(slack).containsBox(box);
+  }
+
   /// The camera after the scene's entities are placed: the preset framed when
-  /// the devices shown changed (until the user moves the camera), and a
+  /// the devices shown changed or outgrew the framed box (until the user
+  /// moves the camera), and a
   /// followed hand kept at the centre (the orbit moves with it).
   placeCamera() {
     const devices = this.devices().join(",");
-    if (this.autoFit && (devices !== this.fittedDevices || this.fitPending)) {
+    if (this.autoFit && (devices !== this.fittedDevices || this.fitPending || this.outgrewFit())) {
       if (this.fitCamera()) {
         this.fittedDevices = devices;
         this.fitPending = false;
