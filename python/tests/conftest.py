@@ -44,6 +44,17 @@ def unsecured_env():
     return {k: v for k, v in os.environ.items() if not k.startswith("HX_SECURITY_")}
 
 
+def interrupt(process):
+    """SIGINT, as Ctrl-C would, then at most 20 s for it to end (killed after)."""
+    if process.poll() is None:
+        process.send_signal(signal.SIGINT)
+        try:
+            process.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+
+
 class Node:
     """build/bin/PROGRAM args on `domain` (HX_DOMAIN), output to `log`; stop() sends SIGINT and waits."""
 
@@ -60,13 +71,7 @@ class Node:
             return f.read()
 
     def stop(self):
-        if self.process.poll() is None:
-            self.process.send_signal(signal.SIGINT)
-            try:
-                self.process.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
+        interrupt(self.process)
         self.log.close()
 
 
@@ -86,13 +91,7 @@ class Launched:
         return self.process.wait(timeout=timeout)
 
     def stop(self):
-        if self.process.poll() is None:
-            self.process.send_signal(signal.SIGINT)
-            try:
-                self.process.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
+        interrupt(self.process)
         if self.log is not subprocess.DEVNULL:
             self.log.close()
 
