@@ -35,7 +35,7 @@
 import { writeFileSync } from "node:fs";
 import { parseArgs } from "node:util";
 
-import { describeArrow, describeStrings, judgeDevices, measureDevices, openBrowser } from "./browser.mjs";
+import { describeArrow, describeStrings, elementPixels, judgeDevices, measureDevices, openBrowser } from "./browser.mjs";
 
 const { values: args } = parseArgs({
   options: {
@@ -193,28 +193,17 @@ async function checkCanvas(page, canvas) {
   // the browser into pixels, against the clear colour (with --expect-scene at
   // the whole scene's view: the workspace's may be meshes from edge to edge).
   await new Promise((r) => setTimeout(r, 300));
-  const png = await canvas.screenshot({ encoding: "base64" });
   const background = [0, 2, 4].map((i) => parseInt(args.background.slice(i, i + 2), 16));
-  const pixels = await page.evaluate(async (data, bg) => {
-    const image = new Image();
-    image.src = `data:image/png;base64,${data}`;
-    await image.decode();
-    const c = document.createElement("canvas");
-    c.width = image.width;
-    c.height = image.height;
-    const g = c.getContext("2d");
-    g.drawImage(image, 0, 0);
-    const rgba = g.getImageData(0, 0, c.width, c.height).data;
-    let differing = 0;
-    let clear = 0;
-    for (let i = 0; i < rgba.length; i += 4) {
-      const d = Math.abs(rgba[i] - bg[0]) + Math.abs(rgba[i + 1] - bg[1]) + Math.abs(rgba[i + 2] - bg[2]);
-      if (d > 40) ++differing;
-      else if (d <= 6) ++clear;
-    }
-    const total = rgba.length / 4;
-    return { width: c.width, height: c.height, differing_fraction: differing / total, clear_fraction: clear / total };
-  }, png, background);
+  const { width, height, rgba } = await elementPixels(page, canvas);
+  let differing = 0;
+  let clear = 0;
+  for (let i = 0; i < rgba.length; i += 4) {
+    const d = Math.abs(rgba[i] - background[0]) + Math.abs(rgba[i + 1] - background[1]) + Math.abs(rgba[i + 2] - background[2]);
+    if (d > 40) ++differing;
+    else if (d <= 6) ++clear;
+  }
+  const total = rgba.length / 4;
+  const pixels = { width, height, differing_fraction: differing / total, clear_fraction: clear / total };
   result.canvas = pixels;
   result.scene_entities = await page.evaluate(() => window.hxView.sceneEntities);
   log(`3-D canvas ${pixels.width}x${pixels.height}: ${(100 * pixels.differing_fraction).toFixed(2)} % of pixels differ from the clear colour ` +
