@@ -3,7 +3,8 @@
 #   1. deploy/package builds hx and hx-dev from the existing build dir;
 #   2. in a private mount and network namespace (only loopback, a fresh
 #      /dev/shm), over an overlay of / whose writes go to a tmpfs, chrooted,
-#      with /work (the source and build trees) hidden under an empty tmpfs:
+#      with the source and build trees (wherever they are) and /work hidden
+#      under empty tmpfs mounts:
 #      a. the extracted hx (dpkg-deb -x), moved to another prefix, runs the
 #         simulated lab (config/deploy/sim_lab.yaml, domain 153): both device
 #         states arrive (hx echo of the moved tree);
@@ -28,7 +29,9 @@ if [ "${1:-}" = --in-chroot ]; then
   source_dir="$2" build_dir="$3"
   fail() { echo "package_test: FAIL: $*" >&2; exit 1; }
   seconds_since() { awk -v start="$1" -v now="$(date +%s.%N)" 'BEGIN { printf "%.1f", now - start }'; }
-  [ ! -e "$source_dir" ] || fail "the source tree $source_dir is visible"
+  for tree in "$source_dir" "$build_dir"; do
+    [ -z "$(ls -A "$tree" 2>/dev/null)" ] || fail "the tree $tree is visible"
+  done
   [ ! -e /usr/bin/hx ] || fail "/usr/bin/hx exists before the install"
 
   echo "== a. the extracted package at another prefix (domain 153)"
@@ -139,7 +142,11 @@ if [ "${1:-}" = --in-namespace ]; then
   mount -t sysfs sysfs "$root/sys"
   mount -t tmpfs tmpfs "$root/tmp"
   mount -t tmpfs tmpfs "$root/run"
-  mount -t tmpfs tmpfs "$root/work"     # the source and build trees are not there
+  # The source and build trees are not there, wherever the clone is (a CI
+  # clone is not under /work); a build tree inside the source goes with it.
+  for hidden in "$source_dir" "$build_dir" /work; do
+    [ ! -d "$root$hidden" ] || mount -t tmpfs tmpfs "$root$hidden"
+  done
   mkdir -p "$root/pkg"
   cp "$scratch"/*.deb "$scratch/package_test.sh" "$root/pkg/"
   cp -r "$source_dir/examples" "$root/pkg/examples"
