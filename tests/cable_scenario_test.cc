@@ -215,13 +215,7 @@ struct PlatformLoop {
                                    "--log-level", "warn"},
           domain, dir + "/demo_env.log");
     }
-    // Lockstep for the solver too: it waits for the environment's wrench
-    // answering each state (not 500 us), and a stalled environment is not
-    // taken for a gone one (free space) before 1 s.
-    solver = std::make_unique<ChildProcess>(
-        "hx_tension_solver",
-        std::vector<std::string>{"--wrench-budget-us", "50000", "--wrench-timeout-ms", "1000", "--log-level", "warn"},
-        domain, dir + "/solver.log");
+    solver = lockstep_solver(domain, dir);  // lockstep for the solver too
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     gateway = std::make_unique<ChildProcess>(
         "hx_cable_gateway", std::vector<std::string>{"--config", gateway_config, "--mode", mode, "--log-level", "warn"},

@@ -10,6 +10,13 @@
 //    any device from the same scene with the forces hx_world published as
 //    applied in each step (WorldObject.applied_*), repeats every published
 //    state; the box slid, stayed on its line and did not tip.
+// And the world lost mid-push (kill -9 of hx_world): the demo environment
+// stops rendering the box within its --world-timeout-ms (a box frozen where
+// it was last seen would hold the hand), so the hand meets free space and
+// the platform renders nothing; the environment is degraded and counts the
+// loss; the restarted hx_world resumes from its resume file, and the box
+// the hand is then inside is held back until the hand has left it (no
+// snap at the force limit).
 // Domain 169. Figures as [world push ...] lines; the streams in its scratch dir.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -19,6 +26,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -33,6 +43,7 @@
 #include "support/child_process.h"
 #include "support/deep_reader.h"
 #include "support/lockstep_gateway.h"
+#include "support/status.h"
 
 namespace hx::test {
 namespace {
@@ -54,6 +65,10 @@ class PushRecorder {
     truths.reserve(16384);
     worlds.reserve(16384);
   }
+  /// Sim time of the newest sim truth (0 before the first).
+  double sim_time_s() const { return truths.empty() ? 0.0 : truths.back().sim_time_s(); }
+  /// Records for `seconds` of wall time (the readers' backlog first).
+  void record_for(double seconds) { record_until_sim_time(1e9, seconds); }
   /// Records until the gateway's simulation reaches `sim_time_s` (at most `timeout_s`).
   bool record_until_sim_time(double sim_time_s, double timeout_s) {
     const int64_t until = monotonic_ns() + static_cast<int64_t>(timeout_s * 1e9);
@@ -83,6 +98,58 @@ class PushRecorder {
   hx::WorldObjects world_;
   hx::EffectorState effector_;
   hx::ObjectWrench wrench_;
+};
+
+/// The push scenario's processes: hx_world (`world_args`), the demo
+/// environment touching its boxes, the solver, then (the box settled) the
+/// lockstep gateway whose hand moves along config/cable/trajectories/push_box.yaml.
+class PushLab {
+ public:
+  PushLab(const std::string& name, std::vector<std::string> world_args) : dir(scratch_dir(name)) {
+    YAML::Node gateway = lockstep_gateway_config();
+    gateway["sim"]["hand"]["trajectory"] = YAML::LoadFile(source_dir() + "/config/cable/trajectories/push_box.yaml");
+    const std::string gateway_config = write_yaml(gateway, dir + "/gateway.yaml");
+    world_args.insert(world_args.end(), {"--log-level", "info"});
+    world_args_ = world_args;
+    start_world();
+    environment_ = std::make_unique<ChildProcess>(
+        "hx_demo_environment",
+        std::vector<std::string>{"--world", "--config", source_dir() + "/config/cable/demo_env_world.yaml",
+                                 "--log-level", "info"},
+        kDomain, dir + "/demo_env.log");
+    solver_ = lockstep_solver(kDomain, dir);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the box settles on the table meanwhile
+    gateway_ = std::make_unique<ChildProcess>(
+        "hx_cable_gateway", std::vector<std::string>{"--config", gateway_config, "--log-level", "warn"}, kDomain,
+        dir + "/gateway.log");
+  }
+  /// A new hx_world (the first, or a restart), logging to world_N.log.
+  void start_world() {
+    world_ = std::make_unique<ChildProcess>("hx_world", world_args_, kDomain,
+                                            dir + "/world_" + std::to_string(++worlds_) + ".log");
+  }
+  ChildProcess& world() { return *world_; }
+  /// SIGTERM to every process, each expected running and exiting 0.
+  void stop() {
+    for (ChildProcess* p : {gateway_.get(), solver_.get(), environment_.get(), world_.get()}) {
+      EXPECT_TRUE(p->running()) << logs();
+      p->signal(SIGTERM);
+      EXPECT_EQ(p->wait(std::chrono::seconds(5)), 0);
+    }
+  }
+  std::string logs() const {
+    std::string out;
+    for (int i = 1; i <= worlds_; ++i)
+      out += "--- world " + std::to_string(i) + "\n" + read_file(dir + "/world_" + std::to_string(i) + ".log");
+    return out + "--- demo_env\n" + read_file(dir + "/demo_env.log") + "--- solver\n" +
+           read_file(dir + "/solver.log") + "--- gateway\n" + read_file(dir + "/gateway.log");
+  }
+  const std::string dir;
+
+ private:
+  std::vector<std::string> world_args_;
+  int worlds_ = 0;
+  std::unique_ptr<ChildProcess> world_, environment_, solver_, gateway_;
 };
 
 struct Percentiles {
@@ -152,33 +219,11 @@ ReferenceFigures compare_with_engine(const std::vector<hx::WorldObjects>& worlds
 }
 
 TEST(WorldPush, TheHandPushesTheBoxAcrossTheTableFeelingItsFriction) {
-  const std::string dir = scratch_dir("world_push");
-  YAML::Node gateway = lockstep_gateway_config();
-  gateway["sim"]["hand"]["trajectory"] = YAML::LoadFile(source_dir() + "/config/cable/trajectories/push_box.yaml");
-  const std::string gateway_config = write_yaml(gateway, dir + "/gateway.yaml");
-
   PushRecorder recorder;  // before hx_world: every step it publishes
-  ChildProcess world("hx_world", {"--log-level", "info"}, kDomain, dir + "/world.log");
-  ChildProcess environment(
-      "hx_demo_environment",
-      {"--world", "--config", source_dir() + "/config/cable/demo_env_world.yaml", "--log-level", "warn"}, kDomain,
-      dir + "/demo_env.log");
-  ChildProcess solver("hx_tension_solver",
-                      {"--wrench-budget-us", "50000", "--wrench-timeout-ms", "1000", "--log-level", "warn"}, kDomain,
-                      dir + "/solver.log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the box settles on the table meanwhile
-  ChildProcess gateway_process("hx_cable_gateway", {"--config", gateway_config, "--log-level", "warn"}, kDomain,
-                               dir + "/gateway.log");
-  const auto logs = [&] {
-    return "--- world\n" + read_file(dir + "/world.log") + "--- demo_env\n" + read_file(dir + "/demo_env.log") +
-           "--- solver\n" + read_file(dir + "/solver.log") + "--- gateway\n" + read_file(dir + "/gateway.log");
-  };
+  PushLab lab("world_push", {});
   const bool reached = recorder.record_until_sim_time(2.6, 25.0);
-  for (ChildProcess* p : {&gateway_process, &solver, &environment, &world}) {
-    EXPECT_TRUE(p->running()) << logs();
-    p->signal(SIGTERM);
-    EXPECT_EQ(p->wait(std::chrono::seconds(5)), 0);
-  }
+  lab.stop();
+  const auto logs = [&] { return lab.logs(); };
   ASSERT_TRUE(reached) << "the simulation did not reach 2.6 s\n" << logs();
   ASSERT_FALSE(recorder.worlds.empty()) << logs();
 
@@ -193,7 +238,7 @@ TEST(WorldPush, TheHandPushesTheBoxAcrossTheTableFeelingItsFriction) {
   // end of its move at 2.5 s it pushes the box along at 0.1 m/s.
   std::vector<double> felt_x, felt_yz;
   double sum_x = 0.0;
-  if (FILE* f = std::fopen((dir + "/sim_truth.csv").c_str(), "w")) {
+  if (FILE* f = std::fopen((lab.dir + "/sim_truth.csv").c_str(), "w")) {
     std::fprintf(f, "sim_time_s,x_m,felt_x_n,felt_y_n,felt_z_n\n");
     for (const hx::CableSimTruth& t : recorder.truths)
       std::fprintf(f, "%.4f,%.6f,%.4f,%.4f,%.4f\n", t.sim_time_s(), t.platform_from_hand().position().x(),
@@ -214,14 +259,14 @@ TEST(WorldPush, TheHandPushesTheBoxAcrossTheTableFeelingItsFriction) {
               felt_x.size(), mean_x, px.p5, px.p50, px.p95, friction_n, pyz.p50, pyz.p95);
   EXPECT_NEAR(-mean_x, friction_n, 0.10 * friction_n);
 
-  if (FILE* f = std::fopen((dir + "/effector.csv").c_str(), "w")) {
+  if (FILE* f = std::fopen((lab.dir + "/effector.csv").c_str(), "w")) {
     std::fprintf(f, "seq,x_m,r_m,vx_mps\n");
     for (const hx::EffectorState& e : recorder.effectors)
       std::fprintf(f, "%llu,%.6f,%.6f,%.4f\n", static_cast<unsigned long long>(e.header().seq()),
                    e.platform_from_effector().position().x(), e.grasp_radius_m(), e.linear_velocity().x());
     std::fclose(f);
   }
-  if (FILE* f = std::fopen((dir + "/object_wrench.csv").c_str(), "w")) {
+  if (FILE* f = std::fopen((lab.dir + "/object_wrench.csv").c_str(), "w")) {
     std::fprintf(f, "effector_seq,objects_step,forces,fx_n,px_m\n");
     for (const hx::ObjectWrench& w : recorder.wrenches)
       std::fprintf(f, "%llu,%llu,%zu,%.4f,%.6f\n", static_cast<unsigned long long>(w.effector_seq()),
@@ -232,7 +277,7 @@ TEST(WorldPush, TheHandPushesTheBoxAcrossTheTableFeelingItsFriction) {
   }
 
   // The box's motion.
-  if (FILE* f = std::fopen((dir + "/world.csv").c_str(), "w")) {
+  if (FILE* f = std::fopen((lab.dir + "/world.csv").c_str(), "w")) {
     std::fprintf(f, "step,x_m,y_m,z_m,vx_mps,applied_x_n\n");
     for (const hx::WorldObjects& w : recorder.worlds) {
       if (w.objects().empty()) continue;
@@ -263,6 +308,91 @@ TEST(WorldPush, TheHandPushesTheBoxAcrossTheTableFeelingItsFriction) {
   EXPECT_GT(r.compared, 0.9 * static_cast<double>(recorder.worlds.size()));
   // Bit-identical where no step was missed; within the solver's tolerance after a re-sync.
   EXPECT_LT(r.max_position_error_m, r.resyncs == 0 ? 1e-12 : 1e-4);
+}
+
+/// Mean of the felt force along x over the sim truths in [from_s, to_s].
+double mean_felt_x(const std::vector<hx::CableSimTruth>& truths, double from_s, double to_s, std::size_t& count) {
+  double sum = 0.0;
+  count = 0;
+  for (const hx::CableSimTruth& t : truths) {
+    if (t.sim_time_s() < from_s || t.sim_time_s() > to_s) continue;
+    sum += t.felt_force_n().x();
+    ++count;
+  }
+  return count ? sum / static_cast<double>(count) : std::nan("");
+}
+
+TEST(WorldPush, TheWorldKilledMidPushTheHandMeetsFreeSpaceAndTheBoxComesBackFromItsLastState) {
+  const std::string dir = scratch_dir("world_loss_world");  // its config and resume file
+  std::filesystem::remove(dir + "/resume.txt");
+  std::ofstream(dir + "/world.yaml") << "scene: " << source_dir() << "/config/scenes/push.yaml\n"
+                                     << "resume_wait_ms: 500\nresume_file: resume.txt\n";
+  PushRecorder recorder;
+  PushLab lab("world_loss", {"--config", dir + "/world.yaml"});
+  const auto logs = [&] { return lab.logs(); };
+
+  // Pushing (the box slides from 1.2 s): kill -9 of hx_world at 1.6 s.
+  constexpr double kKillS = 1.6;
+  ASSERT_TRUE(recorder.record_until_sim_time(kKillS, 25.0)) << logs();
+  lab.world().signal(SIGKILL);
+  lab.world().wait(std::chrono::seconds(5));
+  const double killed_at_s = recorder.sim_time_s();
+  ASSERT_TRUE(recorder.record_until_sim_time(2.6, 25.0)) << logs();
+  std::map<std::string, YAML::Node> lost = status_by_name(kDomain);
+  ASSERT_TRUE(lost.count("demo_environment")) << logs();
+
+  // The world back: it resumes from its resume file, the hand is then inside the box.
+  const std::size_t wrenches_before_restart = recorder.wrenches.size();
+  lab.start_world();
+  recorder.record_for(3.0);  // the world waits 500 ms for a live last state, then reads its resume file
+  std::map<std::string, YAML::Node> back = status_by_name(kDomain);
+  lab.stop();
+
+  std::size_t pushing_n = 0, free_n = 0, back_n = 0;
+  const double pushing = mean_felt_x(recorder.truths, 1.2, killed_at_s, pushing_n);
+  const double free_space = mean_felt_x(recorder.truths, killed_at_s + 0.1, 2.6, free_n);
+  double back_max = 0.0;
+  for (const hx::CableSimTruth& t : recorder.truths)
+    if (t.sim_time_s() > 2.6) back_max = std::max(back_max, vec(t.felt_force_n()).norm()), ++back_n;
+  // The answers that still rendered the box as the world last published it (objects_step of the last step heard).
+  uint64_t last_step = 0;
+  for (std::size_t i = 0; i < wrenches_before_restart; ++i)
+    last_step = std::max<uint64_t>(last_step, recorder.wrenches[i].objects_step());
+  std::size_t frozen = 0;
+  for (std::size_t i = 0; i < wrenches_before_restart; ++i)
+    if (recorder.wrenches[i].objects_step() == last_step && !recorder.wrenches[i].forces().empty()) ++frozen;
+  uint64_t resumed_step = 0;
+  for (std::size_t i = wrenches_before_restart; i < recorder.wrenches.size(); ++i)
+    if (recorder.wrenches[i].objects_step() > last_step) {
+      resumed_step = recorder.wrenches[i].objects_step();
+      break;
+    }
+  std::printf("[world loss] felt x pushing %.3f N (%zu), after the kill at %.3f s %.3f N (%zu); %zu answers rendered "
+              "the box of the last step heard (%llu); the world resumed at step %llu; felt |f| after it at most %.3f N "
+              "(%zu)\n",
+              pushing, pushing_n, killed_at_s, free_space, free_n, frozen, static_cast<unsigned long long>(last_step),
+              static_cast<unsigned long long>(resumed_step), back_max, back_n);
+  EXPECT_LT(pushing, -1.5) << "the hand was not pushing the box when the world was killed";
+  EXPECT_NEAR(free_space, 0.0, 0.1) << "the hand did not meet free space";
+  // --world-timeout-ms 10 at 1 kHz, with room for the machine's scheduling.
+  EXPECT_LE(frozen, 30u) << "the box went on being rendered after the world was lost";
+  EXPECT_GT(resumed_step, last_step) << logs();
+  EXPECT_LT(resumed_step, last_step + 100) << "the world did not resume from its last state";
+  EXPECT_GT(back_n, 1000u);
+  EXPECT_LT(back_max, 0.5) << "the box came back inside the hand and was rendered";
+
+  const YAML::Node& env_lost = lost.at("demo_environment");
+  EXPECT_EQ(env_lost["state"].as<std::string>(), "degraded");
+  EXPECT_EQ(value_of(env_lost, "world_losses"), 1.0);
+  EXPECT_EQ(value_of(env_lost, "world_live"), 0.0);
+  ASSERT_TRUE(back.count("demo_environment")) << logs();
+  const YAML::Node& env_back = back.at("demo_environment");
+  EXPECT_EQ(env_back["state"].as<std::string>(), "running");
+  EXPECT_EQ(value_of(env_back, "world_losses"), 1.0);
+  EXPECT_EQ(value_of(env_back, "world_live"), 1.0);
+  const std::string env_log = read_file(lab.dir + "/demo_env.log");
+  EXPECT_NE(env_log.find("the world is lost"), std::string::npos) << env_log;
+  EXPECT_NE(read_file(lab.dir + "/world_2.log").find("resumed from"), std::string::npos) << logs();
 }
 
 }  // namespace

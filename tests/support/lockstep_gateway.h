@@ -7,7 +7,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "support/child_process.h"
 
@@ -20,6 +22,16 @@ inline YAML::Node lockstep_gateway_config() {
   root["gateway"]["platform"] = source_dir() + "/config/cable/platform.yaml";
   root["gateway"]["clock"] = "lockstep";
   return root;
+}
+
+/// The tension solver of a lockstep loop: it waits for the environment's
+/// wrench answering each state (not 500 us), and a stalled environment is
+/// not taken for a gone one (free space) before 1 s. Logs to DIR/solver.log.
+inline std::unique_ptr<ChildProcess> lockstep_solver(int domain, const std::string& dir) {
+  return std::make_unique<ChildProcess>(
+      "hx_tension_solver",
+      std::vector<std::string>{"--wrench-budget-us", "50000", "--wrench-timeout-ms", "1000", "--log-level", "warn"},
+      domain, dir + "/solver.log");
 }
 
 /// Writes `node` to `path`; returns the path.

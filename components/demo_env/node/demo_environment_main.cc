@@ -13,7 +13,14 @@
 // published states (read when an effector estimate comes, never waited
 // for), and the reaction of each contact goes back to hx_world on
 // object_wrench, echoing the effector's seq and the world step it was
-// computed against (docs/scene.md, "Coupling").
+// computed against (docs/scene.md, "Coupling"). The world lost (no
+// hx/world/objects for --world-timeout-ms: hx_world killed, its host gone):
+// its boxes are no longer rendered, so that the hand meets free space, not a
+// box frozen where it was last seen; the walls stay. The node is degraded
+// and counts it (world_losses) until the world publishes again, and the
+// boxes come back at the poses the world resumes from; a box the hand is
+// inside when it comes back is not rendered until the hand has left it (its
+// spring would otherwise throw the hand out at the force limit).
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -32,18 +39,25 @@ class DemoEnvironmentNode final : public hx::Component {
   struct Options {
     std::string config_file = hx::default_config_path("cable/demo_env.yaml");
     bool world = false;
+    double world_timeout_ms = 10.0;
   };
   struct Config {
     hx::demo_env::DemoEnvironmentModel model;
     bool world = false;
+    int64_t world_timeout_ns = 0;
   };
   static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_file, "Scene configuration (YAML)")->capture_default_str();
     app.add_flag("--world", o.world,
                  "Touch hx_world's movable boxes (hx/world/objects) and send their reactions on object_wrench");
+    app.add_option("--world-timeout-ms", o.world_timeout_ms,
+                   "--world: after this long without hx/world/objects the boxes are lost and no longer rendered")
+        ->capture_default_str()
+        ->range(1.0, 1000.0);
   }
   static Config configure(const Options& o, hx::NodeOptions&) {
-    return {hx::demo_env::load_demo_environment(hx::load_config(o.config_file)), o.world};
+    return {hx::demo_env::load_demo_environment(hx::load_config(o.config_file)), o.world,
+            static_cast<int64_t>(o.world_timeout_ms * 1e6)};
   }
 
   DemoEnvironmentNode(hx::NodeRuntime& node, const Config& config)
@@ -55,13 +69,16 @@ class DemoEnvironmentNode final : public hx::Component {
         contact_(node.gauge("wall_contact")),
         object_x_(node.gauge("object_x_m")),  // where the cylinder is (it follows the hand while grasped)
         object_y_(node.gauge("object_y_m")),
-        object_z_(node.gauge("object_z_m")) {
+        object_z_(node.gauge("object_z_m")),
+        world_timeout_ns_(config.world_timeout_ns) {
     if (config.world) {
       hx::InputOptions passive;
       passive.passive = true;
       world_in_ = &input(hx::topics::kWorldObjects, [](const hx::WorldObjects&, const hx::Received&) {}, passive);
       object_wrench_out_ = &output(hx::topics::kObjectWrench);
       object_contacts_ = &node.gauge("object_contacts");
+      world_live_ = &node.gauge("world_live");
+      world_losses_ = &node.counter("world_losses");
       object_wrench_.forces().reserve(hx::demo_env::kMaxObjectContacts);  // no allocation per answer
     }
     hx::InputOptions trigger;
@@ -100,7 +117,16 @@ class DemoEnvironmentNode final : public hx::Component {
   /// The haptic answer with the world's boxes at their newest states; their
   /// reactions go to hx_world.
   hx::demo_env::WrenchRequest touch_world(const hx::EffectorState& in) {
+    const int64_t now_ns = hx::monotonic_ns();
     if (world_in_->take_newest(world_)) {
+      const bool returned = world_lost_;
+      if (world_lost_) {
+        world_lost_ = false;
+        node().set_state(hx::NodeState::kRunning);
+        spdlog::warn("{}: hx/world/objects again (step {}): the boxes are rendered again", name(), world_.step());
+      }
+      world_seen_ns_ = now_ns;
+      world_live_->set(1.0);
       box_count_ = std::min(world_.objects().size(), boxes_.size());
       for (std::size_t i = 0; i < box_count_; ++i) {
         const hx::WorldObject& o = world_.objects()[i];
@@ -110,10 +136,26 @@ class DemoEnvironmentNode final : public hx::Component {
         b.world_from_box = hx::to_isometry(o.world_from_object());
         b.linear_velocity_mps = hx::to_eigen(o.linear_velocity());
         b.angular_velocity_radps = hx::to_eigen(o.angular_velocity());
+        if (returned) inside_on_return_[i] = inside(b);
       }
+    } else if (!world_lost_ && world_seen_ns_ > 0 && now_ns - world_seen_ns_ > world_timeout_ns_) {
+      world_lost_ = true;  // not rendered: a box frozen at its last pose would hold the hand in free space
+      box_count_ = 0;
+      world_losses_->increment();
+      world_live_->set(0.0);
+      node().set_state(hx::NodeState::kDegraded);
+      spdlog::warn("{}: no hx/world/objects for {} ms (last step {}): the world is lost, its boxes are not rendered",
+                   name(), world_timeout_ns_ / 1'000'000, world_.step());
+    }
+    std::size_t rendered = 0;
+    for (std::size_t i = 0; i < box_count_; ++i) {
+      if (inside_on_return_[i] && !(inside_on_return_[i] = inside(boxes_[i]))) {
+        spdlog::info("{}: the hand has left box {}: it is rendered again", name(), i);
+      }
+      if (!inside_on_return_[i]) rendered_[rendered++] = boxes_[i];
     }
     const hx::demo_env::WrenchRequest w =
-        hx::demo_env::compute_wrench(model_, data_, effector_, boxes_.data(), box_count_, contacts_);
+        hx::demo_env::compute_wrench(model_, data_, effector_, rendered_.data(), rendered, contacts_);
     object_wrench_.effector_seq(in.header().seq());
     object_wrench_.objects_step(world_.step());
     object_wrench_.forces().resize(contacts_.count);
@@ -128,6 +170,13 @@ class DemoEnvironmentNode final : public hx::Component {
     return w;
   }
 
+  /// The hand's sphere touches or is inside `box`.
+  bool inside(const hx::demo_env::MovableBox& box) const {
+    double depth = 0.0;
+    Eigen::Vector3d normal, point;
+    return hx::demo_env::sphere_box_contact(effector_.position_m, effector_.grasp_radius_m, box, depth, normal, point);
+  }
+
   const hx::demo_env::DemoEnvironmentModel model_;
   hx::demo_env::DemoEnvironmentData data_;
   hx::Output<hx::WrenchRequestPubSubType>& wrench_out_;
@@ -138,8 +187,15 @@ class DemoEnvironmentNode final : public hx::Component {
   hx::Input<hx::WorldObjectsPubSubType>* world_in_ = nullptr;
   hx::Output<hx::ObjectWrenchPubSubType>* object_wrench_out_ = nullptr;
   hx::Gauge* object_contacts_ = nullptr;
+  hx::Gauge* world_live_ = nullptr;
+  hx::Counter* world_losses_ = nullptr;
+  const int64_t world_timeout_ns_;
+  int64_t world_seen_ns_ = 0;  // monotonic, the newest hx/world/objects taken (0: none yet)
+  bool world_lost_ = false;
   hx::WorldObjects world_;
   std::array<hx::demo_env::MovableBox, 128> boxes_{};  // WorldObjects.objects' bound
+  std::array<hx::demo_env::MovableBox, 128> rendered_{};  // those not held back after the world's return
+  std::array<bool, 128> inside_on_return_{};             // the hand inside it when the world came back
   std::size_t box_count_ = 0;
   hx::demo_env::ObjectContacts contacts_;
   hx::ObjectWrench object_wrench_;
