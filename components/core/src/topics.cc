@@ -116,7 +116,7 @@ const std::vector<Role>& roles() {
        {n(topics::kViewScene.name), n(topics::kViewLive.name), n(topics::kViewTransforms.name), status},
        {n(topics::kFramesStatic.name), n(topics::kCableEffector.name), n(topics::kCableState.name),
         n(topics::kLookupTables.name), n(topics::kCurveFrames.name), n(topics::kCurveHits.name),
-        n(topics::kWrenchRequest.name)}},
+        n(topics::kWrenchRequest.name), n(topics::kWorldObjects.name)}},
       {"demo_environment", "the platform's demo scene",
        {n(topics::kWrenchRequest.name), n(topics::kObjectWrench.name), status},
        {n(topics::kCableEffector.name), n(topics::kWorldObjects.name)}},

@@ -12,6 +12,7 @@
 //   hx/lookup/{glove}/tables      LookupTables latched       the fingers' curves (curve frame)
 //   hx/lookup/{glove}/frames      CurveFrames  control_slow  (passive) where each curve lies in the world
 //   hx/scene/{glove}/curve_hits   CurveHits    control_slow  (passive) hit points, god objects
+//   hx/world/objects      WorldObjects control_fast  (passive) hx_world's movable objects, at their poses
 // Writes
 //   hx/view/scene         foxglove::SceneUpdate latched  the scene's meshes, decimated for display
 //                                                    (--max-triangles), once; again when a new
@@ -19,7 +20,8 @@
 //   hx/view/live          foxglove::SceneUpdate control_slow  --rate (30 Hz): each platform's frame,
 //                                                    strings coloured by tension, the effector
 //                                                    circle, the requested force (an arrow), each hand (a skeleton), its curves, hits,
-//                                                    god objects; each device in its colour, labelled
+//                                                    god objects; each device in its colour, labelled;
+//                                                    the world's movable objects (cubes, named)
 //   hx/view/transforms    foxglove::FrameTransforms control_slow  --rate: the frame tree, world ->
 //                                                    platform_{p} -> effector_{p} -> palm_{g}
 //   hx/diagnostics/status ComponentStatus 1 Hz: scene_triangles, display_triangles, display_relative_cell,
@@ -42,6 +44,8 @@ namespace {
 
 namespace view = hx::view;
 constexpr int64_t kReaderCheckNs = 200'000'000;
+// hx_world steps at 1 kHz: silent this long, its objects are drawn greyed (as last published).
+constexpr int64_t kWorldSilentNs = 250'000'000;
 
 class ViewNode final : public hx::Component {
  public:
@@ -141,6 +145,7 @@ class ViewNode final : public hx::Component {
       g.tables_in = &input(hx::topics::kLookupTables, [](const hx::LookupTables&, const hx::Received&) {}, passive);
     }
     passive.devices = nullptr;
+    world_in_ = &input(hx::topics::kWorldObjects, [](const hx::WorldObjects&, const hx::Received&) {}, passive);
     tree_in_ = &input(hx::topics::kFramesStatic, [](const hx::FrameTransforms&, const hx::Received&) {}, passive);
     check_.arm(hx::monotonic_ns() + kReaderCheckNs);
   }
@@ -164,6 +169,8 @@ class ViewNode final : public hx::Component {
     }
     for (const GlovePorts& g : gloves_)
       if (g.tables && g.curve_frames) in.hands.push_back({g.name, hand(g)});
+    in.objects = objects_;
+    in.objects_live = hx::monotonic_ns() - world_seen_ns_ < kWorldSilentNs;
     live_ = view::live_update(in, now);
     live_out_.write(live_);
     transforms_ = view::frame_transforms(tree_links_, effectors, now);
@@ -209,6 +216,16 @@ class ViewNode final : public hx::Component {
       }
     }
     for (PlatformPorts& p : platforms_) read_platform(p);
+    if (world_in_->take_newest(world_)) {
+      world_seen_ns_ = hx::monotonic_ns();
+      objects_.resize(world_.objects().size());
+      for (std::size_t i = 0; i < objects_.size(); ++i) {
+        const hx::WorldObject& o = world_.objects()[i];
+        objects_[i].name = o.name().to_string();
+        objects_[i].size_m = hx::to_eigen(o.size_m());
+        objects_[i].world_from_object = hx::to_isometry(o.world_from_object());
+      }
+    }
     for (GlovePorts& g : gloves_) {
       if (g.tables_in->take_newest(g.tables_msg)) g.tables = g.tables_msg;
       if (g.curve_frames_in->take_newest(g.curve_frames_msg)) g.curve_frames = g.curve_frames_msg;
@@ -268,6 +285,10 @@ class ViewNode final : public hx::Component {
   hx::Gauge& readers_metric_;
   hx::Counter& live_metric_;
   hx::Input<hx::FrameTransformsPubSubType>* tree_in_ = nullptr;
+  hx::Input<hx::WorldObjectsPubSubType>* world_in_ = nullptr;
+  hx::WorldObjects world_;
+  std::vector<view::LiveInputs::Object> objects_;  // as hx_world last published them
+  int64_t world_seen_ns_ = 0;
   std::deque<PlatformPorts> platforms_;  // a deque: the ports stay where they are
   std::deque<GlovePorts> gloves_;
   foxglove::SceneUpdate scene_message_, live_;

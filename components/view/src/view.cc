@@ -378,6 +378,37 @@ void add_hand(const LiveInputs::Hand& in, const foxglove::base::Color& color, in
   update.entities().push_back(std::move(proxies));
 }
 
+void add_objects(const std::vector<LiveInputs::Object>& objects, bool live, int64_t stamp_ns,
+                 foxglove::SceneUpdate& update) {
+  if (objects.empty()) return;
+  const foxglove::base::Color color = live ? rgba(0.35, 0.72, 0.95, 0.9) : rgba(0.5, 0.5, 0.5, 0.6);
+  foxglove::SceneEntity e = entity("world/objects", "world", stamp_ns);
+  for (const LiveInputs::Object& o : objects) {
+    foxglove::CubePrimitive c;
+    c.pose(identity_pose());
+    const Eigen::Vector3d t = o.world_from_object.translation();
+    const Eigen::Quaterniond q(o.world_from_object.linear());
+    c.pose().position().x(t.x());
+    c.pose().position().y(t.y());
+    c.pose().position().z(t.z());
+    c.pose().orientation().x(q.x());
+    c.pose().orientation().y(q.y());
+    c.pose().orientation().z(q.z());
+    c.pose().orientation().w(q.w());
+    c.size().x(o.size_m.x());
+    c.size().y(o.size_m.y());
+    c.size().z(o.size_m.z());
+    c.color(color);
+    e.cubes().push_back(std::move(c));
+    e.texts().push_back(label(o.name, t + Eigen::Vector3d(0.0, 0.0, 0.5 * o.size_m.norm() + 0.02), color));
+  }
+  foxglove::KeyValuePair kv;
+  kv.key("live");
+  kv.value(live ? "true" : "false");
+  e.metadata().push_back(kv);
+  update.entities().push_back(std::move(e));
+}
+
 foxglove::FrameTransform transform(const std::string& parent, const std::string& child, const Eigen::Isometry3d& x,
                                    int64_t stamp_ns) {
   foxglove::FrameTransform t;
@@ -401,6 +432,7 @@ foxglove::SceneUpdate live_update(const LiveInputs& in, int64_t stamp_ns) {
   foxglove::SceneUpdate update;
   for (std::size_t k = 0; k < in.platforms.size(); ++k) add_platform(in.platforms[k], platform_color(k), stamp_ns, update);
   for (std::size_t k = 0; k < in.hands.size(); ++k) add_hand(in.hands[k], hand_color(k), stamp_ns, update);
+  add_objects(in.objects, in.objects_live, stamp_ns, update);
   return update;
 }
 

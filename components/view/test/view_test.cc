@@ -271,6 +271,46 @@ TEST(LiveView, TheRequestedForceIsAnArrowAtTheEffector) {
   EXPECT_TRUE(by_id["platform_a/wrench"].arrows().empty());
 }
 
+// The world's movable objects: a cube per object at its pose (a corner of
+// the drawn cube, composed from the primitive's pose and size, lands on the
+// object's own corner), labelled, greyed while hx_world is silent.
+TEST(LiveView, TheWorldsObjectsAreCubesAtTheirPoses) {
+  LiveInputs in;
+  EXPECT_TRUE(live_update(in, 5).entities().empty());  // no world, no entity
+  LiveInputs::Object& box = in.objects.emplace_back();
+  box.name = "box";
+  box.size_m = Eigen::Vector3d(0.1, 0.06, 0.04);
+  box.world_from_object = Eigen::Translation3d(0.2, -0.1, 0.05) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
+  in.objects.push_back({"crate", Eigen::Vector3d(0.2, 0.2, 0.2), Eigen::Isometry3d::Identity()});
+  const foxglove::SceneUpdate update = live_update(in, 5);
+  ASSERT_EQ(update.entities().size(), 1u);
+  const foxglove::SceneEntity& e = update.entities()[0];
+  EXPECT_EQ(e.id(), "world/objects");
+  EXPECT_EQ(e.frame_id(), "world");
+  ASSERT_EQ(e.cubes().size(), 2u);
+  ASSERT_EQ(e.texts().size(), 2u);
+  EXPECT_EQ(e.texts()[0].text(), "box");
+  EXPECT_EQ(e.texts()[1].text(), "crate");
+  const foxglove::CubePrimitive& c = e.cubes()[0];
+  const auto& q = c.pose().orientation();
+  const Eigen::Isometry3d drawn = Eigen::Translation3d(c.pose().position().x(), c.pose().position().y(),
+                                                       c.pose().position().z()) *
+                                  Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+  const Eigen::Vector3d corner(0.05, -0.03, 0.02);  // +x, -y, +z half edges
+  const Eigen::Vector3d drawn_corner =
+      drawn * Eigen::Vector3d(0.5 * c.size().x(), -0.5 * c.size().y(), 0.5 * c.size().z());
+  EXPECT_LT((drawn_corner - box.world_from_object * corner).norm(), 1e-12);
+  EXPECT_GT(e.texts()[0].pose().position().z(), 0.05 + 0.02);  // above the box
+  ASSERT_EQ(e.metadata().size(), 1u);
+  EXPECT_EQ(e.metadata()[0].value(), "true");
+  const double live_blue = c.color().b();
+  in.objects_live = false;
+  const foxglove::SceneEntity silent = live_update(in, 6).entities().at(0);
+  EXPECT_EQ(silent.metadata()[0].value(), "false");
+  EXPECT_EQ(silent.cubes()[0].color().r(), silent.cubes()[0].color().b());  // grey
+  EXPECT_NE(silent.cubes()[0].color().b(), live_blue);
+}
+
 // The frame tree as hx/frames/static gives it, each platform's effector on
 // its own platform, and a platform the tree does not place yet at the world's origin.
 TEST(LiveView, TransformsFollowTheFrameTreePerDevice) {

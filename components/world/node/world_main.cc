@@ -74,7 +74,7 @@ class WorldNode final : public hx::Component {
         forces_applied_(node.counter("forces_applied")),
         forces_rejected_(node.counter("forces_rejected")),
         resumed_step_(node.gauge("resumed_step")),
-        step_us_(node.gauge("step_us")) {
+        step_work_(node.histogram("step_work")) {
     hx::InputOptions passive;
     passive.passive = true;
     passive.one_writer = false;
@@ -120,7 +120,7 @@ class WorldNode final : public hx::Component {
       record_applied();
       const int64_t before = hx::monotonic_ns();
       world_.step();
-      step_us_.set(1e-3 * static_cast<double>(hx::monotonic_ns() - before));
+      step_work_.record(hx::monotonic_ns() - before);
       publish();
     });
   }
@@ -265,7 +265,8 @@ class WorldNode final : public hx::Component {
   hx::Input<hx::WorldObjectsPubSubType>* previous_run_ = nullptr;
   std::deque<Platform> platforms_;  // stable addresses: the handlers hold them
   hx::Counter &forces_applied_, &forces_rejected_;
-  hx::Gauge &resumed_step_, &step_us_;
+  hx::Gauge& resumed_step_;
+  hx::DurationHistogram& step_work_;  // the engine's step alone (world_bench times it without DDS)
   hx::WorldObjects sample_;
   int64_t start_ns_ = 0;
   bool started_ = false;

@@ -94,8 +94,16 @@ struct LiveInputs {
     std::string name{DeviceNames::kDefaultGlove};
     std::array<Finger, kFingers> fingers;
   };
+  /// A movable object of hx_world (hx/world/objects), world frame.
+  struct Object {
+    std::string name;
+    Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< the box's edges
+    Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
+  };
   std::vector<Platform> platforms;
   std::vector<Hand> hands;
+  std::vector<Object> objects;
+  bool objects_live = true;  ///< false: hx_world silent (the objects as last published, greyed)
 };
 
 /// Device k's colour among the devices of its kind (platforms and hands
@@ -115,7 +123,10 @@ foxglove::base::Color hand_color(std::size_t k);
 /// "hand_{g}/model" (a skeleton in its colour: the palm through the fingers'
 /// roots, each finger from its root to its fingertip; a text label "hand g"
 /// above the palm), "hand_{g}/curves" (in its colour), "hand_{g}/hits",
-/// "hand_{g}/god_objects".
+/// "hand_{g}/god_objects"; and when there are movable objects, in frame
+/// world, "world/objects": each a cube at its pose (light blue, grey while
+/// hx_world is silent) with a text label of its name above it (metadata:
+/// "live" true or false).
 foxglove::SceneUpdate live_update(const LiveInputs& inputs, int64_t stamp_ns);
 
 /// hx/view/transforms: every link of the frame tree (`tree`, hx/frames/static:
