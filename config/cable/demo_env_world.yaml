@@ -12,3 +12,11 @@ cylinder_centre_m: [0.0, 0.0, -5.0]
 # delay) = 3000 (0.0005 + 0.005) = 16.5 N s/m (docs/scene.md, "Coupling").
 object_stiffness_n_per_m: 3000
 object_damping_n_s_per_m: 20
+# Friction of the hand on a box, stick-slip (a bar carried on two open hands
+# slides and rolls off frictionless ones): a tangential spring of 1 kN/m to
+# where the hand stuck and a damper of 20 N s/m, at most 0.8 N per newton of
+# normal force (skin on wood), past which it slips. Passive through the
+# loop's delay as the normal coupling: 20 > 1000 (0.0005 + 0.005) = 5.5.
+object_friction: 0.8
+object_friction_stiffness_n_per_m: 1000
+object_friction_damping_n_s_per_m: 20

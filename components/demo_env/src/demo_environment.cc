@@ -26,7 +26,8 @@ DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
                          "cylinder_mass_kg", "enclose_tolerance_m", "latch_tolerance_m", "release_hysteresis_m",
                          "grasp_rendering", "grasp_stiffness_n_per_m", "grasp_damping_n_s_per_m",
                          "grasp_integral_n_per_m_s", "grasp_remote_integral_n_per_m_s", "grasp_force_limit_n",
-                         "gravity_mps2", "object_stiffness_n_per_m", "object_damping_n_s_per_m"});
+                         "gravity_mps2", "object_stiffness_n_per_m", "object_damping_n_s_per_m", "object_friction",
+                         "object_friction_stiffness_n_per_m", "object_friction_damping_n_s_per_m"});
   DemoEnvironmentModel m;
   m.frame_centre_m = vector3_or(node, "frame_centre_m", m.frame_centre_m);
   m.frame_half_width_m = vector3_or(node, "frame_half_width_m", m.frame_half_width_m);
@@ -62,6 +63,11 @@ DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
       node.get_in_range_or<double>("object_stiffness_n_per_m", 0.0, 1e6, m.object_stiffness_n_per_m);
   m.object_damping_n_s_per_m =
       node.get_in_range_or<double>("object_damping_n_s_per_m", 0.0, 1e4, m.object_damping_n_s_per_m);
+  m.object_friction = node.get_in_range_or<double>("object_friction", 0.0, 5.0, m.object_friction);
+  m.object_friction_stiffness_n_per_m = node.get_in_range_or<double>(
+      "object_friction_stiffness_n_per_m", 0.0, 1e6, m.object_friction_stiffness_n_per_m);
+  m.object_friction_damping_n_s_per_m = node.get_in_range_or<double>(
+      "object_friction_damping_n_s_per_m", 0.0, 1e4, m.object_friction_damping_n_s_per_m);
   return m;
 }
 
@@ -172,8 +178,38 @@ bool sphere_box_contact(const Eigen::Vector3d& centre_m, double radius_m, const 
   return true;
 }
 
+namespace {
+
+/// Stick-slip friction on the hand touching `box` (normal `n`, normal force
+/// `normal_n`, hand-minus-surface velocity at the contact `relative`): the
+/// bristle's spring, stretched by the tangential sliding since the last
+/// estimate, plus the damper; past mu N it slips, the stretch held there.
+Eigen::Vector3d friction(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector,
+                         const MovableBox& box, const Eigen::Vector3d& n, const Eigen::Vector3d& relative,
+                         double normal_n) {
+  const std::size_t i = box.object_index;
+  const auto tangential = [&](const Eigen::Vector3d& v) -> Eigen::Vector3d { return v - v.dot(n) * n; };
+  const Eigen::Vector3d sliding = tangential(relative);
+  if (!data.stuck[i]) {
+    data.stuck[i] = true;
+    data.stretch_m[i].setZero();
+  } else if (effector.stamp_ns > data.stretch_stamp_ns[i]) {
+    const double dt = std::min(0.01, 1e-9 * static_cast<double>(effector.stamp_ns - data.stretch_stamp_ns[i]));
+    data.stretch_m[i] = tangential(data.stretch_m[i] + sliding * dt);
+  }
+  data.stretch_stamp_ns[i] = effector.stamp_ns;
+  const double k = model.object_friction_stiffness_n_per_m, cap = model.object_friction * normal_n;
+  if (k * data.stretch_m[i].norm() > cap) data.stretch_m[i] *= cap / (k * data.stretch_m[i].norm());  // slipping
+  Eigen::Vector3d f = -k * data.stretch_m[i] - model.object_friction_damping_n_s_per_m * sliding;
+  if (f.norm() > cap) f *= cap / f.norm();
+  return f;
+}
+
+}  // namespace
+
 WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector,
                              const MovableBox* boxes, std::size_t box_count, ObjectContacts& contacts) {
+  std::array<bool, 128> touching{};
   WrenchRequest request = compute_wrench(model, data, effector);
   contacts.count = 0;
   Eigen::Vector3d on_hand = Eigen::Vector3d::Zero();
@@ -182,15 +218,20 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
     Eigen::Vector3d n, point;
     if (!sphere_box_contact(effector.position_m, effector.grasp_radius_m, boxes[i], depth, n, point)) continue;
     const MovableBox& box = boxes[i];
+    if (box.object_index < touching.size()) touching[box.object_index] = true;
     const Eigen::Vector3d box_velocity =
         box.linear_velocity_mps + box.angular_velocity_radps.cross(point - box.world_from_box.translation());
-    const double closing_mps = -(effector.velocity_mps - box_velocity).dot(n);  // > 0: the hand goes further in
+    const Eigen::Vector3d relative = effector.velocity_mps - box_velocity;
+    const double closing_mps = -relative.dot(n);  // > 0: the hand goes further in
     const double magnitude = std::max(0.0, model.object_stiffness_n_per_m * depth +
                                                model.object_damping_n_s_per_m * std::max(0.0, closing_mps));
-    const Eigen::Vector3d f = magnitude * n;  // on the hand
+    Eigen::Vector3d f = magnitude * n;  // on the hand
+    if (model.object_friction > 0.0 && box.object_index < data.stuck.size()) f += friction(model, data, effector, box, n, relative, magnitude);
     on_hand += f;
     contacts.contacts[contacts.count++] = {box.object_index, -f, point};
   }
+  for (std::size_t i = 0; i < touching.size(); ++i)
+    if (!touching[i]) data.stuck[i] = false;  // let go: it sticks anew where it next touches
   if (contacts.count == 0) return request;
   // One limit for the sum: every contact scaled alike, so each box gets the
   // exact opposite of the hand's share.

@@ -237,6 +237,68 @@ TEST(DemoEnvironmentBoxes, TheDamperActsOnTheRelativeVelocityAndNeverPulls) {
   EXPECT_NEAR(compute_wrench(m, data, hand, &box, 1, contacts).force_n.x(), -6.0, 1e-9);
 }
 
+// Friction, stick-slip (a bristle): the hand sliding over the box's
+// surface stretches a spring (the tangential relative velocity at the
+// contact integrated over the stamps) and meets a damper, together capped
+// at mu N, past which it slips with the stretch held at mu N; the box gets
+// the exact opposite; moving with the box, or leaving along the normal,
+// stretches nothing; let go, it sticks anew.
+TEST(DemoEnvironmentBoxes, FrictionSticksThenSlipsAtMuTimesTheNormalForce) {
+  DemoEnvironmentModel m = open_room();
+  m.object_friction = 0.5;
+  m.object_friction_stiffness_n_per_m = 1000.0;
+  m.object_friction_damping_n_s_per_m = 20.0;
+  auto data = make_demo_environment_data(m);
+  // The sphere under the box's bottom face (z = -0.10), 2 mm in: N = 6 N up, cap 3 N.
+  MovableBox box = box_at(Eigen::Vector3d(0.0, 0.0, -0.05), Eigen::Vector3d(0.12, 0.12, 0.10));
+  EffectorState hand = at(Eigen::Vector3d(0.0, 0.0, -0.143), 0.045);
+  hand.stamp_ns = 1'000'000'000;
+  ObjectContacts contacts;
+  // `dt_s` of estimates at 1 kHz (the last one's wrench).
+  const auto step = [&](double dt_s) {
+    WrenchRequest last = compute_wrench(m, data, hand, &box, 1, contacts);
+    for (long k = 0; k < std::lround(dt_s * 1000.0); ++k) {
+      hand.stamp_ns += 1'000'000;
+      last = compute_wrench(m, data, hand, &box, 1, contacts);
+    }
+    return last;
+  };
+  WrenchRequest w = step(0.0);  // it sticks here
+  EXPECT_NEAR(w.force_n.z(), -6.0, 1e-9);
+  EXPECT_NEAR(w.force_n.x(), 0.0, 1e-12);
+  hand.velocity_mps = Eigen::Vector3d(0.05, 0.0, 0.0);  // sliding along +x at 5 cm/s for 20 ms: 1 mm, 1 N, plus 1 N damping
+  w = step(0.02);
+  EXPECT_NEAR(w.force_n.x(), -2.0, 1e-9);
+  EXPECT_NEAR(w.force_n.z(), -6.0, 1e-9);
+  ASSERT_EQ(contacts.count, 1u);
+  EXPECT_TRUE(contacts.contacts[0].force_n.isApprox(-w.force_n, 1e-12));
+  box.linear_velocity_mps = hand.velocity_mps;  // the box moving with the hand: the stretch stays, no damping
+  EXPECT_NEAR(step(0.02).force_n.x(), -1.0, 1e-9);
+  box.linear_velocity_mps.setZero();  // 5 cm/s for 60 ms more: 4 mm would be 4 N: slips at mu N, 3 N
+  EXPECT_NEAR(step(0.06).force_n.x(), -3.0, 1e-9);
+  hand.velocity_mps.setZero();  // at rest: the stretch held at 3 mm, 3 N
+  EXPECT_NEAR(step(0.01).force_n.x(), -3.0, 1e-9);
+  hand.velocity_mps = Eigen::Vector3d(-0.1, 0.0, 0.0);  // back 3 mm in 30 ms: the spring relaxed, the damper 2 N
+  EXPECT_NEAR(step(0.03).force_n.x(), 2.0, 1e-9);
+  // Leaving along the normal: nothing tangential, no pull.
+  hand.velocity_mps = Eigen::Vector3d(0.0, 0.0, -0.5);
+  w = step(0.001);
+  EXPECT_NEAR(std::hypot(w.force_n.x(), w.force_n.y()), 0.0, 1e-9);
+  EXPECT_NEAR(w.force_n.z(), -6.0, 1e-9);
+  // Let go (a stretch left), then touching again: it sticks anew, no force at once.
+  hand.velocity_mps = Eigen::Vector3d(0.05, 0.0, 0.0);
+  step(0.02);
+  EffectorState away = hand;
+  away.position_m.z() = -0.3;
+  compute_wrench(m, data, away, &box, 1, contacts);
+  EXPECT_EQ(contacts.count, 0u);
+  hand.velocity_mps.setZero();
+  EXPECT_NEAR(step(0.01).force_n.x(), 0.0, 1e-12);
+  m.object_friction = 0.0;  // frictionless
+  hand.velocity_mps = Eigen::Vector3d(0.05, 0.0, 0.0);
+  EXPECT_NEAR(step(0.02).force_n.x(), 0.0, 1e-12);
+}
+
 TEST(DemoEnvironmentBoxes, ARotatedBoxsCornerAndAnInsideCentre) {
   const MovableBox box = box_at(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.2, 0.2, 0.2), M_PI / 4);
   // The corner at (0.1 sqrt 2, 0, z in [-0.1, 0.1]): a sphere beyond it along +x.

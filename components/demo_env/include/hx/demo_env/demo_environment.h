@@ -87,6 +87,16 @@ struct DemoEnvironmentModel {
   /// The hand-box coupling (docs/scene.md, "Coupling": b_o > k_o (T/2 + delay)).
   double object_stiffness_n_per_m = 3000.0;
   double object_damping_n_s_per_m = 20.0;
+  /// Friction of the hand on an object (stick-slip, a bristle): while it
+  /// sticks, a spring stretched by the hand's sliding over the object's
+  /// surface (the tangential relative velocity at the contact point,
+  /// integrated over the estimates' stamps: rolling does not stretch it)
+  /// and a damper on that velocity; past object_friction times the normal
+  /// force it slips, the stretch held at mu N (Coulomb). 0: frictionless (a
+  /// bar carried on two open hands slides and rolls off them).
+  double object_friction = 0.0;
+  double object_friction_stiffness_n_per_m = 1000.0;
+  double object_friction_damping_n_s_per_m = 20.0;
 };
 
 /// Reads a demo_env section (all keys optional); throws hx::ConfigError
@@ -102,6 +112,11 @@ struct DemoEnvironmentData {
   Eigen::Isometry3d effector_from_object = Eigen::Isometry3d::Identity();  // frozen at the latch
   double grasp_integral_m_s = 0.0;   // remote rendering's integral of the penetration
   int64_t previous_stamp_ns = 0;
+  /// Per movable object (its index), while the hand touches it: the
+  /// friction spring's stretch (world), and the stamp it was last updated at.
+  std::array<bool, 128> stuck{};
+  std::array<Eigen::Vector3d, 128> stretch_m;
+  std::array<int64_t, 128> stretch_stamp_ns{};
 };
 /// The scene at rest: cylinder at its initial place, no proxy yet.
 DemoEnvironmentData make_demo_environment_data(const DemoEnvironmentModel& model);
