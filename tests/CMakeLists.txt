@@ -8,6 +8,15 @@ function(hx_add_integration_test name)
     set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
   endif()
 endfunction()
+# The multihost tests (network namespaces: root), each on its own: hx_add_test's
+# arguments, then TIMEOUT seconds.
+function(hx_add_multihost_test name timeout)
+  hx_add_test(${name} ${ARGN} LABELS multihost TIMEOUT ${timeout})
+  if(TARGET ${name})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endfunction()
 
 hx_add_integration_test(dds_exchange_test SOURCES dds_exchange_test.cc DEPS yaml-cpp)
 add_dependencies(dds_exchange_test hx_probe)
@@ -163,11 +172,8 @@ hx_warnings(hx_peer_client)
 # The lab across three hosts in network namespaces (needs root: ip netns),
 # domains 130-131. ctest -L multihost.
 if(TARGET hx_scene_service AND TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node)
-  hx_add_test(multihost_test SOURCES multihost_test.cc DEPS hx_recorder_core hx_idl yaml-cpp LABELS multihost
-              TIMEOUT 420)
+  hx_add_multihost_test(multihost_test 420 SOURCES multihost_test.cc DEPS hx_recorder_core hx_idl yaml-cpp)
   if(TARGET multihost_test)
-    target_include_directories(multihost_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    set_tests_properties(multihost_test PROPERTIES RUN_SERIAL TRUE)
     add_dependencies(multihost_test hx hx_peer_client hx_recorder hx_scene_service hx_lookup_service
                      hx_tension_solver hx_cable_gateway_node hx_dexmo_gateway_node)
   endif()
@@ -176,12 +182,20 @@ endif()
 # Two people, two platforms, across hosts: config/deploy/two_people.yaml in
 # four network namespaces (needs root: ip netns), domain 150. ctest -L multihost.
 if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment)
-  hx_add_test(two_people_test SOURCES two_people_test.cc DEPS hx_recorder_core hx_idl yaml-cpp LABELS multihost
-              TIMEOUT 300)
+  hx_add_multihost_test(two_people_test 300 SOURCES two_people_test.cc DEPS hx_recorder_core hx_idl yaml-cpp)
   if(TARGET two_people_test)
-    target_include_directories(two_people_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    set_tests_properties(two_people_test PROPERTIES RUN_SERIAL TRUE)
     add_dependencies(two_people_test hx hx_recorder hx_frames hx_demo_environment hx_tension_solver
+                     hx_cable_gateway_node)
+  endif()
+endif()
+
+# Two people lift one bar across three hosts: config/deploy/two_people_lift.yaml
+# in three network namespaces (needs root), domain 171. ctest -L multihost.
+if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment AND TARGET hx_world)
+  hx_add_multihost_test(world_lift_test 300 SOURCES world_lift_test.cc DEPS hx_recorder_core hx_idl yaml-cpp
+                        Eigen3::Eigen)
+  if(TARGET world_lift_test)
+    add_dependencies(world_lift_test hx hx_recorder hx_world hx_demo_environment hx_tension_solver
                      hx_cable_gateway_node)
   endif()
 endif()

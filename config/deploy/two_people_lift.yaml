@@ -1,5 +1,5 @@
 # Two people lift one box together, on one machine (issue 27, docs/scene.md
-# "Two people lift one box"): two string platforms a and b, each with its
+# "Two people lift one bar"): two string platforms a and b, each with its
 # simulated person (config/cable/trajectories/lift_a.yaml, lift_b.yaml:
 # the open hand rises under one end of the bar), one world (hx_world,
 # config/world/lift.yaml: a 1 kg bar on a pedestal) that both hands act on,

@@ -1,5 +1,5 @@
 # The two-person lift (issue 27; tests/world_lift_test.cc, docs/scene.md
-# "Two people lift one box"), for hx_world. World frame = each platform's
+# "Two people lift one bar"), for hx_world. World frame = each platform's
 # frame (both people's hands are mapped into the same virtual space: each
 # platform's centre is the world origin), z up, metres. A 1 kg bar of
 # 0.40 x 0.12 x 0.06 m rests on a narrow pedestal (top face z = -0.08 m);
