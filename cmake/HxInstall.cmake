@@ -35,7 +35,7 @@ endforeach()
 # Tests, benchmarks and fuzzers are not installed.
 set(HX_INSTALLED_PROGRAMS
   hx hx_frames hx_probe hx_scene_service hx_lookup_service hx_analytic_scene hx_recorder hx_demo_environment
-  hx_view hx_bridge hx_tension_solver hx_cable_gateway_node hx_dexmo_gateway_node)
+  hx_view hx_bridge hx_tension_solver hx_cable_gateway_node hx_dexmo_gateway_node hx_world)
 set(installed_programs)
 foreach(program ${HX_INSTALLED_PROGRAMS})
   if(TARGET ${program})  # HX_SKIP_COMPONENTS may leave some out

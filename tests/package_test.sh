@@ -57,7 +57,7 @@ if [ "${1:-}" = --in-chroot ]; then
   echo "   $(echo "$installed" | wc -l) files"
   leaks=$(echo "$installed" | xargs grep -l -a -F -e "$source_dir" -e "$build_dir" || true)
   [ -z "$leaks" ] || fail "installed files name the source or build tree: $leaks"
-  [ -x /usr/bin/hx_cable_gateway ] && [ -f /usr/share/hx/config/dds/hx_profiles.xml ] &&
+  [ -x /usr/bin/hx_cable_gateway ] && [ -x /usr/bin/hx_world ] && [ -f /usr/share/hx/config/dds/hx_profiles.xml ] &&
     [ -f /etc/hx/sim_lab.yaml ] && [ -f /usr/share/hx/web/index.html ] && [ -f /usr/share/man/man1/hx.1 ] &&
     [ -f /usr/lib/x86_64-linux-gnu/cmake/hx/hxConfig.cmake -o -f /usr/lib/cmake/hx/hxConfig.cmake ] ||
     fail "the FHS layout (bin, share/hx/config, /etc/hx, share/hx/web, man1, lib/cmake/hx)"
