@@ -15,7 +15,10 @@
 //     energy never exceeds the work the hands did on it so far (the forces
 //     hx_world applied in each step, WorldObject.applied_*, times the step's
 //     mean velocity) by more than 1 % of the run's work; every step is in
-//     the file (the excess relative to the work done so far is printed).
+//     the file (the excess relative to the work done so far is printed);
+//   - replayed: hx_world --replay re-steps the recording from the scene file
+//     with each step's recorded forces and repeats every recorded pose
+//     within 1e-9 m (bit-identical); with a heavier bar it does not (exit 1).
 // The gateways run on their lockstep clock and the solvers wait for each
 // state's wrench, as in two_people_test (which says why); the recorder at
 // SCHED_FIFO 10, below the loops. Figures as [world lift] lines.
@@ -283,6 +286,26 @@ TEST(WorldLift, TwoPeopleOnTwoHostsLiftOneBarEachFeelingHalfItsWeight) {
   EXPECT_EQ(gaps, 0u) << "steps missing from the recording: the audit needs every step's force";
   EXPECT_GT(work, 0.5 * mass * g * 0.02);
   EXPECT_LE(worst_excess, 0.01 * work) << "the bar gained energy the hands did not give it";
+
+  // The recording replayed into the dynamics component.
+  int code = -1;
+  const std::string replay = run_capture(binary_dir() + "/hx_world --config " + source_dir() +
+                                             "/config/world/lift.yaml --replay " + files[0] + " 2>&1",
+                                         &code);
+  std::printf("[world lift] %s", replay.c_str());
+  EXPECT_EQ(code, 0) << replay;
+  EXPECT_NE(replay.find("match: every pose within 1e-09 m"), std::string::npos) << replay;
+  EXPECT_NE(replay.find(std::to_string(r.worlds.size()) + " compared, 0 re-synced"), std::string::npos) << replay;
+  YAML::Node heavier = YAML::LoadFile(source_dir() + "/config/scenes/lift.yaml");
+  heavier["objects"][1]["movable"]["mass_kg"] = 1.1;
+  write_yaml(heavier, dir + "/lift_heavier.yaml");
+  YAML::Node world = YAML::LoadFile(source_dir() + "/config/world/lift.yaml");
+  world["scene"] = dir + "/lift_heavier.yaml";
+  write_yaml(world, dir + "/world_heavier.yaml");
+  const std::string other =
+      run_capture(binary_dir() + "/hx_world --config " + dir + "/world_heavier.yaml --replay " + files[0] + " 2>&1", &code);
+  EXPECT_EQ(code, 1) << other;
+  EXPECT_NE(other.find("MISMATCH"), std::string::npos) << other;
 }
 
 }  // namespace

@@ -15,9 +15,12 @@ hx_add_library(hx_world_config SOURCES src/world_config.cc src/resume_file.cc DE
 hx_add_test(resume_file_test SOURCES test/resume_file_test.cc DEPS hx_world_config)
 hx_add_test(world_config_test SOURCES test/world_config_test.cc DEPS hx_world_config)
 
+# A recording's world re-stepped by the engine (hx_world --replay).
+hx_add_library(hx_world_replay SOURCES src/world_replay.cc DEPS hx_world_dynamics hx_mcap hx_idl)
+
 # The node (DDS).
 add_executable(hx_world node/world_main.cc)
-target_link_libraries(hx_world PRIVATE hx_world_config hx_scene_devices hx_core)
+target_link_libraries(hx_world PRIVATE hx_world_config hx_world_replay hx_scene_devices hx_core)
 hx_warnings(hx_world)
 
 # The dynamics step with 1, 10, 100 boxes (docs/performance.md, "The world's step").

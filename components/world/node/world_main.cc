@@ -19,9 +19,16 @@
 // (transient local, every 10 ms: at most 10 steps of motion are lost) is
 // where it resumes, step count included. Heard nothing: the scene
 // file's poses, at rest.
+//
+// --replay FILE (no DDS): a recording's hx/world/objects re-stepped from the
+// scene file with the forces each step applied, compared with the recorded
+// states (hx/world/world_replay.h says why this, and not a DDS replay of the
+// forces); exit 0 when every pose is within --tolerance-m, 1 when not.
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
 #include <deque>
+#include <optional>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -34,6 +41,7 @@
 #include "hx/world/resume_file.h"
 #include "hx/world/world_config.h"
 #include "hx/world/world_dynamics.h"
+#include "hx/world/world_replay.h"
 
 namespace {
 
@@ -43,6 +51,8 @@ class WorldNode final : public hx::Component {
     std::string config_file = hx::default_config_path("world/world.yaml");
     std::string scene_file;
     std::string platforms{hx::DeviceNames::kDefaultPlatform};
+    std::string replay_file;
+    double tolerance_m = 1e-9;
   };
   struct Config {
     hx::world::WorldConfig world;
@@ -55,6 +65,38 @@ class WorldNode final : public hx::Component {
     app.add_option("--platforms", o.platforms,
                    "The platforms whose object forces act on the world, NAME[,NAME...]: hx/cable/NAME/object_wrench")
         ->capture_default_str();
+    app.add_option("--replay", o.replay_file,
+                   "No DDS: re-step this recording's hx/world/objects from the scene file with the forces each step "
+                   "applied, compare the poses with the recorded ones and exit (0: all within --tolerance-m)");
+    app.add_option("--tolerance-m", o.tolerance_m, "--replay: the largest position error that counts as a match")
+        ->capture_default_str()
+        ->range(0.0, 1.0);
+  }
+  /// --replay: the deterministic replay (hx/world/world_replay.h); prints its figures.
+  static std::optional<int> run_offline(const Options& o, const Config& c) {
+    if (o.replay_file.empty()) return std::nullopt;
+    try {
+      const hx::world::ReplayFigures f = hx::world::replay_recording(o.replay_file, c.scene, c.world.dynamics);
+      std::printf("hx_world --replay %s (scene %s):\n  %zu recorded steps (%lld to %lld); %lld stepped before the "
+                  "recording began, with no force; %zu compared, %zu re-synced after a gap\n",
+                  o.replay_file.c_str(), c.world.scene_file.c_str(), f.recorded,
+                  static_cast<long long>(f.first_step), static_cast<long long>(f.last_step),
+                  static_cast<long long>(f.stepped_before), f.compared, f.resyncs);
+      std::printf("  largest errors: position %.3g m (object '%s', step %lld), orientation %.3g rad, velocity %.3g "
+                  "m/s\n",
+                  f.max_position_error_m, f.worst_object.c_str(), static_cast<long long>(f.worst_step),
+                  f.max_orientation_error_rad, f.max_velocity_error_mps);
+      const bool match = f.compared > 0 && f.max_position_error_m <= o.tolerance_m;
+      std::printf("  %s: every pose within %.3g m%s\n", match ? "match" : "MISMATCH", o.tolerance_m,
+                  match ? (f.resyncs == 0 && f.max_position_error_m == 0.0
+                               ? " (bit-identical: the engine is deterministic for the same inputs)"
+                               : "")
+                        : " is not true");
+      return match ? 0 : 1;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hx_world: %s\n", e.what());
+      return 2;
+    }
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
     Config c;

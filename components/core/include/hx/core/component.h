@@ -69,6 +69,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <type_traits>
 #include <string>
 #include <thread>
 #include <utility>
@@ -550,6 +551,16 @@ void print_ports(const std::string& role, const std::vector<DeclaredPort>& ports
 inline constexpr int kDevicePriority = 30;
 inline constexpr int kControlPriority = 20;
 
+/// A component with a mode that needs no DDS (hx_world --replay) provides
+///   static std::optional<int> run_offline(const Options&, const Config&);
+/// an exit code from it ends the process before the node runtime starts.
+template <class C, class = void>
+struct HasOfflineMode : std::false_type {};
+template <class C>
+struct HasOfflineMode<C, std::void_t<decltype(C::run_offline(std::declval<const typename C::Options&>(),
+                                                             std::declval<const typename C::Config&>()))>>
+    : std::true_type {};
+
 /// The main of a component process. C provides:
 ///   struct Options;                                    its command-line options
 ///   static void add_options(CommandLine&, Options&);    (hx/core/command_line.h)
@@ -580,6 +591,9 @@ int run_component(int argc, char** argv, const ComponentProgram& program) {
   const std::string program_name = "hx_" + program.name;
   run_node_main(program_name.c_str(), [&]() -> int {
     typename C::Config config = C::configure(options, node_options);
+    if constexpr (HasOfflineMode<C>::value) {
+      if (const std::optional<int> code = C::run_offline(options, config)) return *code;
+    }
     NodeRuntime node(node_options);
     C component(node, config);
     check_ports_granted(role, component.ports());
