@@ -60,6 +60,11 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_
   hx_add_integration_test(world_push_test SOURCES world_push_test.cc DEPS hx_core hx_world_config yaml-cpp Eigen3::Eigen)
   add_dependencies(world_push_test hx_cable_gateway_node hx_tension_solver hx_demo_environment hx_world)
 endif()
+if(TARGET hx_world AND TARGET hx_scene_service)
+  # The glove's curves against hx_world's moving box, in the scene service, domain 172.
+  hx_add_integration_test(world_curves_test SOURCES world_curves_test.cc DEPS hx_core Eigen3::Eigen)
+  add_dependencies(world_curves_test hx_world hx_scene_service)
+endif()
 if(TARGET hx_world)
   # kill -9 of hx_world: the restart resumes from hx/world/last_state, domain 170.
   hx_add_integration_test(world_restart_test SOURCES world_restart_test.cc DEPS hx_core Eigen3::Eigen)

@@ -111,7 +111,7 @@ const std::vector<Role>& roles() {
        {n(topics::kCurveHits.name), n(topics::kSceneInfo.name), n(topics::kWrenchRequest.name), n(topics::kEffectorContact.name),
         status},
        {n(topics::kCurveFrames.name), n(topics::kLookupTables.name), n(topics::kCableEffector.name),
-        n(topics::kFramesStatic.name)}},
+        n(topics::kFramesStatic.name), n(topics::kWorldObjects.name)}},
       {"view", "hx_view, the live view's scene: reads the loops, writes hx/view/*",
        {n(topics::kViewScene.name), n(topics::kViewLive.name), n(topics::kViewTransforms.name), status},
        {n(topics::kFramesStatic.name), n(topics::kCableEffector.name), n(topics::kCableState.name),

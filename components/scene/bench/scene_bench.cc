@@ -5,6 +5,8 @@
 //   BM_SceneBuild         Embree BVH build from the loaded meshes
 //   BM_CurveQuery/embree  5 fingers x 127 segments, hand touching the book
 //   BM_CurveQuery/bullet  same rays, btCollisionWorld::rayTest per segment
+//   BM_CurveQuery/embree_boxes/N  the embree query, then the same curves
+//                         against N of hx_world's moving boxes (per-object transforms)
 //   BM_EffectorContact/fcl  sphere effector against the scene (FCL)
 //
 // The loaded scene and each engine's structures are lazily built statics, so
@@ -103,6 +105,43 @@ void BM_CurveQueryEmbree(benchmark::State& state) {
   state.counters["hits_per_query"] = benchmark::Counter(hit_count / static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_CurveQueryEmbree)->Name("BM_CurveQuery/embree")->Unit(benchmark::kMicrosecond);
+
+// The static query and then N moving boxes (4-8 cm, random poses, fixed
+// seed) over the region the hand poses' curves sweep, as the scene service
+// runs them when hx_world publishes objects.
+void BM_CurveQueryMovingBoxes(benchmark::State& state) {
+  const CurveScene& scene = paper_curve_scene();
+  const HandPoses& poses = hand_poses();
+  Eigen::AlignedBox3d region;
+  for (const auto& hand : poses.hands)
+    for (const CurveView& v : hand.views)
+      for (std::size_t i = 0; i < v.point_count; ++i) region.extend(v.world_from_curve * v.local_points[i]);
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<MovingBox> boxes(static_cast<std::size_t>(state.range(0)));
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const Eigen::Vector3d at = region.min() + region.sizes().cwiseProduct(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
+    boxes[k].place(Eigen::Translation3d(at) *
+                       Eigen::AngleAxisd(6.28 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), 1.0).normalized()),
+                   Eigen::Vector3d(0.04 + 0.04 * unit(rng), 0.04 + 0.04 * unit(rng), 0.04 + 0.04 * unit(rng)));
+    boxes[k].object_index = static_cast<int>(k);
+  }
+  CurveQueryWorkspace workspace(128);
+  std::array<CurveHit, kFingerCount> hits;
+  std::size_t pose = 0;
+  double box_hits = 0.0;
+  for (auto _ : state) {
+    const auto& views = poses.hands[pose].views;
+    query_curves(scene, views, workspace, hits);
+    for (int f = 0; f < kFingerCount; ++f)
+      query_curve_boxes(views[static_cast<std::size_t>(f)], boxes.data(), boxes.size(), hits[static_cast<std::size_t>(f)]);
+    benchmark::DoNotOptimize(hits);
+    for (const auto& h : hits) box_hits += h.object_index >= 0 ? 1.0 : 0.0;
+    pose = (pose + 1) % poses.hands.size();
+  }
+  state.counters["box_hits_per_query"] = benchmark::Counter(box_hits / static_cast<double>(state.iterations()));
+}
+BENCHMARK(BM_CurveQueryMovingBoxes)->Name("BM_CurveQuery/embree_boxes")->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 // Bullet baseline: one btBvhTriangleMeshShape per collider in a btCollisionWorld.
 class BulletScene {

@@ -8,6 +8,7 @@
 //                                           hx/scene/{platform}/effector_contact control_fast, effector_contact_rate_hz (100 Hz)
 // Reads                                       Writes
 //   hx/frames/static   latched              hx/scene/info            latched, once loaded
+//   hx/world/objects   control_fast (passive: the newest, read per glove frame)
 //                                           hx/diagnostics/status    1 Hz
 //
 // One scene (one BVH, one set of FCL models) for every device it serves
@@ -117,6 +118,17 @@ struct QueryTimes {
 // One glove's loop, on its own strand: its curves, its workspace and its
 // count of answers (frames_answered for the default glove, suffixed _NAME
 // for every other: served_devices.h).
+// hx_world's movable objects at their newest published poses, as one
+// glove's curve query reads them (docs/scene.md, "Curves against the moving
+// objects"). Materials by the object's name in this scene (movable:), else
+// the scene's first.
+struct WorldBoxes {
+  hx::Input<hx::WorldObjectsPubSubType>* in = nullptr;
+  hx::WorldObjects message;
+  std::array<hx::scene::MovingBox, 128> boxes{};  // WorldObjects.objects' bound
+  std::size_t count = 0;
+};
+
 struct GloveLoop {
   GloveLoop(std::string name_, hx::Strand& strand_, hx::Output<hx::CurveHitsPubSubType>& hits_out_,
             hx::NodeRuntime& node)
@@ -135,6 +147,7 @@ struct GloveLoop {
   std::array<hx::scene::CurveView, kFingerCount> views{};
   std::array<hx::scene::CurveHit, kFingerCount> results{};
   hx::CurveHits hits;
+  WorldBoxes world;
 };
 
 // One platform's loop, on its own strand: its god object, its place in the
@@ -260,6 +273,11 @@ class SceneService final : public hx::Component {
     hx::DeviceNames devices;
     devices.glove = name;
     GloveLoop& loop = gloves_.emplace_back(name, add_strand(), output(hx::topics::kCurveHits, &devices), node());
+    // The world's port first: a frame may be answered as soon as its port exists.
+    hx::InputOptions world;
+    world.strand = &loop.strand;
+    world.passive = true;
+    loop.world.in = &input(hx::topics::kWorldObjects, [](const hx::WorldObjects&, const hx::Received&) {}, world);
     hx::InputOptions tables;
     tables.strand = &loop.strand;
     tables.newest_only = true;
@@ -271,6 +289,20 @@ class SceneService final : public hx::Component {
     frames.devices = &devices;
     input(hx::topics::kCurveFrames, [this, &loop](const hx::CurveFrames& f, const hx::Received&) { on_frames(loop, f); },
           frames);
+  }
+
+  /// The world's objects at their newest poses into `world.boxes` (the glove's strand).
+  void read_world(WorldBoxes& world) {
+    if (!world.in->take_newest(world.message)) return;
+    world.count = std::min(world.message.objects().size(), world.boxes.size());
+    for (std::size_t i = 0; i < world.count; ++i) {
+      const hx::WorldObject& o = world.message.objects()[i];
+      hx::scene::MovingBox& b = world.boxes[i];
+      b.place(to_isometry(o.world_from_object()), to_eigen(o.size_m()));
+      const int movable = model_->movable_id(o.name().to_string());
+      b.material_id = movable >= 0 ? model_->movable_objects[static_cast<std::size_t>(movable)].material_id : 0;
+      b.object_index = static_cast<int>(i);
+    }
   }
 
   void serve_platform(const std::string& name) {
@@ -310,6 +342,9 @@ class SceneService final : public hx::Component {
       loop.views[f].world_from_curve = to_isometry(frames.world_from_curve()[f]);
     }
     hx::scene::query_curves(*curve_scene_, loop.views, loop.workspace, loop.results);
+    read_world(loop.world);
+    for (int f = 0; f < kFingerCount; ++f)
+      hx::scene::query_curve_boxes(loop.views[f], loop.world.boxes.data(), loop.world.count, loop.results[f]);
     const int64_t query_ns = hx::monotonic_ns() - start;
     times_.curve.record(query_ns);
     for (int f = 0; f < kFingerCount; ++f) {

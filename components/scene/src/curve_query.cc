@@ -268,6 +268,87 @@ bool query_curve(const CurveScene& scene, const CurveView& curve, CurveQueryWork
   return true;
 }
 
+bool intersect_segment_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const MovingBox& box, double& s,
+                           Eigen::Vector3d& normal_world) {
+  const Eigen::Vector3d p = box.box_from_world * a, d = box.box_from_world.linear() * (b - a);
+  const Eigen::Vector3d& h = box.half_size_m;
+  if ((p.array().abs() <= h.array()).all()) {  // starts inside: out through the nearest face
+    Eigen::Index axis = 0;
+    (h - p.cwiseAbs()).minCoeff(&axis);
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    n[axis] = p[axis] >= 0.0 ? 1.0 : -1.0;
+    s = 0.0;
+    normal_world = box.world_from_box.linear() * n;
+    return true;
+  }
+  double enter = 0.0, leave = 1.0;
+  int enter_axis = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0.0) {
+      if (std::abs(p[k]) > h[k]) return false;  // parallel to this slab and outside it
+      continue;
+    }
+    double t0 = (-h[k] - p[k]) / d[k], t1 = (h[k] - p[k]) / d[k];
+    if (t0 > t1) std::swap(t0, t1);
+    if (t0 > enter) {
+      enter = t0;
+      enter_axis = k;
+    }
+    leave = std::min(leave, t1);
+    if (enter > leave) return false;
+  }
+  if (enter_axis < 0) return false;  // outside at s = 0 yet entering at 0: only a touch
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  n[enter_axis] = d[enter_axis] > 0.0 ? -1.0 : 1.0;  // the face it enters through
+  s = enter;
+  normal_world = box.world_from_box.linear() * n;
+  return true;
+}
+
+void query_curve_boxes(const CurveView& curve, const MovingBox* boxes, std::size_t box_count, CurveHit& hit) {
+  const std::size_t n = curve.point_count;
+  if (box_count == 0 || n < 2 || n > 128 || curve.local_points == nullptr) return;
+  // Segments up to the static hit's only: a box met later changes nothing.
+  const std::size_t last = hit.hit ? static_cast<std::size_t>(hit.segment) : n - 2;
+  Eigen::Vector3d a = curve.world_from_curve * curve.local_points[0];
+  for (std::size_t i = 0; i <= last; ++i) {
+    const Eigen::Vector3d b = curve.world_from_curve * curve.local_points[i + 1];
+    double best = 2.0;
+    Eigen::Vector3d best_normal = Eigen::Vector3d::Zero();
+    const MovingBox* best_box = nullptr;
+    const Eigen::Vector3d ab = b - a;
+    const double length2 = ab.squaredNorm();
+    for (std::size_t k = 0; k < box_count; ++k) {
+      // Broadphase: the segment's distance to the box's centre against its bounding sphere.
+      const Eigen::Vector3d c = boxes[k].world_from_box.translation();
+      const double t = length2 > 0.0 ? std::clamp((c - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+      if ((a + t * ab - c).squaredNorm() > boxes[k].bounding_radius_m * boxes[k].bounding_radius_m) continue;
+      double s = 0.0;
+      Eigen::Vector3d normal;
+      if (intersect_segment_box(a, b, boxes[k], s, normal) && s < best) {
+        best = s;
+        best_normal = normal;
+        best_box = &boxes[k];
+      }
+    }
+    if (best_box != nullptr && (!hit.hit || i < static_cast<std::size_t>(hit.segment) || best < hit.fraction)) {
+      if (best_normal.dot(b - a) > 0.0) best_normal = -best_normal;  // facing the segment's start
+      hit.hit = true;
+      hit.segment = static_cast<int>(i);
+      hit.fraction = best;
+      hit.point_world = a + best * (b - a);
+      hit.normal_world = best_normal;
+      hit.material_id = best_box->material_id;
+      hit.collider_id = -1;
+      hit.triangle_index = -1;
+      hit.object_index = best_box->object_index;
+      return;
+    }
+    if (best_box != nullptr) return;  // on the static hit's segment, after it
+    a = b;
+  }
+}
+
 int query_curves(const CurveScene& scene, const std::array<CurveView, kFingerCount>& curves,
                  CurveQueryWorkspace& workspace, std::array<CurveHit, kFingerCount>& hits) {
   int failures = 0;

@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "finger_arcs.h"
 
@@ -206,6 +208,153 @@ TEST(CurveQuery, AgreesWithBruteForceOnPaperScaleSceneNearTheBook) {
     }
   }
   EXPECT_GT(hits, 60);
+}
+
+
+// Curves against moving boxes (hx_world's objects) against brute force: each
+// box's 12 triangles, Möller–Trumbore per segment in curve order. Random
+// oriented boxes and random polylines (fixed seed), none starting inside a box.
+std::array<Eigen::Vector3d, 8> box_corners(const MovingBox& b) {
+  std::array<Eigen::Vector3d, 8> c;
+  for (int i = 0; i < 8; ++i)
+    c[static_cast<std::size_t>(i)] =
+        b.world_from_box * Eigen::Vector3d((i & 1 ? 1 : -1) * b.half_size_m.x(), (i & 2 ? 1 : -1) * b.half_size_m.y(),
+                                           (i & 4 ? 1 : -1) * b.half_size_m.z());
+  return c;
+}
+
+/// The first (segment, s) of `points` meeting any box's triangles; false when none does.
+bool brute_force_boxes(const std::vector<Eigen::Vector3d>& points, const std::vector<MovingBox>& boxes, int& segment,
+                       double& s_out, int& box_out) {
+  static const int faces[6][4] = {{0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    double best = 2.0;
+    int best_box = -1;
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      const auto c = box_corners(boxes[k]);
+      for (const auto& f : faces)
+        for (const auto& tri : {std::array<int, 3>{f[0], f[1], f[2]}, std::array<int, 3>{f[0], f[2], f[3]}}) {
+          double s = 0.0;
+          if (intersect_segment_triangle(points[i], points[i + 1], c[static_cast<std::size_t>(tri[0])],
+                                         c[static_cast<std::size_t>(tri[1])], c[static_cast<std::size_t>(tri[2])], s) &&
+              s < best) {
+            best = s;
+            best_box = static_cast<int>(k);
+          }
+        }
+    }
+    if (best_box >= 0) {
+      segment = static_cast<int>(i);
+      s_out = best;
+      box_out = best_box;
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST(CurveQueryBoxes, AgreesWithBruteForceOnRandomBoxesAndCurves) {
+  std::mt19937 rng(2712);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int hits = 0, misses = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<MovingBox> boxes(1 + trial % 4);
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      MovingBox& b = boxes[k];
+      const Eigen::Vector3d size(0.04 + 0.1 * (u(rng) + 1.0), 0.04 + 0.1 * (u(rng) + 1.0), 0.04 + 0.1 * (u(rng) + 1.0));
+      b.place(Eigen::Translation3d(0.15 * Eigen::Vector3d(u(rng), u(rng), u(rng))) *
+                  Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized()),
+              size);
+      b.material_id = static_cast<int>(k) + 1;
+      b.object_index = static_cast<int>(k);
+    }
+    std::vector<Eigen::Vector3d> local(24);
+    Eigen::Vector3d p = 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    // Mostly toward the boxes' region (hits), sometimes not (misses).
+    const Eigen::Vector3d drift = (trial % 3 == 0 ? 0.04 * Eigen::Vector3d(u(rng), u(rng), u(rng))
+                                                  : Eigen::Vector3d(-0.035 * p.normalized()));
+    for (auto& q : local) {
+      q = p;
+      p += drift + 0.01 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    }
+    bool starts_inside = false;
+    for (const MovingBox& b : boxes)
+      starts_inside |= ((b.box_from_world * local[0]).cwiseAbs().array() <= b.half_size_m.array()).all();
+    if (starts_inside) continue;
+    CurveView view;
+    view.local_points = local.data();
+    view.point_count = local.size();
+    CurveHit hit;
+    query_curve_boxes(view, boxes.data(), boxes.size(), hit);
+    int segment = -1, box = -1;
+    double s = 0.0;
+    const bool expected = brute_force_boxes(local, boxes, segment, s, box);
+    ASSERT_EQ(hit.hit, expected) << "trial " << trial;
+    if (!expected) {
+      ++misses;
+      continue;
+    }
+    ++hits;
+    EXPECT_EQ(hit.segment, segment) << "trial " << trial;
+    EXPECT_NEAR(hit.fraction, s, 1e-9) << "trial " << trial;
+    EXPECT_EQ(hit.object_index, box) << "trial " << trial;
+    EXPECT_EQ(hit.material_id, box + 1);
+    EXPECT_EQ(hit.collider_id, -1);
+    const Eigen::Vector3d direction = local[static_cast<std::size_t>(segment) + 1] - local[static_cast<std::size_t>(segment)];
+    EXPECT_LT(hit.normal_world.dot(direction), 0.0) << "the normal faces the segment's start";
+    EXPECT_NEAR(hit.normal_world.norm(), 1.0, 1e-12);
+    // The hit point is on the box's surface: on a face, inside the others' bounds.
+    const Eigen::Vector3d q = boxes[static_cast<std::size_t>(box)].box_from_world * hit.point_world;
+    const Eigen::Vector3d h = boxes[static_cast<std::size_t>(box)].half_size_m;
+    EXPECT_NEAR((q.cwiseAbs() - h).maxCoeff(), 0.0, 1e-9) << "trial " << trial;
+  }
+  std::printf("[curve boxes] %d hits, %d misses agreed with brute force\n", hits, misses);
+  EXPECT_GT(hits, 50);
+  EXPECT_GT(misses, 50);
+}
+
+TEST(CurveQueryBoxes, ABoxBeforeTheStaticHitReplacesItOneAfterDoesNot) {
+  // A straight curve along +x from x = -0.5: a box centred at x = 0 (faces at +-0.05).
+  std::vector<Eigen::Vector3d> local;
+  for (int i = 0; i <= 10; ++i) local.emplace_back(-0.5 + 0.1 * i, 0.0, 0.0);
+  CurveView view;
+  view.local_points = local.data();
+  view.point_count = local.size();
+  MovingBox box;
+  box.place(Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.1, 0.1, 0.1));
+  box.material_id = 7;
+  box.object_index = 2;
+  CurveHit later;  // the static scene hit at x = 0.25 (segment 7, s = 0.5)
+  later.hit = true;
+  later.segment = 7;
+  later.fraction = 0.5;
+  later.collider_id = 4;
+  CurveHit h = later;
+  query_curve_boxes(view, &box, 1, h);
+  EXPECT_EQ(h.segment, 4);  // x from -0.1 to 0: enters at -0.05, s = 0.5
+  EXPECT_NEAR(h.fraction, 0.5, 1e-12);
+  EXPECT_TRUE(h.point_world.isApprox(Eigen::Vector3d(-0.05, 0.0, 0.0), 1e-12));
+  EXPECT_TRUE(h.normal_world.isApprox(Eigen::Vector3d(-1.0, 0.0, 0.0), 1e-12));
+  EXPECT_EQ(h.object_index, 2);
+  EXPECT_EQ(h.material_id, 7);
+  EXPECT_EQ(h.collider_id, -1);
+  CurveHit earlier = later;  // the static scene at x = -0.35 (segment 1, s = 0.5): the box comes later
+  earlier.segment = 1;
+  h = earlier;
+  query_curve_boxes(view, &box, 1, h);
+  EXPECT_EQ(h.segment, 1);
+  EXPECT_EQ(h.collider_id, 4);
+  EXPECT_EQ(h.object_index, -1);
+  box.place(Eigen::Translation3d(-0.5, 0.0, 0.0) * Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.1, 0.1, 0.1));  // the curve starts inside
+  h = CurveHit{};
+  query_curve_boxes(view, &box, 1, h);
+  EXPECT_TRUE(h.hit);
+  EXPECT_EQ(h.segment, 0);
+  EXPECT_EQ(h.fraction, 0.0);
+  box.place(Eigen::Translation3d(0.0, 0.3, 0.0) * Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.1, 0.1, 0.1));  // beside it: a miss
+  h = CurveHit{};
+  query_curve_boxes(view, &box, 1, h);
+  EXPECT_FALSE(h.hit);
 }
 
 }  // namespace

@@ -23,6 +23,7 @@ struct CurveHit {
   int material_id = -1;
   int collider_id = -1;     ///< the scene's collider (-1: none or not known)
   int triangle_index = -1;  ///< within the collider (-1: not a mesh)
+  int object_index = -1;    ///< a movable object of hx_world hit (hx/world/objects' index; -1: the static scene)
 };
 
 using CurveHits = std::array<CurveHit, kFingerCount>;
