@@ -17,6 +17,9 @@
 // loss; the restarted hx_world resumes from its resume file, and the box
 // the hand is then inside is held back until the hand has left it (no
 // snap at the force limit).
+// And the platform placed in the world (hx_frames: platform_a at (0.3, -0.2,
+// 0.25) m, turned 90 degrees about z) with the scene placed with it: the
+// same push in the platform's frame, the box moving along the world's +y.
 // Domain 169. Figures as [world push ...] lines; the streams in its scratch dir.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -393,6 +396,48 @@ TEST(WorldPush, TheWorldKilledMidPushTheHandMeetsFreeSpaceAndTheBoxComesBackFrom
   const std::string env_log = read_file(lab.dir + "/demo_env.log");
   EXPECT_NE(env_log.find("the world is lost"), std::string::npos) << env_log;
   EXPECT_NE(read_file(lab.dir + "/world_2.log").find("resumed from"), std::string::npos) << logs();
+}
+
+TEST(WorldPush, ThePlatformPlacedInTheWorldPushesTheBoxWhereTheWorldHasIt) {
+  const std::string dir = scratch_dir("world_push_placed_world");
+  const Eigen::Isometry3d world_from_platform =
+      Eigen::Translation3d(0.3, -0.2, 0.25) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  std::ofstream(dir + "/frames.yaml") << "transforms:\n  - {parent: world, child: platform_a, position: [0.3, -0.2, "
+                                         "0.25], rpy_deg: [0, 0, 90]}\n";
+  // config/scenes/push.yaml placed as the platform is: the table and the box (both 90 degrees about z).
+  const Eigen::Vector3d table = world_from_platform * Eigen::Vector3d(0.0, 0.0, -0.12);
+  const Eigen::Vector3d box = world_from_platform * Eigen::Vector3d(0.0, 0.0, -0.05);
+  std::ofstream(dir + "/push.yaml")
+      << "name: push_placed\nmaterials:\n  - {name: wood, glove_stiffness: 1.2, friction: 0.4}\nobjects:\n"
+      << "  - {name: table_top, box: [1.2, 0.8, 0.04], translation: [" << table.x() << ", " << table.y() << ", "
+      << table.z() << "], rpy_deg: [0, 0, 90], material: wood}\n"
+      << "  - {name: box, box: [0.12, 0.12, 0.10], translation: [" << box.x() << ", " << box.y() << ", " << box.z()
+      << "], rpy_deg: [0, 0, 90], material: wood, movable: {mass_kg: 0.5, restitution: 0.0}}\n";
+  std::ofstream(dir + "/world.yaml") << "scene: push.yaml\nstatic_region_m: {min: [-2, -2, -2], max: [2, 2, 2]}\n";
+  PushRecorder recorder;
+  ChildProcess frames("hx_frames", {"--config", dir + "/frames.yaml", "--log-level", "warn"}, kDomain,
+                      dir + "/frames.log");
+  PushLab lab("world_push_placed", {"--config", dir + "/world.yaml"});
+  const bool reached = recorder.record_until_sim_time(2.6, 25.0);
+  lab.stop();
+  frames.signal(SIGTERM);
+  EXPECT_EQ(frames.wait(std::chrono::seconds(5)), 0);
+  ASSERT_TRUE(reached) << lab.logs();
+  ASSERT_FALSE(recorder.worlds.empty()) << lab.logs();
+  std::size_t n = 0;
+  const double felt_x = mean_felt_x(recorder.truths, 1.2, 2.45, n);
+  const Eigen::Vector3d end = vec(recorder.worlds.back().objects().at(0).world_from_object().position());
+  const Eigen::Vector3d moved_in_platform = world_from_platform.linear().transpose() * (end - box);
+  std::printf("[world push placed] felt x while sliding %.3f N (%zu); the box moved (%.4f, %.4f, %.4f) m in the world, "
+              "(%.4f, %.4f, %.4f) m in the platform's frame\n",
+              felt_x, n, end.x() - box.x(), end.y() - box.y(), end.z() - box.z(), moved_in_platform.x(),
+              moved_in_platform.y(), moved_in_platform.z());
+  EXPECT_NEAR(-felt_x, 0.4 * 0.5 * 9.81, 0.1 * 0.4 * 0.5 * 9.81);
+  EXPECT_GT(end.y() - box.y(), 0.10);  // the platform's +x is the world's +y
+  EXPECT_NEAR(end.x(), box.x(), 2e-3);
+  EXPECT_NEAR(end.z(), box.z(), 1e-3);
+  EXPECT_NE(read_file(lab.dir + "/demo_env.log").find("world_from_platform_a from hx/frames/static"), std::string::npos)
+      << lab.logs();
 }
 
 }  // namespace

@@ -119,7 +119,7 @@ const std::vector<Role>& roles() {
         n(topics::kWrenchRequest.name), n(topics::kWorldObjects.name)}},
       {"demo_environment", "the platform's demo scene",
        {n(topics::kWrenchRequest.name), n(topics::kObjectWrench.name), status},
-       {n(topics::kCableEffector.name), n(topics::kWorldObjects.name)}},
+       {n(topics::kCableEffector.name), n(topics::kWorldObjects.name), n(topics::kFramesStatic.name)}},
       // It reads its own topic: a restart resumes from the last state published.
       {"world", "hx_world, the one owner of the movable objects' dynamics",
        {n(topics::kWorldObjects.name), n(topics::kWorldLastState.name), status},

@@ -3,6 +3,7 @@
 // Reads                                   Writes
 //   hx/cable/{platform}/effector  control_fast 1 kHz   hx/cable/{platform}/wrench_request  control_fast, one per effector (echoes its seq)
 //   hx/world/objects  control_fast 1 kHz, passive (--world)  hx/cable/{platform}/object_wrench   control_fast, one per effector (--world)
+//   hx/frames/static  latched, passive (--world)
 //                                           hx/diagnostics/status    1 Hz
 //
 // A cube frame of walls 300 mm apart (god-object proxy, spring-damper) and a
@@ -13,7 +14,10 @@
 // published states (read when an effector estimate comes, never waited
 // for), and the reaction of each contact goes back to hx_world on
 // object_wrench, echoing the effector's seq and the world step it was
-// computed against (docs/scene.md, "Coupling"). The world lost (no
+// computed against (docs/scene.md, "Coupling"). The boxes are in the
+// world's frame, the hand in its platform's: world_from_platform comes from
+// hx/frames/static (hx_frames) when it places platform_{platform}, else the
+// platform's centre is the world's origin (said once). The world lost (no
 // hx/world/objects for --world-timeout-ms: hx_world killed, its host gone):
 // its boxes are no longer rendered, so that the hand meets free space, not a
 // box frozen where it was last seen; the walls stay. The node is degraded
@@ -25,9 +29,12 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
 
 #include "hx/core/component.h"
 #include "hx/core/config_path.h"
+#include "hx/core/frame_messages.h"
+#include "hx/core/frames.h"
 #include "hx/core/msg_eigen.h"
 #include "hx/demo_env/demo_environment.h"
 #include "tension_messages.h"
@@ -75,6 +82,7 @@ class DemoEnvironmentNode final : public hx::Component {
       hx::InputOptions passive;
       passive.passive = true;
       world_in_ = &input(hx::topics::kWorldObjects, [](const hx::WorldObjects&, const hx::Received&) {}, passive);
+      frames_in_ = &input(hx::topics::kFramesStatic, [](const hx::FrameTransforms&, const hx::Received&) {}, passive);
       object_wrench_out_ = &output(hx::topics::kObjectWrench);
       object_contacts_ = &node.gauge("object_contacts");
       world_live_ = &node.gauge("world_live");
@@ -118,6 +126,7 @@ class DemoEnvironmentNode final : public hx::Component {
   /// reactions go to hx_world.
   hx::demo_env::WrenchRequest touch_world(const hx::EffectorState& in) {
     const int64_t now_ns = hx::monotonic_ns();
+    if (frames_in_->take_newest(frames_)) place_platform();
     if (world_in_->take_newest(world_)) {
       const bool returned = world_lost_;
       if (world_lost_) {
@@ -125,6 +134,9 @@ class DemoEnvironmentNode final : public hx::Component {
         node().set_state(hx::NodeState::kRunning);
         spdlog::warn("{}: hx/world/objects again (step {}): the boxes are rendered again", name(), world_.step());
       }
+      if (world_seen_ns_ == 0 && !placed_)
+        spdlog::info("{}: no hx/frames/static placing {} (yet): its centre is taken as the world's origin", name(),
+                     hx::frames::platform(devices()));
       world_seen_ns_ = now_ns;
       world_live_->set(1.0);
       box_count_ = std::min(world_.objects().size(), boxes_.size());
@@ -133,9 +145,10 @@ class DemoEnvironmentNode final : public hx::Component {
         hx::demo_env::MovableBox& b = boxes_[i];
         b.object_index = static_cast<uint32_t>(i);
         b.size_m = hx::to_eigen(o.size_m());
-        b.world_from_box = hx::to_isometry(o.world_from_object());
-        b.linear_velocity_mps = hx::to_eigen(o.linear_velocity());
-        b.angular_velocity_radps = hx::to_eigen(o.angular_velocity());
+        // In the platform's frame, as the hand (world_from_box keeps its name: the environment's world).
+        b.world_from_box = platform_from_world_ * hx::to_isometry(o.world_from_object());
+        b.linear_velocity_mps = platform_from_world_.linear() * hx::to_eigen(o.linear_velocity());
+        b.angular_velocity_radps = platform_from_world_.linear() * hx::to_eigen(o.angular_velocity());
         if (returned) inside_on_return_[i] = inside(b);
       }
     } else if (!world_lost_ && world_seen_ns_ > 0 && now_ns - world_seen_ns_ > world_timeout_ns_) {
@@ -162,12 +175,34 @@ class DemoEnvironmentNode final : public hx::Component {
     for (std::size_t c = 0; c < contacts_.count; ++c) {
       hx::ObjectForce& f = object_wrench_.forces()[c];
       f.object_index(contacts_.contacts[c].object_index);
-      hx::to_msg(contacts_.contacts[c].force_n, f.force_n());
-      hx::to_msg(contacts_.contacts[c].point_m, f.point_m());
+      hx::to_msg(Eigen::Vector3d(world_from_platform_.linear() * contacts_.contacts[c].force_n), f.force_n());
+      hx::to_msg(Eigen::Vector3d(world_from_platform_ * contacts_.contacts[c].point_m), f.point_m());
     }
     object_wrench_out_->write(object_wrench_, in.header().stamp_ns());
     object_contacts_->set(static_cast<double>(contacts_.count));
     return w;
+  }
+
+  /// world_from_platform from the frame tree (latched, on change: may log).
+  void place_platform() {
+    const std::string frame = hx::frames::platform(devices());
+    std::optional<Eigen::Isometry3d> placed;
+    try {
+      placed = hx::from_message(frames_).find(hx::frames::kWorld, frame);
+    } catch (const std::exception& e) {
+      node().report_error(std::string("hx/frames/static: ") + e.what());
+      return;
+    }
+    if (!placed) {
+      spdlog::warn("{}: hx/frames/static does not place {}: its centre is taken as the world's origin", name(), frame);
+      return;
+    }
+    world_from_platform_ = *placed;
+    platform_from_world_ = placed->inverse();
+    placed_ = true;
+    const Eigen::Vector3d t = placed->translation();
+    spdlog::info("{}: world_from_{} from hx/frames/static: [{:.4f}, {:.4f}, {:.4f}] m", name(), frame, t.x(), t.y(),
+                 t.z());
   }
 
   /// The hand's sphere touches or is inside `box`.
@@ -189,6 +224,11 @@ class DemoEnvironmentNode final : public hx::Component {
   hx::Gauge* object_contacts_ = nullptr;
   hx::Gauge* world_live_ = nullptr;
   hx::Counter* world_losses_ = nullptr;
+  hx::Input<hx::FrameTransformsPubSubType>* frames_in_ = nullptr;
+  hx::FrameTransforms frames_;
+  Eigen::Isometry3d world_from_platform_ = Eigen::Isometry3d::Identity();  // until hx/frames/static places it
+  Eigen::Isometry3d platform_from_world_ = Eigen::Isometry3d::Identity();
+  bool placed_ = false;
   const int64_t world_timeout_ns_;
   int64_t world_seen_ns_ = 0;  // monotonic, the newest hx/world/objects taken (0: none yet)
   bool world_lost_ = false;
