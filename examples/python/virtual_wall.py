@@ -74,6 +74,8 @@ def parse_args():
     a.add_argument("--duration", type=float, default=0.0, help="seconds to run (0: until Ctrl-C)")
     a.add_argument("--callback", action="store_true",
                    help="answer in the subscription's callback thread instead of taking in the main thread")
+    a.add_argument("--direct", action="store_true",
+                   help="answer in the middleware's listener thread (a direct callback: the lowest latency)")
     a.add_argument("--security", default=None, help="DDS Security directory (as hx --security)")
     a.add_argument("--identity", default=None, help="identity in it (a role that may write the wrench request)")
     return a.parse_args()
@@ -115,8 +117,9 @@ def main():
         counts["contact"] += contact
 
     end = time.monotonic() + args.duration if args.duration > 0 else math.inf
-    if args.callback:
-        effector = lab.subscribe(f"hx/cable/{args.platform}/effector", queue=8, history=1, callback=answer)
+    if args.callback or args.direct:
+        effector = lab.subscribe(f"hx/cable/{args.platform}/effector", queue=8, history=1, callback=answer,
+                                 direct=args.direct)
         while not stop and time.monotonic() < end:
             time.sleep(0.05)
         effector.close()
@@ -130,7 +133,7 @@ def main():
     work_us.sort()
     publish_us.sort()
     pick = lambda q, xs=work_us: round(xs[int(q * (len(xs) - 1))], 1) if xs else None
-    print(json.dumps({"scene": args.scene, "callback": args.callback, "answered": answered, "contact_cycles": contact_cycles,
+    print(json.dumps({"scene": args.scene, "callback": args.callback, "direct": args.direct, "answered": answered, "contact_cycles": contact_cycles,
                       "dropped": effector.dropped, "python_work_p50_us": pick(0.5),
                       "python_work_p99_us": pick(0.99), "publish_p50_us": pick(0.5, publish_us),
                       "publish_p99_us": pick(0.99, publish_us)}), flush=True)

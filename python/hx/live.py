@@ -58,20 +58,28 @@ class Subscription:
     iterating yields samples until none came for the subscription's
     timeout; newest(n) is a numpy structured array of the newest n samples
     received (whether taken or not). With a callback, a thread of this
-    subscription calls it for each sample; close() stops it.
+    subscription calls it for each sample; close() stops it. With
+    direct=True the middleware's own listener thread calls it instead (one
+    thread hand-off less: the lowest latency, for a 1 kHz answer); it must
+    be quick, for it holds up that thread's other topics meanwhile.
 
     The wait happens in C++ with the GIL released, so other Python threads
-    run meanwhile; the samples are taken in the caller's thread, never in a
-    middleware thread."""
+    run meanwhile; the samples are taken in the caller's thread, and only a
+    direct callback runs in a middleware thread."""
 
-    def __init__(self, lab, topic, queue, history, timeout, callback):
+    def __init__(self, lab, topic, queue, history, timeout, callback, direct=False):
         self._native = _hx._Subscription(lab._native, topic, queue, history)
         self.topic = topic
         self.type = self._native.type
         self.timeout = timeout
         self._thread = None
         self._stop = threading.Event()
-        if callback is not None:
+        self._direct = bool(direct)
+        if self._direct and callback is None:
+            raise ValueError("hx: direct=True needs a callback")
+        if self._direct:
+            self._native.listen(lambda taken: callback(_sample(taken)))
+        elif callback is not None:
             self._thread = threading.Thread(target=self._dispatch, args=(callback,), daemon=True,
                                             name=f"hx {topic}")
             self._thread.start()
@@ -110,9 +118,16 @@ class Subscription:
         """Samples that went before they were taken (the queue was full, or the middleware lost them)."""
         return self._native.dropped if self._native is not None else self._dropped_at_close
 
+    @property
+    def callback_errors(self):
+        """Exceptions a direct callback raised (each printed to stderr; the next sample still came)."""
+        return self._native.callback_errors if self._native is not None else 0
+
     def close(self):
         """Stops the callback thread (if any) and leaves the topic."""
         self._stop.set()
+        if self._direct and self._native is not None:
+            self._native.stop_listening()
         if self._thread is not None and self._thread is not threading.current_thread():
             self._thread.join()
         if self._native is not None:
@@ -227,13 +242,15 @@ class Lab:
         waiting `wait` s for discovery: {topic: {"type", "writers", "readers"}} (hx topics)."""
         return self._native.topics(float(wait))
 
-    def subscribe(self, topic, callback=None, queue=100, history=1000, timeout=5.0):
+    def subscribe(self, topic, callback=None, queue=100, history=1000, timeout=5.0, direct=False):
         """Subscribes to `topic` (a topic of the contract with its device
         named: hx/cable/a/state) with the registry's QoS. queue: samples
         kept until taken (the oldest go first); history: samples kept for
         newest(n). callback(sample), when given, runs in a thread of the
-        subscription. A topic outside the contract raises ValueError."""
-        s = Subscription(self, topic, queue, history, timeout, callback)
+        subscription, or with direct=True in the middleware's listener
+        thread (the lowest latency; keep it short: docs/python.md, "Threads
+        and the GIL"). A topic outside the contract raises ValueError."""
+        s = Subscription(self, topic, queue, history, timeout, callback, direct)
         self._subscriptions.append(s)
         return s
 

@@ -14,6 +14,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -207,8 +208,29 @@ class Subscription {
                           static_cast<int>(std::max(queue_, history_)), &wakeup_);
   }
   ~Subscription() {
-    reader_.reset();  // before the Lab's participant
+    {
+      // A direct callback may be waiting for the GIL in the middleware's
+      // thread, and deleting the reader waits for that thread: let it finish.
+      py::gil_scoped_release release;
+      wakeup_.set_hook({});
+      reader_.reset();  // before the Lab's participant
+    }
+    callback_ = py::object();
   }
+
+  /// Direct mode: `callback((dict, receive_ns))` for each sample, in the
+  /// middleware's listener thread with the GIL taken there (one hand-off
+  /// less than a thread of the script's). An exception in it is printed and
+  /// counted, and the next sample still comes.
+  void listen(py::function callback) {
+    callback_ = std::move(callback);
+    wakeup_.set_hook([this] { dispatch(); });
+  }
+  void stop_listening() {
+    py::gil_scoped_release release;
+    wakeup_.set_hook({});
+  }
+  uint64_t callback_errors() const { return callback_errors_.load(); }
 
   const std::string& topic() const { return topic_; }
   const std::string& type() const { return type_; }
@@ -306,6 +328,36 @@ class Subscription {
     }
   }
 
+  /// The middleware's thread (the Wakeup's hook): every waiting sample to the callback.
+  void dispatch() {
+    if (!Py_IsInitialized() || _Py_IsFinalizing()) return;
+    py::gil_scoped_acquire acquire;
+    // Keep this thread's Python thread state for the next sample: made and
+    // freed with each acquire, it cost ~10 us a sample (bench/platform_env.sh pydirect).
+    thread_local bool kept = false;
+    if (!kept) {
+      acquire.inc_ref();
+      kept = true;
+    }
+    std::deque<Entry> taken;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      drain();
+      taken.swap(pending_);
+    }
+    for (const Entry& e : taken) {
+      try {
+        callback_(decoded(e));
+      } catch (py::error_already_set& error) {
+        ++callback_errors_;
+        error.discard_as_unraisable(py::str("hx: " + topic_ + " callback"));
+      } catch (const std::exception& error) {
+        ++callback_errors_;
+        py::print("hx:", topic_, "callback:", error.what(), py::arg("file") = py::module_::import("sys").attr("stderr"));
+      }
+    }
+  }
+
   py::object decoded(const Entry& e) const {
     Value v;
     try {
@@ -328,6 +380,8 @@ class Subscription {
   std::deque<Entry> pending_, history_buffer_;
   RawSample scratch_;
   uint64_t dropped_ = 0;
+  py::object callback_;
+  std::atomic<uint64_t> callback_errors_{0};
 };
 
 class Publisher {
@@ -432,7 +486,10 @@ void bind_lab(py::module_& m) {
       .def_property_readonly("dropped", &Subscription::dropped)
       .def("take", &Subscription::take, py::arg("timeout_s"))
       .def("take_all", &Subscription::take_all)
-      .def("newest", &Subscription::newest, py::arg("n"));
+      .def("newest", &Subscription::newest, py::arg("n"))
+      .def("listen", &Subscription::listen, py::arg("callback"))
+      .def("stop_listening", &Subscription::stop_listening)
+      .def_property_readonly("callback_errors", &Subscription::callback_errors);
   py::class_<Publisher>(m, "_Publisher")
       .def(py::init<std::shared_ptr<Lab>, const std::string&>())
       .def_property_readonly("topic", &Publisher::topic)

@@ -6,6 +6,7 @@ reaches the wire), hx.status() as hx status --json, and wrong names."""
 import json
 import math
 import subprocess
+import sys
 import threading
 
 import numpy as np
@@ -76,6 +77,33 @@ def test_callback_runs_for_each_sample(lab):
     sub.close()
     assert got == sorted(got)
     assert sub.dropped >= 0  # still readable once closed
+
+
+def test_a_direct_callback_runs_in_the_middleware_thread_and_survives_its_errors(lab, monkeypatch):
+    got, threads, reported = [], set(), []
+    monkeypatch.setattr(sys, "unraisablehook", lambda u: reported.append(str(u.exc_value)))  # Python prints it there
+    done = threading.Event()
+
+    def on_state(s):
+        threads.add(threading.current_thread().name)
+        got.append(s.header.seq)
+        if len(got) == 5:
+            raise RuntimeError("a bad callback")  # printed and counted; the next sample still comes
+        if len(got) >= 40:
+            done.set()
+
+    sub = lab.subscribe("hx/cable/a/state", callback=on_state, direct=True)
+    assert done.wait(timeout=10)
+    assert sub.callback_errors == 1
+    sub.close()
+    count = len(got)
+    assert got == sorted(got) and len(set(got)) == len(got)
+    assert threading.main_thread().name not in threads  # not the script's thread
+    assert reported == ["a bad callback"]
+    threading.Event().wait(0.3)
+    assert len(got) == count  # closed: no call after close()
+    with pytest.raises(ValueError, match="direct=True needs a callback"):
+        lab.subscribe("hx/cable/a/state", direct=True)
 
 
 def test_publish_is_received_with_every_field(lab):

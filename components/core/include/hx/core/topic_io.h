@@ -21,6 +21,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <type_traits>
@@ -34,12 +35,18 @@
 namespace hx {
 
 /// A counter-based wake-up: notify() from any thread, wait() on the node's.
+/// A hook, when set, runs in the notifying (middleware) thread before a
+/// waiter is woken: the Python module's direct callbacks (python/src).
 class Wakeup {
  public:
   void notify() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       ++pending_;
+    }
+    if (has_hook_.load(std::memory_order_acquire)) {
+      std::lock_guard<std::mutex> lock(hook_mutex_);
+      if (hook_) hook_();
     }
     cv_.notify_one();
   }
@@ -51,11 +58,20 @@ class Wakeup {
     pending_ = 0;
     return notified;
   }
+  /// Sets (or, empty, clears) the hook; returns once no notify() runs the old one.
+  void set_hook(std::function<void()> hook) {
+    std::lock_guard<std::mutex> lock(hook_mutex_);
+    hook_ = std::move(hook);
+    has_hook_.store(static_cast<bool>(hook_), std::memory_order_release);
+  }
 
  private:
   std::mutex mutex_;
   std::condition_variable cv_;
   uint64_t pending_ = 0;
+  std::atomic<bool> has_hook_{false};
+  std::mutex hook_mutex_;
+  std::function<void()> hook_;
 };
 
 /// Reader events counted by the listener (middleware thread, no work done).
