@@ -7,9 +7,11 @@
 //
 // Threads: the middleware's listener only signals a Wakeup
 // (hx/core/topic_io.h); Subscription.take waits on it with the GIL released
-// and takes the sample in the caller's thread, so that no DDS thread ever
-// runs Python (one hand-off from the wire to the script, as a WaitSet in a
-// component's own thread; docs/python.md, "Threads and the GIL").
+// and takes the sample in the caller's thread, so that no DDS thread runs
+// Python (one hand-off from the wire to the script, as a WaitSet in a
+// component's own thread; docs/python.md, "Threads and the GIL"). The one
+// exception is asked for: a direct callback (Subscription.listen), which the
+// Wakeup's hook runs in the listener's thread with the GIL taken there.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
