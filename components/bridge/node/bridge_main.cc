@@ -165,6 +165,20 @@ class Bridge {
     dropped_metric_ = &node.counter("dropped");
     published_metric_ = &node.counter("published");
     rejected_metric_ = &node.counter("publish_rejected");
+    // The writers of the --allow-publish topics now, not at a client's
+    // advertise: a writer made then is not yet matched when the client's
+    // first message comes right after, and that message was lost (a paused
+    // replay that did not pause: replay_view_test under load).
+    for (const auto& [topic, info] : allowed_publish_) publish_writer(topic, *info);
+  }
+
+  /// The DDS writer of an --allow-publish topic (made once; the WebSocket thread after start).
+  hx::RawWriter& publish_writer(const std::string& topic, const hx::TopicInfo& info) {
+    auto& writer = publish_writers_[topic];
+    if (!writer)
+      writer = std::make_unique<hx::RawWriter>(observer_->participant(), topic, std::string(info.type_name),
+                                               observer_->participant().writer_qos(std::string(info.qos_profile)));
+    return *writer;
   }
 
   /// The node thread: discovery, samples, figures; until a stop is requested.
@@ -531,9 +545,7 @@ class Bridge {
       }
       if (!publish_writers_.count(c.topic)) {
         try {
-          publish_writers_[c.topic] = std::make_unique<hx::RawWriter>(
-              observer_->participant(), c.topic, std::string(allowed->second->type_name),
-              observer_->participant().writer_qos(std::string(allowed->second->qos_profile)));
+          publish_writer(c.topic, *allowed->second);
         } catch (const std::exception& e) {
           rejected_.fetch_add(1);
           send_text(client, bridge::status_json(2, std::string("hx bridge: cannot write ") + c.topic + ": " + e.what()));
