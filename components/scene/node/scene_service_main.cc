@@ -126,6 +126,7 @@ struct WorldBoxes {
   hx::Input<hx::WorldObjectsPubSubType>* in = nullptr;
   hx::WorldObjects message;
   std::array<hx::scene::MovingBox, 128> boxes{};  // WorldObjects.objects' bound
+  std::array<std::string, 128> names;             // whose material boxes[i] has (looked up on a change only)
   std::size_t count = 0;
 };
 
@@ -299,8 +300,11 @@ class SceneService final : public hx::Component {
       const hx::WorldObject& o = world.message.objects()[i];
       hx::scene::MovingBox& b = world.boxes[i];
       b.place(to_isometry(o.world_from_object()), to_eigen(o.size_m()));
-      const int movable = model_->movable_id(o.name().to_string());
-      b.material_id = movable >= 0 ? model_->movable_objects[static_cast<std::size_t>(movable)].material_id : 0;
+      if (world.names[i] != o.name().c_str()) {  // a new object here: its material by name, once
+        world.names[i] = o.name().to_string();
+        const int movable = model_->movable_id(world.names[i]);
+        b.material_id = movable >= 0 ? model_->movable_objects[static_cast<std::size_t>(movable)].material_id : 0;
+      }
       b.object_index = static_cast<int>(i);
     }
   }
