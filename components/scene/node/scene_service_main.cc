@@ -299,7 +299,7 @@ class SceneService final : public hx::Component {
     for (std::size_t i = 0; i < world.count; ++i) {
       const hx::WorldObject& o = world.message.objects()[i];
       hx::scene::MovingBox& b = world.boxes[i];
-      b.place(to_isometry(o.world_from_object()), to_eigen(o.size_m()));
+      b.place(to_isometry(o.world_from_object()), to_eigen(o.size_m()), o.shape() == hx::WORLD_SHAPE_CYLINDER);
       if (world.names[i] != o.name().c_str()) {  // a new object here: its material by name, once
         world.names[i] = o.name().to_string();
         const int movable = model_->movable_id(world.names[i]);

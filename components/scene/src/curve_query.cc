@@ -268,8 +268,53 @@ bool query_curve(const CurveScene& scene, const CurveView& curve, CurveQueryWork
   return true;
 }
 
+bool intersect_segment_cylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const MovingBox& cylinder, double& s,
+                                Eigen::Vector3d& normal_world) {
+  const Eigen::Vector3d p = cylinder.box_from_world * a, d = cylinder.box_from_world.linear() * (b - a);
+  const double r = cylinder.half_size_m.x(), hz = cylinder.half_size_m.z();
+  const double radial = p.head<2>().norm();
+  if (radial <= r && std::abs(p.z()) <= hz) {  // starts inside: out through the nearest surface
+    const Eigen::Vector3d n = r - radial < hz - std::abs(p.z()) && radial > 0.0
+                                  ? Eigen::Vector3d(p.x() / radial, p.y() / radial, 0.0)
+                                  : Eigen::Vector3d(0.0, 0.0, p.z() >= 0.0 ? 1.0 : -1.0);
+    s = 0.0;
+    normal_world = cylinder.world_from_box.linear() * n;
+    return true;
+  }
+  // The side: |p.xy + t d.xy|^2 <= r^2, a t interval (all t when parallel and within).
+  double side_enter = -std::numeric_limits<double>::infinity(), side_leave = std::numeric_limits<double>::infinity();
+  const double qa = d.head<2>().squaredNorm(), qb = p.head<2>().dot(d.head<2>()), qc = radial * radial - r * r;
+  if (qa == 0.0) {
+    if (qc > 0.0) return false;
+  } else {
+    const double discriminant = qb * qb - qa * qc;
+    if (discriminant < 0.0) return false;
+    const double root = std::sqrt(discriminant);
+    side_enter = (-qb - root) / qa;
+    side_leave = (-qb + root) / qa;
+  }
+  // The caps: |p.z + t d.z| <= hz.
+  double cap_enter = -std::numeric_limits<double>::infinity(), cap_leave = std::numeric_limits<double>::infinity();
+  if (d.z() == 0.0) {
+    if (std::abs(p.z()) > hz) return false;
+  } else {
+    cap_enter = (-hz - p.z()) / d.z();
+    cap_leave = (hz - p.z()) / d.z();
+    if (cap_enter > cap_leave) std::swap(cap_enter, cap_leave);
+  }
+  const double enter = std::max(side_enter, cap_enter), leave = std::min({side_leave, cap_leave, 1.0});
+  if (!(enter > 0.0) || enter > leave) return false;  // behind, beyond the segment, or only a touch at s = 0
+  const Eigen::Vector3d q = p + enter * d;
+  const Eigen::Vector3d n = side_enter >= cap_enter ? Eigen::Vector3d(q.x(), q.y(), 0.0).normalized()
+                                                    : Eigen::Vector3d(0.0, 0.0, d.z() > 0.0 ? -1.0 : 1.0);
+  s = enter;
+  normal_world = cylinder.world_from_box.linear() * n;
+  return true;
+}
+
 bool intersect_segment_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const MovingBox& box, double& s,
                            Eigen::Vector3d& normal_world) {
+  if (box.cylinder) return intersect_segment_cylinder(a, b, box, s, normal_world);
   const Eigen::Vector3d p = box.box_from_world * a, d = box.box_from_world.linear() * (b - a);
   const Eigen::Vector3d& h = box.half_size_m;
   if ((p.array().abs() <= h.array()).all()) {  // starts inside: out through the nearest face

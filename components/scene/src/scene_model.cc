@@ -121,25 +121,39 @@ void check_in_world(const Collider& c, const ConfigNode& object) {
   }
 }
 
-/// An object's `movable:` section: a box's mass, inertia, friction and
-/// restitution (docs/scene.md, "Movable objects"). Bad values fail at their line.
+/// An object's `movable:` section: a box's or a cylinder's mass, inertia,
+/// friction and restitution (docs/scene.md, "Movable objects"). Bad values
+/// fail at their line.
 MovableObject read_movable(const ConfigNode& object, const ConfigNode& movable, const std::string& name,
                            const Material& material, int material_id, const Eigen::Vector3d& translation,
                            const Eigen::Matrix3d& rotation) {
   if (!movable.is_map()) movable.fail("expected a mapping {mass_kg, inertia_kg_m2, friction, restitution}");
   movable.expect_only_keys({"mass_kg", "inertia_kg_m2", "friction", "restitution"});
-  if (!object.has("box")) object.child("mesh").fail("only a box can be movable in this version (a mesh's mass properties are not done)");
+  if (object.has("mesh"))
+    object.child("mesh").fail("only a box or a cylinder can be movable in this version (a mesh's mass properties are not done)");
   MovableObject m;
   m.name = name;
   m.material_id = material_id;
   m.source_line = object.line();
-  m.box_size_m = read_vector3(object, "box");
-  if (!(m.box_size_m.minCoeff() > 0.0)) object.child("box").fail("box sizes must be positive");
   m.world_from_object.translation() = translation;
   m.world_from_object.linear() = rotation;
   m.mass_kg = movable.get_in_range<double>("mass_kg", 1e-6, 1e4);
-  const Eigen::Vector3d s2 = m.box_size_m.cwiseProduct(m.box_size_m);
-  m.inertia_kg_m2 = m.mass_kg / 12.0 * Eigen::Vector3d(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y());
+  if (object.has("cylinder")) {
+    const ConfigNode cylinder = object.child("cylinder");
+    if (!cylinder.is_map()) cylinder.fail("expected a mapping {radius_m, height_m} (the axis is the object's z)");
+    cylinder.expect_only_keys({"radius_m", "height_m"});
+    const double r = cylinder.get_in_range<double>("radius_m", 1e-4, 100.0);
+    const double h = cylinder.get_in_range<double>("height_m", 1e-4, 100.0);
+    m.shape = MovableShape::cylinder;
+    m.box_size_m = Eigen::Vector3d(2.0 * r, 2.0 * r, h);
+    const double lateral = m.mass_kg * (3.0 * r * r + h * h) / 12.0;
+    m.inertia_kg_m2 = Eigen::Vector3d(lateral, lateral, 0.5 * m.mass_kg * r * r);
+  } else {
+    m.box_size_m = read_vector3(object, "box");
+    if (!(m.box_size_m.minCoeff() > 0.0)) object.child("box").fail("box sizes must be positive");
+    const Eigen::Vector3d s2 = m.box_size_m.cwiseProduct(m.box_size_m);
+    m.inertia_kg_m2 = m.mass_kg / 12.0 * Eigen::Vector3d(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y());
+  }
   if (movable.has("inertia_kg_m2")) {
     const ConfigNode inertia = movable.child("inertia_kg_m2");
     const std::vector<double> v = movable.get_vector("inertia_kg_m2", 3);
@@ -319,7 +333,7 @@ SceneModel load_scene(const std::string& yaml_path, const LoadProgressCallback& 
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const ConfigNode o = objects[i];
     o.expect_only_keys(
-        {"name", "mesh", "box", "material", "translation", "rpy", "rpy_deg", "axis_angle", "scale", "movable"});
+        {"name", "mesh", "box", "cylinder", "material", "translation", "rpy", "rpy_deg", "axis_angle", "scale", "movable"});
     const std::string name = o.get<std::string>("name");
     if (progress) progress({"instance", name, i, objects.size()});
     const std::string material_name = o.get<std::string>("material");
@@ -327,11 +341,14 @@ SceneModel load_scene(const std::string& yaml_path, const LoadProgressCallback& 
     if (material_id < 0) o.child("material").fail("unknown material '" + material_name + "'");
     const Eigen::Vector3d translation = o.has("translation") ? read_vector3(o, "translation") : Eigen::Vector3d::Zero();
     const Eigen::Matrix3d rotation = read_rotation(o);
-    if (o.has("mesh") == o.has("box")) o.fail("give exactly one of mesh or box");
+    if (o.has("cylinder") && !o.has("movable"))
+      o.child("cylinder").fail("a cylinder must be movable in this version (a static one would need its triangles)");
+    if (int(o.has("mesh")) + int(o.has("box")) + int(o.has("cylinder")) != 1)
+      o.fail(o.has("movable") ? "give exactly one of mesh, box or cylinder" : "give exactly one of mesh or box");
     if (o.has("movable")) {
       // A rigid body for hx_world, not a static collider.
       if (model.movable_id(name) >= 0) o.child("name").fail("duplicate movable object '" + name + "'");
-      if (o.has("scale")) o.child("scale").fail("a box takes its size from box: [x, y, z]");
+      if (o.has("scale")) o.child("scale").fail("a movable object takes its size from box: or cylinder:");
       model.movable_objects.push_back(read_movable(o, o.child("movable"), name, model.materials[material_id],
                                                    material_id, translation, rotation));
       check_in_world(make_box_collider(name, model.movable_objects.back().box_size_m,

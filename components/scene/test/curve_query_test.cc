@@ -357,5 +357,126 @@ TEST(CurveQueryBoxes, ABoxBeforeTheStaticHitReplacesItOneAfterDoesNot) {
   EXPECT_FALSE(h.hit);
 }
 
+// Cylinders against an independent reference: no quadratic, only the
+// inside test |q.xy| <= r, |q.z| <= h/2 in the cylinder's frame, sampled
+// densely along each segment in curve order and the first inside sample's
+// crossing bisected to 1e-13. Random upright-in-their-frame cylinders at
+// random orientations (fixed seed), polylines not starting inside one.
+bool inside_cylinder(const MovingBox& c, const Eigen::Vector3d& world_point) {
+  const Eigen::Vector3d q = c.box_from_world * world_point;
+  return q.head<2>().norm() <= c.half_size_m.x() && std::abs(q.z()) <= c.half_size_m.z();
+}
+
+bool brute_force_cylinders(const std::vector<Eigen::Vector3d>& points, const std::vector<MovingBox>& cylinders,
+                           int& segment, double& s_out, int& object_out) {
+  constexpr int kSamples = 4000;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const Eigen::Vector3d a = points[i], d = points[i + 1] - points[i];
+    for (int j = 1; j <= kSamples; ++j) {
+      const double s = static_cast<double>(j) / kSamples;
+      for (std::size_t k = 0; k < cylinders.size(); ++k) {
+        if (!inside_cylinder(cylinders[k], a + s * d)) continue;
+        double lo = static_cast<double>(j - 1) / kSamples, hi = s;  // outside at lo (no earlier sample was inside)
+        while (hi - lo > 1e-13) {
+          const double mid = 0.5 * (lo + hi);
+          (inside_cylinder(cylinders[k], a + mid * d) ? hi : lo) = mid;
+        }
+        segment = static_cast<int>(i);
+        s_out = hi;
+        object_out = static_cast<int>(k);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+TEST(CurveQueryCylinders, AgreesWithBruteForceOnRandomCylindersAndCurves) {
+  std::mt19937 rng(2713);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int hits = 0, misses = 0, side = 0, cap = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<MovingBox> cylinders(1 + trial % 3);
+    for (std::size_t k = 0; k < cylinders.size(); ++k) {
+      const double r = 0.02 + 0.05 * (u(rng) + 1.0), h = 0.04 + 0.1 * (u(rng) + 1.0);
+      cylinders[k].place(Eigen::Translation3d(0.15 * Eigen::Vector3d(u(rng), u(rng), u(rng))) *
+                             Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized()),
+                         Eigen::Vector3d(2 * r, 2 * r, h), true);
+      cylinders[k].material_id = static_cast<int>(k) + 1;
+      cylinders[k].object_index = static_cast<int>(k);
+    }
+    std::vector<Eigen::Vector3d> local(24);
+    Eigen::Vector3d p = 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d drift = (trial % 3 == 0 ? 0.04 * Eigen::Vector3d(u(rng), u(rng), u(rng))
+                                                  : Eigen::Vector3d(-0.035 * p.normalized()));
+    for (auto& q : local) {
+      q = p;
+      p += drift + 0.01 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    }
+    bool starts_inside = false;
+    for (const MovingBox& c : cylinders) starts_inside |= inside_cylinder(c, local[0]);
+    if (starts_inside) continue;
+    CurveView view;
+    view.local_points = local.data();
+    view.point_count = local.size();
+    CurveHit hit;
+    query_curve_boxes(view, cylinders.data(), cylinders.size(), hit);
+    int segment = -1, object = -1;
+    double s = 0.0;
+    const bool expected = brute_force_cylinders(local, cylinders, segment, s, object);
+    ASSERT_EQ(hit.hit, expected) << "trial " << trial;
+    if (!expected) {
+      ++misses;
+      continue;
+    }
+    ++hits;
+    EXPECT_EQ(hit.segment, segment) << "trial " << trial;
+    EXPECT_NEAR(hit.fraction, s, 1e-9) << "trial " << trial;
+    EXPECT_EQ(hit.object_index, object) << "trial " << trial;
+    EXPECT_EQ(hit.material_id, object + 1);
+    EXPECT_EQ(hit.collider_id, -1);
+    const Eigen::Vector3d direction = local[static_cast<std::size_t>(segment) + 1] - local[static_cast<std::size_t>(segment)];
+    EXPECT_LT(hit.normal_world.dot(direction), 0.0) << "the normal faces the segment's start";
+    EXPECT_NEAR(hit.normal_world.norm(), 1.0, 1e-12);
+    // On the surface: on the side (radial normal) or on a cap (axial normal).
+    const MovingBox& c = cylinders[static_cast<std::size_t>(object)];
+    const Eigen::Vector3d q = c.box_from_world * hit.point_world;
+    const Eigen::Vector3d n = c.box_from_world.linear() * hit.normal_world;
+    if (std::abs(n.z()) > 0.5) {
+      ++cap;
+      EXPECT_NEAR(std::abs(q.z()), c.half_size_m.z(), 1e-9) << "trial " << trial;
+      EXPECT_LE(q.head<2>().norm(), c.half_size_m.x() + 1e-9);
+    } else {
+      ++side;
+      EXPECT_NEAR(q.head<2>().norm(), c.half_size_m.x(), 1e-9) << "trial " << trial;
+      EXPECT_NEAR(n.z(), 0.0, 1e-12);
+      EXPECT_NEAR(n.head<2>().dot(q.head<2>().normalized()), 1.0, 1e-9) << "radial";
+      EXPECT_LE(std::abs(q.z()), c.half_size_m.z() + 1e-9);
+    }
+  }
+  std::printf("[curve cylinders] %d hits (%d side, %d cap), %d misses agreed with brute force\n", hits, side, cap, misses);
+  EXPECT_GT(hits, 50);
+  EXPECT_GT(misses, 50);
+  EXPECT_GT(side, 20);
+  EXPECT_GT(cap, 10);
+}
+
+TEST(CurveQueryCylinders, StartingInsideLeavesThroughTheNearestSurface) {
+  MovingBox c;
+  c.place(Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.12, 0.12, 0.1), true);
+  double s = 1.0;
+  Eigen::Vector3d n;
+  ASSERT_TRUE(intersect_segment_cylinder(Eigen::Vector3d(0.055, 0, 0), Eigen::Vector3d(1, 0, 0), c, s, n));
+  EXPECT_EQ(s, 0.0);
+  EXPECT_TRUE(n.isApprox(Eigen::Vector3d(1, 0, 0), 1e-12));  // 5 mm to the side, 50 mm to a cap
+  ASSERT_TRUE(intersect_segment_cylinder(Eigen::Vector3d(0, 0.01, -0.048), Eigen::Vector3d(1, 0, 0), c, s, n));
+  EXPECT_TRUE(n.isApprox(Eigen::Vector3d(0, 0, -1), 1e-12));
+  // Along the axis from above: the top cap; parallel to the axis beside it: a miss.
+  ASSERT_TRUE(intersect_segment_cylinder(Eigen::Vector3d(0, 0, 0.15), Eigen::Vector3d(0, 0, -0.15), c, s, n));
+  EXPECT_NEAR(s, 1.0 / 3.0, 1e-12);
+  EXPECT_TRUE(n.isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
+  EXPECT_FALSE(intersect_segment_cylinder(Eigen::Vector3d(0.07, 0, 0.15), Eigen::Vector3d(0.07, 0, -0.15), c, s, n));
+}
+
 }  // namespace
 }  // namespace hx::scene

@@ -254,7 +254,35 @@ TEST(SceneModelMovable, BadValuesNameTheFileLineAndValue) {
                              "objects:\n"
                              "  - {name: a, mesh: m, material: wood, movable: {mass_kg: 1}}\n"));
   EXPECT_NE(e.find("mesh.yaml:7"), std::string::npos) << e;
-  EXPECT_NE(e.find("only a box can be movable"), std::string::npos) << e;
+  EXPECT_NE(e.find("only a box or a cylinder can be movable"), std::string::npos) << e;
+  e = error_of("static_cylinder.yaml", "  - {name: a, cylinder: {radius_m: 0.06, height_m: 0.1}, material: wood}\n");
+  EXPECT_NE(e.find("static_cylinder.yaml:5"), std::string::npos) << e;
+  EXPECT_NE(e.find("a cylinder must be movable"), std::string::npos) << e;
+  e = error_of("radius.yaml", "  - {name: a, cylinder: {radius_m: 0, height_m: 0.1}, material: wood, movable: {mass_kg: 1}}\n");
+  EXPECT_NE(e.find("radius.yaml:5"), std::string::npos) << e;
+  EXPECT_NE(e.find("radius_m"), std::string::npos) << e;
+  e = error_of("both.yaml",
+               "  - {name: a, box: [1, 1, 1], cylinder: {radius_m: 1, height_m: 1}, material: wood, movable: {mass_kg: 1}}\n");
+  EXPECT_NE(e.find("both.yaml:5"), std::string::npos) << e;
+  EXPECT_NE(e.find("exactly one of mesh, box or cylinder"), std::string::npos) << e;
+}
+
+// The seed 001 cylinder (r 60 mm, h 100 mm, 0.2 kg): a solid cylinder's
+// principal moments, its bounding box as its size, upright on its z.
+TEST(SceneModelMovable, CylinderTakesTheSolidCylindersInertia) {
+  const SceneModel model = load_scene(write_scene(
+      "cylinder.yaml", kHeader + "objects:\n"
+                                 "  - {name: can, cylinder: {radius_m: 0.06, height_m: 0.1}, translation: [0, 0, 0.05],\n"
+                                 "     material: wood, movable: {mass_kg: 0.2}}\n"));
+  ASSERT_EQ(model.movable_objects.size(), 1u);
+  const MovableObject& can = model.movable_objects[0];
+  EXPECT_EQ(can.shape, MovableShape::cylinder);
+  EXPECT_DOUBLE_EQ(can.radius_m(), 0.06);
+  EXPECT_TRUE(can.box_size_m.isApprox(Eigen::Vector3d(0.12, 0.12, 0.1)));
+  EXPECT_NEAR(can.inertia_kg_m2.x(), 0.2 * (3 * 0.0036 + 0.01) / 12.0, 1e-15);
+  EXPECT_NEAR(can.inertia_kg_m2.y(), can.inertia_kg_m2.x(), 1e-15);
+  EXPECT_NEAR(can.inertia_kg_m2.z(), 0.5 * 0.2 * 0.0036, 1e-15);
+  EXPECT_TRUE(model.colliders.empty());
 }
 
 }  // namespace

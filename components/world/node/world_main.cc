@@ -133,6 +133,8 @@ class WorldNode final : public hx::Component {
     sample_.objects().resize(world_.object_count());
     for (std::size_t i = 0; i < world_.object_count(); ++i) {
       sample_.objects()[i].name(world_.object(i).name);
+      sample_.objects()[i].shape(world_.object(i).shape == hx::scene::MovableShape::cylinder ? hx::WORLD_SHAPE_CYLINDER
+                                                                                          : hx::WORLD_SHAPE_BOX);
       hx::to_msg(world_.object(i).box_size_m, sample_.objects()[i].size_m());
     }
     sample_.step_s(config_.dynamics.step_s);

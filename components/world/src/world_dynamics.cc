@@ -85,15 +85,20 @@ struct WorldDynamics::Bullet {
   }
 
   void add_body(const scene::MovableObject& m) {
-    auto box = std::make_unique<btBoxShape>(to_bt(Eigen::Vector3d(0.5 * m.box_size_m)));
-    box->setMargin(box_margin(m.box_size_m));
-    btRigidBody::btRigidBodyConstructionInfo info(btScalar(m.mass_kg), nullptr, box.get(), to_bt(m.inertia_kg_m2));
+    // A cylinder's axis is its z (btCylinderShapeZ takes the bounding box's half extents).
+    std::unique_ptr<btConvexInternalShape> shape;
+    if (m.shape == scene::MovableShape::cylinder)
+      shape = std::make_unique<btCylinderShapeZ>(to_bt(Eigen::Vector3d(0.5 * m.box_size_m)));
+    else
+      shape = std::make_unique<btBoxShape>(to_bt(Eigen::Vector3d(0.5 * m.box_size_m)));
+    shape->setMargin(box_margin(m.box_size_m));
+    btRigidBody::btRigidBodyConstructionInfo info(btScalar(m.mass_kg), nullptr, shape.get(), to_bt(m.inertia_kg_m2));
     info.m_startWorldTransform = to_bt(m.world_from_object);
     info.m_friction = combined_friction_share(m.friction);
     info.m_restitution = btScalar(m.restitution);
     info.m_linearDamping = 0;
     info.m_angularDamping = 0;
-    shapes.push_back(std::move(box));
+    shapes.push_back(std::move(shape));
     auto body = std::make_unique<btRigidBody>(info);
     body->setActivationState(DISABLE_DEACTIVATION);
     world.addRigidBody(body.get());

@@ -59,6 +59,31 @@ TEST(WorldDynamics, AFallingBoxFollowsTheStepsEulerSumAndHalfGTSquared) {
   }
 }
 
+// The seed 001 cylinder (r 60 mm, h 100 mm, 0.2 kg) dropped 50 mm onto the
+// table lands upright on its flat end (Bullet's btCylinderShapeZ: its axis the
+// object's z), its centre h/2 above the table; lifted through its centre
+// through its centre by 1.05 m g it rises, still upright.
+TEST(WorldDynamics, ACylinderRestsUprightOnItsEndAndRisesWhenLifted) {
+  scene::SceneModel model = table_and_box(0.4, 0.4, Eigen::Vector3d(0.12, 0.12, 0.1), 0.2);
+  scene::MovableObject& can = model.movable_objects[0];
+  can.shape = scene::MovableShape::cylinder;
+  can.inertia_kg_m2 = Eigen::Vector3d(0.2 * (3 * 0.0036 + 0.01) / 12.0, 0.2 * (3 * 0.0036 + 0.01) / 12.0, 0.1 * 0.0036);
+  can.world_from_object.translation().z() = 0.1;
+  WorldDynamics world(model, {});
+  run(world, 600);
+  ObjectState s = world.state(0);
+  EXPECT_NEAR(s.position_m.z(), 0.05, 1e-3);
+  EXPECT_LT(s.linear_velocity_mps.norm(), 1e-3);
+  EXPECT_NEAR((s.orientation * Eigen::Vector3d::UnitZ()).z(), 1.0, 1e-6) << "upright";
+  // Lifted off by slightly more than its weight, through its centre: it rises.
+  for (int k = 0; k < 200; ++k) {
+    world.apply_force(0, Eigen::Vector3d(0, 0, 0.2 * kG * 1.05), world.state(0).position_m);
+    world.step();
+  }
+  EXPECT_GT(world.state(0).position_m.z(), 0.05 + 0.5 * 0.05 * kG * 0.04 - 1e-3);
+  EXPECT_NEAR((world.state(0).orientation * Eigen::Vector3d::UnitZ()).z(), 1.0, 1e-6);
+}
+
 TEST(WorldDynamics, ABoxSlidingOnTheTableDeceleratesAtMuG) {
   const double mu = 0.4;  // both surfaces: the contact's geometric mean is 0.4
   WorldDynamics world(table_and_box(mu, mu, Eigen::Vector3d(0.1, 0.1, 0.05), 0.5), {});

@@ -14,7 +14,7 @@
 namespace hx::hand {
 
 /// The geometric part of `out` (hit, segment, fraction, point, normal,
-/// material, collider). The scene's stiffness and god-object proxy are the
+/// material, collider, the moving object hit). The scene's stiffness and god-object proxy are the
 /// sender's to fill. A miss goes out as zeros.
 inline void to_message(const CurveHit& hit, hx::CurveHit& out) {
   out.hit(hit.hit && hit.segment >= 0);
@@ -24,6 +24,7 @@ inline void to_message(const CurveHit& hit, hx::CurveHit& out) {
   to_msg(out.hit() ? hit.normal_world : Eigen::Vector3d::Zero(), out.normal());
   out.material_id(out.hit() && hit.material_id >= 0 ? static_cast<uint32_t>(hit.material_id) : 0u);
   out.collider(out.hit() && hit.collider_id >= 0 ? static_cast<uint32_t>(hit.collider_id) : 0u);
+  out.object_index(out.hit() ? hit.object_index : -1);
 }
 
 /// A received hit on a curve of `vertex_count` vertices: a segment past the
@@ -39,6 +40,7 @@ inline CurveHit from_message(const hx::CurveHit& in, int vertex_count) {
   hit.normal_world = to_eigen(in.normal());
   hit.material_id = static_cast<int>(in.material_id());
   hit.collider_id = static_cast<int>(in.collider());
+  hit.object_index = in.object_index() >= 0 ? in.object_index() : -1;
   return hit;
 }
 

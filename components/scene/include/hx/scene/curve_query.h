@@ -112,39 +112,51 @@ bool query_curve(const CurveScene& scene, const CurveView& curve, CurveQueryWork
 int query_curves(const CurveScene& scene, const std::array<CurveView, kFingerCount>& curves,
                  CurveQueryWorkspace& workspace, std::array<CurveHit, kFingerCount>& hits);
 
-/// A movable object (hx_world's, hx/world/objects) as a box at its current
-/// pose, for the curve query: per-object transforms, no BVH to refit (the
-/// movable objects are boxes, few; docs/scene.md, "Curves against the
-/// moving objects").
+/// A movable object (hx_world's, hx/world/objects) at its current pose, a box
+/// or an upright cylinder (its axis the object's z), for the curve query:
+/// per-object transforms, no BVH to refit (the movable objects are few;
+/// docs/scene.md, "Curves against the moving objects").
 struct MovingBox {
   Eigen::Isometry3d world_from_box = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d box_from_world = Eigen::Isometry3d::Identity();  ///< its inverse (place() sets both)
+  /// A box's half edges; a cylinder's (r, r, height / 2).
   Eigen::Vector3d half_size_m = Eigen::Vector3d::Zero();
   double bounding_radius_m = 0.0;  ///< |half_size_m|: a segment farther from the centre misses
+  bool cylinder = false;
   int material_id = 0;
   int object_index = -1;
-  /// Puts the box at `world_from_box` with edges `size_m`.
-  void place(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size_m) {
+  /// Puts the object at `world_from_box` with bounding edges `size_m` (a
+  /// cylinder's: 2 r, 2 r, height).
+  void place(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size_m, bool is_cylinder = false) {
     world_from_box = pose;
     box_from_world = pose.inverse();
     half_size_m = 0.5 * size_m;
     bounding_radius_m = half_size_m.norm();
+    cylinder = is_cylinder;
   }
 };
 
-/// The curve against `boxes`: when a box is met earlier in curve order than
-/// `hit` (the static scene's first hit, or a miss), `hit` becomes that box's
+/// The curve against `boxes`: when an object is met earlier in curve order than
+/// `hit` (the static scene's first hit, or a miss), `hit` becomes that object's
 /// (point, normal turned to face the segment's start, material, object_index;
-/// collider_id and triangle_index -1). A curve that starts inside a box hits
+/// collider_id and triangle_index -1). A curve that starts inside an object hits
 /// it at its first point. No allocation; at most 128 points (as the workspace).
 void query_curve_boxes(const CurveView& curve, const MovingBox* boxes, std::size_t box_count, CurveHit& hit);
 
-/// The segment p(s) = a + s (b - a), s in [0, 1], against a box (slabs, in
-/// double, in the box's frame): true with the entry s and the entered face's
-/// outward normal (world); a segment starting inside: s = 0, the normal of
-/// the face nearest to a.
+/// The segment p(s) = a + s (b - a), s in [0, 1], against a moving object (a
+/// cylinder: intersect_segment_cylinder): for a box, slabs in double in the
+/// box's frame: true with the entry s and the entered face's outward normal
+/// (world); a segment starting inside: s = 0, the normal of the face nearest to a.
 bool intersect_segment_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const MovingBox& box, double& s,
                            Eigen::Vector3d& normal_world);
+
+/// The segment against an upright cylinder (radius half_size_m.x, half height
+/// half_size_m.z, in its frame): the entry s through the side (the quadratic
+/// of the infinite cylinder) or a cap (the z slab), whichever interval starts
+/// later, and the outward normal there (radial, or +-z); a segment starting
+/// inside: s = 0, the normal of the nearest surface.
+bool intersect_segment_cylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const MovingBox& cylinder, double& s,
+                                Eigen::Vector3d& normal_world);
 
 /// Möller–Trumbore in double: the segment p(s) = a + s (b - a), s in [0, 1],
 /// against triangle (v0, v1, v2), both sides. Returns true and s on a hit.

@@ -47,16 +47,22 @@ struct Collider {
 
 /// An object marked `movable:` in the scene file: a rigid body whose dynamics
 /// hx_world owns (docs/scene.md, "Movable objects"). It is not a static
-/// collider. Only boxes in this version.
+/// collider. A box or an upright cylinder (the seed 001 grasp's) in this
+/// version; a mesh's mass properties are not done.
+enum class MovableShape { box, cylinder };
 struct MovableObject {
   std::string name;
   int material_id = 0;
+  MovableShape shape = MovableShape::box;
+  /// A box's edges; a cylinder's bounding box (2 r, 2 r, h), its axis the object's z.
   Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();
+  double radius_m() const { return 0.5 * box_size_m.x(); }
   /// The initial pose of the body frame: the centre of mass, principal axes.
   Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
   double mass_kg = 0.0;
   /// Principal moments about the centre of mass, in the object's axes
-  /// (given, or the solid box's m (b^2 + c^2) / 12).
+  /// (given, or the solid box's m (b^2 + c^2) / 12; the solid cylinder's
+  /// m (3 r^2 + h^2) / 12 about x and y, m r^2 / 2 about its axis).
   Eigen::Vector3d inertia_kg_m2 = Eigen::Vector3d::Zero();
   double friction = 0.5;     ///< Coulomb coefficient (default: the material's)
   double restitution = 0.0;  ///< in [0, 1]

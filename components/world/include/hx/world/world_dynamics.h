@@ -1,6 +1,6 @@
 // The dynamics of a world's movable objects (docs/scene.md, "Movable
-// objects"): Bullet rigid bodies for the scene file's `movable:` boxes,
-// colliding with the static scene, stepped at a fixed period. Pure: no DDS.
+// objects"): Bullet rigid bodies for the scene file's `movable:` boxes and
+// cylinders, colliding with the static scene, stepped at a fixed period. Pure: no DDS.
 //
 //   hx::world::WorldDynamics world(scene_model, options);
 //   world.apply_force(0, force_n, point_world_m);  // accumulates until the step
