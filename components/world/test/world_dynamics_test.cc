@@ -62,7 +62,7 @@ TEST(WorldDynamics, AFallingBoxFollowsTheStepsEulerSumAndHalfGTSquared) {
 // The seed 001 cylinder (r 60 mm, h 100 mm, 0.2 kg) dropped 50 mm onto the
 // table lands upright on its flat end (Bullet's btCylinderShapeZ: its axis the
 // object's z), its centre h/2 above the table; lifted through its centre
-// through its centre by 1.05 m g it rises, still upright.
+// by 1.05 m g it rises, still upright.
 TEST(WorldDynamics, ACylinderRestsUprightOnItsEndAndRisesWhenLifted) {
   scene::SceneModel model = table_and_box(0.4, 0.4, Eigen::Vector3d(0.12, 0.12, 0.1), 0.2);
   scene::MovableObject& can = model.movable_objects[0];
