@@ -5,7 +5,7 @@ hx_add_library(hx_lookup
   SOURCES src/lookup_table.cc src/inverse_mapping.cc src/analytic_world.cc src/force_rendering.cc src/service_config.cc
   DEPS hx_hand hx_core_util Eigen3::Eigen)
 
-foreach(unit lookup_table inverse_mapping analytic_world force_rendering frame_loop)
+foreach(unit lookup_table inverse_mapping analytic_world force_rendering frame_loop grasp)
   hx_add_test(${unit}_test SOURCES test/${unit}_test.cc DEPS hx_lookup)
   if(TARGET ${unit}_test)
     target_include_directories(${unit}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hand/test)

@@ -23,6 +23,8 @@ pose_prediction_noise_rad_s: 0.5
 pose_rest_band_mm: 0.3          # a resting hand (each estimate within these of the mean since it came to rest)
 pose_rest_band_mrad: 3.0        #   is placed by that mean over the last pose_rest_window_ms: the fingers do not
 pose_rest_window_ms: 1000       #   follow the estimate's count flips (docs/frames.md); 0: every estimate as it is
+grasp_engage_tolerance: 0.01     # hx/lookup/{glove}/grasp: a finger within this bend of its stop on a moving
+grasp_release_tolerance: 0.05    #   object is at it; a grasp (thumb + another finger) holds until they are this far
 fixed_hand_pose:                # world_from_palm (wrist frame) when no platform runs
   position: [0.0, 0.0, 0.15]    # above config/scenes/analytic_book.yaml's book
   rpy_deg: [0, 0, 0]            # palm down: wrist x = world x, y = world y, z (dorsal) = world z

@@ -30,6 +30,8 @@ pose_rest_window_ms: 1000       #   follow the estimate's count flips (docs/fram
 # people: the glove keeps its own fixed hand pose over the book. With a real
 # glove worn on the platform's exoskeleton, set this to true.
 use_platform_pose: false
+grasp_engage_tolerance: 0.01     # hx/lookup/{glove}/grasp: a finger within this bend of its stop on a moving
+grasp_release_tolerance: 0.05    #   object is at it; a grasp (thumb + another finger) holds until they are this far
 fixed_hand_pose:                # world_from_palm (wrist frame) when no platform runs
   position: [-0.03, -0.07, 0.042]   # above config/scenes/paper_scale.yaml's book (top at z = 0)
   rpy_deg: [0, 0, 0]            # palm down: wrist x = world x, y = world y, z (dorsal) = world z

@@ -173,6 +173,7 @@ const std::map<std::string, Factories>& factories() {
     add(t, kReplayState);
     add(t, kWorldObjects);  // kWorldLastState: the same type
     add(t, kObjectWrench);
+    add(t, kGloveGrasp);
     return t;
   }();
   return table;

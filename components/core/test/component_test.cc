@@ -346,7 +346,7 @@ TEST(TopicNames, EveryInstanceOfEveryPatternIsFoundAsItAndNamesItsDevices) {
 }
 
 TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
-  EXPECT_EQ(topic_registry().size(), 22u);
+  EXPECT_EQ(topic_registry().size(), 23u);
   auto check = [](const auto& spec) {
     using P = typename std::decay_t<decltype(spec)>::PubSubType;
     const TopicInfo* info = find_topic(spec.name);
@@ -365,6 +365,7 @@ TEST(TopicRegistry, EveryEntryNamesItsTypeAndAKnownProfile) {
   check(topics::kLookupTables);
   check(topics::kCurveFrames);
   check(topics::kCurveHits);
+  check(topics::kGloveGrasp);
   check(topics::kSceneInfo);
   check(topics::kCableState);
   check(topics::kCableEffector);

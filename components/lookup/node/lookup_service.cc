@@ -29,6 +29,8 @@
 //                                                    where a lab sets that limit)
 //   hx/glove/{glove}/command      GloveCommand control_slow  one per frame, carrying the
 //                                                    frame_seq / frame_stamp_ns it answers
+//   hx/lookup/{glove}/grasp       GloveGrasp   control_slow  one per glove state: the moving objects the
+//                                                    fingers are stopped on, the one held (lookup/grasp.h)
 //   hx/diagnostics/status ComponentStatus 1 Hz: latency_p50_us / latency_p99_us
 //                         (frame stamp → command), curve_hits_per_s, finger_hits_per_s,
 //                         engaged_fingers, unanswered_frames, pose_from_platform,
@@ -36,7 +38,7 @@
 //                         pose_averaged (estimates in the resting hand's mean, 1 moving),
 //                         pose_rest_restarts (estimates outside the band that started it again),
 //                         pose_age_p50_us / pose_age_p99_us (the placing estimate's
-//                         stamp → its frame's hits back)
+//                         stamp → its frame's hits back), held_object (-1: none)
 //
 // Driven by its inputs, with no poll in between: a glove state places the
 // curves and publishes the frames, so the lookup follows the glove's own
@@ -67,6 +69,7 @@
 #include "hx/core/msg_eigen.h"
 #include "hx/hand/forward_kinematics.h"
 #include "hx/lookup/frame_loop.h"
+#include "hx/lookup/grasp.h"
 #include "hx/lookup/inverse_mapping.h"
 #include "hx/lookup/service_config.h"
 #include "hx/hand/curve_hit_messages.h"
@@ -134,6 +137,7 @@ class LookupService final : public hx::Component {
         tables_out_(output(hx::topics::kLookupTables)),
         frames_out_(output(hx::topics::kCurveFrames)),
         command_out_(output(hx::topics::kGloveCommand)),
+        grasp_out_(output(hx::topics::kGloveGrasp)),
         answer_timer_(timer([this](int64_t) { on_unanswered(); })),
         pose_watchdog_(watchdog("pose", config.service.pose_timeout_ns, [this](int64_t) {
           pose_from_platform_ = false;
@@ -151,6 +155,8 @@ class LookupService final : public hx::Component {
         pose_rejected_metric_(node.counter("pose_rejected")),
         pose_averaged_metric_(node.gauge("pose_averaged")),
         pose_restarts_metric_(node.counter("pose_rest_restarts")),
+        held_metric_(node.gauge("held_object")),
+        grasp_(config.service.grasp),
         data_(model_) {
     spdlog::info("lookup service: mode {}, hand {} ({}), config {}",
                  config_.lookup.inverse.mode == lookup::GoalMode::intersection ? "intersection" : "god_object",
@@ -263,6 +269,7 @@ class LookupService final : public hx::Component {
     }
     glove_.abduction[0] = state.thumb_cmc_abduction();
     glove_.thumb_cmc_flex = state.thumb_cmc_flexion();
+    publish_grasp(state);
     const Eigen::Isometry3d& world_from_palm = pose_from_platform_ ? world_from_palm_topic_ : config_.fixed_world_from_palm;
     hand::forward_kinematics(model_, world_from_palm, glove_, data_);
     frames_.model_version(tables_.version);
@@ -288,6 +295,20 @@ class LookupService final : public hx::Component {
       unanswered_seq_ = frames_out_.last_seq();
       answer_timer_.arm(deadline_ns);
     }
+  }
+
+  /// The moving objects the fingers are stopped on, read from this state's
+  /// bends against the commands in effect, and the one the hand holds.
+  void publish_grasp(const hx::GloveState& state) {
+    const lookup::GraspReading reading = grasp_.read(glove_.bend, stops_);
+    grasp_message_.glove_state_seq(state.header().seq());
+    grasp_message_.held_object(reading.held_object);
+    for (std::size_t f = 0; f < kFingers; ++f) {
+      grasp_message_.finger_objects()[f] = reading.finger_objects[f];
+      grasp_message_.at_stop()[f] = reading.at_stop[f];
+    }
+    grasp_out_.write(grasp_message_, state.header().stamp_ns());
+    held_metric_.set(reading.held_object);
   }
 
   /// The oldest frame still waiting for hits is now `seq` (none once past
@@ -339,6 +360,8 @@ class LookupService final : public hx::Component {
       out.direction(hx::FEEDBACK_PALMAR);
       out.enabled(targets_[fs].engaged);
       engaged += targets_[fs].engaged ? 1 : 0;
+      stops_.object[fs] = targets_[fs].engaged && hits_[fs].hit ? hits_[fs].object_index : -1;
+      stops_.target_bend[fs] = targets_[fs].target_bend;
     }
     publish_command(*answered);
     latency_.record(command_.header().stamp_ns() - answered->stamp_ns);
@@ -368,6 +391,7 @@ class LookupService final : public hx::Component {
       out.direction(hx::FEEDBACK_PALMAR);
       out.enabled(false);
     }
+    stops_ = lookup::FingerStops{};  // no stop in effect: nothing is held
     publish_command(*frame);
     unanswered_metric_.increment();
     engaged_metric_.set(0.0);
@@ -388,6 +412,7 @@ class LookupService final : public hx::Component {
   hx::Output<hx::LookupTablesPubSubType>& tables_out_;
   hx::Output<hx::CurveFramesPubSubType>& frames_out_;
   hx::Output<hx::GloveCommandPubSubType>& command_out_;
+  hx::Output<hx::GloveGraspPubSubType>& grasp_out_;
   hx::Timer& answer_timer_;
   hx::Watchdog& pose_watchdog_;
   lookup::PoseRestFilter rest_filter_;  // pose_rest_*: a resting hand's estimates averaged
@@ -408,6 +433,10 @@ class LookupService final : public hx::Component {
   hx::Counter& pose_rejected_metric_;
   hx::Gauge& pose_averaged_metric_;
   hx::Counter& pose_restarts_metric_;
+  hx::Gauge& held_metric_;  // held_object: the object index held, -1 none
+  lookup::GraspDetector grasp_;
+  lookup::FingerStops stops_;  // of the command in effect
+  hx::GloveGrasp grasp_message_;
   lookup::LookupTables tables_;
   hx::LookupTables tables_message_;
   hand::HandData data_;

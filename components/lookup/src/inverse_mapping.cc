@@ -137,7 +137,7 @@ LookupServiceConfig load_lookup_service_config(const ConfigNode& root) {
                          "command_rate_hz", "pose_timeout_ms", "max_answer_age_frames", "answer_timeout_ms",
                          "use_platform_pose", "pose_prediction_ms", "pose_prediction_noise_mps",
                          "pose_prediction_noise_rad_s", "pose_rest_band_mm", "pose_rest_band_mrad",
-                         "pose_rest_window_ms"});
+                         "pose_rest_window_ms", "grasp_engage_tolerance", "grasp_release_tolerance"});
   LookupServiceConfig config;
   config.lookup.samples = root.get_in_range_or<int>("samples", 2, 1 << 16, 128);
   config.lookup.joint_angle_attributes = root.get_or<bool>("joint_angle_attributes", false);

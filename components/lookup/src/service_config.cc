@@ -32,6 +32,12 @@ ServiceConfig load_service_config(const std::string& path) {
   c.rest_band_rad = root.get_in_range_or<double>("pose_rest_band_mrad", 0.0, 100.0, 3.0) * 1e-3;
   c.rest_window_s = root.get_in_range_or<double>("pose_rest_window_ms", 0.0, 2000.0, 1000.0) * 1e-3;
   c.fixed_world_from_palm = load_pose(root.child("fixed_hand_pose"));
+  c.grasp.engage_tolerance = root.get_in_range_or<double>("grasp_engage_tolerance", 0.0, 0.5, 0.01);
+  c.grasp.release_tolerance = root.get_in_range_or<double>("grasp_release_tolerance", 0.0, 0.5, 0.05);
+  if (c.grasp.release_tolerance < c.grasp.engage_tolerance)
+    root.child(root.has("grasp_release_tolerance") ? "grasp_release_tolerance" : "grasp_engage_tolerance")
+        .fail("must be at least grasp_engage_tolerance (" + std::to_string(c.grasp.engage_tolerance) +
+              "): a grasp would end the moment it begins");
   return c;
 }
 

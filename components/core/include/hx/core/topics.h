@@ -44,6 +44,7 @@ inline constexpr TopicSpec<GloveCommandPubSubType> kGloveCommand{"hx/glove/{glov
 inline constexpr TopicSpec<LookupTablesPubSubType> kLookupTables{"hx/lookup/{glove}/tables", "latched"};
 inline constexpr TopicSpec<CurveFramesPubSubType> kCurveFrames{"hx/lookup/{glove}/frames", "control_slow"};
 inline constexpr TopicSpec<CurveHitsPubSubType> kCurveHits{"hx/scene/{glove}/curve_hits", "control_slow"};
+inline constexpr TopicSpec<GloveGraspPubSubType> kGloveGrasp{"hx/lookup/{glove}/grasp", "control_slow"};
 inline constexpr TopicSpec<SceneInfoPubSubType> kSceneInfo{"hx/scene/info", "latched"};
 // Platform loop (seed 001).
 inline constexpr TopicSpec<CableStatePubSubType> kCableState{"hx/cable/{platform}/state", "control_fast"};

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "hx/hand/hand_model.h"
+#include "hx/lookup/grasp.h"
 #include "hx/lookup/inverse_mapping.h"
 
 namespace hx::lookup {
@@ -34,6 +35,7 @@ struct ServiceConfig {
   double rest_band_rad = 0.003;
   double rest_window_s = 1.0;             // a time, whatever the glove's rate
   Eigen::Isometry3d fixed_world_from_palm = Eigen::Isometry3d::Identity();
+  GraspOptions grasp;                      // grasp_*_tolerance: hx/lookup/{glove}/grasp
 };
 
 /// Reads a lookup service file. Throws hx::ConfigError naming file:line,
