@@ -27,7 +27,9 @@ DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
                          "grasp_rendering", "grasp_stiffness_n_per_m", "grasp_damping_n_s_per_m",
                          "grasp_integral_n_per_m_s", "grasp_remote_integral_n_per_m_s", "grasp_force_limit_n",
                          "gravity_mps2", "object_stiffness_n_per_m", "object_damping_n_s_per_m", "object_friction",
-                         "object_friction_stiffness_n_per_m", "object_friction_damping_n_s_per_m"});
+                         "object_friction_stiffness_n_per_m", "object_friction_damping_n_s_per_m",
+                         "held_stiffness_n_per_m", "held_damping_n_s_per_m", "held_angular_stiffness_nm_per_rad",
+                         "held_angular_damping_nm_s_per_rad"});
   DemoEnvironmentModel m;
   m.frame_centre_m = vector3_or(node, "frame_centre_m", m.frame_centre_m);
   m.frame_half_width_m = vector3_or(node, "frame_half_width_m", m.frame_half_width_m);
@@ -68,6 +70,12 @@ DemoEnvironmentModel load_demo_environment(const hx::ConfigNode& node) {
       "object_friction_stiffness_n_per_m", 0.0, 1e6, m.object_friction_stiffness_n_per_m);
   m.object_friction_damping_n_s_per_m = node.get_in_range_or<double>(
       "object_friction_damping_n_s_per_m", 0.0, 1e4, m.object_friction_damping_n_s_per_m);
+  m.held_stiffness_n_per_m = node.get_in_range_or<double>("held_stiffness_n_per_m", 0.0, 1e6, m.held_stiffness_n_per_m);
+  m.held_damping_n_s_per_m = node.get_in_range_or<double>("held_damping_n_s_per_m", 0.0, 1e4, m.held_damping_n_s_per_m);
+  m.held_angular_stiffness_nm_per_rad = node.get_in_range_or<double>(
+      "held_angular_stiffness_nm_per_rad", 0.0, 1e4, m.held_angular_stiffness_nm_per_rad);
+  m.held_angular_damping_nm_s_per_rad = node.get_in_range_or<double>(
+      "held_angular_damping_nm_s_per_rad", 0.0, 1e3, m.held_angular_damping_nm_s_per_rad);
   return m;
 }
 
@@ -205,19 +213,63 @@ Eigen::Vector3d friction(const DemoEnvironmentModel& model, DemoEnvironmentData&
   return f;
 }
 
+/// The held object's coupling (docs/scene.md, "Grasp"): its force and couple
+/// into `contacts` (three entries), the hand's share (-F at the target
+/// point, -tau) added to `on_hand` and `moment_on_hand` (about the effector
+/// origin). The object's place in the hand is frozen when the grasp begins.
+void couple_held(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector,
+                 const MovableBox& box, ObjectContacts& contacts, Eigen::Vector3d& on_hand, Eigen::Vector3d& moment_on_hand) {
+  const Eigen::Isometry3d world_from_effector = Eigen::Translation3d(effector.position_m) * effector.orientation;
+  if (data.held_object != static_cast<int>(box.object_index)) {
+    data.held_object = static_cast<int>(box.object_index);
+    data.effector_from_held = world_from_effector.inverse() * box.world_from_box;
+  }
+  const Eigen::Isometry3d target = world_from_effector * data.effector_from_held;
+  const Eigen::Vector3d centre = box.world_from_box.translation();
+  const Eigen::Vector3d lever = target.translation() - effector.position_m;
+  const Eigen::Vector3d target_velocity = effector.velocity_mps + effector.angular_velocity_radps.cross(lever);
+  const Eigen::Vector3d force = model.held_stiffness_n_per_m * (target.translation() - centre) +
+                                model.held_damping_n_s_per_m * (target_velocity - box.linear_velocity_mps);
+  const Eigen::AngleAxisd rotation(target.linear() * box.world_from_box.linear().transpose());
+  const Eigen::Vector3d torque =
+      model.held_angular_stiffness_nm_per_rad * rotation.angle() * rotation.axis() +
+      model.held_angular_damping_nm_s_per_rad * (effector.angular_velocity_radps - box.angular_velocity_radps);
+  contacts.contacts[contacts.count++] = {box.object_index, force, centre};
+  // The torque as a couple: +f at c + r and -f at c - r give 2 r x f = torque
+  // for any r perpendicular to it, f = (torque x r) / (2 |r|^2).
+  Eigen::Vector3d r = Eigen::Vector3d::Zero(), f = Eigen::Vector3d::Zero();
+  if (torque.norm() > 1e-12) {
+    const Eigen::Vector3d any =
+        std::abs(torque.x()) < 0.9 * torque.norm() ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    r = 0.05 * torque.cross(any).normalized();
+    f = torque.cross(r) / (2.0 * r.squaredNorm());
+  }
+  contacts.contacts[contacts.count++] = {box.object_index, f, centre + r};
+  contacts.contacts[contacts.count++] = {box.object_index, -f, centre - r};
+  on_hand -= force;
+  moment_on_hand += lever.cross(-force) - torque;
+}
+
 }  // namespace
 
 WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector,
-                             const MovableBox* boxes, std::size_t box_count, ObjectContacts& contacts) {
+                             const MovableBox* boxes, std::size_t box_count, ObjectContacts& contacts, int held_object) {
   std::array<bool, 128> touching{};
   WrenchRequest request = compute_wrench(model, data, effector);
   contacts.count = 0;
-  Eigen::Vector3d on_hand = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < box_count && contacts.count < kMaxObjectContacts; ++i) {
+  Eigen::Vector3d on_hand = Eigen::Vector3d::Zero(), moment_on_hand = Eigen::Vector3d::Zero();
+  const MovableBox* held = nullptr;
+  for (std::size_t i = 0; i < box_count; ++i)
+    if (held_object >= 0 && boxes[i].object_index == static_cast<uint32_t>(held_object)) held = &boxes[i];
+  if (held == nullptr) data.held_object = -1;  // let go (or gone): a new grasp takes the object where it is then
+  // The held object's three entries are kept free.
+  const std::size_t pushes = held != nullptr ? kMaxObjectContacts - 3 : kMaxObjectContacts;
+  for (std::size_t i = 0; i < box_count && contacts.count < pushes; ++i) {
+    const MovableBox& box = boxes[i];
+    if (box.cylinder || &box == held) continue;  // passed over (the seed's cylinder), or held
     double depth = 0.0;
     Eigen::Vector3d n, point;
-    if (!sphere_box_contact(effector.position_m, effector.grasp_radius_m, boxes[i], depth, n, point)) continue;
-    const MovableBox& box = boxes[i];
+    if (!sphere_box_contact(effector.position_m, effector.grasp_radius_m, box, depth, n, point)) continue;
     if (box.object_index < touching.size()) touching[box.object_index] = true;
     const Eigen::Vector3d box_velocity =
         box.linear_velocity_mps + box.angular_velocity_radps.cross(point - box.world_from_box.translation());
@@ -232,13 +284,15 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
   }
   for (std::size_t i = 0; i < touching.size(); ++i)
     if (!touching[i]) data.stuck[i] = false;  // let go: it sticks anew where it next touches
+  if (held != nullptr) couple_held(model, data, effector, *held, contacts, on_hand, moment_on_hand);
   if (contacts.count == 0) return request;
-  // One limit for the sum: every contact scaled alike, so each box gets the
-  // exact opposite of the hand's share.
+  // One limit for the sum: every contact scaled alike, so each object gets
+  // the exact opposite of the hand's share.
   const Eigen::Vector3d total = request.force_n + on_hand;
   const double norm = total.norm();
   const double scale = norm > model.force_limit_n ? model.force_limit_n / norm : 1.0;
   request.force_n = scale * total;
+  request.moment_nm += scale * moment_on_hand;
   for (std::size_t c = 0; c < contacts.count; ++c) contacts.contacts[c].force_n *= scale;
   return request;
 }

@@ -331,5 +331,90 @@ TEST(DemoEnvironmentBoxes, TheForceLimitScalesTheHandAndEveryBoxAlike) {
   EXPECT_TRUE(contacts.contacts[1].force_n.isApprox(Eigen::Vector3d(0.0, 5.0, 0.0), 1e-9));
 }
 
+// Held objects (docs/scene.md, "Grasp"): coupled to the hand where the
+// grasp began; held still under its weight the hand carries it; every force
+// on the object is the exact opposite of the hand's share, the couple's
+// moment included; a cylinder is never pushed by the hand's sphere.
+MovableBox cylinder_at(const Eigen::Vector3d& centre) {
+  MovableBox c = box_at(centre, Eigen::Vector3d(0.12, 0.12, 0.10));
+  c.cylinder = true;
+  c.object_index = 2;
+  return c;
+}
+
+/// The net force and moment (about `about`) of the contacts on the object.
+void net(const ObjectContacts& contacts, const Eigen::Vector3d& about, Eigen::Vector3d& force, Eigen::Vector3d& moment) {
+  force.setZero();
+  moment.setZero();
+  for (std::size_t c = 0; c < contacts.count; ++c) {
+    force += contacts.contacts[c].force_n;
+    moment += (contacts.contacts[c].point_m - about).cross(contacts.contacts[c].force_n);
+  }
+}
+
+TEST(DemoEnvironmentHeld, TheObjectIsCoupledWhereTheGraspBeganAndTheHandFeelsTheOpposite) {
+  const DemoEnvironmentModel m = open_room();
+  auto data = make_demo_environment_data(m);
+  // The hand's sphere (85 mm) around a cylinder: not pushed, not held.
+  MovableBox can = cylinder_at(Eigen::Vector3d(0.0, 0.0, -0.05));
+  EffectorState hand = at(Eigen::Vector3d(0.0, 0.0, 0.0), 0.085);
+  ObjectContacts contacts;
+  WrenchRequest w = compute_wrench(m, data, hand, &can, 1, contacts);
+  EXPECT_EQ(contacts.count, 0u);
+  EXPECT_EQ(w.force_n.norm(), 0.0);
+  // Held: at first nothing is stretched.
+  w = compute_wrench(m, data, hand, &can, 1, contacts, 2);
+  ASSERT_EQ(contacts.count, 3u);
+  EXPECT_EQ(data.held_object, 2);
+  EXPECT_LT(w.force_n.norm(), 1e-12);
+  // The hand 10 mm up and yawed 0.1 rad: the object is pulled after it and
+  // turned with it, the hand held back by as much.
+  hand.position_m.z() = 0.010;
+  hand.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()));
+  w = compute_wrench(m, data, hand, &can, 1, contacts, 2);
+  ASSERT_EQ(contacts.count, 3u);
+  Eigen::Vector3d force, moment_about_centre;
+  net(contacts, can.world_from_box.translation(), force, moment_about_centre);
+  EXPECT_TRUE(force.isApprox(Eigen::Vector3d(0.0, 0.0, 3000.0 * 0.010), 1e-9)) << force.transpose();
+  EXPECT_NEAR(moment_about_centre.z(), 1.0 * 0.1, 1e-9);
+  EXPECT_NEAR(moment_about_centre.head<2>().norm(), 0.0, 1e-9);
+  EXPECT_TRUE(w.force_n.isApprox(-force, 1e-9));
+  // Action and reaction: the hand's moment about its origin is minus the
+  // object's about the same point.
+  Eigen::Vector3d f_object, moment_about_hand;
+  net(contacts, hand.position_m, f_object, moment_about_hand);
+  EXPECT_TRUE(w.moment_nm.isApprox(-moment_about_hand, 1e-9)) << w.moment_nm.transpose();
+  // Held still where it hangs 0.654 mm low under its 0.2 kg: the hand feels m g down.
+  MovableBox hanging = can;
+  hanging.world_from_box = Eigen::Translation3d(0.0, 0.0, -0.04 - 0.2 * 9.81 / 3000.0) *
+                           Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
+  w = compute_wrench(m, data, hand, &hanging, 1, contacts, 2);
+  EXPECT_NEAR(w.force_n.z(), -0.2 * 9.81, 1e-9);
+  EXPECT_NEAR(w.force_n.head<2>().norm(), 0.0, 1e-9);
+  // Let go: nothing, and a new grasp takes it where it is then.
+  w = compute_wrench(m, data, hand, &hanging, 1, contacts, -1);
+  EXPECT_EQ(contacts.count, 0u);
+  EXPECT_EQ(data.held_object, -1);
+  w = compute_wrench(m, data, hand, &hanging, 1, contacts, 2);
+  EXPECT_LT(w.force_n.norm(), 1e-9);
+}
+
+TEST(DemoEnvironmentHeld, AHeldBoxIsNotPushedAndTheDamperActsOnTheTargetsVelocity) {
+  const DemoEnvironmentModel m = open_room();
+  auto data = make_demo_environment_data(m);
+  // A box the hand's sphere is 2 mm into: held, it is coupled, not pushed.
+  MovableBox box = box_at(Eigen::Vector3d(0.0, 0.0, -0.05), Eigen::Vector3d(0.12, 0.12, 0.10));
+  EffectorState hand = at(Eigen::Vector3d(-0.103, 0.0, -0.05), 0.045);
+  ObjectContacts contacts;
+  WrenchRequest w = compute_wrench(m, data, hand, &box, 1, contacts, 3);
+  ASSERT_EQ(contacts.count, 3u);
+  EXPECT_LT(w.force_n.norm(), 1e-12);
+  // The hand turning at 1 rad/s about z: the target 103 mm away moves at 0.103 m/s along y.
+  hand.angular_velocity_radps = Eigen::Vector3d(0.0, 0.0, 1.0);
+  w = compute_wrench(m, data, hand, &box, 1, contacts, 3);
+  EXPECT_NEAR(contacts.contacts[0].force_n.y(), 20.0 * 0.103, 1e-9);
+  EXPECT_NEAR(w.force_n.y(), -20.0 * 0.103, 1e-9);
+}
+
 }  // namespace
 }  // namespace hx::demo_env

@@ -47,6 +47,19 @@
 // of what the hand is given. The demo environment's world is the platform's
 // frame (it reads platform_from_effector as the world pose, as it always
 // did); hx_world's scene is placed in that frame.
+//
+// Held objects (docs/scene.md, "Grasp"). While the glove on this hand holds
+// a movable object (hx/lookup/{glove}/grasp: the thumb and another finger
+// at their stops on it), the object is coupled to the hand where it was
+// when the grasp began: a spring-damper between that place (the effector
+// pose times the object's pose in it, frozen at the grasp) and the object,
+// F = k_h e + b_h (v_target - v_object) on the object's centre, and an
+// angular one, tau = k_hr theta + b_hr (omega_hand - omega_object) (theta
+// the rotation vector from the object's orientation to the target's), as
+// a couple. The hand is given the opposite, -F at the target point and
+// -tau, so that held still it carries the object's weight. The hand's
+// sphere does not push a cylinder (the seed's cylinder may be passed
+// over) nor the held object.
 #pragma once
 
 #include <Eigen/Core>
@@ -97,6 +110,12 @@ struct DemoEnvironmentModel {
   double object_friction = 0.0;
   double object_friction_stiffness_n_per_m = 1000.0;
   double object_friction_damping_n_s_per_m = 20.0;
+  /// The held object's coupling to the hand (docs/scene.md, "Grasp"):
+  /// passive through the loop's delay as the contact, b_h > k_h (T/2 + tau).
+  double held_stiffness_n_per_m = 3000.0;
+  double held_damping_n_s_per_m = 20.0;
+  double held_angular_stiffness_nm_per_rad = 1.0;
+  double held_angular_damping_nm_s_per_rad = 0.01;
 };
 
 /// Reads a demo_env section (all keys optional); throws hx::ConfigError
@@ -117,6 +136,10 @@ struct DemoEnvironmentData {
   std::array<bool, 128> stuck{};
   std::array<Eigen::Vector3d, 128> stretch_m;
   std::array<int64_t, 128> stretch_stamp_ns{};
+  /// The movable object held (its index; -1: none) and its pose in the
+  /// effector's frame when the grasp began.
+  int held_object = -1;
+  Eigen::Isometry3d effector_from_held = Eigen::Isometry3d::Identity();
 };
 /// The scene at rest: cylinder at its initial place, no proxy yet.
 DemoEnvironmentData make_demo_environment_data(const DemoEnvironmentModel& model);
@@ -127,6 +150,7 @@ struct EffectorState {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   double grasp_radius_m = 0.085;
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();
   double grasp_rate_mps = 0.0;
   int64_t stamp_ns = 0;  // acquisition time of the state it was estimated from
 };
@@ -148,7 +172,8 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
 /// A movable box of hx/world/objects at its newest published state.
 struct MovableBox {
   uint32_t object_index = 0;  // its index in WorldObjects.objects
-  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< a cylinder's bounding box (2 r, 2 r, h)
+  bool cylinder = false;                               ///< upright on its z (WORLD_SHAPE_CYLINDER)
   Eigen::Isometry3d world_from_box = Eigen::Isometry3d::Identity();
   Eigen::Vector3d linear_velocity_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();
@@ -171,10 +196,13 @@ struct ObjectContacts {
 bool sphere_box_contact(const Eigen::Vector3d& centre_m, double radius_m, const MovableBox& box, double& depth_m,
                         Eigen::Vector3d& normal, Eigen::Vector3d& point_m);
 
-/// One haptic cycle with the world's movable boxes: the walls, the cylinder
-/// and every box the sphere touches; `contacts` gets the boxes' reactions
-/// (the first kMaxObjectContacts in the boxes' order). Never allocates.
+/// One haptic cycle with the world's movable objects: the walls, the
+/// cylinder, every box the sphere touches and the object the glove holds
+/// (`held_object`, an object_index; -1: none); `contacts` gets the objects'
+/// reactions (the first kMaxObjectContacts in the boxes' order, the held
+/// object's three last: its force and its couple). Never allocates.
 WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector,
-                             const MovableBox* boxes, std::size_t box_count, ObjectContacts& contacts);
+                             const MovableBox* boxes, std::size_t box_count, ObjectContacts& contacts,
+                             int held_object = -1);
 
 }  // namespace hx::demo_env
