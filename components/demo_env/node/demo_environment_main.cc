@@ -4,6 +4,7 @@
 //   hx/cable/{platform}/effector  control_fast 1 kHz   hx/cable/{platform}/wrench_request  control_fast, one per effector (echoes its seq)
 //   hx/world/objects  control_fast 1 kHz, passive (--world)  hx/cable/{platform}/object_wrench   control_fast, one per effector (--world)
 //   hx/frames/static  latched, passive (--world)
+//   hx/lookup/{glove}/grasp  control_slow, passive (--world --grasp-glove NAME)
 //                                           hx/diagnostics/status    1 Hz
 //
 // A cube frame of walls 300 mm apart (god-object proxy, spring-damper) and a
@@ -25,6 +26,12 @@
 // boxes come back at the poses the world resumes from; a box the hand is
 // inside when it comes back is not rendered until the hand has left it (its
 // spring would otherwise throw the hand out at the force limit).
+//
+// --grasp-glove NAME (with --world): the glove NAME is worn on this hand;
+// while hx/lookup/NAME/grasp says it holds an object (the newest, read per
+// estimate; none when it is older than --grasp-timeout-ms), that object is
+// coupled to the hand (docs/scene.md, "Grasp"): the platform carries its
+// weight, and it falls when the hand opens.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -47,11 +54,15 @@ class DemoEnvironmentNode final : public hx::Component {
     std::string config_file = hx::default_config_path("cable/demo_env.yaml");
     bool world = false;
     double world_timeout_ms = 10.0;
+    std::string grasp_glove;
+    double grasp_timeout_ms = 50.0;
   };
   struct Config {
     hx::demo_env::DemoEnvironmentModel model;
     bool world = false;
     int64_t world_timeout_ns = 0;
+    std::string grasp_glove;
+    int64_t grasp_timeout_ns = 0;
   };
   static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_file, "Scene configuration (YAML)")->capture_default_str();
@@ -61,10 +72,21 @@ class DemoEnvironmentNode final : public hx::Component {
                    "--world: after this long without hx/world/objects the boxes are lost and no longer rendered")
         ->capture_default_str()
         ->range(1.0, 1000.0);
+    app.add_option("--grasp-glove", o.grasp_glove,
+                   "--world: the glove worn on this hand; the object hx/lookup/NAME/grasp says it holds is coupled "
+                   "to the hand (docs/scene.md, \"Grasp\")")
+        ->check([](const std::string& name) { return hx::device_name_error(name); }, "NAME");
+    app.add_option("--grasp-timeout-ms", o.grasp_timeout_ms,
+                   "--grasp-glove: a grasp state older than this holds nothing (the lookup or the glove stopped)")
+        ->capture_default_str()
+        ->range(1.0, 10000.0);
   }
   static Config configure(const Options& o, hx::NodeOptions&) {
+    if (!o.grasp_glove.empty() && !o.world)
+      throw hx::ConfigError("--grasp-glove " + o.grasp_glove + " needs --world: the objects it holds are hx_world's");
     return {hx::demo_env::load_demo_environment(hx::load_config(o.config_file)), o.world,
-            static_cast<int64_t>(o.world_timeout_ms * 1e6)};
+            static_cast<int64_t>(o.world_timeout_ms * 1e6), o.grasp_glove,
+            static_cast<int64_t>(o.grasp_timeout_ms * 1e6)};
   }
 
   DemoEnvironmentNode(hx::NodeRuntime& node, const Config& config)
@@ -77,7 +99,8 @@ class DemoEnvironmentNode final : public hx::Component {
         object_x_(node.gauge("object_x_m")),  // where the cylinder is (it follows the hand while grasped)
         object_y_(node.gauge("object_y_m")),
         object_z_(node.gauge("object_z_m")),
-        world_timeout_ns_(config.world_timeout_ns) {
+        world_timeout_ns_(config.world_timeout_ns),
+        grasp_timeout_ns_(config.grasp_timeout_ns) {
     if (config.world) {
       hx::InputOptions passive;
       passive.passive = true;
@@ -88,6 +111,17 @@ class DemoEnvironmentNode final : public hx::Component {
       world_live_ = &node.gauge("world_live");
       world_losses_ = &node.counter("world_losses");
       object_wrench_.forces().reserve(hx::demo_env::kMaxObjectContacts);  // no allocation per answer
+      if (!config.grasp_glove.empty()) {
+        grasp_devices_.glove = config.grasp_glove;
+        grasp_devices_.platform = devices().platform;
+        hx::InputOptions grasp = passive;
+        grasp.devices = &grasp_devices_;
+        grasp_in_ = &input(hx::topics::kGloveGrasp, [](const hx::GloveGrasp&, const hx::Received&) {}, grasp);
+        held_gauge_ = &node.gauge("held_object");
+        held_gauge_->set(-1.0);
+        spdlog::info("{}: the glove {} is worn on this hand: the object it holds is coupled to it", name(),
+                     config.grasp_glove);
+      }
     }
     hx::InputOptions trigger;
     trigger.counts_as_cycle = true;
@@ -103,6 +137,7 @@ class DemoEnvironmentNode final : public hx::Component {
     effector_.orientation = hx::to_eigen(in.platform_from_effector().orientation());
     effector_.grasp_radius_m = in.grasp_radius_m();
     effector_.velocity_mps = hx::to_eigen(in.linear_velocity());
+    effector_.angular_velocity_radps = hx::to_eigen(in.angular_velocity());
     effector_.grasp_rate_mps = in.grasp_radius_rate();
     effector_.stamp_ns = in.header().stamp_ns();
     const hx::demo_env::WrenchRequest w =
@@ -145,6 +180,7 @@ class DemoEnvironmentNode final : public hx::Component {
         hx::demo_env::MovableBox& b = boxes_[i];
         b.object_index = static_cast<uint32_t>(i);
         b.size_m = hx::to_eigen(o.size_m());
+        b.cylinder = o.shape() == hx::WORLD_SHAPE_CYLINDER;
         // In the platform's frame, as the hand (world_from_box keeps its name: the environment's world).
         b.world_from_box = platform_from_world_ * hx::to_isometry(o.world_from_object());
         b.linear_velocity_mps = platform_from_world_.linear() * hx::to_eigen(o.linear_velocity());
@@ -168,7 +204,7 @@ class DemoEnvironmentNode final : public hx::Component {
       if (!inside_on_return_[i]) rendered_[rendered++] = boxes_[i];
     }
     const hx::demo_env::WrenchRequest w =
-        hx::demo_env::compute_wrench(model_, data_, effector_, rendered_.data(), rendered, contacts_);
+        hx::demo_env::compute_wrench(model_, data_, effector_, rendered_.data(), rendered, contacts_, held_object(now_ns));
     object_wrench_.effector_seq(in.header().seq());
     object_wrench_.objects_step(world_.step());
     object_wrench_.forces().resize(contacts_.count);
@@ -205,6 +241,21 @@ class DemoEnvironmentNode final : public hx::Component {
                  t.z());
   }
 
+  /// The object the glove on this hand holds now (-1: none, no glove, or
+  /// its newest grasp state older than --grasp-timeout-ms).
+  int held_object(int64_t now_ns) {
+    if (grasp_in_ == nullptr) return -1;
+    if (grasp_in_->take_newest(grasp_)) grasp_seen_ns_ = now_ns;
+    const int held = grasp_seen_ns_ > 0 && now_ns - grasp_seen_ns_ <= grasp_timeout_ns_ ? grasp_.held_object() : -1;
+    if (held != last_held_) {
+      spdlog::info("{}: the glove {} {} object {}", name(), grasp_devices_.glove, held >= 0 ? "holds" : "let go of",
+                   held >= 0 ? held : last_held_);
+      held_gauge_->set(held);
+      last_held_ = held;
+    }
+    return held;
+  }
+
   /// The hand's sphere touches or is inside `box`.
   bool inside(const hx::demo_env::MovableBox& box) const {
     double depth = 0.0;
@@ -239,6 +290,14 @@ class DemoEnvironmentNode final : public hx::Component {
   std::size_t box_count_ = 0;
   hx::demo_env::ObjectContacts contacts_;
   hx::ObjectWrench object_wrench_;
+  // --grasp-glove only.
+  hx::DeviceNames grasp_devices_;
+  hx::Input<hx::GloveGraspPubSubType>* grasp_in_ = nullptr;
+  hx::GloveGrasp grasp_;
+  int64_t grasp_seen_ns_ = 0;  // monotonic, the newest grasp state taken (0: none yet)
+  int last_held_ = -1;
+  const int64_t grasp_timeout_ns_;
+  hx::Gauge* held_gauge_ = nullptr;
 };
 
 }  // namespace
