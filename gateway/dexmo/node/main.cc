@@ -57,11 +57,13 @@ class DexmoGatewayNode final : public hx::Component {
     std::string config_path = hx::default_config_path("glove/sim.yaml");
     double rate_hz = 0.0;
     bool hand_from_platform = false;
+    double release_after_carry_mm = 0.0;
     std::string side;  // empty: the config's
   };
   struct Config {
     gw::GatewayConfig gateway;
     bool hand_from_platform = false;
+    gw::ReachThenGraspConfig person;
   };
   static void add_options(hx::CommandLine& app, Options& o) {
     app.add_option("--config", o.config_path, "Gateway YAML (driver, side, loop_rate_hz, safety, sim)")
@@ -72,13 +74,21 @@ class DexmoGatewayNode final : public hx::Component {
                  "The simulated wearer is the platform's simulated person (driver: sim, glove on the platform): "
                  "the fingers stay open until the hand the cable gateway simulates (hx/cable/{platform}/sim_truth) has ended "
                  "its reach (moved 10 mm, then below 5 mm/s for 0.3 s), then close (docs/frames.md)");
+    app.add_option("--release-after-carry-mm", o.release_after_carry_mm,
+                   "--hand-from-platform: the wearer opens the hand once the closed hand has carried this far and "
+                   "then rested 1.5 s (puts the object down: the grasp and lift, docs/scene.md \"Grasp\"); 0: never")
+        ->capture_default_str()
+        ->range(0.0, 1000.0);
     app.add_option("--side", o.side,
                    "The glove's hand, overriding the config's side (the state's side field; a lab file's glove "
                    "side, docs/deployment.md)")
         ->is_member({"right", "left"});
   }
   static Config configure(const Options& o, hx::NodeOptions& node) {
-    Config config{gw::load_gateway_config(o.config_path), o.hand_from_platform};
+    Config config{gw::load_gateway_config(o.config_path), o.hand_from_platform, {}};
+    config.person.release_after_carry_m = o.release_after_carry_mm * 1e-3;
+    if (o.release_after_carry_mm > 0.0 && !o.hand_from_platform)
+      throw hx::ConfigError("--release-after-carry-mm needs --hand-from-platform: it is the platform's person who carries");
     if (!o.side.empty()) config.gateway.side = o.side == "left" ? hx::hand::Side::left : hx::hand::Side::right;
     node.rate_hz = o.rate_hz > 0.0 ? o.rate_hz : config.gateway.loop_rate_hz;
     spdlog::info("dexmo gateway: {} hand, {} at {} Hz, command timeout {} ms, a_max {}",
@@ -96,7 +106,8 @@ class DexmoGatewayNode final : public hx::Component {
         core_(hx::GatewayFigures::on(node, /*haptic_latency=*/false, /*stale_cycles=*/false)),
         watch_(node, config.gateway.driver_budget, driver_.label()),
         state_out_(output(hx::topics::kGloveState)),
-        device_(node.gauge("device_status")) {
+        device_(node.gauge("device_status")),
+        person_(config.person) {
     state_.side(config.gateway.side == hx::hand::Side::left ? hx::HAND_LEFT : hx::HAND_RIGHT);
     // A glove that does not start is a fault (restarted), not a bad file.
     const hx::ConfigureResult started = gateway_.configure(hx::monotonic_ns());
@@ -184,13 +195,22 @@ class DexmoGatewayNode final : public hx::Component {
   /// The platform's simulated hand (the newest hx/cable/{platform}/sim_truth): the
   /// wearer closes the fingers at the end of its reach.
   void follow_platform_hand() {
-    if (person_.closing() || !truth_in_->take_newest(truth_)) return;
+    if (!person_.watching() || !truth_in_->take_newest(truth_)) return;
     const Eigen::Vector3d hand = hx::to_eigen(truth_.platform_from_hand().position());
     const double speed = hx::to_eigen(truth_.hand_velocity()).norm();
     if (!hand.allFinite() || !std::isfinite(truth_.sim_time_s())) return;
+    const bool was_closing = person_.closing();
     const bool closing = person_.add(truth_.sim_time_s(), hand, speed);
     reach_metric_->set(person_.reach_m() * 1e3);
-    if (!closing) return;
+    if (was_closing && !closing) {
+      gateway_.driver().sim_input()->wearer_closing = false;
+      closing_metric_->set(0.0);
+      spdlog::info("dexmo gateway: the platform's hand carried {:.1f} mm and rested at [{:.4f}, {:.4f}, {:.4f}] m "
+                   "(platform), sim time {:.2f} s: the wearer opens the hand",
+                   person_.carry_m() * 1e3, hand.x(), hand.y(), hand.z(), truth_.sim_time_s());
+      return;
+    }
+    if (was_closing || !closing) return;
     gateway_.driver().sim_input()->wearer_closing = true;
     closing_metric_->set(1.0);
     spdlog::info("dexmo gateway: the platform's hand ended its reach ({:.1f} mm) at [{:.4f}, {:.4f}, {:.4f}] m "

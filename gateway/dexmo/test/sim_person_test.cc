@@ -31,6 +31,38 @@ TEST(ReachThenGrasp, ClosesOnlyAfterTheReachHasCometoRest) {
   EXPECT_TRUE(person.add(7.0, Eigen::Vector3d(0.1, 0, 0), 0.3)) << "the intent holds while the hand slides";
 }
 
+// The grasp and lift (config/cable/trajectories/grasp_lift.yaml): the hand
+// reaches 60 mm along x by 1.1 s, rests (the wearer closes at 1.4 s), lifts
+// 80 mm from 2.6 s to 3.6 s and rests again: the wearer opens 1.5 s after the
+// lift ends, once, and stays open.
+TEST(ReachThenGrasp, OpensAfterCarryingTheObjectAndRestingWithIt) {
+  ReachThenGraspConfig config;
+  config.release_after_carry_m = 0.03;
+  ReachThenGrasp person(config);
+  double closed_at = -1.0, opened_at = -1.0;
+  for (int k = 0; k <= 7000; ++k) {
+    const double t = k * 1e-3;
+    const double x = std::clamp((t - 0.5) * 0.1, 0.0, 0.06), z = std::clamp((t - 2.6) * 0.08, 0.0, 0.08);
+    const double speed = (t > 0.5 && x < 0.06 ? 0.1 : 0.0) + (t > 2.6 && z < 0.08 ? 0.08 : 0.0);
+    const bool closing = person.add(t, Eigen::Vector3d(-0.06 + x, 0.0, -0.15 + z), speed);
+    if (closing && closed_at < 0.0) closed_at = t;
+    if (!closing && closed_at >= 0.0 && opened_at < 0.0) opened_at = t;
+    if (opened_at >= 0.0) EXPECT_FALSE(closing) << "stays open, at " << t;
+  }
+  EXPECT_NEAR(closed_at, 1.1 + 0.3, 3e-3);
+  EXPECT_NEAR(opened_at, 3.6 + 1.5, 3e-3);
+  EXPECT_NEAR(person.carry_m(), 0.08, 1e-9);
+  EXPECT_TRUE(person.opened());
+  EXPECT_FALSE(person.watching());
+  // Without a carry distance it never opens.
+  ReachThenGrasp keeps;
+  keeps.add(0.0, Eigen::Vector3d::Zero(), 0.0);
+  keeps.add(0.1, Eigen::Vector3d(0.02, 0, 0), 0.0);
+  EXPECT_TRUE(keeps.add(0.5, Eigen::Vector3d(0.02, 0, 0), 0.0));
+  EXPECT_FALSE(keeps.watching());
+  EXPECT_TRUE(keeps.add(9.0, Eigen::Vector3d(0.5, 0, 0), 0.0));
+}
+
 TEST(ReachThenGrasp, AMotionBeforeTheRestTimeStartsTheRestAgain) {
   ReachThenGrasp person;
   person.add(0.0, Eigen::Vector3d::Zero(), 0.0);
