@@ -55,6 +55,32 @@ HandTarget GraspClosingHandTrajectory::sample(double t_s) const {
   return target;
 }
 
+WaypointHandTrajectory::WaypointHandTrajectory(const tension::EffectorPose& pose, std::vector<Waypoint> waypoints)
+    : pose_(pose), waypoints_(std::move(waypoints)) {
+  if (waypoints_.empty()) throw std::invalid_argument("no waypoint");
+  for (std::size_t i = 1; i < waypoints_.size(); ++i)
+    if (!(waypoints_[i].t_s > waypoints_[i - 1].t_s))
+      throw std::invalid_argument("waypoint " + std::to_string(i) + "'s t_s (" + std::to_string(waypoints_[i].t_s) +
+                                  ") is not after the one before (" + std::to_string(waypoints_[i - 1].t_s) + ")");
+}
+
+HandTarget WaypointHandTrajectory::sample(double t_s) const {
+  HandTarget target;
+  target.pose = pose_;
+  const auto after = std::upper_bound(waypoints_.begin(), waypoints_.end(), t_s,
+                                      [](double t, const Waypoint& w) { return t < w.t_s; });
+  if (after == waypoints_.begin()) {
+    target.pose.position_m = waypoints_.front().position_m;
+  } else if (after == waypoints_.end()) {
+    target.pose.position_m = waypoints_.back().position_m;
+  } else {
+    const Waypoint& a = *(after - 1);
+    const double alpha = (t_s - a.t_s) / (after->t_s - a.t_s);
+    target.pose.position_m = a.position_m + alpha * (after->position_m - a.position_m);
+  }
+  return target;
+}
+
 BvhHandTrajectory::BvhHandTrajectory(const BvhClip& clip, const BvhMapping& mapping)
     : frame_time_s_(clip.frame_time_s), grasp_radius_m_(mapping.grasp_radius_m) {
   const int joint = clip.find_joint(mapping.joint_name);
@@ -177,6 +203,22 @@ std::unique_ptr<HandTrajectory> load_hand_trajectory(const hx::ConfigNode& node)
         vector3(node, "move_m", Eigen::Vector3d::Zero()), node.get_in_range_or<double>("move_speed_mps", 0.0, 10.0, 0.0),
         node.get_in_range_or<double>("move_start_s", 0.0, 1e6, 0.0));
   }
+  if (type == "waypoints") {
+    node.expect_only_keys({"type", "grasp_radius_m", "waypoints"});
+    const hx::ConfigNode list = node.child("waypoints");
+    if (!list.is_sequence() || list.size() == 0) list.fail("expected a list of {t_s, position_m}");
+    std::vector<WaypointHandTrajectory::Waypoint> waypoints;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const hx::ConfigNode w = list[i];
+      w.expect_only_keys({"t_s", "position_m"});
+      waypoints.push_back({w.get_in_range<double>("t_s", 0.0, 1e6), vector3(w, "position_m", Eigen::Vector3d::Zero())});
+      if (!waypoints.back().position_m.allFinite() || waypoints.back().position_m.cwiseAbs().maxCoeff() > 10.0)
+        w.child("position_m").fail("must be finite and within 10 m of the platform's centre");
+      if (i > 0 && !(waypoints[i].t_s > waypoints[i - 1].t_s))
+        w.child("t_s").fail("must be after the waypoint before (" + std::to_string(waypoints[i - 1].t_s) + " s)");
+    }
+    return std::make_unique<WaypointHandTrajectory>(pose_from(node), std::move(waypoints));
+  }
   if (type == "bvh") {
     node.expect_only_keys({"type", "file", "joint", "first_frame", "metres_per_unit", "centre_m", "fit_half_extent_m",
                            "rotation_scale", "grasp_radius_m", "smoothing_frames"});
@@ -197,7 +239,7 @@ std::unique_ptr<HandTrajectory> load_hand_trajectory(const hx::ConfigNode& node)
       node.child("file").fail(e.what());
     }
   }
-  node.child("type").fail("expected constant, sinusoid, wall_push, grasp_closing or bvh, got '" + type + "'");
+  node.child("type").fail("expected constant, sinusoid, wall_push, grasp_closing, waypoints or bvh, got '" + type + "'");
 }
 
 }  // namespace hx::cable_gateway

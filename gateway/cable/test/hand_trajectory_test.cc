@@ -66,6 +66,33 @@ TEST(HandTrajectoryTest, GraspThenMoveTranslatesAfterClosing) {  // p0 + move * 
   EXPECT_TRUE(still.sample(9.0).pose.position_m.isApprox(p0));
 }
 
+TEST(HandTrajectoryTest, WaypointsAreStraightLinesHeldAtTheEnds) {  // linear in t between timed positions
+  const WaypointHandTrajectory t(pose_at(Eigen::Vector3d::Zero(), 0.085),
+                                 {{0.5, Eigen::Vector3d(-0.06, 0, -0.15)},
+                                  {1.1, Eigen::Vector3d(0, 0, -0.15)},
+                                  {2.6, Eigen::Vector3d(0, 0, -0.15)},
+                                  {3.6, Eigen::Vector3d(0, 0, -0.07)}});
+  EXPECT_TRUE(t.sample(0.0).pose.position_m.isApprox(Eigen::Vector3d(-0.06, 0, -0.15)));
+  EXPECT_LT((t.sample(0.8).pose.position_m - Eigen::Vector3d(-0.03, 0, -0.15)).norm(), 1e-12);
+  EXPECT_LT((t.sample(2.0).pose.position_m - Eigen::Vector3d(0, 0, -0.15)).norm(), 1e-12);
+  EXPECT_LT((t.sample(3.1).pose.position_m - Eigen::Vector3d(0, 0, -0.11)).norm(), 1e-12);
+  EXPECT_LT((t.sample(9.0).pose.position_m - Eigen::Vector3d(0, 0, -0.07)).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(t.sample(9.0).pose.grasp_radius_m, 0.085);
+  try {
+    load_hand_trajectory(hx::parse_config("type: waypoints\nwaypoints:\n  - {t_s: 1, position_m: [0, 0, 0]}\n"
+                                          "  - {t_s: 1, position_m: [0, 0, 0.1]}\n",
+                                          "w.yaml"));
+    FAIL();
+  } catch (const hx::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("w.yaml:4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("after the waypoint before"), std::string::npos) << e.what();
+  }
+  auto loaded = load_hand_trajectory(hx::parse_config(
+      "type: waypoints\nwaypoints:\n  - {t_s: 0, position_m: [0, 0, 0]}\n  - {t_s: 2, position_m: [0.1, 0, 0]}\n",
+      "w.yaml"));
+  EXPECT_NEAR(loaded->sample(0.5).pose.position_m.x(), 0.025, 1e-12);
+}
+
 TEST(HandTrajectoryTest, LoaderBuildsEachTypeAndNamesBadKeys) {  // config/cable/gateway.yaml trajectory section
   auto constant = load_hand_trajectory(hx::parse_config("type: constant\nposition_m: [0.1, 0, 0]\n", "t.yaml"));
   EXPECT_NEAR(constant->sample(1.0).pose.position_m.x(), 0.1, 1e-12);

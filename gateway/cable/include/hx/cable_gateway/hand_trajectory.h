@@ -107,6 +107,25 @@ class GraspClosingHandTrajectory final : public HandTrajectory {
   double move_speed_mps_, move_start_s_;
 };
 
+/// Straight lines between timed positions (`waypoints`: [{t_s, position_m}],
+/// t_s increasing), held before the first and after the last; the grasp
+/// radius constant. A scripted reach, carry and rest (the grasp and lift:
+/// config/cable/trajectories/grasp_lift.yaml).
+class WaypointHandTrajectory final : public HandTrajectory {
+ public:
+  struct Waypoint {
+    double t_s = 0.0;
+    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  };
+  /// Throws std::invalid_argument for no waypoint or times that do not increase.
+  WaypointHandTrajectory(const tension::EffectorPose& pose, std::vector<Waypoint> waypoints);
+  HandTarget sample(double t_s) const override;
+
+ private:
+  tension::EffectorPose pose_;
+  std::vector<Waypoint> waypoints_;
+};
+
 /// How a BVH joint's motion is mapped into the platform workspace.
 struct BvhMapping {
   std::string joint_name = "RightHand";
