@@ -220,7 +220,7 @@ class SceneService final : public hx::Component {
         ->check(device_list, "NAME[,NAME...]");
     app.add_option("--platforms", o.platforms,
                    "The platforms answered in this one scene, NAME[,NAME...]: hx/cable/NAME/effector -> "
-                   "hx/cable/NAME/wrench_request for each")
+                   "hx/cable/NAME/wrench_request for each; none: no platform (its environment is another node)")
         ->capture_default_str()
         ->check(device_list, "NAME[,NAME...]");
   }

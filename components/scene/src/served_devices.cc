@@ -22,9 +22,12 @@ std::vector<std::string_view> split_at_commas(std::string_view list) {
 }  // namespace
 
 std::string device_list_error(std::string_view list) {
+  if (list == kNoDevices) return "";
   if (list.empty()) return "expected one or more device names separated by commas (right,left), got an empty list";
   const std::vector<std::string_view> names = split_at_commas(list);
   for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == kNoDevices)
+      return "'" + std::string(list) + "': none means no device, and is given alone";
     if (const std::string why = device_name_error(names[i]); !why.empty())
       return "'" + std::string(names[i]) + "' in '" + std::string(list) + "': " + why;
     if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) !=
@@ -38,6 +41,7 @@ std::vector<std::string> parse_device_list(std::string_view option, std::string_
   if (const std::string why = device_list_error(list); !why.empty())
     throw std::invalid_argument(std::string(option) + ": " + why);
   std::vector<std::string> names;
+  if (list == kNoDevices) return names;
   for (const std::string_view name : split_at_commas(list)) names.emplace_back(name);
   return names;
 }

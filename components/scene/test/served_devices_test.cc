@@ -22,6 +22,12 @@ TEST(ServedDevices, AListGivesItsNamesInOrder) {
 }
 
 // Every bad list says which value is wrong and why.
+TEST(ServedDevices, NoneNamesNoDevice) {  // --platforms none: the platform's environment is another node
+  EXPECT_EQ(device_list_error("none"), "");
+  EXPECT_TRUE(parse_device_list("--platforms", "none").empty());
+  EXPECT_NE(device_list_error("none,a"), "") << "none is not a device name in a list";
+}
+
 TEST(ServedDevices, ABadListNamesTheBadValue) {
   EXPECT_NE(device_list_error("").find("empty list"), std::string::npos);
   EXPECT_EQ(device_list_error("right,Left"), "'Left' in 'right,Left': a device name starts with a lower-case letter");

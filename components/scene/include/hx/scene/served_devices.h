@@ -16,10 +16,15 @@
 
 namespace hx::scene {
 
+/// The list that names no device: this service answers none of that kind
+/// (--platforms none: the platform's environment is another node's, as
+/// hx_demo_environment --world in the grasp and lift).
+inline constexpr std::string_view kNoDevices = "none";
+
 /// Empty when `list` is a comma-separated list of one or more distinct
-/// device names (hx::device_name_error), else why not, naming the value.
+/// device names (hx::device_name_error), or kNoDevices; else why not, naming the value.
 std::string device_list_error(std::string_view list);
-/// The names in `list`, in its order. Throws std::invalid_argument
+/// The names in `list`, in its order (none for kNoDevices). Throws std::invalid_argument
 /// "OPTION: why" (device_list_error) for a list that is not one.
 std::vector<std::string> parse_device_list(std::string_view option, std::string_view list);
 /// The name of a figure (histogram, counter) of the instance `device` in
