@@ -56,6 +56,10 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_
   add_dependencies(cable_scenario_test hx_cable_gateway_node hx_tension_solver hx_demo_environment)
 endif()
 if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_environment AND TARGET hx_world)
+  # The grasp and lift (config/deploy/grasp_lift.yaml under hx launch), domain 179.
+  hx_add_integration_test(world_grasp_test SOURCES world_grasp_test.cc DEPS hx_core Eigen3::Eigen)
+  add_dependencies(world_grasp_test hx hx_frames hx_world hx_scene_service hx_demo_environment hx_tension_solver
+                   hx_lookup_service hx_cable_gateway_node hx_dexmo_gateway_node)
   # Issue 27's push: the platform hand pushes hx_world's box across the table, and the world killed mid-push, domain 169.
   hx_add_integration_test(world_push_test SOURCES world_push_test.cc DEPS hx_core hx_world_config yaml-cpp Eigen3::Eigen)
   add_dependencies(world_push_test hx_cable_gateway_node hx_tension_solver hx_demo_environment hx_world)

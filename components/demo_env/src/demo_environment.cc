@@ -214,11 +214,14 @@ Eigen::Vector3d friction(const DemoEnvironmentModel& model, DemoEnvironmentData&
 }
 
 /// The held object's coupling (docs/scene.md, "Grasp"): its force and couple
-/// into `contacts` (three entries), the hand's share (-F at the target
-/// point, -tau) added to `on_hand` and `moment_on_hand` (about the effector
-/// origin). The object's place in the hand is frozen when the grasp begins.
+/// into `contacts` (three entries), the hand's share -F added to `on_hand`.
+/// The object's place in the hand is frozen when the grasp begins. The
+/// moment of -F about the hand (its lever is the object's offset from the
+/// effector, 12 cm in the grasp and lift) and -tau are not rendered: with
+/// them the hand's rotation and the coupling fed each other through the
+/// loop's delay (the felt force swung +-12 N around the weight).
 void couple_held(const DemoEnvironmentModel& model, DemoEnvironmentData& data, const EffectorState& effector,
-                 const MovableBox& box, ObjectContacts& contacts, Eigen::Vector3d& on_hand, Eigen::Vector3d& moment_on_hand) {
+                 const MovableBox& box, ObjectContacts& contacts, Eigen::Vector3d& on_hand) {
   const Eigen::Isometry3d world_from_effector = Eigen::Translation3d(effector.position_m) * effector.orientation;
   if (data.held_object != static_cast<int>(box.object_index)) {
     data.held_object = static_cast<int>(box.object_index);
@@ -247,7 +250,6 @@ void couple_held(const DemoEnvironmentModel& model, DemoEnvironmentData& data, c
   contacts.contacts[contacts.count++] = {box.object_index, f, centre + r};
   contacts.contacts[contacts.count++] = {box.object_index, -f, centre - r};
   on_hand -= force;
-  moment_on_hand += lever.cross(-force) - torque;
 }
 
 }  // namespace
@@ -257,7 +259,7 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
   std::array<bool, 128> touching{};
   WrenchRequest request = compute_wrench(model, data, effector);
   contacts.count = 0;
-  Eigen::Vector3d on_hand = Eigen::Vector3d::Zero(), moment_on_hand = Eigen::Vector3d::Zero();
+  Eigen::Vector3d on_hand = Eigen::Vector3d::Zero();
   const MovableBox* held = nullptr;
   for (std::size_t i = 0; i < box_count; ++i)
     if (held_object >= 0 && boxes[i].object_index == static_cast<uint32_t>(held_object)) held = &boxes[i];
@@ -284,7 +286,7 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
   }
   for (std::size_t i = 0; i < touching.size(); ++i)
     if (!touching[i]) data.stuck[i] = false;  // let go: it sticks anew where it next touches
-  if (held != nullptr) couple_held(model, data, effector, *held, contacts, on_hand, moment_on_hand);
+  if (held != nullptr) couple_held(model, data, effector, *held, contacts, on_hand);
   if (contacts.count == 0) return request;
   // One limit for the sum: every contact scaled alike, so each object gets
   // the exact opposite of the hand's share.
@@ -292,7 +294,6 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
   const double norm = total.norm();
   const double scale = norm > model.force_limit_n ? model.force_limit_n / norm : 1.0;
   request.force_n = scale * total;
-  request.moment_nm += scale * moment_on_hand;
   for (std::size_t c = 0; c < contacts.count; ++c) contacts.contacts[c].force_n *= scale;
   return request;
 }

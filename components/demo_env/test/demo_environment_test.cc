@@ -332,9 +332,9 @@ TEST(DemoEnvironmentBoxes, TheForceLimitScalesTheHandAndEveryBoxAlike) {
 }
 
 // Held objects (docs/scene.md, "Grasp"): coupled to the hand where the
-// grasp began; held still under its weight the hand carries it; every force
-// on the object is the exact opposite of the hand's share, the couple's
-// moment included; a cylinder is never pushed by the hand's sphere.
+// grasp began, in position and orientation; held still under its weight
+// the hand carries it; the net force on the object is the exact opposite of
+// the hand's; a cylinder is never pushed by the hand's sphere.
 MovableBox cylinder_at(const Eigen::Vector3d& centre) {
   MovableBox c = box_at(centre, Eigen::Vector3d(0.12, 0.12, 0.10));
   c.cylinder = true;
@@ -379,11 +379,8 @@ TEST(DemoEnvironmentHeld, TheObjectIsCoupledWhereTheGraspBeganAndTheHandFeelsThe
   EXPECT_NEAR(moment_about_centre.z(), 1.0 * 0.1, 1e-9);
   EXPECT_NEAR(moment_about_centre.head<2>().norm(), 0.0, 1e-9);
   EXPECT_TRUE(w.force_n.isApprox(-force, 1e-9));
-  // Action and reaction: the hand's moment about its origin is minus the
-  // object's about the same point.
-  Eigen::Vector3d f_object, moment_about_hand;
-  net(contacts, hand.position_m, f_object, moment_about_hand);
-  EXPECT_TRUE(w.moment_nm.isApprox(-moment_about_hand, 1e-9)) << w.moment_nm.transpose();
+  // The reaction's moment about the hand is not rendered (docs/scene.md, "Grasp").
+  EXPECT_EQ(w.moment_nm.norm(), 0.0);
   // Held still where it hangs 0.654 mm low under its 0.2 kg: the hand feels m g down.
   MovableBox hanging = can;
   hanging.world_from_box = Eigen::Translation3d(0.0, 0.0, -0.04 - 0.2 * 9.81 / 3000.0) *

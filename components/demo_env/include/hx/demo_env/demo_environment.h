@@ -56,8 +56,10 @@
 // F = k_h e + b_h (v_target - v_object) on the object's centre, and an
 // angular one, tau = k_hr theta + b_hr (omega_hand - omega_object) (theta
 // the rotation vector from the object's orientation to the target's), as
-// a couple. The hand is given the opposite, -F at the target point and
-// -tau, so that held still it carries the object's weight. The hand's
+// a couple. The hand is given the opposite force -F, so that held still it
+// carries the object's weight; not its moment about the hand nor -tau (with
+// them the hand's rotation and the coupling fed each other through the
+// loop's delay: docs/scene.md, "Grasp"). The hand's
 // sphere does not push a cylinder (the seed's cylinder may be passed
 // over) nor the held object.
 #pragma once
