@@ -23,5 +23,6 @@ add_executable(hx_world node/world_main.cc)
 target_link_libraries(hx_world PRIVATE hx_world_config hx_world_replay hx_scene_devices hx_core)
 hx_warnings(hx_world)
 
-# The dynamics step with 1, 10, 100 boxes (docs/performance.md, "The world's step").
-hx_add_benchmark(world_bench SOURCES bench/world_bench.cc DEPS hx_world_dynamics)
+# The dynamics step with 1, 10, 100 boxes on the small and the paper-scale scene
+# (docs/performance.md, "The world's step").
+hx_add_benchmark(world_bench SOURCES bench/world_bench.cc DEPS hx_world_config)
