@@ -447,8 +447,9 @@ Object.defineProperty(view, "replay", {
   },
 });
 view.replayControl = (command, value) => replayBar.send(command, value);
-/// For tests: where the strings and the force arrows are drawn now, in canvas pixels.
-view.project = () => (scene ? { strings: scene.projectLines("/strings"), arrows: scene.projectArrows("/wrench") } : null);
+/// For tests: where the strings, the force arrows and hx_world's objects are drawn now, in canvas pixels.
+view.project = () =>
+  scene ? { strings: scene.projectLines("/strings"), arrows: scene.projectArrows("/wrench"), cubes: scene.projectCubes("world/objects") } : null;
 /// For tests: the oldest and the newest sample of each chart, s (its header.stamp_ns).
 view.chartOldest = () => Object.fromEntries([...charts.values()].map((e) => [`${e.kind}/${e.name}`, e.chart.count > 0 ? e.chart.oldestTime() : null]));
 view.chartNewest = () => Object.fromEntries([...charts.values()].map((e) => [`${e.kind}/${e.name}`, e.chart.count > 0 ? e.chart.newestTime() : null]));

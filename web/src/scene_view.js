@@ -469,6 +469,26 @@ export class SceneView {
     return out;
   }
 
+  /// The cubes of the entities whose id ends with `suffix`, as drawn now:
+  /// each one's centre (world, m) and its centre and 8 corners in canvas
+  /// pixels, and its colour (sRGB 0..1).
+  projectCubes(suffix) {
+    const out = [];
+    for (const entry of this.entities.values()) {
+      if (!entry.group.visible || !entry.id.endsWith(suffix)) continue;
+      entry.group.traverse((object) => {
+        if (object.geometry !== this.unitCube) return;
+        const at = (x, y, z) => this.project(new THREE.Vector3(x, y, z).applyMatrix4(object.matrixWorld));
+        const corners = [];
+        for (const x of [-0.5, 0.5]) for (const y of [-0.5, 0.5]) for (const z of [-0.5, 0.5]) corners.push(at(x, y, z));
+        const centre = new THREE.Vector3().setFromMatrixPosition(object.matrixWorld);
+        const c = object.material.color.getRGB({}, THREE.SRGBColorSpace);
+        out.push({ id: entry.id, position: [centre.x, centre.y, centre.z], centre: at(0, 0, 0), corners, color: [c.r, c.g, c.b] });
+      });
+    }
+    return out;
+  }
+
   /// The text primitives as HTML labels over the canvas, where they project now.
   placeLabels() {
     if (!this.labelLayer) return;
