@@ -22,12 +22,10 @@
 // 8. GET / and a path outside the web root over HTTP.
 // Writes {checks..., errors: []} to --result; exit 1 on any error.
 import { readFileSync, writeFileSync } from "node:fs";
-import wsProtocol from "@foxglove/ws-protocol";
 import { parseIDL } from "@foxglove/omgidl-parser";
-import { MessageReader, MessageWriter } from "@foxglove/omgidl-serialization";
-import WebSocket from "ws";
+import { MessageWriter } from "@foxglove/omgidl-serialization";
 
-const { FoxgloveClient } = wsProtocol;
+import { collect as collectOf, connect as connectTo, readerFor, sleep, waitFor } from "./foxglove_session.mjs";
 
 const args = process.argv.slice(2);
 const option = (name, fallback) => {
@@ -46,7 +44,6 @@ const fail = (message) => {
   result.errors.push(message);
   console.error("check: " + message);
 };
-const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 const finish = (code) => {
   if (resultFile) writeFileSync(resultFile, JSON.stringify(result, null, 2) + "\n");
   console.log(JSON.stringify(result));
@@ -57,73 +54,8 @@ setTimeout(() => {
   finish(1);
 }, 100_000).unref();
 
-// One client: its server info, channels (by id and topic) and statuses.
-function connect(name) {
-  const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
-  const client = new FoxgloveClient({ ws });
-  const state = { name, ws, client, channels: new Map(), byTopic: new Map(), statuses: [], serverInfo: undefined };
-  state.opened = new Promise((resolve, reject) => {
-    client.on("serverInfo", (info) => {
-      state.serverInfo = info;
-      resolve();
-    });
-    client.on("error", (e) => reject(e));
-  });
-  client.on("advertise", (channels) => {
-    for (const c of channels) {
-      state.channels.set(c.id, c);
-      state.byTopic.set(c.topic, c);
-    }
-  });
-  client.on("unadvertise", (ids) => {
-    for (const id of ids) {
-      const c = state.channels.get(id);
-      if (c) state.byTopic.delete(c.topic);
-      state.channels.delete(id);
-    }
-  });
-  client.on("status", (s) => state.statuses.push(s));
-  client.on("error", (e) => fail(`${name}: ${e?.message ?? e}`));
-  return state;
-}
-
-async function waitFor(condition, ms) {
-  const end = Date.now() + ms;
-  while (Date.now() < end) {
-    if (condition()) return true;
-    await sleep(20);
-  }
-  return condition();
-}
-
-const readers = new Map();
-function readerFor(channel) {
-  if (!readers.has(channel.id)) {
-    if (channel.encoding !== "cdr" || channel.schemaEncoding !== "omgidl")
-      throw new Error(`${channel.topic}: encoding ${channel.encoding}/${channel.schemaEncoding}, expected cdr/omgidl`);
-    readers.set(channel.id, new MessageReader(channel.schemaName, parseIDL(channel.schema)));
-  }
-  return readers.get(channel.id);
-}
-
-// Messages of one subscription, decoded, with their arrival times.
-function collect(state, subscriptionId, channel, onMessage) {
-  const reader = readerFor(channel);
-  const listener = (event) => {
-    if (event.subscriptionId !== subscriptionId) return;
-    const bytes = new Uint8Array(event.data.buffer, event.data.byteOffset, event.data.byteLength);
-    let message;
-    try {
-      message = reader.readMessage(bytes);
-    } catch (e) {
-      fail(`${channel.topic}: cannot decode: ${e.message}`);
-      return;
-    }
-    onMessage(message, performance.now(), event.timestamp);
-  };
-  state.client.on("message", listener);
-  return () => state.client.off("message", listener);
-}
+const connect = (name) => connectTo(url, name, fail);
+const collect = (state, subscriptionId, channel, onMessage) => collectOf(state, subscriptionId, channel, onMessage, fail);
 
 // Rate of a subscription over `windowMs` after `warmupMs`, with the checks
 // of every CableState decoded.
