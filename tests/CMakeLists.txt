@@ -244,6 +244,23 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_demo_environment AND TARGET hx_bri
   endif()
 endif()
 
+# hx_world's moving box in the live view and in Foxglove's path
+# (tests/browser/world_view.mjs): hx_bridge and hx_view on a table with a box
+# that hx_world drops; the page draws it at its poses (pixels of a screenshot),
+# hx/view/live carries it at hx_world's poses at 30 Hz; domain 180.
+if(TARGET hx_world AND TARGET hx_bridge AND TARGET hx_view)
+  find_program(HX_NODE_EXECUTABLE node)
+  find_program(HX_CHROMIUM_EXECUTABLE chromium)
+  hx_add_test(world_view_test SOURCES browser/world_view_test.cc LABELS browser TIMEOUT 120)
+  if(TARGET world_view_test)
+    target_include_directories(world_view_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(world_view_test PROPERTIES RUN_SERIAL TRUE)
+    set_property(TEST world_view_test APPEND PROPERTY ENVIRONMENT
+                 "HX_NODE=${HX_NODE_EXECUTABLE}" "HX_CHROMIUM=${HX_CHROMIUM_EXECUTABLE}")
+    add_dependencies(world_view_test hx_world hx_bridge hx_view)
+  endif()
+endif()
+
 if(TARGET hx_cable_gateway_node AND TARGET hx_dexmo_gateway_node AND TARGET hx_tension_solver
    AND TARGET hx_demo_environment)
   # Device drivers as plugins (hx/core/driver_plugin.h): refused plugins, contained faults, the supervisor's

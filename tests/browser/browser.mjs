@@ -2,6 +2,8 @@
 // puppeteer-core (it downloads no browser), with software WebGL; every
 // console error, page error, failed request and HTTP error collected; and
 // the page's pixels read back from a screenshot.
+import { writeFileSync } from "node:fs";
+
 import puppeteer from "puppeteer-core";
 
 /// Launches chromium (1280x720) and opens a page that records its problems in `problems`.
@@ -59,9 +61,14 @@ export async function nextFrames(page) {
 
 /// The pixels of a screenshot of `element` (PNG decoded by the page itself):
 /// { width, height, rgba (a Buffer, 4 bytes a pixel) }, in CSS pixels of the element
-/// (the viewport's device scale is 1).
-export async function elementPixels(page, element) {
-  const png = await element.screenshot({ encoding: "base64" });
+/// (the viewport's device scale is 1). With `savePath`, that PNG is also written there.
+export async function elementPixels(page, element, savePath = undefined) {
+  return decodePng(page, await element.screenshot({ encoding: "base64" }), savePath);
+}
+
+/// A PNG (base64) decoded by the page: { width, height, rgba }; also written to `savePath` when given.
+async function decodePng(page, png, savePath = undefined) {
+  if (savePath) writeFileSync(savePath, Buffer.from(png, "base64"));
   return page.evaluate(async (data) => {
     const image = new Image();
     image.src = `data:image/png;base64,${data}`;
@@ -76,6 +83,49 @@ export async function elementPixels(page, element) {
     for (let i = 0; i < bytes.length; i += 0x8000) binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
     return { width: c.width, height: c.height, rgba: btoa(binary) };
   }, png).then((p) => ({ ...p, rgba: Buffer.from(p.rgba, "base64") }));
+}
+
+/// What the 3-D view draws, held still: window.hxView.project() (where the
+/// strings, arrows and cubes are drawn, canvas pixels) and the pixels of a
+/// screenshot of `canvas` showing that very render (also written to
+/// `savePath` when given). With `canvasOnly`, what the page lays over the
+/// canvas (the HTML labels, each in its object's colour; the camera
+/// controls, whose checkbox is blue; the hint) is hidden for the screenshot.
+export async function frozenView(page, canvas, { canvasOnly = false, savePath = undefined } = {}) {
+  await page.evaluate(() => (window.hxView.frozen = true));
+  await new Promise((r) => setTimeout(r, 200));
+  await nextFrames(page);
+  const overlays = (hidden) => {
+    for (const e of document.getElementById("scene").parentElement.children)
+      if (e.id !== "scene") e.style.visibility = hidden ? "hidden" : "";
+  };
+  const size = () => page.evaluate(() => `${document.getElementById("scene").clientWidth}x${document.getElementById("scene").clientHeight}`);
+  if (canvasOnly) await page.evaluate(overlays, true);
+  // Software WebGL runs in the GPU process behind the page: renders queued
+  // there may reach the screen after the page's last render(). A screenshot
+  // counts once the next one, taken after the GPU finished and two more
+  // frames, equals it. The canvas may be resized meanwhile (the status table
+  // below it grows a row): the render is then shown stretched to the new
+  // size, as project() (the same camera, the canvas's size now) places it;
+  // the projection is read at the size of the screenshot.
+  let png = null;
+  let projected = null;
+  for (let attempt = 0; attempt < 8; ++attempt) {
+    const before = await size();
+    await page.evaluate(() => {
+      const gl = document.getElementById("scene").getContext("webgl2");
+      gl?.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4)); // waits for the queued commands
+    });
+    await nextFrames(page);
+    const next = await canvas.screenshot({ encoding: "base64" });
+    projected = await page.evaluate(() => window.hxView.project());
+    const same = png === next && before === (await size());
+    png = next;
+    if (same) break;
+  }
+  if (canvasOnly) await page.evaluate(overlays, false);
+  await page.evaluate(() => (window.hxView.frozen = false));
+  return { projected, pixels: await decodePng(page, png, savePath) };
 }
 
 /// The pixel at (x, y) as [r, g, b], or null outside.
@@ -114,12 +164,7 @@ export const isPink = (p) => p[0] > 120 && p[2] > 0.45 * p[0] && p[1] < 0.55 * p
 /// 2 px has the string's colour (within 60); the arrow: its shaft's middle and
 /// its head's base, each matched when a pixel within 3 px is pink.
 export async function measureDevices(page, canvas, platform) {
-  await page.evaluate(() => (window.hxView.frozen = true));
-  await new Promise((r) => setTimeout(r, 200));
-  await nextFrames(page);
-  const projected = await page.evaluate(() => window.hxView.project());
-  const pixels = await elementPixels(page, canvas);
-  await page.evaluate(() => (window.hxView.frozen = false));
+  const { projected, pixels } = await frozenView(page, canvas);
   const entity = projected?.strings.find((e) => e.id === `platform_${platform}/strings`);
   const strings = (entity?.lines ?? []).map((line, i) => {
     const [a, b] = line.points;
