@@ -89,10 +89,10 @@ async function waitForPage(page, what, fn, argument = undefined) {
 
 // The objects' light blue (hx_view: rgba(0.35, 0.72, 0.95, 0.9)) lit by the
 // view's lights, whatever the face, over the table or the background (drawn:
-// rgb(46, 95, 127) to rgb(63, 121, 127) at the median): blue and green well
-// above red, red not zero. The world axes' z (unlit, rgb(0, 0, 255) to
-// rgb(0, 153, 255): no red), the grid (grey), the table (brown) and the
-// platform's frame (amber) are none of it.
+// rgb(43, 92, 124) at the median falling, rgb(52, 98, 127) on the table):
+// blue and green well above red, red not zero. The world axes' z (unlit,
+// rgb(0, 0, 255) to rgb(0, 204, 255): no red), the grid (grey), the table
+// (brown) and the platform's frame (amber) are none of it.
 const isObjectBlue = (p) => p[0] >= 20 && p[2] >= 80 && p[2] - p[0] >= 40 && p[1] - p[0] >= 25;
 // hx_view's silent grey (rgba(0.5, 0.5, 0.5, 0.6)) over the table or the
 // background: no channel 30 above another, brighter than the background.
