@@ -223,6 +223,7 @@ class ViewNode final : public hx::Component {
         const hx::WorldObject& o = world_.objects()[i];
         objects_[i].name = o.name().to_string();
         objects_[i].size_m = hx::to_eigen(o.size_m());
+        objects_[i].cylinder = o.shape() == hx::WORLD_SHAPE_CYLINDER;
         objects_[i].world_from_object = hx::to_isometry(o.world_from_object());
       }
     }

@@ -384,22 +384,36 @@ void add_objects(const std::vector<LiveInputs::Object>& objects, bool live, int6
   const foxglove::base::Color color = live ? rgba(0.35, 0.72, 0.95, 0.9) : rgba(0.5, 0.5, 0.5, 0.6);
   foxglove::SceneEntity e = entity("world/objects", "world", stamp_ns);
   for (const LiveInputs::Object& o : objects) {
-    foxglove::CubePrimitive c;
-    c.pose(identity_pose());
+    // A cube, or a cylinder (Foxglove's stands on its z, as hx_world's).
+    foxglove::base::Pose pose = identity_pose();
     const Eigen::Vector3d t = o.world_from_object.translation();
     const Eigen::Quaterniond q(o.world_from_object.linear());
-    c.pose().position().x(t.x());
-    c.pose().position().y(t.y());
-    c.pose().position().z(t.z());
-    c.pose().orientation().x(q.x());
-    c.pose().orientation().y(q.y());
-    c.pose().orientation().z(q.z());
-    c.pose().orientation().w(q.w());
-    c.size().x(o.size_m.x());
-    c.size().y(o.size_m.y());
-    c.size().z(o.size_m.z());
-    c.color(color);
-    e.cubes().push_back(std::move(c));
+    pose.position().x(t.x());
+    pose.position().y(t.y());
+    pose.position().z(t.z());
+    pose.orientation().x(q.x());
+    pose.orientation().y(q.y());
+    pose.orientation().z(q.z());
+    pose.orientation().w(q.w());
+    if (o.cylinder) {
+      foxglove::CylinderPrimitive c;
+      c.pose(pose);
+      c.size().x(o.size_m.x());
+      c.size().y(o.size_m.y());
+      c.size().z(o.size_m.z());
+      c.bottom_scale(1.0);
+      c.top_scale(1.0);
+      c.color(color);
+      e.cylinders().push_back(std::move(c));
+    } else {
+      foxglove::CubePrimitive c;
+      c.pose(pose);
+      c.size().x(o.size_m.x());
+      c.size().y(o.size_m.y());
+      c.size().z(o.size_m.z());
+      c.color(color);
+      e.cubes().push_back(std::move(c));
+    }
     e.texts().push_back(label(o.name, t + Eigen::Vector3d(0.0, 0.0, 0.5 * o.size_m.norm() + 0.02), color));
   }
   foxglove::KeyValuePair kv;

@@ -274,6 +274,26 @@ TEST(LiveView, TheRequestedForceIsAnArrowAtTheEffector) {
 // The world's movable objects: a cube per object at its pose (a corner of
 // the drawn cube, composed from the primitive's pose and size, lands on the
 // object's own corner), labelled, greyed while hx_world is silent.
+// A cylinder (the grasp and lift's) is drawn as Foxglove's cylinder, which
+// stands on its z as hx_world's does, its bounding size (2 r, 2 r, h).
+TEST(LiveView, AWorldCylinderIsACylinderPrimitive) {
+  LiveInputs in;
+  in.objects.push_back({"cylinder", Eigen::Vector3d(0.12, 0.12, 0.1),
+                        Eigen::Isometry3d(Eigen::Translation3d(0.09, -0.08, 0.1)), true});
+  const foxglove::SceneUpdate update = live_update(in, 5);
+  ASSERT_EQ(update.entities().size(), 1u);
+  const foxglove::SceneEntity& e = update.entities()[0];
+  EXPECT_TRUE(e.cubes().empty());
+  ASSERT_EQ(e.cylinders().size(), 1u);
+  const foxglove::CylinderPrimitive& c = e.cylinders()[0];
+  EXPECT_DOUBLE_EQ(c.size().x(), 0.12);
+  EXPECT_DOUBLE_EQ(c.size().z(), 0.1);
+  EXPECT_DOUBLE_EQ(c.bottom_scale(), 1.0);
+  EXPECT_DOUBLE_EQ(c.top_scale(), 1.0);
+  EXPECT_DOUBLE_EQ(c.pose().position().y(), -0.08);
+  EXPECT_DOUBLE_EQ(c.pose().orientation().w(), 1.0);
+}
+
 TEST(LiveView, TheWorldsObjectsAreCubesAtTheirPoses) {
   LiveInputs in;
   EXPECT_TRUE(live_update(in, 5).entities().empty());  // no world, no entity

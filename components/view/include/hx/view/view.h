@@ -97,8 +97,9 @@ struct LiveInputs {
   /// A movable object of hx_world (hx/world/objects), world frame.
   struct Object {
     std::string name;
-    Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< the box's edges
+    Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< a box's edges; a cylinder's (2 r, 2 r, h)
     Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
+    bool cylinder = false;  ///< upright on its z: a CylinderPrimitive
   };
   std::vector<Platform> platforms;
   std::vector<Hand> hands;
