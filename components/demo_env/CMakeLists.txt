@@ -2,7 +2,7 @@
 # walls with a god-object proxy, graspable cylinder). Pure, no DDS.
 hx_add_library(hx_demo_env
   SOURCES src/demo_environment.cc
-  DEPS hx_tension hx_core_util Eigen3::Eigen)
+  DEPS hx_tension hx_core_util hx_box_contact Eigen3::Eigen)  # hx_box_contact: components/scene
 
 hx_add_test(demo_environment_test SOURCES test/demo_environment_test.cc DEPS hx_demo_env)
 

@@ -4,13 +4,18 @@
 #   contact      — FCL: god-object proxy, effector contact, haptic wrench
 #   service_config — the service's file (config/scenes/service.yaml)
 # hx_scene_devices: the gloves and platforms one service serves (--gloves, --platforms).
+# hx_box_contact: a hand against a movable box (sphere / capsule vs oriented box,
+#   the coupling's force), Eigen only: the demo environment links it too.
+hx_add_library(hx_box_contact SOURCES src/box_contact.cc DEPS Eigen3::Eigen)
+hx_add_test(box_contact_test SOURCES test/box_contact_test.cc DEPS hx_box_contact)
+
 find_package(embree 3 REQUIRED)
 find_package(fcl REQUIRED)
 find_package(assimp REQUIRED)
 
 hx_add_library(hx_scene
   SOURCES src/scene_model.cc src/isolated_import.cc src/curve_query.cc src/contact.cc src/service_config.cc
-  DEPS hx_core_util hx_hand Eigen3::Eigen embree fcl spdlog::spdlog
+  DEPS hx_box_contact hx_core_util hx_hand Eigen3::Eigen embree fcl spdlog::spdlog
   PRIVATE_DEPS assimp::assimp)
 
 hx_add_test(scene_model_test SOURCES test/scene_model_test.cc DEPS hx_scene)

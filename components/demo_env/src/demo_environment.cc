@@ -1,5 +1,7 @@
 #include "hx/demo_env/demo_environment.h"
 
+#include "hx/scene/box_contact.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -152,37 +154,11 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
 
 bool sphere_box_contact(const Eigen::Vector3d& centre_m, double radius_m, const MovableBox& box, double& depth_m,
                         Eigen::Vector3d& normal, Eigen::Vector3d& point_m) {
-  const Eigen::Vector3d half = 0.5 * box.size_m;
-  const Eigen::Vector3d q = box.world_from_box.inverse() * centre_m;  // the centre in the box's frame
-  const Eigen::Vector3d closest = q.cwiseMax(-half).cwiseMin(half);
-  Eigen::Vector3d normal_box;
-  if (closest != q) {
-    const Eigen::Vector3d out = q - closest;
-    const double distance = out.norm();
-    if (distance >= radius_m) return false;
-    depth_m = radius_m - distance;
-    normal_box = out / distance;
-  } else {
-    // The centre is inside: out through the nearest face.
-    int axis = 0;
-    double least = half[0] - std::abs(q[0]);
-    for (int k = 1; k < 3; ++k) {
-      if (half[k] - std::abs(q[k]) < least) {
-        least = half[k] - std::abs(q[k]);
-        axis = k;
-      }
-    }
-    depth_m = radius_m + least;
-    normal_box = Eigen::Vector3d::Zero();
-    normal_box[axis] = q[axis] >= 0.0 ? 1.0 : -1.0;
-  }
-  Eigen::Vector3d surface = closest;
-  if (closest == q) {  // the centre inside: its projection onto that face
-    for (int k = 0; k < 3; ++k)
-      if (normal_box[k] != 0.0) surface[k] = normal_box[k] * half[k];
-  }
-  normal = box.world_from_box.linear() * normal_box;
-  point_m = box.world_from_box * surface;
+  hx::scene::BoxContact contact;
+  if (!hx::scene::sphere_box_contact(centre_m, radius_m, box.world_from_box, 0.5 * box.size_m, contact)) return false;
+  depth_m = contact.depth_m;
+  normal = contact.normal;
+  point_m = contact.point_m;
   return true;
 }
 
@@ -269,16 +245,18 @@ WrenchRequest compute_wrench(const DemoEnvironmentModel& model, DemoEnvironmentD
   for (std::size_t i = 0; i < box_count && contacts.count < pushes; ++i) {
     const MovableBox& box = boxes[i];
     if (box.cylinder || &box == held) continue;  // passed over (the seed's cylinder), or held
-    double depth = 0.0;
-    Eigen::Vector3d n, point;
-    if (!sphere_box_contact(effector.position_m, effector.grasp_radius_m, box, depth, n, point)) continue;
+    hx::scene::BoxContact contact;  // the geometry and the coupling shared with the scene service
+    if (!hx::scene::sphere_box_contact(effector.position_m, effector.grasp_radius_m, box.world_from_box,
+                                       0.5 * box.size_m, contact))
+      continue;
     if (box.object_index < touching.size()) touching[box.object_index] = true;
-    const Eigen::Vector3d box_velocity =
-        box.linear_velocity_mps + box.angular_velocity_radps.cross(point - box.world_from_box.translation());
-    const Eigen::Vector3d relative = effector.velocity_mps - box_velocity;
-    const double closing_mps = -relative.dot(n);  // > 0: the hand goes further in
-    const double magnitude = std::max(0.0, model.object_stiffness_n_per_m * depth +
-                                               model.object_damping_n_s_per_m * std::max(0.0, closing_mps));
+    const Eigen::Vector3d& n = contact.normal;
+    const Eigen::Vector3d& point = contact.point_m;
+    const Eigen::Vector3d relative =
+        effector.velocity_mps - hx::scene::box_velocity_at(box.linear_velocity_mps, box.angular_velocity_radps,
+                                                           box.world_from_box.translation(), point);
+    const double magnitude = hx::scene::coupling_normal_force_n(
+        contact, {model.object_stiffness_n_per_m, model.object_damping_n_s_per_m}, relative);
     Eigen::Vector3d f = magnitude * n;  // on the hand
     if (model.object_friction > 0.0 && box.object_index < data.stuck.size()) f += friction(model, data, effector, box, n, relative, magnitude);
     on_hand += f;

@@ -34,7 +34,8 @@
 // When not latched the sphere may pass over the cylinder (paper: "the user
 // can pass above this object").
 //
-// Movable boxes (hx_world's objects, docs/scene.md "Coupling"). With the
+// Movable boxes (hx_world's objects, docs/scene.md "Coupling"; the geometry and
+// the force are hx/scene/box_contact.h's, shared with the scene service). With the
 // world's newest published states, the sphere also touches each movable box
 // at its current pose: a spring-damper on the sphere's penetration into the
 // box, F = k_o d n + b_o max(0, -(v_hand - v_box(point)) . n) n along the
@@ -194,7 +195,8 @@ struct ObjectContacts {
 };
 
 /// The sphere's penetration into a box: depth, outward normal and closest
-/// surface point (world); false when they do not touch.
+/// surface point (world); false when they do not touch
+/// (hx::scene::sphere_box_contact, hx/scene/box_contact.h, the scene service's too).
 bool sphere_box_contact(const Eigen::Vector3d& centre_m, double radius_m, const MovableBox& box, double& depth_m,
                         Eigen::Vector3d& normal, Eigen::Vector3d& point_m);
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hx/hand/curve_hit.h"
+#include "hx/scene/box_contact.h"  // MovingBox
 #include "hx/scene/embree_handles.h"
 #include "hx/scene/scene_model.h"
 
@@ -111,30 +112,6 @@ bool query_curve(const CurveScene& scene, const CurveView& curve, CurveQueryWork
 /// number of curves that could not be queried (see query_curve).
 int query_curves(const CurveScene& scene, const std::array<CurveView, kFingerCount>& curves,
                  CurveQueryWorkspace& workspace, std::array<CurveHit, kFingerCount>& hits);
-
-/// A movable object (hx_world's, hx/world/objects) at its current pose, a box
-/// or an upright cylinder (its axis the object's z), for the curve query:
-/// per-object transforms, no BVH to refit (the movable objects are few;
-/// docs/scene.md, "Curves against the moving objects").
-struct MovingBox {
-  Eigen::Isometry3d world_from_box = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d box_from_world = Eigen::Isometry3d::Identity();  ///< its inverse (place() sets both)
-  /// A box's half edges; a cylinder's (r, r, height / 2).
-  Eigen::Vector3d half_size_m = Eigen::Vector3d::Zero();
-  double bounding_radius_m = 0.0;  ///< |half_size_m|: a segment farther from the centre misses
-  bool cylinder = false;
-  int material_id = 0;
-  int object_index = -1;
-  /// Puts the object at `world_from_box` with bounding edges `size_m` (a
-  /// cylinder's: 2 r, 2 r, height).
-  void place(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size_m, bool is_cylinder = false) {
-    world_from_box = pose;
-    box_from_world = pose.inverse();
-    half_size_m = 0.5 * size_m;
-    bounding_radius_m = half_size_m.norm();
-    cylinder = is_cylinder;
-  }
-};
 
 /// The curve against `boxes`: when an object is met earlier in curve order than
 /// `hit` (the static scene's first hit, or a miss), `hit` becomes that object's
