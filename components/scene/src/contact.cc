@@ -508,4 +508,83 @@ Wrench7 render_haptic_wrench(const ContactScene& scene, const HapticParameters& 
   return wrench;
 }
 
+void effector_core(const EffectorShape& shape, const Eigen::Isometry3d& world_from_effector, Eigen::Vector3d& a_m,
+                   Eigen::Vector3d& b_m) {
+  const Eigen::Vector3d center = world_from_effector * shape.center_in_effector;
+  a_m = b_m = center;
+  if (shape.kind != EffectorShape::Kind::kCapsule) return;
+  const Eigen::Vector3d half = 0.5 * shape.length_m * world_from_effector.linear().col(2);  // as effector_contact
+  a_m = center - half;
+  b_m = center + half;
+}
+
+Wrench7 add_box_contacts(const Wrench7& static_wrench, const EffectorShape& shape, const BoxCoupling& coupling,
+                         double force_limit_n, const EffectorSample& sample, const MovingBox* boxes,
+                         std::size_t box_count, BoxReactions& reactions) {
+  reactions.count = 0;
+  Eigen::Vector3d a, b;
+  effector_core(shape, sample.world_from_effector, a, b);
+  const Eigen::Vector3d middle = 0.5 * (a + b);
+  const double reach = shape.radius_m + 0.5 * (b - a).norm();  // the shape lies within this of its middle
+  std::array<Eigen::Vector3d, kMaxBoxReactions> core_points;     // where each force acts on the hand
+  Eigen::Vector3d total = static_wrench.head<3>();
+  for (std::size_t i = 0; i < box_count && reactions.count < kMaxBoxReactions; ++i) {
+    const MovingBox& box = boxes[i];
+    const Eigen::Vector3d box_centre = box.world_from_box.translation();
+    if ((middle - box_centre).norm() >= box.bounding_radius_m + reach) continue;  // cannot touch
+    BoxContact c;
+    const bool touching = a == b ? sphere_box_contact(a, shape.radius_m, box.world_from_box, box.half_size_m, c)
+                                 : capsule_box_contact(a, b, shape.radius_m, box.world_from_box, box.half_size_m, c);
+    if (!touching) continue;
+    const Eigen::Vector3d relative =
+        sample.linear_velocity_m_per_s -
+        box_velocity_at(box.linear_velocity_mps, box.angular_velocity_radps, box_centre, c.point_m);
+    const Eigen::Vector3d f = coupling_normal_force_n(c, coupling, relative) * c.normal;
+    core_points[reactions.count] = c.centre_m;
+    reactions.contacts[reactions.count++] = {box.object_index, f, -f, c.point_m};
+    total += f;
+  }
+  if (reactions.count == 0) return static_wrench;
+  // One limit for the sum: every contact scaled alike.
+  const double norm = total.norm();
+  const double scale = norm > force_limit_n ? force_limit_n / norm : 1.0;
+  const Eigen::Vector3d origin = sample.world_from_effector.translation();
+  Wrench7 wrench = static_wrench;
+  wrench.head<6>() *= scale;  // the static force and its moment
+  for (std::size_t k = 0; k < reactions.count; ++k) {
+    BoxReaction& r = reactions.contacts[k];
+    r.force_on_hand_n *= scale;
+    r.force_n = -r.force_on_hand_n;
+    wrench.head<3>() += r.force_on_hand_n;
+    wrench.segment<3>(3) += (core_points[k] - origin).cross(r.force_on_hand_n);
+  }
+  return wrench;
+}
+
+int effector_box_contact(const EffectorShape& shape, const Eigen::Isometry3d& world_from_effector,
+                         const MovingBox* boxes, std::size_t box_count, double max_distance_m,
+                         EffectorContact& contact) {
+  Eigen::Vector3d a, b;
+  effector_core(shape, world_from_effector, a, b);
+  double nearest = contact.in_contact ? -contact.penetration_depth_m : contact.closest_distance_m;
+  int reported = -1;
+  for (std::size_t i = 0; i < box_count; ++i) {
+    const MovingBox& box = boxes[i];
+    const Eigen::Vector3d core = a == b ? a : segment_point_deepest_in_box(a, b, box.world_from_box, box.half_size_m);
+    const BoxPoint p = closest_on_box(core, box.world_from_box, box.half_size_m);
+    const double separation = p.signed_distance_m - shape.radius_m;
+    if (separation >= max_distance_m || separation >= nearest) continue;
+    nearest = separation;
+    reported = static_cast<int>(i);
+    contact = EffectorContact{};
+    contact.in_contact = separation < 0.0;
+    contact.penetration_depth_m = std::max(0.0, -separation);
+    contact.closest_distance_m = std::max(0.0, separation);
+    contact.world_point = p.point_m;
+    contact.world_normal = p.normal;
+    contact.material_id = box.material_id;
+  }
+  return reported;
+}
+
 }  // namespace hx::scene

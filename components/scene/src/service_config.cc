@@ -35,11 +35,17 @@ ServiceConfig load_service_config(const std::string& file, const std::string& sc
   proxy.expect_only_keys({"radius_m"});
   c.fingertip_proxy.radius_m = proxy.get_in_range<double>("radius_m", 0.001, 0.05);
   const ConfigNode haptics = root.child("haptics");
-  haptics.expect_only_keys({"proxy_radius_m", "stiffness_n_per_m_per_a", "damping_n_s_per_m", "force_limit_n"});
+  haptics.expect_only_keys({"proxy_radius_m", "stiffness_n_per_m_per_a", "damping_n_s_per_m", "force_limit_n",
+                            "object_stiffness_n_per_m", "object_damping_n_s_per_m"});
   c.haptics.proxy.radius_m = haptics.get_in_range<double>("proxy_radius_m", 0.001, 0.2);
   c.haptics.stiffness_n_per_m_per_a = haptics.get_in_range<double>("stiffness_n_per_m_per_a", 0.0, 1e5);
   c.haptics.damping_n_s_per_m = haptics.get_in_range<double>("damping_n_s_per_m", 0.0, 1e3);
   c.haptics.force_limit_n = haptics.get_in_range<double>("force_limit_n", 0.0, 200.0);
+  // The hand-box coupling (docs/scene.md, "Coupling"), as the demo environment's.
+  c.box_coupling.stiffness_n_per_m =
+      haptics.get_in_range_or<double>("object_stiffness_n_per_m", 0.0, 1e6, c.box_coupling.stiffness_n_per_m);
+  c.box_coupling.damping_n_s_per_m =
+      haptics.get_in_range_or<double>("object_damping_n_s_per_m", 0.0, 1e4, c.box_coupling.damping_n_s_per_m);
   c.effector_shape.radius_m = c.haptics.proxy.radius_m;
   c.effector_contact_period_ns =
       static_cast<int64_t>(1e9 / root.get_in_range_or<double>("effector_contact_rate_hz", 1.0, 1000.0, 100.0));

@@ -265,5 +265,158 @@ TEST(HapticWrench, SpringForceFromMaterialStiffnessLimitedAndZeroInFreeSpace) {
   std::printf("heap allocations per haptic frame in contact: %.1f\n", (g_allocations.load() - before) / 100.0);
 }
 
+// The effector against hx_world's boxes, by hand: a 40 mm sphere 5 mm into
+// the -x face of a box at 0.1 m/s gets k_o d + b_o v = 3000 x 0.005 + 20 x
+// 0.1 = 17 N along -x, the box the opposite at its face; with a static 25 N
+// upward the sum (30.2 N) is limited to 30 N, both scaled alike.
+TEST(BoxHaptics, TheHandPushingABoxFaceByHandAndTheSumUnderOneLimit) {
+  MovingBox box;
+  box.place(Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, -0.05)), Eigen::Vector3d(0.12, 0.12, 0.10));
+  box.object_index = 3;
+  EffectorShape shape;
+  shape.radius_m = 0.04;
+  EffectorSample sample;
+  sample.world_from_effector = at({-0.095, 0.0, -0.05});
+  sample.linear_velocity_m_per_s = Eigen::Vector3d(0.1, 0.0, 0.0);
+  BoxReactions reactions;
+  const Wrench7 alone = add_box_contacts(Wrench7::Zero(), shape, BoxCoupling{}, 30.0, sample, &box, 1, reactions);
+  ASSERT_EQ(reactions.count, 1u);
+  EXPECT_EQ(reactions.contacts[0].object_index, 3);
+  EXPECT_TRUE(alone.head<3>().isApprox(Eigen::Vector3d(-17.0, 0.0, 0.0)));
+  EXPECT_TRUE(alone.segment<3>(3).isZero());  // the sphere's centre is the effector origin
+  EXPECT_TRUE(reactions.contacts[0].force_n.isApprox(Eigen::Vector3d(17.0, 0.0, 0.0)));
+  EXPECT_TRUE(reactions.contacts[0].point_m.isApprox(Eigen::Vector3d(-0.06, 0.0, -0.05)));
+  Wrench7 static_wrench = Wrench7::Zero();
+  static_wrench(2) = 25.0;
+  const Wrench7 both = add_box_contacts(static_wrench, shape, BoxCoupling{}, 30.0, sample, &box, 1, reactions);
+  const double scale = 30.0 / std::hypot(17.0, 25.0);
+  EXPECT_NEAR(both.head<3>().norm(), 30.0, 1e-12);
+  EXPECT_TRUE(both.head<3>().isApprox(scale * Eigen::Vector3d(-17.0, 0.0, 25.0)));
+  EXPECT_TRUE(reactions.contacts[0].force_n.isApprox(scale * Eigen::Vector3d(17.0, 0.0, 0.0)));
+  // Leaving the box (moving back at 0.1 m/s): the spring only; out of reach: the static wrench unchanged.
+  sample.linear_velocity_m_per_s = Eigen::Vector3d(-0.1, 0.0, 0.0);
+  EXPECT_TRUE(add_box_contacts(Wrench7::Zero(), shape, BoxCoupling{}, 30.0, sample, &box, 1, reactions)
+                  .head<3>()
+                  .isApprox(Eigen::Vector3d(-15.0, 0.0, 0.0)));
+  sample.world_from_effector = at({-0.11, 0.0, -0.05});
+  EXPECT_EQ(add_box_contacts(static_wrench, shape, BoxCoupling{}, 30.0, sample, &box, 1, reactions), static_wrench);
+  EXPECT_EQ(reactions.count, 0u);
+}
+
+// Random boxes around a sphere or capsule, moving and turning, with a random
+// static wrench (seed 4): each box's reaction is exactly minus the hand's
+// share from it; each share is the coupling's force on the closest point
+// (k_o d + b_o closing speed along the box's normal) times one common
+// factor; the request is the scaled static force plus the shares, within
+// the limit; its moment that of each share at its core point. No allocation.
+TEST(BoxHaptics, EachBoxGetsExactlyTheOppositeOfTheHandsShareUnderOneLimit) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), edge(0.02, 0.1);
+  const BoxCoupling coupling{3000.0, 20.0};
+  constexpr double kLimit = 30.0;
+  std::array<MovingBox, 12> boxes;
+  int limited = 0, contacts = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const Eigen::Quaterniond q = Eigen::Quaterniond(unit(rng), unit(rng), unit(rng), unit(rng)).normalized();
+      boxes[i].place(Eigen::Translation3d(0.12 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng))) * q,
+                     2.0 * Eigen::Vector3d(edge(rng), edge(rng), edge(rng)));
+      boxes[i].linear_velocity_mps = 0.2 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      boxes[i].angular_velocity_radps = 2.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      boxes[i].object_index = static_cast<int>(i) + 10;
+    }
+    EffectorShape shape;
+    shape.radius_m = 0.03;
+    if (trial % 2) {
+      shape.kind = EffectorShape::Kind::kCapsule;
+      shape.length_m = 0.08;
+      shape.center_in_effector = Eigen::Vector3d(0.0, 0.0, 0.02);
+    }
+    EffectorSample sample;
+    sample.world_from_effector = Eigen::Translation3d(0.02 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng))) *
+                                 Eigen::AngleAxisd(3.0 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), 1.0).normalized());
+    sample.linear_velocity_m_per_s = 0.3 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    Wrench7 static_wrench = Wrench7::Zero();
+    static_wrench.head<3>() = 10.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    static_wrench.segment<3>(3) = Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    BoxReactions reactions;
+    const long allocations = g_allocations.load();
+    const Wrench7 w = add_box_contacts(static_wrench, shape, coupling, kLimit, sample, boxes.data(), boxes.size(), reactions);
+    EXPECT_EQ(g_allocations.load(), allocations);
+    if (reactions.count == 0) {
+      EXPECT_EQ(w, static_wrench);
+      continue;
+    }
+    // The reference, from the geometry checked by brute force in box_contact_test.
+    Eigen::Vector3d a, b;
+    effector_core(shape, sample.world_from_effector, a, b);
+    Eigen::Vector3d unscaled = static_wrench.head<3>();
+    std::array<Eigen::Vector3d, kMaxBoxReactions> expected, core;
+    std::size_t n = 0;
+    for (const MovingBox& box : boxes) {
+      const Eigen::Vector3d c = segment_point_deepest_in_box(a, b, box.world_from_box, box.half_size_m);
+      const BoxPoint p = closest_on_box(c, box.world_from_box, box.half_size_m);
+      if (p.signed_distance_m >= shape.radius_m || n == kMaxBoxReactions) continue;
+      const Eigen::Vector3d v_box = box.linear_velocity_mps +
+                                    box.angular_velocity_radps.cross(p.point_m - box.world_from_box.translation());
+      const double closing = std::max(0.0, -(sample.linear_velocity_m_per_s - v_box).dot(p.normal));
+      expected[n] = (3000.0 * (shape.radius_m - p.signed_distance_m) + 20.0 * closing) * p.normal;
+      core[n] = c;
+      unscaled += expected[n++];
+    }
+    ASSERT_EQ(reactions.count, n) << "trial " << trial;
+    const double scale = unscaled.norm() > kLimit ? kLimit / unscaled.norm() : 1.0;
+    limited += scale < 1.0;
+    Eigen::Vector3d force = scale * static_wrench.head<3>();
+    Eigen::Vector3d moment = scale * static_wrench.segment<3>(3);
+    for (std::size_t k = 0; k < n; ++k) {
+      const BoxReaction& r = reactions.contacts[k];
+      ++contacts;
+      EXPECT_EQ(r.force_n, Eigen::Vector3d(-r.force_on_hand_n)) << "trial " << trial;  // exactly
+      EXPECT_LT((r.force_on_hand_n - scale * expected[k]).norm(), 1e-9 * (1.0 + expected[k].norm()));
+      EXPECT_NEAR(closest_on_box(r.point_m, boxes[static_cast<std::size_t>(r.object_index - 10)].world_from_box,
+                                 boxes[static_cast<std::size_t>(r.object_index - 10)].half_size_m)
+                      .signed_distance_m,
+                  0.0, 1e-12);  // on the box's surface
+      force += r.force_on_hand_n;
+      moment += (core[k] - sample.world_from_effector.translation()).cross(r.force_on_hand_n);
+    }
+    EXPECT_LT((w.head<3>() - force).norm(), 1e-12 * (1.0 + force.norm()));
+    EXPECT_LT((w.segment<3>(3) - moment).norm(), 1e-12 * (1.0 + moment.norm()));
+    EXPECT_LE(w.head<3>().norm(), kLimit * (1.0 + 1e-12));
+  }
+  EXPECT_GT(contacts, 200);
+  EXPECT_GT(limited, 20);
+}
+
+// The contact report: the nearest of the static contact and the boxes'.
+TEST(BoxHaptics, TheContactReportIsTheNearestOfTheStaticSceneAndTheBoxes) {
+  MovingBox box;
+  box.place(Eigen::Isometry3d(Eigen::Translation3d(0.2, 0.0, 0.0)), Eigen::Vector3d(0.1, 0.1, 0.1));
+  box.material_id = 2;
+  EffectorShape shape;
+  shape.radius_m = 0.02;
+  EffectorContact contact;  // the static scene: 30 mm away
+  contact.closest_distance_m = 0.03;
+  contact.collider_id = 5;
+  contact.material_id = 1;
+  EXPECT_EQ(effector_box_contact(shape, at({0.09, 0.0, 0.0}), &box, 1, 0.1, contact), -1);  // the box: 40 mm
+  EXPECT_EQ(contact.collider_id, 5);
+  EXPECT_EQ(effector_box_contact(shape, at({0.135, 0.0, 0.0}), &box, 1, 0.1, contact), 0);  // 5 mm into the box
+  EXPECT_TRUE(contact.in_contact);
+  EXPECT_NEAR(contact.penetration_depth_m, 0.005, 1e-15);
+  EXPECT_EQ(contact.closest_distance_m, 0.0);
+  EXPECT_TRUE(contact.world_point.isApprox(Eigen::Vector3d(0.15, 0.0, 0.0)));
+  EXPECT_TRUE(contact.world_normal.isApprox(-Eigen::Vector3d::UnitX()));
+  EXPECT_EQ(contact.collider_id, -1);
+  EXPECT_EQ(contact.material_id, 2);
+  EffectorContact deeper;  // the static scene 8 mm in: it stays
+  deeper.in_contact = true;
+  deeper.penetration_depth_m = 0.008;
+  deeper.collider_id = 5;
+  EXPECT_EQ(effector_box_contact(shape, at({0.135, 0.0, 0.0}), &box, 1, 0.1, deeper), -1);
+  EXPECT_EQ(deeper.collider_id, 5);
+}
+
 }  // namespace
 }  // namespace hx::scene

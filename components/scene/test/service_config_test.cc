@@ -59,6 +59,8 @@ TEST(ServiceConfig, TheProjectFileNamesItsSceneBesideItAndItsHaptics) {
   EXPECT_DOUBLE_EQ(c.haptics.damping_n_s_per_m, 5.0);
   EXPECT_DOUBLE_EQ(c.haptics.force_limit_n, 30.0);
   EXPECT_EQ(c.effector_contact_period_ns, 10'000'000);
+  EXPECT_DOUBLE_EQ(c.box_coupling.stiffness_n_per_m, 3000.0);  // as config/cable/demo_env_world.yaml
+  EXPECT_DOUBLE_EQ(c.box_coupling.damping_n_s_per_m, 20.0);
 }
 
 TEST(ServiceConfig, TheSceneOverrideReplacesTheFilesSceneAndTheRateDefaultsTo100Hz) {
@@ -66,6 +68,21 @@ TEST(ServiceConfig, TheSceneOverrideReplacesTheFilesSceneAndTheRateDefaultsTo100
   EXPECT_EQ(load_service_config(file).scene_file, std::filesystem::path(file).parent_path() / "small.yaml");
   EXPECT_EQ(load_service_config(file, "/elsewhere/book.yaml").scene_file, "/elsewhere/book.yaml");
   EXPECT_EQ(load_service_config(file).effector_contact_period_ns, 10'000'000);
+}
+
+TEST(ServiceConfig, TheBoxCouplingDefaultsToTheDemoEnvironmentsAndABadOneNamesFileLineAndValue) {
+  const ServiceConfig defaults = load_service_config(write_service_file("coupling", kGood));
+  EXPECT_DOUBLE_EQ(defaults.box_coupling.stiffness_n_per_m, 3000.0);
+  EXPECT_DOUBLE_EQ(defaults.box_coupling.damping_n_s_per_m, 20.0);
+  const std::string given = write_service_file(
+      "coupling_given", "scene: small.yaml\ncontact_region_m: {min: [-1, -1, -1], max: [1, 1, 2]}\n"
+                        "fingertip_proxy: {radius_m: 0.01}\n"
+                        "haptics:\n  proxy_radius_m: 0.05\n  stiffness_n_per_m_per_a: 800\n  damping_n_s_per_m: 4\n"
+                        "  force_limit_n: 20\n  object_stiffness_n_per_m: 1500\n  object_damping_n_s_per_m: -3\n");
+  const std::string e = load_error(given);
+  EXPECT_NE(e.find(given + ":10:"), std::string::npos) << e;
+  EXPECT_NE(e.find("haptics.object_damping_n_s_per_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("-3"), std::string::npos) << e;
 }
 
 // Each bad value: the message names the file, the line and the value.

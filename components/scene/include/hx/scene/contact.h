@@ -6,7 +6,10 @@
 //       scene, contact point, normal, penetration depth, closest distance
 //       (effector_contact);
 //   (c) haptic rendering for the platform: god-object + spring-damper wrench
-//       (render_haptic_wrench), called by the node at 1 kHz.
+//       (render_haptic_wrench), called by the node at 1 kHz;
+//   (d) the same effector against hx_world's movable boxes at their current
+//       poses (add_box_contacts, effector_box_contact: hx/scene/box_contact.h's
+//       geometry and coupling, no FCL).
 //
 // Allocation: the queries reuse the requests, results and query objects held
 // in ContactWorkspace, but FCL itself allocates inside fcl::collide (the
@@ -17,9 +20,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <memory>
 #include <vector>
 
+#include "hx/scene/box_contact.h"
 #include "hx/scene/scene_model.h"
 
 namespace hx::scene {
@@ -154,5 +159,49 @@ using Wrench7 = Eigen::Matrix<double, 7, 1>;
 /// grasp force is 0. Zero wrench when out of contact.
 Wrench7 render_haptic_wrench(const ContactScene& scene, const HapticParameters& parameters,
                              const EffectorSample& sample, ContactWorkspace& workspace, GodObject& state);
+
+/// One box's share of the effector's contact with the moving objects.
+struct BoxReaction {
+  int object_index = -1;                                    ///< MovingBox::object_index
+  Eigen::Vector3d force_on_hand_n = Eigen::Vector3d::Zero();  ///< this contact's share of the request (limited)
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();          ///< on the box: exactly -force_on_hand_n
+  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();          ///< where it acts, on the box's surface (world)
+};
+inline constexpr std::size_t kMaxBoxReactions = 8;  // ObjectWrench.forces' bound
+struct BoxReactions {
+  std::array<BoxReaction, kMaxBoxReactions> contacts;
+  std::size_t count = 0;
+};
+
+/// The effector's core (world): its sphere's centre (a == b), or its
+/// capsule's core segment a-b along the effector z.
+void effector_core(const EffectorShape& shape, const Eigen::Isometry3d& world_from_effector, Eigen::Vector3d& a_m,
+                   Eigen::Vector3d& b_m);
+
+/// The effector against the moving boxes, added to the static scene's
+/// `static_wrench` (render_haptic_wrench's): for each box the shape
+/// penetrates (a sphere, or the capsule's core point deepest in), the
+/// coupling's force (box_contact.h) acting at that core point, the box's
+/// reaction its opposite at the box's surface point. The sum of the static
+/// force and every box's is limited to `force_limit_n`, each contact scaled
+/// by the same factor, so that each box gets exactly the opposite of the
+/// hand's share from it. The hand's velocity is the effector origin's (as
+/// render_haptic_wrench's damping). The moment is about the effector origin.
+/// `reactions` gets the first kMaxBoxReactions contacts in the boxes' order.
+/// Never allocates.
+Wrench7 add_box_contacts(const Wrench7& static_wrench, const EffectorShape& shape, const BoxCoupling& coupling,
+                         double force_limit_n, const EffectorSample& sample, const MovingBox* boxes,
+                         std::size_t box_count, BoxReactions& reactions);
+
+/// `contact` (effector_contact's against the static scene) replaced by the
+/// nearest of the boxes when one is nearer: the least signed separation
+/// (minus the penetration in contact, else the closest distance up to
+/// `max_distance_m`). A box's contact has collider_id -1 and the box's
+/// material_id; its normal is the box's outward one (from the box toward
+/// the effector). Returns the index into `boxes` of the box reported, -1
+/// when the static contact stays.
+int effector_box_contact(const EffectorShape& shape, const Eigen::Isometry3d& world_from_effector,
+                         const MovingBox* boxes, std::size_t box_count, double max_distance_m,
+                         EffectorContact& contact);
 
 }  // namespace hx::scene
