@@ -6,9 +6,10 @@
 // Reads, per platform of --platforms          Writes, per platform
 //   hx/cable/{platform}/effector  control_fast, 1 kHz  hx/cable/{platform}/wrench_request  control_fast, per effector (echoes its seq)
 //                                           hx/scene/{platform}/effector_contact control_fast, effector_contact_rate_hz (100 Hz)
+//                                           hx/cable/{platform}/object_wrench   control_fast, per effector once hx_world is heard
 // Reads                                       Writes
 //   hx/frames/static   latched              hx/scene/info            latched, once loaded
-//   hx/world/objects   control_fast (passive: the newest, read per glove frame)
+//   hx/world/objects   control_fast (passive: the newest, read per glove frame and per effector)
 //                                           hx/diagnostics/status    1 Hz
 //
 // One scene (one BVH, one set of FCL models) for every device it serves
@@ -40,6 +41,16 @@
 // platform is answered (counted in effector_without_frames; the solver
 // renders no force meanwhile). The wrench is computed in the world and sent
 // in the platform's frame.
+//
+// The moving objects (docs/scene.md, "The effector against the moving
+// objects"): each platform's answer also meets hx_world's movable boxes at
+// their newest published poses (its own passive port, read when the
+// effector comes, never waited for): the coupling of hx/scene/box_contact.h
+// (as the demo environment's), summed with the static god object's force
+// under haptics.force_limit_n, and the boxes' reactions go back to hx_world
+// on object_wrench, echoing the effector's seq and the world step they were
+// computed against. The effector contact report is the nearest of the
+// static scene's and the boxes'.
 #include <spdlog/spdlog.h>
 
 #include <array>
@@ -176,6 +187,10 @@ struct PlatformLoop {
   hx::EffectorContact contact_sample;
   int64_t last_contact_ns = 0;
   std::optional<Eigen::Isometry3d> world_from_platform;  // hx/frames/static
+  WorldBoxes world;  // its own port, read on its strand
+  hx::Output<hx::ObjectWrenchPubSubType>* object_wrench_out = nullptr;
+  hx::scene::BoxReactions reactions;
+  hx::ObjectWrench object_wrench;
 };
 
 /// The frame of the platform named `platform` in the lab's tree (platform_a).
@@ -300,6 +315,8 @@ class SceneService final : public hx::Component {
       const hx::WorldObject& o = world.message.objects()[i];
       hx::scene::MovingBox& b = world.boxes[i];
       b.place(to_isometry(o.world_from_object()), to_eigen(o.size_m()), o.shape() == hx::WORLD_SHAPE_CYLINDER);
+      b.linear_velocity_mps = to_eigen(o.linear_velocity());
+      b.angular_velocity_radps = to_eigen(o.angular_velocity());
       if (world.names[i] != o.name().c_str()) {  // a new object here: its material by name, once
         world.names[i] = o.name().to_string();
         const int movable = model_->movable_id(world.names[i]);
@@ -315,6 +332,13 @@ class SceneService final : public hx::Component {
     PlatformLoop& loop =
         platforms_.emplace_back(name, add_strand(), output(hx::topics::kWrenchRequest, &devices),
                                 output(hx::topics::kEffectorContact, &devices), node());
+    // The world's port and the reactions' writer first: an effector may be answered as soon as its port exists.
+    hx::InputOptions world;
+    world.strand = &loop.strand;
+    world.passive = true;
+    loop.world.in = &input(hx::topics::kWorldObjects, [](const hx::WorldObjects&, const hx::Received&) {}, world);
+    loop.object_wrench_out = &output(hx::topics::kObjectWrench, &devices);
+    loop.object_wrench.forces().reserve(hx::scene::kMaxBoxReactions);  // no allocation per answer
     hx::InputOptions effector;
     effector.strand = &loop.strand;
     effector.counts_as_cycle = true;
@@ -417,8 +441,13 @@ class SceneService final : public hx::Component {
     const Eigen::Matrix3d world_r_platform = loop.world_from_platform->linear();
     loop.sample.world_from_effector = *loop.world_from_platform * to_isometry(effector.platform_from_effector());
     loop.sample.linear_velocity_m_per_s = world_r_platform * to_eigen(effector.linear_velocity());
-    const hx::scene::Wrench7 w = hx::scene::render_haptic_wrench(*contact_scene_, config_.haptics, loop.sample,
-                                                                 loop.effector_workspace, loop.god_object);
+    const hx::scene::Wrench7 static_wrench = hx::scene::render_haptic_wrench(
+        *contact_scene_, config_.haptics, loop.sample, loop.effector_workspace, loop.god_object);
+    read_world(loop.world);
+    const hx::scene::Wrench7 w =
+        hx::scene::add_box_contacts(static_wrench, config_.effector_shape, config_.box_coupling,
+                                    config_.haptics.force_limit_n, loop.sample, loop.world.boxes.data(),
+                                    loop.world.count, loop.reactions);
     // Computed in the world, about the effector origin; sent in the
     // platform's frame, where the solver maps it onto the strings.
     loop.wrench.effector_seq(effector.header().seq());
@@ -426,12 +455,15 @@ class SceneService final : public hx::Component {
     to_msg(world_r_platform.transpose() * w.segment<3>(3), loop.wrench.moment_nm());
     loop.wrench.grasp_force_n(w[6]);
     loop.wrench.grasp_enabled(true);
-    loop.wrench_out.write(loop.wrench, effector.header().stamp_ns());  // the answer first, the contact report after
+    loop.wrench_out.write(loop.wrench, effector.header().stamp_ns());  // the answer first, the reactions after
+    if (loop.world.message.step() > 0) write_reactions(loop, effector);
     times_.haptics.record(hx::monotonic_ns() - start);
     if (received.receive_ns - loop.last_contact_ns < config_.effector_contact_period_ns) return;
     loop.last_contact_ns = received.receive_ns;
     hx::scene::effector_contact(*contact_scene_, config_.effector_shape, loop.sample.world_from_effector, 0.1,
                                 loop.effector_workspace, loop.contact);
+    hx::scene::effector_box_contact(config_.effector_shape, loop.sample.world_from_effector, loop.world.boxes.data(),
+                                    loop.world.count, 0.1, loop.contact);  // the nearest of the two
     hx::EffectorContact& report = loop.contact_sample;
     report.effector_seq(effector.header().seq());
     report.in_contact(loop.contact.in_contact);
@@ -442,6 +474,23 @@ class SceneService final : public hx::Component {
     report.material_id(loop.contact.material_id >= 0 ? static_cast<uint32_t>(loop.contact.material_id) : 0);
     to_msg(loop.sample.world_from_effector.translation(), report.effector_point());
     loop.contact_out.write(report, effector.header().stamp_ns());
+  }
+
+  /// The boxes' reactions to hx_world (world frame), an empty list for none,
+  /// so that the world stops applying this platform's force at once.
+  static void write_reactions(PlatformLoop& loop, const hx::EffectorState& effector) {
+    hx::ObjectWrench& out = loop.object_wrench;
+    out.effector_seq(effector.header().seq());
+    out.objects_step(loop.world.message.step());
+    out.forces().resize(loop.reactions.count);
+    for (std::size_t c = 0; c < loop.reactions.count; ++c) {
+      const hx::scene::BoxReaction& r = loop.reactions.contacts[c];
+      hx::ObjectForce& f = out.forces()[c];
+      f.object_index(static_cast<uint32_t>(r.object_index));
+      to_msg(r.force_n, f.force_n());
+      to_msg(r.point_m, f.point_m());
+    }
+    loop.object_wrench_out->write(out, effector.header().stamp_ns());
   }
 
   const ServiceConfig config_;
