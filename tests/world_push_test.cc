@@ -21,6 +21,7 @@
 // 0.25) m, turned 90 degrees about z) with the scene placed with it: the
 // same push in the platform's frame, the box moving along the world's +y.
 // Domain 169. Figures as [world push ...] lines; the streams in its scratch dir.
+// The scenario's processes and recorder: support/world_push.h.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -44,126 +45,13 @@
 #include "hx/world/world_config.h"
 #include "hx/world/world_dynamics.h"
 #include "support/child_process.h"
-#include "support/deep_reader.h"
-#include "support/lockstep_gateway.h"
 #include "support/status.h"
+#include "support/world_push.h"
 
 namespace hx::test {
 namespace {
 
 constexpr int kDomain = 169;
-
-Eigen::Vector3d vec(const hx::Vector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-
-/// hx/cable/a/sim_truth and hx/world/objects, every sample (deep readers).
-class PushRecorder {
- public:
-  PushRecorder()
-      : participant_(ParticipantOptions{kDomain, "", "hx_loopback", "world_push_test"}),
-        truth_in_(participant_, "hx/cable/a/sim_truth", recording_qos(participant_), &wakeup_),
-        world_in_(participant_, std::string(topics::kWorldObjects.name), recording_qos(participant_),
-                  &wakeup_),
-        effector_in_(participant_, "hx/cable/a/effector", recording_qos(participant_), &wakeup_),
-        wrench_in_(participant_, "hx/cable/a/object_wrench", recording_qos(participant_), &wakeup_) {
-    truths.reserve(16384);
-    worlds.reserve(16384);
-  }
-  /// Sim time of the newest sim truth (0 before the first).
-  double sim_time_s() const { return truths.empty() ? 0.0 : truths.back().sim_time_s(); }
-  /// Records for `seconds` of wall time (the readers' backlog first).
-  void record_for(double seconds) { record_until_sim_time(1e9, seconds); }
-  /// Records until the gateway's simulation reaches `sim_time_s` (at most `timeout_s`).
-  bool record_until_sim_time(double sim_time_s, double timeout_s) {
-    const int64_t until = monotonic_ns() + static_cast<int64_t>(timeout_s * 1e9);
-    while (monotonic_ns() < until) {
-      wakeup_.wait_for(std::chrono::milliseconds(2));
-      while (truth_in_.take_next(truth_)) truths.push_back(truth_);
-      while (world_in_.take_next(world_)) worlds.push_back(world_);
-      while (effector_in_.take_next(effector_)) effectors.push_back(effector_);
-      while (wrench_in_.take_next(wrench_)) wrenches.push_back(wrench_);
-      if (!truths.empty() && truths.back().sim_time_s() >= sim_time_s) return true;
-    }
-    return false;
-  }
-  std::vector<hx::CableSimTruth> truths;
-  std::vector<hx::WorldObjects> worlds;
-  std::vector<hx::EffectorState> effectors;
-  std::vector<hx::ObjectWrench> wrenches;
-
- private:
-  Participant participant_;
-  Wakeup wakeup_;
-  Reader<hx::CableSimTruthPubSubType> truth_in_;
-  Reader<hx::WorldObjectsPubSubType> world_in_;
-  Reader<hx::EffectorStatePubSubType> effector_in_;
-  Reader<hx::ObjectWrenchPubSubType> wrench_in_;
-  hx::CableSimTruth truth_;
-  hx::WorldObjects world_;
-  hx::EffectorState effector_;
-  hx::ObjectWrench wrench_;
-};
-
-/// The push scenario's processes: hx_world (`world_args`), the demo
-/// environment touching its boxes, the solver, then (the box settled) the
-/// lockstep gateway whose hand moves along config/cable/trajectories/push_box.yaml.
-class PushLab {
- public:
-  PushLab(const std::string& name, std::vector<std::string> world_args) : dir(scratch_dir(name)) {
-    YAML::Node gateway = lockstep_gateway_config();
-    gateway["sim"]["hand"]["trajectory"] = YAML::LoadFile(source_dir() + "/config/cable/trajectories/push_box.yaml");
-    const std::string gateway_config = write_yaml(gateway, dir + "/gateway.yaml");
-    world_args.insert(world_args.end(), {"--log-level", "info"});
-    world_args_ = world_args;
-    start_world();
-    environment_ = std::make_unique<ChildProcess>(
-        "hx_demo_environment",
-        std::vector<std::string>{"--world", "--config", source_dir() + "/config/cable/demo_env_world.yaml",
-                                 "--log-level", "info"},
-        kDomain, dir + "/demo_env.log");
-    solver_ = lockstep_solver(kDomain, dir);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the box settles on the table meanwhile
-    gateway_ = std::make_unique<ChildProcess>(
-        "hx_cable_gateway", std::vector<std::string>{"--config", gateway_config, "--log-level", "warn"}, kDomain,
-        dir + "/gateway.log");
-  }
-  /// A new hx_world (the first, or a restart), logging to world_N.log.
-  void start_world() {
-    world_ = std::make_unique<ChildProcess>("hx_world", world_args_, kDomain,
-                                            dir + "/world_" + std::to_string(++worlds_) + ".log");
-  }
-  ChildProcess& world() { return *world_; }
-  /// SIGTERM to every process, each expected running and exiting 0.
-  void stop() {
-    for (ChildProcess* p : {gateway_.get(), solver_.get(), environment_.get(), world_.get()}) {
-      EXPECT_TRUE(p->running()) << logs();
-      p->signal(SIGTERM);
-      EXPECT_EQ(p->wait(std::chrono::seconds(5)), 0);
-    }
-  }
-  std::string logs() const {
-    std::string out;
-    for (int i = 1; i <= worlds_; ++i)
-      out += "--- world " + std::to_string(i) + "\n" + read_file(dir + "/world_" + std::to_string(i) + ".log");
-    return out + "--- demo_env\n" + read_file(dir + "/demo_env.log") + "--- solver\n" +
-           read_file(dir + "/solver.log") + "--- gateway\n" + read_file(dir + "/gateway.log");
-  }
-  const std::string dir;
-
- private:
-  std::vector<std::string> world_args_;
-  int worlds_ = 0;
-  std::unique_ptr<ChildProcess> world_, environment_, solver_, gateway_;
-};
-
-struct Percentiles {
-  double p5 = 0, p50 = 0, p95 = 0;
-};
-Percentiles percentiles(std::vector<double> v) {
-  if (v.empty()) return {};
-  std::sort(v.begin(), v.end());
-  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
-  return {at(0.05), at(0.5), at(0.95)};
-}
 
 /// What the engine alone gives for the recorded steps.
 struct ReferenceFigures {
@@ -222,8 +110,8 @@ ReferenceFigures compare_with_engine(const std::vector<hx::WorldObjects>& worlds
 }
 
 TEST(WorldPush, TheHandPushesTheBoxAcrossTheTableFeelingItsFriction) {
-  PushRecorder recorder;  // before hx_world: every step it publishes
-  PushLab lab("world_push", {});
+  PushRecorder recorder(kDomain);  // before hx_world: every step it publishes
+  PushLab lab("world_push", kDomain, {});
   const bool reached = recorder.record_until_sim_time(2.6, 25.0);
   lab.stop();
   const auto logs = [&] { return lab.logs(); };
@@ -313,25 +201,13 @@ TEST(WorldPush, TheHandPushesTheBoxAcrossTheTableFeelingItsFriction) {
   EXPECT_LT(r.max_position_error_m, r.resyncs == 0 ? 1e-12 : 1e-4);
 }
 
-/// Mean of the felt force along x over the sim truths in [from_s, to_s].
-double mean_felt_x(const std::vector<hx::CableSimTruth>& truths, double from_s, double to_s, std::size_t& count) {
-  double sum = 0.0;
-  count = 0;
-  for (const hx::CableSimTruth& t : truths) {
-    if (t.sim_time_s() < from_s || t.sim_time_s() > to_s) continue;
-    sum += t.felt_force_n().x();
-    ++count;
-  }
-  return count ? sum / static_cast<double>(count) : std::nan("");
-}
-
 TEST(WorldPush, TheWorldKilledMidPushTheHandMeetsFreeSpaceAndTheBoxComesBackFromItsLastState) {
   const std::string dir = scratch_dir("world_loss_world");  // its config and resume file
   std::filesystem::remove(dir + "/resume.txt");
   std::ofstream(dir + "/world.yaml") << "scene: " << source_dir() << "/config/scenes/push.yaml\n"
                                      << "resume_wait_ms: 500\nresume_file: resume.txt\n";
-  PushRecorder recorder;
-  PushLab lab("world_loss", {"--config", dir + "/world.yaml"});
+  PushRecorder recorder(kDomain);
+  PushLab lab("world_loss", kDomain, {"--config", dir + "/world.yaml"});
   const auto logs = [&] { return lab.logs(); };
 
   // Pushing (the box slides from 1.2 s): kill -9 of hx_world at 1.6 s.
@@ -414,10 +290,10 @@ TEST(WorldPush, ThePlatformPlacedInTheWorldPushesTheBoxWhereTheWorldHasIt) {
       << "  - {name: box, box: [0.12, 0.12, 0.10], translation: [" << box.x() << ", " << box.y() << ", " << box.z()
       << "], rpy_deg: [0, 0, 90], material: wood, movable: {mass_kg: 0.5, restitution: 0.0}}\n";
   std::ofstream(dir + "/world.yaml") << "scene: push.yaml\nstatic_region_m: {min: [-2, -2, -2], max: [2, 2, 2]}\n";
-  PushRecorder recorder;
+  PushRecorder recorder(kDomain);
   ChildProcess frames("hx_frames", {"--config", dir + "/frames.yaml", "--log-level", "warn"}, kDomain,
                       dir + "/frames.log");
-  PushLab lab("world_push_placed", {"--config", dir + "/world.yaml"});
+  PushLab lab("world_push_placed", kDomain, {"--config", dir + "/world.yaml"});
   const bool reached = recorder.record_until_sim_time(2.6, 25.0);
   lab.stop();
   frames.signal(SIGTERM);
