@@ -64,6 +64,12 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_demo_
   hx_add_integration_test(world_push_test SOURCES world_push_test.cc DEPS hx_core hx_world_config yaml-cpp Eigen3::Eigen)
   add_dependencies(world_push_test hx_cable_gateway_node hx_tension_solver hx_demo_environment hx_world)
 endif()
+if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_scene_service AND TARGET hx_world)
+  # Issue 27's push with the scene service as the platform's environment (its effector against the box), domain 177.
+  hx_add_integration_test(world_scene_push_test SOURCES world_scene_push_test.cc DEPS hx_core hx_scene yaml-cpp
+                          Eigen3::Eigen)
+  add_dependencies(world_scene_push_test hx_cable_gateway_node hx_tension_solver hx_scene_service hx_world hx_frames)
+endif()
 if(TARGET hx_world AND TARGET hx_scene_service)
   # The glove's curves against hx_world's moving box, in the scene service, domain 172.
   hx_add_integration_test(world_curves_test SOURCES world_curves_test.cc DEPS hx_core Eigen3::Eigen)
