@@ -8,6 +8,9 @@
 //   BM_CurveQuery/embree_boxes/N  the embree query, then the same curves
 //                         against N of hx_world's moving boxes (per-object transforms)
 //   BM_EffectorContact/fcl  sphere effector against the scene (FCL)
+//   BM_HapticWrench/fcl   god object + wrench, in contact with the book
+//   BM_HapticWrench/fcl_boxes/N  the same, then against N of hx_world's boxes
+//   BM_HapticWrench/fcl_boxes_capsule/N  the same with a capsule effector
 //
 // The loaded scene and each engine's structures are lazily built statics, so
 // the ctest smoke run (--benchmark_min_time=0.01) pays for them once.
@@ -283,6 +286,58 @@ void BM_HapticWrenchFcl(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HapticWrenchFcl)->Name("BM_HapticWrench/fcl")->Unit(benchmark::kMicrosecond);
+
+// The same god object and wrench, then the effector against N of hx_world's
+// boxes (4-8 cm, random poses, fixed seed) over the circle it sweeps, as the
+// scene service answers an estimate when hx_world publishes objects
+// (add_box_contacts: the coupling, the sum under one limit). The capsule's
+// case (6 cm core along the effector z): its core point deepest in each box
+// near it is a golden-section search.
+template <bool kCapsule>
+void BM_HapticWrenchFclBoxes(benchmark::State& state) {
+  const ContactScene& scene = paper_contact_scene();
+  ContactWorkspace workspace;
+  HapticParameters parameters;
+  parameters.proxy.radius_m = 0.01;
+  EffectorShape shape;
+  shape.radius_m = parameters.proxy.radius_m;
+  if (kCapsule) {
+    shape.kind = EffectorShape::Kind::kCapsule;
+    shape.length_m = 0.06;
+  }
+  GodObject god_object;
+  EffectorSample sample;
+  sample.linear_velocity_m_per_s = Eigen::Vector3d(0.05, 0.0, 0.0);
+  std::mt19937 rng(27);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<MovingBox> boxes(static_cast<std::size_t>(state.range(0)));
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const Eigen::Vector3d at(-0.08 + 0.16 * unit(rng), -0.06 + 0.12 * unit(rng), 0.06 * unit(rng));
+    boxes[k].place(Eigen::Translation3d(at) *
+                       Eigen::AngleAxisd(6.28 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), 1.0).normalized()),
+                   Eigen::Vector3d(0.04 + 0.04 * unit(rng), 0.04 + 0.04 * unit(rng), 0.04 + 0.04 * unit(rng)));
+    boxes[k].object_index = static_cast<int>(k);
+  }
+  BoxReactions reactions;
+  std::size_t frame = 0;
+  double touching = 0.0;
+  for (auto _ : state) {
+    sample.world_from_effector = circling_pose(frame++, parameters.proxy.radius_m, 0.002);
+    const Wrench7 static_wrench = render_haptic_wrench(scene, parameters, sample, workspace, god_object);
+    const Wrench7 wrench = add_box_contacts(static_wrench, shape, BoxCoupling{}, parameters.force_limit_n, sample,
+                                            boxes.data(), boxes.size(), reactions);
+    benchmark::DoNotOptimize(wrench);
+    touching += static_cast<double>(reactions.count);
+  }
+  state.counters["boxes_touched"] = benchmark::Counter(touching / static_cast<double>(state.iterations()));
+}
+BENCHMARK(BM_HapticWrenchFclBoxes<false>)->Name("BM_HapticWrench/fcl_boxes")->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HapticWrenchFclBoxes<true>)
+    ->Name("BM_HapticWrench/fcl_boxes_capsule")
+    ->Arg(1)
+    ->Arg(10)
+    ->Arg(100)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace hx::scene

@@ -1,5 +1,6 @@
 #include "hx/scene/box_contact.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hx::scene {
@@ -83,8 +84,12 @@ Eigen::Vector3d segment_point_deepest_in_box(const Eigen::Vector3d& a_m, const E
   double t = 0.5 * (lo + hi);
   // Equally deep along a stretch (a capsule lying on a face): its middle, so
   // that the force acts at the middle of the line of contact. The stretch
-  // {f <= least + 1e-12 m} is an interval (f convex): bisect for its ends.
+  // {f <= least + 1e-12 m} is an interval (f convex) around t: when neither
+  // t - 1e-6 nor t + 1e-6 is in it, t is within 1e-6 of its middle and done
+  // (a strict minimum, the usual case: two evaluations); else bisect for its ends.
   const double level = f(t) + 1e-12;
+  constexpr double kProbe = 1e-6;
+  if (f(std::max(0.0, t - kProbe)) > level && f(std::min(1.0, t + kProbe)) > level) return a_m + t * (b_m - a_m);
   const auto end_towards = [&](double outer) {
     if (f(outer) <= level) return outer;
     double inside = t;

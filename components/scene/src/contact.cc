@@ -524,14 +524,16 @@ Wrench7 add_box_contacts(const Wrench7& static_wrench, const EffectorShape& shap
   reactions.count = 0;
   Eigen::Vector3d a, b;
   effector_core(shape, sample.world_from_effector, a, b);
-  const Eigen::Vector3d middle = 0.5 * (a + b);
-  const double reach = shape.radius_m + 0.5 * (b - a).norm();  // the shape lies within this of its middle
+  const Eigen::Vector3d core = b - a;
+  const double core_squared = core.squaredNorm();
   std::array<Eigen::Vector3d, kMaxBoxReactions> core_points;     // where each force acts on the hand
   Eigen::Vector3d total = static_wrench.head<3>();
   for (std::size_t i = 0; i < box_count && reactions.count < kMaxBoxReactions; ++i) {
     const MovingBox& box = boxes[i];
     const Eigen::Vector3d box_centre = box.world_from_box.translation();
-    if ((middle - box_centre).norm() >= box.bounding_radius_m + reach) continue;  // cannot touch
+    // Cannot touch: the core's nearest point to the box's centre is beyond the box's bounding sphere.
+    const double s = core_squared > 0.0 ? std::clamp((box_centre - a).dot(core) / core_squared, 0.0, 1.0) : 0.0;
+    if ((a + s * core - box_centre).norm() >= box.bounding_radius_m + shape.radius_m) continue;
     BoxContact c;
     const bool touching = a == b ? sphere_box_contact(a, shape.radius_m, box.world_from_box, box.half_size_m, c)
                                  : capsule_box_contact(a, b, shape.radius_m, box.world_from_box, box.half_size_m, c);

@@ -77,7 +77,7 @@ bool sphere_box_contact(const Eigen::Vector3d& centre_m, double radius_m, const 
 /// outside, the nearest; the middle of the deepest stretch when a stretch
 /// of the segment is equally deep, as a capsule lying on a face). The signed
 /// distance along a segment is convex, so a golden-section search finds it
-/// (no allocation, ~200 point-box evaluations).
+/// (no allocation: 70 point-box evaluations, 170 on a stretch).
 Eigen::Vector3d segment_point_deepest_in_box(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m,
                                              const Eigen::Isometry3d& world_from_box,
                                              const Eigen::Vector3d& half_size_m);
