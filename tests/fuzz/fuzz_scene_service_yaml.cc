@@ -29,6 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     HX_FUZZ_CHECK(within(c.haptics.proxy.radius_m, 0.001, 0.2) && c.effector_shape.radius_m == c.haptics.proxy.radius_m);
     HX_FUZZ_CHECK(within(c.haptics.stiffness_n_per_m_per_a, 0.0, 1e5) && within(c.haptics.damping_n_s_per_m, 0.0, 1e3));
     HX_FUZZ_CHECK(within(c.haptics.force_limit_n, 0.0, 200.0));
+    HX_FUZZ_CHECK(within(c.box_coupling.stiffness_n_per_m, 0.0, 1e6) && within(c.box_coupling.damping_n_s_per_m, 0.0, 1e4));
     HX_FUZZ_CHECK(c.effector_contact_period_ns >= 1'000'000 && c.effector_contact_period_ns <= 1'000'000'000);
     HX_FUZZ_CHECK(c.scene_file.empty() || c.scene_file[0] == '/' || c.scene_file.rfind(dir + "/", 0) == 0);
   } catch (const std::exception&) {

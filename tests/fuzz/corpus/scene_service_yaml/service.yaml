@@ -14,5 +14,10 @@ haptics:                                 # platform: god object + spring-damper
   proxy_radius_m: 0.04                   # effector sphere
   stiffness_n_per_m_per_a: 1000          # spring = this x the material's stiffness a
   damping_n_s_per_m: 5
-  force_limit_n: 30                      # the hand's maximum continuous force (seed 001)
+  force_limit_n: 30                      # the hand's maximum continuous force (seed 001): static + boxes
+  # The coupling with hx_world's movable boxes (hx/world/objects), as the demo
+  # environment's (config/cable/demo_env_world.yaml; docs/scene.md "Coupling"):
+  # b_o = 20 > k_o (T/2 + delay) = 3000 (0.0005 + 0.005) = 16.5 N s/m.
+  object_stiffness_n_per_m: 3000
+  object_damping_n_s_per_m: 20
 effector_contact_rate_hz: 100            # hx/scene/a/effector_contact (a report): at most this often
