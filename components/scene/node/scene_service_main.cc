@@ -126,13 +126,11 @@ struct QueryTimes {
   hx::DurationHistogram& haptics;
 };
 
-// One glove's loop, on its own strand: its curves, its workspace and its
-// count of answers (frames_answered for the default glove, suffixed _NAME
-// for every other: served_devices.h).
-// hx_world's movable objects at their newest published poses, as one
-// glove's curve query reads them (docs/scene.md, "Curves against the moving
-// objects"). Materials by the object's name in this scene (movable:), else
-// the scene's first.
+// hx_world's movable objects at their newest published poses and
+// velocities, as one glove's curve query or one platform's answer reads
+// them on its strand (docs/scene.md, "Curves against the moving objects",
+// "The effector against the moving objects"). Materials by the object's
+// name in this scene (movable:), else the scene's first.
 struct WorldBoxes {
   hx::Input<hx::WorldObjectsPubSubType>* in = nullptr;
   hx::WorldObjects message;
@@ -141,6 +139,9 @@ struct WorldBoxes {
   std::size_t count = 0;
 };
 
+// One glove's loop, on its own strand: its curves, its workspace and its
+// count of answers (frames_answered for the default glove, suffixed _NAME
+// for every other: served_devices.h).
 struct GloveLoop {
   GloveLoop(std::string name_, hx::Strand& strand_, hx::Output<hx::CurveHitsPubSubType>& hits_out_,
             hx::NodeRuntime& node)
@@ -307,7 +308,7 @@ class SceneService final : public hx::Component {
           frames);
   }
 
-  /// The world's objects at their newest poses into `world.boxes` (the glove's strand).
+  /// The world's objects at their newest poses into `world.boxes` (the glove's or platform's strand).
   void read_world(WorldBoxes& world) {
     if (!world.in->take_newest(world.message)) return;
     world.count = std::min(world.message.objects().size(), world.boxes.size());
