@@ -72,7 +72,7 @@ if(TARGET hx_cable_gateway_node AND TARGET hx_tension_solver AND TARGET hx_scene
 endif()
 if(TARGET hx_world AND TARGET hx_scene_service)
   # The glove's curves against hx_world's moving box, in the scene service, domain 172.
-  hx_add_integration_test(world_curves_test SOURCES world_curves_test.cc DEPS hx_core Eigen3::Eigen)
+  hx_add_integration_test(world_curves_test SOURCES world_curves_test.cc DEPS hx_core hx_world_config Eigen3::Eigen)
   add_dependencies(world_curves_test hx_world hx_scene_service)
 endif()
 if(TARGET hx_world)

@@ -27,6 +27,9 @@
 #include "hx/core/participant.h"
 #include "hx/core/topic_io.h"
 #include "hx/core/topics.h"
+#include "hx/scene/scene_model.h"
+#include "hx/world/world_config.h"
+#include "hx/world/world_dynamics.h"
 #include "support/child_process.h"
 #include "support/deep_reader.h"
 
@@ -39,15 +42,33 @@ constexpr double kBoxHalfHeight = 0.05;
 
 double finger_x(int f) { return -0.04 + 0.02 * f; }
 
-/// The z where the vertical line x = `x`, y = 0 meets the top face of the box at `o`'s pose.
-double top_face_z(const hx::WorldObject& o, double x) {
-  const hx::Quaternion& q = o.world_from_object().orientation();
-  const Eigen::Quaterniond r(q.w(), q.x(), q.y(), q.z());
-  const Eigen::Vector3d c(o.world_from_object().position().x(), o.world_from_object().position().y(),
-                          o.world_from_object().position().z());
+/// The z where the vertical line x = `x`, y = 0 meets the top face of the box centred at `c`, turned by `r`.
+double top_face_z(const Eigen::Vector3d& c, const Eigen::Quaterniond& r, double x) {
   const Eigen::Vector3d n = r * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d on_face = c + kBoxHalfHeight * n;
   return on_face.z() - (n.x() * (x - on_face.x()) + n.y() * (0.0 - on_face.y())) / n.z();
+}
+double top_face_z(const hx::WorldObject& o, double x) {
+  const hx::Quaternion& q = o.world_from_object().orientation();
+  const Eigen::Vector3d c(o.world_from_object().position().x(), o.world_from_object().position().y(),
+                          o.world_from_object().position().z());
+  return top_face_z(c, Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()), x);
+}
+
+/// The box's states of the steps before `first_recorded` (no force acts on
+/// it then), from the engine run here from the scene file: the scene
+/// service's reader may match hx_world's new writer a few steps before the
+/// test's does (a volatile topic), and answer frames from states the test
+/// never heard.
+std::vector<world::ObjectState> steps_before(const std::string& world_file, uint64_t first_recorded) {
+  const world::WorldConfig config = world::load_world_config(world_file);
+  world::WorldDynamics engine(scene::load_scene(config.scene_file), config.dynamics);
+  std::vector<world::ObjectState> states;
+  while (static_cast<uint64_t>(engine.step_count()) + 1 < first_recorded) {
+    engine.step();
+    states.push_back(engine.state(0));
+  }
+  return states;
 }
 
 class GloveLookup {
@@ -143,7 +164,9 @@ TEST(WorldCurves, TheGlovesCurvesMeetTheMovingBoxWhereTheWorldPublishedIt) {
       ++on_table;
     }
 
-  // With the world: each hit on the box's top face at a published pose.
+  // With the world: each hit on the box's top face at a published pose (or,
+  // before the test heard the world, at the engine's pose of that step).
+  const std::vector<world::ObjectState> unheard = steps_before(dir + "/world.yaml", lookup.worlds.front().step());
   std::size_t on_box = 0, unmatched = 0;
   double highest = -1.0, last_z = 0.0;
   for (std::size_t i = static_hits; i < lookup.hits.size(); ++i) {
@@ -157,14 +180,16 @@ TEST(WorldCurves, TheGlovesCurvesMeetTheMovingBoxWhereTheWorldPublishedIt) {
       double nearest = 1e9;
       for (const hx::WorldObjects& w : lookup.worlds)
         nearest = std::min(nearest, std::abs(top_face_z(w.objects()[0], finger_x(f)) - h.point().z()));
+      for (const world::ObjectState& o : unheard)
+        nearest = std::min(nearest, std::abs(top_face_z(o.position_m, o.orientation, finger_x(f)) - h.point().z()));
       if (nearest > 1e-9) ++unmatched;
       highest = std::max(highest, h.point().z());
       last_z = h.point().z();
     }
   }
   std::printf("[world curves] %zu hits on the table before hx_world; %zu on the moving box, %zu not on a published "
-              "pose; the box's top hit from z %.4f m down to %.4f m\n",
-              on_table, on_box, unmatched, highest, last_z);
+              "pose; the box's top hit from z %.4f m down to %.4f m; %zu steps before the test heard the world\n",
+              on_table, on_box, unmatched, highest, last_z, unheard.size());
   EXPECT_GT(on_box, 500u);
   EXPECT_EQ(unmatched, 0u) << "a hit was not on the box at any pose hx_world published";
   EXPECT_GT(highest, 0.15) << "no hit while the box fell";
