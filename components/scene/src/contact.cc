@@ -530,6 +530,7 @@ Wrench7 add_box_contacts(const Wrench7& static_wrench, const EffectorShape& shap
   Eigen::Vector3d total = static_wrench.head<3>();
   for (std::size_t i = 0; i < box_count && reactions.count < kMaxBoxReactions; ++i) {
     const MovingBox& box = boxes[i];
+    if (box.cylinder) continue;  // passed over, as the demo environment's hand passes over the seed's cylinder
     const Eigen::Vector3d box_centre = box.world_from_box.translation();
     // Cannot touch: the core's nearest point to the box's centre is beyond the box's bounding sphere.
     const double s = core_squared > 0.0 ? std::clamp((box_centre - a).dot(core) / core_squared, 0.0, 1.0) : 0.0;
@@ -572,6 +573,7 @@ int effector_box_contact(const EffectorShape& shape, const Eigen::Isometry3d& wo
   int reported = -1;
   for (std::size_t i = 0; i < box_count; ++i) {
     const MovingBox& box = boxes[i];
+    if (box.cylinder) continue;  // not rendered (add_box_contacts)
     const Eigen::Vector3d core = a == b ? a : segment_point_deepest_in_box(a, b, box.world_from_box, box.half_size_m);
     const BoxPoint p = closest_on_box(core, box.world_from_box, box.half_size_m);
     const double separation = p.signed_distance_m - shape.radius_m;

@@ -301,6 +301,14 @@ TEST(BoxHaptics, TheHandPushingABoxFaceByHandAndTheSumUnderOneLimit) {
   sample.world_from_effector = at({-0.11, 0.0, -0.05});
   EXPECT_EQ(add_box_contacts(static_wrench, shape, BoxCoupling{}, 30.0, sample, &box, 1, reactions), static_wrench);
   EXPECT_EQ(reactions.count, 0u);
+  // A cylinder there is passed over (as the demo environment's hand passes over the seed's).
+  box.place(box.world_from_box, Eigen::Vector3d(0.12, 0.12, 0.10), true);
+  sample.world_from_effector = at({-0.095, 0.0, -0.05});
+  EXPECT_EQ(add_box_contacts(static_wrench, shape, BoxCoupling{}, 30.0, sample, &box, 1, reactions), static_wrench);
+  EXPECT_EQ(reactions.count, 0u);
+  EffectorContact contact;
+  contact.closest_distance_m = 0.1;
+  EXPECT_EQ(effector_box_contact(shape, sample.world_from_effector, &box, 1, 0.1, contact), -1);
 }
 
 // Random boxes around a sphere or capsule, moving and turning, with a random

@@ -188,6 +188,8 @@ void effector_core(const EffectorShape& shape, const Eigen::Isometry3d& world_fr
 /// hand's share from it. The hand's velocity is the effector origin's (as
 /// render_haptic_wrench's damping). The moment is about the effector origin.
 /// `reactions` gets the first kMaxBoxReactions contacts in the boxes' order.
+/// A cylinder is passed over (as the demo environment's hand passes over the
+/// seed's cylinder: a box's geometry would push it as its bounding box).
 /// Never allocates.
 Wrench7 add_box_contacts(const Wrench7& static_wrench, const EffectorShape& shape, const BoxCoupling& coupling,
                          double force_limit_n, const EffectorSample& sample, const MovingBox* boxes,
@@ -198,8 +200,9 @@ Wrench7 add_box_contacts(const Wrench7& static_wrench, const EffectorShape& shap
 /// (minus the penetration in contact, else the closest distance up to
 /// `max_distance_m`). A box's contact has collider_id -1 and the box's
 /// material_id; its normal is the box's outward one (from the box toward
-/// the effector). Returns the index into `boxes` of the box reported, -1
-/// when the static contact stays.
+/// the effector); cylinders are left out, as add_box_contacts leaves them.
+/// Returns the index into `boxes` of the box reported, -1 when the static
+/// contact stays.
 int effector_box_contact(const EffectorShape& shape, const Eigen::Isometry3d& world_from_effector,
                          const MovingBox* boxes, std::size_t box_count, double max_distance_m,
                          EffectorContact& contact);
