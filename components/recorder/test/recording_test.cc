@@ -112,6 +112,13 @@ std::vector<uint8_t> answer_bytes(const std::string& type, const std::string& so
     m.query_ns(static_cast<int64_t>(echo + 2));
     return serialize<hx::CurveHitsPubSubType>(m);
   }
+  if (type == "hx::GloveGrasp") {
+    hx::GloveGrasp m;
+    fill(m);
+    m.glove_state_seq(echo);
+    m.held_object(-1);
+    return serialize<hx::GloveGraspPubSubType>(m);
+  }
   if (type == "hx::ObjectWrench") {
     hx::ObjectWrench m;
     fill(m);
@@ -145,7 +152,7 @@ TEST(SeqEcho, EveryRegistryEntryNamesAFieldReadAndWrittenInPlaceAsFastDdsLaysItO
       EXPECT_EQ(v.find("header.seq")->unsigned_integer, 0x0101010101010101ull);
     }
   }
-  EXPECT_EQ(answering, 7u);  // commands, effector, frames, hits, wrench, object wrench
+  EXPECT_EQ(answering, 8u);  // commands, effector, frames, hits, wrench, object wrench, glove grasp
   EXPECT_EQ(find_answering_type("hx::CableState"), nullptr);
 }
 
