@@ -13,6 +13,10 @@
 //    given for the same effector estimate (the static scene not touched);
 //  - the box slid, stayed on its line and on the table;
 //  - the effector contact report names the box (its face, its normal).
+// And the world lost mid-push (kill -9 of hx_world): the scene service stops
+// rendering the box within its --world-timeout-ms, is degraded and counts
+// it, and holds back the box the hand is inside when the world resumes
+// (support/world_push.h's check_world_loss, as for the demo environment).
 // Domain 177. Figures as [world scene push] lines; the streams in its scratch dir.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -36,6 +40,14 @@ namespace {
 constexpr int kDomain = 177;
 constexpr double kSphereRadiusM = 0.04;
 
+/// config/cable/trajectories/push_box.yaml started 35 mm short of the box's
+/// -x face for the 40 mm sphere (it touches at 0.85 s, as in world_push_test).
+YAML::Node push_trajectory() {
+  YAML::Node trajectory = YAML::LoadFile(source_dir() + "/config/cable/trajectories/push_box.yaml");
+  trajectory["position_m"][0] = -0.06 - 0.035 - kSphereRadiusM;
+  return trajectory;
+}
+
 /// hx_frames and hx_scene_service on push.yaml, their files written to `dir`.
 std::vector<EnvironmentProcess> scene_service_environment(const std::string& dir) {
   std::ofstream(dir + "/frames.yaml") << "transforms:\n  - {parent: world, child: platform_a, position: [0, 0, 0], "
@@ -52,8 +64,7 @@ std::vector<EnvironmentProcess> scene_service_environment(const std::string& dir
 
 TEST(WorldScenePush, TheSceneServicesHandPushesTheBoxFeelingItsFrictionAndTheBoxGetsItsOpposite) {
   const std::string dir = scratch_dir("world_scene_push_files");
-  YAML::Node trajectory = YAML::LoadFile(source_dir() + "/config/cable/trajectories/push_box.yaml");
-  trajectory["position_m"][0] = -0.06 - 0.035 - kSphereRadiusM;  // 35 mm short of the box's -x face
+  const YAML::Node trajectory = push_trajectory();
   PushRecorder recorder(kDomain);  // before hx_world: every step it publishes
   PushLab lab("world_scene_push", kDomain, {}, scene_service_environment(dir), trajectory);
   const bool reached = recorder.record_until_sim_time(2.6, 25.0);
@@ -127,6 +138,12 @@ TEST(WorldScenePush, TheSceneServicesHandPushesTheBoxFeelingItsFrictionAndTheBox
               reports);
   EXPECT_GT(reports, 50u);
   EXPECT_EQ(on_box, reports);
+}
+
+TEST(WorldScenePush, TheWorldKilledMidPushTheSceneServicesHandMeetsFreeSpace) {
+  const std::string dir = scratch_dir("world_scene_loss_files");
+  check_world_loss("world_scene_loss", kDomain, scene_service_environment(dir), "scene_service", "scene_service",
+                   push_trajectory());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 // the box of config/scenes/push.yaml; and a recorder of what they publish.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -14,6 +15,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -26,6 +31,7 @@
 #include "support/child_process.h"
 #include "support/deep_reader.h"
 #include "support/lockstep_gateway.h"
+#include "support/status.h"
 
 namespace hx::test {
 
@@ -184,6 +190,89 @@ inline double mean_felt_x(const std::vector<hx::CableSimTruth>& truths, double f
     ++count;
   }
   return count ? sum / static_cast<double>(count) : std::nan("");
+}
+
+/// The world lost mid-push (kill -9 of hx_world at 1.6 s) and back: the
+/// environment (`environment`, its status `status_name`, its log
+/// DIR/`log`.log) stops rendering the box within its --world-timeout-ms, so
+/// the hand meets free space; it is degraded and counts the loss; the
+/// restarted hx_world resumes from its resume file, and the box the hand is
+/// then inside is held back until the hand has left it. Figures as a
+/// [world loss NAME] line.
+inline void check_world_loss(const std::string& name, int domain, std::vector<EnvironmentProcess> environment,
+                             const std::string& status_name, const std::string& log,
+                             const YAML::Node& trajectory = YAML::LoadFile(source_dir() +
+                                                                           "/config/cable/trajectories/push_box.yaml")) {
+  const std::string dir = scratch_dir(name + "_world");  // its config and resume file
+  std::filesystem::remove(dir + "/resume.txt");
+  std::ofstream(dir + "/world.yaml") << "scene: " << source_dir() << "/config/scenes/push.yaml\n"
+                                     << "resume_wait_ms: 500\nresume_file: resume.txt\n";
+  PushRecorder recorder(domain);
+  PushLab lab(name, domain, {"--config", dir + "/world.yaml"}, std::move(environment), trajectory);
+  const auto logs = [&] { return lab.logs(); };
+
+  // Pushing (the box slides from 1.2 s): kill -9 of hx_world at 1.6 s.
+  constexpr double kKillS = 1.6;
+  ASSERT_TRUE(recorder.record_until_sim_time(kKillS, 25.0)) << logs();
+  lab.world().signal(SIGKILL);
+  lab.world().wait(std::chrono::seconds(5));
+  const double killed_at_s = recorder.sim_time_s();
+  ASSERT_TRUE(recorder.record_until_sim_time(2.6, 25.0)) << logs();
+  std::map<std::string, YAML::Node> lost = status_by_name(domain);
+  ASSERT_TRUE(lost.count(status_name)) << logs();
+
+  // The world back: it resumes from its resume file, the hand is then inside the box.
+  const std::size_t wrenches_before_restart = recorder.wrenches.size();
+  lab.start_world();
+  recorder.record_for(3.0);  // the world waits 500 ms for a live last state, then reads its resume file
+  std::map<std::string, YAML::Node> back = status_by_name(domain);
+  lab.stop();
+
+  std::size_t pushing_n = 0, free_n = 0, back_n = 0;
+  const double pushing = mean_felt_x(recorder.truths, 1.2, killed_at_s, pushing_n);
+  const double free_space = mean_felt_x(recorder.truths, killed_at_s + 0.1, 2.6, free_n);
+  double back_max = 0.0;
+  for (const hx::CableSimTruth& t : recorder.truths)
+    if (t.sim_time_s() > 2.6) back_max = std::max(back_max, vec(t.felt_force_n()).norm()), ++back_n;
+  // The answers that still rendered the box as the world last published it (objects_step of the last step heard).
+  uint64_t last_step = 0;
+  for (std::size_t i = 0; i < wrenches_before_restart; ++i)
+    last_step = std::max<uint64_t>(last_step, recorder.wrenches[i].objects_step());
+  std::size_t frozen = 0;
+  for (std::size_t i = 0; i < wrenches_before_restart; ++i)
+    if (recorder.wrenches[i].objects_step() == last_step && !recorder.wrenches[i].forces().empty()) ++frozen;
+  uint64_t resumed_step = 0;
+  for (std::size_t i = wrenches_before_restart; i < recorder.wrenches.size(); ++i)
+    if (recorder.wrenches[i].objects_step() > last_step) {
+      resumed_step = recorder.wrenches[i].objects_step();
+      break;
+    }
+  std::printf("[world loss %s] felt x pushing %.3f N (%zu), after the kill at %.3f s %.3f N (%zu); %zu answers rendered "
+              "the box of the last step heard (%llu); the world resumed at step %llu; felt |f| after it at most %.3f N "
+              "(%zu)\n",
+              status_name.c_str(), pushing, pushing_n, killed_at_s, free_space, free_n, frozen, static_cast<unsigned long long>(last_step),
+              static_cast<unsigned long long>(resumed_step), back_max, back_n);
+  EXPECT_LT(pushing, -1.5) << "the hand was not pushing the box when the world was killed";
+  EXPECT_NEAR(free_space, 0.0, 0.1) << "the hand did not meet free space";
+  // --world-timeout-ms 10 at 1 kHz, with room for the machine's scheduling.
+  EXPECT_LE(frozen, 30u) << "the box went on being rendered after the world was lost";
+  EXPECT_GT(resumed_step, last_step) << logs();
+  EXPECT_LT(resumed_step, last_step + 100) << "the world did not resume from its last state";
+  EXPECT_GT(back_n, 1000u);
+  EXPECT_LT(back_max, 0.5) << "the box came back inside the hand and was rendered";
+
+  const YAML::Node& env_lost = lost.at(status_name);
+  EXPECT_EQ(env_lost["state"].as<std::string>(), "degraded");
+  EXPECT_EQ(value_of(env_lost, "world_losses"), 1.0);
+  EXPECT_EQ(value_of(env_lost, "world_live"), 0.0);
+  ASSERT_TRUE(back.count(status_name)) << logs();
+  const YAML::Node& env_back = back.at(status_name);
+  EXPECT_EQ(env_back["state"].as<std::string>(), "running");
+  EXPECT_EQ(value_of(env_back, "world_losses"), 1.0);
+  EXPECT_EQ(value_of(env_back, "world_live"), 1.0);
+  const std::string env_log = read_file(lab.dir + "/" + log + ".log");
+  EXPECT_NE(env_log.find("the world is lost"), std::string::npos) << env_log;
+  EXPECT_NE(read_file(lab.dir + "/world_2.log").find("resumed from"), std::string::npos) << logs();
 }
 
 }  // namespace hx::test

@@ -50,7 +50,10 @@
 // under haptics.force_limit_n, and the boxes' reactions go back to hx_world
 // on object_wrench, echoing the effector's seq and the world step they were
 // computed against. The effector contact report is the nearest of the
-// static scene's and the boxes'.
+// static scene's and the boxes'. The world lost (no hx/world/objects for
+// --world-timeout-ms) its boxes are not rendered and the node is degraded,
+// counting it (world_losses), until the world publishes again; a box the
+// hand is inside then is held back until the hand has left it.
 #include <spdlog/spdlog.h>
 
 #include <array>
@@ -174,7 +177,9 @@ struct PlatformLoop {
         wrench_out(wrench_out_),
         contact_out(contact_out_),
         without_frames(node.counter(
-            hx::scene::instance_figure("effector_without_frames", name, hx::DeviceNames::kDefaultPlatform))) {}
+            hx::scene::instance_figure("effector_without_frames", name, hx::DeviceNames::kDefaultPlatform))),
+        world_losses(node.counter(hx::scene::instance_figure("world_losses", name, hx::DeviceNames::kDefaultPlatform))),
+        world_live(node.gauge(hx::scene::instance_figure("world_live", name, hx::DeviceNames::kDefaultPlatform))) {}
   const std::string name;
   hx::Strand& strand;
   hx::Output<hx::WrenchRequestPubSubType>& wrench_out;
@@ -192,6 +197,13 @@ struct PlatformLoop {
   hx::Output<hx::ObjectWrenchPubSubType>* object_wrench_out = nullptr;
   hx::scene::BoxReactions reactions;
   hx::ObjectWrench object_wrench;
+  // The world lost and back (render_world): the boxes rendered this answer.
+  hx::Counter& world_losses;
+  hx::Gauge& world_live;
+  int64_t world_seen_ns = 0;  // monotonic, the newest hx/world/objects taken (0: none yet)
+  bool world_lost = false;
+  std::array<bool, 128> held_back{};                  // the hand inside it when the world came back
+  std::array<hx::scene::MovingBox, 128> rendered{};   // the boxes met this answer
 };
 
 /// The frame of the platform named `platform` in the lab's tree (platform_a).
@@ -208,9 +220,11 @@ class SceneService final : public hx::Component {
     std::string scene_override;
     std::string gloves{hx::DeviceNames::kDefaultGlove};
     std::string platforms{hx::DeviceNames::kDefaultPlatform};
+    double world_timeout_ms = 10.0;
   };
   struct Config {
     ServiceConfig service;
+    int64_t world_timeout_ns = 0;        // --world-timeout-ms
     std::vector<std::string> gloves;     // --gloves
     std::vector<std::string> platforms;  // --platforms
     std::shared_ptr<hx::scene::SceneModel> model;
@@ -239,11 +253,17 @@ class SceneService final : public hx::Component {
                    "hx/cable/NAME/wrench_request for each; none: no platform (its environment is another node)")
         ->capture_default_str()
         ->check(device_list, "NAME[,NAME...]");
+    app.add_option("--world-timeout-ms", o.world_timeout_ms,
+                   "After this long without hx/world/objects a platform's hand no longer meets the world's boxes "
+                   "(hx_world killed, its host gone: a box frozen where it was would hold the hand in free space)")
+        ->capture_default_str()
+        ->range(1.0, 1000.0);
   }
   static Config configure(const Options& o, hx::NodeOptions&) {
     Config c;
     c.gloves = hx::scene::parse_device_list("--gloves", o.gloves);
     c.platforms = hx::scene::parse_device_list("--platforms", o.platforms);
+    c.world_timeout_ns = static_cast<int64_t>(o.world_timeout_ms * 1e6);
     c.service = hx::scene::load_service_config(o.config_file, o.scene_override);
     // Load with progress on stderr (a line per stage step, one per 0.2 s at most).
     const int64_t load_start = hx::monotonic_ns();
@@ -265,6 +285,7 @@ class SceneService final : public hx::Component {
   SceneService(hx::NodeRuntime& node, const Config& config)
       : Component(node),
         config_(config.service),
+        world_timeout_ns_(config.world_timeout_ns),
         model_(config.model),
         curve_scene_(config.curve_scene),
         contact_scene_(config.contact_scene),
@@ -309,8 +330,9 @@ class SceneService final : public hx::Component {
   }
 
   /// The world's objects at their newest poses into `world.boxes` (the glove's or platform's strand).
-  void read_world(WorldBoxes& world) {
-    if (!world.in->take_newest(world.message)) return;
+  /// True when a new state was taken.
+  bool read_world(WorldBoxes& world) {
+    if (!world.in->take_newest(world.message)) return false;
     world.count = std::min(world.message.objects().size(), world.boxes.size());
     for (std::size_t i = 0; i < world.count; ++i) {
       const hx::WorldObject& o = world.message.objects()[i];
@@ -325,6 +347,50 @@ class SceneService final : public hx::Component {
       }
       b.object_index = static_cast<int>(i);
     }
+    return true;
+  }
+
+  /// The boxes this platform's hand meets now, into loop.rendered (their
+  /// count): none once hx/world/objects has been silent for
+  /// --world-timeout-ms (the world lost: the hand meets free space, not a box
+  /// frozen where it was), and when it is back, not those the hand is then
+  /// inside until it has left them (their spring would throw it out at the
+  /// force limit). As the demo environment does (docs/scene.md).
+  std::size_t render_world(PlatformLoop& loop) {
+    const int64_t now_ns = hx::monotonic_ns();
+    const auto inside = [&](const hx::scene::MovingBox& b) {
+      hx::scene::BoxContact c;
+      return !b.cylinder && hx::scene::sphere_box_contact(loop.sample.world_from_effector * config_.effector_shape.center_in_effector,
+                                                         config_.effector_shape.radius_m, b.world_from_box,
+                                                         b.half_size_m, c);
+    };
+    if (read_world(loop.world)) {
+      if (loop.world_lost) {
+        loop.world_lost = false;
+        for (std::size_t i = 0; i < loop.world.count; ++i) loop.held_back[i] = inside(loop.world.boxes[i]);
+        node().set_state(hx::NodeState::kRunning);
+        spdlog::warn("platform {}: hx/world/objects again (step {}): the boxes are rendered again", loop.name,
+                     loop.world.message.step());
+      }
+      loop.world_seen_ns = now_ns;
+      loop.world_live.set(1.0);
+    } else if (!loop.world_lost && loop.world_seen_ns > 0 && now_ns - loop.world_seen_ns > world_timeout_ns_) {
+      loop.world_lost = true;
+      loop.world_losses.increment();
+      loop.world_live.set(0.0);
+      node().set_state(hx::NodeState::kDegraded);
+      spdlog::warn("platform {}: no hx/world/objects for {} ms (last step {}): the world is lost, its boxes are not "
+                   "rendered",
+                   loop.name, world_timeout_ns_ / 1'000'000, loop.world.message.step());
+    }
+    if (loop.world_lost) return 0;
+    std::size_t rendered = 0;
+    for (std::size_t i = 0; i < loop.world.count; ++i) {
+      if (loop.held_back[i] && !(loop.held_back[i] = inside(loop.world.boxes[i])))
+        spdlog::info("platform {}: the hand has left box {}: it is rendered again", loop.name, i);
+      if (!loop.held_back[i]) loop.rendered[rendered++] = loop.world.boxes[i];
+    }
+    return rendered;
   }
 
   void serve_platform(const std::string& name) {
@@ -444,11 +510,11 @@ class SceneService final : public hx::Component {
     loop.sample.linear_velocity_m_per_s = world_r_platform * to_eigen(effector.linear_velocity());
     const hx::scene::Wrench7 static_wrench = hx::scene::render_haptic_wrench(
         *contact_scene_, config_.haptics, loop.sample, loop.effector_workspace, loop.god_object);
-    read_world(loop.world);
+    const std::size_t rendered = render_world(loop);
     const hx::scene::Wrench7 w =
         hx::scene::add_box_contacts(static_wrench, config_.effector_shape, config_.box_coupling,
-                                    config_.haptics.force_limit_n, loop.sample, loop.world.boxes.data(),
-                                    loop.world.count, loop.reactions);
+                                    config_.haptics.force_limit_n, loop.sample, loop.rendered.data(), rendered,
+                                    loop.reactions);
     // Computed in the world, about the effector origin; sent in the
     // platform's frame, where the solver maps it onto the strings.
     loop.wrench.effector_seq(effector.header().seq());
@@ -463,8 +529,8 @@ class SceneService final : public hx::Component {
     loop.last_contact_ns = received.receive_ns;
     hx::scene::effector_contact(*contact_scene_, config_.effector_shape, loop.sample.world_from_effector, 0.1,
                                 loop.effector_workspace, loop.contact);
-    hx::scene::effector_box_contact(config_.effector_shape, loop.sample.world_from_effector, loop.world.boxes.data(),
-                                    loop.world.count, 0.1, loop.contact);  // the nearest of the two
+    hx::scene::effector_box_contact(config_.effector_shape, loop.sample.world_from_effector, loop.rendered.data(),
+                                    rendered, 0.1, loop.contact);  // the nearest of the two
     hx::EffectorContact& report = loop.contact_sample;
     report.effector_seq(effector.header().seq());
     report.in_contact(loop.contact.in_contact);
@@ -495,6 +561,7 @@ class SceneService final : public hx::Component {
   }
 
   const ServiceConfig config_;
+  const int64_t world_timeout_ns_;
   std::shared_ptr<const hx::scene::SceneModel> model_;
   std::shared_ptr<const hx::scene::CurveScene> curve_scene_;
   std::shared_ptr<const hx::scene::ContactScene> contact_scene_;
