@@ -59,11 +59,11 @@ class GraspRecorder {
  public:
   GraspRecorder()
       : participant_(ParticipantOptions{kDomain, "", "hx_loopback", "world_grasp_test"}),
-        truth_in_(participant_, "hx/cable/a/sim_truth", recording_qos(participant_), &wakeup_),
-        world_in_(participant_, std::string(topics::kWorldObjects.name), recording_qos(participant_), &wakeup_),
-        frames_in_(participant_, "hx/lookup/right/frames", recording_qos(participant_, "control_slow"), &wakeup_),
-        grasp_in_(participant_, "hx/lookup/right/grasp", recording_qos(participant_, "control_slow"), &wakeup_),
-        state_in_(participant_, "hx/glove/right/state", recording_qos(participant_, "control_slow"), &wakeup_) {
+        truth_(participant_, "hx/cable/a/sim_truth", &wakeup_),
+        world_(participant_, std::string(topics::kWorldObjects.name), &wakeup_),
+        frames_(participant_, "hx/lookup/right/frames", &wakeup_, "control_slow"),
+        grasps_(participant_, "hx/lookup/right/grasp", &wakeup_, "control_slow"),
+        states_(participant_, "hx/glove/right/state", &wakeup_, "control_slow") {
     truths.reserve(16384);
     worlds.reserve(16384);
   }
@@ -72,11 +72,11 @@ class GraspRecorder {
     const int64_t until = monotonic_ns() + static_cast<int64_t>(timeout_s * 1e9);
     while (monotonic_ns() < until) {
       wakeup_.wait_for(std::chrono::milliseconds(2));
-      while (truth_in_.take_next(truth_)) truths.push_back(truth_);
-      while (world_in_.take_next(world_)) worlds.push_back(world_);
-      while (frames_in_.take_next(frame_)) frames.push_back(frame_);
-      while (grasp_in_.take_next(grasp_)) grasps.push_back(grasp_);
-      while (state_in_.take_next(state_)) states.push_back(state_);
+      truth_.drain();
+      world_.drain();
+      frames_.drain();
+      grasps_.drain();
+      states_.drain();
       if (!truths.empty() && truths.back().sim_time_s() >= sim_time_s) return true;
     }
     return false;
@@ -100,25 +100,22 @@ class GraspRecorder {
       return &*(after - 1);
     return &*after;
   }
-  std::vector<hx::CableSimTruth> truths;
-  std::vector<hx::WorldObjects> worlds;
-  std::vector<hx::CurveFrames> frames;
-  std::vector<hx::GloveGrasp> grasps;
-  std::vector<hx::GloveState> states;
 
  private:
   Participant participant_;
   Wakeup wakeup_;
-  Reader<hx::CableSimTruthPubSubType> truth_in_;
-  Reader<hx::WorldObjectsPubSubType> world_in_;
-  Reader<hx::CurveFramesPubSubType> frames_in_;
-  Reader<hx::GloveGraspPubSubType> grasp_in_;
-  Reader<hx::GloveStatePubSubType> state_in_;
-  hx::CableSimTruth truth_;
-  hx::WorldObjects world_;
-  hx::CurveFrames frame_;
-  hx::GloveGrasp grasp_;
-  hx::GloveState state_;
+  Recorded<hx::CableSimTruthPubSubType> truth_;
+  Recorded<hx::WorldObjectsPubSubType> world_;
+  Recorded<hx::CurveFramesPubSubType> frames_;
+  Recorded<hx::GloveGraspPubSubType> grasps_;
+  Recorded<hx::GloveStatePubSubType> states_;
+
+ public:
+  std::vector<hx::CableSimTruth>& truths = truth_.all;
+  std::vector<hx::WorldObjects>& worlds = world_.all;
+  std::vector<hx::CurveFrames>& frames = frames_.all;
+  std::vector<hx::GloveGrasp>& grasps = grasps_.all;
+  std::vector<hx::GloveState>& states = states_.all;
 };
 
 double quantile(std::vector<double> v, double q) {

@@ -3,8 +3,10 @@
 
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <string>
+#include <vector>
 
 #include "hx/core/participant.h"
+#include "hx/core/topic_io.h"
 
 namespace hx::test {
 
@@ -28,5 +30,24 @@ inline eprosima::fastdds::dds::DataReaderQos recording_qos(Participant& particip
   qos.data_sharing().off();
   return qos;
 }
+
+/// Every sample of one topic in the order taken, through a deep reader
+/// (recording_qos): a test's record of a running lab.
+template <typename PubSubType>
+class Recorded {
+ public:
+  Recorded(Participant& participant, const std::string& topic, Wakeup* wakeup,
+           const std::string& profile = "control_fast")
+      : reader_(participant, topic, recording_qos(participant, profile), wakeup) {}
+  /// Takes every sample waiting into `all`.
+  void drain() {
+    while (reader_.take_next(sample_)) all.push_back(sample_);
+  }
+  std::vector<typename PubSubType::type> all;
+
+ private:
+  Reader<PubSubType> reader_;
+  typename PubSubType::type sample_;
+};
 
 }  // namespace hx::test
