@@ -223,6 +223,22 @@ std::array<Eigen::Vector3d, 8> box_corners(const MovingBox& b) {
   return c;
 }
 
+/// A random polyline of 24 points within about 0.3 m of the origin: in two
+/// trials of three it drifts toward the origin (where the objects are: hits),
+/// in the third anywhere (misses).
+std::vector<Eigen::Vector3d> random_polyline(std::mt19937& rng, int trial) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> local(24);
+  Eigen::Vector3d p = 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  const Eigen::Vector3d drift = (trial % 3 == 0 ? 0.04 * Eigen::Vector3d(u(rng), u(rng), u(rng))
+                                                : Eigen::Vector3d(-0.035 * p.normalized()));
+  for (auto& q : local) {
+    q = p;
+    p += drift + 0.01 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  }
+  return local;
+}
+
 /// The first (segment, s) of `points` meeting any box's triangles; false when none does.
 bool brute_force_boxes(const std::vector<Eigen::Vector3d>& points, const std::vector<MovingBox>& boxes, int& segment,
                        double& s_out, int& box_out) {
@@ -268,15 +284,7 @@ TEST(CurveQueryBoxes, AgreesWithBruteForceOnRandomBoxesAndCurves) {
       b.material_id = static_cast<int>(k) + 1;
       b.object_index = static_cast<int>(k);
     }
-    std::vector<Eigen::Vector3d> local(24);
-    Eigen::Vector3d p = 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    // Mostly toward the boxes' region (hits), sometimes not (misses).
-    const Eigen::Vector3d drift = (trial % 3 == 0 ? 0.04 * Eigen::Vector3d(u(rng), u(rng), u(rng))
-                                                  : Eigen::Vector3d(-0.035 * p.normalized()));
-    for (auto& q : local) {
-      q = p;
-      p += drift + 0.01 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    }
+    const std::vector<Eigen::Vector3d> local = random_polyline(rng, trial);
     bool starts_inside = false;
     for (const MovingBox& b : boxes)
       starts_inside |= ((b.box_from_world * local[0]).cwiseAbs().array() <= b.half_size_m.array()).all();
@@ -405,14 +413,7 @@ TEST(CurveQueryCylinders, AgreesWithBruteForceOnRandomCylindersAndCurves) {
       cylinders[k].material_id = static_cast<int>(k) + 1;
       cylinders[k].object_index = static_cast<int>(k);
     }
-    std::vector<Eigen::Vector3d> local(24);
-    Eigen::Vector3d p = 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    const Eigen::Vector3d drift = (trial % 3 == 0 ? 0.04 * Eigen::Vector3d(u(rng), u(rng), u(rng))
-                                                  : Eigen::Vector3d(-0.035 * p.normalized()));
-    for (auto& q : local) {
-      q = p;
-      p += drift + 0.01 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    }
+    const std::vector<Eigen::Vector3d> local = random_polyline(rng, trial);
     bool starts_inside = false;
     for (const MovingBox& c : cylinders) starts_inside |= inside_cylinder(c, local[0]);
     if (starts_inside) continue;
