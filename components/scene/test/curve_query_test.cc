@@ -239,6 +239,32 @@ std::vector<Eigen::Vector3d> random_polyline(std::mt19937& rng, int trial) {
   return local;
 }
 
+/// query_curve_boxes of `local` against `objects` (object k of material k + 1)
+/// against a brute-force answer (`expected`: a hit at `segment`, `s`, on
+/// `object`): the same hit or miss, segment, fraction (1e-9), object and
+/// material, no collider, a unit normal facing the segment's start. False
+/// when hit and miss disagree (the rest is then not comparable).
+bool agrees_with_brute_force(const std::vector<Eigen::Vector3d>& local, const std::vector<MovingBox>& objects,
+                             bool expected, int segment, double s, int object, CurveHit& hit) {
+  CurveView view;
+  view.local_points = local.data();
+  view.point_count = local.size();
+  hit = CurveHit{};
+  query_curve_boxes(view, objects.data(), objects.size(), hit);
+  EXPECT_EQ(hit.hit, expected);
+  if (hit.hit != expected) return false;
+  if (!expected) return true;
+  EXPECT_EQ(hit.segment, segment);
+  EXPECT_NEAR(hit.fraction, s, 1e-9);
+  EXPECT_EQ(hit.object_index, object);
+  EXPECT_EQ(hit.material_id, object + 1);
+  EXPECT_EQ(hit.collider_id, -1);
+  const Eigen::Vector3d direction = local[static_cast<std::size_t>(segment) + 1] - local[static_cast<std::size_t>(segment)];
+  EXPECT_LT(hit.normal_world.dot(direction), 0.0) << "the normal faces the segment's start";
+  EXPECT_NEAR(hit.normal_world.norm(), 1.0, 1e-12);
+  return true;
+}
+
 /// The first (segment, s) of `points` meeting any box's triangles; false when none does.
 bool brute_force_boxes(const std::vector<Eigen::Vector3d>& points, const std::vector<MovingBox>& boxes, int& segment,
                        double& s_out, int& box_out) {
@@ -289,28 +315,16 @@ TEST(CurveQueryBoxes, AgreesWithBruteForceOnRandomBoxesAndCurves) {
     for (const MovingBox& b : boxes)
       starts_inside |= ((b.box_from_world * local[0]).cwiseAbs().array() <= b.half_size_m.array()).all();
     if (starts_inside) continue;
-    CurveView view;
-    view.local_points = local.data();
-    view.point_count = local.size();
-    CurveHit hit;
-    query_curve_boxes(view, boxes.data(), boxes.size(), hit);
     int segment = -1, box = -1;
     double s = 0.0;
     const bool expected = brute_force_boxes(local, boxes, segment, s, box);
-    ASSERT_EQ(hit.hit, expected) << "trial " << trial;
+    CurveHit hit;
+    ASSERT_TRUE(agrees_with_brute_force(local, boxes, expected, segment, s, box, hit)) << "trial " << trial;
     if (!expected) {
       ++misses;
       continue;
     }
     ++hits;
-    EXPECT_EQ(hit.segment, segment) << "trial " << trial;
-    EXPECT_NEAR(hit.fraction, s, 1e-9) << "trial " << trial;
-    EXPECT_EQ(hit.object_index, box) << "trial " << trial;
-    EXPECT_EQ(hit.material_id, box + 1);
-    EXPECT_EQ(hit.collider_id, -1);
-    const Eigen::Vector3d direction = local[static_cast<std::size_t>(segment) + 1] - local[static_cast<std::size_t>(segment)];
-    EXPECT_LT(hit.normal_world.dot(direction), 0.0) << "the normal faces the segment's start";
-    EXPECT_NEAR(hit.normal_world.norm(), 1.0, 1e-12);
     // The hit point is on the box's surface: on a face, inside the others' bounds.
     const Eigen::Vector3d q = boxes[static_cast<std::size_t>(box)].box_from_world * hit.point_world;
     const Eigen::Vector3d h = boxes[static_cast<std::size_t>(box)].half_size_m;
@@ -417,28 +431,16 @@ TEST(CurveQueryCylinders, AgreesWithBruteForceOnRandomCylindersAndCurves) {
     bool starts_inside = false;
     for (const MovingBox& c : cylinders) starts_inside |= inside_cylinder(c, local[0]);
     if (starts_inside) continue;
-    CurveView view;
-    view.local_points = local.data();
-    view.point_count = local.size();
-    CurveHit hit;
-    query_curve_boxes(view, cylinders.data(), cylinders.size(), hit);
     int segment = -1, object = -1;
     double s = 0.0;
     const bool expected = brute_force_cylinders(local, cylinders, segment, s, object);
-    ASSERT_EQ(hit.hit, expected) << "trial " << trial;
+    CurveHit hit;
+    ASSERT_TRUE(agrees_with_brute_force(local, cylinders, expected, segment, s, object, hit)) << "trial " << trial;
     if (!expected) {
       ++misses;
       continue;
     }
     ++hits;
-    EXPECT_EQ(hit.segment, segment) << "trial " << trial;
-    EXPECT_NEAR(hit.fraction, s, 1e-9) << "trial " << trial;
-    EXPECT_EQ(hit.object_index, object) << "trial " << trial;
-    EXPECT_EQ(hit.material_id, object + 1);
-    EXPECT_EQ(hit.collider_id, -1);
-    const Eigen::Vector3d direction = local[static_cast<std::size_t>(segment) + 1] - local[static_cast<std::size_t>(segment)];
-    EXPECT_LT(hit.normal_world.dot(direction), 0.0) << "the normal faces the segment's start";
-    EXPECT_NEAR(hit.normal_world.norm(), 1.0, 1e-12);
     // On the surface: on the side (radial normal) or on a cap (axial normal).
     const MovingBox& c = cylinders[static_cast<std::size_t>(object)];
     const Eigen::Vector3d q = c.box_from_world * hit.point_world;
